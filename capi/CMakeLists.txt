@@ -1,0 +1,1 @@
+# C API: filled in by the capi work

@@ -1,0 +1,146 @@
+// TetMesh: struct-of-arrays tetrahedral mesh with face adjacency, region references,
+// tagged boundary faces, fixed-node flags and a free list of dead tet slots.
+//
+// Conventions
+//  - nodes and tets are 0-based; a tet slot t owns tet_nodes[4t..4t+3], positive
+//    orientation: orient3d(v0, v1, v2, v3) > 0. A dead slot has tet_nodes[4t] == -1.
+//  - local face f is opposite local vertex f; kLocalFaceNodes lists its nodes so that
+//    the face normal points out of the tet.
+//  - neighbor code of face (t, f) is 4*t' + f' of the tet on the other side, or -1 (hull).
+//  - every face on the boundary carries a tag (face_tag != kInteriorFace): hull faces,
+//    faces between different region references, and triangles the caller declared.
+//    Edges of boundary faces are protected; boundary nodes never move.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tetmesh {
+
+inline constexpr int32_t kNoNeighbor = -1;
+inline constexpr int32_t kInteriorFace = INT32_MIN;
+inline constexpr int32_t kDefaultBoundaryTag = 0;
+
+inline constexpr int kLocalFaceNodes[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+inline constexpr int kLocalEdgeNodes[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+// Tets around an edge (a, b) in rotation order. For a closed ring (interior edge, no
+// boundary face touches it) tets[i] = {a, b, ring[i], ring[i+1 mod n]} as a node set and
+// ring.size() == tets.size(). For an open ring (the edge lies on the boundary)
+// ring.size() == tets.size() + 1, ring.front() and ring.back() are the apexes of the two
+// boundary faces that end the ring. Orientation: orient3d(a, b, ring[i], ring[i+1]) > 0.
+struct EdgeRing {
+  int32_t a = -1, b = -1;
+  std::vector<int32_t> tets;
+  std::vector<int32_t> ring;
+  bool closed = false;
+  // Only for open rings: the boundary faces (neighbor codes 4t+f) at each end.
+  int32_t first_face = -1, last_face = -1;
+};
+
+struct MeshCheck {
+  bool ok = true;
+  int32_t tet = -1;  // first offending tet slot, -1 if none or not tet-specific
+  std::string message;
+};
+
+class TetMesh {
+ public:
+  TetMesh() = default;
+
+  // Builds a mesh from 0-based arrays. Validates finite coordinates, node indices in range,
+  // four distinct nodes per tet, no face shared by more than two tets and, unless
+  // allow_inverted, strictly positive volumes. tet_refs may be empty (all 0).
+  // Throws Error(kInvalidArgument / kInvalidMesh) with a message naming the element.
+  static TetMesh from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
+                             std::vector<int32_t> tet_refs, bool allow_inverted = false);
+
+  // Declares boundary triangles (0-based node triples, any winding) with tags (empty: 0).
+  // Every triangle must be a face of the mesh. Declared tags replace default tags of hull
+  // and region-interface faces; other hull/interface faces keep kDefaultBoundaryTag.
+  // Strong guarantee: on error the mesh is unchanged.
+  void set_boundary_triangles(const std::vector<int32_t>& tris, const std::vector<int32_t>& tags);
+  // Replaces the set of user-fixed nodes. Strong guarantee.
+  void set_fixed_nodes(const std::vector<int32_t>& nodes);
+
+  // Sizes
+  int32_t node_count() const { return static_cast<int32_t>(node_fixed_.size()); }
+  int32_t tet_slot_count() const { return static_cast<int32_t>(tet_region_.size()); }
+  int32_t live_tet_count() const { return tet_slot_count() - static_cast<int32_t>(free_slots_.size()); }
+
+  // Element access
+  bool tet_alive(int32_t t) const { return tet_nodes_[4 * t] >= 0; }
+  const int32_t* tet(int32_t t) const { return &tet_nodes_[4 * t]; }
+  int32_t region(int32_t t) const { return tet_region_[t]; }
+  int32_t neighbor(int32_t t, int f) const { return tet_neighbors_[4 * t + f]; }
+  int32_t face_tag(int32_t t, int f) const { return face_tags_[4 * t + f]; }
+  bool face_is_boundary(int32_t t, int f) const { return face_tags_[4 * t + f] != kInteriorFace; }
+
+  const double* node(int32_t v) const { return &xyz_[3 * v]; }
+  double* node(int32_t v) { return &xyz_[3 * v]; }
+  const std::vector<double>& coordinates() const { return xyz_; }
+  bool node_fixed(int32_t v) const { return node_fixed_[v] != 0; }
+  bool node_on_boundary(int32_t v) const { return node_on_boundary_[v] != 0; }
+  bool node_movable(int32_t v) const { return node_fixed_[v] == 0 && node_on_boundary_[v] == 0; }
+  // One live tet incident to v, or -1 for an isolated node.
+  int32_t node_tet(int32_t v) const { return node_tet_[v]; }
+
+  // Geometry
+  double tet_volume(int32_t t) const;
+  double total_volume() const;
+
+  // Star queries (walk through face adjacency from node_tet).
+  void tets_around_node(int32_t v, std::vector<int32_t>& out) const;
+  // Ring of edge (a, b) starting from tet t that contains both nodes.
+  void edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out) const;
+
+  // Replaces the live tets `old_tets` (a connected cavity) by new tets given as 4 node ids
+  // each, in positive orientation, all with region `region`. Faces of new tets that match
+  // an external face of the cavity take over its neighbor link and tag; faces shared by two
+  // new tets become interior. A face matching neither becomes a hull face with
+  // `unmatched_face_tag`; if that is kInteriorFace, an unmatched face is an internal error
+  // (and so is an external face left unmatched). Updates node_tet. Writes the new slots
+  // (reused from the free list first) to new_slots.
+  void replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
+                    int new_count, int32_t region, int32_t unmatched_face_tag,
+                    std::vector<int32_t>& new_slots);
+
+  // Moves live tets to slots 0..n-1 (keeping their order) and drops the free list.
+  void compact();
+
+  // Live tets as flat 0-based arrays (slot order), and their region refs.
+  std::vector<int32_t> live_tet_nodes() const;
+  std::vector<int32_t> live_tet_regions() const;
+  // Boundary faces as node triples with outward winding (seen from the tet) and tags,
+  // each hull face once and each interior boundary face once (from the side with the
+  // smaller region, ties: smaller slot). Sorted canonically so two meshes can be compared.
+  void boundary_faces(std::vector<int32_t>& tris, std::vector<int32_t>& tags) const;
+
+  // Validity: live slots have distinct in-range nodes, positive volume (unless
+  // !require_positive), symmetric adjacency matching shared faces, no face shared by three
+  // tets, equal tags on both sides, region changes only across boundary faces, node_tet
+  // incident, free list consistent.
+  MeshCheck check(bool require_positive = true) const;
+
+  // Bytes held by the arrays (capacity), for memory reports.
+  size_t memory_bytes() const;
+
+ private:
+  void rebuild_adjacency();  // throws on non-manifold faces
+  void mark_default_boundary();
+  void update_boundary_nodes();
+  int32_t allocate_slot();
+
+  std::vector<double> xyz_;
+  std::vector<int32_t> tet_nodes_;
+  std::vector<int32_t> tet_neighbors_;
+  std::vector<int32_t> face_tags_;
+  std::vector<int32_t> tet_region_;
+  std::vector<int32_t> free_slots_;
+  std::vector<int32_t> node_tet_;
+  std::vector<uint8_t> node_fixed_;
+  std::vector<uint8_t> node_on_boundary_;
+};
+
+}  // namespace tetmesh
