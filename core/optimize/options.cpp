@@ -1,0 +1,76 @@
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "common/status.hpp"
+#include "optimize/optimize.hpp"
+
+namespace tetmesh {
+
+namespace {
+
+const OptionSpec kSpecs[] = {
+    {"cycles", true, 10, 0, 10000, "convergence cycles (topological pass + smoothing sweeps)"},
+    {"sweeps", true, 5, 0, 1000, "smoothing sweeps per cycle"},
+    {"threshold", false, 0.5, 0, 1, "cost threshold c: tets with a higher cost start each cycle"},
+    {"beta", false, 0.1, 1e-6, 10, "smoothing step multiplier, times the smallest inradius around a node"},
+    {"tolerance", false, 1e-6, 0, 0.1, "a flip must lower the local max cost by more than this"},
+    {"max_ring", true, 12, 3, 64, "largest number of tets around an edge considered for removal"},
+    {"boundary_flips", true, 0, 0, 1, "1: allow boundary flips (they change the boundary triangulation)"},
+    {"mode", true, 0, 0, 1, "0: default, 1: the seed's algorithms exactly as published"},
+    {"min_improvement", false, 1e-4, 0, 1, "stop when a cycle lowers the max cost by less than this"},
+};
+
+template <typename Options, typename F>
+auto visit(Options& o, const std::string& key, F&& f) {
+  if (key == "cycles") return f(o.cycles);
+  if (key == "sweeps") return f(o.sweeps);
+  if (key == "threshold") return f(o.threshold);
+  if (key == "beta") return f(o.beta);
+  if (key == "tolerance") return f(o.tolerance);
+  if (key == "max_ring") return f(o.max_ring);
+  if (key == "boundary_flips") return f(o.boundary_flips);
+  if (key == "mode") return f(o.mode);
+  if (key == "min_improvement") return f(o.min_improvement);
+  fail(Status::kInvalidArgument, "unknown option key '" + key + "'");
+}
+
+const OptionSpec& spec(const std::string& key) {
+  for (const OptionSpec& s : kSpecs)
+    if (key == s.key) return s;
+  fail(Status::kInvalidArgument, "unknown option key '" + key + "'");
+}
+
+}  // namespace
+
+const OptionSpec* option_specs(int* count) {
+  if (count) *count = static_cast<int>(sizeof(kSpecs) / sizeof(kSpecs[0]));
+  return kSpecs;
+}
+
+void set_option(OptimizeOptions& options, const std::string& key, double value) {
+  const OptionSpec& s = spec(key);
+  if (!std::isfinite(value) || value < s.min_value || value > s.max_value)
+    fail(Status::kInvalidArgument, "option '" + key + "' = " + std::to_string(value) +
+                                       " is out of bounds [" + std::to_string(s.min_value) + ", " +
+                                       std::to_string(s.max_value) + "]");
+  if (s.is_integer && value != std::floor(value))
+    fail(Status::kInvalidArgument, "option '" + key + "' must be an integer, got " + std::to_string(value));
+  visit(options, key, [value](auto& member) { member = static_cast<std::decay_t<decltype(member)>>(value); });
+}
+
+double get_option(const OptimizeOptions& options, const std::string& key) {
+  return visit(options, key, [](const auto& member) { return static_cast<double>(member); });
+}
+
+const char* stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::kConverged: return "converged";
+    case StopReason::kNoImprovement: return "no_improvement";
+    case StopReason::kCycleLimit: return "cycle_limit";
+    case StopReason::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+}  // namespace tetmesh
