@@ -1,0 +1,216 @@
+#include "mesh/tet_mesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "common/status.hpp"
+#include "mesh/mesh_builders.hpp"
+
+namespace tetmesh {
+namespace {
+
+TetMesh box(int n, double jitter = 0.0) {
+  MeshArrays a = structured_box_mesh(n, n, n, jitter, 7);
+  return TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+}
+
+Status status_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.status();
+  }
+  return Status::kOk;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TetMesh, StructuredBoxIsValidWithSymmetricAdjacency) {
+  TetMesh m = box(3, 0.2);
+  MeshCheck c = m.check();
+  EXPECT_TRUE(c.ok) << c.message;
+  EXPECT_EQ(m.live_tet_count(), 6 * 27);
+  EXPECT_NEAR(m.total_volume(), 27.0, 1e-12);
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  EXPECT_EQ(tris.size() / 3, 6u * 9u * 2u);
+  int boundary_nodes = 0;
+  for (int32_t v = 0; v < m.node_count(); ++v) boundary_nodes += m.node_on_boundary(v);
+  EXPECT_EQ(boundary_nodes, 64 - 8);
+}
+
+TEST(TetMesh, EdgeRingOfInteriorEdgeIsClosedAndPositivelyOriented) {
+  TetMesh m = box(2);
+  // The center node (1,1,1) has id 13; edge to (1,1,2)? use its incident tets.
+  std::vector<int32_t> star;
+  m.tets_around_node(13, star);
+  EXPECT_FALSE(star.empty());
+  int closed = 0;
+  for (int32_t t : star) {
+    for (int i = 0; i < 4; ++i) {
+      const int32_t b = m.tet(t)[i];
+      if (b == 13) continue;
+      EdgeRing r;
+      m.edge_ring(t, 13, b, r);
+      if (!r.closed) continue;
+      ++closed;
+      ASSERT_EQ(r.ring.size(), r.tets.size());
+      for (size_t k = 0; k < r.ring.size(); ++k) {
+        const double* pa = m.node(13);
+        const double* pb = m.node(b);
+        const double* pc = m.node(r.ring[k]);
+        const double* pd = m.node(r.ring[(k + 1) % r.ring.size()]);
+        const double u[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+        const double v[3] = {pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]};
+        const double w[3] = {pd[0] - pa[0], pd[1] - pa[1], pd[2] - pa[2]};
+        const double det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                           u[2] * (v[0] * w[1] - v[1] * w[0]);
+        EXPECT_GT(det, 0);
+      }
+    }
+  }
+  EXPECT_GT(closed, 0);  // the center node's edges are all interior
+}
+
+TEST(TetMesh, EdgeRingOfBoundaryEdgeIsOpenAndEndsOnBoundaryFaces) {
+  TetMesh m = box(2);
+  // Node 0 is the corner (0,0,0): its edges along the cube faces are on the boundary, the
+  // cube diagonal to (1,1,1) is not.
+  std::vector<int32_t> star;
+  m.tets_around_node(0, star);
+  int open = 0;
+  for (int32_t t : star)
+    for (int i = 0; i < 4; ++i) {
+      const int32_t b = m.tet(t)[i];
+      if (b == 0) continue;
+      EdgeRing r;
+      m.edge_ring(t, 0, b, r);
+      const double* p = m.node(b);
+      EXPECT_EQ(r.closed, p[0] == 1 && p[1] == 1 && p[2] == 1);
+      if (r.closed) continue;
+      ++open;
+      EXPECT_EQ(r.ring.size(), r.tets.size() + 1);
+      EXPECT_TRUE(m.face_is_boundary(r.first_face >> 2, r.first_face & 3));
+      EXPECT_TRUE(m.face_is_boundary(r.last_face >> 2, r.last_face & 3));
+    }
+  EXPECT_GT(open, 0);
+}
+
+TEST(TetMesh, ReplaceTetsDoesTwoThreeFlipAndReusesSlots) {
+  // Two tets sharing face (0,1,2), apexes 3 (below) and 4 (above).
+  std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, -1, 0.3, 0.3, 1};
+  std::vector<int32_t> tets = {0, 2, 1, 3, 0, 1, 2, 4};
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {});
+  ASSERT_TRUE(m.check().ok) << m.check().message;
+  const int32_t old_tets[2] = {0, 1};
+  // New tets around edge 3-4, one per edge of the shared face, positively oriented.
+  const int32_t new_nodes[12] = {0, 1, 3, 4, 1, 2, 3, 4, 2, 0, 3, 4};
+  std::vector<int32_t> slots;
+  m.replace_tets(old_tets, 2, new_nodes, 3, 0, kInteriorFace, slots);
+  MeshCheck c = m.check();
+  EXPECT_TRUE(c.ok) << c.message;
+  EXPECT_EQ(m.live_tet_count(), 3);
+  EXPECT_EQ(m.tet_slot_count(), 3);  // two slots reused, one added
+  m.compact();
+  EXPECT_TRUE(m.check().ok);
+}
+
+TEST(TetMesh, CompactKeepsAdjacencyAndVolume) {
+  TetMesh m = box(2, 0.1);
+  const double v0 = m.total_volume();
+  EdgeRing r;
+  // Remove nothing but re-insert a tet through replace_tets to create a free slot pattern.
+  const int32_t old_tet[1] = {5};
+  std::vector<int32_t> nodes(m.tet(5), m.tet(5) + 4), slots;
+  m.replace_tets(old_tet, 1, nodes.data(), 1, m.region(5), kInteriorFace, slots);
+  m.compact();
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_NEAR(m.total_volume(), v0, 1e-12);
+}
+
+TEST(TetMesh, RejectsBadInputNamingTheElement) {
+  MeshArrays a = structured_box_mesh(1, 1, 1);
+  {
+    MeshArrays b = a;
+    std::swap(b.tets[4 + 2], b.tets[4 + 3]);  // invert tet 1
+    EXPECT_EQ(status_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }), Status::kInvalidMesh);
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("tet 1"), std::string::npos);
+  }
+  {
+    MeshArrays b = a;
+    b.tets[9] = 99;
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("tet 2 node 1 = 99"), std::string::npos);
+  }
+  {
+    MeshArrays b = a;
+    b.tets[1] = b.tets[0];
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("repeats node"), std::string::npos);
+  }
+  {
+    MeshArrays b = a;
+    b.xyz[7] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("node 2"), std::string::npos);
+  }
+  EXPECT_EQ(status_of([&] { TetMesh::from_arrays({}, {}, {}); }), Status::kInvalidMesh);
+  {
+    // Three tets on the face (0,1,2).
+    std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1, 0.2, 0.2, -1, 0.3, 0.3, 2};
+    std::vector<int32_t> tets = {0, 1, 2, 3, 0, 2, 1, 4, 0, 1, 2, 5};
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(xyz, tets, {}); }).find("shared by more than two"), std::string::npos);
+  }
+  {
+    MeshArrays b = a;
+    b.tet_refs.pop_back();
+    EXPECT_EQ(status_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }), Status::kInvalidArgument);
+  }
+}
+
+TEST(TetMesh, SetBoundaryAndFixedNodesHaveStrongGuarantee) {
+  TetMesh m = box(2);
+  std::vector<int32_t> tris_before, tags_before;
+  m.boundary_faces(tris_before, tags_before);
+  // A declared face that does not exist: the mesh must stay as it was.
+  std::vector<int32_t> bad = {tris_before[0], tris_before[1], tris_before[2], 0, 13, 26};
+  EXPECT_EQ(status_of([&] { m.set_boundary_triangles(bad, {5, 6}); }), Status::kInvalidArgument);
+  std::vector<int32_t> tris_after, tags_after;
+  m.boundary_faces(tris_after, tags_after);
+  EXPECT_EQ(tris_after, tris_before);
+  EXPECT_EQ(tags_after, tags_before);
+  // A valid interior triangle becomes a constrained face, its nodes boundary nodes.
+  std::vector<int32_t> star;
+  m.tets_around_node(13, star);
+  const int32_t t = star[0];
+  const int f = m.tet(t)[0] == 13 ? 1 : 0;
+  std::vector<int32_t> tri = {m.tet(t)[kLocalFaceNodes[f][0]], m.tet(t)[kLocalFaceNodes[f][1]], m.tet(t)[kLocalFaceNodes[f][2]]};
+  m.set_boundary_triangles(tri, {42});
+  EXPECT_EQ(m.face_tag(t, f), 42);
+  EXPECT_TRUE(m.node_on_boundary(13));
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_EQ(status_of([&] { m.set_fixed_nodes({1, 2, 27}); }), Status::kInvalidArgument);
+  EXPECT_FALSE(m.node_fixed(1));
+  m.set_fixed_nodes({1, 2});
+  EXPECT_TRUE(m.node_fixed(1));
+  EXPECT_FALSE(m.node_movable(13));
+}
+
+TEST(TetMesh, RegionInterfacesAreBoundary) {
+  MeshArrays a = structured_box_mesh(2, 1, 1);
+  for (size_t t = 0; t < a.tet_refs.size(); ++t) a.tet_refs[t] = t < 6 ? 1 : 2;
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  EXPECT_EQ(tris.size() / 3, 2u * (2 + 2 + 1) * 2 - 0u + 2u);  // hull 20 + interface 2
+  EXPECT_TRUE(m.check().ok);
+}
+
+}  // namespace
+}  // namespace tetmesh
