@@ -1,4 +1,4 @@
-target_sources(tetmesh_core PRIVATE tet_mesh.cpp mesh_builders.cpp)
+target_sources(tetmesh_core PRIVATE tet_mesh.cpp mesh_builders.cpp mesh_invariants.cpp)
 if(TETMESH_BUILD_TESTS)
   target_sources(tetmesh_unit_tests PRIVATE tet_mesh_test.cpp)
 endif()

@@ -1,1 +1,4 @@
-# sources of core/topology
+target_sources(tetmesh_core PRIVATE ring_triangulation.cpp topology_pass.cpp)
+if(TETMESH_BUILD_TESTS)
+  target_sources(tetmesh_unit_tests PRIVATE ring_triangulation_test.cpp topology_pass_test.cpp)
+endif()

@@ -1,0 +1,136 @@
+#include "topology/ring_triangulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tetmesh {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}
+
+RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
+                                   const std::vector<int32_t>& ring, TetCostFn cost)
+    : n_(static_cast<int>(ring.size())), xyz_(xyz), a_(a), b_(b), ring_(ring), cost_(cost),
+      tri_cache_(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN()) {}
+
+double RingTriangulator::triangle_cost(int i, int j, int k) {
+  double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
+  if (!std::isnan(cached)) return cached;
+  const double* pi = point(ring_[i]);
+  const double* pj = point(ring_[j]);
+  const double* pk = point(ring_[k]);
+  const double below = cost_(pi, pj, pk, point(b_));
+  const double above = below >= 1 ? below : cost_(pi, pk, pj, point(a_));
+  cached = std::max(below, above);
+  return cached;
+}
+
+bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
+  // best[i][j]: min-max cost of triangulating the sub-polygon i..j (j - i >= 2) with the
+  // chord (i, j); split[i][j] the apex k that achieves it.
+  const int n = n_;
+  std::vector<double> best(static_cast<size_t>(n) * n, 0.0);
+  std::vector<int> split(static_cast<size_t>(n) * n, -1);
+  for (int len = 2; len < n; ++len)
+    for (int i = 0; i + len < n; ++i) {
+      const int j = i + len;
+      double value = kInfinity;
+      int arg = -1;
+      for (int k = i + 1; k < j; ++k) {
+        const double sub = std::max(best[i * n + k], best[k * n + j]);
+        if (sub >= value || sub >= bound) continue;
+        const double c = std::max(sub, triangle_cost(i, k, j));
+        if (c < value && c < bound && c < 1) {
+          value = c;
+          arg = k;
+        }
+      }
+      best[i * n + j] = value;
+      split[i * n + j] = arg;
+    }
+  if (!(best[n - 1] < bound)) return false;
+  out.max_cost = best[n - 1];
+  out.triangles.clear();
+  std::vector<std::pair<int, int>> stack = {{0, n - 1}};
+  while (!stack.empty()) {
+    auto [i, j] = stack.back();
+    stack.pop_back();
+    if (j - i < 2) continue;
+    const int k = split[i * n + j];
+    out.triangles.push_back({i, k, j});
+    stack.push_back({i, k});
+    stack.push_back({k, j});
+  }
+  return true;
+}
+
+bool RingTriangulator::ear_clip_then_swap(double tolerance, RingTriangulation& out) {
+  out.triangles.clear();
+  std::vector<int> polygon(n_);
+  for (int i = 0; i < n_; ++i) polygon[i] = i;
+  auto sorted_triangle = [](int x, int y, int z) {
+    std::array<int, 3> t = {x, y, z};
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  while (polygon.size() > 3) {
+    bool clipped = false;
+    const int m = static_cast<int>(polygon.size());
+    for (int p = 0; p < m; ++p) {
+      const auto t = sorted_triangle(polygon[(p + m - 1) % m], polygon[p], polygon[(p + 1) % m]);
+      if (triangle_cost(t[0], t[1], t[2]) < 1) {
+        out.triangles.push_back(t);
+        polygon.erase(polygon.begin() + p);
+        clipped = true;
+        break;
+      }
+    }
+    if (!clipped) return false;
+  }
+  const auto last = sorted_triangle(polygon[0], polygon[1], polygon[2]);
+  if (triangle_cost(last[0], last[1], last[2]) >= 1) return false;
+  out.triangles.push_back(last);
+
+  // Lawson-style swaps on the ring triangulation with the tet cost as the criterion.
+  for (bool swapped = true; swapped;) {
+    swapped = false;
+    for (size_t s = 0; s < out.triangles.size() && !swapped; ++s)
+      for (size_t u = s + 1; u < out.triangles.size() && !swapped; ++u) {
+        const auto& t1 = out.triangles[s];
+        const auto& t2 = out.triangles[u];
+        int shared[3], nshared = 0, only1 = -1, only2 = -1;
+        for (int x : t1) {
+          if (std::find(t2.begin(), t2.end(), x) != t2.end()) shared[nshared++] = x;
+          else only1 = x;
+        }
+        if (nshared != 2) continue;
+        for (int x : t2)
+          if (x != shared[0] && x != shared[1]) only2 = x;
+        const double before = std::max(triangle_cost(t1[0], t1[1], t1[2]), triangle_cost(t2[0], t2[1], t2[2]));
+        const auto n1 = sorted_triangle(only1, only2, shared[0]);
+        const auto n2 = sorted_triangle(only1, only2, shared[1]);
+        const double after = std::max(triangle_cost(n1[0], n1[1], n1[2]), triangle_cost(n2[0], n2[1], n2[2]));
+        if (after < 1 && after < before - tolerance) {
+          out.triangles[s] = n1;
+          out.triangles[u] = n2;
+          swapped = true;
+        }
+      }
+  }
+  out.max_cost = 0;
+  for (const auto& t : out.triangles) out.max_cost = std::max(out.max_cost, triangle_cost(t[0], t[1], t[2]));
+  return true;
+}
+
+void RingTriangulator::tets_of(const RingTriangulation& t, std::vector<int32_t>& tet_nodes) const {
+  tet_nodes.clear();
+  for (const auto& tri : t.triangles) {
+    const int32_t ri = ring_[tri[0]], rj = ring_[tri[1]], rk = ring_[tri[2]];
+    tet_nodes.insert(tet_nodes.end(), {ri, rj, rk, b_});
+    tet_nodes.insert(tet_nodes.end(), {ri, rk, rj, a_});
+  }
+}
+
+}  // namespace tetmesh

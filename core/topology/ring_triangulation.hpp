@@ -1,0 +1,54 @@
+// Triangulating the ring of an edge (a, b) that is to be removed (seed §2.2.1).
+//
+// The ring nodes r_0..r_{n-1} surround the edge with orient3d(a, b, r_i, r_{i+1}) > 0. Each
+// triangle (r_i, r_j, r_k), i < j < k, of a triangulation of the ring polygon subtends the
+// two tets (r_i, r_j, r_k, b) and (r_i, r_k, r_j, a), both positively oriented when valid.
+// For a boundary edge flip the ring is open (r_0 and r_{n-1} are the apexes of the two
+// boundary triangles) and the polygon is closed by the new boundary edge (r_{n-1}, r_0).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace tetmesh {
+
+using TetCostFn = double (*)(const double*, const double*, const double*, const double*);
+
+struct RingTriangulation {
+  double max_cost = 0;
+  std::vector<std::array<int, 3>> triangles;  // indices into the ring, i < j < k
+};
+
+class RingTriangulator {
+ public:
+  // xyz: mesh coordinates; ring: node ids.
+  RingTriangulator(const double* xyz, int32_t a, int32_t b, const std::vector<int32_t>& ring,
+                   TetCostFn cost);
+
+  // Cost of the two tets of triangle (i, j, k), i < j < k; >= 1 if either is not valid.
+  double triangle_cost(int i, int j, int k);
+
+  // Min-max triangulation by dynamic programming over the polygon (Klincsek), O(n^3).
+  // Triangles whose cost reaches `bound` are not used. Returns false when no triangulation
+  // stays below bound.
+  bool optimal(double bound, RingTriangulation& out);
+
+  // The seed's way: ear clipping (a node whose ear gives two valid tets is cut off), then
+  // 4-4 flips of the ring triangulation while they lower the max cost of their 4 tets.
+  bool ear_clip_then_swap(double tolerance, RingTriangulation& out);
+
+  // The nodes of the 2(n-2) new tets, 4 per tet, for a triangulation.
+  void tets_of(const RingTriangulation& t, std::vector<int32_t>& tet_nodes) const;
+
+ private:
+  const double* point(int32_t v) const { return xyz_ + 3 * v; }
+  int n_;
+  const double* xyz_;
+  int32_t a_, b_;
+  const std::vector<int32_t>& ring_;
+  TetCostFn cost_;
+  std::vector<double> tri_cache_;  // n^3 entries, NaN = not computed
+};
+
+}  // namespace tetmesh

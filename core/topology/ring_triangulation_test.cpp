@@ -1,0 +1,84 @@
+#include "topology/ring_triangulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "quality/quality.hpp"
+
+namespace tetmesh {
+namespace {
+
+// Ring of n nodes around the z axis edge a = (0,0,h), b = (0,0,-h), wobbled radially and
+// vertically, in the orientation orient3d(a, b, r_i, r_{i+1}) > 0.
+std::vector<double> ring_points(int n, double h, uint32_t seed) {
+  std::vector<double> xyz = {0, 0, h, 0, 0, -h};
+  uint32_t s = seed;
+  auto rnd = [&s]() {
+    s = s * 1664525u + 1013904223u;
+    return (s >> 8) / 16777216.0;
+  };
+  for (int i = 0; i < n; ++i) {
+    const double angle = -2 * M_PI * (i + 0.3 * (rnd() - 0.5)) / n;
+    const double r = 1 + 0.3 * (rnd() - 0.5);
+    xyz.insert(xyz.end(), {r * std::cos(angle), r * std::sin(angle), 0.3 * (rnd() - 0.5)});
+  }
+  return xyz;
+}
+
+// Min-max over every triangulation of the polygon i..j, by brute-force recursion.
+double brute_force(RingTriangulator& t, int i, int j) {
+  if (j - i < 2) return 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = i + 1; k < j; ++k) {
+    const double c = t.triangle_cost(i, k, j);
+    if (c >= 1) continue;
+    best = std::min(best, std::max({c, brute_force(t, i, k), brute_force(t, k, j)}));
+  }
+  return best;
+}
+
+TEST(RingTriangulation, OptimalMatchesBruteForceOnRandomRings) {
+  for (int n = 3; n <= 8; ++n)
+    for (uint32_t seed = 1; seed <= 20; ++seed) {
+      const std::vector<double> xyz = ring_points(n, 0.8, seed * 31 + n);
+      std::vector<int32_t> ring(n);
+      for (int i = 0; i < n; ++i) ring[i] = 2 + i;
+      RingTriangulator t(xyz.data(), 0, 1, ring, quality::cost);
+      const double expected = brute_force(t, 0, n - 1);
+      RingTriangulation result;
+      const bool ok = t.optimal(std::numeric_limits<double>::infinity(), result);
+      ASSERT_EQ(ok, std::isfinite(expected)) << "n=" << n << " seed=" << seed;
+      if (!ok) continue;
+      EXPECT_DOUBLE_EQ(result.max_cost, expected);
+      EXPECT_EQ(result.triangles.size(), static_cast<size_t>(n - 2));
+      std::vector<int32_t> tets;
+      t.tets_of(result, tets);
+      for (size_t k = 0; k < tets.size(); k += 4) {
+        const double* p[4];
+        for (int i = 0; i < 4; ++i) p[i] = &xyz[3 * tets[k + i]];
+        EXPECT_LT(quality::cost(p[0], p[1], p[2], p[3]), 1) << "new tet " << k / 4 << " not valid";
+      }
+      // The seed's ear clipping + swaps is never better than the optimum.
+      RingTriangulation seed_result;
+      if (t.ear_clip_then_swap(1e-9, seed_result)) {
+        EXPECT_GE(seed_result.max_cost, result.max_cost);
+      }
+    }
+}
+
+TEST(RingTriangulation, BoundPrunesTriangulations) {
+  const std::vector<double> xyz = ring_points(6, 0.8, 5);
+  std::vector<int32_t> ring = {2, 3, 4, 5, 6, 7};
+  RingTriangulator t(xyz.data(), 0, 1, ring, quality::cost);
+  RingTriangulation result;
+  ASSERT_TRUE(t.optimal(std::numeric_limits<double>::infinity(), result));
+  RingTriangulation bounded;
+  EXPECT_FALSE(t.optimal(result.max_cost, bounded));  // strictly below the optimum: none
+  EXPECT_TRUE(t.optimal(result.max_cost + 1e-12, bounded));
+}
+
+}  // namespace
+}  // namespace tetmesh

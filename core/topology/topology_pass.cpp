@@ -1,0 +1,199 @@
+#include "topology/topology_pass.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/geometry.hpp"
+
+namespace tetmesh {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// The two boundary triangles (a, b, r0) and (a, b, rm) of a boundary edge flip must lie in
+// one plane, so that swapping their diagonal does not move the surface, and the quad
+// (a, r0, b, rm) must be convex so the new diagonal (r0, rm) lies inside it.
+bool flat_convex_quad(const double* a, const double* b, const double* r0, const double* rm) {
+  const Vec3 pa = load(a), pb = load(b), p0 = load(r0), pm = load(rm);
+  const Vec3 ab = pb - pa, a0 = p0 - pa, am = pm - pa;
+  const double scale = norm(ab) * norm(a0) * norm(am);
+  if (!(scale > 0)) return false;
+  if (std::fabs(dot(ab, cross(a0, am))) > 1e-12 * scale) return false;
+  const Vec3 normal = cross(ab, a0);
+  const Vec3 diagonal = pm - p0;
+  const double side_a = dot(normal, cross(diagonal, pa - p0));
+  const double side_b = dot(normal, cross(diagonal, pb - p0));
+  const double side_0 = dot(normal, cross(ab, a0));
+  const double side_m = dot(normal, cross(ab, am));
+  return side_a * side_b < 0 && side_0 * side_m < 0;
+}
+
+}  // namespace
+
+TopologyPass::TopologyPass(TetMesh& mesh, TetCosts& costs, const TopologyOptions& options)
+    : mesh_(mesh), costs_(costs), options_(options) {}
+
+void TopologyPass::grow_slot_arrays() {
+  const size_t slots = mesh_.tet_slot_count();
+  if (stamp_.size() < slots) stamp_.resize(slots, 0);
+  if (checked_.size() < slots) checked_.resize(slots, 0);
+  if (costs_.cost.size() < slots) costs_.cost.resize(slots, -1);
+}
+
+void TopologyPass::push(int32_t t) {
+  heap_.push_back({costs_.cost[t], t, stamp_[t]});
+  std::push_heap(heap_.begin(), heap_.end());
+}
+
+bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32_t>& touched_nodes,
+                       const std::function<bool()>& cancel) {
+  grow_slot_arrays();
+  // Smoothing since the last pass may have changed any cost, so earlier "nothing to do"
+  // verdicts are void.
+  std::fill(checked_.begin(), checked_.end(), 0);
+  heap_.clear();
+  for (int32_t t : candidates)
+    if (t >= 0 && t < mesh_.tet_slot_count() && mesh_.tet_alive(t)) heap_.push_back({costs_.cost[t], t, stamp_[t]});
+  std::make_heap(heap_.begin(), heap_.end());
+  touched_ = &touched_nodes;
+  int64_t pops = 0;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end());
+    const HeapEntry e = heap_.back();
+    heap_.pop_back();
+    if (!mesh_.tet_alive(e.tet) || stamp_[e.tet] != e.stamp || checked_[e.tet]) continue;
+    if (cancel && (++pops & 255) == 0 && cancel()) return false;
+    improve(e.tet);
+  }
+  return true;
+}
+
+bool TopologyPass::any_checked(const std::vector<int32_t>& tets) const {
+  if (!options_.skip_checked) return false;
+  for (int32_t u : tets)
+    if (checked_[u]) return true;
+  return false;
+}
+
+bool TopologyPass::improve(int32_t t) {
+  Candidate best;
+  best.max_cost = kInfinity;
+  best.kind = -1;
+  for (int f = 0; f < 4; ++f) try_face_flip(t, f, kInfinity, best);
+  const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
+  for (const auto& e : kLocalEdgeNodes) try_edge_removal(t, nodes[e[0]], nodes[e[1]], best);
+  if (best.kind < 0) {
+    checked_[t] = 1;
+    return false;
+  }
+  apply(best, *touched_);
+  return true;
+}
+
+void TopologyPass::try_face_flip(int32_t t, int f, double, Candidate& best) {
+  if (mesh_.face_is_boundary(t, f)) return;
+  const int32_t nb = mesh_.neighbor(t, f);
+  if (nb < 0) return;
+  const int32_t u = nb >> 2;
+  if (options_.skip_checked && checked_[u]) return;
+  const double old_max = std::max(costs_.cost[t], costs_.cost[u]);
+  const double bound = std::min(old_max - options_.tolerance, best.max_cost);
+  if (!(bound > 0)) return;
+  const int32_t* tn = mesh_.tet(t);
+  const int32_t p = tn[f], q = mesh_.tet(u)[nb & 3];
+  const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]], tn[kLocalFaceNodes[f][2]]};
+  int32_t nodes[12];
+  double worst = 0;
+  for (int i = 0; i < 3; ++i) {
+    int32_t* n = nodes + 4 * i;
+    n[0] = face[i];
+    n[1] = face[(i + 1) % 3];
+    n[2] = p;
+    n[3] = q;
+    const double c = costs_.cost_fn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]));
+    worst = std::max(worst, c);
+    if (!(worst < bound) || !(c < 1)) return;
+  }
+  best.max_cost = worst;
+  best.old_tets.assign({t, u});
+  best.new_nodes.assign(nodes, nodes + 12);
+  best.unmatched_tag = kInteriorFace;
+  best.kind = 0;
+}
+
+void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best) {
+  mesh_.edge_ring(t, a, b, ring_);
+  int32_t unmatched_tag = kInteriorFace;
+  int kind;
+  if (ring_.closed) {
+    const int n = static_cast<int>(ring_.ring.size());
+    if (n < 3 || n > options_.max_ring) return;
+    kind = n == 3 ? 1 : n == 4 ? 2 : 3;
+  } else {
+    if (!options_.boundary_flips) return;
+    const int m = static_cast<int>(ring_.tets.size());
+    if (m < 2 || m + 1 > options_.max_ring) return;
+    const int32_t f0 = ring_.first_face, f1 = ring_.last_face;
+    if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return;
+    if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
+    if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring_.ring.front()), mesh_.node(ring_.ring.back())))
+      return;
+    unmatched_tag = mesh_.face_tag(f0 >> 2, f0 & 3);
+    kind = 4;
+  }
+  for (int32_t u : ring_.tets)
+    if (u != t && options_.skip_checked && checked_[u]) return;
+  double old_max = 0;
+  for (int32_t u : ring_.tets) old_max = std::max(old_max, costs_.cost[u]);
+  const double bound = std::min(old_max - options_.tolerance, best.max_cost);
+  if (!(bound > 0)) return;
+  RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring_.ring, costs_.cost_fn);
+  RingTriangulation result;
+  if (options_.seed_ring_triangulation && kind != 1) {
+    if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound)) return;
+  } else if (!triangulator.optimal(bound, result)) {
+    return;
+  }
+  best.max_cost = result.max_cost;
+  best.old_tets = ring_.tets;
+  triangulator.tets_of(result, best.new_nodes);
+  best.unmatched_tag = unmatched_tag;
+  best.kind = kind;
+}
+
+void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes) {
+  for (int32_t u : c.old_tets) {
+    const int32_t* n = mesh_.tet(u);
+    touched_nodes.insert(touched_nodes.end(), n, n + 4);
+    ++stamp_[u];
+    costs_.cost[u] = -1;
+  }
+  const int new_count = static_cast<int>(c.new_nodes.size() / 4);
+  mesh_.replace_tets(c.old_tets.data(), static_cast<int>(c.old_tets.size()), c.new_nodes.data(), new_count,
+                     mesh_.region(c.old_tets[0]), c.unmatched_tag, scratch_slots_);
+  grow_slot_arrays();
+  for (int32_t u : scratch_slots_) {
+    ++stamp_[u];
+    costs_.refresh(mesh_, u);
+  }
+  // Tets sharing an edge with a new tet may now have a useful flip: clear their flags.
+  scratch_nodes_.assign(c.new_nodes.begin(), c.new_nodes.end());
+  std::sort(scratch_nodes_.begin(), scratch_nodes_.end());
+  scratch_nodes_.erase(std::unique(scratch_nodes_.begin(), scratch_nodes_.end()), scratch_nodes_.end());
+  for (int32_t v : scratch_nodes_) {
+    mesh_.tets_around_node(v, star_);
+    for (int32_t u : star_) checked_[u] = 0;
+  }
+  for (int32_t u : scratch_slots_) push(u);
+  switch (c.kind) {
+    case 0: ++stats_.flips_2_3; break;
+    case 1: ++stats_.flips_3_2; break;
+    case 2: ++stats_.flips_4_4; break;
+    case 3: ++stats_.edge_removals; break;
+    default: ++stats_.boundary_flips; break;
+  }
+}
+
+}  // namespace tetmesh

@@ -1,0 +1,103 @@
+// Worst-first topological optimization (seed §2.2.3): pop the worst candidate tet, try its
+// 4 face flips (2-3) and 6 edge removals (3-2, 4-4, rings of 5+ tets; boundary 2-2 and
+// boundary edge flips when allowed), take the one that lowers the local max cost the most,
+// push the new tets. A flip is taken only if the max cost of the new tets is below the max
+// cost of the tets it replaces by more than the tolerance, and every new tet is valid.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+#include "topology/ring_triangulation.hpp"
+
+namespace tetmesh {
+
+// Cost of every tet slot, kept current by whoever changes the mesh.
+struct TetCosts {
+  TetCostFn cost_fn = nullptr;
+  std::vector<double> cost;  // per slot; dead slots hold -1
+
+  double compute(const TetMesh& m, int32_t t) const {
+    const int32_t* n = m.tet(t);
+    return cost_fn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3]));
+  }
+  void refresh(const TetMesh& m, int32_t t) {
+    if (cost.size() < static_cast<size_t>(m.tet_slot_count())) cost.resize(m.tet_slot_count(), -1);
+    cost[t] = compute(m, t);
+  }
+  void refresh_all(const TetMesh& m) {
+    cost.assign(m.tet_slot_count(), -1);
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+      if (m.tet_alive(t)) cost[t] = compute(m, t);
+  }
+  double max_cost(const TetMesh& m) const {
+    double worst = 0;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+      if (m.tet_alive(t) && cost[t] > worst) worst = cost[t];
+    return worst;
+  }
+};
+
+struct TopologyOptions {
+  double tolerance = 1e-6;
+  int max_ring = 12;
+  bool boundary_flips = false;
+  bool seed_ring_triangulation = false;  // ear clipping + 4-4 swaps instead of the optimal DP
+  bool skip_checked = true;              // the seed's flags: skip flips already found useless
+};
+
+struct TopologyStats {
+  int64_t flips_2_3 = 0, flips_3_2 = 0, flips_4_4 = 0, edge_removals = 0, boundary_flips = 0;
+  int64_t total() const { return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips; }
+};
+
+class TopologyPass {
+ public:
+  TopologyPass(TetMesh& mesh, TetCosts& costs, const TopologyOptions& options);
+
+  // Runs until no candidate is left. Nodes of every flipped cavity are appended to
+  // touched_nodes (may repeat). `cancel` is polled every few hundred pops; returns false if
+  // cancelled (the mesh is valid either way).
+  bool run(const std::vector<int32_t>& candidates, std::vector<int32_t>& touched_nodes,
+           const std::function<bool()>& cancel = {});
+
+  const TopologyStats& stats() const { return stats_; }
+
+ private:
+  struct Candidate {
+    double max_cost;                  // of the new tets
+    std::vector<int32_t> old_tets;
+    std::vector<int32_t> new_nodes;   // 4 per new tet
+    int32_t unmatched_tag;            // kInteriorFace unless a boundary flip
+    int kind;                         // 0: 2-3, 1: 3-2, 2: 4-4, 3: ring >= 5, 4: boundary
+  };
+  struct HeapEntry {
+    double cost;
+    int32_t tet;
+    uint32_t stamp;
+    bool operator<(const HeapEntry& o) const { return cost < o.cost; }
+  };
+
+  bool improve(int32_t t);
+  void try_face_flip(int32_t t, int f, double old_max_bound, Candidate& best);
+  void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
+  void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
+  void push(int32_t t);
+  void grow_slot_arrays();
+  bool any_checked(const std::vector<int32_t>& tets) const;
+
+  TetMesh& mesh_;
+  TetCosts& costs_;
+  TopologyOptions options_;
+  TopologyStats stats_;
+  std::vector<HeapEntry> heap_;
+  std::vector<uint32_t> stamp_;
+  std::vector<uint8_t> checked_;
+  EdgeRing ring_;
+  std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
+  std::vector<int32_t>* touched_ = nullptr;
+};
+
+}  // namespace tetmesh

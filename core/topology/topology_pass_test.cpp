@@ -1,0 +1,175 @@
+#include "topology/topology_pass.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mesh/mesh_builders.hpp"
+#include "mesh/mesh_invariants.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh {
+namespace {
+
+struct PassResult {
+  TopologyStats stats;
+  double before = 0, after = 0;
+  std::string invariants;
+};
+
+PassResult run_pass(TetMesh& m, TopologyOptions options = {}) {
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  TopologyPass pass(m, costs, options);
+  std::vector<int32_t> all, touched;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) all.push_back(t);
+  pass.run(all, touched);
+  PassResult r;
+  r.stats = pass.stats();
+  r.before = before.max_cost;
+  r.after = costs.max_cost(m);
+  r.invariants = compare_invariants(before, m, quality::cost);
+  // The cached costs must match the geometry.
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t)) {
+      EXPECT_EQ(costs.cost[t], costs.compute(m, t));
+    }
+  return r;
+}
+
+// Ring of n nodes at radius 1 in the z = 0 plane around the edge (0,0,-h)-(0,0,h): n tets.
+TetMesh edge_with_ring(int n, double h) {
+  std::vector<double> xyz = {0, 0, h, 0, 0, -h};
+  for (int i = 0; i < n; ++i) {
+    const double angle = -2 * M_PI * i / n;
+    xyz.insert(xyz.end(), {std::cos(angle), std::sin(angle), 0.0});
+  }
+  std::vector<int32_t> tets;
+  for (int i = 0; i < n; ++i) tets.insert(tets.end(), {0, 1, 2 + i, 2 + (i + 1) % n});
+  return TetMesh::from_arrays(xyz, tets, {});
+}
+
+TEST(TopologyPass, ThreeTwoFlipRemovesLongEdge) {
+  TetMesh m = edge_with_ring(3, 1.0);
+  PassResult r = run_pass(m);
+  EXPECT_EQ(r.invariants, "");
+  EXPECT_EQ(r.stats.flips_3_2, 1);
+  EXPECT_EQ(m.live_tet_count(), 2);
+  EXPECT_LT(r.after, r.before);
+}
+
+TEST(TopologyPass, TwoThreeFlipReplacesFlatPair) {
+  // Two flat tets over an equilateral triangle: three tets around the short axis are better.
+  std::vector<double> xyz = {1, 0, 0, -0.5, std::sqrt(3) / 2, 0, -0.5, -std::sqrt(3) / 2, 0, 0, 0, 0.4, 0, 0, -0.4};
+  std::vector<int32_t> tets = {0, 1, 2, 3, 0, 2, 1, 4};
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {});
+  PassResult r = run_pass(m);
+  EXPECT_EQ(r.invariants, "");
+  EXPECT_EQ(r.stats.flips_2_3, 1);
+  EXPECT_EQ(m.live_tet_count(), 3);
+  EXPECT_LT(r.after, r.before);
+}
+
+TEST(TopologyPass, FourFourAndRingRemovals) {
+  // Scan the edge half-length: where removing the edge helps, the pass must remove it.
+  for (int n = 4; n <= 8; ++n) {
+    int removals = 0;
+    for (double h = 0.1; h < 3.0; h += 0.1) {
+      TetMesh m = edge_with_ring(n, h);
+      PassResult r = run_pass(m);
+      EXPECT_EQ(r.invariants, "") << "n=" << n << " h=" << h;
+      EXPECT_LE(r.after, r.before);
+      const int64_t edge_flips = n == 4 ? r.stats.flips_4_4 : r.stats.edge_removals;
+      if (edge_flips == 0) continue;
+      ++removals;
+      EXPECT_LT(r.after, r.before);
+    }
+    // A flat regular ring of 7 or more nodes has no triangulation better than the fan
+    // around the edge, whatever its length; rings of 4 to 6 do.
+    if (n <= 6) {
+      EXPECT_GT(removals, 0) << "n=" << n;
+    }
+  }
+}
+
+TEST(TopologyPass, MaxRingLimitsEdgeRemoval) {
+  TetMesh m = edge_with_ring(7, 1.5);
+  TopologyOptions options;
+  options.max_ring = 6;
+  PassResult r = run_pass(m, options);
+  EXPECT_EQ(r.stats.total(), 0);
+  EXPECT_EQ(r.invariants, "");
+}
+
+TEST(TopologyPass, JitteredBoxImprovesAndKeepsInvariants) {
+  for (bool seed_mode : {false, true}) {
+    MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 11);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TopologyOptions options;
+    options.seed_ring_triangulation = seed_mode;
+    PassResult r = run_pass(m, options);
+    EXPECT_EQ(r.invariants, "");
+    EXPECT_GT(r.stats.total(), 0);
+    EXPECT_LT(r.after, r.before);
+  }
+}
+
+TEST(TopologyPass, BoundaryFlipsKeepTheSurfaceAndItsArea) {
+  MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, 3);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TopologyOptions options;
+  options.boundary_flips = true;
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  const double volume = m.total_volume();
+  std::vector<double> pinned;
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (m.node_on_boundary(v)) pinned.insert(pinned.end(), m.node(v), m.node(v) + 3);
+  TopologyPass pass(m, costs, options);
+  std::vector<int32_t> all, touched;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) all.push_back(t);
+  pass.run(all, touched);
+  EXPECT_GT(pass.stats().boundary_flips, 0);
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_NEAR(m.total_volume(), volume, 1e-12 * volume);
+  // Every boundary face still lies on a face of the box and the surface area is 96.
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  double area = 0;
+  for (size_t i = 0; i < tris.size(); i += 3) {
+    const double* p = m.node(tris[i]);
+    const double* q = m.node(tris[i + 1]);
+    const double* s = m.node(tris[i + 2]);
+    const double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, v[3] = {s[0] - p[0], s[1] - p[1], s[2] - p[2]};
+    const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    area += 0.5 * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    bool on_box_face = false;
+    for (int k = 0; k < 3; ++k)
+      on_box_face |= (p[k] == q[k] && q[k] == s[k] && (p[k] == 0 || p[k] == 4));
+    EXPECT_TRUE(on_box_face);
+  }
+  EXPECT_NEAR(area, 96.0, 1e-9);
+  std::vector<double> pinned_after;
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (m.node_on_boundary(v)) pinned_after.insert(pinned_after.end(), m.node(v), m.node(v) + 3);
+  EXPECT_EQ(pinned, pinned_after);
+}
+
+TEST(TopologyPass, ProtectedInterfaceFacesAreNeverRemoved) {
+  MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, 5);
+  // Two regions split at x = 2 (by tet centroid).
+  for (size_t t = 0; t < a.tet_refs.size(); ++t) {
+    double cx = 0;
+    for (int i = 0; i < 4; ++i) cx += a.xyz[3 * a.tets[4 * t + i]] / 4;
+    a.tet_refs[t] = cx < 2 ? 1 : 2;
+  }
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  PassResult r = run_pass(m);
+  EXPECT_EQ(r.invariants, "");  // includes the interface triangles and their tags
+}
+
+}  // namespace
+}  // namespace tetmesh
