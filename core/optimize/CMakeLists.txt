@@ -1,1 +1,4 @@
-# sources of core/optimize
+target_sources(tetmesh_core PRIVATE options.cpp optimize.cpp)
+if(TETMESH_BUILD_TESTS)
+  target_sources(tetmesh_unit_tests PRIVATE optimize_test.cpp)
+endif()

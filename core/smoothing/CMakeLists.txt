@@ -1,1 +1,4 @@
-# sources of core/smoothing
+target_sources(tetmesh_core PRIVATE smoother.cpp)
+if(TETMESH_BUILD_TESTS)
+  target_sources(tetmesh_unit_tests PRIVATE smoother_test.cpp)
+endif()

@@ -1,0 +1,169 @@
+#include "smoothing/smoother.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/geometry.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh {
+
+namespace {
+
+int local_index(const int32_t* nodes, int32_t v) {
+  for (int i = 0; i < 4; ++i)
+    if (nodes[i] == v) return i;
+  return -1;
+}
+
+// The point of the convex hull of `g` nearest the origin (Gilbert's algorithm). For a
+// max of smooth functions its negative is the steepest common descent direction of all
+// the nearly-worst tets, where the worst tet's own gradient would just trade one bad tet
+// for another.
+Vec3 min_norm_point(const std::vector<Vec3>& g) {
+  Vec3 x = g[0];
+  for (int iter = 0; iter < 32; ++iter) {
+    size_t best = 0;
+    double lowest = dot(g[0], x);
+    for (size_t i = 1; i < g.size(); ++i) {
+      const double d = dot(g[i], x);
+      if (d < lowest) {
+        lowest = d;
+        best = i;
+      }
+    }
+    const Vec3 diff = x - g[best];
+    const double dd = dot(diff, diff);
+    if (dd <= 1e-30 || dot(x, x) - lowest <= 1e-12 * dot(x, x)) break;
+    const double lambda = std::clamp(dot(x, diff) / dd, 0.0, 1.0);
+    x = x - lambda * diff;
+  }
+  return x;
+}
+
+}  // namespace
+
+Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options)
+    : mesh_(mesh), costs_(costs), options_(options) {}
+
+bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
+                   const std::function<bool()>& cancel) {
+  std::vector<int32_t> marked;
+  marked.reserve(nodes.size());
+  for (int32_t v : nodes)
+    if (v >= 0 && v < mesh_.node_count() && mesh_.node_movable(v) && mesh_.node_tet(v) >= 0) marked.push_back(v);
+  std::sort(marked.begin(), marked.end());
+  marked.erase(std::unique(marked.begin(), marked.end()), marked.end());
+  for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
+    if (cancel && cancel()) return false;
+    ++stats_.sweeps_run;
+    if (options_.seed_mode) {
+      seed_sweep(marked, touched_tets);
+      continue;
+    }
+    int64_t moved = 0;
+    for (int32_t v : marked) moved += move_guarded(v, touched_tets);
+    if (moved == 0) break;
+  }
+  return true;
+}
+
+bool Smoother::move_guarded(int32_t v, std::vector<int32_t>& touched_tets) {
+  mesh_.tets_around_node(v, star_);
+  double local_max = -1, min_inradius = INFINITY;
+  for (int32_t t : star_) {
+    local_max = std::max(local_max, costs_.cost[t]);
+    const int32_t* n = mesh_.tet(t);
+    min_inradius = std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
+                                                                   mesh_.node(n[2]), mesh_.node(n[3])));
+  }
+  if (!(local_max > 0) || !(min_inradius > 0)) return false;
+  // Gradients (with respect to v) of the tets within a small band of the worst cost.
+  const double band = local_max - 0.02 * local_max;
+  std::vector<Vec3> gradients;
+  double grad[12];
+  for (int32_t t : star_) {
+    if (costs_.cost[t] < band) continue;
+    const int32_t* n = mesh_.tet(t);
+    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]), grad);
+    const int i = local_index(n, v);
+    gradients.push_back({grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]});
+  }
+  Vec3 g = min_norm_point(gradients);
+  double length = norm(g);
+  if (!(length > 1e-14 * norm(gradients[0]))) {
+    // The worst tets pull in opposite directions: fall back to the very worst one.
+    g = gradients[0];
+    length = norm(g);
+  }
+  if (!(length > 0) || !std::isfinite(length)) return false;
+  double step = options_.beta * min_inradius / length;
+  double* x = mesh_.node(v);
+  const double old[3] = {x[0], x[1], x[2]};
+  trial_costs_.resize(star_.size());
+  for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
+    x[0] = old[0] - step * g.x;
+    x[1] = old[1] - step * g.y;
+    x[2] = old[2] - step * g.z;
+    bool better = true;
+    for (size_t k = 0; k < star_.size() && better; ++k) {
+      trial_costs_[k] = costs_.compute(mesh_, star_[k]);
+      better = trial_costs_[k] < local_max;
+    }
+    if (!better) continue;
+    for (size_t k = 0; k < star_.size(); ++k) costs_.cost[star_[k]] = trial_costs_[k];
+    touched_tets.insert(touched_tets.end(), star_.begin(), star_.end());
+    ++stats_.moves;
+    return true;
+  }
+  x[0] = old[0];
+  x[1] = old[1];
+  x[2] = old[2];
+  ++stats_.rejected;
+  return false;
+}
+
+void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets) {
+  // Jacobi: every node takes the gradient of its worst tet, then all move at once.
+  const size_t count = nodes.size();
+  std::vector<double> worst(count, -1), min_inradius(count, INFINITY);
+  std::vector<Vec3> gradient(count, Vec3{0, 0, 0});
+  double grad[12];
+  for (size_t k = 0; k < count; ++k) {
+    const int32_t v = nodes[k];
+    mesh_.tets_around_node(v, star_);
+    for (int32_t t : star_) {
+      const int32_t* n = mesh_.tet(t);
+      const double* p[4] = {mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3])};
+      min_inradius[k] = std::min(min_inradius[k], quality::inscribed_radius(p[0], p[1], p[2], p[3]));
+      if (costs_.cost[t] <= worst[k]) continue;
+      worst[k] = costs_.cost[t];
+      quality::cost_gradient(p[0], p[1], p[2], p[3], grad);
+      const int i = local_index(n, v);
+      gradient[k] = {grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]};
+    }
+  }
+  for (size_t k = 0; k < count; ++k) {
+    Vec3 p = -1.0 * gradient[k];
+    const double length = norm(p);
+    const double delta = options_.beta * min_inradius[k];  // seed eq. 2.25
+    if (length > 1) {
+      p = (delta / length) * p;  // eq. 2.26
+    } else if (length > delta) {
+      p = delta * p;  // eq. 2.27
+    }
+    if (!(norm(p) > 0) || !std::isfinite(norm(p))) continue;
+    double* x = mesh_.node(nodes[k]);
+    x[0] += p.x;
+    x[1] += p.y;
+    x[2] += p.z;
+    ++stats_.moves;
+  }
+  for (int32_t v : nodes) {
+    mesh_.tets_around_node(v, star_);
+    for (int32_t t : star_) costs_.cost[t] = costs_.compute(mesh_, t);
+    touched_tets.insert(touched_tets.end(), star_.begin(), star_.end());
+  }
+}
+
+}  // namespace tetmesh

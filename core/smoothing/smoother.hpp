@@ -1,0 +1,56 @@
+// Node perturbation (seed §2.3): move a node along the descent direction of the worst tet
+// around it, the step clipped by beta times the smallest inscribed radius around the node.
+//
+// Default mode goes past the seed: nodes are moved one at a time (Gauss-Seidel), and a
+// move is kept only if the max cost of the node's star drops; otherwise the step is halved
+// a few times and finally rejected. So no tet is ever inverted and the mesh's max cost
+// never rises. Seed mode is the published Jacobi sweep without that guard.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+#include "topology/topology_pass.hpp"
+
+namespace tetmesh {
+
+struct SmoothingOptions {
+  int sweeps = 5;
+  double beta = 0.1;
+  bool seed_mode = false;
+  int halvings = 6;  // default mode: step halvings before a move is rejected
+};
+
+struct SmoothingStats {
+  int64_t moves = 0;      // accepted node moves
+  int64_t rejected = 0;   // default mode: proposals that never lowered the star's max cost
+  int sweeps_run = 0;
+};
+
+class Smoother {
+ public:
+  Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
+
+  // Runs the sweeps over `nodes` (duplicates, fixed and boundary nodes are ignored).
+  // Appends every tet whose node moved to touched_tets (may repeat). Returns false if
+  // cancelled between sweeps.
+  bool run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
+           const std::function<bool()>& cancel = {});
+
+  const SmoothingStats& stats() const { return stats_; }
+
+ private:
+  bool move_guarded(int32_t v, std::vector<int32_t>& touched_tets);
+  void seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets);
+
+  TetMesh& mesh_;
+  TetCosts& costs_;
+  SmoothingOptions options_;
+  SmoothingStats stats_;
+  std::vector<int32_t> star_;
+  std::vector<double> trial_costs_;
+};
+
+}  // namespace tetmesh

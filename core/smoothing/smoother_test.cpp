@@ -1,0 +1,77 @@
+#include "smoothing/smoother.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "mesh/mesh_builders.hpp"
+#include "mesh/mesh_invariants.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh {
+namespace {
+
+TEST(Smoother, GuardedSweepsLowerMaxCostAndPinBoundaryAndFixedNodes) {
+  MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 21);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  m.set_fixed_nodes({43, 44, 80});  // interior nodes of the 6x6x6 lattice
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  SmoothingOptions options;
+  options.sweeps = 10;
+  Smoother s(m, costs, options);
+  std::vector<int32_t> nodes, touched;
+  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  const double x43[3] = {m.node(43)[0], m.node(43)[1], m.node(43)[2]};
+  ASSERT_TRUE(s.run(nodes, touched));
+  EXPECT_GT(s.stats().moves, 0);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_LT(costs.max_cost(m), before.max_cost);
+  EXPECT_EQ(std::memcmp(x43, m.node(43), sizeof x43), 0);
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    EXPECT_EQ(costs.cost[t], costs.compute(m, t));  // the cache follows the moves
+  }
+  EXPECT_FALSE(touched.empty());
+}
+
+TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
+  MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 2);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  TetCosts costs;
+  costs.cost_fn = quality::cost_seed;
+  costs.refresh_all(m);
+  SmoothingOptions options;
+  options.seed_mode = true;
+  options.sweeps = 3;
+  Smoother s(m, costs, options);
+  std::vector<int32_t> nodes, touched;
+  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  s.run(nodes, touched);
+  EXPECT_GT(s.stats().moves, 0);
+  std::vector<int32_t> tris_after, tags_after;
+  m.boundary_faces(tris_after, tags_after);
+  EXPECT_EQ(tris, tris_after);
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (m.node_on_boundary(v)) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.node(v)[k], a.xyz[3 * v + k]);
+    }
+}
+
+TEST(Smoother, CancelStopsBetweenSweeps) {
+  MeshArrays a = structured_box_mesh(3, 3, 3, 0.2, 2);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  Smoother s(m, costs, SmoothingOptions{});
+  std::vector<int32_t> nodes = {21, 22}, touched;
+  EXPECT_FALSE(s.run(nodes, touched, [] { return true; }));
+  EXPECT_EQ(s.stats().moves, 0);
+}
+
+}  // namespace
+}  // namespace tetmesh
