@@ -1,0 +1,78 @@
+// Internal to core/quality: the shared inline pieces of the WCN computation, so that cost(),
+// cost_gradient() and mesh_quality() produce bit-identical values.
+#pragma once
+
+#include "common/geometry.hpp"
+
+namespace tetmesh::quality::detail {
+
+constexpr double k3Sqrt2 = 4.24264068711928514641;  // 3 sqrt(2) = 3 det(S) / det(A), S = A W^-1
+
+inline Vec3 scaled(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+
+// WCN = ||S||_F ||adj S||_F / (3 det S), S = A W^-1, in vertex-symmetric form: W^T W =
+// (I + 1 1^T) / 2 makes f = ||S||_F^2 half the sum of the squared edge lengths and
+// g = ||adj S||_F^2 = 2 ||W adj A||_F^2 the sum of |n_f|^2 over the four face normals n_f
+// (twice the face areas), while det S = sqrt(2) J. So WCN = sqrt(f g) / (3 sqrt(2) J).
+struct WcnTerms {
+  Vec3 a1, a2, a3;      // a_i = p_i - p0, the columns of A
+  Vec3 n1, n2, n3, n4;  // a2 x a3, a3 x a1, a1 x a2 (= cof A; inward for J > 0), and the
+                        // outward (a2 - a1) x (a3 - a1) of the face opposite p0
+  double f, g, J;
+};
+
+inline WcnTerms wcn_terms(const double* p0, const double* p1, const double* p2, const double* p3) {
+  WcnTerms t;
+  const Vec3 o = load(p0);
+  t.a1 = load(p1) - o;
+  t.a2 = load(p2) - o;
+  t.a3 = load(p3) - o;
+  t.n1 = cross(t.a2, t.a3);
+  t.n2 = cross(t.a3, t.a1);
+  t.n3 = cross(t.a1, t.a2);
+  t.n4 = cross(t.a2 - t.a1, t.a3 - t.a1);
+  // Same expression as orient3d, so the inverted test agrees with the rest of tetmesh.
+  t.J = dot(t.a1, t.n1);
+  // f = a^T P a with P = (W^T W)^-1 = 2 I - 1 1^T / 2.
+  t.f = 1.5 * (dot(t.a1, t.a1) + dot(t.a2, t.a2) + dot(t.a3, t.a3)) -
+        (dot(t.a1, t.a2) + dot(t.a1, t.a3) + dot(t.a2, t.a3));
+  t.g = dot(t.n1, t.n1) + dot(t.n2, t.n2) + dot(t.n3, t.n3) + dot(t.n4, t.n4);
+  return t;
+}
+
+// 1 / WCN = 3 sqrt(2) J / sqrt(f g) for J > 0, written as cost_gradient() needs its parts so
+// that both give bit-identical costs. (f g underflows only for edges shorter than ~1e-50.)
+inline double inverse_sqrt_fg(const WcnTerms& t) { return std::sqrt(1.0 / (t.f * t.g)); }
+inline double inverse_wcn(const WcnTerms& t) { return k3Sqrt2 * t.J * inverse_sqrt_fg(t); }
+inline double wcn_from_terms(const WcnTerms& t) { return std::sqrt(t.f * t.g) / (k3Sqrt2 * t.J); }
+
+// The scale-free inverted branch 1 - J / l_rms^3, with l_rms^2 = (sum of squared edges) / 6
+// = f / 3. All-coincident points: 1.
+inline double inverted_cost(const WcnTerms& t) {
+  if (!(t.f > 0)) return 1.0;
+  const double u = 3.0 / t.f;
+  return 1.0 - t.J * (u * std::sqrt(u));
+}
+
+inline double cost_from_terms(const WcnTerms& t) {
+  return t.J > 0 ? 1.0 - inverse_wcn(t) : inverted_cost(t);
+}
+
+// The lengths of the face normals n1..n4 of WcnTerms.
+struct FaceLengths {
+  double l1, l2, l3, l4;
+};
+
+inline FaceLengths face_lengths(const WcnTerms& t) {
+  return {norm(t.n1), norm(t.n2), norm(t.n3), norm(t.n4)};
+}
+
+// r_c / (3 r_i) for J > 0: circumcenter - p0 = (|a1|^2 n1 + |a2|^2 n2 + |a3|^2 n3) / (2 J) and
+// r_i = J / sum |n_f|.
+inline double aspect_ratio_from(const WcnTerms& t, const FaceLengths& l) {
+  const Vec3 m =
+      scaled(t.n1, dot(t.a1, t.a1)) + scaled(t.n2, dot(t.a2, t.a2)) + scaled(t.n3, dot(t.a3, t.a3));
+  return norm(m) * (l.l1 + l.l2 + l.l3 + l.l4) / (6.0 * t.J * t.J);
+}
+
+}  // namespace tetmesh::quality::detail

@@ -1,0 +1,124 @@
+// Tetrahedron quality measures; see quality.hpp and seed chapter 2.1.
+#include "quality/quality.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "common/geometry.hpp"
+#include "quality/kernels.hpp"
+
+namespace tetmesh::quality {
+
+using detail::k3Sqrt2;
+using detail::scaled;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kRadToDeg = 57.295779513082320877;
+
+inline void store(double* out, const Vec3& v) {
+  out[0] = v.x;
+  out[1] = v.y;
+  out[2] = v.z;
+}
+
+// Gradients at p1..p3 -> all 4 points (d/dp0 = -sum of the others).
+inline void store_point_gradient(const Vec3& g1, const Vec3& g2, const Vec3& g3, double grad[12]) {
+  store(grad, scaled(g1 + g2 + g3, -1.0));
+  store(grad + 3, g1);
+  store(grad + 6, g2);
+  store(grad + 9, g3);
+}
+
+}  // namespace
+
+double wcn(const double* p0, const double* p1, const double* p2, const double* p3) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  if (!(t.J > 0)) return kInf;
+  return detail::wcn_from_terms(t);
+}
+
+double cost(const double* p0, const double* p1, const double* p2, const double* p3) {
+  return detail::cost_from_terms(detail::wcn_terms(p0, p1, p2, p3));
+}
+
+double cost_seed(const double* p0, const double* p1, const double* p2, const double* p3) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  return t.J > 0 ? 1.0 - detail::inverse_wcn(t) : 1.0 - t.J;
+}
+
+double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
+                     double grad[12]) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  // Below, dJ/dp_i = n_i and df/dp_i = 4 p_i - sum_j p_j = 4 a_i - (a1 + a2 + a3), i = 1..3;
+  // the gradient at p0 is minus the sum of the others (translation invariance).
+  const Vec3 sum = t.a1 + t.a2 + t.a3;
+  const Vec3 df1 = 4.0 * t.a1 - sum, df2 = 4.0 * t.a2 - sum, df3 = 4.0 * t.a3 - sum;
+  if (!(t.J > 0)) {
+    // c = 1 - J q, q = (3/f)^(3/2): dc = -q dJ + (3/2) (J q / f) df.
+    if (!(t.f > 0)) {
+      for (int i = 0; i < 12; ++i) grad[i] = 0;
+      return 1.0;
+    }
+    const double u = 3.0 / t.f;
+    const double q = u * std::sqrt(u);
+    const double kf = 1.5 * t.J * q / t.f;
+    store_point_gradient(scaled(t.n1, -q) + scaled(df1, kf), scaled(t.n2, -q) + scaled(df2, kf),
+                         scaled(t.n3, -q) + scaled(df3, kf), grad);
+    return 1.0 - t.J * q;
+  }
+
+  // c = 1 - h, h = 3 sqrt(2) J r, r = 1 / sqrt(f g):
+  //   dc = -3 sqrt(2) r dJ + (h / 2) (df / f + dg / g).
+  // g = sum |n_f|^2; for a face (x, y, z) with n = (y - x) x (z - x), d|n|^2/dz = 2 n x (y - x)
+  // and cyclically, which summed over the faces gives dg/dp_i = 2 dg_i below.
+  const Vec3 b = t.a2 - t.a1, c = t.a3 - t.a1, d = t.a3 - t.a2;
+  const Vec3 dg1 = cross(t.n2, t.a3) - cross(t.n3, t.a2) + cross(t.n4, d);
+  const Vec3 dg2 = cross(t.n3, t.a1) - cross(t.n1, t.a3) - cross(t.n4, c);
+  const Vec3 dg3 = cross(t.n1, t.a2) - cross(t.n2, t.a1) + cross(t.n4, b);
+  const double inv_fg = 1.0 / (t.f * t.g);
+  const double r = std::sqrt(inv_fg);  // = detail::inverse_sqrt_fg(t)
+  const double h = k3Sqrt2 * t.J * r;  // = detail::inverse_wcn(t), bit for bit
+  const double kj = -k3Sqrt2 * r;
+  const double kf = 0.5 * h * t.g * inv_fg;  // h / (2 f)
+  const double kg = h * t.f * inv_fg;        // 2 h / (2 g)
+  store_point_gradient(scaled(t.n1, kj) + scaled(df1, kf) + scaled(dg1, kg),
+                       scaled(t.n2, kj) + scaled(df2, kf) + scaled(dg2, kg),
+                       scaled(t.n3, kj) + scaled(df3, kf) + scaled(dg3, kg), grad);
+  return 1.0 - h;
+}
+
+double aspect_ratio(const double* p0, const double* p1, const double* p2, const double* p3) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  if (!(t.J > 0)) return kInf;
+  return detail::aspect_ratio_from(t, detail::face_lengths(t));
+}
+
+double inscribed_radius(const double* p0, const double* p1, const double* p2, const double* p3) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  const detail::FaceLengths l = detail::face_lengths(t);
+  // 3 V / sum(areas) = |J| / sum |n_f| (V = |J|/6, area = |n_f|/2): the size, not the sign.
+  const double area_sum = l.l1 + l.l2 + l.l3 + l.l4;
+  if (!(area_sum > 0)) return 0.0;
+  return std::fabs(t.J) / area_sum;
+}
+
+void dihedral_angles(const double* p0, const double* p1, const double* p2, const double* p3,
+                     double angles_deg[6]) {
+  const double* p[4] = {p0, p1, p2, p3};
+  static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
+                                       {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  for (int e = 0; e < 6; ++e) {
+    const Vec3 o = load(p[kEdges[e][0]]);
+    const Vec3 edge = load(p[kEdges[e][1]]) - o;
+    const Vec3 u = load(p[kEdges[e][2]]) - o, v = load(p[kEdges[e][3]]) - o;
+    // Angle between the normals e x u and e x v, which is the angle between u and v seen along
+    // the edge; atan2 keeps it accurate near 0 and 180 degrees. |(e x u) x (e x v)| = |e| |J|.
+    const Vec3 nu = cross(edge, u), nv = cross(edge, v);
+    const double sine = norm(edge) * std::fabs(dot(edge, cross(u, v)));
+    angles_deg[e] = std::atan2(sine, dot(nu, nv)) * kRadToDeg;
+  }
+}
+
+}  // namespace tetmesh::quality
