@@ -1,1 +1,14 @@
 # sources of core/generation
+
+# The TetGen adapter (AGPL-3+, Debian libtet1.5-dev): optional, and the only user of TetGen.
+if(TETMESH_WITH_TETGEN)
+  find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
+  find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+  target_sources(tetmesh_core PRIVATE tetgen_adapter.cpp)
+  target_include_directories(tetmesh_core PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(tetmesh_core PUBLIC ${TETGEN_LIBRARY})
+  target_compile_definitions(tetmesh_core PUBLIC TETMESH_HAVE_TETGEN=1)
+  if(TETMESH_BUILD_TESTS)
+    target_sources(tetmesh_unit_tests PRIVATE tetgen_adapter_test.cpp)
+  endif()
+endif()

@@ -305,6 +305,27 @@ void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out) const {
   out.ring.insert(out.ring.begin(), back_ring.rbegin(), back_ring.rend());
 }
 
+void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out, std::vector<uint8_t>& visited) const {
+  out.clear();
+  const int32_t start = node_tet_[v];
+  if (start < 0) return;
+  if (visited.size() < static_cast<size_t>(tet_slot_count())) visited.resize(tet_slot_count(), 0);
+  out.push_back(start);
+  visited[start] = 1;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const int32_t t = out[i];
+    const int iv = local_index(tet(t), v);
+    for (int f = 0; f < 4; ++f) {
+      if (f == iv) continue;
+      const int32_t nb = tet_neighbors_[4 * t + f];
+      if (nb < 0 || visited[nb >> 2]) continue;
+      visited[nb >> 2] = 1;
+      out.push_back(nb >> 2);
+    }
+  }
+  for (int32_t t : out) visited[t] = 0;
+}
+
 int32_t TetMesh::allocate_slot() {
   if (!free_slots_.empty()) {
     const int32_t t = free_slots_.back();

@@ -92,6 +92,9 @@ class TetMesh {
 
   // Star queries (walk through face adjacency from node_tet).
   void tets_around_node(int32_t v, std::vector<int32_t>& out) const;
+  // Same, faster for hot loops: `visited` is caller scratch of at least tet_slot_count()
+  // zero bytes, and is all zero again on return.
+  void tets_around_node(int32_t v, std::vector<int32_t>& out, std::vector<uint8_t>& visited) const;
   // Ring of edge (a, b) starting from tet t that contains both nodes.
   void edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out) const;
 

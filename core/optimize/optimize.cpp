@@ -16,12 +16,26 @@ namespace {
 
 double wcn_of_cost(double c) { return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity(); }
 
+// The worst cost among tets with at least one movable node. A tet whose four nodes are all
+// on the boundary or fixed can only change by a flip, and when none helps it must not
+// stall the rest of the mesh.
+double max_free_cost(const TetMesh& mesh, const TetCosts& costs) {
+  double worst = 0;
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+    if (!mesh.tet_alive(t) || costs.cost[t] <= worst) continue;
+    const int32_t* n = mesh.tet(t);
+    if (mesh.node_movable(n[0]) || mesh.node_movable(n[1]) || mesh.node_movable(n[2]) || mesh.node_movable(n[3]))
+      worst = costs.cost[t];
+  }
+  return worst;
+}
+
 // Tets a cycle starts from. The seed uses the fixed threshold c; default mode also takes
-// every tet within a band below the current worst, so a mesh already below c keeps being
-// improved worst-first instead of being left alone.
-double working_threshold(const OptimizeOptions& o, double max_cost) {
+// every tet within a band below the worst improvable one, so a mesh already below c keeps
+// being improved worst-first instead of being left alone.
+double working_threshold(const OptimizeOptions& o, double free_max) {
   if (o.mode == static_cast<int>(OptimizeMode::kSeed)) return o.threshold;
-  return std::min(o.threshold, 0.8 * max_cost);
+  return std::min(o.threshold, 0.8 * free_max);
 }
 
 void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
@@ -31,6 +45,18 @@ void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
     tets.push_back(t);
     nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
   }
+}
+
+// Appends the live tets of `extra` not yet in `tets`; `mark` is zeroed scratch.
+void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets, const std::vector<int32_t>& extra,
+                  std::vector<uint8_t>& mark) {
+  mark.assign(mesh.tet_slot_count(), 0);
+  for (int32_t t : tets) mark[t] = 1;
+  for (int32_t t : extra)
+    if (t >= 0 && t < mesh.tet_slot_count() && !mark[t] && mesh.tet_alive(t)) {
+      mark[t] = 1;
+      tets.push_back(t);
+    }
 }
 
 }  // namespace
@@ -84,7 +110,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   auto cancel_poll = [&] { return report_progress("topology", report.cycles_run); };
 
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets;
-  collect_bad(mesh, costs, working_threshold(options, current_max), candidates, nodes);
+  std::vector<uint8_t> mark;
+  double free_max = max_free_cost(mesh, costs);
+  collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
+  int stalled_cycles = 0;
   report.stop_reason = StopReason::kCycleLimit;
   for (int cycle = 1; cycle <= options.cycles && !cancelled; ++cycle) {
     if (candidates.empty() && nodes.empty()) {
@@ -98,16 +127,18 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     touched_tets.clear();
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); })) break;
     report.cycles_run = cycle;
-    const double previous_max = current_max;
+    const double previous_max = current_max, previous_free_max = free_max;
     current_max = costs.max_cost(mesh);
+    free_max = max_free_cost(mesh, costs);
     candidates.clear();
     nodes.clear();
-    collect_bad(mesh, costs, working_threshold(options, current_max), candidates, nodes);
-    candidates.insert(candidates.end(), touched_tets.begin(), touched_tets.end());
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
+    merge_unique(mesh, candidates, touched_tets, mark);
     if (report_progress("cycle", cycle)) break;
-    if (cycle > 1 && previous_max - current_max < options.min_improvement) {
+    const bool improved = previous_max - current_max >= options.min_improvement ||
+                          previous_free_max - free_max >= options.min_improvement;
+    stalled_cycles = improved ? 0 : stalled_cycles + 1;
+    if (stalled_cycles >= 2) {
       report.stop_reason = StopReason::kNoImprovement;
       break;
     }

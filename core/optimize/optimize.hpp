@@ -18,7 +18,7 @@ struct OptimizeOptions {
   int cycles = 10;            // convergence cycles                        [0, 10000]
   int sweeps = 5;             // smoothing sweeps per cycle                [0, 1000]
   double threshold = 0.5;     // cost threshold c: tets above it seed a pass [0, 1]
-  double beta = 0.1;          // smoothing step multiplier (x min inradius) [1e-6, 10]
+  double beta = 0.3;          // smoothing step multiplier (x min inradius) [1e-6, 10]
   double tolerance = 1e-6;    // a flip must lower the max cost by this     [0, 0.1]
   int max_ring = 12;          // largest edge ring considered for removal   [3, 64]
   int boundary_flips = 0;     // 1: allow boundary 2-2 / edge flips (keeps the surface) [0,1]

@@ -13,7 +13,7 @@ const OptionSpec kSpecs[] = {
     {"cycles", true, 10, 0, 10000, "convergence cycles (topological pass + smoothing sweeps)"},
     {"sweeps", true, 5, 0, 1000, "smoothing sweeps per cycle"},
     {"threshold", false, 0.5, 0, 1, "cost threshold c: tets with a higher cost start each cycle"},
-    {"beta", false, 0.1, 1e-6, 10, "smoothing step multiplier, times the smallest inradius around a node"},
+    {"beta", false, 0.3, 1e-6, 10, "smoothing step multiplier, times the smallest inradius around a node"},
     {"tolerance", false, 1e-6, 0, 0.1, "a flip must lower the local max cost by more than this"},
     {"max_ring", true, 12, 3, 64, "largest number of tets around an edge considered for removal"},
     {"boundary_flips", true, 0, 0, 1, "1: allow boundary flips (they change the boundary triangulation)"},

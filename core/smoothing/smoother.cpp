@@ -48,12 +48,18 @@ Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& optio
 
 bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
                    const std::function<bool()>& cancel) {
+  // De-duplicate with a mark array: `nodes` can be long and repetitive, sorting it was a
+  // visible share of the run time.
+  marked_.resize(mesh_.node_count(), 0);
   std::vector<int32_t> marked;
   marked.reserve(nodes.size());
   for (int32_t v : nodes)
-    if (v >= 0 && v < mesh_.node_count() && mesh_.node_movable(v) && mesh_.node_tet(v) >= 0) marked.push_back(v);
-  std::sort(marked.begin(), marked.end());
-  marked.erase(std::unique(marked.begin(), marked.end()), marked.end());
+    if (v >= 0 && v < mesh_.node_count() && !marked_[v] && mesh_.node_movable(v) && mesh_.node_tet(v) >= 0) {
+      marked_[v] = 1;
+      marked.push_back(v);
+    }
+  for (int32_t v : marked) marked_[v] = 0;
+  std::sort(marked.begin(), marked.end());  // a fixed visiting order: deterministic output
   for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
     if (cancel && cancel()) return false;
     ++stats_.sweeps_run;
@@ -69,7 +75,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
 }
 
 bool Smoother::move_guarded(int32_t v, std::vector<int32_t>& touched_tets) {
-  mesh_.tets_around_node(v, star_);
+  mesh_.tets_around_node(v, star_, visited_);
   double local_max = -1, min_inradius = INFINITY;
   for (int32_t t : star_) {
     local_max = std::max(local_max, costs_.cost[t]);
@@ -131,7 +137,7 @@ void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t
   double grad[12];
   for (size_t k = 0; k < count; ++k) {
     const int32_t v = nodes[k];
-    mesh_.tets_around_node(v, star_);
+    mesh_.tets_around_node(v, star_, visited_);
     for (int32_t t : star_) {
       const int32_t* n = mesh_.tet(t);
       const double* p[4] = {mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3])};
@@ -160,7 +166,7 @@ void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t
     ++stats_.moves;
   }
   for (int32_t v : nodes) {
-    mesh_.tets_around_node(v, star_);
+    mesh_.tets_around_node(v, star_, visited_);
     for (int32_t t : star_) costs_.cost[t] = costs_.compute(mesh_, t);
     touched_tets.insert(touched_tets.end(), star_.begin(), star_.end());
   }

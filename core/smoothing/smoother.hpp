@@ -50,6 +50,8 @@ class Smoother {
   SmoothingOptions options_;
   SmoothingStats stats_;
   std::vector<int32_t> star_;
+  std::vector<uint8_t> visited_;  // scratch for star walks
+  std::vector<uint8_t> marked_;   // scratch for de-duplicating nodes
   std::vector<double> trial_costs_;
 };
 

@@ -97,6 +97,7 @@ class TopologyPass {
   std::vector<uint8_t> checked_;
   EdgeRing ring_;
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
+  std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<int32_t>* touched_ = nullptr;
 };
 
