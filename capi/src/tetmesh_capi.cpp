@@ -1,0 +1,419 @@
+// C API: errors, handles, constraints and array access. Every entry point runs inside
+// capi::guarded, validates its arguments before touching the handle, and converts indices
+// between the handle's base and the engine's 0-based arrays.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "capi_internal.hpp"
+#include "common/geometry.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh::capi {
+
+namespace {
+
+// The only mutable state of the library: per thread, so threads never share it.
+thread_local std::string t_last_error;
+// Used when recording the message itself runs out of memory.
+thread_local const char* t_fallback_error = nullptr;
+
+// The engine names elements 0-based; say so when the caller thinks 1-based.
+template <typename F>
+void with_base_note(int base, F&& body) {
+  try {
+    body();
+  } catch (const Error& e) {
+    if (base == 0) throw;
+    throw Error(e.status(), std::string(e.what()) + " (indices in this message are 0-based)");
+  }
+}
+
+constexpr int64_t kMaxNodes = std::numeric_limits<int32_t>::max();
+// Neighbor codes are 4 * tet + face in an int32_t.
+constexpr int64_t kMaxTets = std::numeric_limits<int32_t>::max() / 4;
+
+}  // namespace
+
+tetmesh_status set_error(tetmesh_status status, const char* function,
+                         const char* message) noexcept {
+  try {
+    t_last_error.assign(function);
+    t_last_error.append(": ");
+    t_last_error.append(message ? message : "");
+    t_fallback_error = nullptr;
+  } catch (...) {
+    t_fallback_error = "out of memory while recording an error message";
+  }
+  return status;
+}
+
+std::vector<int32_t> indices_from_base(const int32_t* in, int64_t count, int width, int base,
+                                       int32_t limit, const char* element, const char* part) {
+  std::vector<int32_t> out(static_cast<size_t>(count) * width);
+  for (int64_t i = 0; i < count; ++i)
+    for (int k = 0; k < width; ++k) {
+      const int32_t given = in[i * width + k];
+      const int64_t v = static_cast<int64_t>(given) - base;
+      if (v < 0 || v >= limit) {
+        std::string what = std::string(element) + " " + std::to_string(i + base);
+        if (part) what += std::string(" ") + part + " " + std::to_string(k + base);
+        invalid(what + " = " + std::to_string(given) + " out of range [" + std::to_string(base) +
+                ", " + std::to_string(static_cast<int64_t>(limit) - 1 + base) + "]");
+      }
+      out[i * width + k] = static_cast<int32_t>(v);
+    }
+  return out;
+}
+
+std::vector<double> tet_measure(const TetMesh& mesh, tetmesh_measure measure) {
+  std::vector<double> out;
+  out.reserve(mesh.live_tet_count());
+  const int32_t slots = mesh.tet_slot_count();
+  for (int32_t t = 0; t < slots; ++t) {
+    if (!mesh.tet_alive(t)) continue;
+    const int32_t* n = mesh.tet(t);
+    const double *a = mesh.node(n[0]), *b = mesh.node(n[1]), *c = mesh.node(n[2]),
+                 *d = mesh.node(n[3]);
+    double angles[6];
+    switch (measure) {
+      case TETMESH_MEASURE_WCN:
+        out.push_back(quality::wcn(a, b, c, d));
+        break;
+      case TETMESH_MEASURE_COST:
+        out.push_back(quality::cost(a, b, c, d));
+        break;
+      case TETMESH_MEASURE_ASPECT_RATIO:
+        out.push_back(quality::aspect_ratio(a, b, c, d));
+        break;
+      case TETMESH_MEASURE_MIN_DIHEDRAL:
+        quality::dihedral_angles(a, b, c, d, angles);
+        out.push_back(*std::min_element(angles, angles + 6));
+        break;
+      case TETMESH_MEASURE_MAX_DIHEDRAL:
+        quality::dihedral_angles(a, b, c, d, angles);
+        out.push_back(*std::max_element(angles, angles + 6));
+        break;
+      case TETMESH_MEASURE_VOLUME:
+        out.push_back(tetmesh::tet_volume(a, b, c, d));
+        break;
+      case TETMESH_MEASURE_REGION:
+        out.push_back(mesh.region(t));
+        break;
+      default:
+        invalid("measure = " + std::to_string(static_cast<int>(measure)) + " is unknown");
+    }
+  }
+  return out;
+}
+
+}  // namespace tetmesh::capi
+
+using tetmesh::capi::guarded;
+using tetmesh::capi::invalid;
+using tetmesh::capi::require;
+using tetmesh::capi::require_mesh;
+
+extern "C" {
+
+int tetmesh_version(void) { return TETMESH_VERSION_NUMBER; }
+
+const char* tetmesh_status_string(tetmesh_status status) {
+  switch (status) {
+    case TETMESH_OK:
+      return "ok";
+    case TETMESH_STOPPED_EARLY:
+      return "stopped early";
+    case TETMESH_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case TETMESH_ERROR_INVALID_MESH:
+      return "invalid mesh";
+    case TETMESH_ERROR_IO:
+      return "i/o error";
+    case TETMESH_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case TETMESH_CANCELLED:
+      return "cancelled";
+    case TETMESH_ERROR_UNSUPPORTED:
+      return "unsupported";
+    case TETMESH_ERROR_INTERNAL:
+      return "internal error";
+  }
+  return "unknown status";
+}
+
+const char* tetmesh_stop_reason_string(int stop_reason) {
+  switch (stop_reason) {
+    case TETMESH_STOP_CONVERGED:
+      return "converged";
+    case TETMESH_STOP_NO_IMPROVEMENT:
+      return "no_improvement";
+    case TETMESH_STOP_CYCLE_LIMIT:
+      return "cycle_limit";
+    case TETMESH_STOP_CANCELLED:
+      return "cancelled";
+    default:
+      return "unknown";
+  }
+}
+
+const char* tetmesh_last_error(void) {
+  using namespace tetmesh::capi;
+  return t_fallback_error ? t_fallback_error : t_last_error.c_str();
+}
+
+tetmesh_status tetmesh_create(tetmesh_t** out, int index_base, int64_t nnodes, const double* xyz,
+                              int64_t ntets, const int32_t* tets, const int32_t* tet_refs) {
+  return guarded("tetmesh_create", [&] {
+    using namespace tetmesh::capi;
+    require(out, "out");
+    *out = nullptr;
+    check_base(index_base);
+    check_count(nnodes, "nnodes", 1, kMaxNodes);
+    check_count(ntets, "ntets", 1, kMaxTets);
+    require(xyz, "xyz");
+    require(tets, "tets");
+    const int base = index_base;
+    for (int64_t v = 0; v < nnodes; ++v)
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(xyz[3 * v + k]))
+          tetmesh::fail(tetmesh::Status::kInvalidMesh,
+                        "node " + std::to_string(v + base) + " coordinate " + std::to_string(k) +
+                            " = " + std::to_string(xyz[3 * v + k]) + " is not finite");
+    std::vector<int32_t> tet_nodes =
+        indices_from_base(tets, ntets, 4, base, static_cast<int32_t>(nnodes), "tet", "node");
+    for (int64_t t = 0; t < ntets; ++t) {
+      const int32_t* n = &tet_nodes[4 * t];
+      for (int i = 1; i < 4; ++i)
+        for (int j = 0; j < i; ++j)
+          if (n[i] == n[j])
+            tetmesh::fail(
+                tetmesh::Status::kInvalidMesh,
+                "tet " + std::to_string(t + base) + " repeats node " + std::to_string(n[i] + base));
+    }
+    std::vector<double> coords(xyz, xyz + 3 * nnodes);
+    std::vector<int32_t> refs;
+    if (tet_refs) refs.assign(tet_refs, tet_refs + ntets);
+    auto handle = std::make_unique<tetmesh_handle>();
+    with_base_note(base, [&] {
+      handle->mesh =
+          tetmesh::TetMesh::from_arrays(std::move(coords), std::move(tet_nodes), std::move(refs));
+    });
+    handle->base = base;
+    *out = handle.release();
+    return TETMESH_OK;
+  });
+}
+
+void tetmesh_destroy(tetmesh_t* mesh) { delete mesh; }
+
+tetmesh_status tetmesh_clone(const tetmesh_t* mesh, tetmesh_t** out) {
+  return guarded("tetmesh_clone", [&] {
+    require(out, "out");
+    *out = nullptr;
+    const tetmesh_handle& h = require_mesh(mesh);
+    *out = new tetmesh_handle(h);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_set_index_base(tetmesh_t* mesh, int index_base) {
+  return guarded("tetmesh_set_index_base", [&] {
+    require(mesh, "mesh");
+    tetmesh::capi::check_base(index_base);
+    mesh->base = index_base;
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_index_base(const tetmesh_t* mesh, int* index_base) {
+  return guarded("tetmesh_get_index_base", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(index_base, "index_base");
+    *index_base = h.base;
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_set_boundary(tetmesh_t* mesh, int64_t ntri, const int32_t* tri,
+                                    const int32_t* tags) {
+  return guarded("tetmesh_set_boundary", [&] {
+    using namespace tetmesh::capi;
+    require(mesh, "mesh");
+    // Every triangle is a face of a tet, so there are at most 4 per tet.
+    check_count(ntri, "ntri", 0, 4 * static_cast<int64_t>(mesh->mesh.live_tet_count()));
+    if (ntri > 0) require(tri, "tri");
+    std::vector<int32_t> tris =
+        indices_from_base(tri, ntri, 3, mesh->base, mesh->mesh.node_count(), "triangle", "node");
+    std::vector<int32_t> tag_values;
+    if (tags && ntri > 0) tag_values.assign(tags, tags + ntri);
+    // The engine finds every face before changing anything (strong guarantee).
+    with_base_note(mesh->base, [&] { mesh->mesh.set_boundary_triangles(tris, tag_values); });
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_set_fixed_nodes(tetmesh_t* mesh, int64_t n, const int32_t* nodes) {
+  return guarded("tetmesh_set_fixed_nodes", [&] {
+    using namespace tetmesh::capi;
+    require(mesh, "mesh");
+    check_count(n, "n", 0, kMaxNodes);
+    if (n > 0) require(nodes, "nodes");
+    std::vector<int32_t> ids =
+        indices_from_base(nodes, n, 1, mesh->base, mesh->mesh.node_count(), "fixed node", nullptr);
+    with_base_note(mesh->base, [&] { mesh->mesh.set_fixed_nodes(ids); });
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_cost(const tetmesh_t* mesh, double* per_tet, double* max_cost) {
+  return guarded("tetmesh_cost", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(max_cost, "max_cost");
+    const std::vector<double> cost = tetmesh::capi::tet_measure(h.mesh, TETMESH_MEASURE_COST);
+    double worst = 0;
+    for (double c : cost) worst = std::max(worst, c);
+    if (per_tet) std::copy(cost.begin(), cost.end(), per_tet);
+    *max_cost = worst;
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, tetmesh_measure measure,
+                                   double* per_tet) {
+  return guarded("tetmesh_tet_measure", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(per_tet, "per_tet");
+    const std::vector<double> values = tetmesh::capi::tet_measure(h.mesh, measure);
+    std::copy(values.begin(), values.end(), per_tet);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_quality(const tetmesh_t* mesh, tetmesh_quality_stats* stats) {
+  return guarded("tetmesh_quality", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(stats, "stats");
+    const tetmesh::TetMesh& m = h.mesh;
+    const tetmesh::quality::MeshQuality q = tetmesh::quality::mesh_quality(
+        m.coordinates().data(), m.node_count(), m.tet(0), m.tet_slot_count());
+    tetmesh_quality_stats full{};
+    full.struct_size = sizeof(full);
+    full.node_count = q.node_count;
+    full.tet_count = q.tet_count;
+    const tetmesh::quality::Distribution* d[2] = {&q.wcn, &q.aspect_ratio};
+    double* dst[2] = {full.wcn, full.aspect_ratio};
+    for (int i = 0; i < 2; ++i) {
+      const double v[7] = {d[i]->min, d[i]->p20, d[i]->p40, d[i]->median,
+                           d[i]->p60, d[i]->p80, d[i]->max};
+      std::copy(v, v + 7, dst[i]);
+    }
+    full.min_dihedral_deg = q.min_dihedral_deg;
+    full.max_dihedral_deg = q.max_dihedral_deg;
+    full.max_cost = q.max_cost;
+    full.wcn_at_least_2 = q.wcn_at_least_2;
+    full.inverted = q.inverted;
+    tetmesh::capi::copy_sized(full, stats, "stats");
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_check(const tetmesh_t* mesh, int64_t* bad_tet) {
+  return guarded("tetmesh_check", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    const tetmesh::MeshCheck c = h.mesh.check(true);
+    if (bad_tet) *bad_tet = c.ok || c.tet < 0 ? -1 : static_cast<int64_t>(c.tet) + h.base;
+    if (c.ok) return TETMESH_OK;
+    std::string message = c.message.empty() ? "mesh check failed" : c.message;
+    if (h.base == 1) message += " (indices in this message are 0-based)";
+    return tetmesh::capi::set_error(TETMESH_ERROR_INVALID_MESH, "tetmesh_check", message.c_str());
+  });
+}
+
+tetmesh_status tetmesh_get_sizes(const tetmesh_t* mesh, int64_t* nnodes, int64_t* ntets) {
+  return guarded("tetmesh_get_sizes", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(nnodes, "nnodes");
+    require(ntets, "ntets");
+    *nnodes = h.mesh.node_count();
+    *ntets = h.mesh.live_tet_count();
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, double* xyz) {
+  return guarded("tetmesh_get_nodes", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(xyz, "xyz");
+    const std::vector<double>& c = h.mesh.coordinates();
+    std::copy(c.begin(), c.end(), xyz);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int32_t* tets, int32_t* refs) {
+  return guarded("tetmesh_get_tets", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(tets, "tets");
+    // Both arrays are computed before either is written, so a failure writes nothing.
+    const std::vector<int32_t> nodes = h.mesh.live_tet_nodes();
+    std::vector<int32_t> regions;
+    if (refs) regions = h.mesh.live_tet_regions();
+    tetmesh::capi::indices_to_base(nodes, h.base, tets);
+    if (refs) std::copy(regions.begin(), regions.end(), refs);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_boundary_sizes(const tetmesh_t* mesh, int64_t* ntri) {
+  return guarded("tetmesh_get_boundary_sizes", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(ntri, "ntri");
+    std::vector<int32_t> tris, tags;
+    h.mesh.boundary_faces(tris, tags);
+    *ntri = static_cast<int64_t>(tags.size());
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int32_t* tris, int32_t* tags) {
+  return guarded("tetmesh_get_boundary", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(tris, "tris");
+    std::vector<int32_t> faces, face_tags;
+    h.mesh.boundary_faces(faces, face_tags);
+    tetmesh::capi::indices_to_base(faces, h.base, tris);
+    if (tags) std::copy(face_tags.begin(), face_tags.end(), tags);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_fixed_node_count(const tetmesh_t* mesh, int64_t* n) {
+  return guarded("tetmesh_get_fixed_node_count", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    require(n, "n");
+    int64_t count = 0;
+    for (int32_t v = 0; v < h.mesh.node_count(); ++v) count += h.mesh.node_fixed(v);
+    *n = count;
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int32_t* nodes) {
+  return guarded("tetmesh_get_fixed_nodes", [&] {
+    const tetmesh_handle& h = require_mesh(mesh);
+    int64_t k = 0;
+    for (int32_t v = 0; v < h.mesh.node_count(); ++v)
+      if (h.mesh.node_fixed(v)) {
+        require(nodes, "nodes");  // only needed when there is something to copy
+        nodes[k++] = v + h.base;
+      }
+    return TETMESH_OK;
+  });
+}
+
+}  // extern "C"

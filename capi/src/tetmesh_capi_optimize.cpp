@@ -1,0 +1,166 @@
+// C API: optimizer options by key (over the engine's option table) and tetmesh_optimize.
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "capi_internal.hpp"
+
+using tetmesh::capi::guarded;
+using tetmesh::capi::invalid;
+using tetmesh::capi::require;
+
+namespace {
+
+const tetmesh::OptionSpec& find_spec(const char* key) {
+  require(key, "key");
+  int count = 0;
+  const tetmesh::OptionSpec* specs = tetmesh::option_specs(&count);
+  for (int i = 0; i < count; ++i)
+    if (std::string(specs[i].key) == key) return specs[i];
+  invalid(std::string("unknown option key '") + key + "'");
+}
+
+tetmesh_report to_c_report(const tetmesh::OptimizeReport& r) {
+  tetmesh_report c{};
+  c.struct_size = sizeof(c);
+  c.initial_max_cost = r.initial_max_cost;
+  c.final_max_cost = r.final_max_cost;
+  c.initial_max_wcn = r.initial_max_wcn;
+  c.final_max_wcn = r.final_max_wcn;
+  c.flips_2_3 = r.flips_2_3;
+  c.flips_3_2 = r.flips_3_2;
+  c.flips_4_4 = r.flips_4_4;
+  c.edge_removals = r.edge_removals;
+  c.boundary_flips = r.boundary_flips;
+  c.node_moves = r.node_moves;
+  c.cycles_run = r.cycles_run;
+  c.stop_reason = static_cast<int>(r.stop_reason);
+  c.seconds = r.seconds;
+  return c;
+}
+
+}  // namespace
+
+extern "C" {
+
+tetmesh_status tetmesh_options_create(tetmesh_options_t** out) {
+  return guarded("tetmesh_options_create", [&] {
+    require(out, "out");
+    *out = nullptr;
+    *out = new tetmesh_options();
+    return TETMESH_OK;
+  });
+}
+
+void tetmesh_options_destroy(tetmesh_options_t* options) { delete options; }
+
+tetmesh_status tetmesh_options_set_int(tetmesh_options_t* options, const char* key, int64_t value) {
+  return guarded("tetmesh_options_set_int", [&] {
+    require(options, "options");
+    require(key, "key");
+    // int64 -> double is exact for every in-bounds value; huge ones fail the bounds check.
+    tetmesh::set_option(options->options, key, static_cast<double>(value));
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_options_set_real(tetmesh_options_t* options, const char* key, double value) {
+  return guarded("tetmesh_options_set_real", [&] {
+    require(options, "options");
+    require(key, "key");
+    tetmesh::set_option(options->options, key, value);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_options_get_real(const tetmesh_options_t* options, const char* key,
+                                        double* value) {
+  return guarded("tetmesh_options_get_real", [&] {
+    require(options, "options");
+    require(key, "key");
+    require(value, "value");
+    *value = tetmesh::get_option(options->options, key);
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_options_get_bounds(const char* key, double* min_value, double* max_value,
+                                          double* default_value) {
+  return guarded("tetmesh_options_get_bounds", [&] {
+    const tetmesh::OptionSpec& s = find_spec(key);
+    if (min_value) *min_value = s.min_value;
+    if (max_value) *max_value = s.max_value;
+    if (default_value) *default_value = s.default_value;
+    return TETMESH_OK;
+  });
+}
+
+int tetmesh_options_count(void) {
+  int count = 0;
+  tetmesh::option_specs(&count);
+  return count;
+}
+
+tetmesh_status tetmesh_options_info(int index, const char** key, const char** doc,
+                                    int* is_integer) {
+  return guarded("tetmesh_options_info", [&] {
+    int count = 0;
+    const tetmesh::OptionSpec* specs = tetmesh::option_specs(&count);
+    tetmesh::capi::check_count(index, "index", 0, count - 1);
+    if (key) *key = specs[index].key;
+    if (doc) *doc = specs[index].doc;
+    if (is_integer) *is_integer = specs[index].is_integer ? 1 : 0;
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* options,
+                                tetmesh_report* report, tetmesh_progress_fn progress,
+                                void* user_data) {
+  return guarded("tetmesh_optimize", [&]() -> tetmesh_status {
+    require(mesh, "mesh");
+    if (report && report->struct_size < sizeof(size_t))
+      invalid("report->struct_size = " + std::to_string(report->struct_size) +
+              " is too small (set it to sizeof(tetmesh_report))");
+    const tetmesh::OptimizeOptions opts = options ? options->options : tetmesh::OptimizeOptions();
+    tetmesh::ProgressFn hook;
+    if (progress)
+      hook = [progress, user_data](const tetmesh::ProgressInfo& p) {
+        tetmesh_progress info{};
+        info.struct_size = sizeof(info);
+        info.stage = p.stage;
+        info.cycle = p.cycle;
+        info.cycles = p.cycles;
+        info.fraction = p.fraction;
+        info.max_cost = p.max_cost;
+        info.flips = p.flips;
+        info.node_moves = p.node_moves;
+        info.seconds = p.seconds;
+        return progress(&info, user_data) != 0;
+      };
+    // Strong guarantee: the engine works in place, so keep the input to put back if it throws.
+    tetmesh::TetMesh backup = mesh->mesh;
+    tetmesh::OptimizeReport r;
+    try {
+      r = tetmesh::optimize(mesh->mesh, opts, hook);
+      // Tet i of the C arrays is slot i, also for tetmesh_check's bad_tet.
+      mesh->mesh.compact();
+    } catch (...) {
+      mesh->mesh = std::move(backup);
+      throw;
+    }
+    const tetmesh_report full = to_c_report(r);
+    if (report) tetmesh::capi::copy_sized(full, report, "report");
+    switch (r.stop_reason) {
+      case tetmesh::StopReason::kCancelled:
+        return tetmesh::capi::set_error(TETMESH_CANCELLED, "tetmesh_optimize",
+                                        "cancelled by the progress callback");
+      case tetmesh::StopReason::kCycleLimit:
+        return TETMESH_STOPPED_EARLY;
+      default:
+        return TETMESH_OK;
+    }
+  });
+}
+
+}  // extern "C"
