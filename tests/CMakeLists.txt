@@ -12,3 +12,9 @@ add_test(NAME cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tetmesh_cli>
                  ${TETMESH_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test_out)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+
+# The engine on every shared volume mesh, checking the invariants after optimizing.
+add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)
+target_link_libraries(shared_data_optimize_test PRIVATE tetmesh_core GTest::gtest_main)
+target_compile_definitions(shared_data_optimize_test PRIVATE TETMESH_DATA_DIR="${TETMESH_DATA_DIR}")
+gtest_discover_tests(shared_data_optimize_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

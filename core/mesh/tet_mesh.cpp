@@ -239,7 +239,8 @@ void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out) const {
   }
 }
 
-void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out) const {
+void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool closed_only,
+                        int max_tets) const {
   out.a = a;
   out.b = b;
   out.tets.clear();
@@ -261,9 +262,11 @@ void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out) const {
     const int32_t code = 4 * cur + far_local;
     if (face_tags_[code] != kInteriorFace || tet_neighbors_[code] < 0) {
       out.last_face = code;
+      if (closed_only) return;
       break;
     }
     const int32_t next = tet_neighbors_[code] >> 2;
+    if (closed_only && static_cast<int>(out.tets.size()) >= max_tets && next != t) return;
     if (next == t) {
       out.closed = true;
       out.ring.pop_back();  // the first ring node again

@@ -95,8 +95,11 @@ class TetMesh {
   // Same, faster for hot loops: `visited` is caller scratch of at least tet_slot_count()
   // zero bytes, and is all zero again on return.
   void tets_around_node(int32_t v, std::vector<int32_t>& out, std::vector<uint8_t>& visited) const;
-  // Ring of edge (a, b) starting from tet t that contains both nodes.
-  void edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out) const;
+  // Ring of edge (a, b) starting from tet t that contains both nodes. With
+  // closed_only, the walk gives up (out.closed == false, out incomplete) as soon as it meets
+  // a boundary face or passes max_tets tets: the cheap answer for interior edge removal.
+  void edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool closed_only = false,
+                 int max_tets = INT32_MAX) const;
 
   // Replaces the live tets `old_tets` (a connected cavity) by new tets given as 4 node ids
   // each, in positive orientation, all with region `region`. Faces of new tets that match

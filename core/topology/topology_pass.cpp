@@ -124,7 +124,7 @@ void TopologyPass::try_face_flip(int32_t t, int f, double, Candidate& best) {
 }
 
 void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best) {
-  mesh_.edge_ring(t, a, b, ring_);
+  mesh_.edge_ring(t, a, b, ring_, !options_.boundary_flips, options_.max_ring);
   int32_t unmatched_tag = kInteriorFace;
   int kind;
   if (ring_.closed) {

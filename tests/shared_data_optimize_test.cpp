@@ -1,0 +1,81 @@
+// Cross-module: read each shared volume mesh (io), optimize it (topology + smoothing) in
+// default and seed mode, and check every invariant the optimizer promises.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "io/mesh_io.hpp"
+#include "mesh/mesh_invariants.hpp"
+#include "optimize/optimize.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh {
+namespace {
+
+struct Case {
+  const char* name;
+  const char* path;
+};
+
+const Case kCases[] = {
+    {"V01_bullet", "volumes/V01_cape_bullet_inviscid/bullet-inviscid.mesh"},
+    {"V02_hand", "volumes/V02_libigl_hand/hand.mesh"},
+    {"V03_octopus", "volumes/V03_libigl_octopus_low/octopus-low.mesh"},
+    {"V04_cube_cylinder", "volumes/V04_ugawg_cube_cylinder/cube-cylinder.mesh"},
+    {"V05_brick", "volumes/V05_su2_brick_tets/mesh_brick_tets_ffd.mesh"},
+    {"V06_sphere", "volumes/V06_cgal_sphere/sphere.mesh"},
+};
+
+TetMesh load(const std::string& path) {
+  io::MeshData d = io::read_mesh(path);
+  TetMesh m = TetMesh::from_arrays(d.xyz, d.tets, d.tet_refs);
+  if (!d.tris.empty()) m.set_boundary_triangles(d.tris, d.tri_tags);
+  if (!d.fixed_nodes.empty()) m.set_fixed_nodes(d.fixed_nodes);
+  return m;
+}
+
+class SharedVolume : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SharedVolume, DefaultModeKeepsInvariantsAndDoesNotWorsen) {
+  TetMesh m = load(std::string(TETMESH_DATA_DIR) + "/" + GetParam().path);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  OptimizeOptions o;
+  o.cycles = 4;
+  const OptimizeReport r = optimize(m, o);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
+  EXPECT_DOUBLE_EQ(r.initial_max_cost, before.max_cost);
+}
+
+TEST_P(SharedVolume, SeedModeKeepsInvariantsAndDoesNotWorsen) {
+  TetMesh m = load(std::string(TETMESH_DATA_DIR) + "/" + GetParam().path);
+  const MeshSnapshot before = snapshot(m, quality::cost_seed);
+  OptimizeOptions o;
+  o.cycles = 2;
+  o.mode = static_cast<int>(OptimizeMode::kSeed);
+  optimize(m, o);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost_seed), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, SharedVolume, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+// Regression: a tet whose four nodes are all on the boundary can only change by a flip; if
+// none helps it must not stop the optimizer from improving the rest (it once stalled the
+// run after two cycles at the locked tet's cost).
+TEST(Regression, LockedBoundaryTetDoesNotStallTheRun) {
+  TetMesh m = load(std::string(TETMESH_DATA_DIR) + "/volumes/V02_libigl_hand/hand.mesh");
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  OptimizeOptions o;
+  const OptimizeReport r = optimize(m, o);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_GE(r.cycles_run, 3);
+  // WCN >= 2 count drops well below the input's 4,395.
+  const std::vector<int32_t> tets = m.live_tet_nodes();
+  const quality::MeshQuality q = quality::mesh_quality(m.coordinates().data(), m.node_count(), tets.data(),
+                                                       static_cast<int64_t>(tets.size() / 4));
+  EXPECT_LT(q.wcn_at_least_2, 2000);
+}
+
+}  // namespace
+}  // namespace tetmesh
