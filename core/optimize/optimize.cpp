@@ -114,6 +114,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   double free_max = max_free_cost(mesh, costs);
   collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
   int stalled_cycles = 0;
+  // Tets whose node moved are re-examined by the next topology pass only above half the
+  // working threshold (the seed takes them all). Measured on the benchmark inputs: 0.5 keeps
+  // the quality of taking all of them at about half the topology time.
+  const double touched_floor = 0.5;
   report.stop_reason = StopReason::kCycleLimit;
   for (int cycle = 1; cycle <= options.cycles && !cancelled; ++cycle) {
     if (candidates.empty() && nodes.empty()) {
@@ -133,6 +137,12 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     candidates.clear();
     nodes.clear();
     collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
+    if (!seed_mode) {
+      const double floor = touched_floor * working_threshold(options, free_max);
+      touched_tets.erase(std::remove_if(touched_tets.begin(), touched_tets.end(),
+                                        [&](int32_t t) { return !mesh.tet_alive(t) || !(costs.cost[t] > floor); }),
+                         touched_tets.end());
+    }
     merge_unique(mesh, candidates, touched_tets, mark);
     if (report_progress("cycle", cycle)) break;
     const bool improved = previous_max - current_max >= options.min_improvement ||
