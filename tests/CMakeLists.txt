@@ -18,3 +18,44 @@ add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)
 target_link_libraries(shared_data_optimize_test PRIVATE tetmesh_core GTest::gtest_main)
 target_compile_definitions(shared_data_optimize_test PRIVATE TETMESH_DATA_DIR="${TETMESH_DATA_DIR}")
 gtest_discover_tests(shared_data_optimize_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# ---- packaging and ABI ----
+
+# Install into a fresh prefix and build an outside project against it, by find_package and
+# by pkg-config, with the same C compiler (and the sanitizer flags of a sanitizer build,
+# whose runtime must be linked into the executable).
+set(TETMESH_CONSUMER_SAN_FLAGS "")
+if(TETMESH_SANITIZERS)
+  set(TETMESH_CONSUMER_SAN_FLAGS "-fsanitize=${TETMESH_SANITIZERS} -fno-omit-frame-pointer")
+endif()
+add_test(NAME install_consume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consume_test.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install_consume ${CMAKE_C_COMPILER}
+                 "${TETMESH_CONSUMER_SAN_FLAGS}")
+set_tests_properties(install_consume PROPERTIES TIMEOUT 300)
+
+# The ABI by dlopen/dlsym of a private copy of the library, compared bit for bit with the
+# same calls through the linked library.
+add_executable(dlopen_test dlopen_test.c)
+target_link_libraries(dlopen_test PRIVATE tetmesh ${CMAKE_DL_LIBS})
+set_target_properties(dlopen_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME dlopen_test COMMAND dlopen_test $<TARGET_FILE:tetmesh>)
+set_tests_properties(dlopen_test PROPERTIES TIMEOUT 300)
+
+# Only tetmesh_* exported; the header compiles alone as C99 and C++17.
+add_test(NAME exported_symbols
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:tetmesh>
+                 ${PROJECT_SOURCE_DIR}/capi/include ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+set_tests_properties(exported_symbols PROPERTIES TIMEOUT 120)
+
+# Different handles on different threads at once: bit-identical to sequential runs, errors
+# per thread. Run it in a -DTETMESH_SANITIZERS=thread build to check for races.
+add_executable(concurrency_test concurrency_test.cpp)
+target_link_libraries(concurrency_test PRIVATE tetmesh Threads::Threads)
+add_test(NAME concurrency_determinism COMMAND concurrency_test)
+set_tests_properties(concurrency_determinism PROPERTIES TIMEOUT 600)
+
+# The README's "Use from C" example.
+add_executable(readme_example readme_example.c)
+target_link_libraries(readme_example PRIVATE tetmesh)
+add_test(NAME readme_example COMMAND readme_example)
