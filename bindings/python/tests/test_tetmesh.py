@@ -1,0 +1,361 @@
+"""Tests of the ctypes binding: arrays in and out, quality, optimize with constraints and a
+progress callback, files, zero-copy input, and errors that leave the mesh as it was.
+
+Run: TETMESH_LIBRARY=.../libtetmesh.so PYTHONPATH=bindings/python /usr/bin/python3 -m pytest
+"""
+
+import itertools
+import os
+
+import numpy as np
+import pytest
+
+import tetmesh
+
+DATA_DIR = os.environ.get("TETMESH_DATA_DIR", "/work/shared/data")
+SPHERE = os.path.join(DATA_DIR, "volumes", "V06_cgal_sphere", "sphere.mesh")
+
+
+# ---- helpers ----
+
+def volumes(xyz, tets):
+    """Signed volume of each tet (positive = the orientation the library wants)."""
+    a, b, c, d = (xyz[tets[:, k]] for k in range(4))
+    return np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a)) / 6.0
+
+
+def cube_grid(n=4, jitter=0.15, seed=1):
+    """Unit cube of n^3 cells, 6 tets per cell (Kuhn split, conforming), interior nodes jittered.
+
+    Returns (xyz float64 (N, 3), tets int32 (M, 4), boundary mask (N,) of the hull nodes).
+    """
+    g = np.linspace(0.0, 1.0, n + 1)
+    # Node (i, j, k) has id (i * (n+1) + j) * (n+1) + k.
+    xyz = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
+    idx = np.arange((n + 1) ** 3).reshape(n + 1, n + 1, n + 1)
+    corner = idx[:-1, :-1, :-1].reshape(-1)
+    step = np.array([(n + 1) ** 2, n + 1, 1])  # id offset of a unit step along x, y, z
+    tets = []
+    # Each permutation of the axes is one monotone path 000 -> 111 through the cell: a tet.
+    for perm in itertools.permutations(range(3)):
+        offsets = np.cumsum([0] + [step[a] for a in perm])
+        tets.append(corner[:, None] + offsets[None, :])
+    tets = np.concatenate(tets).astype(np.int32)
+    boundary = np.any((xyz == 0.0) | (xyz == 1.0), axis=1)
+    rng = np.random.default_rng(seed)
+    xyz[~boundary] += rng.uniform(-jitter, jitter, size=(int((~boundary).sum()), 3)) / n
+    # Odd permutations give negative volumes: swap two vertices to orient them positively.
+    neg = volumes(xyz, tets) < 0
+    tets[neg] = tets[neg][:, [0, 1, 3, 2]]
+    assert np.all(volumes(xyz, tets) > 0)
+    return np.ascontiguousarray(xyz), tets, boundary
+
+
+@pytest.fixture
+def grid():
+    return cube_grid()
+
+
+@pytest.fixture
+def mesh(grid):
+    xyz, tets, _ = grid
+    with tetmesh.Mesh(xyz, tets) as m:
+        yield m
+
+
+def snapshot(m):
+    """Everything a failed call must leave untouched."""
+    tris, tags = m.boundary
+    return m.xyz, m.tets, m.refs, tris, tags, m.fixed, m.base
+
+
+def assert_unchanged(m, before):
+    for a, b in zip(snapshot(m), before):
+        assert np.array_equal(a, b)
+
+
+def assert_error(excinfo, *words):
+    e = excinfo.value
+    assert isinstance(e, tetmesh.Error) and isinstance(e, RuntimeError)
+    assert e.status < 0 and e.message
+    for w in words:
+        assert w in e.message, (w, e.message)
+
+
+# ---- basics ----
+
+def test_version():
+    assert tetmesh.version() == "0.1.0"
+
+
+def test_sizes_and_arrays_round_trip(grid):
+    xyz, tets, _ = grid
+    refs = np.arange(len(tets), dtype=np.int32) % 3
+    with tetmesh.Mesh(xyz, tets, refs=refs) as m:
+        assert m.sizes == (125, 384)
+        assert m.base == 0
+        out = m.xyz
+        assert out.dtype == np.float64 and out.shape == (125, 3)
+        assert np.array_equal(out, xyz)
+        assert not np.shares_memory(out, xyz)  # a new array filled by the library
+        assert np.array_equal(m.tets, tets) and m.tets.dtype == np.int32
+        assert np.array_equal(m.refs, refs)
+        m.check()
+
+
+def test_base_one(grid):
+    xyz, tets, _ = grid
+    with tetmesh.Mesh(xyz, tets + 1, base=1) as m:
+        assert m.base == 1
+        assert np.array_equal(m.tets, tets + 1)
+        m.set_fixed([1])  # node id 1 in base 1 is node 0
+        m.base = 0
+        assert list(m.fixed) == [0]
+
+
+def test_cost_and_quality(mesh):
+    per_tet, max_cost = mesh.cost()
+    assert per_tet.shape == (384,) and per_tet.dtype == np.float64
+    assert np.all((per_tet >= 0) & (per_tet < 1))
+    assert max_cost == per_tet.max()
+    q = mesh.quality()
+    assert q["node_count"] == 125 and q["tet_count"] == 384 and q["inverted"] == 0
+    keys = ["min", "p20", "p40", "median", "p60", "p80", "max"]
+    for name in ("wcn", "aspect_ratio"):
+        assert list(q[name]) == keys
+        values = [q[name][k] for k in keys]
+        assert values == sorted(values) and values[0] >= 1.0
+    assert q["max_cost"] == pytest.approx(max_cost)
+    assert 0 < q["min_dihedral_deg"] < q["max_dihedral_deg"] < 180
+
+
+# ---- optimize ----
+
+def test_readme_example(tmp_path):
+    # Use from Python: a jittered 4x4x4 cube grid, optimized with its hull nodes kept.
+    xyz, tets, boundary = cube_grid(n=4)  # float64 (125, 3), int32 (384, 4)
+    with tetmesh.Mesh(xyz, tets) as mesh:
+        mesh.set_fixed(np.flatnonzero(~boundary)[:5])  # interior nodes that must not move
+        per_tet, max_cost = mesh.cost()
+        print("before:", mesh.quality()["wcn"]["max"], max_cost)
+
+        def progress(stage, fraction, cost):
+            return False  # True cancels: the report then says stop_reason "cancelled"
+
+        report = mesh.optimize(progress=progress, cycles=20, threshold=0.4)
+        print(report["stop_reason"], report["initial_max_cost"], "->", report["final_max_cost"])
+        new_xyz, new_tets = mesh.xyz, mesh.tets  # new numpy arrays
+        mesh.write(tmp_path / "cube.mesh")  # by extension: .mesh .meshb .node/.ele .vtu
+    try:
+        tetmesh.Mesh(xyz, tets[:, [0, 1, 3, 2]])  # inverted tets
+    except tetmesh.Error as e:
+        print(e.status_name, e.message)  # "tetmesh_create: tet 0 has negative volume ..."
+    assert report["final_max_cost"] < max_cost and np.array_equal(new_xyz[boundary], xyz[boundary])
+    assert new_tets.shape[1] == 4
+
+
+def test_optimize_improves_and_keeps_boundary(grid):
+    xyz, tets, boundary = grid
+    with tetmesh.Mesh(xyz, tets) as m:
+        before = m.cost()[1]
+        report = m.optimize(cycles=10)
+        after = m.cost()[1]
+        assert report["initial_max_cost"] == pytest.approx(before)
+        assert report["final_max_cost"] == pytest.approx(after)
+        assert after < before
+        assert report["stop_reason"] in ("converged", "no_improvement", "cycle_limit")
+        assert report["cycles_run"] >= 1 and report["node_moves"] > 0
+        assert m.sizes[0] == 125  # the node count is kept
+        assert np.array_equal(m.xyz[boundary], xyz[boundary])
+        m.check()
+
+
+def test_fixed_nodes_bit_identical(grid):
+    xyz, tets, boundary = grid
+    interior = np.flatnonzero(~boundary)
+    fixed = interior[::3].astype(np.int32)
+    with tetmesh.Mesh(xyz, tets) as m:
+        m.set_fixed(fixed)
+        assert np.array_equal(m.fixed, np.sort(fixed))
+        m.optimize(cycles=5)
+        out = m.xyz
+        assert out[fixed].tobytes() == xyz[fixed].tobytes()
+        moved = np.setdiff1d(interior, fixed)
+        assert not np.array_equal(out[moved], xyz[moved])  # the others did move
+
+
+def test_sphere_file():
+    if not os.path.exists(SPHERE):
+        pytest.skip("no shared data at " + SPHERE)
+    with tetmesh.Mesh.read(SPHERE) as m:
+        n, ntets = m.sizes
+        assert n > 0 and ntets > 0
+        q0 = m.quality()
+        assert q0["node_count"] == n and q0["inverted"] == 0
+        report = m.optimize(cycles=10)
+        assert report["final_max_cost"] < report["initial_max_cost"]
+        assert m.quality()["max_cost"] == pytest.approx(report["final_max_cost"])
+        assert m.sizes[0] == n
+        m.check()
+
+
+def test_progress_callback_and_cancel(mesh):
+    calls = []
+
+    def progress(stage, fraction, max_cost):
+        calls.append((stage, fraction, max_cost))
+        return False  # keep going
+
+    mesh.optimize(progress=progress, cycles=3)
+    assert calls
+    stages = {c[0] for c in calls}
+    # The header names "topology", "smoothing", "final topology"; the library also reports
+    # "cycle", so only require strings and the two main phases.
+    assert all(isinstance(s, str) and s for s in stages)
+    assert {"topology", "smoothing"} <= stages
+    assert all(0.0 <= c[1] <= 1.0 for c in calls)
+
+    # Cancel at the first call: the report says so, the mesh stays valid and no worse.
+    before = mesh.cost()[1]
+    report = mesh.optimize(progress=lambda stage, fraction, max_cost: True)
+    assert report["stop_reason"] == "cancelled" and report["status"] == "cancelled"
+    assert mesh.cost()[1] <= before
+    mesh.check()
+
+
+def test_exception_in_callback_cancels_and_propagates(mesh):
+    def progress(stage, fraction, max_cost):
+        raise KeyError("from the callback")
+
+    with pytest.raises(KeyError, match="from the callback"):
+        mesh.optimize(progress=progress)
+    mesh.check()
+
+
+# ---- files, clone ----
+
+def test_write_read_round_trip(grid, tmp_path):
+    xyz, tets, _ = grid
+    with tetmesh.Mesh(xyz, tets) as m:
+        m.set_fixed([0, 7])
+        path = tmp_path / "cube.mesh"
+        m.write(path)
+        with tetmesh.Mesh.read(str(path)) as r:
+            assert r.sizes == m.sizes
+            assert np.allclose(r.xyz, m.xyz, rtol=0, atol=1e-12)
+            assert np.array_equal(r.tets, m.tets)
+            assert list(r.fixed) == [0, 7]
+            assert r.boundary[0].shape == m.boundary[0].shape
+
+
+def test_clone_is_independent(mesh):
+    xyz = mesh.xyz
+    with mesh.clone() as c:
+        c.optimize(cycles=2)
+        assert not np.array_equal(c.xyz, xyz)
+    assert np.array_equal(mesh.xyz, xyz)
+
+
+def test_closed_mesh():
+    m = tetmesh.Mesh(*cube_grid(1)[:2])
+    m.close()
+    m.close()  # twice is fine
+    with pytest.raises(ValueError):
+        m.sizes
+
+
+# ---- zero-copy input ----
+
+def test_well_formed_arrays_are_passed_as_is(grid, monkeypatch):
+    xyz, tets, _ = grid
+    assert tetmesh._as_c_array(xyz, np.float64, 3, "xyz") is xyz
+    assert tetmesh._as_c_array(tets, np.int32, 4, "tets") is tets
+    # And the whole constructor never calls ascontiguousarray for them.
+    def no_copy(*args, **kwargs):
+        raise AssertionError("np.ascontiguousarray called on a well-formed array")
+    monkeypatch.setattr(tetmesh.np, "ascontiguousarray", no_copy)
+    tetmesh.Mesh(xyz, tets).close()
+
+
+def test_other_arrays_are_converted(grid):
+    xyz, tets, _ = grid
+    f_order = np.asfortranarray(xyz)
+    conv = tetmesh._as_c_array(f_order, np.float64, 3, "xyz")
+    assert conv is not f_order and conv.flags.c_contiguous and np.array_equal(conv, xyz)
+    with tetmesh.Mesh(xyz.astype(np.float32).tolist(), tets.astype(np.int64)) as m:
+        assert m.sizes == (125, 384)
+    with pytest.raises(TypeError):
+        tetmesh._as_c_array(tets.astype(float), np.int32, 4, "tets")  # no silent truncation
+    with pytest.raises(ValueError):
+        tetmesh._as_c_array(xyz[:, :2], np.float64, 3, "xyz")
+
+
+# ---- errors ----
+
+def test_create_errors(grid):
+    xyz, tets, _ = grid
+    bad = xyz.copy()
+    bad[5, 1] = np.nan
+    with pytest.raises(tetmesh.Error) as e:
+        tetmesh.Mesh(bad, tets)
+    assert_error(e, "tetmesh_create", "node 5", "not finite")
+
+    bad = tets.copy()
+    bad[3, 2] = 125
+    with pytest.raises(tetmesh.Error) as e:
+        tetmesh.Mesh(xyz, bad)
+    assert_error(e, "tetmesh_create", "tet 3 node 2 = 125", "out of range")
+
+    bad = tets.copy()
+    bad[10] = bad[10][[0, 1, 3, 2]]  # inverted
+    with pytest.raises(tetmesh.Error) as e:
+        tetmesh.Mesh(xyz, bad)
+    assert_error(e, "tetmesh_create", "tet 10", "negative volume")
+    assert e.value.status_name
+
+
+def test_option_errors_leave_mesh_unchanged(mesh):
+    before = snapshot(mesh)
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.optimize(no_such_option=1)
+    assert_error(e, "unknown option key 'no_such_option'")
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.optimize(cycles=-1)
+    assert_error(e, "cycles", "bounds")
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.optimize(threshold=2.0)
+    assert_error(e, "threshold", "bounds")
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.optimize(cycles=1.5)  # a float for an integer option: rejected, not truncated
+    assert_error(e, "cycles", "integer")
+    with pytest.raises(TypeError):
+        mesh.optimize(cycles="3")
+    assert_unchanged(mesh, before)
+
+
+def test_constraint_errors_leave_mesh_unchanged(mesh):
+    mesh.set_fixed([1, 2])
+    before = snapshot(mesh)
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.set_fixed([3, 999])
+    assert_error(e, "tetmesh_set_fixed_nodes", "999", "out of range")
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.set_boundary([[0, 1, 2], [0, 1, 500]])  # all checked before any is applied
+    assert_error(e, "tetmesh_set_boundary", "500", "out of range")
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.write("/nonexistent-dir/x.mesh")
+    assert_error(e, "tetmesh_write")
+    assert_unchanged(mesh, before)
+    mesh.check()
+
+
+def test_read_missing_file():
+    with pytest.raises(tetmesh.Error) as e:
+        tetmesh.Mesh.read("/nonexistent-dir/x.mesh")
+    assert_error(e, "x.mesh")
+
+
+def test_options_table():
+    opts = tetmesh.options()
+    assert opts["cycles"]["integer"] and not opts["threshold"]["integer"]
+    assert opts["threshold"]["min"] <= opts["threshold"]["default"] <= opts["threshold"]["max"]

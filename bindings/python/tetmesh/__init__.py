@@ -1,0 +1,370 @@
+"""Python binding of tetmesh, the tetrahedral mesh optimizer, over its C ABI via ctypes.
+
+The library is found through $TETMESH_LIBRARY (full path), else the source tree's
+build/lib/libtetmesh.so, else ctypes.util.find_library("tetmesh").
+
+Example::
+
+    import numpy as np, tetmesh
+    with tetmesh.Mesh(xyz, tets) as m:          # xyz float64 (n, 3), tets int32 (m, 4)
+        report = m.optimize(cycles=20, threshold=0.4)
+        new_xyz, new_tets = m.xyz, m.tets
+
+Errors raise tetmesh.Error(status, message); a failed call leaves the mesh as it was.
+
+Cancellation: when the progress callback returns True, optimize() does NOT raise; it returns
+the report with report["stop_reason"] == "cancelled" and the mesh holds the valid, no-worse
+partial result (the C API's documented behaviour for TETMESH_CANCELLED).
+"""
+
+import ctypes
+import numbers
+import os
+
+import numpy as np
+
+from . import _lib
+from ._lib import lib
+
+__all__ = ["Error", "Mesh", "version", "options"]
+
+
+class Error(RuntimeError):
+    """A failed tetmesh call: .status (negative tetmesh_status), .status_name, .message.
+
+    .message is tetmesh_last_error(), naming the C function and the offending argument.
+    """
+
+    def __init__(self, status, message):
+        self.status = int(status)
+        self.status_name = lib.tetmesh_status_string(self.status).decode()
+        self.message = message
+        super().__init__("%s (%s, status %d)" % (message, self.status_name, self.status))
+
+
+def _check(status):
+    """Returns a status >= 0, raises Error for < 0 with the thread's last error message."""
+    if status < 0:
+        # Read the message right away: it is only valid until the next failing call.
+        raise Error(status, lib.tetmesh_last_error().decode(errors="replace"))
+    return status
+
+
+def version():
+    """Version of the loaded library as a string, e.g. "0.1.0"."""
+    v = lib.tetmesh_version()
+    return "%d.%d.%d" % (v // 10000, v // 100 % 100, v % 100)
+
+
+def options():
+    """The optimizer's options: {key: {"doc", "integer", "min", "max", "default"}}."""
+    out = {}
+    for i in range(lib.tetmesh_options_count()):
+        key, doc, is_int = ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_int()
+        _check(lib.tetmesh_options_info(i, ctypes.byref(key), ctypes.byref(doc), ctypes.byref(is_int)))
+        lo, hi, default = ctypes.c_double(), ctypes.c_double(), ctypes.c_double()
+        _check(lib.tetmesh_options_get_bounds(key.value, ctypes.byref(lo), ctypes.byref(hi),
+                                              ctypes.byref(default)))
+        out[key.value.decode()] = {"doc": doc.value.decode(), "integer": bool(is_int.value),
+                                   "min": lo.value, "max": hi.value, "default": default.value}
+    return out
+
+
+def _checked_cast(a, dtype, name):
+    """np.asarray(a) cast to dtype, refusing casts that would change ids silently
+    (1.5 -> 1, 2**32 -> 0): numpy's astype truncates and wraps without a word."""
+    src = np.asarray(a)
+    if np.issubdtype(dtype, np.integer) and src.size:
+        if src.dtype.kind not in "iu":
+            raise TypeError("%s must hold integers, got dtype %s" % (name, src.dtype))
+        info = np.iinfo(dtype)
+        if src.min() < info.min or src.max() > info.max:
+            raise ValueError("%s has values outside the %s range" % (name, np.dtype(dtype).name))
+    return src.astype(dtype, copy=False)
+
+
+def _as_c_array(a, dtype, cols, name):
+    """`a` as a C-contiguous (k, cols) array of `dtype`; `a` itself when it already is one.
+
+    Returning the very same object (no np.ascontiguousarray, no copy) matters for large
+    meshes: the library copies the data anyway, a second copy here would be pure waste.
+    """
+    if (isinstance(a, np.ndarray) and a.dtype == dtype and a.ndim == 2 and a.shape[1] == cols
+            and a.flags.c_contiguous):
+        return a
+    arr = np.ascontiguousarray(_checked_cast(a, dtype, name))
+    if arr.ndim != 2 or arr.shape[1] != cols:
+        raise ValueError("%s must have shape (k, %d), got %s" % (name, cols, arr.shape))
+    return arr
+
+
+def _as_c_vector(a, name):
+    """`a` as a C-contiguous 1-D int32 array (itself when it already is one)."""
+    if isinstance(a, np.ndarray) and a.dtype == np.int32 and a.ndim == 1 and a.flags.c_contiguous:
+        return a
+    arr = np.ascontiguousarray(_checked_cast(a, np.int32, name))
+    if arr.ndim != 1:
+        raise ValueError("%s must be 1-D, got shape %s" % (name, arr.shape))
+    return arr
+
+
+def _ptr(arr, ctype):
+    """Pointer to an array's data for ctypes (NULL for None)."""
+    return None if arr is None else arr.ctypes.data_as(ctypes.POINTER(ctype))
+
+
+class Mesh:
+    """A tetrahedral mesh owned by the library (a tetmesh_t handle).
+
+    Mesh(xyz, tets, base=0, refs=None): xyz float64 (n, 3), tets int32 (m, 4) node ids in
+    index base `base` (0 or 1), positively oriented; refs optional int32 (m,) region per tet.
+    The library copies the arrays. Use as a context manager (or call close()) to free the
+    handle deterministically; __del__ frees it otherwise.
+    """
+
+    def __init__(self, xyz, tets, base=0, refs=None):
+        self._h = None
+        xyz = _as_c_array(xyz, np.float64, 3, "xyz")
+        tets = _as_c_array(tets, np.int32, 4, "tets")
+        if refs is not None:
+            refs = _as_c_vector(refs, "refs")
+            if refs.shape[0] != tets.shape[0]:
+                raise ValueError("refs has %d values for %d tets" % (refs.shape[0], tets.shape[0]))
+        h = _lib.handle_p()
+        _check(lib.tetmesh_create(ctypes.byref(h), int(base), xyz.shape[0], _ptr(xyz, ctypes.c_double),
+                                  tets.shape[0], _ptr(tets, ctypes.c_int32), _ptr(refs, ctypes.c_int32)))
+        self._h = h
+
+    @classmethod
+    def _from_handle(cls, h):
+        m = cls.__new__(cls)
+        m._h = h
+        return m
+
+    @classmethod
+    def read(cls, path):
+        """Reads a volume mesh (.mesh .meshb .node/.ele .vtu); index base 0.
+
+        The file's Triangles become the boundary, its RequiredVertices the fixed nodes.
+        """
+        h = _lib.handle_p()
+        _check(lib.tetmesh_read(os.fsencode(path), ctypes.byref(h)))
+        return cls._from_handle(h)
+
+    def write(self, path):
+        """Writes the mesh with boundary and fixed nodes; the format follows the extension."""
+        _check(lib.tetmesh_write(self._handle, os.fsencode(path)))
+
+    def clone(self):
+        """Deep copy (index base included)."""
+        h = _lib.handle_p()
+        _check(lib.tetmesh_clone(self._handle, ctypes.byref(h)))
+        return Mesh._from_handle(h)
+
+    # ---- lifetime ----
+
+    @property
+    def _handle(self):
+        if self._h is None:
+            raise ValueError("the mesh is closed")
+        return self._h
+
+    def close(self):
+        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
+        h, self._h = getattr(self, "_h", None), None
+        if h is not None:
+            lib.tetmesh_destroy(h)
+
+    def __del__(self):
+        self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        if self._h is None:
+            return "<tetmesh.Mesh closed>"
+        n, m = self.sizes
+        return "<tetmesh.Mesh %d nodes, %d tets, base %d>" % (n, m, self.base)
+
+    # ---- constraints ----
+
+    def set_fixed(self, ids):
+        """Replaces the set of fixed nodes (ids in the mesh's base); empty clears it."""
+        ids = _as_c_vector(ids, "ids")
+        _check(lib.tetmesh_set_fixed_nodes(self._handle, ids.shape[0], _ptr(ids, ctypes.c_int32)))
+
+    def set_boundary(self, tris, tags=None):
+        """Declares boundary triangles (k, 3) (mesh faces, any winding) with optional tags (k,)."""
+        tris = _as_c_array(tris, np.int32, 3, "tris")
+        if tags is not None:
+            tags = _as_c_vector(tags, "tags")
+            if tags.shape[0] != tris.shape[0]:
+                raise ValueError("tags has %d values for %d triangles" % (tags.shape[0], tris.shape[0]))
+        _check(lib.tetmesh_set_boundary(self._handle, tris.shape[0], _ptr(tris, ctypes.c_int32),
+                                        _ptr(tags, ctypes.c_int32)))
+
+    # ---- optimization ----
+
+    def optimize(self, progress=None, **options):
+        """Runs the optimizer; returns the report as a dict.
+
+        options: by key (see tetmesh.options()), e.g. cycles=20, threshold=0.4. Python ints
+        (and bools) go through tetmesh_options_set_int, floats through _set_real, so
+        cycles=2.5 is rejected rather than truncated. Unknown keys and out-of-bounds values
+        raise Error before anything runs.
+
+        progress: optional callable(stage, fraction, max_cost) -> bool, called on this
+        thread; returning True cancels. The mesh then keeps the valid, no-worse partial
+        result and the report has stop_reason "cancelled" (no exception). An exception
+        raised in the callback cancels the run and is re-raised here.
+
+        Report keys: the tetmesh_report fields, stop_reason as a string ("converged",
+        "no_improvement", "cycle_limit", "cancelled") and status ("ok", "stopped early",
+        "cancelled").
+        """
+        opts = _lib.handle_p()
+        _check(lib.tetmesh_options_create(ctypes.byref(opts)))
+        try:
+            for key, value in options.items():
+                k = key.encode()
+                if isinstance(value, numbers.Integral):
+                    _check(lib.tetmesh_options_set_int(opts, k, int(value)))
+                elif isinstance(value, numbers.Real):
+                    _check(lib.tetmesh_options_set_real(opts, k, float(value)))
+                else:
+                    raise TypeError("option %r must be an int or a float, got %r" % (key, value))
+
+            report = _lib.tetmesh_report()
+            report.struct_size = ctypes.sizeof(report)
+            raised = []
+            cb = ctypes.cast(None, _lib.PROGRESS_FN)  # NULL (ctypes refuses a bare None)
+            if progress is not None:
+                def trampoline(info, _user):
+                    # Exceptions must not unwind through C: store, cancel, re-raise below.
+                    try:
+                        p = info.contents
+                        return 1 if progress(p.stage.decode(), p.fraction, p.max_cost) else 0
+                    except BaseException as e:  # noqa: B902 - KeyboardInterrupt too
+                        raised.append(e)
+                        return 1
+                # `cb` is a local that lives until tetmesh_optimize returns, which keeps the
+                # C thunk alive for every call the library makes into it.
+                cb = _lib.PROGRESS_FN(trampoline)
+            status = lib.tetmesh_optimize(self._handle, opts, ctypes.byref(report), cb, None)
+            if raised:
+                raise raised[0]
+            if status != _lib.CANCELLED:
+                _check(status)
+        finally:
+            lib.tetmesh_options_destroy(opts)
+
+        out = {name: getattr(report, name) for name, _ in _lib.tetmesh_report._fields_
+               if name != "struct_size"}
+        out["stop_reason"] = lib.tetmesh_stop_reason_string(report.stop_reason).decode()
+        out["status"] = lib.tetmesh_status_string(status).decode()
+        return out
+
+    # ---- quality ----
+
+    _PERCENTILES = ("min", "p20", "p40", "median", "p60", "p80", "max")
+
+    def quality(self):
+        """The statistics table as a dict; wcn and aspect_ratio are dicts over
+        min/p20/p40/median/p60/p80/max (tets with positive volume)."""
+        s = _lib.tetmesh_quality_stats()
+        s.struct_size = ctypes.sizeof(s)
+        _check(lib.tetmesh_quality(self._handle, ctypes.byref(s)))
+        return {
+            "node_count": s.node_count,
+            "tet_count": s.tet_count,
+            "wcn": dict(zip(self._PERCENTILES, s.wcn)),
+            "aspect_ratio": dict(zip(self._PERCENTILES, s.aspect_ratio)),
+            "min_dihedral_deg": s.min_dihedral_deg,
+            "max_dihedral_deg": s.max_dihedral_deg,
+            "max_cost": s.max_cost,
+            "wcn_at_least_2": s.wcn_at_least_2,
+            "inverted": s.inverted,
+        }
+
+    def cost(self):
+        """(per-tet cost c_W as a float64 array, max cost)."""
+        per_tet = np.empty(self.sizes[1], dtype=np.float64)
+        max_cost = ctypes.c_double()
+        _check(lib.tetmesh_cost(self._handle, _ptr(per_tet, ctypes.c_double), ctypes.byref(max_cost)))
+        return per_tet, max_cost.value
+
+    def check(self):
+        """Full validity check; raises Error (with .bad_tet, in the mesh's base, or -1)."""
+        bad = ctypes.c_int64(-1)
+        status = lib.tetmesh_check(self._handle, ctypes.byref(bad))
+        try:
+            _check(status)
+        except Error as e:
+            e.bad_tet = bad.value
+            raise
+
+    # ---- arrays back (always new arrays filled by the library) ----
+
+    @property
+    def sizes(self):
+        """(node count, tet count)."""
+        n, m = ctypes.c_int64(), ctypes.c_int64()
+        _check(lib.tetmesh_get_sizes(self._handle, ctypes.byref(n), ctypes.byref(m)))
+        return n.value, m.value
+
+    @property
+    def base(self):
+        """Index base (0 or 1) of every id going in and out of this mesh."""
+        b = ctypes.c_int()
+        _check(lib.tetmesh_get_index_base(self._handle, ctypes.byref(b)))
+        return b.value
+
+    @base.setter
+    def base(self, value):
+        _check(lib.tetmesh_set_index_base(self._handle, int(value)))
+
+    @property
+    def xyz(self):
+        """Node coordinates, a new float64 (n, 3) array."""
+        out = np.empty((self.sizes[0], 3), dtype=np.float64)
+        _check(lib.tetmesh_get_nodes(self._handle, _ptr(out, ctypes.c_double)))
+        return out
+
+    @property
+    def tets(self):
+        """Tets, a new int32 (m, 4) array of node ids in the mesh's base."""
+        out = np.empty((self.sizes[1], 4), dtype=np.int32)
+        _check(lib.tetmesh_get_tets(self._handle, _ptr(out, ctypes.c_int32), None))
+        return out
+
+    @property
+    def refs(self):
+        """Region reference per tet, a new int32 (m,) array."""
+        m = self.sizes[1]
+        tets = np.empty((m, 4), dtype=np.int32)
+        out = np.empty(m, dtype=np.int32)
+        _check(lib.tetmesh_get_tets(self._handle, _ptr(tets, ctypes.c_int32), _ptr(out, ctypes.c_int32)))
+        return out
+
+    @property
+    def boundary(self):
+        """(tris int32 (k, 3) outward, canonical order; tags int32 (k,))."""
+        k = ctypes.c_int64()
+        _check(lib.tetmesh_get_boundary_sizes(self._handle, ctypes.byref(k)))
+        tris = np.empty((k.value, 3), dtype=np.int32)
+        tags = np.empty(k.value, dtype=np.int32)
+        _check(lib.tetmesh_get_boundary(self._handle, _ptr(tris, ctypes.c_int32), _ptr(tags, ctypes.c_int32)))
+        return tris, tags
+
+    @property
+    def fixed(self):
+        """User-fixed node ids in increasing order, a new int32 array."""
+        n = ctypes.c_int64()
+        _check(lib.tetmesh_get_fixed_node_count(self._handle, ctypes.byref(n)))
+        out = np.empty(n.value, dtype=np.int32)
+        _check(lib.tetmesh_get_fixed_nodes(self._handle, _ptr(out, ctypes.c_int32)))
+        return out

@@ -1,0 +1,160 @@
+"""ctypes declarations of the tetmesh C ABI (capi/include/tetmesh.h).
+
+Everything here mirrors the header one to one; the Pythonic layer lives in __init__.py.
+Structs are exact mirrors (field order and C types) because the library copies
+min(struct_size, sizeof its own struct) bytes into them.
+"""
+
+import ctypes
+import ctypes.util
+import os
+
+c_int = ctypes.c_int
+c_int32 = ctypes.c_int32
+c_int64 = ctypes.c_int64
+c_double = ctypes.c_double
+c_size_t = ctypes.c_size_t
+c_char_p = ctypes.c_char_p
+c_void_p = ctypes.c_void_p
+P = ctypes.POINTER
+
+# tetmesh_status values (only the ones the binding looks at by name).
+OK = 0
+STOPPED_EARLY = 1
+CANCELLED = -5
+ERROR_INVALID_ARGUMENT = -1
+ERROR_INVALID_MESH = -2
+
+
+class tetmesh_report(ctypes.Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("initial_max_cost", c_double),
+        ("final_max_cost", c_double),
+        ("initial_max_wcn", c_double),
+        ("final_max_wcn", c_double),
+        ("flips_2_3", c_int64),
+        ("flips_3_2", c_int64),
+        ("flips_4_4", c_int64),
+        ("edge_removals", c_int64),
+        ("boundary_flips", c_int64),
+        ("node_moves", c_int64),
+        ("cycles_run", c_int),
+        ("stop_reason", c_int),
+        ("seconds", c_double),
+    ]
+
+
+class tetmesh_progress(ctypes.Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("stage", c_char_p),
+        ("cycle", c_int),
+        ("cycles", c_int),
+        ("fraction", c_double),
+        ("max_cost", c_double),
+        ("flips", c_int64),
+        ("node_moves", c_int64),
+        ("seconds", c_double),
+    ]
+
+
+class tetmesh_quality_stats(ctypes.Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("node_count", c_int64),
+        ("tet_count", c_int64),
+        ("wcn", c_double * 7),
+        ("aspect_ratio", c_double * 7),
+        ("min_dihedral_deg", c_double),
+        ("max_dihedral_deg", c_double),
+        ("max_cost", c_double),
+        ("wcn_at_least_2", c_int64),
+        ("inverted", c_int64),
+    ]
+
+
+# typedef int (*tetmesh_progress_fn)(const tetmesh_progress* info, void* user_data);
+PROGRESS_FN = ctypes.CFUNCTYPE(c_int, P(tetmesh_progress), c_void_p)
+
+# Opaque handles: plain void pointers, the library never sees Python objects.
+handle_p = c_void_p
+dbl_p = P(c_double)
+i32_p = P(c_int32)
+i64_p = P(c_int64)
+
+# name: (restype, argtypes)
+_PROTOTYPES = {
+    "tetmesh_version": (c_int, []),
+    "tetmesh_status_string": (c_char_p, [c_int]),
+    "tetmesh_stop_reason_string": (c_char_p, [c_int]),
+    "tetmesh_last_error": (c_char_p, []),
+    "tetmesh_create": (c_int, [P(handle_p), c_int, c_int64, dbl_p, c_int64, i32_p, i32_p]),
+    "tetmesh_destroy": (None, [handle_p]),
+    "tetmesh_clone": (c_int, [handle_p, P(handle_p)]),
+    "tetmesh_set_index_base": (c_int, [handle_p, c_int]),
+    "tetmesh_get_index_base": (c_int, [handle_p, P(c_int)]),
+    "tetmesh_read": (c_int, [c_char_p, P(handle_p)]),
+    "tetmesh_write": (c_int, [handle_p, c_char_p]),
+    "tetmesh_set_boundary": (c_int, [handle_p, c_int64, i32_p, i32_p]),
+    "tetmesh_set_fixed_nodes": (c_int, [handle_p, c_int64, i32_p]),
+    "tetmesh_options_create": (c_int, [P(handle_p)]),
+    "tetmesh_options_destroy": (None, [handle_p]),
+    "tetmesh_options_set_int": (c_int, [handle_p, c_char_p, c_int64]),
+    "tetmesh_options_set_real": (c_int, [handle_p, c_char_p, c_double]),
+    "tetmesh_options_get_real": (c_int, [handle_p, c_char_p, dbl_p]),
+    "tetmesh_options_get_bounds": (c_int, [c_char_p, dbl_p, dbl_p, dbl_p]),
+    "tetmesh_options_count": (c_int, []),
+    "tetmesh_options_info": (c_int, [c_int, P(c_char_p), P(c_char_p), P(c_int)]),
+    "tetmesh_optimize": (c_int, [handle_p, handle_p, P(tetmesh_report), PROGRESS_FN, c_void_p]),
+    "tetmesh_cost": (c_int, [handle_p, dbl_p, dbl_p]),
+    "tetmesh_tet_measure": (c_int, [handle_p, c_int, dbl_p]),
+    "tetmesh_quality": (c_int, [handle_p, P(tetmesh_quality_stats)]),
+    "tetmesh_check": (c_int, [handle_p, i64_p]),
+    "tetmesh_get_sizes": (c_int, [handle_p, i64_p, i64_p]),
+    "tetmesh_get_nodes": (c_int, [handle_p, dbl_p]),
+    "tetmesh_get_tets": (c_int, [handle_p, i32_p, i32_p]),
+    "tetmesh_get_boundary_sizes": (c_int, [handle_p, i64_p]),
+    "tetmesh_get_boundary": (c_int, [handle_p, i32_p, i32_p]),
+    "tetmesh_get_fixed_node_count": (c_int, [handle_p, i64_p]),
+    "tetmesh_get_fixed_nodes": (c_int, [handle_p, i32_p]),
+}
+
+
+def _candidates():
+    """Library paths to try, in order: $TETMESH_LIBRARY, the source tree's build/lib, the system."""
+    env = os.environ.get("TETMESH_LIBRARY")
+    if env:
+        # An explicit path is authoritative: do not silently fall back to another copy.
+        return [env]
+    here = os.path.dirname(os.path.abspath(__file__))  # .../bindings/python/tetmesh
+    python_dir = os.path.dirname(here)  # .../bindings/python
+    paths = [os.path.normpath(os.path.join(python_dir, "..", "..", "build", "lib", "libtetmesh.so"))]
+    found = ctypes.util.find_library("tetmesh")
+    if found:
+        paths.append(found)
+    return paths
+
+
+def load():
+    """Loads libtetmesh and declares every prototype; raises OSError naming what was tried."""
+    tried = []
+    for path in _candidates():
+        if os.path.sep in path and not os.path.exists(path):
+            tried.append(path + " (missing)")
+            continue
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError as e:
+            tried.append("%s (%s)" % (path, e))
+            continue
+        for name, (restype, argtypes) in _PROTOTYPES.items():
+            fn = getattr(lib, name)
+            fn.restype = restype
+            fn.argtypes = argtypes
+        return lib
+    raise OSError("libtetmesh not found; set TETMESH_LIBRARY to its full path. Tried: "
+                  + "; ".join(tried))
+
+
+lib = load()
