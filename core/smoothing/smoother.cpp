@@ -49,7 +49,8 @@ Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& optio
 bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
                    const std::function<bool()>& cancel) {
   // De-duplicate with a mark array: `nodes` can be long and repetitive, sorting it was a
-  // visible share of the run time.
+  // visible share of the run time. marked_ stays set during the sweeps: 1 = marked and its
+  // star changed since it was last tried, 2 = marked and nothing to retry.
   marked_.resize(mesh_.node_count(), 0);
   std::vector<int32_t> marked;
   marked.reserve(nodes.size());
@@ -58,20 +59,36 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       marked_[v] = 1;
       marked.push_back(v);
     }
-  for (int32_t v : marked) marked_[v] = 0;
   std::sort(marked.begin(), marked.end());  // a fixed visiting order: deterministic output
+  bool completed = true;
   for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
-    if (cancel && cancel()) return false;
+    if (cancel && cancel()) {
+      completed = false;
+      break;
+    }
     ++stats_.sweeps_run;
     if (options_.seed_mode) {
       seed_sweep(marked, touched_tets);
       continue;
     }
+    // Guarded moves are deterministic, so a node whose star did not change since its last
+    // rejected try would be rejected again: only retry nodes next to a node that moved.
     int64_t moved = 0;
-    for (int32_t v : marked) moved += move_guarded(v, touched_tets);
+    for (int32_t v : marked) {
+      if (marked_[v] != 1) continue;
+      marked_[v] = 2;
+      if (!move_guarded(v, touched_tets)) continue;
+      ++moved;
+      for (int32_t t : star_)
+        for (int k = 0; k < 4; ++k) {
+          const int32_t u = mesh_.tet(t)[k];
+          if (marked_[u]) marked_[u] = 1;
+        }
+    }
     if (moved == 0) break;
   }
-  return true;
+  for (int32_t v : marked) marked_[v] = 0;
+  return completed;
 }
 
 bool Smoother::move_guarded(int32_t v, std::vector<int32_t>& touched_tets) {
