@@ -16,7 +16,7 @@ enum class OptimizeMode : int { kDefault = 0, kSeed = 1 };
 
 struct OptimizeOptions {
   int cycles = 10;            // convergence cycles                        [0, 10000]
-  int sweeps = 5;             // smoothing sweeps per cycle                [0, 1000]
+  int sweeps = 10;            // smoothing sweeps per cycle                [0, 1000]
   double threshold = 0.5;     // cost threshold c: tets above it seed a pass [0, 1]
   double beta = 0.3;          // smoothing step multiplier (x min inradius) [1e-6, 10]
   double tolerance = 1e-6;    // a flip must lower the max cost by this     [0, 0.1]

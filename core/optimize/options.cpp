@@ -11,7 +11,7 @@ namespace {
 
 const OptionSpec kSpecs[] = {
     {"cycles", true, 10, 0, 10000, "convergence cycles (topological pass + smoothing sweeps)"},
-    {"sweeps", true, 5, 0, 1000, "smoothing sweeps per cycle"},
+    {"sweeps", true, 10, 0, 1000, "smoothing sweeps per cycle"},
     {"threshold", false, 0.5, 0, 1, "cost threshold c: tets with a higher cost start each cycle"},
     {"beta", false, 0.3, 1e-6, 10, "smoothing step multiplier, times the smallest inradius around a node"},
     {"tolerance", false, 1e-6, 0, 0.1, "a flip must lower the local max cost by more than this"},
