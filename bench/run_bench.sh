@@ -7,10 +7,10 @@
 #   bash bench/run_bench.sh [BUILD_DIR] [WORK_DIR] [--quick]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-build="${1:-$here/../build}"
+build="$(cd "${1:-$here/../build}" && pwd)"
 work="${2:-/tmp/tetmesh-bench}"
 quick="${3:-}"
-data="$here/../../shared/data"
+data="$(cd "$here/../../shared/data" && pwd)"
 bench="$build/bin/bench_optimize"
 cli="$build/bin/tetmesh"
 py=/usr/bin/python3

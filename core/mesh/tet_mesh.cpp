@@ -221,22 +221,38 @@ double TetMesh::total_volume() const {
   return sum;
 }
 
-void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out) const {
+// Breadth-first walk through the faces that contain v. `visit(u)` returns true the first
+// time it sees tet u.
+template <typename Visit>
+void walk_star(const TetMesh& m, int32_t v, std::vector<int32_t>& out, Visit&& visit) {
   out.clear();
-  const int32_t start = node_tet_[v];
+  const int32_t start = m.node_tet(v);
   if (start < 0) return;
+  visit(start);
   out.push_back(start);
   for (size_t i = 0; i < out.size(); ++i) {
     const int32_t t = out[i];
-    const int iv = local_index(tet(t), v);
+    const int iv = local_index(m.tet(t), v);
     for (int f = 0; f < 4; ++f) {
-      if (f == iv) continue;
-      const int32_t nb = tet_neighbors_[4 * t + f];
-      if (nb < 0) continue;
-      const int32_t u = nb >> 2;
-      if (std::find(out.begin(), out.end(), u) == out.end()) out.push_back(u);
+      const int32_t nb = m.neighbor(t, f);
+      if (f != iv && nb >= 0 && visit(nb >> 2)) out.push_back(nb >> 2);
     }
   }
+}
+
+void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out) const {
+  // Stars are small (tens of tets): a linear search beats any set here.
+  walk_star(*this, v, out, [&out](int32_t u) { return std::find(out.begin(), out.end(), u) == out.end(); });
+}
+
+void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out, std::vector<uint8_t>& visited) const {
+  if (visited.size() < static_cast<size_t>(tet_slot_count())) visited.resize(tet_slot_count(), 0);
+  walk_star(*this, v, out, [&visited](int32_t u) {
+    if (visited[u]) return false;
+    visited[u] = 1;
+    return true;
+  });
+  for (int32_t t : out) visited[t] = 0;
 }
 
 void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool closed_only,
@@ -306,27 +322,6 @@ void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool clo
   }
   out.tets.insert(out.tets.begin(), back_tets.rbegin(), back_tets.rend());
   out.ring.insert(out.ring.begin(), back_ring.rbegin(), back_ring.rend());
-}
-
-void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out, std::vector<uint8_t>& visited) const {
-  out.clear();
-  const int32_t start = node_tet_[v];
-  if (start < 0) return;
-  if (visited.size() < static_cast<size_t>(tet_slot_count())) visited.resize(tet_slot_count(), 0);
-  out.push_back(start);
-  visited[start] = 1;
-  for (size_t i = 0; i < out.size(); ++i) {
-    const int32_t t = out[i];
-    const int iv = local_index(tet(t), v);
-    for (int f = 0; f < 4; ++f) {
-      if (f == iv) continue;
-      const int32_t nb = tet_neighbors_[4 * t + f];
-      if (nb < 0 || visited[nb >> 2]) continue;
-      visited[nb >> 2] = 1;
-      out.push_back(nb >> 2);
-    }
-  }
-  for (int32_t t : out) visited[t] = 0;
 }
 
 int32_t TetMesh::allocate_slot() {
@@ -471,13 +466,17 @@ void TetMesh::boundary_faces(std::vector<int32_t>& tris, std::vector<int32_t>& t
     for (int f = 0; f < 4; ++f) {
       if (face_tags_[4 * t + f] == kInteriorFace) continue;
       const int32_t nb = tet_neighbors_[4 * t + f];
+      const bool same_region_inside = nb >= 0 && tet_region_[nb >> 2] == tet_region_[t];
       if (nb >= 0) {
         const int32_t u = nb >> 2;
-        if (tet_region_[u] < tet_region_[t] || (tet_region_[u] == tet_region_[t] && u < t)) continue;
+        if (tet_region_[u] < tet_region_[t] || (same_region_inside && u < t)) continue;
       }
       std::array<int32_t, 3> tri = {tet(t)[kLocalFaceNodes[f][0]], tet(t)[kLocalFaceNodes[f][1]],
                                     tet(t)[kLocalFaceNodes[f][2]]};
       std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());
+      // A declared face inside one region has no outward side; give it one winding that does
+      // not depend on slot numbers, which flips renumber.
+      if (same_region_inside && tri[1] > tri[2]) std::swap(tri[1], tri[2]);
       faces.push_back({tri[0], tri[1], tri[2], face_tags_[4 * t + f]});
     }
   }

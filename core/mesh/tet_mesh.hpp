@@ -118,9 +118,9 @@ class TetMesh {
   // Live tets as flat 0-based arrays (slot order), and their region refs.
   std::vector<int32_t> live_tet_nodes() const;
   std::vector<int32_t> live_tet_regions() const;
-  // Boundary faces as node triples with outward winding (seen from the tet) and tags,
-  // each hull face once and each interior boundary face once (from the side with the
-  // smaller region, ties: smaller slot). Sorted canonically so two meshes can be compared.
+  // Boundary faces as node triples and tags, each once: hull faces wound outward, region
+  // interfaces outward from the smaller region, declared faces inside one region with their
+  // nodes in ascending order after the smallest. Sorted, so two meshes can be compared.
   void boundary_faces(std::vector<int32_t>& tris, std::vector<int32_t>& tags) const;
 
   // Validity: live slots have distinct in-range nodes, positive volume (unless

@@ -171,5 +171,23 @@ TEST(TopologyPass, ProtectedInterfaceFacesAreNeverRemoved) {
   EXPECT_EQ(r.invariants, "");  // includes the interface triangles and their tags
 }
 
+TEST(TopologyPass, DeclaredInteriorFacesKeepTheirBoundaryListingAcrossFlips) {
+  // Regression: boundary_faces() once wound a declared face inside one region from the side
+  // with the smaller slot, so flips elsewhere that renumbered slots "changed" the boundary.
+  MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, 5);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  std::vector<int32_t> declared;  // every face of the tets around the center node 62
+  std::vector<int32_t> star;
+  m.tets_around_node(62, star);
+  for (int32_t t : star)
+    for (int f = 0; f < 4; ++f)
+      if (!m.face_is_boundary(t, f))
+        for (int i = 0; i < 3; ++i) declared.push_back(m.tet(t)[kLocalFaceNodes[f][i]]);
+  m.set_boundary_triangles(declared, {});
+  PassResult r = run_pass(m);
+  EXPECT_GT(r.stats.total(), 0);
+  EXPECT_EQ(r.invariants, "");
+}
+
 }  // namespace
 }  // namespace tetmesh
