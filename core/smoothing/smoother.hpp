@@ -42,7 +42,7 @@ class Smoother {
   const SmoothingStats& stats() const { return stats_; }
 
  private:
-  bool move_guarded(int32_t v, std::vector<int32_t>& touched_tets);
+  bool move_guarded(int32_t v, const int32_t* star, int count, std::vector<int32_t>& touched_tets);
   void seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets);
 
   TetMesh& mesh_;
@@ -50,6 +50,7 @@ class Smoother {
   SmoothingOptions options_;
   SmoothingStats stats_;
   std::vector<int32_t> star_;
+  std::vector<int32_t> star_offsets_, star_tets_;  // stars of the marked nodes (CSR)
   std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<uint8_t> marked_;   // scratch for de-duplicating nodes
   std::vector<double> trial_costs_;
