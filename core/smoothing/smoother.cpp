@@ -69,6 +69,10 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       star_tets_.insert(star_tets_.end(), star_.begin(), star_.end());
       star_offsets_.push_back(static_cast<int32_t>(star_tets_.size()));
     }
+  // Each tet is reported once per run: with ~25 tets a star and many moves, the list would
+  // otherwise be the largest allocation of a run on a big mesh.
+  touched_mark_.resize(mesh_.tet_slot_count(), 0);
+  const size_t touched_begin = touched_tets.size();
   bool completed = true;
   for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
     if (cancel && cancel()) {
@@ -101,7 +105,16 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
     if (moved == 0) break;
   }
   for (int32_t v : marked) marked_[v] = 0;
+  for (size_t k = touched_begin; k < touched_tets.size(); ++k) touched_mark_[touched_tets[k]] = 0;
   return completed;
+}
+
+void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets) {
+  for (int k = 0; k < count; ++k)
+    if (!touched_mark_[tets[k]]) {
+      touched_mark_[tets[k]] = 1;
+      touched_tets.push_back(tets[k]);
+    }
 }
 
 bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, std::vector<int32_t>& touched_tets) {
@@ -148,7 +161,7 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, std::vect
     }
     if (!better) continue;
     for (int k = 0; k < count; ++k) costs_.cost[star[k]] = trial_costs_[k];
-    touched_tets.insert(touched_tets.end(), star, star + count);
+    add_touched(star, count, touched_tets);
     ++stats_.moves;
     return true;
   }
@@ -198,7 +211,7 @@ void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t
   for (int32_t v : nodes) {
     mesh_.tets_around_node(v, star_, visited_);
     for (int32_t t : star_) costs_.cost[t] = costs_.compute(mesh_, t);
-    touched_tets.insert(touched_tets.end(), star_.begin(), star_.end());
+    add_touched(star_.data(), static_cast<int>(star_.size()), touched_tets);
   }
 }
 

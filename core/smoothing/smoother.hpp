@@ -34,7 +34,7 @@ class Smoother {
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
 
   // Runs the sweeps over `nodes` (duplicates, fixed and boundary nodes are ignored).
-  // Appends every tet whose node moved to touched_tets (may repeat). Returns false if
+  // Appends every tet whose node moved to touched_tets (once per run). Returns false if
   // cancelled between sweeps.
   bool run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
            const std::function<bool()>& cancel = {});
@@ -43,6 +43,7 @@ class Smoother {
 
  private:
   bool move_guarded(int32_t v, const int32_t* star, int count, std::vector<int32_t>& touched_tets);
+  void add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets);
   void seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets);
 
   TetMesh& mesh_;
@@ -53,6 +54,7 @@ class Smoother {
   std::vector<int32_t> star_offsets_, star_tets_;  // stars of the marked nodes (CSR)
   std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<uint8_t> marked_;   // scratch for de-duplicating nodes
+  std::vector<uint8_t> touched_mark_;  // tets already in this run's touched list
   std::vector<double> trial_costs_;
 };
 
