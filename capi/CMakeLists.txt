@@ -5,7 +5,11 @@ add_library(tetmesh SHARED
   src/tetmesh_capi.cpp
   src/tetmesh_capi_optimize.cpp
   src/tetmesh_capi_io.cpp)
-target_include_directories(tetmesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The source folder in the build tree, the installed include directory for installed consumers
+# (an exported target may not name a source path); see the install rules at the end.
+include(GNUInstallDirs)
+target_include_directories(tetmesh PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tetmesh PRIVATE tetmesh_core)
 set(TETMESH_VERSION_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/tetmesh.map)
 target_link_options(tetmesh PRIVATE "LINKER:--version-script=${TETMESH_VERSION_SCRIPT}"
@@ -25,3 +29,46 @@ list(FILTER TETMESH_CORE_SOURCES INCLUDE REGEX "tetgen_adapter\\.cpp$")
 if(TETMESH_CORE_SOURCES)
   target_compile_definitions(tetmesh PRIVATE TETMESH_HAVE_TETGEN=1)
 endif()
+
+# ---- install: header, library (with SOVERSION links), CMake package, pkg-config file ----
+# find_package(tetmesh) gives tetmesh::tetmesh; pkg-config --cflags --libs tetmesh works too.
+# tetmesh_core is linked PRIVATE into a SHARED library, so the export carries no link
+# dependency on it (it is not installed); Threads::Threads stays private in the same way.
+include(GNUInstallDirs) # already included above, for the include directory
+include(CMakePackageConfigHelpers)
+install(FILES include/tetmesh.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS tetmesh EXPORT tetmeshTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(TETMESH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tetmesh)
+install(EXPORT tetmeshTargets NAMESPACE tetmesh:: DESTINATION ${TETMESH_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tetmeshConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/cmake/tetmeshConfig.cmake
+                              INSTALL_DESTINATION ${TETMESH_CMAKE_DIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+# SameMajorVersion: the ABI promise is per SOVERSION (0 today).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/tetmeshConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/cmake/tetmeshConfig.cmake
+              ${PROJECT_BINARY_DIR}/cmake/tetmeshConfigVersion.cmake
+        DESTINATION ${TETMESH_CMAKE_DIR})
+# pkg-config: prefix relative to the .pc file's folder (${pcfiledir}), so the tree installed
+# with --prefix DIR (or moved later) still finds itself; absolute LIBDIR/INCLUDEDIR stay absolute.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(TETMESH_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(TETMESH_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+else()
+  file(RELATIVE_PATH TETMESH_PC_UP "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+  string(REGEX REPLACE "/$" "" TETMESH_PC_UP "${TETMESH_PC_UP}")
+  set(TETMESH_PC_PREFIX "\${pcfiledir}/${TETMESH_PC_UP}")
+  set(TETMESH_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+endif()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(TETMESH_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+else()
+  set(TETMESH_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/tetmesh.pc.in ${PROJECT_BINARY_DIR}/tetmesh.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/tetmesh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
