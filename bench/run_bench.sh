@@ -33,8 +33,8 @@ make_input() {
 inputs=(
   "sphere_5k|sphere1280.off|pq1.414a0.0015Y"
   "sphere_10k|sphere1280.off|pq1.414a0.0008Y"
-  "sphere_140k|sphere1280.off|pq1.414a0.00004Y"
-  "sphere_140k_O0|sphere1280.off|pYa0.00004O0"
+  "sphere_150k|sphere1280.off|pq1.414a0.00004Y"
+  "sphere_150k_O0|sphere1280.off|pYa0.00004O0"
   "boxes_150k|boxes.poly|pq1.414Aa"
   "bunny_q|$data/surfaces/S02_npm_bunny/npm_bunny.off|pq1.414Y"
   "bullet_farfield_q|$data/surfaces/S04_cape_bullet_farfield/cape_bullet_farfield.off|pq1.414Y"
@@ -53,7 +53,7 @@ for entry in "${inputs[@]}"; do
   echo "## $name (tetgen -$switches)"
   "$bench" "$name.1.ele" "$name.opt.mesh" | tail -n +2
   case "$name" in
-    sphere_5k|sphere_10k|bunny_q|sphere_140k)
+    sphere_5k|sphere_10k|bunny_q|sphere_150k|boxes_150k)
       echo
       echo "Seed mode (--mode seed):"
       "$bench" "$name.1.ele" mode=1 | tail -n +4 ;;

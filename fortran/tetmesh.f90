@@ -29,6 +29,16 @@ module tetmesh
   integer(c_int), parameter, public :: TETMESH_STOP_CYCLE_LIMIT = 2
   integer(c_int), parameter, public :: TETMESH_STOP_CANCELLED = 3
 
+  ! ---- log levels (tetmesh_log_level): messages with level <= max_level are delivered ----
+  integer(c_int), parameter, public :: TETMESH_LOG_ERROR = 0
+  integer(c_int), parameter, public :: TETMESH_LOG_WARNING = 1
+  integer(c_int), parameter, public :: TETMESH_LOG_INFO = 2
+  integer(c_int), parameter, public :: TETMESH_LOG_DEBUG = 3
+
+  ! TETMESH_VERSION_NUMBER of the tetmesh.h this module was written against (major * 10000 +
+  ! minor * 100 + patch); fortran/CMakeLists.txt checks at configure time that it matches.
+  integer(c_int), parameter, public :: TETMESH_VERSION_NUMBER = 100
+
   ! ---- handles ----
   type, public :: tetmesh_mesh
     type(c_ptr) :: handle = c_null_ptr
@@ -85,12 +95,25 @@ module tetmesh
   end interface
   public :: tetmesh_progress_callback
 
+  ! tetmesh_log_fn: one log line; message is a const char* valid only during the call (copy it
+  ! with tetmesh_c_string(message)). Called on the thread that runs tetmesh_optimize.
+  abstract interface
+    subroutine tetmesh_log_callback(level, message, user_data) bind(C)
+      import :: c_int, c_ptr
+      integer(c_int), value :: level
+      type(c_ptr), value :: message
+      type(c_ptr), value :: user_data
+    end subroutine tetmesh_log_callback
+  end interface
+  public :: tetmesh_log_callback
+
   ! option values are small integers: accept default and 64-bit integers alike
   interface tetmesh_options_set_int
     module procedure options_set_int32, options_set_int64
   end interface tetmesh_options_set_int
 
-  public :: tetmesh_version, tetmesh_last_error, tetmesh_status_string, tetmesh_stop_reason_string
+  public :: tetmesh_version, tetmesh_version_compatible, tetmesh_set_log_callback
+  public :: tetmesh_last_error, tetmesh_status_string, tetmesh_stop_reason_string
   public :: tetmesh_c_string
   public :: tetmesh_create, tetmesh_destroy, tetmesh_read, tetmesh_write
   public :: tetmesh_set_boundary, tetmesh_set_fixed_nodes
@@ -107,6 +130,20 @@ module tetmesh
     function c_version() bind(C, name="tetmesh_version")
       import :: c_int
       integer(c_int) :: c_version
+    end function
+    function c_version_compatible(header_version) bind(C, name="tetmesh_version_compatible")
+      import :: c_int
+      integer(c_int), value :: header_version
+      integer(c_int) :: c_version_compatible
+    end function
+    function c_set_log_callback(mesh, fn, user_data, max_level) &
+        bind(C, name="tetmesh_set_log_callback")
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user_data
+      integer(c_int), value :: max_level
+      integer(c_int) :: c_set_log_callback
     end function
     function c_status_string(status) bind(C, name="tetmesh_status_string")
       import :: c_int, c_ptr
@@ -327,6 +364,17 @@ contains
     tetmesh_version = int(c_version())
   end function tetmesh_version
 
+  ! .true. when the loaded library can serve a program built against header_version (default:
+  ! this module's TETMESH_VERSION_NUMBER): same major, same minor while major is 0, not older.
+  logical function tetmesh_version_compatible(header_version)
+    integer, intent(in), optional :: header_version
+    integer(c_int) :: version
+
+    version = TETMESH_VERSION_NUMBER
+    if (present(header_version)) version = int(header_version, c_int)
+    tetmesh_version_compatible = c_version_compatible(version) /= 0
+  end function tetmesh_version_compatible
+
   ! Message of the last failed call on this thread ("" if none).
   function tetmesh_last_error() result(msg)
     character(len=:), allocatable :: msg
@@ -492,6 +540,28 @@ contains
     if (status == TETMESH_CANCELLED .and. .not. present(stat)) status = TETMESH_OK
     call finish(status, stat)
   end subroutine tetmesh_optimize
+
+  ! Per-handle log sink: callback(level, message, user_data) gets the messages with level <=
+  ! max_level (default TETMESH_LOG_INFO); without callback the handle is silent again (the
+  ! default). Clones (tetmesh_clone) keep the sink.
+  subroutine tetmesh_set_log_callback(mesh, callback, max_level, user_data, stat)
+    type(tetmesh_mesh), intent(inout) :: mesh
+    procedure(tetmesh_log_callback), optional :: callback
+    integer, intent(in), optional :: max_level
+    type(c_ptr), intent(in), optional :: user_data
+    integer, intent(out), optional :: stat
+    type(c_funptr) :: fn_ptr
+    type(c_ptr) :: data_ptr
+    integer(c_int) :: level
+
+    fn_ptr = c_null_funptr
+    data_ptr = c_null_ptr
+    level = TETMESH_LOG_INFO
+    if (present(callback)) fn_ptr = c_funloc(callback)
+    if (present(user_data)) data_ptr = user_data
+    if (present(max_level)) level = int(max_level, c_int)
+    call finish(c_set_log_callback(mesh%handle, fn_ptr, data_ptr, level), stat)
+  end subroutine tetmesh_set_log_callback
 
   ! ---- quality ----
 

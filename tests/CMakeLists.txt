@@ -59,3 +59,10 @@ set_tests_properties(concurrency_determinism PROPERTIES TIMEOUT 600)
 add_executable(readme_example readme_example.c)
 target_link_libraries(readme_example PRIVATE tetmesh)
 add_test(NAME readme_example COMMAND readme_example)
+
+# tetmesh_set_log_callback (levels, NULL, default silent, bad arguments) and
+# tetmesh_version_compatible / TETMESH_VERSION_IS_COMPATIBLE, from C99.
+add_executable(log_version_test log_version_test.c)
+target_link_libraries(log_version_test PRIVATE tetmesh)
+set_target_properties(log_version_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME log_version_test COMMAND log_version_test)

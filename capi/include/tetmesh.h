@@ -38,6 +38,9 @@ extern "C" {
 #define TETMESH_VERSION_NUMBER \
   (TETMESH_VERSION_MAJOR * 10000 + TETMESH_VERSION_MINOR * 100 + TETMESH_VERSION_PATCH)
 
+/* True (1) when this library can be used by a program compiled against this header. */
+#define TETMESH_VERSION_IS_COMPATIBLE() (tetmesh_version_compatible(TETMESH_VERSION_NUMBER))
+
 /* Values match tetmesh::Status in core/common/status.hpp. */
 typedef enum tetmesh_status {
   TETMESH_OK = 0,
@@ -70,7 +73,19 @@ typedef enum tetmesh_measure {
   TETMESH_MEASURE_REGION = 6        /* region reference, as a double */
 } tetmesh_measure;
 
-typedef struct tetmesh_handle tetmesh_t;          /* opaque: a mesh and its index base */
+/* Log message levels (values match tetmesh::LogLevel); a higher level is more verbose. */
+typedef enum tetmesh_log_level {
+  TETMESH_LOG_ERROR = 0,
+  TETMESH_LOG_WARNING = 1,
+  TETMESH_LOG_INFO = 2,
+  TETMESH_LOG_DEBUG = 3
+} tetmesh_log_level;
+
+/* Receives one log line (level: tetmesh_log_level; message valid only during the call), on
+ * the thread running the call that logs (tetmesh_optimize). */
+typedef void (*tetmesh_log_fn)(int level, const char* message, void* user_data);
+
+typedef struct tetmesh_handle tetmesh_t;          /* opaque: mesh, index base, log sink */
 typedef struct tetmesh_options tetmesh_options_t; /* opaque: optimizer options by key */
 
 /* Result of tetmesh_optimize (from the engine's OptimizeReport). */
@@ -90,7 +105,7 @@ typedef struct tetmesh_report {
 /* Passed to the progress callback; struct_size is set by the library. */
 typedef struct tetmesh_progress {
   size_t struct_size;
-  const char* stage; /* "topology", "smoothing", "final topology" */
+  const char* stage; /* "topology", "smoothing", "cycle" (a cycle ended), "final topology" */
   int cycle, cycles;
   double fraction; /* of the whole run, [0, 1] */
   double max_cost;
@@ -118,6 +133,9 @@ typedef struct tetmesh_quality_stats {
 
 /* Run-time version, TETMESH_VERSION_NUMBER of the library actually loaded. */
 TETMESH_API int tetmesh_version(void);
+/* 1 if a program built against header_version (TETMESH_VERSION_NUMBER) can use this library
+ * (same major, same minor while major is 0, library not older), else 0. */
+TETMESH_API int tetmesh_version_compatible(int header_version);
 /* Static name of a status code, e.g. "invalid argument"; never NULL. */
 TETMESH_API const char* tetmesh_status_string(tetmesh_status status);
 /* Static name of a stop reason, e.g. "converged"; never NULL. */
@@ -140,6 +158,10 @@ TETMESH_API tetmesh_status tetmesh_clone(const tetmesh_t* mesh, tetmesh_t** out)
 TETMESH_API tetmesh_status tetmesh_set_index_base(tetmesh_t* mesh, int index_base);
 /* The handle's index base. */
 TETMESH_API tetmesh_status tetmesh_get_index_base(const tetmesh_t* mesh, int* index_base);
+/* Per-handle log sink (copied by tetmesh_clone; default none: silent): messages with level <=
+ * max_level (a tetmesh_log_level) go to fn(level, message, user_data); fn NULL turns it off. */
+TETMESH_API tetmesh_status tetmesh_set_log_callback(tetmesh_t* mesh, tetmesh_log_fn fn,
+                                                    void* user_data, int max_level);
 
 /* ---- files (by extension: .mesh .meshb .node/.ele .vtu) ---- */
 

@@ -18,6 +18,10 @@
 struct tetmesh_handle {
   tetmesh::TetMesh mesh;  // always compacted: tet slot i is the i-th tet of the C arrays
   int base = 0;
+  // Log sink (tetmesh_set_log_callback): none by default, so the library is silent.
+  tetmesh_log_fn log_fn = nullptr;
+  void* log_user_data = nullptr;
+  int log_max_level = TETMESH_LOG_INFO;
 };
 
 struct tetmesh_options {

@@ -122,6 +122,16 @@ extern "C" {
 
 int tetmesh_version(void) { return TETMESH_VERSION_NUMBER; }
 
+int tetmesh_version_compatible(int header_version) {
+  if (header_version < 0) return 0;
+  const int major = header_version / 10000;
+  const int minor = header_version / 100 % 100;
+  if (major != TETMESH_VERSION_MAJOR) return 0;
+  // While major is 0 every minor release may break the ABI.
+  if (TETMESH_VERSION_MAJOR == 0 && minor != TETMESH_VERSION_MINOR) return 0;
+  return TETMESH_VERSION_NUMBER >= header_version ? 1 : 0;
+}
+
 const char* tetmesh_status_string(tetmesh_status status) {
   switch (status) {
     case TETMESH_OK:
@@ -235,6 +245,21 @@ tetmesh_status tetmesh_get_index_base(const tetmesh_t* mesh, int* index_base) {
     const tetmesh_handle& h = require_mesh(mesh);
     require(index_base, "index_base");
     *index_base = h.base;
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_set_log_callback(tetmesh_t* mesh, tetmesh_log_fn fn, void* user_data,
+                                        int max_level) {
+  return guarded("tetmesh_set_log_callback", [&] {
+    require(mesh, "mesh");
+    if (max_level < TETMESH_LOG_ERROR || max_level > TETMESH_LOG_DEBUG)
+      invalid("max_level = " + std::to_string(max_level) + " is out of range [" +
+              std::to_string(TETMESH_LOG_ERROR) + ", " + std::to_string(TETMESH_LOG_DEBUG) +
+              "] (a tetmesh_log_level)");
+    mesh->log_fn = fn;
+    mesh->log_user_data = fn ? user_data : nullptr;
+    mesh->log_max_level = max_level;
     return TETMESH_OK;
   });
 }

@@ -138,11 +138,23 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
         info.seconds = p.seconds;
         return progress(&info, user_data) != 0;
       };
+    // No sink: no LogFn at all, so the engine does not even format its messages. The C
+    // callback cannot throw; the lambda only filters by level and passes the text on.
+    tetmesh::LogFn log;
+    if (mesh->log_fn) {
+      const tetmesh_log_fn fn = mesh->log_fn;
+      void* const log_user_data = mesh->log_user_data;
+      const int max_level = mesh->log_max_level;
+      log = [fn, log_user_data, max_level](tetmesh::LogLevel level, const std::string& message) {
+        const int l = static_cast<int>(level);
+        if (l <= max_level) fn(l, message.c_str(), log_user_data);
+      };
+    }
     // Strong guarantee: the engine works in place, so keep the input to put back if it throws.
     tetmesh::TetMesh backup = mesh->mesh;
     tetmesh::OptimizeReport r;
     try {
-      r = tetmesh::optimize(mesh->mesh, opts, hook);
+      r = tetmesh::optimize(mesh->mesh, opts, hook, log);
       // Tet i of the C arrays is slot i, also for tetmesh_check's bad_tet.
       mesh->mesh.compact();
     } catch (...) {

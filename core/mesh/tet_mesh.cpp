@@ -331,6 +331,15 @@ int32_t TetMesh::allocate_slot() {
     return t;
   }
   const int32_t t = tet_slot_count();
+  if (tet_region_.size() == tet_region_.capacity()) {
+    // Grow by an eighth, not the default doubling: flips add few tets net, and doubling four
+    // arrays of a 1M-tet mesh was the peak of a whole optimize run.
+    const size_t slots = tet_region_.size() + tet_region_.size() / 8 + 64;
+    tet_nodes_.reserve(4 * slots);
+    tet_neighbors_.reserve(4 * slots);
+    face_tags_.reserve(4 * slots);
+    tet_region_.reserve(slots);
+  }
   tet_nodes_.insert(tet_nodes_.end(), 4, -1);
   tet_neighbors_.insert(tet_neighbors_.end(), 4, kNoNeighbor);
   face_tags_.insert(face_tags_.end(), 4, kInteriorFace);
@@ -418,6 +427,8 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
 }
 
 void TetMesh::compact() {
+  // In place: live slots only move down, so no second copy of the arrays is needed (this
+  // runs at the end of optimize, when the optimizer's own arrays are still allocated).
   const int32_t slots = tet_slot_count();
   std::vector<int32_t> new_index(slots, -1);
   int32_t live = 0;
@@ -438,6 +449,42 @@ void TetMesh::compact() {
   tet_neighbors_.resize(4 * static_cast<size_t>(live));
   face_tags_.resize(4 * static_cast<size_t>(live));
   tet_region_.resize(live);
+  free_slots_.clear();
+  for (int32_t& t : node_tet_)
+    if (t >= 0) t = new_index[t];
+}
+
+void TetMesh::compact_by_nodes() {
+  std::vector<std::pair<int32_t, int32_t>> keyed;
+  keyed.reserve(live_tet_count());
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t)) keyed.push_back({*std::min_element(tet(t), tet(t) + 4), t});
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> order(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  compact_in_order(order);
+}
+
+void TetMesh::compact_in_order(const std::vector<int32_t>& order) {
+  const int32_t live = static_cast<int32_t>(order.size());
+  std::vector<int32_t> new_index(tet_slot_count(), -1);
+  for (int32_t i = 0; i < live; ++i) new_index[order[i]] = i;
+  // One array at a time, so the peak is one extra array, not a second mesh.
+  auto permute4 = [&](std::vector<int32_t>& values, bool is_neighbor) {
+    std::vector<int32_t> out(4 * static_cast<size_t>(live));
+    for (int32_t u = 0; u < live; ++u)
+      for (int k = 0; k < 4; ++k) {
+        const int32_t x = values[4 * static_cast<size_t>(order[u]) + k];
+        out[4 * static_cast<size_t>(u) + k] = !is_neighbor || x < 0 ? x : 4 * new_index[x >> 2] + (x & 3);
+      }
+    values = std::move(out);
+  };
+  permute4(tet_nodes_, false);
+  permute4(tet_neighbors_, true);
+  permute4(face_tags_, false);
+  std::vector<int32_t> regions(live);
+  for (int32_t u = 0; u < live; ++u) regions[u] = tet_region_[order[u]];
+  tet_region_ = std::move(regions);
   free_slots_.clear();
   for (int32_t& t : node_tet_)
     if (t >= 0) t = new_index[t];

@@ -114,6 +114,9 @@ class TetMesh {
 
   // Moves live tets to slots 0..n-1 (keeping their order) and drops the free list.
   void compact();
+  // Same, ordering the tets by their smallest node id: meshers number nodes along a
+  // space-filling curve, so tets sharing nodes end up in nearby slots (cache locality).
+  void compact_by_nodes();
 
   // Live tets as flat 0-based arrays (slot order), and their region refs.
   std::vector<int32_t> live_tet_nodes() const;
@@ -134,6 +137,7 @@ class TetMesh {
 
  private:
   void rebuild_adjacency();  // throws on non-manifold faces
+  void compact_in_order(const std::vector<int32_t>& order);  // order: live slots
   void mark_default_boundary();
   void update_boundary_nodes();
   int32_t allocate_slot();

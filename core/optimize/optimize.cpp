@@ -61,7 +61,8 @@ void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets, const std::ve
 
 }  // namespace
 
-OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const ProgressFn& progress) {
+OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const ProgressFn& progress,
+                        const LogFn& log) {
   for (int i = 0, n = 0; i < (option_specs(&n), n); ++i) {
     const OptionSpec& s = option_specs(nullptr)[i];
     const double v = get_option(options, s.key);
@@ -74,12 +75,21 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   };
   const bool seed_mode = options.mode == static_cast<int>(OptimizeMode::kSeed);
 
+  // Slots in node order: star walks and ring rotations then touch nearby memory (measured
+  // on a 1M-tet mesh; see the README's benchmark notes).
+  mesh.compact_by_nodes();
   TetCosts costs;
   costs.cost_fn = seed_mode ? quality::cost_seed : quality::cost;
   costs.refresh_all(mesh);
   OptimizeReport report;
   report.initial_max_cost = costs.max_cost(mesh);
   report.initial_max_wcn = wcn_of_cost(report.initial_max_cost);
+  auto say = [&log](LogLevel level, const std::string& message) {
+    if (log) log(level, message);
+  };
+  say(LogLevel::kInfo, "optimize: " + std::to_string(mesh.live_tet_count()) + " tets, " +
+                           std::to_string(mesh.node_count()) + " nodes, max WCN " +
+                           std::to_string(report.initial_max_wcn) + (seed_mode ? ", seed mode" : ""));
   // The seed's smoothing has no guard, so keep the input to fall back on.
   TetMesh backup;
   if (seed_mode) backup = mesh;
@@ -144,6 +154,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
                          touched_tets.end());
     }
     merge_unique(mesh, candidates, touched_tets, mark);
+    say(LogLevel::kDebug, "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
+                              ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
+                              std::to_string(topology.stats().total()) + " flips, " +
+                              std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) + " s");
     if (report_progress("cycle", cycle)) break;
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;
@@ -161,6 +175,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
 
   current_max = costs.max_cost(mesh);
   if (seed_mode && (current_max > report.initial_max_cost || !mesh.check().ok)) {
+    say(LogLevel::kWarning, "seed mode left the mesh worse or invalid; the input is restored");
     mesh = std::move(backup);  // never hand back a worse mesh
     costs.refresh_all(mesh);
     current_max = costs.max_cost(mesh);
@@ -176,6 +191,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.final_max_cost = current_max;
   report.final_max_wcn = wcn_of_cost(current_max);
   report.seconds = seconds();
+  say(LogLevel::kInfo, std::string("stopped (") + stop_reason_name(report.stop_reason) + ") after " +
+                           std::to_string(report.cycles_run) + " cycles: max WCN " + std::to_string(report.initial_max_wcn) +
+                           " -> " + std::to_string(report.final_max_wcn) + " in " + std::to_string(report.seconds) + " s");
   return report;
 }
 

@@ -60,7 +60,7 @@ struct OptimizeReport {
 };
 
 struct ProgressInfo {
-  const char* stage;  // "topology", "smoothing", "final topology"
+  const char* stage;  // "topology", "smoothing", "cycle" (a cycle ended), "final topology"
   int cycle, cycles;
   double fraction;    // of the whole run, [0, 1]
   double max_cost;
@@ -71,7 +71,11 @@ struct ProgressInfo {
 // no worse than the input, and the report says kCancelled.
 using ProgressFn = std::function<bool(const ProgressInfo&)>;
 
+// Log messages, for a caller that wants them; by default nothing is logged anywhere.
+enum class LogLevel : int { kError = 0, kWarning = 1, kInfo = 2, kDebug = 3 };
+using LogFn = std::function<void(LogLevel level, const std::string& message)>;
+
 OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options,
-                        const ProgressFn& progress = {});
+                        const ProgressFn& progress = {}, const LogFn& log = {});
 
 }  // namespace tetmesh

@@ -69,6 +69,19 @@ TEST(Optimize, ZeroCyclesStillRunsFinalTopologyPass) {
   EXPECT_LE(r.final_max_cost, r.initial_max_cost);
 }
 
+TEST(Optimize, LogsOnlyToTheGivenCallback) {
+  TetMesh m = jittered_box(4, 0.2, 3);
+  std::vector<std::pair<LogLevel, std::string>> messages;
+  optimize(m, OptimizeOptions{}, {}, [&](LogLevel level, const std::string& text) { messages.push_back({level, text}); });
+  ASSERT_GE(messages.size(), 2u);
+  EXPECT_EQ(messages.front().first, LogLevel::kInfo);
+  EXPECT_NE(messages.front().second.find("tets"), std::string::npos);
+  EXPECT_NE(messages.back().second.find("stopped"), std::string::npos);
+  bool cycle_line = false;
+  for (const auto& m : messages) cycle_line |= m.first == LogLevel::kDebug && m.second.rfind("cycle ", 0) == 0;
+  EXPECT_TRUE(cycle_line);
+}
+
 TEST(OptimizeOptions, KeysHaveBoundsAndUnknownKeysAreRejected) {
   OptimizeOptions o;
   set_option(o, "cycles", 3);

@@ -88,6 +88,27 @@ def test_version():
     assert tetmesh.version() == "0.1.0"
 
 
+def test_version_compatible():
+    assert tetmesh.version_compatible() is True
+    v = tetmesh._lib.VERSION_NUMBER
+    assert tetmesh.version_compatible(v)
+    assert not tetmesh.version_compatible(v + 100)    # newer minor
+    assert not tetmesh.version_compatible(v + 10000)  # newer major
+    assert not tetmesh.version_compatible(-1)
+    # The binding's VERSION_NUMBER is the header's, when the source tree is at hand.
+    header = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "capi",
+                          "include", "tetmesh.h")
+    if os.path.exists(header):
+        parts = {}
+        with open(header) as f:
+            for line in f:
+                words = line.split()
+                if len(words) == 3 and words[0] == "#define" and words[1] in (
+                        "TETMESH_VERSION_MAJOR", "TETMESH_VERSION_MINOR", "TETMESH_VERSION_PATCH"):
+                    parts[words[1].rsplit("_", 1)[1]] = int(words[2])
+        assert v == parts["MAJOR"] * 10000 + parts["MINOR"] * 100 + parts["PATCH"]
+
+
 def test_sizes_and_arrays_round_trip(grid):
     xyz, tets, _ = grid
     refs = np.arange(len(tets), dtype=np.int32) % 3
@@ -209,8 +230,8 @@ def test_progress_callback_and_cancel(mesh):
     mesh.optimize(progress=progress, cycles=3)
     assert calls
     stages = {c[0] for c in calls}
-    # The header names "topology", "smoothing", "final topology"; the library also reports
-    # "cycle", so only require strings and the two main phases.
+    # Stages: "topology", "smoothing", "cycle", "final topology"; only require strings and
+    # the two main phases.
     assert all(isinstance(s, str) and s for s in stages)
     assert {"topology", "smoothing"} <= stages
     assert all(0.0 <= c[1] <= 1.0 for c in calls)
@@ -359,3 +380,70 @@ def test_options_table():
     opts = tetmesh.options()
     assert opts["cycles"]["integer"] and not opts["threshold"]["integer"]
     assert opts["threshold"]["min"] <= opts["threshold"]["default"] <= opts["threshold"]["max"]
+
+
+# ---- logging ----
+
+def test_set_log_levels_and_off(grid):
+    xyz, tets, _ = grid
+    opts = dict(cycles=3, min_improvement=0.0, threshold=0.0)
+    with tetmesh.Mesh(xyz, tets) as base:
+        # Default: silent (nothing to call); then info, debug, off.
+        base.clone().optimize(**opts)
+
+        got = []
+        m = base.clone()
+        m.set_log(lambda level, message: got.append((level, message)))  # level="info"
+        m.optimize(**opts)
+        assert len(got) >= 2
+        assert all(isinstance(msg, str) and msg for _, msg in got)
+        assert {lvl for lvl, _ in got} <= {"error", "warning", "info"}
+        assert "info" in {lvl for lvl, _ in got}
+
+        dbg = []
+        m = base.clone()
+        m.set_log(lambda level, message: dbg.append((level, message)), level="debug")
+        report = m.optimize(**opts)
+        cycle_lines = [msg for lvl, msg in dbg if lvl == "debug" and msg.startswith("cycle ")]
+        assert 1 <= len(cycle_lines) <= report["cycles_run"]
+        assert len([1 for lvl, _ in dbg if lvl == "info"]) >= 2
+
+        # A clone shares the callback and outlives the original's Python object.
+        c = m.clone()
+        del m
+        import gc
+        gc.collect()
+        dbg.clear()
+        c.optimize(**opts)
+        assert any(lvl == "debug" for lvl, _ in dbg)
+
+        c.set_log(None)
+        dbg.clear()
+        c.optimize(**opts)
+        assert dbg == []
+        c.close()
+
+
+def test_set_log_errors(mesh):
+    with pytest.raises(ValueError, match="level"):
+        mesh.set_log(print, level="loud")
+    with pytest.raises(TypeError):
+        mesh.set_log(print, level=2.0)
+    with pytest.raises(TypeError):
+        mesh.set_log(42)
+    with pytest.raises(tetmesh.Error) as e:
+        mesh.set_log(print, level=99)
+    assert_error(e, "tetmesh_set_log_callback", "max_level")
+    assert e.value.status_name == "invalid argument"
+
+
+def test_exception_in_log_callback_propagates(mesh):
+    def log(level, message):
+        raise KeyError("from the log")
+
+    mesh.set_log(log)
+    with pytest.raises(KeyError, match="from the log"):
+        mesh.optimize(cycles=2)
+    mesh.check()
+    mesh.set_log(None)
+    mesh.optimize(cycles=1)  # no stale exception

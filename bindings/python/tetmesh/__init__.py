@@ -12,6 +12,9 @@ Example::
 
 Errors raise tetmesh.Error(status, message); a failed call leaves the mesh as it was.
 
+Logging: silent by default; m.set_log(callback, level="info") sends the optimizer's messages
+(callback(level_name, message)) for this mesh and its clones.
+
 Cancellation: when the progress callback returns True, optimize() does NOT raise; it returns
 the report with report["stop_reason"] == "cancelled" and the mesh holds the valid, no-worse
 partial result (the C API's documented behaviour for TETMESH_CANCELLED).
@@ -26,7 +29,7 @@ import numpy as np
 from . import _lib
 from ._lib import lib
 
-__all__ = ["Error", "Mesh", "version", "options"]
+__all__ = ["Error", "Mesh", "version", "version_compatible", "options"]
 
 
 class Error(RuntimeError):
@@ -54,6 +57,37 @@ def version():
     """Version of the loaded library as a string, e.g. "0.1.0"."""
     v = lib.tetmesh_version()
     return "%d.%d.%d" % (v // 10000, v // 100 % 100, v % 100)
+
+
+def version_compatible(header_version=None):
+    """True when the loaded library can serve this binding (or a program built against
+    header_version, a TETMESH_VERSION_NUMBER): same major, same minor while major is 0, and
+    the library not older."""
+    v = _lib.VERSION_NUMBER if header_version is None else int(header_version)
+    return lib.tetmesh_version_compatible(v) == 1
+
+
+_LOG_NAMES = {value: name for name, value in _lib.LOG_LEVELS.items()}
+
+
+class _LogSink:
+    """The C thunk of a log callback, shared by a mesh and its clones (tetmesh_clone copies
+    the C function pointer, so the thunk must live as long as any handle that holds it).
+    Exceptions from the callback cannot unwind through C: they are kept in .raised and
+    re-raised by optimize() once the run is over."""
+
+    def __init__(self, callback):
+        self.callback = callback
+        self.raised = []
+
+        def trampoline(level, message, _user):
+            try:
+                text = message.decode(errors="replace") if message else ""
+                callback(_LOG_NAMES.get(level, str(level)), text)
+            except BaseException as e:  # noqa: B902 - KeyboardInterrupt too
+                self.raised.append(e)
+
+        self.thunk = _lib.LOG_FN(trampoline)
 
 
 def options():
@@ -124,6 +158,7 @@ class Mesh:
 
     def __init__(self, xyz, tets, base=0, refs=None):
         self._h = None
+        self._log = None
         xyz = _as_c_array(xyz, np.float64, 3, "xyz")
         tets = _as_c_array(tets, np.int32, 4, "tets")
         if refs is not None:
@@ -139,6 +174,7 @@ class Mesh:
     def _from_handle(cls, h):
         m = cls.__new__(cls)
         m._h = h
+        m._log = None
         return m
 
     @classmethod
@@ -156,10 +192,12 @@ class Mesh:
         _check(lib.tetmesh_write(self._handle, os.fsencode(path)))
 
     def clone(self):
-        """Deep copy (index base included)."""
+        """Deep copy (index base and log callback included)."""
         h = _lib.handle_p()
         _check(lib.tetmesh_clone(self._handle, ctypes.byref(h)))
-        return Mesh._from_handle(h)
+        m = Mesh._from_handle(h)
+        m._log = self._log  # the clone's handle calls the same C thunk
+        return m
 
     # ---- lifetime ----
 
@@ -206,6 +244,32 @@ class Mesh:
                 raise ValueError("tags has %d values for %d triangles" % (tags.shape[0], tris.shape[0]))
         _check(lib.tetmesh_set_boundary(self._handle, tris.shape[0], _ptr(tris, ctypes.c_int32),
                                         _ptr(tags, ctypes.c_int32)))
+
+    # ---- logging ----
+
+    def set_log(self, callback, level="info"):
+        """Sends the library's log messages for this mesh to callback(level_name, message),
+        level_name one of "error", "warning", "info", "debug"; only messages at `level` or
+        more severe are delivered. callback None turns logging off (the default: silent).
+        Called on the thread running optimize(); an exception raised in the callback is
+        re-raised by optimize() after the run (the mesh keeps the run's result).
+        Clones made afterwards share the callback.
+        """
+        if isinstance(level, str):
+            if level.lower() not in _lib.LOG_LEVELS:
+                raise ValueError("level %r is not one of %s" % (level, ", ".join(_lib.LOG_LEVELS)))
+            max_level = _lib.LOG_LEVELS[level.lower()]
+        elif isinstance(level, numbers.Integral) and not isinstance(level, bool):
+            max_level = int(level)  # out of range: the library's invalid-argument error
+        else:
+            raise TypeError("level must be a level name or an int, got %r" % (level,))
+        if callback is not None and not callable(callback):
+            raise TypeError("callback must be callable or None, got %r" % (callback,))
+        sink = _LogSink(callback) if callback is not None else None
+        thunk = sink.thunk if sink is not None else ctypes.cast(None, _lib.LOG_FN)
+        _check(lib.tetmesh_set_log_callback(self._handle, thunk, None, max_level))
+        # Only now, once the library holds the new pointer, drop the old thunk.
+        self._log = sink
 
     # ---- optimization ----
 
@@ -254,9 +318,16 @@ class Mesh:
                 # `cb` is a local that lives until tetmesh_optimize returns, which keeps the
                 # C thunk alive for every call the library makes into it.
                 cb = _lib.PROGRESS_FN(trampoline)
+            log = self._log
+            if log is not None:
+                del log.raised[:]
             status = lib.tetmesh_optimize(self._handle, opts, ctypes.byref(report), cb, None)
             if raised:
                 raise raised[0]
+            if log is not None and log.raised:
+                e = log.raised[0]
+                del log.raised[:]
+                raise e
             if status != _lib.CANCELLED:
                 _check(status)
         finally:

@@ -18,6 +18,13 @@ c_char_p = ctypes.c_char_p
 c_void_p = ctypes.c_void_p
 P = ctypes.POINTER
 
+# TETMESH_VERSION_NUMBER of the tetmesh.h this binding mirrors (major * 10000 + minor * 100 +
+# patch); the test suite checks it against the header.
+VERSION_NUMBER = 100
+
+# tetmesh_log_level: name -> value; messages with level <= max_level are delivered.
+LOG_LEVELS = {"error": 0, "warning": 1, "info": 2, "debug": 3}
+
 # tetmesh_status values (only the ones the binding looks at by name).
 OK = 0
 STOPPED_EARLY = 1
@@ -77,6 +84,9 @@ class tetmesh_quality_stats(ctypes.Structure):
 # typedef int (*tetmesh_progress_fn)(const tetmesh_progress* info, void* user_data);
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, P(tetmesh_progress), c_void_p)
 
+# typedef void (*tetmesh_log_fn)(int level, const char* message, void* user_data);
+LOG_FN = ctypes.CFUNCTYPE(None, c_int, c_char_p, c_void_p)
+
 # Opaque handles: plain void pointers, the library never sees Python objects.
 handle_p = c_void_p
 dbl_p = P(c_double)
@@ -86,6 +96,7 @@ i64_p = P(c_int64)
 # name: (restype, argtypes)
 _PROTOTYPES = {
     "tetmesh_version": (c_int, []),
+    "tetmesh_version_compatible": (c_int, [c_int]),
     "tetmesh_status_string": (c_char_p, [c_int]),
     "tetmesh_stop_reason_string": (c_char_p, [c_int]),
     "tetmesh_last_error": (c_char_p, []),
@@ -94,6 +105,7 @@ _PROTOTYPES = {
     "tetmesh_clone": (c_int, [handle_p, P(handle_p)]),
     "tetmesh_set_index_base": (c_int, [handle_p, c_int]),
     "tetmesh_get_index_base": (c_int, [handle_p, P(c_int)]),
+    "tetmesh_set_log_callback": (c_int, [handle_p, LOG_FN, c_void_p, c_int]),
     "tetmesh_read": (c_int, [c_char_p, P(handle_p)]),
     "tetmesh_write": (c_int, [handle_p, c_char_p]),
     "tetmesh_set_boundary": (c_int, [handle_p, c_int64, i32_p, i32_p]),
