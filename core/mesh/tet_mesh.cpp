@@ -454,14 +454,47 @@ void TetMesh::compact() {
     if (t >= 0) t = new_index[t];
 }
 
-void TetMesh::compact_by_nodes() {
-  std::vector<std::pair<int32_t, int32_t>> keyed;
+namespace {
+
+// Spreads the low 21 bits of x so that two zero bits follow each (3D Morton code).
+uint64_t spread_bits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+}  // namespace
+
+void TetMesh::compact_spatially() {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int32_t v = 0; v < node_count(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], xyz_[3 * v + k]);
+      hi[k] = std::max(hi[k], xyz_[3 * v + k]);
+    }
+  double scale = 0;
+  for (int k = 0; k < 3; ++k) scale = std::max(scale, hi[k] - lo[k]);
+  scale = scale > 0 ? 2097151.0 / scale : 0;
+  std::vector<std::pair<uint64_t, int32_t>> keyed;
   keyed.reserve(live_tet_count());
-  for (int32_t t = 0; t < tet_slot_count(); ++t)
-    if (tet_alive(t)) keyed.push_back({*std::min_element(tet(t), tet(t) + 4), t});
+  for (int32_t t = 0; t < tet_slot_count(); ++t) {
+    if (!tet_alive(t)) continue;
+    uint64_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double c = (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
+      code |= spread_bits(static_cast<uint64_t>((c - lo[k]) * scale)) << k;
+    }
+    keyed.push_back({code, t});
+  }
   std::sort(keyed.begin(), keyed.end());
   std::vector<int32_t> order(keyed.size());
   for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  keyed.clear();
+  keyed.shrink_to_fit();
   compact_in_order(order);
 }
 

@@ -114,9 +114,9 @@ class TetMesh {
 
   // Moves live tets to slots 0..n-1 (keeping their order) and drops the free list.
   void compact();
-  // Same, ordering the tets by their smallest node id: meshers number nodes along a
-  // space-filling curve, so tets sharing nodes end up in nearby slots (cache locality).
-  void compact_by_nodes();
+  // Same, ordering the tets along a Morton curve of their centroids, so that neighbors sit
+  // in nearby slots (cache locality for star walks and ring rotations).
+  void compact_spatially();
 
   // Live tets as flat 0-based arrays (slot order), and their region refs.
   std::vector<int32_t> live_tet_nodes() const;

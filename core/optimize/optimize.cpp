@@ -75,9 +75,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   };
   const bool seed_mode = options.mode == static_cast<int>(OptimizeMode::kSeed);
 
-  // Slots in node order: star walks and ring rotations then touch nearby memory (measured
-  // on a 1M-tet mesh; see the README's benchmark notes).
-  mesh.compact_by_nodes();
+  // Slots along a space-filling curve: star walks and ring rotations then touch nearby
+  // memory (measured on a 1M-tet mesh; see the README's benchmark notes).
+  mesh.compact_spatially();
   TetCosts costs;
   costs.cost_fn = seed_mode ? quality::cost_seed : quality::cost;
   costs.refresh_all(mesh);
