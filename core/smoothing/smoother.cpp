@@ -124,7 +124,8 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, std::vect
   double min_inradius = INFINITY;
   // Gradients (with respect to v) of the tets within a small band of the worst cost.
   const double band = local_max - 0.02 * local_max;
-  std::vector<Vec3> gradients;
+  std::vector<Vec3>& gradients = gradients_;
+  gradients.clear();
   double grad[12];
   for (int j = 0; j < count; ++j) {
     const int32_t t = star[j];

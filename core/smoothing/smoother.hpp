@@ -11,6 +11,7 @@
 #include <functional>
 #include <vector>
 
+#include "common/geometry.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "topology/topology_pass.hpp"
 
@@ -56,6 +57,7 @@ class Smoother {
   std::vector<uint8_t> marked_;   // scratch for de-duplicating nodes
   std::vector<uint8_t> touched_mark_;  // tets already in this run's touched list
   std::vector<double> trial_costs_;
+  std::vector<Vec3> gradients_;  // scratch: gradients of the nearly-worst tets
 };
 
 }  // namespace tetmesh
