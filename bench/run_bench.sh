@@ -23,6 +23,10 @@ cd "$work"
 make_input() {
   local name="$1" src="$2" switches="$3"
   [ -f "$name.1.ele" ] && return 0
+  if [ "$switches" = "volume" ]; then  # an existing volume mesh: only convert it
+    "$cli" convert "$src" "$name.1.node" > /dev/null
+    return 0
+  fi
   cp "$src" "$name.${src##*.}"
   tetgen "-${switches}Q" "$name.${src##*.}" > /dev/null
 }
@@ -40,6 +44,9 @@ inputs=(
   "bullet_farfield_q|$data/surfaces/S04_cape_bullet_farfield/cape_bullet_farfield.off|pq1.414Y"
   "cube_cavity_O0|$data/surfaces/S07_queso_cube_with_cavity/queso_cube_with_cavity.off|pYO0"
   "rocker_arm_q|$data/surfaces/S08_rocker_arm/rocker_arm.off|pq1.414Y"
+  "V01_bullet|$data/volumes/V01_cape_bullet_inviscid/bullet-inviscid.mesh|volume"
+  "V02_hand|$data/volumes/V02_libigl_hand/hand.mesh|volume"
+  "V06_sphere|$data/volumes/V06_cgal_sphere/sphere.mesh|volume"
 )
 [ "$quick" = "--quick" ] || inputs+=("sphere_1m|sphere1280.off|pq1.414a0.0000058Y")
 
@@ -50,7 +57,7 @@ for entry in "${inputs[@]}"; do
   IFS='|' read -r name src switches <<< "$entry"
   make_input "$name" "$src" "$switches"
   echo
-  echo "## $name (tetgen -$switches)"
+  if [ "$switches" = "volume" ]; then echo "## $name (${src#$data/})"; else echo "## $name (tetgen -$switches)"; fi
   "$bench" "$name.1.ele" "$name.opt.mesh" | tail -n +2
   case "$name" in
     sphere_5k|sphere_10k|bunny_q|sphere_150k|boxes_150k)
