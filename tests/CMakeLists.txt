@@ -66,3 +66,9 @@ add_executable(log_version_test log_version_test.c)
 target_link_libraries(log_version_test PRIVATE tetmesh)
 set_target_properties(log_version_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 add_test(NAME log_version_test COMMAND log_version_test)
+
+# Calls on a pointer that is not a live handle are refused, not followed.
+add_executable(handle_validation_test handle_validation_test.c)
+target_link_libraries(handle_validation_test PRIVATE tetmesh)
+set_target_properties(handle_validation_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME handle_validation_test COMMAND handle_validation_test)

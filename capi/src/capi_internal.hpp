@@ -16,6 +16,10 @@
 // The tag is not `struct tetmesh`: that name is the engine's namespace, and a class and a
 // namespace of one name cannot share the global scope in C++.
 struct tetmesh_handle {
+  // Set while the handle lives: catches a pointer that never came from tetmesh_create and
+  // (as far as freed memory still reads back) a handle used after tetmesh_destroy.
+  static constexpr uint64_t kLiveMagic = 0x7465746d65736831ULL;  // "tetmesh1"
+  uint64_t magic = kLiveMagic;
   tetmesh::TetMesh mesh;  // always compacted: tet slot i is the i-th tet of the C arrays
   int base = 0;
   // Log sink (tetmesh_set_log_callback): none by default, so the library is silent.
@@ -62,8 +66,20 @@ inline void require(const void* pointer, const char* name) {
   if (!pointer) invalid(std::string(name) + " is NULL");
 }
 
-inline const tetmesh_handle& require_mesh(const tetmesh_t* mesh) {
+inline void require_live(const tetmesh_handle* mesh) {
   require(mesh, "mesh");
+  if (mesh->magic != tetmesh_handle::kLiveMagic)
+    invalid("mesh is not a live tetmesh handle (destroyed, or not made by tetmesh_create, tetmesh_read or "
+            "tetmesh_clone)");
+}
+
+inline const tetmesh_handle& require_mesh(const tetmesh_t* mesh) {
+  require_live(mesh);
+  return *mesh;
+}
+
+inline tetmesh_handle& require_mesh(tetmesh_t* mesh) {
+  require_live(mesh);
   return *mesh;
 }
 

@@ -219,7 +219,12 @@ tetmesh_status tetmesh_create(tetmesh_t** out, int index_base, int64_t nnodes, c
   });
 }
 
-void tetmesh_destroy(tetmesh_t* mesh) { delete mesh; }
+void tetmesh_destroy(tetmesh_t* mesh) {
+  // NULL and pointers that are not live handles are ignored: destroy cannot report errors.
+  if (!mesh || mesh->magic != tetmesh_handle::kLiveMagic) return;
+  mesh->magic = 0;
+  delete mesh;
+}
 
 tetmesh_status tetmesh_clone(const tetmesh_t* mesh, tetmesh_t** out) {
   return guarded("tetmesh_clone", [&] {
@@ -233,7 +238,7 @@ tetmesh_status tetmesh_clone(const tetmesh_t* mesh, tetmesh_t** out) {
 
 tetmesh_status tetmesh_set_index_base(tetmesh_t* mesh, int index_base) {
   return guarded("tetmesh_set_index_base", [&] {
-    require(mesh, "mesh");
+    require_mesh(mesh);
     tetmesh::capi::check_base(index_base);
     mesh->base = index_base;
     return TETMESH_OK;
@@ -252,7 +257,7 @@ tetmesh_status tetmesh_get_index_base(const tetmesh_t* mesh, int* index_base) {
 tetmesh_status tetmesh_set_log_callback(tetmesh_t* mesh, tetmesh_log_fn fn, void* user_data,
                                         int max_level) {
   return guarded("tetmesh_set_log_callback", [&] {
-    require(mesh, "mesh");
+    require_mesh(mesh);
     if (max_level < TETMESH_LOG_ERROR || max_level > TETMESH_LOG_DEBUG)
       invalid("max_level = " + std::to_string(max_level) + " is out of range [" +
               std::to_string(TETMESH_LOG_ERROR) + ", " + std::to_string(TETMESH_LOG_DEBUG) +
@@ -268,7 +273,7 @@ tetmesh_status tetmesh_set_boundary(tetmesh_t* mesh, int64_t ntri, const int32_t
                                     const int32_t* tags) {
   return guarded("tetmesh_set_boundary", [&] {
     using namespace tetmesh::capi;
-    require(mesh, "mesh");
+    require_mesh(mesh);
     // Every triangle is a face of a tet, so there are at most 4 per tet.
     check_count(ntri, "ntri", 0, 4 * static_cast<int64_t>(mesh->mesh.live_tet_count()));
     if (ntri > 0) require(tri, "tri");
@@ -285,7 +290,7 @@ tetmesh_status tetmesh_set_boundary(tetmesh_t* mesh, int64_t ntri, const int32_t
 tetmesh_status tetmesh_set_fixed_nodes(tetmesh_t* mesh, int64_t n, const int32_t* nodes) {
   return guarded("tetmesh_set_fixed_nodes", [&] {
     using namespace tetmesh::capi;
-    require(mesh, "mesh");
+    require_mesh(mesh);
     check_count(n, "n", 0, kMaxNodes);
     if (n > 0) require(nodes, "nodes");
     std::vector<int32_t> ids =

@@ -118,7 +118,7 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
                                 tetmesh_report* report, tetmesh_progress_fn progress,
                                 void* user_data) {
   return guarded("tetmesh_optimize", [&]() -> tetmesh_status {
-    require(mesh, "mesh");
+    tetmesh::capi::require_mesh(mesh);
     if (report && report->struct_size < sizeof(size_t))
       invalid("report->struct_size = " + std::to_string(report->struct_size) +
               " is too small (set it to sizeof(tetmesh_report))");

@@ -467,28 +467,39 @@ uint64_t spread_bits(uint64_t x) {
   return x;
 }
 
+// Morton codes of points in the bounding box of a point set.
+struct MortonKey {
+  double lo[3] = {INFINITY, INFINITY, INFINITY};
+  double scale = 0;
+  explicit MortonKey(const std::vector<double>& xyz) {
+    double hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < xyz.size(); i += 3)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], xyz[i + k]);
+        hi[k] = std::max(hi[k], xyz[i + k]);
+      }
+    for (int k = 0; k < 3; ++k) scale = std::max(scale, hi[k] - lo[k]);
+    scale = scale > 0 ? 2097151.0 / scale : 0;
+  }
+  uint64_t operator()(const double p[3]) const {
+    uint64_t code = 0;
+    for (int k = 0; k < 3; ++k) code |= spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
+    return code;
+  }
+};
+
 }  // namespace
 
 void TetMesh::compact_spatially() {
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (int32_t v = 0; v < node_count(); ++v)
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], xyz_[3 * v + k]);
-      hi[k] = std::max(hi[k], xyz_[3 * v + k]);
-    }
-  double scale = 0;
-  for (int k = 0; k < 3; ++k) scale = std::max(scale, hi[k] - lo[k]);
-  scale = scale > 0 ? 2097151.0 / scale : 0;
+  const MortonKey key(xyz_);
   std::vector<std::pair<uint64_t, int32_t>> keyed;
   keyed.reserve(live_tet_count());
   for (int32_t t = 0; t < tet_slot_count(); ++t) {
     if (!tet_alive(t)) continue;
-    uint64_t code = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double c = (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
-      code |= spread_bits(static_cast<uint64_t>((c - lo[k]) * scale)) << k;
-    }
-    keyed.push_back({code, t});
+    double c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
+    keyed.push_back({key(c), t});
   }
   std::sort(keyed.begin(), keyed.end());
   std::vector<int32_t> order(keyed.size());
@@ -496,6 +507,37 @@ void TetMesh::compact_spatially() {
   keyed.clear();
   keyed.shrink_to_fit();
   compact_in_order(order);
+}
+
+std::vector<int32_t> TetMesh::spatial_node_order() const {
+  const MortonKey key(xyz_);
+  std::vector<std::pair<uint64_t, int32_t>> keyed(node_count());
+  for (int32_t v = 0; v < node_count(); ++v) keyed[v] = {key(node(v)), v};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> new_id(node_count());
+  for (int32_t i = 0; i < node_count(); ++i) new_id[keyed[i].second] = i;
+  return new_id;
+}
+
+void TetMesh::renumber_nodes(const std::vector<int32_t>& new_id) {
+  const int32_t n = node_count();
+  std::vector<double> xyz(xyz_.size());
+  std::vector<int32_t> node_tet(n);
+  std::vector<uint8_t> fixed(n), on_boundary(n);
+  for (int32_t v = 0; v < n; ++v) {
+    const int32_t w = new_id[v];
+    std::copy(&xyz_[3 * v], &xyz_[3 * v] + 3, &xyz[3 * w]);
+    node_tet[w] = node_tet_[v];
+    fixed[w] = node_fixed_[v];
+    on_boundary[w] = node_on_boundary_[v];
+  }
+  xyz_ = std::move(xyz);
+  node_tet_ = std::move(node_tet);
+  node_fixed_ = std::move(fixed);
+  node_on_boundary_ = std::move(on_boundary);
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t))
+      for (int k = 0; k < 4; ++k) tet_nodes_[4 * t + k] = new_id[tet_nodes_[4 * t + k]];
 }
 
 void TetMesh::compact_in_order(const std::vector<int32_t>& order) {

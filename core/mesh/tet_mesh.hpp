@@ -117,6 +117,11 @@ class TetMesh {
   // Same, ordering the tets along a Morton curve of their centroids, so that neighbors sit
   // in nearby slots (cache locality for star walks and ring rotations).
   void compact_spatially();
+  // Renumbers the nodes: node v becomes new_id[v] (a permutation). Coordinates, flags and
+  // tets follow; nothing else changes.
+  void renumber_nodes(const std::vector<int32_t>& new_id);
+  // A permutation of the nodes along a Morton curve, for renumber_nodes.
+  std::vector<int32_t> spatial_node_order() const;
 
   // Live tets as flat 0-based arrays (slot order), and their region refs.
   std::vector<int32_t> live_tet_nodes() const;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -135,6 +137,36 @@ TEST(TetMesh, CompactKeepsAdjacencyAndVolume) {
   m.compact();
   EXPECT_TRUE(m.check().ok) << m.check().message;
   EXPECT_NEAR(m.total_volume(), v0, 1e-12);
+}
+
+TEST(TetMesh, RenumberNodesAndBackIsIdentityAndSpatialOrdersKeepValidity) {
+  TetMesh m = box(4, 0.2);
+  m.set_fixed_nodes({30, 31});
+  const std::vector<double> xyz = m.coordinates();
+  const std::vector<int32_t> tets = m.live_tet_nodes();
+  const std::vector<int32_t> order = m.spatial_node_order();
+  std::vector<int32_t> seen(order.size(), 0);
+  for (int32_t w : order) ++seen[w];
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(order.size()));  // a permutation
+  m.renumber_nodes(order);
+  m.compact_spatially();
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_TRUE(m.node_fixed(order[30]));
+  std::vector<int32_t> back(order.size());
+  for (size_t v = 0; v < order.size(); ++v) back[order[v]] = static_cast<int32_t>(v);
+  m.renumber_nodes(back);
+  m.compact();
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_EQ(m.coordinates(), xyz);
+  EXPECT_TRUE(m.node_fixed(30) && m.node_fixed(31) && !m.node_fixed(32));
+  // Same tets, possibly in another slot order.
+  std::vector<std::array<int32_t, 4>> a, b;
+  for (size_t i = 0; i < tets.size(); i += 4) a.push_back({tets[i], tets[i + 1], tets[i + 2], tets[i + 3]});
+  const std::vector<int32_t> after = m.live_tet_nodes();
+  for (size_t i = 0; i < after.size(); i += 4) b.push_back({after[i], after[i + 1], after[i + 2], after[i + 3]});
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b);
 }
 
 TEST(TetMesh, RejectsBadInputNamingTheElement) {

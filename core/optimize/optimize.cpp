@@ -75,8 +75,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   };
   const bool seed_mode = options.mode == static_cast<int>(OptimizeMode::kSeed);
 
-  // Slots along a space-filling curve: star walks and ring rotations then touch nearby
-  // memory (measured on a 1M-tet mesh; see the README's benchmark notes).
+  // Nodes and tets along a space-filling curve while optimizing, so star walks, ring
+  // rotations and cost evaluations touch nearby memory (measured on a 1M-tet mesh, see the
+  // README's benchmark notes). The caller's node numbering is restored at the end.
+  const std::vector<int32_t> spatial_id = mesh.spatial_node_order();
+  mesh.renumber_nodes(spatial_id);
   mesh.compact_spatially();
   TetCosts costs;
   costs.cost_fn = seed_mode ? quality::cost_seed : quality::cost;
@@ -179,6 +182,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     mesh = std::move(backup);  // never hand back a worse mesh
     costs.refresh_all(mesh);
     current_max = costs.max_cost(mesh);
+  }
+  {
+    std::vector<int32_t> caller_id(spatial_id.size());
+    for (size_t v = 0; v < spatial_id.size(); ++v) caller_id[spatial_id[v]] = static_cast<int32_t>(v);
+    mesh.renumber_nodes(caller_id);  // the backup too was taken in the spatial numbering
   }
   mesh.compact();
   const TopologyStats& t = topology.stats();
