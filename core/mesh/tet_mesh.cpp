@@ -91,6 +91,17 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
   m.rebuild_adjacency();
   m.mark_default_boundary();
   m.update_boundary_nodes();
+  // A node's star walk must reach every tet that uses the node; where it does not, the
+  // mesh is pinched at that node.
+  std::vector<int32_t> incident(node_count, 0), star;
+  std::vector<uint8_t> visited;
+  for (size_t t = 0; t < tet_count; ++t)
+    for (int i = 0; i < 4; ++i) ++incident[m.tet_nodes_[4 * t + i]];
+  m.node_nonmanifold_.assign(node_count, 0);
+  for (size_t v = 0; v < node_count; ++v) {
+    m.tets_around_node(static_cast<int32_t>(v), star, visited);
+    m.node_nonmanifold_[v] = static_cast<int32_t>(star.size()) != incident[v];
+  }
   return m;
 }
 
@@ -523,9 +534,10 @@ void TetMesh::renumber_nodes(const std::vector<int32_t>& new_id) {
   const int32_t n = node_count();
   std::vector<double> xyz(xyz_.size());
   std::vector<int32_t> node_tet(n);
-  std::vector<uint8_t> fixed(n), on_boundary(n);
+  std::vector<uint8_t> fixed(n), on_boundary(n), nonmanifold(n);
   for (int32_t v = 0; v < n; ++v) {
     const int32_t w = new_id[v];
+    nonmanifold[w] = node_nonmanifold_[v];
     std::copy(&xyz_[3 * v], &xyz_[3 * v] + 3, &xyz[3 * w]);
     node_tet[w] = node_tet_[v];
     fixed[w] = node_fixed_[v];
@@ -535,6 +547,7 @@ void TetMesh::renumber_nodes(const std::vector<int32_t>& new_id) {
   node_tet_ = std::move(node_tet);
   node_fixed_ = std::move(fixed);
   node_on_boundary_ = std::move(on_boundary);
+  node_nonmanifold_ = std::move(nonmanifold);
   for (int32_t t = 0; t < tet_slot_count(); ++t)
     if (tet_alive(t))
       for (int k = 0; k < 4; ++k) tet_nodes_[4 * t + k] = new_id[tet_nodes_[4 * t + k]];
@@ -673,7 +686,7 @@ size_t TetMesh::memory_bytes() const {
   return xyz_.capacity() * sizeof(double) +
          (tet_nodes_.capacity() + tet_neighbors_.capacity() + face_tags_.capacity() + tet_region_.capacity() +
           free_slots_.capacity() + node_tet_.capacity()) * sizeof(int32_t) +
-         node_fixed_.capacity() + node_on_boundary_.capacity();
+         node_fixed_.capacity() + node_on_boundary_.capacity() + node_nonmanifold_.capacity();
 }
 
 }  // namespace tetmesh

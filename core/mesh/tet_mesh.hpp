@@ -83,6 +83,10 @@ class TetMesh {
   bool node_fixed(int32_t v) const { return node_fixed_[v] != 0; }
   bool node_on_boundary(int32_t v) const { return node_on_boundary_[v] != 0; }
   bool node_movable(int32_t v) const { return node_fixed_[v] == 0 && node_on_boundary_[v] == 0; }
+  // True if the tets around v are not all connected through faces that contain v (two
+  // parts of the mesh touch at v or along an edge through v). Such nodes are always on the
+  // boundary; boundary flips leave their edges alone.
+  bool node_nonmanifold(int32_t v) const { return node_nonmanifold_[v] != 0; }
   // One live tet incident to v, or -1 for an isolated node.
   int32_t node_tet(int32_t v) const { return node_tet_[v]; }
 
@@ -156,6 +160,7 @@ class TetMesh {
   std::vector<int32_t> node_tet_;
   std::vector<uint8_t> node_fixed_;
   std::vector<uint8_t> node_on_boundary_;
+  std::vector<uint8_t> node_nonmanifold_;
 };
 
 }  // namespace tetmesh

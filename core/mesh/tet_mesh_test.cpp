@@ -169,6 +169,20 @@ TEST(TetMesh, RenumberNodesAndBackIsIdentityAndSpatialOrdersKeepValidity) {
   EXPECT_EQ(a, b);
 }
 
+TEST(TetMesh, FlagsNodesWhereTwoPartsTouch) {
+  // Two tets sharing only the edge (0, 1): both ends are non-manifold, the others are not.
+  std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1};
+  std::vector<int32_t> tets = {0, 1, 2, 3, 0, 1, 4, 5};
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {});
+  ASSERT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_TRUE(m.node_nonmanifold(0));
+  EXPECT_TRUE(m.node_nonmanifold(1));
+  EXPECT_FALSE(m.node_nonmanifold(2));
+  EXPECT_TRUE(m.node_on_boundary(0));
+  TetMesh box_mesh = box(2);
+  for (int32_t v = 0; v < box_mesh.node_count(); ++v) EXPECT_FALSE(box_mesh.node_nonmanifold(v));
+}
+
 TEST(TetMesh, RejectsBadInputNamingTheElement) {
   MeshArrays a = structured_box_mesh(1, 1, 1);
   {

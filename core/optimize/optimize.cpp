@@ -80,6 +80,20 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // README's benchmark notes). The caller's node numbering is restored at the end.
   const std::vector<int32_t> spatial_id = mesh.spatial_node_order();
   mesh.renumber_nodes(spatial_id);
+  // Puts the caller's numbering back on every way out, an exception included.
+  struct CallerNumbering {
+    TetMesh& mesh;
+    const std::vector<int32_t>& spatial_id;
+    ~CallerNumbering() {
+      try {
+        std::vector<int32_t> caller_id(spatial_id.size());
+        for (size_t v = 0; v < spatial_id.size(); ++v) caller_id[spatial_id[v]] = static_cast<int32_t>(v);
+        mesh.renumber_nodes(caller_id);
+      } catch (...) {
+        // Out of memory while unwinding: nothing better to do than leave the numbering.
+      }
+    }
+  } caller_numbering{mesh, spatial_id};
   mesh.compact_spatially();
   TetCosts costs;
   costs.cost_fn = seed_mode ? quality::cost_seed : quality::cost;
@@ -183,12 +197,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     costs.refresh_all(mesh);
     current_max = costs.max_cost(mesh);
   }
-  {
-    std::vector<int32_t> caller_id(spatial_id.size());
-    for (size_t v = 0; v < spatial_id.size(); ++v) caller_id[spatial_id[v]] = static_cast<int32_t>(v);
-    mesh.renumber_nodes(caller_id);  // the backup too was taken in the spatial numbering
-  }
-  mesh.compact();
+  mesh.compact();  // caller_numbering restores the node ids (of the backup too) on return
   const TopologyStats& t = topology.stats();
   report.flips_2_3 = t.flips_2_3;
   report.flips_3_2 = t.flips_3_2;

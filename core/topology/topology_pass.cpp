@@ -20,7 +20,8 @@ bool flat_convex_quad(const double* a, const double* b, const double* r0, const 
   const Vec3 ab = pb - pa, a0 = p0 - pa, am = pm - pa;
   const double scale = norm(ab) * norm(a0) * norm(am);
   if (!(scale > 0)) return false;
-  if (std::fabs(dot(ab, cross(a0, am))) > 1e-12 * scale) return false;
+  // Exactly flat as computed: any tolerance would let a flip add or remove a sliver of volume.
+  if (dot(ab, cross(a0, am)) != 0) return false;
   const Vec3 normal = cross(ab, a0);
   const Vec3 diagonal = pm - p0;
   const double side_a = dot(normal, cross(diagonal, pa - p0));
@@ -140,6 +141,9 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
     if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
     if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring_.ring.front()), mesh_.node(ring_.ring.back())))
       return;
+    // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
+    // removing it from one would leave it in the other.
+    if (mesh_.node_nonmanifold(a) || mesh_.node_nonmanifold(b)) return;
     unmatched_tag = mesh_.face_tag(f0 >> 2, f0 & 3);
     kind = 4;
   }
