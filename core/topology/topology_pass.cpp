@@ -188,7 +188,11 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
   scratch_nodes_.erase(std::unique(scratch_nodes_.begin(), scratch_nodes_.end()), scratch_nodes_.end());
   for (int32_t v : scratch_nodes_) {
     mesh_.tets_around_node(v, star_, visited_);
-    for (int32_t u : star_) checked_[u] = 0;
+    for (int32_t u : star_)
+      if (checked_[u]) {
+        checked_[u] = 0;
+        push(u);  // its heap entry was used up when it was checked
+      }
   }
   for (int32_t u : scratch_slots_) push(u);
   switch (c.kind) {
