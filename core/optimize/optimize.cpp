@@ -116,6 +116,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   topology_options.max_ring = options.max_ring;
   topology_options.boundary_flips = options.boundary_flips != 0;
   topology_options.seed_ring_triangulation = seed_mode;
+  topology_options.requeue_unflagged = !seed_mode;
   TopologyPass topology(mesh, costs, topology_options);
 
   SmoothingOptions smoothing_options;

@@ -191,7 +191,7 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
     for (int32_t u : star_)
       if (checked_[u]) {
         checked_[u] = 0;
-        push(u);  // its heap entry was used up when it was checked
+        if (options_.requeue_unflagged) push(u);  // its heap entry was used up when checked
       }
   }
   for (int32_t u : scratch_slots_) push(u);

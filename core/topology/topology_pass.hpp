@@ -46,6 +46,8 @@ struct TopologyOptions {
   bool boundary_flips = false;
   bool seed_ring_triangulation = false;  // ear clipping + 4-4 swaps instead of the optimal DP
   bool skip_checked = true;              // the seed's flags: skip flips already found useless
+  bool requeue_unflagged = true;         // a tet un-flagged by a flip is examined again (the
+                                         // seed only un-flags it)
 };
 
 struct TopologyStats {
