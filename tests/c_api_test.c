@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grid_mesh.h"
 #include "tetmesh.h"
 
 static int g_failures = 0;
@@ -69,22 +70,6 @@ static void free_arrays(Arrays* a) {
   memset(a, 0, sizeof *a);
 }
 
-static double orient(const double* xyz, const int32_t* t) {
-  const double* a = xyz + 3 * t[0];
-  const double* b = xyz + 3 * t[1];
-  const double* c = xyz + 3 * t[2];
-  const double* d = xyz + 3 * t[3];
-  double u[3], v[3], w[3];
-  int k;
-  for (k = 0; k < 3; ++k) {
-    u[k] = b[k] - a[k];
-    v[k] = c[k] - a[k];
-    w[k] = d[k] - a[k];
-  }
-  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-         u[2] * (v[0] * w[1] - v[1] * w[0]);
-}
-
 /* n^3 unit cubes, 6 Kuhn tets each (conforming), interior nodes jittered, 0-based. Region 1
  * for cubes with i == 0 when two_regions, else 0. */
 static Arrays grid(int n, double jitter, int two_regions) {
@@ -121,7 +106,7 @@ static Arrays grid(int n, double jitter, int two_regions) {
             ++c[axes[s][q]];
             t[q + 1] = (c[2] * m + c[1]) * m + c[0];
           }
-          if (orient(a.xyz, t) < 0) { /* decided on the lattice, before the jitter */
+          if (grid_mesh_orient(a.xyz, t) < 0) { /* decided on the lattice, before the jitter */
             int32_t tmp = t[2];
             t[2] = t[3];
             t[3] = tmp;
