@@ -124,6 +124,9 @@ void TetMesh::rebuild_adjacency() {
   for (int32_t t = 0; t < slots; ++t) {
     if (!tet_alive(t)) continue;
     for (int f = 0; f < 4; ++f) {
+      // Linked from the other side already: a third tet on this face would still be found
+      // when its own face is matched, so each shared face is searched for once.
+      if (tet_neighbors_[4 * t + f] != kNoNeighbor) continue;
       const FaceKey k = face_key(&tet_nodes_[4 * t], f);
       int matches = 0;
       for (int32_t s = offsets[k[0]]; s < offsets[k[0] + 1]; ++s) {
@@ -139,6 +142,11 @@ void TetMesh::rebuild_adjacency() {
                                          std::to_string(t) + ", " + std::to_string(tet_neighbors_[4 * t + f] >> 2) +
                                          ", " + std::to_string(u) + ")");
         tet_neighbors_[4 * t + f] = 4 * u + g;
+        if (tet_neighbors_[4 * u + g] != kNoNeighbor)
+          fail(Status::kInvalidMesh, "face " + face_string(k) + " is shared by more than two tets (" +
+                                         std::to_string(u) + ", " + std::to_string(tet_neighbors_[4 * u + g] >> 2) +
+                                         ", " + std::to_string(t) + ")");
+        tet_neighbors_[4 * u + g] = 4 * t + f;
       }
     }
   }
