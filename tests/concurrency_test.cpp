@@ -27,13 +27,13 @@ namespace {
 int g_failures = 0;
 std::mutex g_fail_mutex;
 
-#define CHECK(cond)                                                              \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::lock_guard<std::mutex> lock_(g_fail_mutex);                           \
-      ++g_failures;                                                              \
+#define CHECK(cond)                                                                 \
+  do {                                                                              \
+    if (!(cond)) {                                                                  \
+      std::lock_guard<std::mutex> lock_(g_fail_mutex);                              \
+      ++g_failures;                                                                 \
       std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-    }                                                                            \
+    }                                                                               \
   } while (0)
 
 struct Mesh {
@@ -111,10 +111,10 @@ bool same(const Result& a, const Result& b) {
          std::memcmp(&x.initial_max_cost, &y.initial_max_cost, sizeof(double)) == 0 &&
          std::memcmp(&x.final_max_cost, &y.final_max_cost, sizeof(double)) == 0 &&
          std::memcmp(&x.final_max_wcn, &y.final_max_wcn, sizeof(double)) == 0 &&
-         x.flips_2_3 == y.flips_2_3 && x.flips_3_2 == y.flips_3_2 &&
-         x.flips_4_4 == y.flips_4_4 && x.edge_removals == y.edge_removals &&
-         x.boundary_flips == y.boundary_flips && x.node_moves == y.node_moves &&
-         x.cycles_run == y.cycles_run && x.stop_reason == y.stop_reason;
+         x.flips_2_3 == y.flips_2_3 && x.flips_3_2 == y.flips_3_2 && x.flips_4_4 == y.flips_4_4 &&
+         x.edge_removals == y.edge_removals && x.boundary_flips == y.boundary_flips &&
+         x.node_moves == y.node_moves && x.cycles_run == y.cycles_run &&
+         x.stop_reason == y.stop_reason;
 }
 
 // Two threads taking turns: step k of thread 0, then step k of thread 1, ...
@@ -241,7 +241,8 @@ int main() {
   for (int j = 0; j < kJobs; ++j) {
     CHECK(sequential[j].error.empty());
     CHECK(parallel[j].error.empty());
-    if (!parallel[j].error.empty()) std::fprintf(stderr, "job %d: %s\n", j, parallel[j].error.c_str());
+    if (!parallel[j].error.empty())
+      std::fprintf(stderr, "job %d: %s\n", j, parallel[j].error.c_str());
     CHECK(same(sequential[j], parallel[j]));
     std::printf("job %d: %lld nodes %lld tets, max cost %.6f -> %.6f, %lld moves, %s\n", j,
                 static_cast<long long>(sequential[j].nnodes),

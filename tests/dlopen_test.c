@@ -61,13 +61,20 @@ typedef struct api {
   fn_get_tets get_tets;
 } api;
 
-static const api linked = {tetmesh_version,        tetmesh_last_error,
-                           tetmesh_status_string,  tetmesh_create,
-                           tetmesh_destroy,        tetmesh_options_create,
-                           tetmesh_options_destroy, tetmesh_options_set_int,
-                           tetmesh_options_set_real, tetmesh_optimize,
-                           tetmesh_cost,           tetmesh_get_sizes,
-                           tetmesh_get_nodes,      tetmesh_get_tets};
+static const api linked = {tetmesh_version,
+                           tetmesh_last_error,
+                           tetmesh_status_string,
+                           tetmesh_create,
+                           tetmesh_destroy,
+                           tetmesh_options_create,
+                           tetmesh_options_destroy,
+                           tetmesh_options_set_int,
+                           tetmesh_options_set_real,
+                           tetmesh_optimize,
+                           tetmesh_cost,
+                           tetmesh_get_sizes,
+                           tetmesh_get_nodes,
+                           tetmesh_get_tets};
 
 static int g_failures = 0;
 
@@ -184,8 +191,7 @@ static int same_result(const result* x, const result* y) {
          memcmp(x->tets, y->tets, sizeof(int32_t) * 4 * (size_t)x->ntets) == 0 &&
          memcmp(x->refs, y->refs, sizeof(int32_t) * (size_t)x->ntets) == 0 &&
          memcmp(&x->max_cost, &y->max_cost, sizeof x->max_cost) == 0 &&
-         x->report.flips_2_3 == y->report.flips_2_3 &&
-         x->report.flips_3_2 == y->report.flips_3_2 &&
+         x->report.flips_2_3 == y->report.flips_2_3 && x->report.flips_3_2 == y->report.flips_3_2 &&
          x->report.flips_4_4 == y->report.flips_4_4 &&
          x->report.edge_removals == y->report.edge_removals &&
          x->report.boundary_flips == y->report.boundary_flips &&
@@ -283,13 +289,13 @@ int main(int argc, char** argv) {
     /* The optimization did something, so the comparison means something. */
     CHECK(via_link.report.final_max_cost < via_link.report.initial_max_cost);
     CHECK(via_link.xyz && memcmp(via_link.xyz, g.xyz, sizeof(double) * 3 * (size_t)g.nnodes) != 0);
-    printf("dlopen_test: %lld nodes, %lld tets, max cost %.6f -> %.6f, %lld node moves, "
-           "%lld flips, identical through dlsym\n",
-           (long long)via_link.nnodes, (long long)via_link.ntets,
-           via_link.report.initial_max_cost, via_link.report.final_max_cost,
-           (long long)via_link.report.node_moves,
-           (long long)(via_link.report.flips_2_3 + via_link.report.flips_3_2 +
-                       via_link.report.flips_4_4 + via_link.report.edge_removals));
+    printf(
+        "dlopen_test: %lld nodes, %lld tets, max cost %.6f -> %.6f, %lld node moves, "
+        "%lld flips, identical through dlsym\n",
+        (long long)via_link.nnodes, (long long)via_link.ntets, via_link.report.initial_max_cost,
+        via_link.report.final_max_cost, (long long)via_link.report.node_moves,
+        (long long)(via_link.report.flips_2_3 + via_link.report.flips_3_2 +
+                    via_link.report.flips_4_4 + via_link.report.edge_removals));
     free_result(&via_link);
     free_result(&via_dlsym);
     grid_mesh_free(&g);
@@ -298,7 +304,9 @@ int main(int argc, char** argv) {
   CHECK(dlclose(lib) == 0);
   unlink(path);
   rmdir(dir);
-  if (g_failures) fprintf(stderr, "dlopen_test: %d failures\n", g_failures);
-  else printf("dlopen_test: ok\n");
+  if (g_failures)
+    fprintf(stderr, "dlopen_test: %d failures\n", g_failures);
+  else
+    printf("dlopen_test: ok\n");
   return g_failures ? 1 : 0;
 }

@@ -58,7 +58,9 @@ TEST_P(SharedVolume, SeedModeKeepsInvariantsAndDoesNotWorsen) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, SharedVolume, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return std::string(info.param.name);
+                         });
 
 // Regression: a tet whose four nodes are all on the boundary can only change by a flip; if
 // none helps it must not stop the optimizer from improving the rest (it once stalled the
@@ -72,8 +74,8 @@ TEST(Regression, LockedBoundaryTetDoesNotStallTheRun) {
   EXPECT_GE(r.cycles_run, 3);
   // WCN >= 2 count drops well below the input's 4,395.
   const std::vector<int32_t> tets = m.live_tet_nodes();
-  const quality::MeshQuality q = quality::mesh_quality(m.coordinates().data(), m.node_count(), tets.data(),
-                                                       static_cast<int64_t>(tets.size() / 4));
+  const quality::MeshQuality q = quality::mesh_quality(
+      m.coordinates().data(), m.node_count(), tets.data(), static_cast<int64_t>(tets.size() / 4));
   EXPECT_LT(q.wcn_at_least_2, 2000);
 }
 

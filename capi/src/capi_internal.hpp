@@ -69,8 +69,10 @@ inline void require(const void* pointer, const char* name) {
 inline void require_live(const tetmesh_handle* mesh) {
   require(mesh, "mesh");
   if (mesh->magic != tetmesh_handle::kLiveMagic)
-    invalid("mesh is not a live tetmesh handle (destroyed, or not made by tetmesh_create, tetmesh_read or "
-            "tetmesh_clone)");
+    invalid(
+        "mesh is not a live tetmesh handle (destroyed, or not made by tetmesh_create, tetmesh_read "
+        "or "
+        "tetmesh_clone)");
 }
 
 inline const tetmesh_handle& require_mesh(const tetmesh_t* mesh) {

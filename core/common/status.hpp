@@ -29,6 +29,8 @@ class Error : public std::runtime_error {
   Status status_;
 };
 
-[[noreturn]] inline void fail(Status status, const std::string& message) { throw Error(status, message); }
+[[noreturn]] inline void fail(Status status, const std::string& message) {
+  throw Error(status, message);
+}
 
 }  // namespace tetmesh

@@ -12,12 +12,12 @@
 namespace tetmesh::io {
 
 struct MeshData {
-  std::vector<double> xyz;          // 3 per node
-  std::vector<int32_t> tets;        // 4 per tet
-  std::vector<int32_t> tet_refs;    // 1 per tet (same size as tets/4, 0 if the file has none)
-  std::vector<int32_t> tris;        // 3 per boundary triangle
-  std::vector<int32_t> tri_tags;    // 1 per triangle
-  std::vector<int32_t> fixed_nodes; // RequiredVertices (0-based)
+  std::vector<double> xyz;           // 3 per node
+  std::vector<int32_t> tets;         // 4 per tet
+  std::vector<int32_t> tet_refs;     // 1 per tet (same size as tets/4, 0 if the file has none)
+  std::vector<int32_t> tris;         // 3 per boundary triangle
+  std::vector<int32_t> tri_tags;     // 1 per triangle
+  std::vector<int32_t> fixed_nodes;  // RequiredVertices (0-based)
 };
 
 enum class Format { kMedit, kMeditBinary, kTetgen, kVtu, kOff, kStl, kObj, kUnknown };

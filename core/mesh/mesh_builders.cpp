@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <utility>
 
-
 namespace tetmesh {
 
 MeshArrays structured_box_mesh(int nx, int ny, int nz, double jitter, uint32_t seed) {
   MeshArrays m;
-  auto id = [&](int i, int j, int k) { return static_cast<int32_t>((k * (ny + 1) + j) * (nx + 1) + i); };
+  auto id = [&](int i, int j, int k) {
+    return static_cast<int32_t>((k * (ny + 1) + j) * (nx + 1) + i);
+  };
   uint32_t state = seed * 2654435761u + 1u;
   auto next_unit = [&state]() {  // xorshift32: deterministic on every platform
     state ^= state << 13;
@@ -41,7 +42,8 @@ MeshArrays structured_box_mesh(int nx, int ny, int nz, double jitter, uint32_t s
           }
           // det(e_a, e_a + e_b, e_a + e_b + e_c) is the sign of the axis permutation; decided
           // on the lattice so jitter cannot flip the choice.
-          const int inversions = (order[0] > order[1]) + (order[0] > order[2]) + (order[1] > order[2]);
+          const int inversions =
+              (order[0] > order[1]) + (order[0] > order[2]) + (order[1] > order[2]);
           if (inversions % 2) std::swap(t[2], t[3]);
           m.tets.insert(m.tets.end(), t, t + 4);
           m.tet_refs.push_back(0);

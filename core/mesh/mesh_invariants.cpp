@@ -7,7 +7,8 @@ namespace tetmesh {
 
 namespace {
 
-double max_cost_of(const TetMesh& m, double (*cost_fn)(const double*, const double*, const double*, const double*)) {
+double max_cost_of(const TetMesh& m,
+                   double (*cost_fn)(const double*, const double*, const double*, const double*)) {
   double worst = 0;
   for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
     if (!m.tet_alive(t)) continue;
@@ -27,7 +28,8 @@ std::vector<double> pinned_coordinates(const TetMesh& m) {
 
 }  // namespace
 
-MeshSnapshot snapshot(const TetMesh& mesh, double (*cost_fn)(const double*, const double*, const double*, const double*)) {
+MeshSnapshot snapshot(const TetMesh& mesh, double (*cost_fn)(const double*, const double*,
+                                                             const double*, const double*)) {
   MeshSnapshot s;
   mesh.boundary_faces(s.boundary_tris, s.boundary_tags);
   s.fixed_coordinates = pinned_coordinates(mesh);
@@ -38,23 +40,28 @@ MeshSnapshot snapshot(const TetMesh& mesh, double (*cost_fn)(const double*, cons
 }
 
 std::string compare_invariants(const MeshSnapshot& before, const TetMesh& after,
-                               double (*cost_fn)(const double*, const double*, const double*, const double*),
+                               double (*cost_fn)(const double*, const double*, const double*,
+                                                 const double*),
                                double volume_tolerance) {
   const MeshCheck check = after.check();
   if (!check.ok) return "invalid mesh: " + check.message;
   if (after.node_count() != before.node_count) return "node count changed";
   std::vector<int32_t> tris, tags;
   after.boundary_faces(tris, tags);
-  if (tris != before.boundary_tris || tags != before.boundary_tags) return "boundary triangles changed";
+  if (tris != before.boundary_tris || tags != before.boundary_tags)
+    return "boundary triangles changed";
   const std::vector<double> pinned = pinned_coordinates(after);
   if (pinned.size() != before.fixed_coordinates.size() ||
-      (!pinned.empty() && std::memcmp(pinned.data(), before.fixed_coordinates.data(), pinned.size() * sizeof(double)) != 0))
+      (!pinned.empty() && std::memcmp(pinned.data(), before.fixed_coordinates.data(),
+                                      pinned.size() * sizeof(double)) != 0))
     return "a fixed or boundary node moved";
   const double volume = after.total_volume();
   if (std::fabs(volume - before.volume) > volume_tolerance * std::fabs(before.volume))
     return "volume changed from " + std::to_string(before.volume) + " to " + std::to_string(volume);
   const double max_cost = max_cost_of(after, cost_fn);
-  if (max_cost > before.max_cost) return "max cost rose from " + std::to_string(before.max_cost) + " to " + std::to_string(max_cost);
+  if (max_cost > before.max_cost)
+    return "max cost rose from " + std::to_string(before.max_cost) + " to " +
+           std::to_string(max_cost);
   return "";
 }
 

@@ -16,13 +16,15 @@ struct MeshSnapshot {
   double max_cost = 0;
 };
 
-MeshSnapshot snapshot(const TetMesh& mesh, double (*cost_fn)(const double*, const double*, const double*, const double*));
+MeshSnapshot snapshot(const TetMesh& mesh, double (*cost_fn)(const double*, const double*,
+                                                             const double*, const double*));
 
 // Empty string if the mesh is valid (positive volumes, symmetric adjacency), the boundary
 // triangles and tags are identical, fixed/boundary nodes bit-identical, node count equal,
 // volume equal to `volume_tolerance` relative and max cost not above the snapshot's.
 std::string compare_invariants(const MeshSnapshot& before, const TetMesh& after,
-                               double (*cost_fn)(const double*, const double*, const double*, const double*),
+                               double (*cost_fn)(const double*, const double*, const double*,
+                                                 const double*),
                                double volume_tolerance = 1e-12);
 
 }  // namespace tetmesh

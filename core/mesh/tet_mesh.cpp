@@ -42,21 +42,27 @@ bool even_permutation(int i0, int i1, int i2, int i3) {
 }
 
 std::string face_string(const FaceKey& k) {
-  return "(" + std::to_string(k[0]) + ", " + std::to_string(k[1]) + ", " + std::to_string(k[2]) + ")";
+  return "(" + std::to_string(k[0]) + ", " + std::to_string(k[1]) + ", " + std::to_string(k[2]) +
+         ")";
 }
 
 }  // namespace
 
 TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
                              std::vector<int32_t> tet_refs, bool allow_inverted) {
-  if (xyz.size() % 3 != 0) fail(Status::kInvalidArgument, "coordinate array length is not a multiple of 3");
-  if (tets.size() % 4 != 0) fail(Status::kInvalidArgument, "tet array length is not a multiple of 4");
+  if (xyz.size() % 3 != 0)
+    fail(Status::kInvalidArgument, "coordinate array length is not a multiple of 3");
+  if (tets.size() % 4 != 0)
+    fail(Status::kInvalidArgument, "tet array length is not a multiple of 4");
   const size_t node_count = xyz.size() / 3, tet_count = tets.size() / 4;
-  if (node_count == 0 || tet_count == 0) fail(Status::kInvalidMesh, "empty mesh: " + std::to_string(node_count) + " nodes, " + std::to_string(tet_count) + " tets");
+  if (node_count == 0 || tet_count == 0)
+    fail(Status::kInvalidMesh, "empty mesh: " + std::to_string(node_count) + " nodes, " +
+                                   std::to_string(tet_count) + " tets");
   if (node_count > static_cast<size_t>(INT32_MAX) || tet_count > static_cast<size_t>(INT32_MAX / 4))
     fail(Status::kInvalidArgument, "mesh too large for 32-bit indices");
   if (!tet_refs.empty() && tet_refs.size() != tet_count)
-    fail(Status::kInvalidArgument, "tet_refs has " + std::to_string(tet_refs.size()) + " entries for " + std::to_string(tet_count) + " tets");
+    fail(Status::kInvalidArgument, "tet_refs has " + std::to_string(tet_refs.size()) +
+                                       " entries for " + std::to_string(tet_count) + " tets");
   for (size_t v = 0; v < node_count; ++v)
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(xyz[3 * v + k]))
@@ -65,18 +71,23 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
     const int32_t* n = &tets[4 * t];
     for (int i = 0; i < 4; ++i) {
       if (n[i] < 0 || static_cast<size_t>(n[i]) >= node_count)
-        fail(Status::kInvalidMesh, "tet " + std::to_string(t) + " node " + std::to_string(i) + " = " +
-                                       std::to_string(n[i]) + " is out of range [0, " + std::to_string(node_count - 1) + "]");
+        fail(Status::kInvalidMesh, "tet " + std::to_string(t) + " node " + std::to_string(i) +
+                                       " = " + std::to_string(n[i]) + " is out of range [0, " +
+                                       std::to_string(node_count - 1) + "]");
       for (int j = 0; j < i; ++j)
         if (n[i] == n[j])
-          fail(Status::kInvalidMesh, "tet " + std::to_string(t) + " repeats node " + std::to_string(n[i]));
+          fail(Status::kInvalidMesh,
+               "tet " + std::to_string(t) + " repeats node " + std::to_string(n[i]));
     }
     if (!allow_inverted) {
-      const double vol = orient3d(&xyz[3 * n[0]], &xyz[3 * n[1]], &xyz[3 * n[2]], &xyz[3 * n[3]]) / 6.0;
+      const double vol =
+          orient3d(&xyz[3 * n[0]], &xyz[3 * n[1]], &xyz[3 * n[2]], &xyz[3 * n[3]]) / 6.0;
       if (!(vol > 0))
-        fail(Status::kInvalidMesh, "tet " + std::to_string(t) + " has " + (vol == 0 ? "zero" : "negative") +
-                                       " volume " + std::to_string(vol) + " (nodes " + std::to_string(n[0]) + " " +
-                                       std::to_string(n[1]) + " " + std::to_string(n[2]) + " " + std::to_string(n[3]) + ")");
+        fail(Status::kInvalidMesh, "tet " + std::to_string(t) + " has " +
+                                       (vol == 0 ? "zero" : "negative") + " volume " +
+                                       std::to_string(vol) + " (nodes " + std::to_string(n[0]) +
+                                       " " + std::to_string(n[1]) + " " + std::to_string(n[2]) +
+                                       " " + std::to_string(n[3]) + ")");
     }
   }
   TetMesh m;
@@ -138,13 +149,15 @@ void TetMesh::rebuild_adjacency() {
         const int ia = local_index(un, k[0]);
         const int g = 6 - ia - ib - ic;  // the local vertex of u not on the face
         if (++matches > 1)
-          fail(Status::kInvalidMesh, "face " + face_string(k) + " is shared by more than two tets (" +
-                                         std::to_string(t) + ", " + std::to_string(tet_neighbors_[4 * t + f] >> 2) +
+          fail(Status::kInvalidMesh, "face " + face_string(k) +
+                                         " is shared by more than two tets (" + std::to_string(t) +
+                                         ", " + std::to_string(tet_neighbors_[4 * t + f] >> 2) +
                                          ", " + std::to_string(u) + ")");
         tet_neighbors_[4 * t + f] = 4 * u + g;
         if (tet_neighbors_[4 * u + g] != kNoNeighbor)
-          fail(Status::kInvalidMesh, "face " + face_string(k) + " is shared by more than two tets (" +
-                                         std::to_string(u) + ", " + std::to_string(tet_neighbors_[4 * u + g] >> 2) +
+          fail(Status::kInvalidMesh, "face " + face_string(k) +
+                                         " is shared by more than two tets (" + std::to_string(u) +
+                                         ", " + std::to_string(tet_neighbors_[4 * u + g] >> 2) +
                                          ", " + std::to_string(t) + ")");
         tet_neighbors_[4 * u + g] = 4 * t + f;
       }
@@ -159,7 +172,8 @@ void TetMesh::mark_default_boundary() {
     if (!tet_alive(t)) continue;
     for (int f = 0; f < 4; ++f) {
       const int32_t nb = tet_neighbors_[4 * t + f];
-      if (nb < 0 || tet_region_[nb >> 2] != tet_region_[t]) face_tags_[4 * t + f] = kDefaultBoundaryTag;
+      if (nb < 0 || tet_region_[nb >> 2] != tet_region_[t])
+        face_tags_[4 * t + f] = kDefaultBoundaryTag;
     }
   }
 }
@@ -171,15 +185,19 @@ void TetMesh::update_boundary_nodes() {
     if (!tet_alive(t)) continue;
     for (int f = 0; f < 4; ++f)
       if (face_tags_[4 * t + f] != kInteriorFace)
-        for (int i = 0; i < 3; ++i) node_on_boundary_[tet_nodes_[4 * t + kLocalFaceNodes[f][i]]] = 1;
+        for (int i = 0; i < 3; ++i)
+          node_on_boundary_[tet_nodes_[4 * t + kLocalFaceNodes[f][i]]] = 1;
   }
 }
 
-void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris, const std::vector<int32_t>& tags) {
-  if (tris.size() % 3 != 0) fail(Status::kInvalidArgument, "triangle array length is not a multiple of 3");
+void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris,
+                                     const std::vector<int32_t>& tags) {
+  if (tris.size() % 3 != 0)
+    fail(Status::kInvalidArgument, "triangle array length is not a multiple of 3");
   const size_t count = tris.size() / 3;
   if (!tags.empty() && tags.size() != count)
-    fail(Status::kInvalidArgument, "triangle tags has " + std::to_string(tags.size()) + " entries for " + std::to_string(count) + " triangles");
+    fail(Status::kInvalidArgument, "triangle tags has " + std::to_string(tags.size()) +
+                                       " entries for " + std::to_string(count) + " triangles");
   // Find every face first so a bad triangle leaves the mesh untouched.
   std::vector<int32_t> face_codes(count);
   std::vector<int32_t> star;
@@ -187,8 +205,9 @@ void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris, const std
     const int32_t a = tris[3 * i], b = tris[3 * i + 1], c = tris[3 * i + 2];
     for (int32_t v : {a, b, c})
       if (v < 0 || v >= node_count())
-        fail(Status::kInvalidArgument, "triangle " + std::to_string(i) + " node " + std::to_string(v) +
-                                           " is out of range [0, " + std::to_string(node_count() - 1) + "]");
+        fail(Status::kInvalidArgument, "triangle " + std::to_string(i) + " node " +
+                                           std::to_string(v) + " is out of range [0, " +
+                                           std::to_string(node_count() - 1) + "]");
     if (a == b || b == c || a == c)
       fail(Status::kInvalidArgument, "triangle " + std::to_string(i) + " repeats a node");
     const FaceKey k = sorted_face(a, b, c);
@@ -200,7 +219,8 @@ void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris, const std
       if (code >= 0) break;
     }
     if (code < 0)
-      fail(Status::kInvalidArgument, "triangle " + std::to_string(i) + " " + face_string(k) + " is not a face of the mesh");
+      fail(Status::kInvalidArgument,
+           "triangle " + std::to_string(i) + " " + face_string(k) + " is not a face of the mesh");
     face_codes[i] = code;
   }
   for (size_t i = 0; i < count; ++i) {
@@ -215,8 +235,9 @@ void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris, const std
 void TetMesh::set_fixed_nodes(const std::vector<int32_t>& nodes) {
   for (size_t i = 0; i < nodes.size(); ++i)
     if (nodes[i] < 0 || nodes[i] >= node_count())
-      fail(Status::kInvalidArgument, "fixed node entry " + std::to_string(i) + " = " + std::to_string(nodes[i]) +
-                                         " is out of range [0, " + std::to_string(node_count() - 1) + "]");
+      fail(Status::kInvalidArgument, "fixed node entry " + std::to_string(i) + " = " +
+                                         std::to_string(nodes[i]) + " is out of range [0, " +
+                                         std::to_string(node_count() - 1) + "]");
   std::fill(node_fixed_.begin(), node_fixed_.end(), 0);
   for (int32_t v : nodes) node_fixed_[v] = 1;
 }
@@ -261,10 +282,12 @@ void walk_star(const TetMesh& m, int32_t v, std::vector<int32_t>& out, Visit&& v
 
 void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out) const {
   // Stars are small (tens of tets): a linear search beats any set here.
-  walk_star(*this, v, out, [&out](int32_t u) { return std::find(out.begin(), out.end(), u) == out.end(); });
+  walk_star(*this, v, out,
+            [&out](int32_t u) { return std::find(out.begin(), out.end(), u) == out.end(); });
 }
 
-void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out, std::vector<uint8_t>& visited) const {
+void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out,
+                               std::vector<uint8_t>& visited) const {
   if (visited.size() < static_cast<size_t>(tet_slot_count())) visited.resize(tet_slot_count(), 0);
   walk_star(*this, v, out, [&visited](int32_t u) {
     if (visited[u]) return false;
@@ -377,7 +400,9 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
   // Small cavities (<= ~64 tets): linear searches beat hashing here.
   std::vector<External> external;
   external.reserve(2 * static_cast<size_t>(old_count) + 4);
-  auto in_old = [&](int32_t u) { return std::find(old_tets, old_tets + old_count, u) != old_tets + old_count; };
+  auto in_old = [&](int32_t u) {
+    return std::find(old_tets, old_tets + old_count, u) != old_tets + old_count;
+  };
   for (int i = 0; i < old_count; ++i) {
     const int32_t t = old_tets[i];
     for (int f = 0; f < 4; ++f) {
@@ -408,11 +433,13 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
         break;
       }
     if (link[j] == -1 && unmatched_face_tag == kInteriorFace)
-      fail(Status::kInternal, "replace_tets: new face " + face_string(keys[j]) + " matches no face of the cavity");
+      fail(Status::kInternal,
+           "replace_tets: new face " + face_string(keys[j]) + " matches no face of the cavity");
   }
   for (const External& e : external)
     if (!e.used && (e.neighbor >= 0 || unmatched_face_tag == kInteriorFace))
-      fail(Status::kInternal, "replace_tets: cavity face " + face_string(e.key) + " is not covered by the new tets");
+      fail(Status::kInternal,
+           "replace_tets: cavity face " + face_string(e.key) + " is not covered by the new tets");
 
   for (int i = 0; i < old_count; ++i) {
     const int32_t t = old_tets[i];
@@ -502,7 +529,8 @@ struct MortonKey {
   }
   uint64_t operator()(const double p[3]) const {
     uint64_t code = 0;
-    for (int k = 0; k < 3; ++k) code |= spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
+    for (int k = 0; k < 3; ++k)
+      code |= spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
     return code;
   }
 };
@@ -517,7 +545,8 @@ void TetMesh::compact_spatially() {
     if (!tet_alive(t)) continue;
     double c[3];
     for (int k = 0; k < 3; ++k)
-      c[k] = (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
+      c[k] =
+          (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
     keyed.push_back({key(c), t});
   }
   std::sort(keyed.begin(), keyed.end());
@@ -571,7 +600,8 @@ void TetMesh::compact_in_order(const std::vector<int32_t>& order) {
     for (int32_t u = 0; u < live; ++u)
       for (int k = 0; k < 4; ++k) {
         const int32_t x = values[4 * static_cast<size_t>(order[u]) + k];
-        out[4 * static_cast<size_t>(u) + k] = !is_neighbor || x < 0 ? x : 4 * new_index[x >> 2] + (x & 3);
+        out[4 * static_cast<size_t>(u) + k] =
+            !is_neighbor || x < 0 ? x : 4 * new_index[x >> 2] + (x & 3);
       }
     values = std::move(out);
   };
@@ -635,14 +665,16 @@ void TetMesh::boundary_faces(std::vector<int32_t>& tris, std::vector<int32_t>& t
 MeshCheck TetMesh::check(bool require_positive) const {
   auto bad = [](int32_t t, const std::string& msg) { return MeshCheck{false, t, msg}; };
   const int32_t slots = tet_slot_count();
-  if (tet_nodes_.size() != 4 * static_cast<size_t>(slots) || tet_neighbors_.size() != tet_nodes_.size() ||
-      face_tags_.size() != tet_nodes_.size())
+  if (tet_nodes_.size() != 4 * static_cast<size_t>(slots) ||
+      tet_neighbors_.size() != tet_nodes_.size() || face_tags_.size() != tet_nodes_.size())
     return bad(-1, "array sizes disagree");
   int32_t dead = 0;
   for (int32_t t = 0; t < slots; ++t) dead += !tet_alive(t);
-  if (dead != static_cast<int32_t>(free_slots_.size())) return bad(-1, "free list does not match dead slots");
+  if (dead != static_cast<int32_t>(free_slots_.size()))
+    return bad(-1, "free list does not match dead slots");
   for (int32_t t : free_slots_)
-    if (t < 0 || t >= slots || tet_alive(t)) return bad(t, "free list holds a live or invalid slot");
+    if (t < 0 || t >= slots || tet_alive(t))
+      return bad(t, "free list holds a live or invalid slot");
   std::vector<std::array<int32_t, 4>> faces;  // key + code, to find faces used three times
   faces.reserve(4 * static_cast<size_t>(slots));
   for (int32_t t = 0; t < slots; ++t) {
@@ -661,26 +693,34 @@ MeshCheck TetMesh::check(bool require_positive) const {
       const FaceKey k = face_key(n, f);
       faces.push_back({k[0], k[1], k[2], code});
       if (nb < 0) {
-        if (face_tags_[code] == kInteriorFace) return bad(t, tname + " has an untagged hull face " + face_string(k));
+        if (face_tags_[code] == kInteriorFace)
+          return bad(t, tname + " has an untagged hull face " + face_string(k));
         continue;
       }
       const int32_t u = nb >> 2;
       if (u < 0 || u >= slots || !tet_alive(u)) return bad(t, tname + " points to a dead neighbor");
-      if (tet_neighbors_[nb] != code) return bad(t, tname + " face " + std::to_string(f) + ": adjacency is not symmetric");
-      if (face_key(tet(u), nb & 3) != k) return bad(t, tname + " face " + std::to_string(f) + ": neighbor does not share the face");
-      if (face_tags_[nb] != face_tags_[code]) return bad(t, tname + " face " + std::to_string(f) + ": tags differ on the two sides");
+      if (tet_neighbors_[nb] != code)
+        return bad(t, tname + " face " + std::to_string(f) + ": adjacency is not symmetric");
+      if (face_key(tet(u), nb & 3) != k)
+        return bad(t, tname + " face " + std::to_string(f) + ": neighbor does not share the face");
+      if (face_tags_[nb] != face_tags_[code])
+        return bad(t, tname + " face " + std::to_string(f) + ": tags differ on the two sides");
       if (tet_region_[u] != tet_region_[t] && face_tags_[code] == kInteriorFace)
-        return bad(t, tname + " face " + std::to_string(f) + ": region interface without a boundary tag");
+        return bad(
+            t, tname + " face " + std::to_string(f) + ": region interface without a boundary tag");
     }
   }
   std::sort(faces.begin(), faces.end());
   for (size_t i = 0; i + 2 < faces.size(); ++i)
-    if (faces[i][0] == faces[i + 2][0] && faces[i][1] == faces[i + 2][1] && faces[i][2] == faces[i + 2][2])
-      return bad(faces[i][3] >> 2, "face " + face_string({faces[i][0], faces[i][1], faces[i][2]}) + " is shared by three tets");
+    if (faces[i][0] == faces[i + 2][0] && faces[i][1] == faces[i + 2][1] &&
+        faces[i][2] == faces[i + 2][2])
+      return bad(faces[i][3] >> 2, "face " + face_string({faces[i][0], faces[i][1], faces[i][2]}) +
+                                       " is shared by three tets");
   for (size_t i = 0; i + 1 < faces.size(); ++i)
-    if (faces[i][0] == faces[i + 1][0] && faces[i][1] == faces[i + 1][1] && faces[i][2] == faces[i + 1][2] &&
-        tet_neighbors_[faces[i][3]] != faces[i + 1][3])
-      return bad(faces[i][3] >> 2, "face " + face_string({faces[i][0], faces[i][1], faces[i][2]}) + " is shared by two tets that are not linked");
+    if (faces[i][0] == faces[i + 1][0] && faces[i][1] == faces[i + 1][1] &&
+        faces[i][2] == faces[i + 1][2] && tet_neighbors_[faces[i][3]] != faces[i + 1][3])
+      return bad(faces[i][3] >> 2, "face " + face_string({faces[i][0], faces[i][1], faces[i][2]}) +
+                                       " is shared by two tets that are not linked");
   for (int32_t v = 0; v < node_count(); ++v) {
     const int32_t t = node_tet_[v];
     if (t < 0) continue;
@@ -692,8 +732,9 @@ MeshCheck TetMesh::check(bool require_positive) const {
 
 size_t TetMesh::memory_bytes() const {
   return xyz_.capacity() * sizeof(double) +
-         (tet_nodes_.capacity() + tet_neighbors_.capacity() + face_tags_.capacity() + tet_region_.capacity() +
-          free_slots_.capacity() + node_tet_.capacity()) * sizeof(int32_t) +
+         (tet_nodes_.capacity() + tet_neighbors_.capacity() + face_tags_.capacity() +
+          tet_region_.capacity() + free_slots_.capacity() + node_tet_.capacity()) *
+             sizeof(int32_t) +
          node_fixed_.capacity() + node_on_boundary_.capacity() + node_nonmanifold_.capacity();
 }
 

@@ -67,7 +67,9 @@ class TetMesh {
   // Sizes
   int32_t node_count() const { return static_cast<int32_t>(node_fixed_.size()); }
   int32_t tet_slot_count() const { return static_cast<int32_t>(tet_region_.size()); }
-  int32_t live_tet_count() const { return tet_slot_count() - static_cast<int32_t>(free_slots_.size()); }
+  int32_t live_tet_count() const {
+    return tet_slot_count() - static_cast<int32_t>(free_slots_.size());
+  }
 
   // Element access
   bool tet_alive(int32_t t) const { return tet_nodes_[4 * t] >= 0; }
@@ -145,7 +147,7 @@ class TetMesh {
   size_t memory_bytes() const;
 
  private:
-  void rebuild_adjacency();  // throws on non-manifold faces
+  void rebuild_adjacency();                                  // throws on non-manifold faces
   void compact_in_order(const std::vector<int32_t>& order);  // order: live slots
   void mark_default_boundary();
   void update_boundary_nodes();

@@ -147,7 +147,8 @@ TEST(TetMesh, RenumberNodesAndBackIsIdentityAndSpatialOrdersKeepValidity) {
   const std::vector<int32_t> order = m.spatial_node_order();
   std::vector<int32_t> seen(order.size(), 0);
   for (int32_t w : order) ++seen[w];
-  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(order.size()));  // a permutation
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1),
+            static_cast<long>(order.size()));  // a permutation
   m.renumber_nodes(order);
   m.compact_spatially();
   EXPECT_TRUE(m.check().ok) << m.check().message;
@@ -161,9 +162,11 @@ TEST(TetMesh, RenumberNodesAndBackIsIdentityAndSpatialOrdersKeepValidity) {
   EXPECT_TRUE(m.node_fixed(30) && m.node_fixed(31) && !m.node_fixed(32));
   // Same tets, possibly in another slot order.
   std::vector<std::array<int32_t, 4>> a, b;
-  for (size_t i = 0; i < tets.size(); i += 4) a.push_back({tets[i], tets[i + 1], tets[i + 2], tets[i + 3]});
+  for (size_t i = 0; i < tets.size(); i += 4)
+    a.push_back({tets[i], tets[i + 1], tets[i + 2], tets[i + 3]});
   const std::vector<int32_t> after = m.live_tet_nodes();
-  for (size_t i = 0; i < after.size(); i += 4) b.push_back({after[i], after[i + 1], after[i + 2], after[i + 3]});
+  for (size_t i = 0; i < after.size(); i += 4)
+    b.push_back({after[i], after[i + 1], after[i + 2], after[i + 3]});
   std::sort(a.begin(), a.end());
   std::sort(b.begin(), b.end());
   EXPECT_EQ(a, b);
@@ -188,35 +191,46 @@ TEST(TetMesh, RejectsBadInputNamingTheElement) {
   {
     MeshArrays b = a;
     std::swap(b.tets[4 + 2], b.tets[4 + 3]);  // invert tet 1
-    EXPECT_EQ(status_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }), Status::kInvalidMesh);
-    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("tet 1"), std::string::npos);
+    EXPECT_EQ(status_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }),
+              Status::kInvalidMesh);
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("tet 1"),
+              std::string::npos);
   }
   {
     MeshArrays b = a;
     b.tets[9] = 99;
-    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("tet 2 node 1 = 99"), std::string::npos);
+    EXPECT_NE(message_of([&] {
+                TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs);
+              }).find("tet 2 node 1 = 99"),
+              std::string::npos);
   }
   {
     MeshArrays b = a;
     b.tets[1] = b.tets[0];
-    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("repeats node"), std::string::npos);
+    EXPECT_NE(
+        message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("repeats node"),
+        std::string::npos);
   }
   {
     MeshArrays b = a;
     b.xyz[7] = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("node 2"), std::string::npos);
+    EXPECT_NE(message_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }).find("node 2"),
+              std::string::npos);
   }
   EXPECT_EQ(status_of([&] { TetMesh::from_arrays({}, {}, {}); }), Status::kInvalidMesh);
   {
     // Three tets on the face (0,1,2).
     std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1, 0.2, 0.2, -1, 0.3, 0.3, 2};
     std::vector<int32_t> tets = {0, 1, 2, 3, 0, 2, 1, 4, 0, 1, 2, 5};
-    EXPECT_NE(message_of([&] { TetMesh::from_arrays(xyz, tets, {}); }).find("shared by more than two"), std::string::npos);
+    EXPECT_NE(
+        message_of([&] { TetMesh::from_arrays(xyz, tets, {}); }).find("shared by more than two"),
+        std::string::npos);
   }
   {
     MeshArrays b = a;
     b.tet_refs.pop_back();
-    EXPECT_EQ(status_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }), Status::kInvalidArgument);
+    EXPECT_EQ(status_of([&] { TetMesh::from_arrays(b.xyz, b.tets, b.tet_refs); }),
+              Status::kInvalidArgument);
   }
 }
 
@@ -236,7 +250,8 @@ TEST(TetMesh, SetBoundaryAndFixedNodesHaveStrongGuarantee) {
   m.tets_around_node(13, star);
   const int32_t t = star[0];
   const int f = m.tet(t)[0] == 13 ? 1 : 0;
-  std::vector<int32_t> tri = {m.tet(t)[kLocalFaceNodes[f][0]], m.tet(t)[kLocalFaceNodes[f][1]], m.tet(t)[kLocalFaceNodes[f][2]]};
+  std::vector<int32_t> tri = {m.tet(t)[kLocalFaceNodes[f][0]], m.tet(t)[kLocalFaceNodes[f][1]],
+                              m.tet(t)[kLocalFaceNodes[f][2]]};
   m.set_boundary_triangles(tri, {42});
   EXPECT_EQ(m.face_tag(t, f), 42);
   EXPECT_TRUE(m.node_on_boundary(13));

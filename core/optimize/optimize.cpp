@@ -14,7 +14,9 @@ namespace tetmesh {
 
 namespace {
 
-double wcn_of_cost(double c) { return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity(); }
+double wcn_of_cost(double c) {
+  return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
+}
 
 // The worst cost among tets with at least one movable node. A tet whose four nodes are all
 // on the boundary or fixed can only change by a flip, and when none helps it must not
@@ -24,7 +26,8 @@ double max_free_cost(const TetMesh& mesh, const TetCosts& costs) {
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
     if (!mesh.tet_alive(t) || costs.cost[t] <= worst) continue;
     const int32_t* n = mesh.tet(t);
-    if (mesh.node_movable(n[0]) || mesh.node_movable(n[1]) || mesh.node_movable(n[2]) || mesh.node_movable(n[3]))
+    if (mesh.node_movable(n[0]) || mesh.node_movable(n[1]) || mesh.node_movable(n[2]) ||
+        mesh.node_movable(n[3]))
       worst = costs.cost[t];
   }
   return worst;
@@ -48,8 +51,8 @@ void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
 }
 
 // Appends the live tets of `extra` not yet in `tets`; `mark` is zeroed scratch.
-void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets, const std::vector<int32_t>& extra,
-                  std::vector<uint8_t>& mark) {
+void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets,
+                  const std::vector<int32_t>& extra, std::vector<uint8_t>& mark) {
   mark.assign(mesh.tet_slot_count(), 0);
   for (int32_t t : tets) mark[t] = 1;
   for (int32_t t : extra)
@@ -67,7 +70,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     const OptionSpec& s = option_specs(nullptr)[i];
     const double v = get_option(options, s.key);
     if (!(v >= s.min_value && v <= s.max_value))
-      fail(Status::kInvalidArgument, std::string("option '") + s.key + "' = " + std::to_string(v) + " is out of bounds");
+      fail(Status::kInvalidArgument,
+           std::string("option '") + s.key + "' = " + std::to_string(v) + " is out of bounds");
   }
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&start] {
@@ -87,7 +91,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     ~CallerNumbering() {
       try {
         std::vector<int32_t> caller_id(spatial_id.size());
-        for (size_t v = 0; v < spatial_id.size(); ++v) caller_id[spatial_id[v]] = static_cast<int32_t>(v);
+        for (size_t v = 0; v < spatial_id.size(); ++v)
+          caller_id[spatial_id[v]] = static_cast<int32_t>(v);
         mesh.renumber_nodes(caller_id);
       } catch (...) {
         // Out of memory while unwinding: nothing better to do than leave the numbering.
@@ -106,7 +111,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   };
   say(LogLevel::kInfo, "optimize: " + std::to_string(mesh.live_tet_count()) + " tets, " +
                            std::to_string(mesh.node_count()) + " nodes, max WCN " +
-                           std::to_string(report.initial_max_wcn) + (seed_mode ? ", seed mode" : ""));
+                           std::to_string(report.initial_max_wcn) +
+                           (seed_mode ? ", seed mode" : ""));
   // The seed's smoothing has no guard, so keep the input to fall back on.
   TetMesh backup;
   if (seed_mode) backup = mesh;
@@ -129,9 +135,15 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   double current_max = report.initial_max_cost;
   auto report_progress = [&](const char* stage, int cycle) {
     if (!progress || cancelled) return cancelled;
-    ProgressInfo info{stage, cycle, options.cycles,
-                      options.cycles > 0 ? std::min(1.0, static_cast<double>(cycle) / (options.cycles + 1)) : 0.0,
-                      current_max, topology.stats().total(), smoother.stats().moves, seconds()};
+    ProgressInfo info{
+        stage,
+        cycle,
+        options.cycles,
+        options.cycles > 0 ? std::min(1.0, static_cast<double>(cycle) / (options.cycles + 1)) : 0.0,
+        current_max,
+        topology.stats().total(),
+        smoother.stats().moves,
+        seconds()};
     cancelled = progress(info);
     return cancelled;
   };
@@ -157,7 +169,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
-    if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); })) break;
+    if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
+      break;
     report.cycles_run = cycle;
     const double previous_max = current_max, previous_free_max = free_max;
     current_max = costs.max_cost(mesh);
@@ -167,15 +180,17 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
     if (!seed_mode) {
       const double floor = touched_floor * working_threshold(options, free_max);
-      touched_tets.erase(std::remove_if(touched_tets.begin(), touched_tets.end(),
-                                        [&](int32_t t) { return !mesh.tet_alive(t) || !(costs.cost[t] > floor); }),
-                         touched_tets.end());
+      touched_tets.erase(
+          std::remove_if(touched_tets.begin(), touched_tets.end(),
+                         [&](int32_t t) { return !mesh.tet_alive(t) || !(costs.cost[t] > floor); }),
+          touched_tets.end());
     }
     merge_unique(mesh, candidates, touched_tets, mark);
-    say(LogLevel::kDebug, "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
-                              ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
-                              std::to_string(topology.stats().total()) + " flips, " +
-                              std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) + " s");
+    say(LogLevel::kDebug,
+        "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
+            ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
+            std::to_string(topology.stats().total()) + " flips, " +
+            std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) + " s");
     if (report_progress("cycle", cycle)) break;
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;
@@ -187,7 +202,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   }
   if (!cancelled) {
     touched_nodes.clear();
-    topology.run(candidates, touched_nodes, [&] { return report_progress("final topology", options.cycles); });
+    topology.run(candidates, touched_nodes,
+                 [&] { return report_progress("final topology", options.cycles); });
   }
   if (cancelled) report.stop_reason = StopReason::kCancelled;
 
@@ -209,9 +225,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.final_max_cost = current_max;
   report.final_max_wcn = wcn_of_cost(current_max);
   report.seconds = seconds();
-  say(LogLevel::kInfo, std::string("stopped (") + stop_reason_name(report.stop_reason) + ") after " +
-                           std::to_string(report.cycles_run) + " cycles: max WCN " + std::to_string(report.initial_max_wcn) +
-                           " -> " + std::to_string(report.final_max_wcn) + " in " + std::to_string(report.seconds) + " s");
+  say(LogLevel::kInfo, std::string("stopped (") + stop_reason_name(report.stop_reason) +
+                           ") after " + std::to_string(report.cycles_run) + " cycles: max WCN " +
+                           std::to_string(report.initial_max_wcn) + " -> " +
+                           std::to_string(report.final_max_wcn) + " in " +
+                           std::to_string(report.seconds) + " s");
   return report;
 }
 

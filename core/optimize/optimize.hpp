@@ -15,14 +15,14 @@ namespace tetmesh {
 enum class OptimizeMode : int { kDefault = 0, kSeed = 1 };
 
 struct OptimizeOptions {
-  int cycles = 10;            // convergence cycles                        [0, 10000]
-  int sweeps = 10;            // smoothing sweeps per cycle                [0, 1000]
-  double threshold = 0.5;     // cost threshold c: tets above it seed a pass [0, 1]
-  double beta = 0.3;          // smoothing step multiplier (x min inradius) [1e-6, 10]
-  double tolerance = 1e-6;    // a flip must lower the max cost by this     [0, 0.1]
-  int max_ring = 12;          // largest edge ring considered for removal   [3, 64]
-  int boundary_flips = 0;     // 1: allow boundary 2-2 / edge flips (keeps the surface) [0,1]
-  int mode = 0;               // OptimizeMode                               [0, 1]
+  int cycles = 10;                // convergence cycles                        [0, 10000]
+  int sweeps = 10;                // smoothing sweeps per cycle                [0, 1000]
+  double threshold = 0.5;         // cost threshold c: tets above it seed a pass [0, 1]
+  double beta = 0.3;              // smoothing step multiplier (x min inradius) [1e-6, 10]
+  double tolerance = 1e-6;        // a flip must lower the max cost by this     [0, 0.1]
+  int max_ring = 12;              // largest edge ring considered for removal   [3, 64]
+  int boundary_flips = 0;         // 1: allow boundary 2-2 / edge flips (keeps the surface) [0,1]
+  int mode = 0;                   // OptimizeMode                               [0, 1]
   double min_improvement = 1e-4;  // stop when a cycle lowers max cost less than this [0, 1]
 };
 
@@ -62,7 +62,7 @@ struct OptimizeReport {
 struct ProgressInfo {
   const char* stage;  // "topology", "smoothing", "cycle" (a cycle ended), "final topology"
   int cycle, cycles;
-  double fraction;    // of the whole run, [0, 1]
+  double fraction;  // of the whole run, [0, 1]
   double max_cost;
   int64_t flips, node_moves;
   double seconds;

@@ -72,13 +72,16 @@ TEST(Optimize, ZeroCyclesStillRunsFinalTopologyPass) {
 TEST(Optimize, LogsOnlyToTheGivenCallback) {
   TetMesh m = jittered_box(4, 0.2, 3);
   std::vector<std::pair<LogLevel, std::string>> messages;
-  optimize(m, OptimizeOptions{}, {}, [&](LogLevel level, const std::string& text) { messages.push_back({level, text}); });
+  optimize(m, OptimizeOptions{}, {}, [&](LogLevel level, const std::string& text) {
+    messages.push_back({level, text});
+  });
   ASSERT_GE(messages.size(), 2u);
   EXPECT_EQ(messages.front().first, LogLevel::kInfo);
   EXPECT_NE(messages.front().second.find("tets"), std::string::npos);
   EXPECT_NE(messages.back().second.find("stopped"), std::string::npos);
   bool cycle_line = false;
-  for (const auto& m : messages) cycle_line |= m.first == LogLevel::kDebug && m.second.rfind("cycle ", 0) == 0;
+  for (const auto& m : messages)
+    cycle_line |= m.first == LogLevel::kDebug && m.second.rfind("cycle ", 0) == 0;
   EXPECT_TRUE(cycle_line);
 }
 
@@ -97,7 +100,8 @@ TEST(OptimizeOptions, KeysHaveBoundsAndUnknownKeysAreRejected) {
   const OptionSpec* specs = option_specs(&count);
   EXPECT_GE(count, 8);
   OptimizeOptions defaults;
-  for (int i = 0; i < count; ++i) EXPECT_EQ(get_option(defaults, specs[i].key), specs[i].default_value) << specs[i].key;
+  for (int i = 0; i < count; ++i)
+    EXPECT_EQ(get_option(defaults, specs[i].key), specs[i].default_value) << specs[i].key;
 }
 
 }  // namespace

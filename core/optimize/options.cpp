@@ -13,12 +13,15 @@ const OptionSpec kSpecs[] = {
     {"cycles", true, 10, 0, 10000, "convergence cycles (topological pass + smoothing sweeps)"},
     {"sweeps", true, 10, 0, 1000, "smoothing sweeps per cycle"},
     {"threshold", false, 0.5, 0, 1, "cost threshold c: tets with a higher cost start each cycle"},
-    {"beta", false, 0.3, 1e-6, 10, "smoothing step multiplier, times the smallest inradius around a node"},
+    {"beta", false, 0.3, 1e-6, 10,
+     "smoothing step multiplier, times the smallest inradius around a node"},
     {"tolerance", false, 1e-6, 0, 0.1, "a flip must lower the local max cost by more than this"},
     {"max_ring", true, 12, 3, 64, "largest number of tets around an edge considered for removal"},
-    {"boundary_flips", true, 0, 0, 1, "1: allow boundary flips (they change the boundary triangulation)"},
+    {"boundary_flips", true, 0, 0, 1,
+     "1: allow boundary flips (they change the boundary triangulation)"},
     {"mode", true, 0, 0, 1, "0: default, 1: the seed's algorithms exactly as published"},
-    {"min_improvement", false, 1e-4, 0, 1, "stop when a cycle lowers the max cost by less than this"},
+    {"min_improvement", false, 1e-4, 0, 1,
+     "stop when a cycle lowers the max cost by less than this"},
 };
 
 template <typename Options, typename F>
@@ -55,8 +58,10 @@ void set_option(OptimizeOptions& options, const std::string& key, double value) 
                                        " is out of bounds [" + std::to_string(s.min_value) + ", " +
                                        std::to_string(s.max_value) + "]");
   if (s.is_integer && value != std::floor(value))
-    fail(Status::kInvalidArgument, "option '" + key + "' must be an integer, got " + std::to_string(value));
-  visit(options, key, [value](auto& member) { member = static_cast<std::decay_t<decltype(member)>>(value); });
+    fail(Status::kInvalidArgument,
+         "option '" + key + "' must be an integer, got " + std::to_string(value));
+  visit(options, key,
+        [value](auto& member) { member = static_cast<std::decay_t<decltype(member)>>(value); });
 }
 
 double get_option(const OptimizeOptions& options, const std::string& key) {
@@ -65,10 +70,14 @@ double get_option(const OptimizeOptions& options, const std::string& key) {
 
 const char* stop_reason_name(StopReason reason) {
   switch (reason) {
-    case StopReason::kConverged: return "converged";
-    case StopReason::kNoImprovement: return "no_improvement";
-    case StopReason::kCycleLimit: return "cycle_limit";
-    case StopReason::kCancelled: return "cancelled";
+    case StopReason::kConverged:
+      return "converged";
+    case StopReason::kNoImprovement:
+      return "no_improvement";
+    case StopReason::kCycleLimit:
+      return "cycle_limit";
+    case StopReason::kCancelled:
+      return "cancelled";
   }
   return "unknown";
 }

@@ -46,8 +46,8 @@ struct Distribution {
 struct MeshQuality {
   int64_t node_count = 0;
   int64_t tet_count = 0;
-  Distribution wcn;            // over tets with J > 0
-  Distribution aspect_ratio;   // over tets with J > 0
+  Distribution wcn;           // over tets with J > 0
+  Distribution aspect_ratio;  // over tets with J > 0
   double min_dihedral_deg = 0;
   double max_dihedral_deg = 0;
   double max_cost = 0;
@@ -56,9 +56,11 @@ struct MeshQuality {
 };
 
 // tets: 4 node ids per tet (0-based); a tet whose first id is negative is skipped (dead slot).
-MeshQuality mesh_quality(const double* xyz, int64_t node_count, const int32_t* tets, int64_t tet_slots);
+MeshQuality mesh_quality(const double* xyz, int64_t node_count, const int32_t* tets,
+                         int64_t tet_slots);
 
 // Per-tet values for output (dead slots get NaN).
-void per_tet_wcn(const double* xyz, const int32_t* tets, int64_t tet_slots, std::vector<double>& out);
+void per_tet_wcn(const double* xyz, const int32_t* tets, int64_t tet_slots,
+                 std::vector<double>& out);
 
 }  // namespace tetmesh::quality

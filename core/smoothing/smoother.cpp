@@ -55,7 +55,8 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
   std::vector<int32_t> marked;
   marked.reserve(nodes.size());
   for (int32_t v : nodes)
-    if (v >= 0 && v < mesh_.node_count() && !marked_[v] && mesh_.node_movable(v) && mesh_.node_tet(v) >= 0) {
+    if (v >= 0 && v < mesh_.node_count() && !marked_[v] && mesh_.node_movable(v) &&
+        mesh_.node_tet(v) >= 0) {
       marked_[v] = 1;
       marked.push_back(v);
     }
@@ -117,7 +118,8 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
     }
 }
 
-bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, std::vector<int32_t>& touched_tets) {
+bool Smoother::move_guarded(int32_t v, const int32_t* star, int count,
+                            std::vector<int32_t>& touched_tets) {
   double local_max = -1;
   for (int j = 0; j < count; ++j) local_max = std::max(local_max, costs_.cost[star[j]]);
   if (!(local_max > 0)) return false;
@@ -131,11 +133,13 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, std::vect
     const int32_t t = star[j];
     if (costs_.cost[t] < band) continue;
     const int32_t* n = mesh_.tet(t);
-    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]), grad);
+    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]),
+                           grad);
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
     // worst tets are the ones being moved for, and this is a tenth of the run time cheaper.
-    min_inradius = std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
-                                                                   mesh_.node(n[2]), mesh_.node(n[3])));
+    min_inradius =
+        std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
+                                                         mesh_.node(n[2]), mesh_.node(n[3])));
     const int i = local_index(n, v);
     gradients.push_back({grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]});
   }
@@ -185,7 +189,8 @@ void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t
     for (int32_t t : star_) {
       const int32_t* n = mesh_.tet(t);
       const double* p[4] = {mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3])};
-      min_inradius[k] = std::min(min_inradius[k], quality::inscribed_radius(p[0], p[1], p[2], p[3]));
+      min_inradius[k] =
+          std::min(min_inradius[k], quality::inscribed_radius(p[0], p[1], p[2], p[3]));
       if (costs_.cost[t] <= worst[k]) continue;
       worst[k] = costs_.cost[t];
       quality::cost_gradient(p[0], p[1], p[2], p[3], grad);

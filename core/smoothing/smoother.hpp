@@ -25,8 +25,8 @@ struct SmoothingOptions {
 };
 
 struct SmoothingStats {
-  int64_t moves = 0;      // accepted node moves
-  int64_t rejected = 0;   // default mode: proposals that never lowered the star's max cost
+  int64_t moves = 0;     // accepted node moves
+  int64_t rejected = 0;  // default mode: proposals that never lowered the star's max cost
   int sweeps_run = 0;
 };
 
@@ -53,9 +53,9 @@ class Smoother {
   SmoothingStats stats_;
   std::vector<int32_t> star_;
   std::vector<int32_t> star_offsets_, star_tets_;  // stars of the marked nodes (CSR)
-  std::vector<uint8_t> visited_;  // scratch for star walks
-  std::vector<uint8_t> marked_;   // scratch for de-duplicating nodes
-  std::vector<uint8_t> touched_mark_;  // tets already in this run's touched list
+  std::vector<uint8_t> visited_;                   // scratch for star walks
+  std::vector<uint8_t> marked_;                    // scratch for de-duplicating nodes
+  std::vector<uint8_t> touched_mark_;              // tets already in this run's touched list
   std::vector<double> trial_costs_;
   std::vector<Vec3> gradients_;  // scratch: gradients of the nearly-worst tets
 };

@@ -12,7 +12,12 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
                                    const std::vector<int32_t>& ring, TetCostFn cost)
-    : n_(static_cast<int>(ring.size())), xyz_(xyz), a_(a), b_(b), ring_(ring), cost_(cost),
+    : n_(static_cast<int>(ring.size())),
+      xyz_(xyz),
+      a_(a),
+      b_(b),
+      ring_(ring),
+      cost_(cost),
       tri_cache_(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN()) {}
 
 double RingTriangulator::triangle_cost(int i, int j, int k) {
@@ -102,16 +107,20 @@ bool RingTriangulator::ear_clip_then_swap(double tolerance, RingTriangulation& o
         const auto& t2 = out.triangles[u];
         int shared[3], nshared = 0, only1 = -1, only2 = -1;
         for (int x : t1) {
-          if (std::find(t2.begin(), t2.end(), x) != t2.end()) shared[nshared++] = x;
-          else only1 = x;
+          if (std::find(t2.begin(), t2.end(), x) != t2.end())
+            shared[nshared++] = x;
+          else
+            only1 = x;
         }
         if (nshared != 2) continue;
         for (int x : t2)
           if (x != shared[0] && x != shared[1]) only2 = x;
-        const double before = std::max(triangle_cost(t1[0], t1[1], t1[2]), triangle_cost(t2[0], t2[1], t2[2]));
+        const double before =
+            std::max(triangle_cost(t1[0], t1[1], t1[2]), triangle_cost(t2[0], t2[1], t2[2]));
         const auto n1 = sorted_triangle(only1, only2, shared[0]);
         const auto n2 = sorted_triangle(only1, only2, shared[1]);
-        const double after = std::max(triangle_cost(n1[0], n1[1], n1[2]), triangle_cost(n2[0], n2[1], n2[2]));
+        const double after =
+            std::max(triangle_cost(n1[0], n1[1], n1[2]), triangle_cost(n2[0], n2[1], n2[2]));
         if (after < 1 && after < before - tolerance) {
           out.triangles[s] = n1;
           out.triangles[u] = n2;
@@ -120,7 +129,8 @@ bool RingTriangulator::ear_clip_then_swap(double tolerance, RingTriangulation& o
       }
   }
   out.max_cost = 0;
-  for (const auto& t : out.triangles) out.max_cost = std::max(out.max_cost, triangle_cost(t[0], t[1], t[2]));
+  for (const auto& t : out.triangles)
+    out.max_cost = std::max(out.max_cost, triangle_cost(t[0], t[1], t[2]));
   return true;
 }
 

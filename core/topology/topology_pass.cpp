@@ -56,7 +56,8 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
   std::fill(checked_.begin(), checked_.end(), 0);
   heap_.clear();
   for (int32_t t : candidates)
-    if (t >= 0 && t < mesh_.tet_slot_count() && mesh_.tet_alive(t)) heap_.push_back({costs_.cost[t], t, stamp_[t]});
+    if (t >= 0 && t < mesh_.tet_slot_count() && mesh_.tet_alive(t))
+      heap_.push_back({costs_.cost[t], t, stamp_[t]});
   std::make_heap(heap_.begin(), heap_.end());
   touched_ = &touched_nodes;
   int64_t pops = 0;
@@ -104,7 +105,8 @@ void TopologyPass::try_face_flip(int32_t t, int f, double, Candidate& best) {
   if (!(bound > 0)) return;
   const int32_t* tn = mesh_.tet(t);
   const int32_t p = tn[f], q = mesh_.tet(u)[nb & 3];
-  const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]], tn[kLocalFaceNodes[f][2]]};
+  const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]],
+                           tn[kLocalFaceNodes[f][2]]};
   int32_t nodes[12];
   double worst = 0;
   for (int i = 0; i < 3; ++i) {
@@ -113,7 +115,8 @@ void TopologyPass::try_face_flip(int32_t t, int f, double, Candidate& best) {
     n[1] = face[(i + 1) % 3];
     n[2] = p;
     n[3] = q;
-    const double c = costs_.cost_fn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]));
+    const double c =
+        costs_.cost_fn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]));
     worst = std::max(worst, c);
     if (!(worst < bound) || !(c < 1)) return;
   }
@@ -139,7 +142,8 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
     const int32_t f0 = ring_.first_face, f1 = ring_.last_face;
     if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return;
     if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
-    if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring_.ring.front()), mesh_.node(ring_.ring.back())))
+    if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring_.ring.front()),
+                          mesh_.node(ring_.ring.back())))
       return;
     // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
     // removing it from one would leave it in the other.
@@ -156,7 +160,8 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
   RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring_.ring, costs_.cost_fn);
   RingTriangulation result;
   if (options_.seed_ring_triangulation && kind != 1) {
-    if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound)) return;
+    if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound))
+      return;
   } else if (!triangulator.optimal(bound, result)) {
     return;
   }
@@ -175,8 +180,8 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
     costs_.cost[u] = -1;
   }
   const int new_count = static_cast<int>(c.new_nodes.size() / 4);
-  mesh_.replace_tets(c.old_tets.data(), static_cast<int>(c.old_tets.size()), c.new_nodes.data(), new_count,
-                     mesh_.region(c.old_tets[0]), c.unmatched_tag, scratch_slots_);
+  mesh_.replace_tets(c.old_tets.data(), static_cast<int>(c.old_tets.size()), c.new_nodes.data(),
+                     new_count, mesh_.region(c.old_tets[0]), c.unmatched_tag, scratch_slots_);
   grow_slot_arrays();
   for (int32_t u : scratch_slots_) {
     ++stamp_[u];
@@ -185,7 +190,8 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
   // Tets sharing an edge with a new tet may now have a useful flip: clear their flags.
   scratch_nodes_.assign(c.new_nodes.begin(), c.new_nodes.end());
   std::sort(scratch_nodes_.begin(), scratch_nodes_.end());
-  scratch_nodes_.erase(std::unique(scratch_nodes_.begin(), scratch_nodes_.end()), scratch_nodes_.end());
+  scratch_nodes_.erase(std::unique(scratch_nodes_.begin(), scratch_nodes_.end()),
+                       scratch_nodes_.end());
   for (int32_t v : scratch_nodes_) {
     mesh_.tets_around_node(v, star_, visited_);
     for (int32_t u : star_)
@@ -196,11 +202,21 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
   }
   for (int32_t u : scratch_slots_) push(u);
   switch (c.kind) {
-    case 0: ++stats_.flips_2_3; break;
-    case 1: ++stats_.flips_3_2; break;
-    case 2: ++stats_.flips_4_4; break;
-    case 3: ++stats_.edge_removals; break;
-    default: ++stats_.boundary_flips; break;
+    case 0:
+      ++stats_.flips_2_3;
+      break;
+    case 1:
+      ++stats_.flips_3_2;
+      break;
+    case 2:
+      ++stats_.flips_4_4;
+      break;
+    case 3:
+      ++stats_.edge_removals;
+      break;
+    default:
+      ++stats_.boundary_flips;
+      break;
   }
 }
 

@@ -52,7 +52,9 @@ struct TopologyOptions {
 
 struct TopologyStats {
   int64_t flips_2_3 = 0, flips_3_2 = 0, flips_4_4 = 0, edge_removals = 0, boundary_flips = 0;
-  int64_t total() const { return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips; }
+  int64_t total() const {
+    return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips;
+  }
 };
 
 class TopologyPass {
@@ -69,11 +71,11 @@ class TopologyPass {
 
  private:
   struct Candidate {
-    double max_cost;                  // of the new tets
+    double max_cost;  // of the new tets
     std::vector<int32_t> old_tets;
-    std::vector<int32_t> new_nodes;   // 4 per new tet
-    int32_t unmatched_tag;            // kInteriorFace unless a boundary flip
-    int kind;                         // 0: 2-3, 1: 3-2, 2: 4-4, 3: ring >= 5, 4: boundary
+    std::vector<int32_t> new_nodes;  // 4 per new tet
+    int32_t unmatched_tag;           // kInteriorFace unless a boundary flip
+    int kind;                        // 0: 2-3, 1: 3-2, 2: 4-4, 3: ring >= 5, 4: boundary
   };
   struct HeapEntry {
     double cost;

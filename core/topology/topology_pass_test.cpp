@@ -62,7 +62,8 @@ TEST(TopologyPass, ThreeTwoFlipRemovesLongEdge) {
 
 TEST(TopologyPass, TwoThreeFlipReplacesFlatPair) {
   // Two flat tets over an equilateral triangle: three tets around the short axis are better.
-  std::vector<double> xyz = {1, 0, 0, -0.5, std::sqrt(3) / 2, 0, -0.5, -std::sqrt(3) / 2, 0, 0, 0, 0.4, 0, 0, -0.4};
+  std::vector<double> xyz = {1,   0, 0, -0.5, std::sqrt(3) / 2, 0, -0.5, -std::sqrt(3) / 2, 0, 0, 0,
+                             0.4, 0, 0, -0.4};
   std::vector<int32_t> tets = {0, 1, 2, 3, 0, 2, 1, 4};
   TetMesh m = TetMesh::from_arrays(xyz, tets, {});
   PassResult r = run_pass(m);
@@ -143,8 +144,10 @@ TEST(TopologyPass, BoundaryFlipsKeepTheSurfaceAndItsArea) {
     const double* p = m.node(tris[i]);
     const double* q = m.node(tris[i + 1]);
     const double* s = m.node(tris[i + 2]);
-    const double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, v[3] = {s[0] - p[0], s[1] - p[1], s[2] - p[2]};
-    const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]},
+                 v[3] = {s[0] - p[0], s[1] - p[1], s[2] - p[2]};
+    const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                         u[0] * v[1] - u[1] * v[0]};
     area += 0.5 * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
     bool on_box_face = false;
     for (int k = 0; k < 3; ++k)

@@ -2,7 +2,6 @@
  * Built twice by tests/install_consume_test.sh (find_package and pkg-config). Exit 0 = ok. */
 #include <math.h>
 #include <stdio.h>
-
 #include <tetmesh.h>
 
 int main(void) {
@@ -41,7 +40,7 @@ int main(void) {
     fprintf(stderr, "consumer: tetmesh_get_sizes: %s\n", tetmesh_status_string(st));
     return 1;
   }
-  printf("consumer: tetmesh %d.%d.%d (library %d), one tet, cost %.8f: ok\n",
-         TETMESH_VERSION_MAJOR, TETMESH_VERSION_MINOR, TETMESH_VERSION_PATCH, v, max_cost);
+  printf("consumer: tetmesh %d.%d.%d (library %d), one tet, cost %.8f: ok\n", TETMESH_VERSION_MAJOR,
+         TETMESH_VERSION_MINOR, TETMESH_VERSION_PATCH, v, max_cost);
   return 0;
 }
