@@ -70,58 +70,22 @@ static void free_arrays(Arrays* a) {
   memset(a, 0, sizeof *a);
 }
 
-/* n^3 unit cubes, 6 Kuhn tets each (conforming), interior nodes jittered, 0-based. Region 1
- * for cubes with i == 0 when two_regions, else 0. */
+/* The shared jittered grid of grid_mesh.h (seed 12345). Region 1 for cubes with i == 0 when
+ * two_regions, else 0. Aborts the test if the grid cannot be made. */
 static Arrays grid(int n, double jitter, int two_regions) {
-  static const int axes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  grid_mesh g;
   Arrays a;
-  int i, j, k, p, s;
-  uint32_t state = 12345u;
-  const int m = n + 1;
-  a.nnodes = (int64_t)m * m * m;
-  a.ntets = 6 * (int64_t)n * n * n;
-  a.xyz = malloc(sizeof(double) * 3 * (size_t)a.nnodes);
-  a.tets = malloc(sizeof(int32_t) * 4 * (size_t)a.ntets);
+  int64_t p;
+  if (grid_mesh_make(&g, n, jitter, 12345u) != 0) {
+    fprintf(stderr, "grid(%d, %g): cannot build the mesh\n", n, jitter);
+    exit(1);
+  }
+  a.nnodes = g.nnodes;
+  a.ntets = g.ntets;
+  a.xyz = g.xyz;
+  a.tets = g.tets;
   a.refs = malloc(sizeof(int32_t) * (size_t)a.ntets);
-  for (k = 0; k < m; ++k)
-    for (j = 0; j < m; ++j)
-      for (i = 0; i < m; ++i) {
-        double* x = a.xyz + 3 * ((k * m + j) * m + i);
-        x[0] = i;
-        x[1] = j;
-        x[2] = k;
-      }
-  p = 0;
-  for (k = 0; k < n; ++k)
-    for (j = 0; j < n; ++j)
-      for (i = 0; i < n; ++i)
-        for (s = 0; s < 6; ++s) {
-          int c[3], q;
-          int32_t* t = a.tets + 4 * p;
-          c[0] = i;
-          c[1] = j;
-          c[2] = k;
-          t[0] = (c[2] * m + c[1]) * m + c[0];
-          for (q = 0; q < 3; ++q) {
-            ++c[axes[s][q]];
-            t[q + 1] = (c[2] * m + c[1]) * m + c[0];
-          }
-          if (grid_mesh_orient(a.xyz, t) < 0) { /* decided on the lattice, before the jitter */
-            int32_t tmp = t[2];
-            t[2] = t[3];
-            t[3] = tmp;
-          }
-          a.refs[p] = two_regions && i == 0 ? 1 : 0;
-          ++p;
-        }
-  for (k = 1; k < n; ++k)
-    for (j = 1; j < n; ++j)
-      for (i = 1; i < n; ++i)
-        for (s = 0; s < 3; ++s) {
-          state = state * 1664525u + 1013904223u; /* LCG: same numbers everywhere */
-          a.xyz[3 * ((k * m + j) * m + i) + s] +=
-              jitter * ((double)(state >> 8) / 16777216.0 - 0.5);
-        }
+  for (p = 0; p < a.ntets; ++p) a.refs[p] = two_regions && (p / 6) % n == 0 ? 1 : 0;
   return a;
 }
 
