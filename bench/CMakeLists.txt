@@ -1,3 +1,5 @@
 # Benchmarks: run by hand (bench/run_bench.sh), never as tests.
 add_executable(bench_optimize bench_optimize.cpp)
 target_link_libraries(bench_optimize PRIVATE tetmesh_core)
+add_executable(bench_predicates bench_predicates.cpp)
+target_link_libraries(bench_predicates PRIVATE tetmesh_core)

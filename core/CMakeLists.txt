@@ -1,6 +1,7 @@
 # One folder a concern; each folder's CMakeLists.txt adds its sources to tetmesh_core and
 # its X_test.cpp files to tetmesh_unit_tests.
 add_subdirectory(common)
+add_subdirectory(geometry)
 add_subdirectory(mesh)
 add_subdirectory(quality)
 add_subdirectory(topology)

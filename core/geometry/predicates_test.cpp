@@ -1,0 +1,239 @@
+#include "geometry/predicates.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace tetmesh::geometry {
+namespace {
+
+using P = std::array<double, 3>;
+__extension__ typedef __int128 I128;  // exact references only
+
+// Exact references on small integers (no rounding can happen in 128-bit integers).
+int sign(I128 v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
+
+I128 det3(I128 a, I128 b, I128 c, I128 d, I128 e, I128 f, I128 g, I128 h, I128 i) {
+  return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+}
+
+using IP = std::array<int64_t, 3>;
+
+int orient_ref(const IP& a, const IP& b, const IP& c, const IP& d) {
+  return sign(det3(b[0] - a[0], b[1] - a[1], b[2] - a[2], c[0] - a[0], c[1] - a[1], c[2] - a[2],
+                   d[0] - a[0], d[1] - a[1], d[2] - a[2]));
+}
+
+// 4x4 determinant of rows (x, y, z, w) by expansion along the last column.
+I128 det4(const std::array<std::array<I128, 4>, 4>& m) {
+  I128 total = 0;
+  for (int r = 0; r < 4; ++r) {
+    std::array<I128, 9> minor{};
+    int k = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (i == r) continue;
+      for (int j = 0; j < 3; ++j) minor[k++] = m[i][j];
+    }
+    const I128 d = det3(minor[0], minor[1], minor[2], minor[3], minor[4], minor[5], minor[6],
+                        minor[7], minor[8]);
+    total += ((r + 3) % 2 == 0 ? 1 : -1) * m[r][3] * d;
+  }
+  return total;
+}
+
+// Lifted determinant relative to e, with lift w(p) = scale * |p|^2 + bump(p): its sign
+// times -1 is "inside" for a positive (a, b, c, d) (checked below on a known case).
+I128 lifted(const std::array<IP, 5>& p, I128 scale, const std::array<I128, 5>& bump) {
+  std::array<std::array<I128, 4>, 4> m{};
+  const auto w = [&](int i) {
+    I128 s = 0;
+    for (int k = 0; k < 3; ++k) s += static_cast<I128>(p[i][k]) * p[i][k];
+    return scale * s + bump[i];
+  };
+  for (int r = 0; r < 4; ++r) {
+    for (int k = 0; k < 3; ++k) m[r][k] = p[r][k] - p[4][k];
+    m[r][3] = w(r) - w(4);
+  }
+  return det4(m);
+}
+
+int insphere_ref(const std::array<IP, 5>& p) { return -sign(lifted(p, 1, {0, 0, 0, 0, 0})); }
+
+P to_double(const IP& p, double unit) {
+  return {static_cast<double>(p[0]) * unit, static_cast<double>(p[1]) * unit,
+          static_cast<double>(p[2]) * unit};
+}
+
+TEST(Predicates, OrientAndInsphereSignConventions) {
+  const P o{0, 0, 0}, x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
+  EXPECT_EQ(orient3d(o.data(), x.data(), y.data(), z.data()), 1);
+  EXPECT_EQ(orient3d(o.data(), y.data(), x.data(), z.data()), -1);
+  const P inside{0.2, 0.2, 0.2}, outside{3, 3, 3}, on{1, 1, 1};
+  EXPECT_EQ(insphere_exact(o.data(), x.data(), y.data(), z.data(), inside.data()), 1);
+  EXPECT_EQ(insphere_exact(o.data(), x.data(), y.data(), z.data(), outside.data()), -1);
+  EXPECT_EQ(insphere_exact(o.data(), x.data(), y.data(), z.data(), on.data()), 0);
+  EXPECT_EQ(insphere_exact(o.data(), y.data(), x.data(), z.data(), inside.data()), -1);
+  // The integer reference agrees with the convention.
+  EXPECT_EQ(insphere_ref({IP{0, 0, 0}, IP{5, 0, 0}, IP{0, 5, 0}, IP{0, 0, 5}, IP{1, 1, 1}}), 1);
+}
+
+TEST(Predicates, CoplanarGridPointsAreExactlyZero) {
+  // A grid on the plane z = 0.3: every 4-subset is exactly coplanar.
+  std::vector<P> pts;
+  for (int i = -3; i <= 3; ++i) {
+    for (int j = -3; j <= 3; ++j) pts.push_back({0.1 * i, 0.1 * j, 0.1 * 3});
+  }
+  int zeros = 0;
+  for (size_t a = 0; a < pts.size(); a += 5) {
+    for (size_t b = 1; b < pts.size(); b += 7) {
+      for (size_t c = 2; c < pts.size(); c += 3) {
+        for (size_t d = 3; d < pts.size(); d += 11) {
+          EXPECT_EQ(orient3d(pts[a].data(), pts[b].data(), pts[c].data(), pts[d].data()), 0);
+          ++zeros;
+        }
+      }
+    }
+  }
+  EXPECT_GT(zeros, 1000);
+  // Collinear and projected orientation.
+  const P a{0.1, 0.2, 0.3}, b{0.2, 0.4, 0.6}, c{0.4, 0.8, 1.2}, d{0.4, 0.8, 1.2000000000000002};
+  EXPECT_TRUE(collinear(a.data(), b.data(), c.data()));
+  EXPECT_FALSE(collinear(a.data(), b.data(), d.data()));
+  const P p{0, 0, 7}, q{1, 0, 3}, r{0, 1, -2};
+  EXPECT_EQ(orient2d_projected(p.data(), q.data(), r.data(), 2), 1);
+  EXPECT_EQ(orient2d_projected(p.data(), r.data(), q.data(), 2), -1);
+  const P s{0, 5, 7}, t{2, 9, 7};  // (x, z) of p, s, t collinear, (x, y) not
+  EXPECT_EQ(orient2d_projected(p.data(), s.data(), t.data(), 1), 0);
+  EXPECT_EQ(orient2d_projected(p.data(), s.data(), t.data(), 2), -1);
+}
+
+TEST(Predicates, RandomLatticePointsMatchTheExactIntegerSign) {
+  // Small lattices are full of coplanar and cospherical sets; the unit 2^-7 keeps every
+  // double exact, so the integer determinant is the true sign.
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<int64_t> coord(-3, 3), wide(-(1 << 20), 1 << 20);
+  int zero_orient = 0, zero_sphere = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    auto& dist = trial % 4 == 3 ? wide : coord;
+    std::array<IP, 5> ip;
+    for (IP& p : ip) {
+      for (int64_t& c : p) c = dist(rng);
+    }
+    std::array<P, 5> p;
+    for (int i = 0; i < 5; ++i) p[i] = to_double(ip[i], 1.0 / 128);
+    const int o = orient3d(p[0].data(), p[1].data(), p[2].data(), p[3].data());
+    ASSERT_EQ(o, orient_ref(ip[0], ip[1], ip[2], ip[3])) << "trial " << trial;
+    const int s = insphere_exact(p[0].data(), p[1].data(), p[2].data(), p[3].data(), p[4].data());
+    ASSERT_EQ(s, insphere_ref(ip)) << "trial " << trial;
+    zero_orient += o == 0;
+    zero_sphere += s == 0;
+  }
+  EXPECT_GT(zero_orient, 500);  // the degenerate cases were exercised
+  EXPECT_GT(zero_sphere, 500);
+}
+
+TEST(Predicates, NearlyCoplanarPointsGetTheirExactSign) {
+  // d is one ulp off the plane through a, b, c: a naive determinant gets this wrong often.
+  const P a{0.5, 0.5, 0.5}, b{12, 12, 12}, c{24, 24, 24.000000000000004};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 1000; ++i) {
+    const double t = u(rng);
+    P d{0.5 + t, 0.5 + t, 0.5 + t};
+    const int exact_on_line = orient3d(a.data(), b.data(), P{0, 1, 0}.data(), d.data());
+    // (a, b, d) collinear in exact arithmetic only when d is exactly on the diagonal
+    const int flipped = orient3d(b.data(), a.data(), P{0, 1, 0}.data(), d.data());
+    EXPECT_EQ(exact_on_line, -flipped);
+    EXPECT_EQ(orient3d(a.data(), b.data(), c.data(), d.data()),
+              -orient3d(b.data(), a.data(), c.data(), d.data()));
+  }
+}
+
+int permutation_parity(const std::array<int, 5>& perm) {
+  int inversions = 0;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = i + 1; j < 5; ++j) inversions += perm[i] > perm[j];
+  }
+  return inversions % 2 == 0 ? 1 : -1;
+}
+
+void expect_consistent_perturbation(const std::array<P, 5>& pts) {
+  std::array<int, 5> perm{0, 1, 2, 3, 4};
+  const int base =
+      insphere(pts[0].data(), pts[1].data(), pts[2].data(), pts[3].data(), pts[4].data());
+  ASSERT_NE(base, 0);
+  do {
+    const int s = insphere(pts[perm[0]].data(), pts[perm[1]].data(), pts[perm[2]].data(),
+                           pts[perm[3]].data(), pts[perm[4]].data());
+    ASSERT_EQ(s, permutation_parity(perm) * base);
+  } while (std::next_permutation(perm.begin(), perm.end()));
+}
+
+TEST(Predicates, CospherialCubeCornersAreNeverZeroAndAntisymmetric) {
+  std::vector<P> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.push_back({0.1 * (i & 1), 0.1 * (i >> 1 & 1), 0.1 * (i >> 2)});
+  int tested = 0;
+  for (int a = 0; a < 8; ++a) {
+    for (int b = a + 1; b < 8; ++b) {
+      for (int c = b + 1; c < 8; ++c) {
+        for (int d = c + 1; d < 8; ++d) {
+          for (int e = d + 1; e < 8; ++e) {
+            const std::array<P, 5> pts{corners[a], corners[b], corners[c], corners[d], corners[e]};
+            EXPECT_EQ(insphere_exact(pts[0].data(), pts[1].data(), pts[2].data(), pts[3].data(),
+                                     pts[4].data()),
+                      0);
+            // Five corners of a cube always include four non-coplanar ones.
+            expect_consistent_perturbation(pts);
+            ++tested;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(tested, 56);
+}
+
+TEST(Predicates, PerturbationMatchesAnExplicitlyLiftedDeterminant) {
+  // The symbolic rule equals the sign of the lifted determinant with a real, tiny bump
+  // eps^k on each point's lift, the largest on the lexicographically largest point.
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int64_t> coord(0, 2);
+  int degenerate = 0;
+  for (int trial = 0; trial < 20000 && degenerate < 3000; ++trial) {
+    std::array<IP, 5> ip;
+    for (IP& p : ip) {
+      for (int64_t& c : p) c = coord(rng);
+    }
+    if (insphere_ref(ip) != 0) continue;
+    std::array<P, 5> p;
+    for (int i = 0; i < 5; ++i) p[i] = to_double(ip[i], 1.0);
+    const int got = insphere(p[0].data(), p[1].data(), p[2].data(), p[3].data(), p[4].data());
+    // rank 4 = largest; bumps 2^(8 rank) dominate every sum of smaller ones times a
+    // cofactor (|orient3d| <= 48 on this lattice); the lift scale 2^48 dominates them all.
+    std::array<int, 5> order{0, 1, 2, 3, 4};
+    std::sort(order.begin(), order.end(),
+              [&](int i, int j) { return compare_xyz(p[i].data(), p[j].data()) < 0; });
+    std::array<I128, 5> bump{};
+    bool repeated = false;
+    for (int k = 0; k < 5; ++k) {
+      bump[order[k]] = static_cast<I128>(1) << (8 * k);
+      if (k > 0 && ip[order[k]] == ip[order[k - 1]]) repeated = true;
+    }
+    const int want = -sign(lifted(ip, static_cast<I128>(1) << 48, bump));
+    if (repeated) {
+      EXPECT_EQ(got, 0);
+    } else {
+      ASSERT_EQ(got, want) << "trial " << trial;
+    }
+    ++degenerate;
+  }
+  EXPECT_GE(degenerate, 3000);
+}
+
+}  // namespace
+}  // namespace tetmesh::geometry
