@@ -2,6 +2,7 @@
 # its X_test.cpp files to tetmesh_unit_tests.
 add_subdirectory(common)
 add_subdirectory(geometry)
+add_subdirectory(locate)
 add_subdirectory(mesh)
 add_subdirectory(quality)
 add_subdirectory(topology)

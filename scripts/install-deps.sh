@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev googletest libgmock-dev               # unit tests
   libtet1.5-dev tetgen                               # TetGen adapter and benchmark baseline
   libtbb-dev                                         # threads
+  libembree-dev libcgal-dev libgmp-dev libmpfr-dev   # Embree (core/locate), CGAL predicates (core/geometry)
   python3 python3-numpy python3-pytest               # Python (ctypes) binding and its tests
   valgrind                                           # leak checks of the C API
   libclang-rt-14-dev                                 # sanitizer runtimes
