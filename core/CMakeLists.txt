@@ -3,6 +3,7 @@
 add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(locate)
+add_subdirectory(surface)
 add_subdirectory(mesh)
 add_subdirectory(quality)
 add_subdirectory(topology)
