@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <climits>
 #include <cmath>
 #include <csetjmp>
 #include <cstdint>
@@ -21,6 +20,7 @@
 
 #include "common/geometry.hpp"
 #include "common/status.hpp"
+#include "surface/surface_check.hpp"
 
 // Library mode: TetGen throws int instead of calling exit() (Debian's libtet is built so).
 // The header is clean under -Wall -Wextra -Wpedantic with GCC 12 and Clang 14.
@@ -71,49 +71,6 @@ std::string make_switches(const std::string& user, char mode) {
   std::string s = user;
   if (s.find(mode) == std::string::npos) s.insert(s.begin(), mode);
   return s + "Qz";
-}
-
-void check_size(size_t n, const char* what) {
-  if (n > static_cast<size_t>(INT_MAX)) invalid(std::string("too many ") + what);
-}
-
-void check_coordinates(const std::vector<double>& xyz) {
-  if (xyz.empty()) invalid("no nodes");
-  if (xyz.size() % 3 != 0) invalid("coordinate array size is not a multiple of 3");
-  check_size(xyz.size() / 3, "nodes");
-  for (size_t i = 0; i < xyz.size(); ++i) {
-    if (!std::isfinite(xyz[i])) invalid("node " + std::to_string(i / 3) + " is not finite");
-  }
-}
-
-// Cells of `arity` node ids each: in range and pairwise distinct (TetGen asserts otherwise).
-void check_cells(const std::vector<int32_t>& cells, int arity, size_t nnodes, const char* what) {
-  if (cells.size() % arity != 0) {
-    invalid(std::string(what) + " array size is not a multiple of " + std::to_string(arity));
-  }
-  check_size(cells.size() / arity, what);
-  for (size_t c = 0; c < cells.size() / arity; ++c) {
-    const int32_t* v = &cells[c * arity];
-    for (int k = 0; k < arity; ++k) {
-      if (v[k] < 0 || static_cast<size_t>(v[k]) >= nnodes) {
-        invalid(std::string(what) + " " + std::to_string(c) + " has node id " +
-                std::to_string(v[k]) + " out of range [0, " + std::to_string(nnodes) + ")");
-      }
-      for (int j = 0; j < k; ++j) {
-        if (v[j] == v[k]) {
-          invalid(std::string(what) + " " + std::to_string(c) + " repeats node " +
-                  std::to_string(v[k]));
-        }
-      }
-    }
-  }
-}
-
-void check_tags(size_t ntags, size_t ncells, const char* what) {
-  if (ntags != 0 && ntags != ncells) {
-    invalid(std::string(what) + " has " + std::to_string(ntags) + " entries for " +
-            std::to_string(ncells) + " cells (must be 0 or equal)");
-  }
 }
 
 void copy_points(const std::vector<double>& xyz, tetgenio& in) {
@@ -351,12 +308,17 @@ io::MeshData convert_output(const tetgenio& out, const std::string& switches) {
 
 io::MeshData tetgen_tetrahedralize(const io::SurfaceData& surface, const std::string& switches) {
   const std::string sw = make_switches(switches, 'p');
-  check_coordinates(surface.xyz);
-  const size_t nn = surface.xyz.size() / 3;
-  if (surface.tris.empty()) invalid("no triangles");
-  check_cells(surface.tris, 3, nn, "triangle");
+  // TetGen asserts, overflows or crashes on surfaces that are not closed, flat, degenerate,
+  // huge or self-intersecting: it never sees one. Interfaces between regions (edges of more
+  // than two triangles) are fine for TetGen, so the multi-region form is accepted.
+  surface::CheckOptions checks;
+  checks.manifold = false;
+  try {
+    surface::check_surface(surface, checks);
+  } catch (const Error& e) {
+    fail(e.status(), std::string("tetgen: ") + e.what());
+  }
   const size_t ntri = surface.tris.size() / 3;
-  check_tags(surface.tri_tags.size(), ntri, "tri_tags");
 
   tetgenio in, out;
   in.firstnumber = 0;
@@ -380,51 +342,6 @@ io::MeshData tetgen_tetrahedralize(const io::SurfaceData& surface, const std::st
   }
   run_tetgen(sw, in, out);
   return convert_output(out, sw);
-}
-
-io::MeshData tetgen_reconstruct_optimize(const io::MeshData& mesh, const std::string& switches) {
-  const std::string sw = make_switches(switches, 'r');
-  check_coordinates(mesh.xyz);
-  const size_t nn = mesh.xyz.size() / 3;
-  if (mesh.tets.empty()) invalid("no tetrahedra");
-  check_cells(mesh.tets, 4, nn, "tet");
-  check_cells(mesh.tris, 3, nn, "triangle");
-  const size_t nt = mesh.tets.size() / 4;
-  const size_t ntri = mesh.tris.size() / 3;
-  check_tags(mesh.tet_refs.size(), nt, "tet_refs");
-  check_tags(mesh.tri_tags.size(), ntri, "tri_tags");
-
-  tetgenio in, out;
-  in.firstnumber = 0;
-  copy_points(mesh.xyz, in);
-  in.tetrahedronlist = new int[mesh.tets.size()];
-  std::copy(mesh.tets.begin(), mesh.tets.end(), in.tetrahedronlist);
-  in.numberoftetrahedra = static_cast<int>(nt);
-  in.numberofcorners = 4;
-  // Attributes make TetGen's -r several times slower, so one region is passed without them.
-  const bool one_region =
-      mesh.tet_refs.empty() || std::all_of(mesh.tet_refs.begin(), mesh.tet_refs.end(),
-                                           [&](int32_t r) { return r == mesh.tet_refs[0]; });
-  if (!one_region) {
-    in.tetrahedronattributelist = new REAL[nt];
-    std::copy(mesh.tet_refs.begin(), mesh.tet_refs.end(), in.tetrahedronattributelist);
-    in.numberoftetrahedronattributes = 1;
-  }
-  if (ntri > 0) {
-    in.trifacelist = new int[mesh.tris.size()];
-    std::copy(mesh.tris.begin(), mesh.tris.end(), in.trifacelist);
-    in.trifacemarkerlist = new int[ntri];
-    for (size_t f = 0; f < ntri; ++f) {
-      in.trifacemarkerlist[f] = mesh.tri_tags.empty() ? 0 : mesh.tri_tags[f];
-    }
-    in.numberoftrifaces = static_cast<int>(ntri);
-  }
-  run_tetgen(sw, in, out);
-  io::MeshData result = convert_output(out, sw);
-  if (one_region && !mesh.tet_refs.empty()) {
-    std::fill(result.tet_refs.begin(), result.tet_refs.end(), mesh.tet_refs[0]);
-  }
-  return result;
 }
 
 }  // namespace tetmesh::generation

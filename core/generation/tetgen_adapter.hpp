@@ -2,9 +2,10 @@
 // (AGPL-3+; built only with TETMESH_WITH_TETGEN, which defines TETMESH_HAVE_TETGEN=1).
 // TetGen is an alternative initial mesher and the baseline of the benchmarks.
 //
-// Both calls validate their input first (TetGen asserts or crashes on bad input), are
+// The call validates the surface first with surface::check_surface (TetGen asserts or
+// crashes on bad input: flat, open, degenerate, huge or self-intersecting surfaces), is
 // serialized with a mutex (TetGen keeps global state), may be called from any thread, and
-// turn every TetGen failure into a tetmesh::Error (TetGen 1.5.0 cannot unwind its own
+// turns every TetGen failure into a tetmesh::Error (TetGen 1.5.0 cannot unwind its own
 // failures safely; the .cpp explains how it is contained). Output arrays are 0-based, tets
 // positively oriented (orient3d > 0), tris the boundary triangles (hull faces and faces
 // between regions) with their tags, tet_refs the region attribute ("A") or 0, fixed_nodes
@@ -30,16 +31,11 @@ namespace tetmesh::generation {
 // by a triangle and no two coincide, node i of the output is input vertex i (bit-identical)
 // and the Steiner points follow. Boundary triangles are oriented out of the mesh (a face
 // between two regions: out of the region with the smaller ref).
-// Throws Error(kInvalidArgument) on invalid input or switches and when TetGen rejects the
-// surface (self-intersections, features below tolerance, no enclosed volume),
-// Error(kOutOfMemory) and Error(kInternal) for TetGen's other failures.
+// Throws Error(kInvalidMesh) for a surface that check_surface refuses (multi-region form:
+// edges of more than two triangles are interfaces, accepted), naming the triangles;
+// Error(kInvalidArgument) for bad switches and when TetGen rejects the surface anyway
+// (features below tolerance, facets too close); Error(kOutOfMemory) and Error(kInternal)
+// for TetGen's other failures.
 io::MeshData tetgen_tetrahedralize(const io::SurfaceData& surface, const std::string& switches);
-
-// Re-meshes an existing tet mesh with TetGen's "-r" (reconstruct), e.g. "rO9/7" (TetGen's
-// optimization only, the benchmark baseline) or "rqO9/7"; "r" is implied. The mesh's tris
-// and tri_tags are passed as boundary faces with markers; tet_refs as region attributes.
-// Nodes used by a tet keep their coordinates and order (TetGen moves and deletes only its
-// own Steiner points); quality switches may add Steiner points after them. Errors as above.
-io::MeshData tetgen_reconstruct_optimize(const io::MeshData& mesh, const std::string& switches);
 
 }  // namespace tetmesh::generation

@@ -209,57 +209,6 @@ TEST(TetgenAdapter, RegionAttributes) {
   EXPECT_EQ(std::count(m.tri_tags.begin(), m.tri_tags.end(), 9), 2);
 }
 
-TEST(TetgenAdapter, ReconstructOptimizeKeepsNodesAndBoundary) {
-  const SurfaceData bunny = read_off(TETMESH_SOURCE_DIR "/data/bunny.off");
-  const double volume = enclosed_volume(bunny.xyz, bunny.tris);
-  MeshData in = tetgen_tetrahedralize(bunny, "pY");
-  for (size_t f = 0; f < in.tri_tags.size(); ++f) in.tri_tags[f] = 1 + static_cast<int>(f % 3);
-  const MeshData m = tetgen_reconstruct_optimize(in, "rO9/7Y");
-  expect_valid(m, volume);
-  ASSERT_GE(m.xyz.size(), in.xyz.size());
-  EXPECT_TRUE(std::equal(in.xyz.begin(), in.xyz.end(), m.xyz.begin()));
-  EXPECT_EQ(sorted_tris(m.tris), sorted_tris(in.tris));
-  EXPECT_NEAR(enclosed_volume(m.xyz, m.tris), volume, 1e-9 * volume);
-  std::map<std::array<int32_t, 3>, int32_t> tag_of;
-  for (size_t f = 0; f < in.tris.size() / 3; ++f) {
-    std::array<int32_t, 3> t{in.tris[3 * f], in.tris[3 * f + 1], in.tris[3 * f + 2]};
-    std::sort(t.begin(), t.end());
-    tag_of[t] = in.tri_tags[f];
-  }
-  for (size_t f = 0; f < m.tris.size() / 3; ++f) {
-    std::array<int32_t, 3> t{m.tris[3 * f], m.tris[3 * f + 1], m.tris[3 * f + 2]};
-    std::sort(t.begin(), t.end());
-    EXPECT_EQ(m.tri_tags[f], tag_of.at(t));
-  }
-}
-
-TEST(TetgenAdapter, ReconstructKeepsRegionsAndAcceptsEitherOrientation) {
-  MeshData in = tetgen_tetrahedralize(two_cubes(), "pAq1.2a0.05");
-  std::map<int32_t, double> before;
-  for (size_t t = 0; t < in.tets.size() / 4; ++t) before[in.tet_refs[t]] += tet_vol(in, t);
-  // The internal faces are not passed: TetGen finds region interfaces from tet_refs.
-  MeshData no_tris = in;
-  no_tris.tris.clear();
-  no_tris.tri_tags.clear();
-  for (size_t t = 0; t < no_tris.tets.size() / 4; t += 2) {
-    std::swap(no_tris.tets[4 * t], no_tris.tets[4 * t + 1]);  // TetGen reorients them
-  }
-  const MeshData m = tetgen_reconstruct_optimize(no_tris, "rqO9/7Y");
-  expect_valid(m, 2.0);
-  std::map<int32_t, double> after;
-  for (size_t t = 0; t < m.tets.size() / 4; ++t) after[m.tet_refs[t]] += tet_vol(m, t);
-  ASSERT_EQ(after.size(), before.size());
-  for (const auto& [ref, v] : before) EXPECT_NEAR(after[ref], v, 1e-12) << "ref " << ref;
-  // Hull (area 10) plus the interface x = 1 (area 1).
-  double area = 0.0;
-  for (size_t f = 0; f < m.tris.size() / 3; ++f) {
-    const Vec3 a = load(&m.xyz[3 * m.tris[3 * f]]), b = load(&m.xyz[3 * m.tris[3 * f + 1]]),
-               c = load(&m.xyz[3 * m.tris[3 * f + 2]]);
-    area += 0.5 * norm(cross(b - a, c - a));
-  }
-  EXPECT_NEAR(area, 11.0, 1e-12);
-}
-
 TEST(TetgenAdapter, ConcurrentCallsAreSerializedAndDeterministic) {
   const SurfaceData cube = unit_cube();
   const MeshData serial = tetgen_tetrahedralize(cube, "pq1.2a0.005");
@@ -287,7 +236,7 @@ void expect_error(Status status, const std::function<void()>& call) {
 }
 
 TEST(TetgenAdapter, BadSurfaceIsAnErrorNotACrash) {
-  const Status kBad = Status::kInvalidArgument;
+  const Status kBad = Status::kInvalidMesh;  // from the surface validation
   expect_error(kBad, [] { tetgen_tetrahedralize(SurfaceData{}, "pY"); });
   SurfaceData s = unit_cube();
   s.tris.clear();
@@ -322,22 +271,22 @@ TEST(TetgenAdapter, BadSurfaceIsAnErrorNotACrash) {
   for (int32_t tag : m.tri_tags) EXPECT_EQ(tag, 0);
 }
 
-TEST(TetgenAdapter, SurfacesTetgenRejectsAreErrors) {
+TEST(TetgenAdapter, SelfIntersectingAndOpenSurfacesAreRefusedBeforeTetgen) {
   // Two overlapping cubes: the surface intersects itself.
   SurfaceData s = unit_cube();
   const SurfaceData b = unit_cube();
   for (size_t i = 0; i < b.xyz.size(); ++i) s.xyz.push_back(b.xyz[i] + 0.5);
   for (int32_t v : b.tris) s.tris.push_back(v + 8);
   s.tri_tags.insert(s.tri_tags.end(), b.tri_tags.begin(), b.tri_tags.end());
-  expect_error(Status::kInvalidArgument, [&] { tetgen_tetrahedralize(s, "pY"); });
-  // TetGen recovers from its failure: the next run works.
+  expect_error(Status::kInvalidMesh, [&] { tetgen_tetrahedralize(s, "pY"); });
+  // The next run works.
   expect_valid(tetgen_tetrahedralize(unit_cube(), "pY"), 1.0);
 
   // An open box (the top removed) encloses nothing.
   s = unit_cube();
   s.tris.erase(s.tris.begin() + 6, s.tris.begin() + 12);
   s.tri_tags.erase(s.tri_tags.begin() + 2, s.tri_tags.begin() + 4);
-  expect_error(Status::kInvalidArgument, [&] { tetgen_tetrahedralize(s, "pY"); });
+  expect_error(Status::kInvalidMesh, [&] { tetgen_tetrahedralize(s, "pY"); });
 }
 
 TEST(TetgenAdapter, UnsupportedSwitchesAreRejected) {
@@ -347,33 +296,79 @@ TEST(TetgenAdapter, UnsupportedSwitchesAreRejected) {
   }
   const MeshData m = tetgen_tetrahedralize(cube, "");  // "p" is implied
   expect_valid(m, 1.0);
-  expect_error(Status::kInvalidArgument, [&] { tetgen_reconstruct_optimize(m, "rp"); });
-  expect_valid(tetgen_reconstruct_optimize(m, "O9/7"), 1.0);  // "r" is implied
 }
 
-TEST(TetgenAdapter, BadMeshIsAnErrorNotACrash) {
-  const Status kBad = Status::kInvalidArgument;
-  const MeshData good = tetgen_tetrahedralize(unit_cube(), "pY");
-  expect_error(kBad, [] { tetgen_reconstruct_optimize(MeshData{}, "rO9/7"); });
-  MeshData m = good;
-  m.tets.clear();
-  m.tet_refs.clear();
-  expect_error(kBad, [&] { tetgen_reconstruct_optimize(m, "rO9/7"); });
-  m = good;
-  m.xyz[0] = std::numeric_limits<double>::quiet_NaN();
-  expect_error(kBad, [&] { tetgen_reconstruct_optimize(m, "rO9/7"); });
-  m = good;
-  m.tets[2] = static_cast<int32_t>(m.xyz.size() / 3);
-  expect_error(kBad, [&] { tetgen_reconstruct_optimize(m, "rO9/7"); });
-  m = good;
-  m.tets[1] = m.tets[0];
-  expect_error(kBad, [&] { tetgen_reconstruct_optimize(m, "rO9/7"); });
-  m = good;
-  m.tris[0] = -3;
-  expect_error(kBad, [&] { tetgen_reconstruct_optimize(m, "rO9/7"); });
-  m = good;
-  m.tet_refs.pop_back();
-  expect_error(kBad, [&] { tetgen_reconstruct_optimize(m, "rO9/7"); });
+// The inputs that made TetGen abort or crash the process (issue 6, found by fuzzing): each
+// is now refused by the validation with a message, and TetGen never sees it.
+void expect_refused(const SurfaceData& s, const std::string& needle) {
+  try {
+    tetgen_tetrahedralize(s, "pq1.414Y");
+    ADD_FAILURE() << "accepted: " << needle;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kInvalidMesh) << e.what();
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(TetgenAdapter, ZeroExtentAlongOneAxisIsRefused) {
+  SurfaceData s = unit_cube();
+  for (size_t i = 0; i < s.xyz.size(); i += 3) s.xyz[i + 2] = 0.25;  // all at z = 0.25
+  expect_refused(s, "zero extent along z");
+}
+
+TEST(TetgenAdapter, SingleTriangleIsRefused) {
+  SurfaceData s;
+  s.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  s.tris = {0, 1, 2};
+  expect_refused(s, "at least 4 triangles");
+  s.tris = {0, 1, 2, 0, 2, 1, 0, 1, 2, 0, 2, 1};  // four copies of it, both ways
+  expect_refused(s, "triangle");
+}
+
+TEST(TetgenAdapter, CoordinatesNear1e150AreRefused) {
+  SurfaceData s = unit_cube();
+  for (double& c : s.xyz) c = 1e150 * (c + 1);
+  expect_refused(s, "too large coordinates");
+}
+
+TEST(TetgenAdapter, OpenPerturbedCubeIsRefused) {
+  SurfaceData s = unit_cube();
+  for (size_t i = 0; i < s.xyz.size(); ++i) s.xyz[i] += 1e-3 * std::sin(7.0 * i);
+  s.tris.resize(s.tris.size() - 3);
+  s.tri_tags.pop_back();
+  expect_refused(s, "open edges");
+}
+
+TEST(TetgenAdapter, GarbageBinaryStlIsRefused) {
+  // Random triangle soups through the STL reader: each is an error, never a crash.
+  uint64_t state = 12345;
+  const auto next = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<uint32_t>(state >> 33);
+  };
+  for (int file = 0; file < 20; ++file) {
+    const uint32_t count = 4 + next() % 60;
+    std::string bytes(80, 'x');
+    bytes.append(reinterpret_cast<const char*>(&count), 4);
+    for (uint32_t t = 0; t < count; ++t) {
+      for (int k = 0; k < 12; ++k) {
+        // Small random floats, and now and then a vertex repeated from the last triangle.
+        float v = static_cast<float>(next() % 1000) / 100.0f;
+        if (file % 2 == 1 && k >= 3 && next() % 3 == 0) v = static_cast<float>(next() % 4);
+        bytes.append(reinterpret_cast<const char*>(&v), 4);
+      }
+      bytes.append(2, '\0');
+    }
+    const std::string path = ::testing::TempDir() + "garbage" + std::to_string(file) + ".stl";
+    std::ofstream(path, std::ios::binary) << bytes;
+    try {
+      const SurfaceData s = io::read_surface(path);
+      tetgen_tetrahedralize(s, "pq1.414Y");
+      ADD_FAILURE() << "garbage STL " << file << " was meshed";
+    } catch (const Error& e) {
+      EXPECT_NE(e.status(), Status::kInternal) << e.what();
+    }
+  }
 }
 
 }  // namespace

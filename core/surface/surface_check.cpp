@@ -90,7 +90,7 @@ class Checker {
     check_coordinates();
     check_triangles();
     check_edges();
-    check_vertices();
+    if (o_.manifold) check_vertices();
     SurfaceInfo info;
     find_shells(info);
     if (o_.self_intersections) check_self_intersections();
@@ -114,6 +114,9 @@ class Checker {
     if (!s_.tri_tags.empty() && s_.tri_tags.size() != nt_) {
       invalid(std::to_string(s_.tri_tags.size()) + " triangle tags for " + std::to_string(nt_) +
               " triangles (must be 0 or equal)");
+    }
+    if (nn_ < 4) {
+      invalid("a closed surface needs at least 4 nodes, this one has " + std::to_string(nn_));
     }
     if (nt_ < 4) {
       invalid("a closed surface needs at least 4 triangles, this one has " + std::to_string(nt_));
@@ -196,13 +199,17 @@ class Checker {
       const std::string e = edge(half[i].lo, half[i].hi);
       if (j - i == 1) {
         open.add(e + " of " + tri(half[i].tri));
+      } else if (j - i > 2 && !o_.manifold) {
+        // An interface between regions: a ridge, and it joins its triangles in one shell.
+        for (size_t k = i + 1; k < j; ++k)
+          junctions_.push_back({half[i].lo, half[i].hi, half[i].tri, half[k].tri});
       } else if (j - i > 2) {
         std::string list;
         for (size_t k = i; k < j && k < i + 4; ++k)
           list += (k > i ? ", " : "") + std::to_string(half[k].tri + o_.index_base);
         if (j - i > 4) list += ", ...";
         nonmanifold.add(e + " in " + std::to_string(j - i) + " triangles (" + list + ")");
-      } else if (half[i].forward == half[i + 1].forward) {
+      } else if (half[i].forward == half[i + 1].forward && o_.manifold) {
         flipped.add(e + " of " + tri(half[i].tri) + " and " + tri(half[i + 1].tri));
       } else {
         edges_.push_back({half[i].lo, half[i].hi, half[i].tri, half[i + 1].tri});
@@ -246,6 +253,7 @@ class Checker {
   void find_shells(SurfaceInfo& info) {
     UnionFind shells(nt_);
     for (const Edge& e : edges_) shells.unite(e.t0, e.t1);
+    for (const Edge& e : junctions_) shells.unite(e.t0, e.t1);
     info.shell_of_triangle.assign(nt_, -1);
     std::vector<int32_t> id(nt_, -1);
     for (size_t i = 0; i < nt_; ++i) {
@@ -296,6 +304,13 @@ class Checker {
         ridge_neighbours[e.hi].push_back(e.lo);
       }
     }
+    for (size_t i = 0; i < junctions_.size(); ++i) {
+      const Edge& e = junctions_[i];
+      if (i > 0 && junctions_[i - 1].lo == e.lo && junctions_[i - 1].hi == e.hi) continue;
+      info.ridges.push_back({e.lo, e.hi});
+      ridge_neighbours[e.lo].push_back(e.hi);
+      ridge_neighbours[e.hi].push_back(e.lo);
+    }
     for (size_t v = 0; v < nn_; ++v) {
       const auto& nb = ridge_neighbours[v];
       bool corner = !nb.empty() && nb.size() != 2;
@@ -311,7 +326,8 @@ class Checker {
   const io::SurfaceData& s_;
   const CheckOptions& o_;
   size_t nn_, nt_;
-  std::vector<Edge> edges_;  // the manifold edges, once each
+  std::vector<Edge> edges_;      // the edges of two triangles, once each
+  std::vector<Edge> junctions_;  // edges of more (manifold = false only): pairs of triangles
 };
 
 }  // namespace

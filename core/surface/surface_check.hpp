@@ -24,6 +24,10 @@ struct CheckOptions {
   bool self_intersections = true;   // the (costlier) Embree + exact intersection check
   double feature_angle_deg = 30.0;  // ridge: normals of the two sides differ by more
   size_t max_listed = 5;            // offenders named per kind of defect
+  // false: a multi-region surface (a PLC) is accepted: edges may join more than two
+  // triangles (an interface between regions; those edges become ridges), and the vertex-fan
+  // and orientation checks are skipped. Every edge must still join two triangles or more.
+  bool manifold = true;
 };
 
 // What a valid surface is made of. Node and triangle ids are 0-based.
@@ -31,6 +35,7 @@ struct SurfaceInfo {
   int32_t shells = 0;                          // connected components (through edges)
   std::vector<int32_t> shell_of_triangle;      // per triangle
   std::vector<double> shell_volume;            // signed enclosed volume: > 0 for outward normals
+                                               // (meaningful when manifold)
   std::vector<std::array<int32_t, 2>> ridges;  // sharp or tag-boundary edges (lo, hi node)
   std::vector<int32_t> corners;                // nodes where ridges end, meet or turn sharply
 };

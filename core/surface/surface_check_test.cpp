@@ -154,6 +154,36 @@ TEST(SurfaceCheck, TwoCubesSharingAnEdgeOrAVertexAreNonManifold) {
   expect_invalid(vertex_pair, {"1 non-manifold nodes", "node 7"});
 }
 
+TEST(SurfaceCheck, MultiRegionFormAcceptsInterfacesButStillRefusesOpenEdges) {
+  // Two cubes sharing the face x = 1: its four edges join three triangles each.
+  SurfaceData s = unit_cube();
+  add_box(s, 0, 1, 1);
+  std::vector<int32_t> merged(16);
+  for (int32_t i = 0; i < 16; ++i) merged[i] = i;
+  for (int32_t i = 8; i < 16; ++i) {
+    if ((i & 1) == 0) merged[i] = (i - 8) | 1;  // x = 1 nodes of cube 2 are cube 1's
+  }
+  SurfaceData two;
+  two.xyz = s.xyz;
+  for (size_t i = 0; i < s.tris.size() / 3; ++i) {
+    // Drop cube 2's copy of the shared face (side x = lo: quad index 4, triangles 16, 17).
+    if (i == 12 + 8 || i == 12 + 9) continue;
+    for (int k = 0; k < 3; ++k) two.tris.push_back(merged[s.tris[3 * i + k]]);
+    two.tri_tags.push_back(s.tri_tags[i]);
+  }
+  expect_invalid(two, {"non-manifold edges"});
+  CheckOptions plc;
+  plc.manifold = false;
+  const SurfaceInfo info = check_surface(two, plc);
+  EXPECT_EQ(info.shells, 1);
+  // 12 + 12 box edges, 4 of them shared: 20 ridges, 12 corners.
+  EXPECT_EQ(info.ridges.size(), 20u);
+  EXPECT_EQ(info.corners.size(), 12u);
+  two.tris.resize(two.tris.size() - 3);
+  two.tri_tags.pop_back();
+  expect_invalid(two, {"open edges"}, plc);
+}
+
 TEST(SurfaceCheck, FlippedTriangleIsInconsistentOrientation) {
   SurfaceData s = unit_cube();
   std::swap(s.tris[3 * 5 + 1], s.tris[3 * 5 + 2]);
