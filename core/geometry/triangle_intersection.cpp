@@ -76,9 +76,21 @@ bool enters_corner(const double* u, const double* p, const double* q, const doub
   return s * orient2d_projected(u, q, p, drop) >= 0 && s * orient2d_projected(u, p, r, drop) >= 0;
 }
 
+// Whether every point of `points` lies strictly on one side of triangle t's plane.
+bool strictly_one_side(const double* const t[3], const double* const* points, int n) {
+  const int first = orient3d(t[0], t[1], t[2], points[0]);
+  if (first == 0) return false;
+  for (int i = 1; i < n; ++i) {
+    if (orient3d(t[0], t[1], t[2], points[i]) != first) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool triangles_intersect(const double* const a[3], const double* const b[3]) {
+  // Most candidate pairs are separated by one of the two planes: a quick exit.
+  if (strictly_one_side(a, b, 3) || strictly_one_side(b, a, 3)) return false;
   for (int e = 0; e < 3; ++e) {
     if (segment_meets_triangle(a[e], a[(e + 1) % 3], b)) return true;
     if (segment_meets_triangle(b[e], b[(e + 1) % 3], a)) return true;
@@ -116,6 +128,11 @@ bool triangles_improperly_intersect(const double* const a[3], const int32_t ia[3
   const double* p2 = a[(sa[0] + 2) % 3];
   const double* q1 = b[(sb[0] + 1) % 3];
   const double* q2 = b[(sb[0] + 2) % 3];
+  // If b's other corners are strictly on one side of a's plane, b meets that plane only at
+  // u (and the same the other way round).
+  const double* const qs[2] = {q1, q2};
+  const double* const ps[2] = {p1, p2};
+  if (strictly_one_side(a, qs, 2) || strictly_one_side(b, ps, 2)) return false;
   if (segment_meets_triangle(p1, p2, b) || segment_meets_triangle(q1, q2, a)) return true;
   return enters_corner(u, p1, q1, q2) || enters_corner(u, p2, q1, q2) ||
          enters_corner(u, q1, p1, p2) || enters_corner(u, q2, p1, p2);

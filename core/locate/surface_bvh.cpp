@@ -290,26 +290,31 @@ SurfaceBvh::SurfaceBvh(const double* xyz, size_t nnodes, const int32_t* tris, si
 SurfaceBvh::~SurfaceBvh() = default;
 
 std::vector<std::pair<int32_t, int32_t>> SurfaceBvh::overlapping_pairs() const {
+  // Pairs as 64-bit keys (lo << 32 | hi): sorting those is several times faster than pairs.
   struct Collected {
-    std::vector<std::pair<int32_t, int32_t>> pairs;
+    std::vector<uint64_t> keys;
     std::mutex mutex;  // rtcCollide may call back from several threads
   } collected;
+  collected.keys.reserve(16 * impl_->ntris);
   rtcCollide(
       impl_->boxes, impl_->boxes,
       [](void* user, RTCCollision* collisions, unsigned n) {
         auto* out = static_cast<Collected*>(user);
         std::lock_guard<std::mutex> lock(out->mutex);
         for (unsigned i = 0; i < n; ++i) {
-          const auto a = static_cast<int32_t>(collisions[i].primID0);
-          const auto b = static_cast<int32_t>(collisions[i].primID1);
-          if (a != b) out->pairs.emplace_back(std::min(a, b), std::max(a, b));
+          const uint64_t a = collisions[i].primID0, b = collisions[i].primID1;
+          if (a != b) out->keys.push_back(a < b ? (a << 32 | b) : (b << 32 | a));
         }
       },
       &collected);
   impl_->check("rtcCollide");
-  auto& pairs = collected.pairs;
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  auto& keys = collected.keys;
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::pair<int32_t, int32_t>> pairs(keys.size());
+  for (size_t i = 0; i < keys.size(); ++i) {
+    pairs[i] = {static_cast<int32_t>(keys[i] >> 32), static_cast<int32_t>(keys[i] & 0xFFFFFFFFu)};
+  }
   return pairs;
 }
 
