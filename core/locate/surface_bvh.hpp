@@ -1,7 +1,7 @@
-// A bounding volume hierarchy over a triangle surface, built with Embree (the only user of
-// Embree is surface_bvh.cpp). Embree works in single precision on float copies of the
-// coordinates, so it only proposes candidates; every answer is decided in double precision
-// or with the exact predicates of core/geometry.
+// A bounding volume hierarchy over a triangle surface, built with Embree (implemented in
+// embree_bvh.cpp, the one translation unit that includes Embree). Embree works in single precision
+// on float copies of the coordinates, so it only proposes candidates; every answer is decided in
+// double precision or with the exact predicates of core/geometry.
 //
 // Built once, immutable afterwards: the queries are safe to call from several threads.
 #pragma once

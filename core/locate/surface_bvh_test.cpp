@@ -6,7 +6,14 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
+
+#include "io/mesh_io.hpp"
+
+#ifndef TETMESH_SOURCE_DIR
+#define TETMESH_SOURCE_DIR "."
+#endif
 
 namespace tetmesh::locate {
 namespace {
@@ -147,6 +154,53 @@ TEST(SurfaceBvh, WorksFarFromTheOriginAtSmallScale) {
   EXPECT_EQ(bvh.classify(in), Side::kInside);
   EXPECT_EQ(bvh.classify(out), Side::kOutside);
   EXPECT_NEAR(bvh.closest(out).distance, 2e-4, 1e-9);
+}
+
+// Generalized winding number (sum of signed solid angles / 4 pi, Van Oosterom-Strackee):
+// an independent reference for inside/outside away from the surface.
+double winding_number(const io::SurfaceData& s, const double* p) {
+  double total = 0;
+  for (size_t t = 0; t < s.tris.size() / 3; ++t) {
+    double r[3][3], len[3];
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) r[j][k] = s.xyz[3 * s.tris[3 * t + j] + k] - p[k];
+      len[j] = std::sqrt(r[j][0] * r[j][0] + r[j][1] * r[j][1] + r[j][2] * r[j][2]);
+    }
+    const auto dot3 = [](const double* a, const double* b) {
+      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    };
+    const double det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) -
+                       r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
+                       r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+    const double den = len[0] * len[1] * len[2] + dot3(r[0], r[1]) * len[2] +
+                       dot3(r[1], r[2]) * len[0] + dot3(r[2], r[0]) * len[1];
+    total += 2 * std::atan2(det, den);
+  }
+  return total / (4 * 3.14159265358979323846);
+}
+
+TEST(SurfaceBvh, BunnyInsideOutsideMatchesTheWindingNumber) {
+  const io::SurfaceData s = io::read_surface(std::string(TETMESH_SOURCE_DIR) +
+                                             "/tests/data/surfaces/S02_npm_bunny/npm_bunny.off");
+  const SurfaceBvh bvh(s.xyz.data(), s.xyz.size() / 3, s.tris.data(), s.tris.size() / 3);
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < s.xyz.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], s.xyz[i]);
+    hi[i % 3] = std::max(hi[i % 3], s.xyz[i]);
+  }
+  std::mt19937_64 rng(9);
+  int inside = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    double p[3];
+    for (int k = 0; k < 3; ++k) p[k] = std::uniform_real_distribution<double>(lo[k], hi[k])(rng);
+    const double w = winding_number(s, p);
+    ASSERT_LT(std::fabs(w - std::round(w)), 1e-6) << "a point too close to the surface";
+    const Side side = bvh.classify(p);
+    ASSERT_EQ(side, std::lround(w) == 1 ? Side::kInside : Side::kOutside) << trial;
+    inside += side == Side::kInside;
+  }
+  EXPECT_GT(inside, 40);
+  EXPECT_LT(inside, 360);
 }
 
 }  // namespace

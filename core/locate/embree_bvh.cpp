@@ -1,7 +1,5 @@
-// Embree-backed surface BVH. See surface_bvh.hpp. The only translation unit that includes
-// Embree.
-#include "locate/surface_bvh.hpp"
-
+// The Embree-backed BVHs: SurfaceBvh (surface_bvh.hpp) and TetLocator (tet_locator.hpp).
+// The only translation unit of tetmesh that includes Embree.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -14,6 +12,8 @@
 #include "common/geometry.hpp"
 #include "common/status.hpp"
 #include "geometry/predicates.hpp"
+#include "locate/surface_bvh.hpp"
+#include "locate/tet_locator.hpp"
 
 namespace tetmesh::locate {
 namespace {
@@ -382,6 +382,143 @@ ClosestPoint SurfaceBvh::closest(const double* p) const {
       },
       &state);
   impl_->check("rtcPointQuery");
+  return state.best;
+}
+
+// ---------------------------------------------------------------------------------------
+// TetLocator
+
+struct TetLocator::Impl {
+  const double* xyz = nullptr;
+  const int32_t* tets = nullptr;
+  double center[3] = {0, 0, 0};
+  float pad = 0;
+  std::string error;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+
+  ~Impl() {
+    if (scene != nullptr) rtcReleaseScene(scene);
+    if (device != nullptr) rtcReleaseDevice(device);
+  }
+  const double* node(int32_t v) const { return xyz + 3 * static_cast<size_t>(v); }
+
+  void check(const char* what) {
+    const RTCError code = rtcGetDeviceError(device);
+    if (code == RTC_ERROR_NONE) return;
+    fail(code == RTC_ERROR_OUT_OF_MEMORY ? Status::kOutOfMemory : Status::kInternal,
+         std::string("tet locator: ") + what + " failed: " + error);
+  }
+
+  // Barycentric coordinates of p in tet t, from signed sub-volumes in double precision.
+  std::array<double, 4> bary(const double* p, size_t t) const {
+    const int32_t* v = tets + 4 * t;
+    const double* a = node(v[0]);
+    const double* b = node(v[1]);
+    const double* c = node(v[2]);
+    const double* d = node(v[3]);
+    const double total = tetmesh::orient3d(a, b, c, d);
+    if (total == 0) return {-1, -1, -1, -1};  // flat tet: contains nothing
+    return {tetmesh::orient3d(p, b, c, d) / total, tetmesh::orient3d(a, p, c, d) / total,
+            tetmesh::orient3d(a, b, p, d) / total, tetmesh::orient3d(a, b, c, p) / total};
+  }
+};
+
+TetLocator::TetLocator(const double* xyz, size_t nnodes, const int32_t* tets, size_t ntets)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.xyz = xyz;
+  m.tets = tets;
+  if (ntets == 0 || nnodes == 0) fail(Status::kInvalidArgument, "tet locator: empty mesh");
+  if (ntets > std::numeric_limits<uint32_t>::max() / 4) {
+    fail(Status::kInvalidArgument, "tet locator: too many tets");
+  }
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = xyz[k];
+  for (size_t i = 0; i < nnodes; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], xyz[3 * i + k]);
+      hi[k] = std::max(hi[k], xyz[3 * i + k]);
+    }
+  }
+  double diagonal = 0;
+  for (int k = 0; k < 3; ++k) {
+    m.center[k] = 0.5 * (lo[k] + hi[k]);
+    diagonal += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  }
+  m.pad = static_cast<float>(1e-6 * std::sqrt(diagonal)) + 1e-30f;
+  m.device = rtcNewDevice(nullptr);
+  if (m.device == nullptr) fail(Status::kInternal, "tet locator: cannot create an Embree device");
+  rtcSetDeviceErrorFunction(m.device, record_error, &m.error);
+  m.scene = rtcNewScene(m.device);
+  RTCGeometry user = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
+  m.check("creating the tet geometry");
+  rtcSetGeometryUserPrimitiveCount(user, static_cast<unsigned>(ntets));
+  rtcSetGeometryUserData(user, &m);
+  rtcSetGeometryBoundsFunction(
+      user,
+      [](const RTCBoundsFunctionArguments* args) {
+        const auto* impl = static_cast<const Impl*>(args->geometryUserPtr);
+        const int32_t* v = impl->tets + 4 * static_cast<size_t>(args->primID);
+        float lo_f[3], hi_f[3];
+        for (int k = 0; k < 3; ++k) {
+          double l = impl->node(v[0])[k], h = l;
+          for (int j = 1; j < 4; ++j) {
+            l = std::min(l, impl->node(v[j])[k]);
+            h = std::max(h, impl->node(v[j])[k]);
+          }
+          lo_f[k] = static_cast<float>(l - impl->center[k]) - impl->pad;
+          hi_f[k] = static_cast<float>(h - impl->center[k]) + impl->pad;
+        }
+        RTCBounds* b = args->bounds_o;
+        b->lower_x = lo_f[0];
+        b->lower_y = lo_f[1];
+        b->lower_z = lo_f[2];
+        b->upper_x = hi_f[0];
+        b->upper_y = hi_f[1];
+        b->upper_z = hi_f[2];
+      },
+      nullptr);
+  rtcCommitGeometry(user);
+  rtcAttachGeometry(m.scene, user);
+  rtcReleaseGeometry(user);
+  rtcCommitScene(m.scene);
+  m.check("building the tet BVH");
+}
+
+TetLocator::~TetLocator() = default;
+
+TetHit TetLocator::locate(const double* p, double tolerance) const {
+  struct Query {
+    const Impl* impl;
+    const double* p;
+    TetHit best;
+    double best_min;
+  } state{impl_.get(), p, {}, -std::numeric_limits<double>::infinity()};
+  RTCPointQuery query{};
+  query.x = static_cast<float>(p[0] - impl_->center[0]);
+  query.y = static_cast<float>(p[1] - impl_->center[1]);
+  query.z = static_cast<float>(p[2] - impl_->center[2]);
+  query.radius = impl_->pad;  // covers the rounding of the query point
+  query.time = 0.0f;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(
+      impl_->scene, &query, &context,
+      [](RTCPointQueryFunctionArguments* args) {
+        auto* s = static_cast<Query*>(args->userPtr);
+        if (s->best_min >= 0) return false;  // already inside one
+        const std::array<double, 4> b = s->impl->bary(s->p, args->primID);
+        const double lowest = std::min({b[0], b[1], b[2], b[3]});
+        if (lowest > s->best_min) {
+          s->best_min = lowest;
+          s->best = {static_cast<int32_t>(args->primID), b};
+        }
+        return false;
+      },
+      &state);
+  impl_->check("rtcPointQuery");
+  if (state.best_min < -tolerance) return {};
   return state.best;
 }
 
