@@ -1,7 +1,7 @@
 // Cost per call of the exact predicates (core/geometry), on random points (the filter
 // decides) and on lattice points (mostly degenerate: the exact fallback runs).
-// Run by hand: bench_predicates [calls]. For instruction counts:
-//   valgrind --tool=callgrind bench_predicates 100000
+// Run by hand: bench_predicates [calls [case 0-3]]. For instruction counts per call of one
+// case: valgrind --tool=callgrind bench_predicates 100000 2 (and callgrind_annotate).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -38,9 +38,10 @@ int main(int argc, char** argv) {
   namespace g = tetmesh::geometry;
   const auto orient = [](const double* p) { return g::orient3d(p, p + 3, p + 6, p + 9); };
   const auto sphere = [](const double* p) { return g::insphere(p, p + 3, p + 6, p + 9, p + 12); };
-  run("orient3d random", random_pts, calls, orient);
-  run("insphere random", random_pts, calls, sphere);
-  run("orient3d lattice {0,.1,.2}", lattice_pts, calls, orient);
-  run("insphere lattice {0,.1,.2}", lattice_pts, calls, sphere);
+  const int only = argc > 2 ? std::atoi(argv[2]) : -1;
+  if (only < 0 || only == 0) run("orient3d random", random_pts, calls, orient);
+  if (only < 0 || only == 1) run("insphere random", random_pts, calls, sphere);
+  if (only < 0 || only == 2) run("orient3d lattice {0,.1,.2}", lattice_pts, calls, orient);
+  if (only < 0 || only == 3) run("insphere lattice {0,.1,.2}", lattice_pts, calls, sphere);
   return 0;
 }
