@@ -115,11 +115,11 @@ class Checker {
       invalid(std::to_string(s_.tri_tags.size()) + " triangle tags for " + std::to_string(nt_) +
               " triangles (must be 0 or equal)");
     }
-    if (nn_ < 4) {
-      invalid("a closed surface needs at least 4 nodes, this one has " + std::to_string(nn_));
-    }
     if (nt_ < 4) {
       invalid("a closed surface needs at least 4 triangles, this one has " + std::to_string(nt_));
+    }
+    if (nn_ < 4) {
+      invalid("a closed surface needs at least 4 nodes, this one has " + std::to_string(nn_));
     }
   }
 

@@ -237,6 +237,8 @@ TEST(SurfaceCheck, BadCoordinatesAndTooFewTriangles) {
   one.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   one.tris = {0, 1, 2};
   expect_invalid(one, {"at least 4 triangles", "has 1"});
+  one.tris = {0, 1, 2, 0, 2, 1, 0, 1, 2, 0, 2, 1};
+  expect_invalid(one, {"at least 4 nodes", "has 3"});
   SurfaceData range = unit_cube();
   range.tris[7] = 99;
   expect_invalid(range, {"out of range", "triangle 2 (node 99)"});
