@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 
@@ -263,6 +264,52 @@ TEST(SurfaceCheck, ManyOffendersAreCountedAndTheFirstFewListed) {
     EXPECT_NE(m.find("more"), std::string::npos) << m;
     EXPECT_EQ(std::count(m.begin(), m.end(), '('), 6) << all;  // 5 edges listed (+ the kind)
   }
+}
+
+TEST(SurfaceCheck, RandomCorruptionsAreRefusedOrValidNeverACrash) {
+  const SurfaceData part = io::read_surface(kData + "S00_netgen_part1/netgen_part1.off");
+  std::mt19937_64 rng(21);
+  const size_t nn = part.xyz.size() / 3, nt = part.tris.size() / 3;
+  int refused = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    SurfaceData s = part;
+    const auto pick = [&](size_t n) { return static_cast<size_t>(rng() % n); };
+    switch (trial % 6) {
+      case 0:  // a node id replaced
+        s.tris[pick(s.tris.size())] = static_cast<int32_t>(pick(nn));
+        break;
+      case 1:  // a node thrown far through the part
+        for (int k = 0; k < 3; ++k) s.xyz[3 * pick(nn) + k] *= -3.0;
+        break;
+      case 2: {  // a run of triangles removed
+        const size_t first = pick(nt - 1), count = 1 + pick(std::min<size_t>(20, nt - first));
+        s.tris.erase(s.tris.begin() + 3 * static_cast<long>(first),
+                     s.tris.begin() + 3 * static_cast<long>(first + count));
+        break;
+      }
+      case 3: {  // a triangle duplicated
+        const size_t t = pick(nt);
+        const std::array<int32_t, 3> copy{s.tris[3 * t], s.tris[3 * t + 1], s.tris[3 * t + 2]};
+        s.tris.insert(s.tris.end(), copy.begin(), copy.end());
+        break;
+      }
+      case 4:  // a node moved onto another one
+        std::copy_n(&s.xyz[3 * pick(nn)], 3, &s.xyz[3 * pick(nn)]);
+        break;
+      default:  // a random soup of 40 triangles on the same nodes
+        s.tris.resize(3 * 40);
+        for (int32_t& v : s.tris) v = static_cast<int32_t>(pick(nn));
+        break;
+    }
+    try {
+      check_surface(s);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), Status::kInvalidMesh) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("surface: ", 0), 0u) << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 40);
 }
 
 }  // namespace
