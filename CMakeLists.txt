@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(tetmesh VERSION 0.1.0 LANGUAGES C CXX)
+project(tetmesh VERSION 0.2.0 LANGUAGES C CXX)
 
 option(TETMESH_WITH_TETGEN "Build the TetGen adapter (AGPL-3+, libtet1.5-dev)" ON)
 option(TETMESH_WERROR "Treat warnings as errors" ON)

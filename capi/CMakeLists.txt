@@ -5,10 +5,15 @@ add_library(tetmesh SHARED
   src/tetmesh_capi.cpp
   src/tetmesh_capi_optimize.cpp
   src/tetmesh_capi_io.cpp)
-# The source folder in the build tree, the installed include directory for installed consumers
-# (an exported target may not name a source path); see the install rules at the end.
+# The header is generated: its version macros come from project(tetmesh VERSION ...), the one
+# source of the version (SOVERSION, package version file, pkg-config follow it too).
+set(TETMESH_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include
+    CACHE INTERNAL "Folder of the generated tetmesh.h")
+configure_file(include/tetmesh.h.in ${TETMESH_GENERATED_INCLUDE_DIR}/tetmesh.h @ONLY)
+# The generated folder in the build tree, the installed include directory for installed
+# consumers (an exported target may not name a build path); see the install rules at the end.
 include(GNUInstallDirs)
-target_include_directories(tetmesh PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+target_include_directories(tetmesh PUBLIC $<BUILD_INTERFACE:${TETMESH_GENERATED_INCLUDE_DIR}>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tetmesh PRIVATE tetmesh_core)
 set(TETMESH_VERSION_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/tetmesh.map)
@@ -19,7 +24,8 @@ set_target_properties(tetmesh PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION}
-  SOVERSION 0
+  # 0.MINOR: while the major version is 0 every minor release may change the ABI.
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   LINK_DEPENDS ${TETMESH_VERSION_SCRIPT})
 # tetmesh_generate_tetgen needs the adapter: enable it exactly when the engine compiles it in
 # (core/generation adds it under TETMESH_WITH_TETGEN), whatever visibility that folder gives
@@ -36,7 +42,7 @@ endif()
 # dependency on it (it is not installed); Threads::Threads stays private in the same way.
 include(GNUInstallDirs) # already included above, for the include directory
 include(CMakePackageConfigHelpers)
-install(FILES include/tetmesh.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${TETMESH_GENERATED_INCLUDE_DIR}/tetmesh.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tetmesh EXPORT tetmeshTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -48,9 +54,10 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tetmeshConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/cmake/tetmeshConfig.cmake
                               INSTALL_DESTINATION ${TETMESH_CMAKE_DIR}
                               PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
-# SameMajorVersion: the ABI promise is per SOVERSION (0 today).
+# SameMinorVersion, like tetmesh_version_compatible and the SOVERSION 0.MINOR: while the major
+# version is 0, find_package(tetmesh 0.2) accepts 0.2.x (x >= the request) and nothing else.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/tetmeshConfigVersion.cmake
-                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cmake/tetmeshConfig.cmake
               ${PROJECT_BINARY_DIR}/cmake/tetmeshConfigVersion.cmake
         DESTINATION ${TETMESH_CMAKE_DIR})

@@ -45,7 +45,7 @@ set_tests_properties(dlopen_test PROPERTIES TIMEOUT 300)
 # Only tetmesh_* exported; the header compiles alone as C99 and C++17.
 add_test(NAME exported_symbols
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:tetmesh>
-                 ${PROJECT_SOURCE_DIR}/capi/include ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+                 ${TETMESH_GENERATED_INCLUDE_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
 set_tests_properties(exported_symbols PROPERTIES TIMEOUT 120)
 
 # Different handles on different threads at once: bit-identical to sequential runs, errors

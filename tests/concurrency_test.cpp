@@ -19,22 +19,14 @@
 #include <thread>
 #include <vector>
 
+std::mutex g_check_mutex;
+#define CHECK_LOCK() g_check_mutex.lock()
+#define CHECK_UNLOCK() g_check_mutex.unlock()
+#include "check.h"
 #include "grid_mesh.h"
 #include "tetmesh.h"
 
 namespace {
-
-int g_failures = 0;
-std::mutex g_fail_mutex;
-
-#define CHECK(cond)                                                                 \
-  do {                                                                              \
-    if (!(cond)) {                                                                  \
-      std::lock_guard<std::mutex> lock_(g_fail_mutex);                              \
-      ++g_failures;                                                                 \
-      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-    }                                                                               \
-  } while (0)
 
 struct Mesh {
   int64_t nnodes = 0, ntets = 0;
@@ -92,9 +84,10 @@ Result optimize(const Mesh& m, int job) {
   r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
   r.tets.resize(4 * static_cast<size_t>(r.ntets));
   r.refs.resize(static_cast<size_t>(r.ntets));
-  if (tetmesh_get_nodes(h, r.xyz.data()) != TETMESH_OK) return fail("get_nodes");
-  if (tetmesh_get_tets(h, r.tets.data(), r.refs.data()) != TETMESH_OK) return fail("get_tets");
-  if (tetmesh_cost(h, nullptr, &r.max_cost) != TETMESH_OK) return fail("cost");
+  if (tetmesh_get_nodes(h, r.nnodes, r.xyz.data()) != TETMESH_OK) return fail("get_nodes");
+  if (tetmesh_get_tets(h, r.ntets, r.tets.data(), r.refs.data()) != TETMESH_OK)
+    return fail("get_tets");
+  if (tetmesh_cost(h, 0, nullptr, &r.max_cost) != TETMESH_OK) return fail("cost");
   tetmesh_options_destroy(o);
   tetmesh_destroy(h);
   return r;
@@ -259,10 +252,5 @@ int main() {
   test_error_isolation();
   test_error_isolation_stress();
 
-  if (g_failures) {
-    std::fprintf(stderr, "concurrency_test: %d failures\n", g_failures);
-    return 1;
-  }
-  std::printf("concurrency_test: ok\n");
-  return 0;
+  return check_summary("concurrency_test");
 }

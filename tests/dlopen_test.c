@@ -21,13 +21,14 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "check.h"
 #include "grid_mesh.h"
 #include "tetmesh.h"
 
 /* Function pointer types from the header's prototypes. */
 typedef int (*fn_version)(void);
 typedef const char* (*fn_last_error)(void);
-typedef const char* (*fn_status_string)(tetmesh_status);
+typedef const char* (*fn_status_string)(int);
 typedef tetmesh_status (*fn_create)(tetmesh_t**, int, int64_t, const double*, int64_t,
                                     const int32_t*, const int32_t*);
 typedef void (*fn_destroy)(tetmesh_t*);
@@ -37,10 +38,10 @@ typedef tetmesh_status (*fn_options_set_int)(tetmesh_options_t*, const char*, in
 typedef tetmesh_status (*fn_options_set_real)(tetmesh_options_t*, const char*, double);
 typedef tetmesh_status (*fn_optimize)(tetmesh_t*, const tetmesh_options_t*, tetmesh_report*,
                                       tetmesh_progress_fn, void*);
-typedef tetmesh_status (*fn_cost)(const tetmesh_t*, double*, double*);
+typedef tetmesh_status (*fn_cost)(const tetmesh_t*, int64_t, double*, double*);
 typedef tetmesh_status (*fn_get_sizes)(const tetmesh_t*, int64_t*, int64_t*);
-typedef tetmesh_status (*fn_get_nodes)(const tetmesh_t*, double*);
-typedef tetmesh_status (*fn_get_tets)(const tetmesh_t*, int32_t*, int32_t*);
+typedef tetmesh_status (*fn_get_nodes)(const tetmesh_t*, int64_t, double*);
+typedef tetmesh_status (*fn_get_tets)(const tetmesh_t*, int64_t, int32_t*, int32_t*);
 
 /* One table of entry points: filled from the linked library (to check the typedefs against
  * the prototypes: a mismatch is an incompatible-pointer error under -Werror) or by dlsym. */
@@ -75,16 +76,6 @@ static const api linked = {tetmesh_version,
                            tetmesh_get_sizes,
                            tetmesh_get_nodes,
                            tetmesh_get_tets};
-
-static int g_failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      ++g_failures;                                                            \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-    }                                                                          \
-  } while (0)
 
 /* ISO C has no conversion from void* to a function pointer; POSIX guarantees the
  * representation, so copy the bits. */
@@ -178,9 +169,10 @@ static int run(const api* a, const grid_mesh* g, result* r) {
   r->xyz = (double*)malloc(sizeof(double) * 3 * (size_t)r->nnodes);
   r->tets = (int32_t*)malloc(sizeof(int32_t) * 4 * (size_t)r->ntets);
   r->refs = (int32_t*)malloc(sizeof(int32_t) * (size_t)r->ntets);
-  st = (r->xyz && r->tets && r->refs) ? a->get_nodes(h, r->xyz) : TETMESH_ERROR_OUT_OF_MEMORY;
-  if (st == TETMESH_OK) st = a->get_tets(h, r->tets, r->refs);
-  if (st == TETMESH_OK) st = a->cost(h, NULL, &r->max_cost);
+  st = (r->xyz && r->tets && r->refs) ? a->get_nodes(h, r->nnodes, r->xyz)
+                                      : TETMESH_ERROR_OUT_OF_MEMORY;
+  if (st == TETMESH_OK) st = a->get_tets(h, r->ntets, r->tets, r->refs);
+  if (st == TETMESH_OK) st = a->cost(h, 0, NULL, &r->max_cost);
   a->destroy(h);
   return st == TETMESH_OK ? 0 : -1;
 }
@@ -304,9 +296,5 @@ int main(int argc, char** argv) {
   CHECK(dlclose(lib) == 0);
   unlink(path);
   rmdir(dir);
-  if (g_failures)
-    fprintf(stderr, "dlopen_test: %d failures\n", g_failures);
-  else
-    printf("dlopen_test: ok\n");
-  return g_failures ? 1 : 0;
+  return check_summary("dlopen_test");
 }

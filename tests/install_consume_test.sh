@@ -30,10 +30,17 @@ pc=$(find "$prefix" -name tetmesh.pc -path '*/pkgconfig/*' | head -n 1)
 [[ -n "$pc" ]] || fail "no tetmesh.pc installed"
 libdir=$(dirname "$(dirname "$pc")")
 [[ -f "$prefix/include/tetmesh.h" ]] || fail "header not installed in include/"
-[[ -f "$libdir/libtetmesh.so.0.1.0" || -n "$(ls "$libdir"/libtetmesh.so.*.*.* 2>/dev/null)" ]] ||
-  fail "no versioned libtetmesh.so.X.Y.Z in $libdir"
-[[ -L "$libdir/libtetmesh.so" && -L "$libdir/libtetmesh.so.0" ]] ||
-  fail "SOVERSION symlinks libtetmesh.so -> libtetmesh.so.0 -> ... missing in $libdir"
+# The installed header carries the version (generated from project(VERSION)); the library
+# file, its SOVERSION 0.MINOR link and the package version file must all agree with it.
+version_part() { sed -n "s/^#define TETMESH_VERSION_$1 \([0-9][0-9]*\)$/\1/p" "$prefix/include/tetmesh.h"; }
+major=$(version_part MAJOR) minor=$(version_part MINOR) patch=$(version_part PATCH)
+[[ -n "$major" && -n "$minor" && -n "$patch" ]] || fail "no TETMESH_VERSION_MAJOR/MINOR/PATCH in the installed header"
+[[ -f "$libdir/libtetmesh.so.$major.$minor.$patch" ]] ||
+  fail "no libtetmesh.so.$major.$minor.$patch in $libdir"
+[[ -L "$libdir/libtetmesh.so" && -L "$libdir/libtetmesh.so.$major.$minor" ]] ||
+  fail "SOVERSION symlinks libtetmesh.so -> libtetmesh.so.$major.$minor -> ... missing in $libdir"
+soname=$(objdump -p "$libdir/libtetmesh.so.$major.$minor.$patch" | awk '$1 == "SONAME" {print $2}')
+[[ "$soname" == "libtetmesh.so.$major.$minor" ]] || fail "SONAME is '$soname', want libtetmesh.so.$major.$minor"
 for f in tetmeshConfig.cmake tetmeshConfigVersion.cmake tetmeshTargets.cmake; do
   [[ -f "$libdir/cmake/tetmesh/$f" ]] || fail "$libdir/cmake/tetmesh/$f not installed"
 done
@@ -45,8 +52,23 @@ echo "installed: $(cd "$prefix" && find . -type f -o -type l | sort | tr '\n' ' 
 
 export LD_LIBRARY_PATH="$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 
-echo "== find_package(tetmesh) consumer"
+# SameMinorVersion, as tetmesh_version_compatible: another minor is refused by find_package.
+# (Before 0.2 the package said SameMajorVersion: find_package(tetmesh 0.0.1) took 0.1.0.)
+others=("$major.$((minor + 1))")
+if ((minor > 0)); then others+=("$major.$((minor - 1)).0"); fi
+for other in "${others[@]}"; do
+  if cmake -S "$here/consumer" -B "$work/consumer-other" -DCMAKE_PREFIX_PATH="$prefix" \
+    -DTETMESH_REQUEST="$other" -DCMAKE_C_COMPILER="$cc" \
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF \
+    > "$work/consumer-other.log" 2>&1; then
+    fail "find_package(tetmesh $other) accepted the installed $major.$minor.$patch"
+  fi
+  rm -rf "$work/consumer-other"
+done
+
+echo "== find_package(tetmesh $major.$minor) consumer"
 cmake -S "$here/consumer" -B "$work/consumer-build" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DTETMESH_REQUEST="$major.$minor" \
   -DCMAKE_C_COMPILER="$cc" -DCMAKE_BUILD_TYPE=Release -DSAN_FLAGS="$san" \
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF \
   > "$work/consumer-configure.log" 2>&1 ||
@@ -59,7 +81,7 @@ cmake --build "$work/consumer-build" > "$work/consumer-build.log" 2>&1 ||
 echo "== pkg-config consumer"
 command -v pkg-config > /dev/null || fail "pkg-config not installed (scripts/install-deps.sh)"
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
-pkg-config --exists --print-errors "tetmesh >= 0.1" || fail "pkg-config does not find tetmesh"
+pkg-config --exists --print-errors "tetmesh = $major.$minor.$patch" || fail "pkg-config does not find tetmesh"
 flags=$(pkg-config --cflags --libs tetmesh)
 echo "pkg-config --cflags --libs tetmesh: $flags"
 case "$flags" in *"$prefix"*) ;; *) fail "pkg-config flags do not point into $prefix: $flags" ;; esac

@@ -5,18 +5,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "check.h"
 #include "grid_mesh.h"
 #include "tetmesh.h"
-
-static int failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                              \
-    }                                                                          \
-  } while (0)
 
 typedef struct log_sink {
   int count;
@@ -180,10 +171,5 @@ int main(void) {
 
   tetmesh_options_destroy(options);
   tetmesh_destroy(base);
-  if (failures) {
-    fprintf(stderr, "log_version_test: %d failure(s)\n", failures);
-    return 1;
-  }
-  printf("log_version_test: ok\n");
-  return 0;
+  return check_summary("log_version_test");
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -15,17 +16,18 @@
 
 // The tag is not `struct tetmesh`: that name is the engine's namespace, and a class and a
 // namespace of one name cannot share the global scope in C++.
+// Live handles are known by address to the registry below, which every entry point asks
+// before it dereferences a pointer.
 struct tetmesh_handle {
-  // Set while the handle lives: catches a pointer that never came from tetmesh_create and
-  // (as far as freed memory still reads back) a handle used after tetmesh_destroy.
-  static constexpr uint64_t kLiveMagic = 0x7465746d65736831ULL;  // "tetmesh1"
-  uint64_t magic = kLiveMagic;
   tetmesh::TetMesh mesh;  // always compacted: tet slot i is the i-th tet of the C arrays
   int base = 0;
   // Log sink (tetmesh_set_log_callback): none by default, so the library is silent.
   tetmesh_log_fn log_fn = nullptr;
   void* log_user_data = nullptr;
   int log_max_level = TETMESH_LOG_INFO;
+  // INFO notes from building the mesh (e.g. it was reoriented), passed to the log callback
+  // when one is set: a new handle has none yet.
+  std::vector<std::string> notes;
 };
 
 struct tetmesh_options {
@@ -33,6 +35,41 @@ struct tetmesh_options {
 };
 
 namespace tetmesh::capi {
+
+// The engine's enums and the header's, value for value.
+static_assert(static_cast<int>(Status::kOk) == TETMESH_OK);
+static_assert(static_cast<int>(Status::kStoppedEarly) == TETMESH_STOPPED_EARLY);
+static_assert(static_cast<int>(Status::kInvalidArgument) == TETMESH_ERROR_INVALID_ARGUMENT);
+static_assert(static_cast<int>(Status::kInvalidMesh) == TETMESH_ERROR_INVALID_MESH);
+static_assert(static_cast<int>(Status::kIoError) == TETMESH_ERROR_IO);
+static_assert(static_cast<int>(Status::kOutOfMemory) == TETMESH_ERROR_OUT_OF_MEMORY);
+static_assert(static_cast<int>(Status::kCancelled) == TETMESH_CANCELLED);
+static_assert(static_cast<int>(Status::kUnsupported) == TETMESH_ERROR_UNSUPPORTED);
+static_assert(static_cast<int>(Status::kInternal) == TETMESH_ERROR_INTERNAL);
+static_assert(static_cast<int>(Status::kBufferTooSmall) == TETMESH_ERROR_BUFFER_TOO_SMALL);
+static_assert(static_cast<int>(StopReason::kConverged) == TETMESH_STOP_CONVERGED);
+static_assert(static_cast<int>(StopReason::kNoImprovement) == TETMESH_STOP_NO_IMPROVEMENT);
+static_assert(static_cast<int>(StopReason::kCycleLimit) == TETMESH_STOP_CYCLE_LIMIT);
+static_assert(static_cast<int>(StopReason::kCancelled) == TETMESH_STOP_CANCELLED);
+static_assert(static_cast<int>(LogLevel::kError) == TETMESH_LOG_ERROR);
+static_assert(static_cast<int>(LogLevel::kWarning) == TETMESH_LOG_WARNING);
+static_assert(static_cast<int>(LogLevel::kInfo) == TETMESH_LOG_INFO);
+static_assert(static_cast<int>(LogLevel::kDebug) == TETMESH_LOG_DEBUG);
+
+// Every defined status, for the guarded() barrier and tetmesh_status_string.
+inline bool is_error_status(int code) {
+  return code <= TETMESH_ERROR_INVALID_ARGUMENT && code >= TETMESH_ERROR_BUFFER_TOO_SMALL;
+}
+
+// The registry of live handles and option sets (mutex + set of addresses). A pointer is
+// looked up before it is ever dereferenced, so a stale (destroyed) or foreign pointer is
+// refused without reading freed memory. An address freed and then reused by a new object is
+// live again: no registry of addresses can tell the two apart (docs/c-abi.md).
+enum class Kind { kMesh, kOptions };
+void register_live(Kind kind, const void* pointer);
+// Removes the pointer; false if it was not live (then nothing is freed).
+bool unregister_live(Kind kind, const void* pointer);
+bool is_live(Kind kind, const void* pointer);
 
 // Records the message of a failure for tetmesh_last_error() and returns status.
 tetmesh_status set_error(tetmesh_status status, const char* function, const char* message) noexcept;
@@ -51,7 +88,7 @@ tetmesh_status guarded(const char* function, F&& body) noexcept {
   } catch (const Error& e) {
     int code = static_cast<int>(e.status());
     // An Error carrying a non-error status would read as success to the caller.
-    if (code >= 0 || code < TETMESH_ERROR_INTERNAL) code = TETMESH_ERROR_INTERNAL;
+    if (!is_error_status(code)) code = TETMESH_ERROR_INTERNAL;
     return set_error(static_cast<tetmesh_status>(code), function, e.what());
   } catch (const std::bad_alloc&) {
     return set_error(TETMESH_ERROR_OUT_OF_MEMORY, function, "out of memory");
@@ -68,11 +105,30 @@ inline void require(const void* pointer, const char* name) {
 
 inline void require_live(const tetmesh_handle* mesh) {
   require(mesh, "mesh");
-  if (mesh->magic != tetmesh_handle::kLiveMagic)
+  if (!is_live(Kind::kMesh, mesh))
     invalid(
-        "mesh is not a live tetmesh handle (destroyed, or not made by tetmesh_create, tetmesh_read "
-        "or "
-        "tetmesh_clone)");
+        "mesh is not a live tetmesh handle (destroyed, or not made by tetmesh_create, "
+        "tetmesh_read, tetmesh_generate_tetgen or tetmesh_clone)");
+}
+
+inline void require_live(const tetmesh_options* options) {
+  require(options, "options");
+  if (!is_live(Kind::kOptions, options))
+    invalid("options is not a live option set (destroyed, or not made by tetmesh_options_create)");
+}
+
+// A handle the registry knows, taking ownership; the pointer for the caller.
+tetmesh_t* publish(std::unique_ptr<tetmesh_handle> handle);
+
+// The caller's capacity (items) against the needed count: BUFFER_TOO_SMALL naming the
+// function, the argument and the size, e.g. "capacity = 10 tets is too small, the mesh has
+// 12 tets" (the barrier prefixes the function name).
+inline void check_capacity(int64_t capacity, int64_t needed, const char* items) {
+  if (capacity < 0) invalid("capacity = " + std::to_string(capacity) + " must not be negative");
+  if (capacity < needed)
+    fail(Status::kBufferTooSmall, "capacity = " + std::to_string(capacity) + " " + items +
+                                      " is too small, the mesh has " + std::to_string(needed) +
+                                      " " + items);
 }
 
 inline const tetmesh_handle& require_mesh(const tetmesh_t* mesh) {
@@ -97,8 +153,8 @@ inline void check_count(int64_t value, const char* name, int64_t min_value, int6
 }
 
 // Converts `count` groups of `width` indices from `base` to 0-based, checking each against
-// [base, base + limit). Names the element in the caller's base: "tet 17 node 3 = 0 out of
-// range [1, 500]".
+// [base, base + limit). Names the element in the caller's base: "triangle 17 node 3 = 0 out
+// of range [1, 500]".
 std::vector<int32_t> indices_from_base(const int32_t* in, int64_t count, int width, int base,
                                        int32_t limit, const char* element, const char* part);
 
@@ -121,7 +177,12 @@ void copy_sized(const T& full, T* out, const char* name) {
               reinterpret_cast<const char*>(&full) + sizeof(size_t), n - sizeof(size_t));
 }
 
-// Per-tet values of one measure over the live tets, in compacted order.
-std::vector<double> tet_measure(const TetMesh& mesh, tetmesh_measure measure);
+// Per-tet values of one measure over the live tets, in compacted order. `measure` is the
+// caller's int, range-checked before any cast to the enum.
+std::vector<double> tet_measure(const TetMesh& mesh, int measure);
+
+// Builds a handle's mesh through TetMesh::from_arrays (the one validation path), recording
+// the INFO note of a reorientation.
+void set_mesh(tetmesh_handle& handle, TetMesh mesh);
 
 }  // namespace tetmesh::capi

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -22,15 +24,15 @@ thread_local std::string t_last_error;
 // Used when recording the message itself runs out of memory.
 thread_local const char* t_fallback_error = nullptr;
 
-// The engine names elements 0-based; say so when the caller thinks 1-based.
-template <typename F>
-void with_base_note(int base, F&& body) {
-  try {
-    body();
-  } catch (const Error& e) {
-    if (base == 0) throw;
-    throw Error(e.status(), std::string(e.what()) + " (indices in this message are 0-based)");
-  }
+// Never destroyed: handles may still be destroyed from atexit handlers or static destructors.
+struct Registry {
+  std::mutex mutex;
+  std::unordered_set<const void*> live[2];
+};
+
+Registry& registry() {
+  static Registry* const r = new Registry();
+  return *r;
 }
 
 constexpr int64_t kMaxNodes = std::numeric_limits<int32_t>::max();
@@ -38,6 +40,37 @@ constexpr int64_t kMaxNodes = std::numeric_limits<int32_t>::max();
 constexpr int64_t kMaxTets = std::numeric_limits<int32_t>::max() / 4;
 
 }  // namespace
+
+void register_live(Kind kind, const void* pointer) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.live[static_cast<int>(kind)].insert(pointer);
+}
+
+bool unregister_live(Kind kind, const void* pointer) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  return r.live[static_cast<int>(kind)].erase(pointer) == 1;
+}
+
+bool is_live(Kind kind, const void* pointer) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  return r.live[static_cast<int>(kind)].count(pointer) == 1;
+}
+
+tetmesh_t* publish(std::unique_ptr<tetmesh_handle> handle) {
+  register_live(Kind::kMesh, handle.get());  // may throw bad_alloc: the handle is freed then
+  return handle.release();
+}
+
+void set_mesh(tetmesh_handle& handle, TetMesh mesh) {
+  handle.mesh = std::move(mesh);
+  if (handle.mesh.reoriented())
+    handle.notes.push_back("reoriented: all " + std::to_string(handle.mesh.live_tet_count()) +
+                           " tets were negatively oriented (det(v1-v0, v2-v0, v3-v0) < 0), "
+                           "nodes 2 and 3 of every tet were swapped");
+}
 
 tetmesh_status set_error(tetmesh_status status, const char* function,
                          const char* message) noexcept {
@@ -70,7 +103,11 @@ std::vector<int32_t> indices_from_base(const int32_t* in, int64_t count, int wid
   return out;
 }
 
-std::vector<double> tet_measure(const TetMesh& mesh, tetmesh_measure measure) {
+std::vector<double> tet_measure(const TetMesh& mesh, int measure) {
+  if (measure < TETMESH_MEASURE_WCN || measure > TETMESH_MEASURE_REGION)
+    invalid("measure = " + std::to_string(measure) + " is out of range [" +
+            std::to_string(TETMESH_MEASURE_WCN) + ", " + std::to_string(TETMESH_MEASURE_REGION) +
+            "] (a tetmesh_measure)");
   std::vector<double> out;
   out.reserve(mesh.live_tet_count());
   const int32_t slots = mesh.tet_slot_count();
@@ -80,7 +117,7 @@ std::vector<double> tet_measure(const TetMesh& mesh, tetmesh_measure measure) {
     const double *a = mesh.node(n[0]), *b = mesh.node(n[1]), *c = mesh.node(n[2]),
                  *d = mesh.node(n[3]);
     double angles[6];
-    switch (measure) {
+    switch (static_cast<tetmesh_measure>(measure)) {
       case TETMESH_MEASURE_WCN:
         out.push_back(quality::wcn(a, b, c, d));
         break;
@@ -104,8 +141,6 @@ std::vector<double> tet_measure(const TetMesh& mesh, tetmesh_measure measure) {
       case TETMESH_MEASURE_REGION:
         out.push_back(mesh.region(t));
         break;
-      default:
-        invalid("measure = " + std::to_string(static_cast<int>(measure)) + " is unknown");
     }
   }
   return out;
@@ -126,14 +161,16 @@ int tetmesh_version_compatible(int header_version) {
   if (header_version < 0) return 0;
   const int major = header_version / 10000;
   const int minor = header_version / 100 % 100;
-  if (major != TETMESH_VERSION_MAJOR) return 0;
-  // While major is 0 every minor release may break the ABI.
-  if (TETMESH_VERSION_MAJOR == 0 && minor != TETMESH_VERSION_MINOR) return 0;
+  // The rule of the CMake package (SameMinorVersion) and of the SOVERSION MAJOR.MINOR: same
+  // major and minor, and a library patch level not older than the header's.
+  if (major != TETMESH_VERSION_MAJOR || minor != TETMESH_VERSION_MINOR) return 0;
   return TETMESH_VERSION_NUMBER >= header_version ? 1 : 0;
 }
 
-const char* tetmesh_status_string(tetmesh_status status) {
-  switch (status) {
+const char* tetmesh_status_string(int status) {
+  if (status < TETMESH_ERROR_BUFFER_TOO_SMALL || status > TETMESH_STOPPED_EARLY)
+    return "unknown status";
+  switch (static_cast<tetmesh_status>(status)) {
     case TETMESH_OK:
       return "ok";
     case TETMESH_STOPPED_EARLY:
@@ -152,23 +189,17 @@ const char* tetmesh_status_string(tetmesh_status status) {
       return "unsupported";
     case TETMESH_ERROR_INTERNAL:
       return "internal error";
+    case TETMESH_ERROR_BUFFER_TOO_SMALL:
+      return "buffer too small";
   }
   return "unknown status";
 }
 
 const char* tetmesh_stop_reason_string(int stop_reason) {
-  switch (stop_reason) {
-    case TETMESH_STOP_CONVERGED:
-      return "converged";
-    case TETMESH_STOP_NO_IMPROVEMENT:
-      return "no_improvement";
-    case TETMESH_STOP_CYCLE_LIMIT:
-      return "cycle_limit";
-    case TETMESH_STOP_CANCELLED:
-      return "cancelled";
-    default:
-      return "unknown";
-  }
+  // The engine's table is the only one; range-checked before the cast.
+  if (stop_reason < TETMESH_STOP_CONVERGED || stop_reason > TETMESH_STOP_CANCELLED)
+    return "unknown";
+  return tetmesh::stop_reason_name(static_cast<tetmesh::StopReason>(stop_reason));
 }
 
 const char* tetmesh_last_error(void) {
@@ -187,42 +218,29 @@ tetmesh_status tetmesh_create(tetmesh_t** out, int index_base, int64_t nnodes, c
     check_count(ntets, "ntets", 1, kMaxTets);
     require(xyz, "xyz");
     require(tets, "tets");
-    const int base = index_base;
-    for (int64_t v = 0; v < nnodes; ++v)
-      for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(xyz[3 * v + k]))
-          tetmesh::fail(tetmesh::Status::kInvalidMesh,
-                        "node " + std::to_string(v + base) + " coordinate " + std::to_string(k) +
-                            " = " + std::to_string(xyz[3 * v + k]) + " is not finite");
-    std::vector<int32_t> tet_nodes =
-        indices_from_base(tets, ntets, 4, base, static_cast<int32_t>(nnodes), "tet", "node");
-    for (int64_t t = 0; t < ntets; ++t) {
-      const int32_t* n = &tet_nodes[4 * t];
-      for (int i = 1; i < 4; ++i)
-        for (int j = 0; j < i; ++j)
-          if (n[i] == n[j])
-            tetmesh::fail(
-                tetmesh::Status::kInvalidMesh,
-                "tet " + std::to_string(t + base) + " repeats node " + std::to_string(n[i] + base));
-    }
+    // Everything else about the arrays is checked once, by the engine, in the caller's base.
     std::vector<double> coords(xyz, xyz + 3 * nnodes);
+    std::vector<int32_t> tet_nodes(tets, tets + 4 * ntets);
     std::vector<int32_t> refs;
     if (tet_refs) refs.assign(tet_refs, tet_refs + ntets);
     auto handle = std::make_unique<tetmesh_handle>();
-    with_base_note(base, [&] {
-      handle->mesh =
-          tetmesh::TetMesh::from_arrays(std::move(coords), std::move(tet_nodes), std::move(refs));
-    });
-    handle->base = base;
-    *out = handle.release();
+    set_mesh(*handle, tetmesh::TetMesh::from_arrays(std::move(coords), std::move(tet_nodes),
+                                                    std::move(refs), index_base));
+    handle->base = index_base;
+    *out = publish(std::move(handle));
     return TETMESH_OK;
   });
 }
 
 void tetmesh_destroy(tetmesh_t* mesh) {
-  // NULL and pointers that are not live handles are ignored: destroy cannot report errors.
-  if (!mesh || mesh->magic != tetmesh_handle::kLiveMagic) return;
-  mesh->magic = 0;
+  // NULL is fine; a pointer that is not a live handle (destroyed already, or foreign) is
+  // never dereferenced: the call records why in last_error and does nothing.
+  if (!mesh) return;
+  if (!tetmesh::capi::unregister_live(tetmesh::capi::Kind::kMesh, mesh)) {
+    tetmesh::capi::set_error(TETMESH_ERROR_INVALID_ARGUMENT, "tetmesh_destroy",
+                             "mesh is not a live tetmesh handle (destroyed already?); ignored");
+    return;
+  }
   delete mesh;
 }
 
@@ -231,7 +249,7 @@ tetmesh_status tetmesh_clone(const tetmesh_t* mesh, tetmesh_t** out) {
     require(out, "out");
     *out = nullptr;
     const tetmesh_handle& h = require_mesh(mesh);
-    *out = new tetmesh_handle(h);
+    *out = tetmesh::capi::publish(std::make_unique<tetmesh_handle>(h));
     return TETMESH_OK;
   });
 }
@@ -265,6 +283,12 @@ tetmesh_status tetmesh_set_log_callback(tetmesh_t* mesh, tetmesh_log_fn fn, void
     mesh->log_fn = fn;
     mesh->log_user_data = fn ? user_data : nullptr;
     mesh->log_max_level = max_level;
+    // Notes of the handle's construction go to the first sink that takes INFO, once.
+    if (fn && max_level >= TETMESH_LOG_INFO) {
+      std::vector<std::string> notes = std::move(mesh->notes);
+      mesh->notes.clear();
+      for (const std::string& note : notes) fn(TETMESH_LOG_INFO, note.c_str(), user_data);
+    }
     return TETMESH_OK;
   });
 }
@@ -282,7 +306,7 @@ tetmesh_status tetmesh_set_boundary(tetmesh_t* mesh, int64_t ntri, const int32_t
     std::vector<int32_t> tag_values;
     if (tags && ntri > 0) tag_values.assign(tags, tags + ntri);
     // The engine finds every face before changing anything (strong guarantee).
-    with_base_note(mesh->base, [&] { mesh->mesh.set_boundary_triangles(tris, tag_values); });
+    mesh->mesh.set_boundary_triangles(tris, tag_values, mesh->base);
     return TETMESH_OK;
   });
 }
@@ -295,15 +319,17 @@ tetmesh_status tetmesh_set_fixed_nodes(tetmesh_t* mesh, int64_t n, const int32_t
     if (n > 0) require(nodes, "nodes");
     std::vector<int32_t> ids =
         indices_from_base(nodes, n, 1, mesh->base, mesh->mesh.node_count(), "fixed node", nullptr);
-    with_base_note(mesh->base, [&] { mesh->mesh.set_fixed_nodes(ids); });
+    mesh->mesh.set_fixed_nodes(ids);  // ids are range-checked above
     return TETMESH_OK;
   });
 }
 
-tetmesh_status tetmesh_cost(const tetmesh_t* mesh, double* per_tet, double* max_cost) {
+tetmesh_status tetmesh_cost(const tetmesh_t* mesh, int64_t capacity, double* per_tet,
+                            double* max_cost) {
   return guarded("tetmesh_cost", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(max_cost, "max_cost");
+    if (per_tet) tetmesh::capi::check_capacity(capacity, h.mesh.live_tet_count(), "tets");
     const std::vector<double> cost = tetmesh::capi::tet_measure(h.mesh, TETMESH_MEASURE_COST);
     double worst = 0;
     for (double c : cost) worst = std::max(worst, c);
@@ -313,11 +339,12 @@ tetmesh_status tetmesh_cost(const tetmesh_t* mesh, double* per_tet, double* max_
   });
 }
 
-tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, tetmesh_measure measure,
+tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, int measure, int64_t capacity,
                                    double* per_tet) {
   return guarded("tetmesh_tet_measure", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(per_tet, "per_tet");
+    tetmesh::capi::check_capacity(capacity, h.mesh.live_tet_count(), "tets");
     const std::vector<double> values = tetmesh::capi::tet_measure(h.mesh, measure);
     std::copy(values.begin(), values.end(), per_tet);
     return TETMESH_OK;
@@ -347,6 +374,7 @@ tetmesh_status tetmesh_quality(const tetmesh_t* mesh, tetmesh_quality_stats* sta
     full.max_cost = q.max_cost;
     full.wcn_at_least_2 = q.wcn_at_least_2;
     full.inverted = q.inverted;
+    full.reoriented = m.reoriented() ? 1 : 0;
     tetmesh::capi::copy_sized(full, stats, "stats");
     return TETMESH_OK;
   });
@@ -355,11 +383,10 @@ tetmesh_status tetmesh_quality(const tetmesh_t* mesh, tetmesh_quality_stats* sta
 tetmesh_status tetmesh_check(const tetmesh_t* mesh, int64_t* bad_tet) {
   return guarded("tetmesh_check", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
-    const tetmesh::MeshCheck c = h.mesh.check(true);
+    const tetmesh::MeshCheck c = h.mesh.check(true, h.base);
     if (bad_tet) *bad_tet = c.ok || c.tet < 0 ? -1 : static_cast<int64_t>(c.tet) + h.base;
     if (c.ok) return TETMESH_OK;
-    std::string message = c.message.empty() ? "mesh check failed" : c.message;
-    if (h.base == 1) message += " (indices in this message are 0-based)";
+    const std::string message = c.message.empty() ? "mesh check failed" : c.message;
     return tetmesh::capi::set_error(TETMESH_ERROR_INVALID_MESH, "tetmesh_check", message.c_str());
   });
 }
@@ -375,20 +402,23 @@ tetmesh_status tetmesh_get_sizes(const tetmesh_t* mesh, int64_t* nnodes, int64_t
   });
 }
 
-tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, double* xyz) {
+tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, int64_t capacity, double* xyz) {
   return guarded("tetmesh_get_nodes", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(xyz, "xyz");
+    tetmesh::capi::check_capacity(capacity, h.mesh.node_count(), "nodes");
     const std::vector<double>& c = h.mesh.coordinates();
     std::copy(c.begin(), c.end(), xyz);
     return TETMESH_OK;
   });
 }
 
-tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int32_t* tets, int32_t* refs) {
+tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int64_t capacity, int32_t* tets,
+                                int32_t* refs) {
   return guarded("tetmesh_get_tets", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(tets, "tets");
+    tetmesh::capi::check_capacity(capacity, h.mesh.live_tet_count(), "tets");
     // Both arrays are computed before either is written, so a failure writes nothing.
     const std::vector<int32_t> nodes = h.mesh.live_tet_nodes();
     std::vector<int32_t> regions;
@@ -410,12 +440,14 @@ tetmesh_status tetmesh_get_boundary_sizes(const tetmesh_t* mesh, int64_t* ntri) 
   });
 }
 
-tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int32_t* tris, int32_t* tags) {
+tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int64_t capacity, int32_t* tris,
+                                    int32_t* tags) {
   return guarded("tetmesh_get_boundary", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(tris, "tris");
     std::vector<int32_t> faces, face_tags;
     h.mesh.boundary_faces(faces, face_tags);
+    tetmesh::capi::check_capacity(capacity, static_cast<int64_t>(face_tags.size()), "triangles");
     tetmesh::capi::indices_to_base(faces, h.base, tris);
     if (tags) std::copy(face_tags.begin(), face_tags.end(), tags);
     return TETMESH_OK;
@@ -433,15 +465,16 @@ tetmesh_status tetmesh_get_fixed_node_count(const tetmesh_t* mesh, int64_t* n) {
   });
 }
 
-tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int32_t* nodes) {
+tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int64_t capacity, int32_t* nodes) {
   return guarded("tetmesh_get_fixed_nodes", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
+    int64_t count = 0;
+    for (int32_t v = 0; v < h.mesh.node_count(); ++v) count += h.mesh.node_fixed(v);
+    tetmesh::capi::check_capacity(capacity, count, "nodes");
+    if (count > 0) require(nodes, "nodes");  // only needed when there is something to copy
     int64_t k = 0;
     for (int32_t v = 0; v < h.mesh.node_count(); ++v)
-      if (h.mesh.node_fixed(v)) {
-        require(nodes, "nodes");  // only needed when there is something to copy
-        nodes[k++] = v + h.base;
-      }
+      if (h.mesh.node_fixed(v)) nodes[k++] = v + h.base;
     return TETMESH_OK;
   });
 }

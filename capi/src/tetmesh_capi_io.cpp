@@ -33,20 +33,12 @@ tetmesh::TetMesh mesh_from_data(tetmesh::io::MeshData data, const std::string& s
   }
 }
 
-// The adapter may hand back either a TetMesh or file-like arrays; accept both.
-[[maybe_unused]] tetmesh::TetMesh to_mesh(tetmesh::TetMesh mesh, const std::string&) {
-  return mesh;
-}
-[[maybe_unused]] tetmesh::TetMesh to_mesh(tetmesh::io::MeshData data, const std::string& source) {
-  return mesh_from_data(std::move(data), source);
-}
-
 tetmesh_t* new_handle(tetmesh::TetMesh mesh) {
   auto handle = std::make_unique<tetmesh_handle>();
-  handle->mesh = std::move(mesh);
-  handle->mesh.compact();
+  mesh.compact();
+  tetmesh::capi::set_mesh(*handle, std::move(mesh));
   handle->base = 0;
-  return handle.release();
+  return tetmesh::capi::publish(std::move(handle));
 }
 
 tetmesh::io::MeshData to_data(const tetmesh::TetMesh& mesh) {
@@ -88,11 +80,10 @@ tetmesh_status tetmesh_write(const tetmesh_t* mesh, const char* path) {
     }
     // Per-tet fields for finding the worst elements in ParaView (the writer adds "region").
     std::vector<std::pair<std::string, std::vector<double>>> fields;
-    const std::pair<const char*, tetmesh_measure> measures[] = {
-        {"wcn", TETMESH_MEASURE_WCN},
-        {"cost", TETMESH_MEASURE_COST},
-        {"aspect_ratio", TETMESH_MEASURE_ASPECT_RATIO},
-        {"min_dihedral", TETMESH_MEASURE_MIN_DIHEDRAL}};
+    const std::pair<const char*, int> measures[] = {{"wcn", TETMESH_MEASURE_WCN},
+                                                    {"cost", TETMESH_MEASURE_COST},
+                                                    {"aspect_ratio", TETMESH_MEASURE_ASPECT_RATIO},
+                                                    {"min_dihedral", TETMESH_MEASURE_MIN_DIHEDRAL}};
     for (const auto& m : measures)
       fields.emplace_back(m.first, tetmesh::capi::tet_measure(h.mesh, m.second));
     tetmesh::io::write_vtu(p, data, fields);
@@ -110,8 +101,8 @@ tetmesh_status tetmesh_generate_tetgen(const char* surface_path, const char* swi
 #ifdef TETMESH_HAVE_TETGEN
     const std::string p(surface_path);
     const tetmesh::io::SurfaceData surface = tetmesh::io::read_surface(p);
-    *out = new_handle(
-        to_mesh(tetmesh::generation::tetgen_tetrahedralize(surface, switches), p + " (TetGen)"));
+    *out = new_handle(mesh_from_data(tetmesh::generation::tetgen_tetrahedralize(surface, switches),
+                                     p + " (TetGen)"));
     return TETMESH_OK;
 #else
     tetmesh::fail(tetmesh::Status::kUnsupported, "this library was built without TetGen");

@@ -1,5 +1,6 @@
 // C API: optimizer options by key (over the engine's option table) and tetmesh_optimize.
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -47,16 +48,27 @@ tetmesh_status tetmesh_options_create(tetmesh_options_t** out) {
   return guarded("tetmesh_options_create", [&] {
     require(out, "out");
     *out = nullptr;
-    *out = new tetmesh_options();
+    auto options = std::make_unique<tetmesh_options>();
+    tetmesh::capi::register_live(tetmesh::capi::Kind::kOptions, options.get());
+    *out = options.release();
     return TETMESH_OK;
   });
 }
 
-void tetmesh_options_destroy(tetmesh_options_t* options) { delete options; }
+void tetmesh_options_destroy(tetmesh_options_t* options) {
+  // Destroying twice, or a pointer that never was an option set, is a harmless no-op.
+  if (!options) return;
+  if (!tetmesh::capi::unregister_live(tetmesh::capi::Kind::kOptions, options)) {
+    tetmesh::capi::set_error(TETMESH_ERROR_INVALID_ARGUMENT, "tetmesh_options_destroy",
+                             "options is not a live option set (destroyed already?); ignored");
+    return;
+  }
+  delete options;
+}
 
 tetmesh_status tetmesh_options_set_int(tetmesh_options_t* options, const char* key, int64_t value) {
   return guarded("tetmesh_options_set_int", [&] {
-    require(options, "options");
+    tetmesh::capi::require_live(options);
     require(key, "key");
     // int64 -> double is exact for every in-bounds value; huge ones fail the bounds check.
     tetmesh::set_option(options->options, key, static_cast<double>(value));
@@ -66,7 +78,7 @@ tetmesh_status tetmesh_options_set_int(tetmesh_options_t* options, const char* k
 
 tetmesh_status tetmesh_options_set_real(tetmesh_options_t* options, const char* key, double value) {
   return guarded("tetmesh_options_set_real", [&] {
-    require(options, "options");
+    tetmesh::capi::require_live(options);
     require(key, "key");
     tetmesh::set_option(options->options, key, value);
     return TETMESH_OK;
@@ -76,7 +88,7 @@ tetmesh_status tetmesh_options_set_real(tetmesh_options_t* options, const char* 
 tetmesh_status tetmesh_options_get_real(const tetmesh_options_t* options, const char* key,
                                         double* value) {
   return guarded("tetmesh_options_get_real", [&] {
-    require(options, "options");
+    tetmesh::capi::require_live(options);
     require(key, "key");
     require(value, "value");
     *value = tetmesh::get_option(options->options, key);
@@ -119,6 +131,7 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
                                 void* user_data) {
   return guarded("tetmesh_optimize", [&]() -> tetmesh_status {
     tetmesh::capi::require_mesh(mesh);
+    if (options) tetmesh::capi::require_live(options);
     if (report && report->struct_size < sizeof(size_t))
       invalid("report->struct_size = " + std::to_string(report->struct_size) +
               " is too small (set it to sizeof(tetmesh_report))");
@@ -157,6 +170,11 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
       r = tetmesh::optimize(mesh->mesh, opts, hook, log);
       // Tet i of the C arrays is slot i, also for tetmesh_check's bad_tet.
       mesh->mesh.compact();
+      // Never report success with an invalid mesh: the full check, then the input back.
+      const tetmesh::MeshCheck c = mesh->mesh.check(true, mesh->base);
+      if (!c.ok)
+        tetmesh::fail(tetmesh::Status::kInternal,
+                      "the optimized mesh fails the check, the input is restored: " + c.message);
     } catch (...) {
       mesh->mesh = std::move(backup);
       throw;

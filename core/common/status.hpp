@@ -7,7 +7,7 @@
 
 namespace tetmesh {
 
-// Values match tetmesh_status in capi/include/tetmesh.h.
+// Values match tetmesh_status in capi/include/tetmesh.h.in (static_assert in capi).
 enum class Status : int {
   kOk = 0,
   kStoppedEarly = 1,  // partial success: mesh valid, optimizer stopped before its goal
@@ -18,6 +18,7 @@ enum class Status : int {
   kCancelled = -5,
   kUnsupported = -6,
   kInternal = -7,
+  kBufferTooSmall = -8,  // a caller's capacity is below the needed size
 };
 
 class Error : public std::runtime_error {

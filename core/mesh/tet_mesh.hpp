@@ -41,26 +41,36 @@ struct EdgeRing {
 
 struct MeshCheck {
   bool ok = true;
-  int32_t tet = -1;  // first offending tet slot, -1 if none or not tet-specific
-  std::string message;
+  int32_t tet = -1;     // first offending tet slot, -1 if none or not tet-specific
+  int64_t count = 0;    // how many elements fail
+  std::string message;  // the count and the first few failures
 };
 
 class TetMesh {
  public:
   TetMesh() = default;
 
-  // Builds a mesh from 0-based arrays. Validates finite coordinates, node indices in range,
-  // four distinct nodes per tet, no face shared by more than two tets and, unless
-  // allow_inverted, strictly positive volumes. tet_refs may be empty (all 0).
-  // Throws Error(kInvalidArgument / kInvalidMesh) with a message naming the element.
+  // Builds a mesh from arrays whose node ids are in index base `index_base` (0 or 1; the
+  // mesh itself is 0-based). The one validation path of every mesh that enters tetmesh:
+  // finite coordinates, node ids in range, four distinct nodes per tet, nonzero volumes
+  // (computed scale-free), one orientation (all negative: reoriented, see reoriented()),
+  // no face in more than two tets, and the embedding: the two tets of an interior face on
+  // opposite sides of it, no two tets with the same four nodes. tet_refs may be empty (all
+  // 0). Throws Error(kInvalidMesh) whose message counts the failing elements and names the
+  // first ones, with ids in index_base.
   static TetMesh from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
-                             std::vector<int32_t> tet_refs, bool allow_inverted = false);
+                             std::vector<int32_t> tet_refs, int index_base = 0);
+  // True if from_arrays found every tet negatively oriented and reversed them all.
+  bool reoriented() const { return reoriented_; }
 
   // Declares boundary triangles (0-based node triples, any winding) with tags (empty: 0).
-  // Every triangle must be a face of the mesh. Declared tags replace default tags of hull
-  // and region-interface faces; other hull/interface faces keep kDefaultBoundaryTag.
-  // Strong guarantee: on error the mesh is unchanged.
-  void set_boundary_triangles(const std::vector<int32_t>& tris, const std::vector<int32_t>& tags);
+  // Every triangle must be a face of the mesh (found through a face hash over all tets, so
+  // pinched nodes and high valences cost nothing extra). Declared tags replace default tags
+  // of hull and region-interface faces; other hull/interface faces keep kDefaultBoundaryTag.
+  // Messages name ids in index base `message_base`. Strong guarantee: on error the mesh is
+  // unchanged.
+  void set_boundary_triangles(const std::vector<int32_t>& tris, const std::vector<int32_t>& tags,
+                              int message_base = 0);
   // Replaces the set of user-fixed nodes. Strong guarantee.
   void set_fixed_nodes(const std::vector<int32_t>& nodes);
 
@@ -138,16 +148,16 @@ class TetMesh {
   void boundary_faces(std::vector<int32_t>& tris, std::vector<int32_t>& tags) const;
 
   // Validity: live slots have distinct in-range nodes, positive volume (unless
-  // !require_positive), symmetric adjacency matching shared faces, no face shared by three
-  // tets, equal tags on both sides, region changes only across boundary faces, node_tet
-  // incident, free list consistent.
-  MeshCheck check(bool require_positive = true) const;
-
-  // Bytes held by the arrays (capacity), for memory reports.
-  size_t memory_bytes() const;
+  // !require_positive; the sign is computed scale-free), symmetric adjacency matching shared
+  // faces, no face shared by three tets, the embedding (a shared face wound oppositely in
+  // its two tets, i.e. they lie on opposite sides; no two tets on the same four nodes), equal
+  // tags on both sides, region changes only across boundary faces, node_tet incident, free
+  // list consistent. The message counts the failing elements, ids in index base `base`.
+  MeshCheck check(bool require_positive = true, int base = 0) const;
 
  private:
-  void rebuild_adjacency();                                  // throws on non-manifold faces
+  void rebuild_adjacency(int base);      // throws on faces in three tets (ids in base)
+  void check_embedding(int base) const;  // throws on folded or identical tet pairs
   void compact_in_order(const std::vector<int32_t>& order);  // order: live slots
   void mark_default_boundary();
   void update_boundary_nodes();
@@ -163,6 +173,7 @@ class TetMesh {
   std::vector<uint8_t> node_fixed_;
   std::vector<uint8_t> node_on_boundary_;
   std::vector<uint8_t> node_nonmanifold_;
+  bool reoriented_ = false;
 };
 
 }  // namespace tetmesh

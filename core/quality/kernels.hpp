@@ -19,14 +19,21 @@ struct WcnTerms {
   Vec3 n1, n2, n3, n4;  // a2 x a3, a3 x a1, a1 x a2 (= cof A; inward for J > 0), and the
                         // outward (a2 - a1) x (a3 - a1) of the face opposite p0
   double f, g, J;
+  // The a_i are the true edges times 2^-length_exponent (see scale_to_safe): 0 for tets of
+  // ordinary size; far from it (coordinates near 1e150 or 1e-120) the edges are scaled so
+  // that f, g, J neither overflow nor underflow. WCN, cost, angles and aspect ratio are
+  // scale-free; lengths are multiplied by 2^length_exponent, gradients divided by it.
+  int length_exponent;
 };
 
 inline WcnTerms wcn_terms(const double* p0, const double* p1, const double* p2, const double* p3) {
   WcnTerms t;
   const Vec3 o = load(p0);
-  t.a1 = load(p1) - o;
-  t.a2 = load(p2) - o;
-  t.a3 = load(p3) - o;
+  Vec3 a[3] = {load(p1) - o, load(p2) - o, load(p3) - o};
+  t.length_exponent = scale_to_safe(a, 3);
+  t.a1 = a[0];
+  t.a2 = a[1];
+  t.a3 = a[2];
   t.n1 = cross(t.a2, t.a3);
   t.n2 = cross(t.a3, t.a1);
   t.n3 = cross(t.a1, t.a2);
@@ -41,7 +48,7 @@ inline WcnTerms wcn_terms(const double* p0, const double* p1, const double* p2, 
 }
 
 // 1 / WCN = 3 sqrt(2) J / sqrt(f g) for J > 0, written as cost_gradient() needs its parts so
-// that both give bit-identical costs. (f g underflows only for edges shorter than ~1e-50.)
+// that both give bit-identical costs. (f g cannot underflow: the edges are scaled.)
 inline double inverse_sqrt_fg(const WcnTerms& t) { return std::sqrt(1.0 / (t.f * t.g)); }
 inline double inverse_wcn(const WcnTerms& t) { return k3Sqrt2 * t.J * inverse_sqrt_fg(t); }
 inline double wcn_from_terms(const WcnTerms& t) { return std::sqrt(t.f * t.g) / (k3Sqrt2 * t.J); }

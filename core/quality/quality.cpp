@@ -24,11 +24,15 @@ inline void store(double* out, const Vec3& v) {
 }
 
 // Gradients at p1..p3 -> all 4 points (d/dp0 = -sum of the others).
-inline void store_point_gradient(const Vec3& g1, const Vec3& g2, const Vec3& g3, double grad[12]) {
+// The gradients are with respect to the scaled coordinates; d/dp = 2^-length_exponent d/dq.
+inline void store_point_gradient(const Vec3& g1, const Vec3& g2, const Vec3& g3,
+                                 int length_exponent, double grad[12]) {
   store(grad, scaled(g1 + g2 + g3, -1.0));
   store(grad + 3, g1);
   store(grad + 6, g2);
   store(grad + 9, g3);
+  if (length_exponent != 0)
+    for (int i = 0; i < 12; ++i) grad[i] = std::ldexp(grad[i], -length_exponent);
 }
 
 }  // namespace
@@ -45,7 +49,8 @@ double cost(const double* p0, const double* p1, const double* p2, const double* 
 
 double cost_seed(const double* p0, const double* p1, const double* p2, const double* p3) {
   const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
-  return t.J > 0 ? 1.0 - detail::inverse_wcn(t) : 1.0 - t.J;
+  // The seed's inverted branch 1 - J is not scale-free: it takes the true J.
+  return t.J > 0 ? 1.0 - detail::inverse_wcn(t) : 1.0 - std::ldexp(t.J, 3 * t.length_exponent);
 }
 
 double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
@@ -65,7 +70,7 @@ double cost_gradient(const double* p0, const double* p1, const double* p2, const
     const double q = u * std::sqrt(u);
     const double kf = 1.5 * t.J * q / t.f;
     store_point_gradient(scaled(t.n1, -q) + scaled(df1, kf), scaled(t.n2, -q) + scaled(df2, kf),
-                         scaled(t.n3, -q) + scaled(df3, kf), grad);
+                         scaled(t.n3, -q) + scaled(df3, kf), t.length_exponent, grad);
     return 1.0 - t.J * q;
   }
 
@@ -85,7 +90,8 @@ double cost_gradient(const double* p0, const double* p1, const double* p2, const
   const double kg = h * t.f * inv_fg;        // 2 h / (2 g)
   store_point_gradient(scaled(t.n1, kj) + scaled(df1, kf) + scaled(dg1, kg),
                        scaled(t.n2, kj) + scaled(df2, kf) + scaled(dg2, kg),
-                       scaled(t.n3, kj) + scaled(df3, kf) + scaled(dg3, kg), grad);
+                       scaled(t.n3, kj) + scaled(df3, kf) + scaled(dg3, kg), t.length_exponent,
+                       grad);
   return 1.0 - h;
 }
 
@@ -101,18 +107,28 @@ double inscribed_radius(const double* p0, const double* p1, const double* p2, co
   // 3 V / sum(areas) = |J| / sum |n_f| (V = |J|/6, area = |n_f|/2): the size, not the sign.
   const double area_sum = l.l1 + l.l2 + l.l3 + l.l4;
   if (!(area_sum > 0)) return 0.0;
-  return std::fabs(t.J) / area_sum;
+  return std::ldexp(std::fabs(t.J) / area_sum, t.length_exponent);
 }
 
 void dihedral_angles(const double* p0, const double* p1, const double* p2, const double* p3,
                      double angles_deg[6]) {
   const double* p[4] = {p0, p1, p2, p3};
+  // Edges scaled like wcn_terms' (by a power of two, so ordinary tets are unchanged): the
+  // angles do not depend on the size, the products below must not overflow or underflow.
+  Vec3 from_p0[3] = {load(p1) - load(p0), load(p2) - load(p0), load(p3) - load(p0)};
+  const int exponent = scale_to_safe(from_p0, 3);
+  auto edge_vector = [&](int from, int to) {
+    const Vec3 d = load(p[to]) - load(p[from]);
+    return exponent == 0 ? d
+                         : Vec3{std::ldexp(d.x, -exponent), std::ldexp(d.y, -exponent),
+                                std::ldexp(d.z, -exponent)};
+  };
   static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
                                        {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
   for (int e = 0; e < 6; ++e) {
-    const Vec3 o = load(p[kEdges[e][0]]);
-    const Vec3 edge = load(p[kEdges[e][1]]) - o;
-    const Vec3 u = load(p[kEdges[e][2]]) - o, v = load(p[kEdges[e][3]]) - o;
+    const Vec3 edge = edge_vector(kEdges[e][0], kEdges[e][1]);
+    const Vec3 u = edge_vector(kEdges[e][0], kEdges[e][2]),
+               v = edge_vector(kEdges[e][0], kEdges[e][3]);
     // Angle between the normals e x u and e x v, which is the angle between u and v seen along
     // the edge; atan2 keeps it accurate near 0 and 180 degrees. |(e x u) x (e x v)| = |e| |J|.
     const Vec3 nu = cross(edge, u), nv = cross(edge, v);

@@ -6,7 +6,9 @@ cmake_minimum_required(VERSION 3.20)
 project(tetmesh_consumer LANGUAGES C)
 set(SAN_FLAGS "" CACHE STRING "Sanitizer compile and link flags of the tetmesh build")
 
-find_package(tetmesh 0.1 REQUIRED)
+# The version the test asks for (install_consume_test.sh passes the installed MAJOR.MINOR).
+set(TETMESH_REQUEST "0.2" CACHE STRING "Version asked of find_package(tetmesh)")
+find_package(tetmesh ${TETMESH_REQUEST} REQUIRED)
 
 add_executable(consumer main.c)
 target_link_libraries(consumer PRIVATE tetmesh::tetmesh m)

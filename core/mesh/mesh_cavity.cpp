@@ -1,0 +1,118 @@
+// TetMesh cavity replacement: the one primitive every flip uses, and slot allocation.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "common/status.hpp"
+#include "mesh/mesh_faces.hpp"
+#include "mesh/tet_mesh.hpp"
+
+namespace tetmesh {
+
+int32_t TetMesh::allocate_slot() {
+  if (!free_slots_.empty()) {
+    const int32_t t = free_slots_.back();
+    free_slots_.pop_back();
+    return t;
+  }
+  const int32_t t = tet_slot_count();
+  if (tet_region_.size() == tet_region_.capacity()) {
+    // Grow by an eighth, not the default doubling: flips add few tets net, and doubling four
+    // arrays of a 1M-tet mesh was the peak of a whole optimize run.
+    const size_t slots = tet_region_.size() + tet_region_.size() / 8 + 64;
+    tet_nodes_.reserve(4 * slots);
+    tet_neighbors_.reserve(4 * slots);
+    face_tags_.reserve(4 * slots);
+    tet_region_.reserve(slots);
+  }
+  tet_nodes_.insert(tet_nodes_.end(), 4, -1);
+  tet_neighbors_.insert(tet_neighbors_.end(), 4, kNoNeighbor);
+  face_tags_.insert(face_tags_.end(), 4, kInteriorFace);
+  tet_region_.push_back(0);
+  return t;
+}
+
+void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
+                           int new_count, int32_t region, int32_t unmatched_face_tag,
+                           std::vector<int32_t>& new_slots) {
+  struct External {
+    FaceKey key;
+    int32_t neighbor, tag;
+    bool used;
+  };
+  // Small cavities (<= ~64 tets): linear searches beat hashing here.
+  std::vector<External> external;
+  external.reserve(2 * static_cast<size_t>(old_count) + 4);
+  auto in_old = [&](int32_t u) {
+    return std::find(old_tets, old_tets + old_count, u) != old_tets + old_count;
+  };
+  for (int i = 0; i < old_count; ++i) {
+    const int32_t t = old_tets[i];
+    for (int f = 0; f < 4; ++f) {
+      const int32_t nb = tet_neighbors_[4 * t + f];
+      if (nb >= 0 && in_old(nb >> 2)) continue;
+      external.push_back({face_key(tet(t), f), nb, face_tags_[4 * t + f], false});
+    }
+  }
+  // Plan all links before touching the mesh, so an inconsistent request changes nothing.
+  const int new_faces = 4 * new_count;
+  std::vector<int32_t> link(new_faces, -1);  // >= 0: external index; <= -2: -(2 + new face)
+  std::vector<FaceKey> keys(new_faces);
+  for (int j = 0; j < new_faces; ++j) keys[j] = face_key(new_tet_nodes + 4 * (j / 4), j % 4);
+  for (int j = 0; j < new_faces; ++j) {
+    for (size_t e = 0; e < external.size(); ++e)
+      if (!external[e].used && external[e].key == keys[j]) {
+        external[e].used = true;
+        link[j] = static_cast<int32_t>(e);
+        break;
+      }
+  }
+  for (int j = 0; j < new_faces; ++j) {
+    if (link[j] != -1) continue;
+    for (int k = j + 1; k < new_faces; ++k)
+      if (link[k] == -1 && keys[k] == keys[j]) {
+        link[j] = -(2 + k);
+        link[k] = -(2 + j);
+        break;
+      }
+    if (link[j] == -1 && unmatched_face_tag == kInteriorFace)
+      fail(Status::kInternal,
+           "replace_tets: new face " + face_string(keys[j]) + " matches no face of the cavity");
+  }
+  for (const External& e : external)
+    if (!e.used && (e.neighbor >= 0 || unmatched_face_tag == kInteriorFace))
+      fail(Status::kInternal,
+           "replace_tets: cavity face " + face_string(e.key) + " is not covered by the new tets");
+
+  for (int i = 0; i < old_count; ++i) {
+    const int32_t t = old_tets[i];
+    tet_nodes_[4 * t] = -1;
+    free_slots_.push_back(t);
+  }
+  new_slots.resize(new_count);
+  for (int i = 0; i < new_count; ++i) {
+    const int32_t t = allocate_slot();
+    new_slots[i] = t;
+    std::copy(new_tet_nodes + 4 * i, new_tet_nodes + 4 * i + 4, &tet_nodes_[4 * t]);
+    tet_region_[t] = region;
+    for (int k = 0; k < 4; ++k) node_tet_[new_tet_nodes[4 * i + k]] = t;
+  }
+  for (int j = 0; j < new_faces; ++j) {
+    const int32_t code = 4 * new_slots[j / 4] + j % 4;
+    if (link[j] >= 0) {
+      const External& e = external[link[j]];
+      tet_neighbors_[code] = e.neighbor;
+      face_tags_[code] = e.tag;
+      if (e.neighbor >= 0) tet_neighbors_[e.neighbor] = code;
+    } else if (link[j] <= -2) {
+      const int k = -(link[j] + 2);
+      tet_neighbors_[code] = 4 * new_slots[k / 4] + k % 4;
+      face_tags_[code] = kInteriorFace;
+    } else {
+      tet_neighbors_[code] = kNoNeighbor;
+      face_tags_[code] = unmatched_face_tag;
+    }
+  }
+}
+
+}  // namespace tetmesh

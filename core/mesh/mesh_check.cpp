@@ -1,0 +1,112 @@
+// TetMesh::check: the full validity test of a mesh (after building, after every optimize,
+// and in the tests), counting every failing element.
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "mesh/mesh_faces.hpp"
+#include "mesh/mesh_failures.hpp"
+#include "mesh/tet_mesh.hpp"
+
+namespace tetmesh {
+
+namespace {
+
+// The first problem of live tet t, or "" (node ids, volume, links, tags, embedding).
+std::string tet_problem(const TetMesh& m, int32_t t, bool require_positive, int base) {
+  const std::string name = "tet " + std::to_string(t + base);
+  const int32_t* n = m.tet(t);
+  for (int i = 0; i < 4; ++i) {
+    if (n[i] < 0 || n[i] >= m.node_count()) return name + " has an out-of-range node";
+    for (int j = 0; j < i; ++j)
+      if (n[i] == n[j]) return name + " repeats node " + std::to_string(n[i] + base);
+  }
+  if (require_positive && orientation(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3])) <= 0)
+    return name + " has non-positive volume " + format_g(m.tet_volume(t));
+  for (int f = 0; f < 4; ++f) {
+    const int32_t code = 4 * t + f, nb = m.neighbor(t, f);
+    const std::string face = name + " face " + std::to_string(f);
+    if (nb < 0) {
+      if (!m.face_is_boundary(t, f))
+        return name + " has an untagged hull face " + face_string(face_key(n, f), base);
+      continue;
+    }
+    const int32_t u = nb >> 2;
+    if (u < 0 || u >= m.tet_slot_count() || !m.tet_alive(u))
+      return name + " points to a dead neighbor";
+    if (m.neighbor(u, nb & 3) != code) return face + ": adjacency is not symmetric";
+    if (face_key(m.tet(u), nb & 3) != face_key(n, f))
+      return face + ": neighbor does not share the face";
+    if (m.face_tag(u, nb & 3) != m.face_tag(t, f)) return face + ": tags differ on the two sides";
+    if (m.region(u) != m.region(t) && !m.face_is_boundary(t, f))
+      return face + ": region interface without a boundary tag";
+    if (same_nodes(n, m.tet(u)))
+      return name + " and tet " + std::to_string(u + base) + " have the same four nodes";
+    if (!faces_wound_oppositely(n, f, m.tet(u), nb & 3))
+      return name + " and tet " + std::to_string(u + base) +
+             " lie on the same side of their shared face " + face_string(face_key(n, f), base) +
+             " (folded)";
+  }
+  return "";
+}
+
+}  // namespace
+
+MeshCheck TetMesh::check(bool require_positive, int base) const {
+  auto bad = [](int32_t t, const std::string& msg) { return MeshCheck{false, t, 1, msg}; };
+  const int32_t slots = tet_slot_count();
+  if (tet_nodes_.size() != 4 * static_cast<size_t>(slots) ||
+      tet_neighbors_.size() != tet_nodes_.size() || face_tags_.size() != tet_nodes_.size())
+    return bad(-1, "array sizes disagree");
+  int32_t dead = 0;
+  for (int32_t t = 0; t < slots; ++t) dead += !tet_alive(t);
+  if (dead != static_cast<int32_t>(free_slots_.size()))
+    return bad(-1, "free list does not match dead slots");
+  for (int32_t t : free_slots_)
+    if (t < 0 || t >= slots || tet_alive(t))
+      return bad(t, "free list holds a live or invalid slot");
+
+  FailureList failing;
+  std::vector<std::array<int32_t, 4>> keyed;  // (sorted face key, code): faces in 3 tets
+  keyed.reserve(4 * static_cast<size_t>(live_tet_count()));
+  for (int32_t t = 0; t < slots; ++t) {
+    if (!tet_alive(t)) continue;
+    const std::string problem = tet_problem(*this, t, require_positive, base);
+    if (!problem.empty()) {
+      failing.add(t, problem);
+      continue;
+    }
+    for (int f = 0; f < 4; ++f) {
+      const FaceKey k = face_key(tet(t), f);
+      keyed.push_back({k[0], k[1], k[2], 4 * t + f});
+    }
+  }
+  std::sort(keyed.begin(), keyed.end());
+  auto same_key = [&](size_t i, size_t j) {
+    return keyed[i][0] == keyed[j][0] && keyed[i][1] == keyed[j][1] && keyed[i][2] == keyed[j][2];
+  };
+  for (size_t i = 0; i < keyed.size();) {
+    size_t j = i + 1;
+    while (j < keyed.size() && same_key(i, j)) ++j;
+    const FaceKey k = {keyed[i][0], keyed[i][1], keyed[i][2]};
+    if (j - i > 2)
+      failing.add(keyed[i][3] >> 2, "face " + face_string(k, base) + " is shared by " +
+                                        std::to_string(j - i) + " tets");
+    else if (j - i == 2 && tet_neighbors_[keyed[i][3]] != keyed[i + 1][3])
+      failing.add(keyed[i][3] >> 2,
+                  "face " + face_string(k, base) + " is shared by two tets that are not linked");
+    i = j;
+  }
+  for (int32_t v = 0; v < node_count(); ++v) {
+    const int32_t t = node_tet_[v];
+    if (t < 0) continue;
+    if (t >= slots || !tet_alive(t) || local_index(tet(t), v) < 0)
+      failing.add(t, "node " + std::to_string(v + base) + ": node_tet is not an incident live tet");
+  }
+  if (failing.empty()) return {};
+  return MeshCheck{false, failing.first(), failing.count(), failing.message("problem", "problems")};
+}
+
+}  // namespace tetmesh

@@ -1,0 +1,155 @@
+// TetMesh reordering: compaction of dead slots, Morton (Z-curve) orders of tets and nodes.
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+
+namespace tetmesh {
+
+void TetMesh::compact() {
+  // In place: live slots only move down, so no second copy of the arrays is needed (this
+  // runs at the end of optimize, when the optimizer's own arrays are still allocated).
+  const int32_t slots = tet_slot_count();
+  std::vector<int32_t> new_index(slots, -1);
+  int32_t live = 0;
+  for (int32_t t = 0; t < slots; ++t)
+    if (tet_alive(t)) new_index[t] = live++;
+  for (int32_t t = 0; t < slots; ++t) {
+    const int32_t u = new_index[t];
+    if (u < 0) continue;
+    for (int k = 0; k < 4; ++k) {
+      tet_nodes_[4 * u + k] = tet_nodes_[4 * t + k];
+      const int32_t nb = tet_neighbors_[4 * t + k];
+      tet_neighbors_[4 * u + k] = nb < 0 ? nb : 4 * new_index[nb >> 2] + (nb & 3);
+      face_tags_[4 * u + k] = face_tags_[4 * t + k];
+    }
+    tet_region_[u] = tet_region_[t];
+  }
+  tet_nodes_.resize(4 * static_cast<size_t>(live));
+  tet_neighbors_.resize(4 * static_cast<size_t>(live));
+  face_tags_.resize(4 * static_cast<size_t>(live));
+  tet_region_.resize(live);
+  free_slots_.clear();
+  for (int32_t& t : node_tet_)
+    if (t >= 0) t = new_index[t];
+}
+
+namespace {
+
+// Spreads the low 21 bits of x so that two zero bits follow each (3D Morton code).
+uint64_t spread_bits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+// Morton codes of points in the bounding box of a point set.
+struct MortonKey {
+  double lo[3] = {INFINITY, INFINITY, INFINITY};
+  double scale = 0;
+  explicit MortonKey(const std::vector<double>& xyz) {
+    double hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < xyz.size(); i += 3)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], xyz[i + k]);
+        hi[k] = std::max(hi[k], xyz[i + k]);
+      }
+    for (int k = 0; k < 3; ++k) scale = std::max(scale, hi[k] - lo[k]);
+    scale = scale > 0 ? 2097151.0 / scale : 0;
+  }
+  uint64_t operator()(const double p[3]) const {
+    uint64_t code = 0;
+    for (int k = 0; k < 3; ++k)
+      code |= spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
+    return code;
+  }
+};
+
+}  // namespace
+
+void TetMesh::compact_spatially() {
+  const MortonKey key(xyz_);
+  std::vector<std::pair<uint64_t, int32_t>> keyed;
+  keyed.reserve(live_tet_count());
+  for (int32_t t = 0; t < tet_slot_count(); ++t) {
+    if (!tet_alive(t)) continue;
+    double c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] =
+          (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
+    keyed.push_back({key(c), t});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> order(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  keyed.clear();
+  keyed.shrink_to_fit();
+  compact_in_order(order);
+}
+
+std::vector<int32_t> TetMesh::spatial_node_order() const {
+  const MortonKey key(xyz_);
+  std::vector<std::pair<uint64_t, int32_t>> keyed(node_count());
+  for (int32_t v = 0; v < node_count(); ++v) keyed[v] = {key(node(v)), v};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> new_id(node_count());
+  for (int32_t i = 0; i < node_count(); ++i) new_id[keyed[i].second] = i;
+  return new_id;
+}
+
+void TetMesh::renumber_nodes(const std::vector<int32_t>& new_id) {
+  const int32_t n = node_count();
+  std::vector<double> xyz(xyz_.size());
+  std::vector<int32_t> node_tet(n);
+  std::vector<uint8_t> fixed(n), on_boundary(n), nonmanifold(n);
+  for (int32_t v = 0; v < n; ++v) {
+    const int32_t w = new_id[v];
+    nonmanifold[w] = node_nonmanifold_[v];
+    std::copy(&xyz_[3 * v], &xyz_[3 * v] + 3, &xyz[3 * w]);
+    node_tet[w] = node_tet_[v];
+    fixed[w] = node_fixed_[v];
+    on_boundary[w] = node_on_boundary_[v];
+  }
+  xyz_ = std::move(xyz);
+  node_tet_ = std::move(node_tet);
+  node_fixed_ = std::move(fixed);
+  node_on_boundary_ = std::move(on_boundary);
+  node_nonmanifold_ = std::move(nonmanifold);
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t))
+      for (int k = 0; k < 4; ++k) tet_nodes_[4 * t + k] = new_id[tet_nodes_[4 * t + k]];
+}
+
+void TetMesh::compact_in_order(const std::vector<int32_t>& order) {
+  const int32_t live = static_cast<int32_t>(order.size());
+  std::vector<int32_t> new_index(tet_slot_count(), -1);
+  for (int32_t i = 0; i < live; ++i) new_index[order[i]] = i;
+  // One array at a time, so the peak is one extra array, not a second mesh.
+  auto permute4 = [&](std::vector<int32_t>& values, bool is_neighbor) {
+    std::vector<int32_t> out(4 * static_cast<size_t>(live));
+    for (int32_t u = 0; u < live; ++u)
+      for (int k = 0; k < 4; ++k) {
+        const int32_t x = values[4 * static_cast<size_t>(order[u]) + k];
+        out[4 * static_cast<size_t>(u) + k] =
+            !is_neighbor || x < 0 ? x : 4 * new_index[x >> 2] + (x & 3);
+      }
+    values = std::move(out);
+  };
+  permute4(tet_nodes_, false);
+  permute4(tet_neighbors_, true);
+  permute4(face_tags_, false);
+  std::vector<int32_t> regions(live);
+  for (int32_t u = 0; u < live; ++u) regions[u] = tet_region_[order[u]];
+  tet_region_ = std::move(regions);
+  free_slots_.clear();
+  for (int32_t& t : node_tet_)
+    if (t >= 0) t = new_index[t];
+}
+
+}  // namespace tetmesh
