@@ -90,7 +90,7 @@ bool orient_consistently(const std::vector<double>& xyz, std::vector<int32_t>& t
       if (sign[t] < 0)
         mixed.add(static_cast<int32_t>(t), "tet " + std::to_string(t + base) + " " +
                                                tet_volume_string(xyz, &tets[4 * t], base));
-    const std::string of = " of " + std::to_string(tet_count) + " tets ";
+    const std::string of = "of " + std::to_string(tet_count) + " tets ";
     fail(Status::kInvalidMesh,
          mixed.message(of + "has negative volume, the others positive (mixed orientation)",
                        of + "have negative volume, the others positive (mixed orientation)"));

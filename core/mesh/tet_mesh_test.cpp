@@ -6,7 +6,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 
+#include "common/geometry.hpp"
 #include "common/status.hpp"
 #include "mesh/mesh_builders.hpp"
 
@@ -271,6 +273,210 @@ TEST(TetMesh, RegionInterfacesAreBoundary) {
   m.boundary_faces(tris, tags);
   EXPECT_EQ(tris.size() / 3, 2u * (2 + 2 + 1) * 2 - 0u + 2u);  // hull 20 + interface 2
   EXPECT_TRUE(m.check().ok);
+}
+
+}  // namespace
+}  // namespace tetmesh
+
+namespace tetmesh {
+namespace {
+
+// The unit tet (0, 1, 2, 3) and a second tet on its face (0, 1, 2) with apex 4.
+const std::vector<double> kTwoTetXyz = {0, 0, 0, 1,   0,   0,  0,   1,   0,
+                                        0, 0, 1, 0.2, 0.2, -1, 0.3, 0.3, 0.5};
+
+TEST(TetMeshEmbedding, IdenticalTetsAreRefused) {
+  // Before 0.2 this mesh was accepted and summed to twice the volume of the tet.
+  std::vector<int32_t> tets = {0, 1, 2, 3, 0, 1, 2, 3};
+  const std::string m = message_of([&] { TetMesh::from_arrays(kTwoTetXyz, tets, {}); });
+  EXPECT_NE(m.find("1 pair of tets has the same four nodes: tets 0 and 1"), std::string::npos) << m;
+  // Same nodes, other order: still the same tet.
+  tets = {0, 1, 2, 3, 1, 0, 3, 2};
+  EXPECT_EQ(status_of([&] { TetMesh::from_arrays(kTwoTetXyz, tets, {}); }), Status::kInvalidMesh);
+}
+
+TEST(TetMeshEmbedding, FoldedPairIsRefused) {
+  // Both apexes 3 and 5 above the shared face (0, 1, 2): the tets overlap.
+  const std::vector<int32_t> folded = {0, 1, 2, 3, 0, 1, 2, 5};
+  const std::string m = message_of([&] { TetMesh::from_arrays(kTwoTetXyz, folded, {}); });
+  EXPECT_NE(m.find("1 pair of tets lies on the same side of its shared face (folded): tets 0 and 1 "
+                   "on face (0, 1, 2)"),
+            std::string::npos)
+      << m;
+  // In base 1 the ids in the message are 1-based.
+  std::vector<int32_t> folded1 = folded;
+  for (int32_t& v : folded1) ++v;
+  const std::string m1 = message_of([&] { TetMesh::from_arrays(kTwoTetXyz, folded1, {}, 1); });
+  EXPECT_NE(m1.find("tets 1 and 2 on face (1, 2, 3)"), std::string::npos) << m1;
+  // Apex 4 below the face: a valid pair.
+  TetMesh ok = TetMesh::from_arrays(kTwoTetXyz, {0, 1, 2, 3, 0, 2, 1, 4}, {});
+  EXPECT_TRUE(ok.check().ok) << ok.check().message;
+}
+
+TEST(TetMeshEmbedding, CheckCountsEveryFailingTet) {
+  // A mesh made invalid after building (the optimizer's case): every inverted tet is counted.
+  MeshArrays a = structured_box_mesh(2, 2, 2);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  // Push the center node (13) through the x = 2 face: the tets around it invert.
+  m.node(13)[0] = 5;
+  const MeshCheck c = m.check(true, 1);
+  ASSERT_FALSE(c.ok);
+  EXPECT_GT(c.count, 1);
+  EXPECT_NE(c.message.find(std::to_string(c.count) + " problems: tet "), std::string::npos)
+      << c.message;
+  EXPECT_NE(c.message.find("non-positive volume -"), std::string::npos) << c.message;
+  EXPECT_EQ(c.message.find("0.000000"), std::string::npos) << c.message;  // %g, not %f
+}
+
+TEST(TetMeshOrientation, AllNegativeMeshIsReoriented) {
+  MeshArrays a = structured_box_mesh(2, 2, 2, 0.1);
+  const TetMesh positive = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  EXPECT_FALSE(positive.reoriented());
+  for (size_t t = 0; t < a.tets.size() / 4; ++t) std::swap(a.tets[4 * t], a.tets[4 * t + 1]);
+  const TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  EXPECT_TRUE(m.reoriented());
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_NEAR(m.total_volume(), positive.total_volume(), 1e-12);
+  std::vector<int32_t> tris, tags, tris0, tags0;
+  m.boundary_faces(tris, tags);
+  positive.boundary_faces(tris0, tags0);
+  EXPECT_EQ(tris, tris0);  // the same outward hull
+}
+
+TEST(TetMeshOrientation, MixedOrientationNamesCountAndFirstTets) {
+  MeshArrays a = structured_box_mesh(2, 2, 2);
+  for (int t : {5, 9, 30}) std::swap(a.tets[4 * t + 2], a.tets[4 * t + 3]);
+  const std::string m = message_of([&] { TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs); });
+  EXPECT_NE(m.find("3 of 48 tets have negative volume, the others positive (mixed orientation): "
+                   "tet 5 (nodes "),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("; tet 9 "), std::string::npos) << m;
+  EXPECT_NE(m.find("; tet 30 "), std::string::npos) << m;
+  EXPECT_NE(m.find("volume -0.166667"), std::string::npos) << m;  // %g
+}
+
+TEST(TetMeshConformity, FaceInThreeTetsIsCountedAndNamed) {
+  std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1, 0.2, 0.2, -1, 0.3, 0.3, 2};
+  std::vector<int32_t> tets = {1, 2, 3, 4, 1, 3, 2, 5, 1, 2, 3, 6};  // base 1
+  const std::string m = message_of([&] { TetMesh::from_arrays(xyz, tets, {}, 1); });
+  EXPECT_NE(m.find("1 face is shared by more than two tets (non-conforming mesh): face (1, 2, 3) "
+                   "is in tets 1, 2, 3"),
+            std::string::npos)
+      << m;
+}
+
+// One node (0, at a corner of the unit cube) in 6 k^2 tets: the fan over the three far faces,
+// each split into k x k squares of two triangles. Its hull has 6 k triangles through node 0.
+MeshArrays corner_fan(int k, std::vector<int32_t>& hull) {
+  MeshArrays a;
+  a.xyz = {0, 0, 0};
+  auto add = [&](double x, double y, double z) {
+    a.xyz.insert(a.xyz.end(), {x, y, z});
+    return static_cast<int32_t>(a.xyz.size() / 3 - 1);
+  };
+  // Node ids per far face on its own (k + 1)^2 grid; shared cube edges get duplicate
+  // positions otherwise, so look nodes up by position.
+  std::map<std::array<int, 3>, int32_t> ids;
+  auto node = [&](int i, int j, int l) {
+    const std::array<int, 3> key = {i, j, l};
+    auto it = ids.find(key);
+    if (it != ids.end()) return it->second;
+    const int32_t id = add(i / double(k), j / double(k), l / double(k));
+    ids.emplace(key, id);
+    return id;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int u = 0; u < k; ++u)
+      for (int w = 0; w < k; ++w) {
+        auto p = [&](int du, int dw) {
+          std::array<int, 3> c;
+          c[axis] = k;
+          c[(axis + 1) % 3] = u + du;
+          c[(axis + 2) % 3] = w + dw;
+          return node(c[0], c[1], c[2]);
+        };
+        const int32_t q[4] = {p(0, 0), p(1, 0), p(1, 1), p(0, 1)};
+        for (const auto& tri :
+             {std::array<int32_t, 3>{q[0], q[1], q[2]}, std::array<int32_t, 3>{q[0], q[2], q[3]}}) {
+          std::array<int32_t, 4> t = {0, tri[0], tri[1], tri[2]};
+          if (orient3d(&a.xyz[3 * t[0]], &a.xyz[3 * t[1]], &a.xyz[3 * t[2]], &a.xyz[3 * t[3]]) < 0)
+            std::swap(t[2], t[3]);
+          a.tets.insert(a.tets.end(), t.begin(), t.end());
+          hull.insert(hull.end(), tri.begin(), tri.end());
+        }
+      }
+  // Hull triangles through node 0: the segments of the far faces' edges in the planes
+  // x = 0, y = 0 and z = 0.
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 1; side <= 2; ++side)
+      for (int u = 0; u < k; ++u) {
+        std::array<int, 3> c0{}, c1{};
+        c0[axis] = c1[axis] = k;
+        c0[(axis + side) % 3] = u;
+        c1[(axis + side) % 3] = u + 1;
+        hull.insert(hull.end(), {0, node(c0[0], c0[1], c0[2]), node(c1[0], c1[1], c1[2])});
+      }
+  a.tet_refs.assign(a.tets.size() / 4, 0);
+  return a;
+}
+
+TEST(TetMeshValence, NodeInTwoThousandTetsBuildsWithItsHull) {
+  // Regression: reading was cubic in one node's valence (1,900 tets: 10 s). Nothing here is
+  // timed; the mesh must build with the right adjacency and find every hull triangle.
+  std::vector<int32_t> hull;
+  const int k = 18;
+  MeshArrays a = corner_fan(k, hull);
+  ASSERT_EQ(a.tets.size() / 4, 6u * k * k);  // 1944 tets, all around node 0
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  std::vector<int32_t> tags(hull.size() / 3);
+  for (size_t i = 0; i < tags.size(); ++i) tags[i] = static_cast<int32_t>(i % 7);
+  m.set_boundary_triangles(hull, tags);
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  std::vector<int32_t> star;
+  m.tets_around_node(0, star);
+  EXPECT_EQ(star.size(), 6u * k * k);
+  std::vector<int32_t> tris, got_tags;
+  m.boundary_faces(tris, got_tags);
+  EXPECT_EQ(tris.size() / 3, 6u * k * k + 6u * k);  // exactly the hull, all found
+  EXPECT_NEAR(m.total_volume(), 1.0, 1e-12);
+}
+
+TEST(TetMeshBoundary, TrianglesBehindAPinchedNodeAreFound) {
+  // Two tets touching only at node 0: a star walk from node 0 sees one of them. Every hull
+  // triangle of both must be found (what the writer writes, the reader reads back).
+  const std::vector<double> xyz = {0, 0,  0, 1, 0, 0,  0, 1, 0, 0, 0,
+                                   1, -1, 0, 0, 0, -1, 0, 0, 0, -1};
+  std::vector<int32_t> tets = {0, 1, 2, 3, 0, 4, 6, 5};
+  if (orient3d(&xyz[0], &xyz[12], &xyz[18], &xyz[15]) < 0) std::swap(tets[6], tets[7]);
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {});
+  ASSERT_TRUE(m.node_nonmanifold(0));
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  ASSERT_EQ(tris.size(), 8u * 3);
+  for (size_t i = 0; i < tags.size(); ++i) tags[i] = static_cast<int32_t>(10 + i);
+  m.set_boundary_triangles(tris, tags);
+  std::vector<int32_t> tris2, tags2;
+  m.boundary_faces(tris2, tags2);
+  EXPECT_EQ(tris2, tris);
+  EXPECT_EQ(tags2, tags);
+}
+
+// The unit-cube grid at a scale 2^e: exact, so every scale-free quantity is bit-identical.
+TetMesh scaled_box(int exponent) {
+  MeshArrays a = structured_box_mesh(3, 3, 3, 0.2, 11);
+  for (double& x : a.xyz) x = std::ldexp(x, exponent);
+  return TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+}
+
+TEST(TetMeshScale, ValidAtHugeAndTinyCoordinates) {
+  // 2^500 ~ 3.3e150 (the determinant overflowed: NaN), 2^-400 ~ 3.9e-121 (it underflowed:
+  // "zero volume").
+  for (int e : {500, -400, 1000, -1000}) {
+    TetMesh m = scaled_box(e);
+    const MeshCheck c = m.check();
+    EXPECT_TRUE(c.ok) << "2^" << e << ": " << c.message;
+  }
 }
 
 }  // namespace
