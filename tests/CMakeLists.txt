@@ -67,7 +67,20 @@ target_link_libraries(log_version_test PRIVATE tetmesh)
 set_target_properties(log_version_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 add_test(NAME log_version_test COMMAND log_version_test)
 
-# Calls on a pointer that is not a live handle are refused, not followed.
+# ABI 0.2 from C99: capacities of the array getters, range-checked enums and status strings.
+add_executable(c_api_buffers_test c_api_buffers_test.c)
+target_link_libraries(c_api_buffers_test PRIVATE tetmesh)
+set_target_properties(c_api_buffers_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME c_api_buffers_test COMMAND c_api_buffers_test)
+
+# ABI 0.2 from C99: validity on create and read (embedding, conformity, orientation), the
+# pinched-node round trip, huge and tiny coordinates.
+add_executable(c_api_validity_test c_api_validity_test.c)
+target_link_libraries(c_api_validity_test PRIVATE tetmesh m)
+set_target_properties(c_api_validity_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME c_api_validity_test COMMAND c_api_validity_test ${CMAKE_CURRENT_BINARY_DIR})
+
+# Calls on a pointer that is not a live handle are refused, not followed (run under ASan).
 add_executable(handle_validation_test handle_validation_test.c)
 target_link_libraries(handle_validation_test PRIVATE tetmesh)
 set_target_properties(handle_validation_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

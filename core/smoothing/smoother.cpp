@@ -34,7 +34,9 @@ Vec3 min_norm_point(const std::vector<Vec3>& g) {
     }
     const Vec3 diff = x - g[best];
     const double dd = dot(diff, diff);
-    if (dd <= 1e-30 || dot(x, x) - lowest <= 1e-12 * dot(x, x)) break;
+    // Relative to the gradients' size, like the second test: a mesh scaled by a power of two
+    // makes the same decisions (an absolute 1e-30 stopped at once near 1e150).
+    if (dd <= 1e-30 * dot(g[0], g[0]) || dot(x, x) - lowest <= 1e-12 * dot(x, x)) break;
     const double lambda = std::clamp(dot(x, diff) / dd, 0.0, 1.0);
     x = x - lambda * diff;
   }
@@ -143,6 +145,11 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count,
     const int i = local_index(n, v);
     gradients.push_back({grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]});
   }
+  // Gradients scale as 1 / length: far from unit size (coordinates near 1e150 or 1e-120) their
+  // squares would underflow or overflow, so bring them back by a power of two (exact).
+  // The step below, beta * min_inradius * g / |g|, depends only on g's direction, so g stays
+  // scaled.
+  scale_to_safe(gradients.data(), static_cast<int>(gradients.size()));
   Vec3 g = min_norm_point(gradients);
   double length = norm(g);
   if (!(length > 1e-14 * norm(gradients[0]))) {
