@@ -11,7 +11,8 @@ add_test(NAME c_api_test
 add_test(NAME cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tetmesh_cli>
                  ${TETMESH_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test_out)
-set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "TETMESH_PROJECT_VERSION=${PROJECT_VERSION}")
 
 # The engine on every shared volume mesh, checking the invariants after optimizing.
 add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)

@@ -46,7 +46,9 @@ expect 2 noargs -- "$CLI"
 expect nonzero badcmd -- "$CLI" frobnicate
 contains "$WORK/badcmd.err" "frobnicate" "unknown command named"
 expect 0 version -- "$CLI" version
-contains "$WORK/version.out" "^tetmesh 0\.1\.0$" "version"
+# The project(VERSION) of the build (CTest sets TETMESH_PROJECT_VERSION), dots escaped.
+version=${TETMESH_PROJECT_VERSION:-[0-9]*.[0-9]*.[0-9]*}
+contains "$WORK/version.out" "^tetmesh ${version//./\\.}$" "version"
 expect 0 opthelp -- "$CLI" optimize --help
 contains "$WORK/opthelp.out" "min_improvement" "option keys listed"
 

@@ -204,6 +204,8 @@ RunResult run_optimize(tetmesh_t* mesh, const tetmesh_options_t* options, bool q
   r.status = tetmesh_optimize(mesh, options, &r.report, print_progress, &state);
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (r.status != TETMESH_CANCELLED) check(r.status);
+  // The library verifies its result already; nothing invalid is ever written with exit 0.
+  check(tetmesh_check(mesh, nullptr));
   return r;
 }
 
