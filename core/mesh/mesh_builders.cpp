@@ -1,53 +1,28 @@
+// The C++ face of the tests' one grid generator (tests/grid_mesh.h, plain C): the engine's
+// unit tests and the C tests build their grids with the same code.
 #include "mesh/mesh_builders.hpp"
 
-#include <algorithm>
-#include <utility>
+#include <string>
+
+#include "common/status.hpp"
+#include "grid_mesh.h"
 
 namespace tetmesh {
 
 MeshArrays structured_box_mesh(int nx, int ny, int nz, double jitter, uint32_t seed) {
+  grid_mesh g;
+  // grid_mesh moves a coordinate by at most half its jitter; ours moves it by up to `jitter`.
+  // Above ~0.25 some seeds invert a tet: take the next seed then (deterministic).
+  uint32_t s = seed;
+  while (grid_mesh_make_box(&g, nx, ny, nz, 2 * jitter, s) != 0)
+    if (++s - seed > 64)
+      fail(Status::kInvalidArgument, "structured_box_mesh: jitter " + std::to_string(jitter) +
+                                         " inverts a tet for every seed tried (or out of memory)");
   MeshArrays m;
-  auto id = [&](int i, int j, int k) {
-    return static_cast<int32_t>((k * (ny + 1) + j) * (nx + 1) + i);
-  };
-  uint32_t state = seed * 2654435761u + 1u;
-  auto next_unit = [&state]() {  // xorshift32: deterministic on every platform
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
-    return static_cast<double>(state) / 4294967296.0;
-  };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) {
-        double p[3] = {static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)};
-        const bool interior = i > 0 && i < nx && j > 0 && j < ny && k > 0 && k < nz;
-        for (double& c : p) {
-          const double r = next_unit();
-          if (interior) c += jitter * (2 * r - 1);
-        }
-        m.xyz.insert(m.xyz.end(), p, p + 3);
-      }
-  const int axes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        for (const auto& order : axes) {
-          int c[3] = {i, j, k};
-          int32_t t[4];
-          t[0] = id(c[0], c[1], c[2]);
-          for (int s = 0; s < 3; ++s) {
-            ++c[order[s]];
-            t[s + 1] = id(c[0], c[1], c[2]);
-          }
-          // det(e_a, e_a + e_b, e_a + e_b + e_c) is the sign of the axis permutation; decided
-          // on the lattice so jitter cannot flip the choice.
-          const int inversions =
-              (order[0] > order[1]) + (order[0] > order[2]) + (order[1] > order[2]);
-          if (inversions % 2) std::swap(t[2], t[3]);
-          m.tets.insert(m.tets.end(), t, t + 4);
-          m.tet_refs.push_back(0);
-        }
+  m.xyz.assign(g.xyz, g.xyz + 3 * g.nnodes);
+  m.tets.assign(g.tets, g.tets + 4 * g.ntets);
+  m.tet_refs.assign(static_cast<size_t>(g.ntets), 0);
+  grid_mesh_free(&g);
   return m;
 }
 

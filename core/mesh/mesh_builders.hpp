@@ -1,4 +1,4 @@
-// Small synthetic meshes for tests and benchmarks.
+// Small synthetic meshes for the engine's unit tests (built into tetmesh_unit_tests only).
 #pragma once
 
 #include <cstdint>
@@ -13,9 +13,10 @@ struct MeshArrays {
 };
 
 // An nx × ny × nz grid of unit cubes, each split into 6 tets around its main diagonal
-// (Freudenthal/Kuhn), conforming and positively oriented. Interior nodes are displaced by
-// up to `jitter` (fraction of the cell size, < 0.25 keeps all tets valid) with a fixed
-// pseudo-random sequence from `seed`, to make a mesh worth optimizing.
+// (Freudenthal/Kuhn), conforming and positively oriented: tests/grid_mesh.h, the generator the
+// C tests use too. Interior nodes are displaced by up to `jitter` (fraction of the cell size,
+// < 0.25 keeps all tets valid; above, the first seed from `seed` on that keeps them valid is
+// used) with a fixed pseudo-random sequence.
 MeshArrays structured_box_mesh(int nx, int ny, int nz, double jitter = 0.0, uint32_t seed = 1);
 
 }  // namespace tetmesh
