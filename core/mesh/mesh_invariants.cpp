@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "mesh/mesh_failures.hpp"
+
 namespace tetmesh {
 
 namespace {
@@ -57,11 +59,10 @@ std::string compare_invariants(const MeshSnapshot& before, const TetMesh& after,
     return "a fixed or boundary node moved";
   const double volume = after.total_volume();
   if (std::fabs(volume - before.volume) > volume_tolerance * std::fabs(before.volume))
-    return "volume changed from " + std::to_string(before.volume) + " to " + std::to_string(volume);
+    return "volume changed from " + format_g(before.volume) + " to " + format_g(volume);
   const double max_cost = max_cost_of(after, cost_fn);
   if (max_cost > before.max_cost)
-    return "max cost rose from " + std::to_string(before.max_cost) + " to " +
-           std::to_string(max_cost);
+    return "max cost rose from " + format_g(before.max_cost) + " to " + format_g(max_cost);
   return "";
 }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "common/geometry.hpp"
 #include "common/status.hpp"
@@ -180,25 +181,28 @@ void TetMesh::rebuild_adjacency(int base) {
   }
   tet_neighbors_.assign(4 * static_cast<size_t>(slots), kNoNeighbor);
   FailureList crowded;
+  // One bucket at a time: (other two nodes packed, code), so sorting compares integers.
+  std::vector<std::pair<uint64_t, int32_t>> bucket;
   for (int32_t v = 0; v < nodes; ++v) {
-    int32_t* begin = codes.data() + offsets[v];
-    int32_t* end = codes.data() + offsets[v + 1];
-    std::sort(begin, end, [&](int32_t x, int32_t y) {
-      const FaceKey kx = key_of(x), ky = key_of(y);
-      return kx != ky ? kx < ky : x < y;
-    });
-    for (int32_t* run = begin; run != end;) {
-      const FaceKey k = key_of(*run);
-      int32_t* stop = run + 1;
-      while (stop != end && key_of(*stop) == k) ++stop;
+    bucket.clear();
+    for (int32_t s = offsets[v]; s < offsets[v + 1]; ++s) {
+      const FaceKey k = key_of(codes[s]);
+      bucket.push_back({static_cast<uint64_t>(k[1]) << 32 | static_cast<uint32_t>(k[2]), codes[s]});
+    }
+    std::sort(bucket.begin(), bucket.end());
+    for (size_t run = 0; run < bucket.size();) {
+      size_t stop = run + 1;
+      while (stop < bucket.size() && bucket[stop].first == bucket[run].first) ++stop;
       if (stop - run == 2) {
-        tet_neighbors_[run[0]] = run[1];
-        tet_neighbors_[run[1]] = run[0];
+        tet_neighbors_[bucket[run].second] = bucket[run + 1].second;
+        tet_neighbors_[bucket[run + 1].second] = bucket[run].second;
       } else if (stop - run > 2) {
         std::string tets;
-        for (int32_t* c = run; c != stop; ++c)
-          tets += (c == run ? "" : ", ") + std::to_string((*c >> 2) + base);
-        crowded.add(run[0] >> 2, "face " + face_string(k, base) + " is in tets " + tets);
+        for (size_t c = run; c < stop; ++c)
+          tets += (c == run ? "" : ", ") + std::to_string((bucket[c].second >> 2) + base);
+        crowded.add(
+            bucket[run].second >> 2,
+            "face " + face_string(key_of(bucket[run].second), base) + " is in tets " + tets);
       }
       run = stop;
     }

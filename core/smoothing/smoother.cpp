@@ -4,17 +4,12 @@
 #include <cmath>
 
 #include "common/geometry.hpp"
+#include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
 
 namespace tetmesh {
 
 namespace {
-
-int local_index(const int32_t* nodes, int32_t v) {
-  for (int i = 0; i < 4; ++i)
-    if (nodes[i] == v) return i;
-  return -1;
-}
 
 // The point of the convex hull of `g` nearest the origin (Gilbert's algorithm). For a
 // max of smooth functions its negative is the steepest common descent direction of all
