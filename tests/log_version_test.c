@@ -164,8 +164,10 @@ int main(void) {
   CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER + 10000) == 0); /* newer major */
   CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER + 1) == 0);     /* newer patch */
   CHECK(tetmesh_version_compatible(-1) == 0);
-  if (TETMESH_VERSION_MAJOR == 0 && TETMESH_VERSION_MINOR > 0)
-    CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER - 100) == 0); /* older 0.x */
+  /* An older minor is refused at every major, like find_package's SameMinorVersion and the
+   * SOVERSION MAJOR.MINOR (before 0.2 the package accepted what this refused). */
+  if (TETMESH_VERSION_MINOR > 0)
+    CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER - 100) == 0);
   if (TETMESH_VERSION_PATCH > 0)
     CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER - 1) == 1); /* older patch */
 
