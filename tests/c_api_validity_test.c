@@ -243,6 +243,23 @@ static void test_huge_and_tiny_coordinates_optimize_like_unit_size(void) {
   }
 }
 
+/* Every message names elements in the handle's index base (before 0.2 some said "(indices in
+ * this message are 0-based)" instead). */
+static void test_messages_use_handle_base(void) {
+  const int32_t tets1[8] = {1, 2, 3, 4, 1, 3, 2, 5};
+  const int32_t repeated1[8] = {1, 2, 3, 4, 1, 3, 3, 5};
+  const int32_t not_a_face1[3] = {2, 3, 6}; /* nodes 2 3 6: no tet has them all */
+  tetmesh_t* h = NULL;
+  CHECK_FAILS_WITH(tetmesh_create(&h, 1, 6, kXyz, 2, repeated1, NULL), TETMESH_ERROR_INVALID_MESH,
+                   "1 tet repeats a node: tet 2 repeats node 3");
+  CHECK_OK(tetmesh_create(&h, 1, 6, kXyz, 2, tets1, NULL));
+  if (!h) return;
+  CHECK_FAILS_WITH(tetmesh_set_boundary(h, 1, not_a_face1, NULL), TETMESH_ERROR_INVALID_ARGUMENT,
+                   "1 triangle is not a face of the mesh: triangle 1 (2, 3, 6)");
+  CHECK(strstr(tetmesh_last_error(), "0-based") == NULL);
+  tetmesh_destroy(h);
+}
+
 int main(int argc, char** argv) {
   if (argc > 1) g_dir = argv[1];
   test_identical_tets_refused_on_create();
@@ -251,6 +268,7 @@ int main(int argc, char** argv) {
   test_mixed_orientation_refused_with_count();
   test_non_conforming_file_refused_at_read();
   test_pinched_node_mesh_round_trips();
+  test_messages_use_handle_base();
   test_huge_and_tiny_coordinates_optimize_like_unit_size();
   return check_summary("c_api_validity_test");
 }
