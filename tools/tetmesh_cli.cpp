@@ -203,9 +203,9 @@ RunResult run_optimize(tetmesh_t* mesh, const tetmesh_options_t* options, bool q
   void (*previous)(int) = std::signal(SIGINT, on_sigint);
   r.status = tetmesh_optimize(mesh, options, &r.report, print_progress, &state);
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
+  // tetmesh_optimize runs the full mesh check on its result and fails (input restored)
+  // rather than report success with an invalid mesh, so nothing invalid is written with exit 0.
   if (r.status != TETMESH_CANCELLED) check(r.status);
-  // The library verifies its result already; nothing invalid is ever written with exit 0.
-  check(tetmesh_check(mesh, nullptr));
   return r;
 }
 

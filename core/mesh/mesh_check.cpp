@@ -1,7 +1,5 @@
 // TetMesh::check: the full validity test of a mesh (after building, after every optimize,
 // and in the tests), counting every failing element.
-#include <algorithm>
-#include <array>
 #include <string>
 #include <vector>
 
@@ -16,36 +14,37 @@ namespace {
 
 // The first problem of live tet t, or "" (node ids, volume, links, tags, embedding).
 std::string tet_problem(const TetMesh& m, int32_t t, bool require_positive, int base) {
-  const std::string name = "tet " + std::to_string(t + base);
+  // Names are built only for a failure: this runs on every tet after every optimize.
+  auto tet_name = [&] { return "tet " + std::to_string(t + base); };
   const int32_t* n = m.tet(t);
   for (int i = 0; i < 4; ++i) {
-    if (n[i] < 0 || n[i] >= m.node_count()) return name + " has an out-of-range node";
+    if (n[i] < 0 || n[i] >= m.node_count()) return tet_name() + " has an out-of-range node";
     for (int j = 0; j < i; ++j)
-      if (n[i] == n[j]) return name + " repeats node " + std::to_string(n[i] + base);
+      if (n[i] == n[j]) return tet_name() + " repeats node " + std::to_string(n[i] + base);
   }
   if (require_positive && orientation(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3])) <= 0)
-    return name + " has non-positive volume " + format_g(m.tet_volume(t));
+    return tet_name() + " has non-positive volume " + format_g(m.tet_volume(t));
   for (int f = 0; f < 4; ++f) {
     const int32_t code = 4 * t + f, nb = m.neighbor(t, f);
-    const std::string face = name + " face " + std::to_string(f);
+    auto face = [&] { return tet_name() + " face " + std::to_string(f); };
     if (nb < 0) {
       if (!m.face_is_boundary(t, f))
-        return name + " has an untagged hull face " + face_string(face_key(n, f), base);
+        return tet_name() + " has an untagged hull face " + face_string(face_key(n, f), base);
       continue;
     }
     const int32_t u = nb >> 2;
     if (u < 0 || u >= m.tet_slot_count() || !m.tet_alive(u))
-      return name + " points to a dead neighbor";
-    if (m.neighbor(u, nb & 3) != code) return face + ": adjacency is not symmetric";
+      return tet_name() + " points to a dead neighbor";
+    if (m.neighbor(u, nb & 3) != code) return face() + ": adjacency is not symmetric";
     if (face_key(m.tet(u), nb & 3) != face_key(n, f))
-      return face + ": neighbor does not share the face";
-    if (m.face_tag(u, nb & 3) != m.face_tag(t, f)) return face + ": tags differ on the two sides";
+      return face() + ": neighbor does not share the face";
+    if (m.face_tag(u, nb & 3) != m.face_tag(t, f)) return face() + ": tags differ on the two sides";
     if (m.region(u) != m.region(t) && !m.face_is_boundary(t, f))
-      return face + ": region interface without a boundary tag";
+      return face() + ": region interface without a boundary tag";
     if (same_nodes(n, m.tet(u)))
-      return name + " and tet " + std::to_string(u + base) + " have the same four nodes";
+      return tet_name() + " and tet " + std::to_string(u + base) + " have the same four nodes";
     if (!faces_wound_oppositely(n, f, m.tet(u), nb & 3))
-      return name + " and tet " + std::to_string(u + base) +
+      return tet_name() + " and tet " + std::to_string(u + base) +
              " lie on the same side of their shared face " + face_string(face_key(n, f), base) +
              " (folded)";
   }
@@ -69,36 +68,24 @@ MeshCheck TetMesh::check(bool require_positive, int base) const {
       return bad(t, "free list holds a live or invalid slot");
 
   FailureList failing;
-  std::vector<std::array<int32_t, 4>> keyed;  // (sorted face key, code): faces in 3 tets
-  keyed.reserve(4 * static_cast<size_t>(live_tet_count()));
+  bool ids_in_range = true;
   for (int32_t t = 0; t < slots; ++t) {
     if (!tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i) ids_in_range &= tet(t)[i] >= 0 && tet(t)[i] < node_count();
     const std::string problem = tet_problem(*this, t, require_positive, base);
-    if (!problem.empty()) {
-      failing.add(t, problem);
-      continue;
-    }
-    for (int f = 0; f < 4; ++f) {
-      const FaceKey k = face_key(tet(t), f);
-      keyed.push_back({k[0], k[1], k[2], 4 * t + f});
-    }
+    if (!problem.empty()) failing.add(t, problem);
   }
-  std::sort(keyed.begin(), keyed.end());
-  auto same_key = [&](size_t i, size_t j) {
-    return keyed[i][0] == keyed[j][0] && keyed[i][1] == keyed[j][1] && keyed[i][2] == keyed[j][2];
-  };
-  for (size_t i = 0; i < keyed.size();) {
-    size_t j = i + 1;
-    while (j < keyed.size() && same_key(i, j)) ++j;
-    const FaceKey k = {keyed[i][0], keyed[i][1], keyed[i][2]};
-    if (j - i > 2)
-      failing.add(keyed[i][3] >> 2, "face " + face_string(k, base) + " is shared by " +
-                                        std::to_string(j - i) + " tets");
-    else if (j - i == 2 && tet_neighbors_[keyed[i][3]] != keyed[i + 1][3])
-      failing.add(keyed[i][3] >> 2,
-                  "face " + face_string(k, base) + " is shared by two tets that are not linked");
-    i = j;
-  }
+  // Faces in three tets, and shared faces whose tets are not linked (face keys index by node,
+  // so only when every node id is in range).
+  if (ids_in_range)
+    for_each_face(*this, [&](const FaceKey& key, const int32_t* codes, int count) {
+      if (count > 2)
+        failing.add(codes[0] >> 2, "face " + face_string(key, base) + " is shared by " +
+                                       std::to_string(count) + " tets");
+      else if (count == 2 && tet_neighbors_[codes[0]] != codes[1])
+        failing.add(codes[0] >> 2, "face " + face_string(key, base) +
+                                       " is shared by two tets that are not linked");
+    });
   for (int32_t v = 0; v < node_count(); ++v) {
     const int32_t t = node_tet_[v];
     if (t < 0) continue;

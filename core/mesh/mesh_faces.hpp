@@ -2,11 +2,13 @@
 // and a hash table from a face's node set to the tet faces that carry it.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include "mesh/tet_mesh.hpp"
 
@@ -59,6 +61,48 @@ inline bool same_nodes(const int32_t* a, const int32_t* b) {
   for (int i = 0; i < 4; ++i)
     if (local_index(b, a[i]) < 0) return false;
   return true;
+}
+
+// Calls run(key, codes, count) once per distinct face of the live tets, with the neighbor
+// codes 4 t + f of the `count` tet faces carrying it (2 for an interior face, 1 on the hull,
+// 3 or more in a non-conforming mesh). Faces are bucketed by their smallest node and each
+// bucket is sorted: O(F log d) for F faces and valences d, whatever one node's valence.
+template <typename Run>
+void for_each_face(const TetMesh& m, Run&& run) {
+  const int32_t nodes = m.node_count(), slots = m.tet_slot_count();
+  std::vector<int32_t> offsets(static_cast<size_t>(nodes) + 1, 0);
+  for (int32_t t = 0; t < slots; ++t)
+    if (m.tet_alive(t))
+      for (int f = 0; f < 4; ++f) ++offsets[face_key(m.tet(t), f)[0] + 1];
+  for (int32_t v = 0; v < nodes; ++v) offsets[v + 1] += offsets[v];
+  std::vector<int32_t> codes(offsets[nodes]);
+  {
+    std::vector<int32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (int32_t t = 0; t < slots; ++t)
+      if (m.tet_alive(t))
+        for (int f = 0; f < 4; ++f) codes[fill[face_key(m.tet(t), f)[0]]++] = 4 * t + f;
+  }
+  // One bucket at a time as (other two nodes packed, code), so sorting compares integers.
+  std::vector<std::pair<uint64_t, int32_t>> bucket;
+  std::vector<int32_t> run_codes;
+  for (int32_t v = 0; v < nodes; ++v) {
+    bucket.clear();
+    for (int32_t i = offsets[v]; i < offsets[v + 1]; ++i) {
+      const FaceKey k = face_key(m.tet(codes[i] >> 2), codes[i] & 3);
+      bucket.push_back({static_cast<uint64_t>(k[1]) << 32 | static_cast<uint32_t>(k[2]), codes[i]});
+    }
+    std::sort(bucket.begin(), bucket.end());
+    for (size_t first = 0; first < bucket.size();) {
+      size_t stop = first + 1;
+      while (stop < bucket.size() && bucket[stop].first == bucket[first].first) ++stop;
+      run_codes.clear();
+      for (size_t c = first; c < stop; ++c) run_codes.push_back(bucket[c].second);
+      const FaceKey key = {v, static_cast<int32_t>(bucket[first].first >> 32),
+                           static_cast<int32_t>(bucket[first].first & 0xffffffffu)};
+      run(key, run_codes.data(), static_cast<int>(run_codes.size()));
+      first = stop;
+    }
+  }
 }
 
 struct FaceKeyHash {

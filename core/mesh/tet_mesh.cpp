@@ -160,53 +160,23 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
   return m;
 }
 
-// Buckets every face by its smallest node and sorts each bucket by the face's key: time
-// O(F log d) for F faces and valence d, whatever one node's valence (a search among the
-// tets of a node per face was quadratic in it). Runs of two equal keys are linked; longer
-// runs are faces shared by three or more tets, a non-conforming mesh.
+// Faces through for_each_face (bucketed by smallest node, O(F log d) whatever one node's
+// valence; a search among the tets of a node per face was quadratic in it). Pairs are
+// linked; a face in three or more tets is a non-conforming mesh.
 void TetMesh::rebuild_adjacency(int base) {
-  const int32_t nodes = node_count(), slots = tet_slot_count();
-  auto key_of = [this](int32_t code) { return face_key(&tet_nodes_[4 * (code >> 2)], code & 3); };
-  std::vector<int32_t> offsets(static_cast<size_t>(nodes) + 1, 0);
-  for (int32_t t = 0; t < slots; ++t)
-    if (tet_alive(t))
-      for (int f = 0; f < 4; ++f) ++offsets[key_of(4 * t + f)[0] + 1];
-  for (int32_t v = 0; v < nodes; ++v) offsets[v + 1] += offsets[v];
-  std::vector<int32_t> codes(offsets[nodes]);
-  {
-    std::vector<int32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (int32_t t = 0; t < slots; ++t)
-      if (tet_alive(t))
-        for (int f = 0; f < 4; ++f) codes[fill[key_of(4 * t + f)[0]]++] = 4 * t + f;
-  }
-  tet_neighbors_.assign(4 * static_cast<size_t>(slots), kNoNeighbor);
+  tet_neighbors_.assign(4 * static_cast<size_t>(tet_slot_count()), kNoNeighbor);
   FailureList crowded;
-  // One bucket at a time: (other two nodes packed, code), so sorting compares integers.
-  std::vector<std::pair<uint64_t, int32_t>> bucket;
-  for (int32_t v = 0; v < nodes; ++v) {
-    bucket.clear();
-    for (int32_t s = offsets[v]; s < offsets[v + 1]; ++s) {
-      const FaceKey k = key_of(codes[s]);
-      bucket.push_back({static_cast<uint64_t>(k[1]) << 32 | static_cast<uint32_t>(k[2]), codes[s]});
+  for_each_face(*this, [&](const FaceKey& key, const int32_t* codes, int count) {
+    if (count == 2) {
+      tet_neighbors_[codes[0]] = codes[1];
+      tet_neighbors_[codes[1]] = codes[0];
+    } else if (count > 2) {
+      std::string tets;
+      for (int c = 0; c < count; ++c)
+        tets += (c ? ", " : "") + std::to_string((codes[c] >> 2) + base);
+      crowded.add(codes[0] >> 2, "face " + face_string(key, base) + " is in tets " + tets);
     }
-    std::sort(bucket.begin(), bucket.end());
-    for (size_t run = 0; run < bucket.size();) {
-      size_t stop = run + 1;
-      while (stop < bucket.size() && bucket[stop].first == bucket[run].first) ++stop;
-      if (stop - run == 2) {
-        tet_neighbors_[bucket[run].second] = bucket[run + 1].second;
-        tet_neighbors_[bucket[run + 1].second] = bucket[run].second;
-      } else if (stop - run > 2) {
-        std::string tets;
-        for (size_t c = run; c < stop; ++c)
-          tets += (c == run ? "" : ", ") + std::to_string((bucket[c].second >> 2) + base);
-        crowded.add(
-            bucket[run].second >> 2,
-            "face " + face_string(key_of(bucket[run].second), base) + " is in tets " + tets);
-      }
-      run = stop;
-    }
-  }
+  });
   if (!crowded.empty())
     fail(Status::kInvalidMesh,
          crowded.message("face is shared by more than two tets (non-conforming mesh)",
