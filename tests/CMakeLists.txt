@@ -11,7 +11,8 @@ add_test(NAME c_api_test
 add_test(NAME cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tetmesh_cli>
                  ${TETMESH_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test_out)
-set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "TETMESH_PROJECT_VERSION=${PROJECT_VERSION}")
 
 # The engine on every shared volume mesh, checking the invariants after optimizing.
 add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)
@@ -45,7 +46,7 @@ set_tests_properties(dlopen_test PROPERTIES TIMEOUT 300)
 # Only tetmesh_* exported; the header compiles alone as C99 and C++17.
 add_test(NAME exported_symbols
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:tetmesh>
-                 ${PROJECT_SOURCE_DIR}/capi/include ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+                 ${TETMESH_GENERATED_INCLUDE_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
 set_tests_properties(exported_symbols PROPERTIES TIMEOUT 120)
 
 # Different handles on different threads at once: bit-identical to sequential runs, errors
@@ -67,7 +68,20 @@ target_link_libraries(log_version_test PRIVATE tetmesh)
 set_target_properties(log_version_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 add_test(NAME log_version_test COMMAND log_version_test)
 
-# Calls on a pointer that is not a live handle are refused, not followed.
+# ABI 0.2 from C99: capacities of the array getters, range-checked enums and status strings.
+add_executable(c_api_buffers_test c_api_buffers_test.c)
+target_link_libraries(c_api_buffers_test PRIVATE tetmesh)
+set_target_properties(c_api_buffers_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME c_api_buffers_test COMMAND c_api_buffers_test)
+
+# ABI 0.2 from C99: validity on create and read (embedding, conformity, orientation), the
+# pinched-node round trip, huge and tiny coordinates.
+add_executable(c_api_validity_test c_api_validity_test.c)
+target_link_libraries(c_api_validity_test PRIVATE tetmesh m)
+set_target_properties(c_api_validity_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME c_api_validity_test COMMAND c_api_validity_test ${CMAKE_CURRENT_BINARY_DIR})
+
+# Calls on a pointer that is not a live handle are refused, not followed (run under ASan).
 add_executable(handle_validation_test handle_validation_test.c)
 target_link_libraries(handle_validation_test PRIVATE tetmesh)
 set_target_properties(handle_validation_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

@@ -5,18 +5,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "check.h"
 #include "grid_mesh.h"
 #include "tetmesh.h"
-
-static int failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                              \
-    }                                                                          \
-  } while (0)
 
 typedef struct log_sink {
   int count;
@@ -173,17 +164,14 @@ int main(void) {
   CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER + 10000) == 0); /* newer major */
   CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER + 1) == 0);     /* newer patch */
   CHECK(tetmesh_version_compatible(-1) == 0);
-  if (TETMESH_VERSION_MAJOR == 0 && TETMESH_VERSION_MINOR > 0)
-    CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER - 100) == 0); /* older 0.x */
+  /* An older minor is refused at every major, like find_package's SameMinorVersion and the
+   * SOVERSION MAJOR.MINOR (before 0.2 the package accepted what this refused). */
+  if (TETMESH_VERSION_MINOR > 0)
+    CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER - 100) == 0);
   if (TETMESH_VERSION_PATCH > 0)
     CHECK(tetmesh_version_compatible(TETMESH_VERSION_NUMBER - 1) == 1); /* older patch */
 
   tetmesh_options_destroy(options);
   tetmesh_destroy(base);
-  if (failures) {
-    fprintf(stderr, "log_version_test: %d failure(s)\n", failures);
-    return 1;
-  }
-  printf("log_version_test: ok\n");
-  return 0;
+  return check_summary("log_version_test");
 }

@@ -76,7 +76,7 @@ std::vector<double> wcn_values(const tetmesh_t* mesh) {
   int64_t nnodes = 0, ntets = 0;
   check(tetmesh_get_sizes(mesh, &nnodes, &ntets));
   std::vector<double> v(static_cast<size_t>(ntets));
-  check(tetmesh_tet_measure(mesh, TETMESH_MEASURE_WCN, v.data()));
+  check(tetmesh_tet_measure(mesh, TETMESH_MEASURE_WCN, ntets, v.data()));
   return v;
 }
 
@@ -203,6 +203,8 @@ RunResult run_optimize(tetmesh_t* mesh, const tetmesh_options_t* options, bool q
   void (*previous)(int) = std::signal(SIGINT, on_sigint);
   r.status = tetmesh_optimize(mesh, options, &r.report, print_progress, &state);
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
+  // tetmesh_optimize runs the full mesh check on its result and fails (input restored)
+  // rather than report success with an invalid mesh, so nothing invalid is written with exit 0.
   if (r.status != TETMESH_CANCELLED) check(r.status);
   return r;
 }
@@ -329,7 +331,7 @@ int cmd_optimize(int argc, char** argv) {
     int64_t n = 0;
     check(tetmesh_get_fixed_node_count(mesh.get(), &n));
     std::vector<int32_t> ids(static_cast<size_t>(n));
-    check(tetmesh_get_fixed_nodes(mesh.get(), ids.data()));
+    check(tetmesh_get_fixed_nodes(mesh.get(), n, ids.data()));
     const std::vector<int32_t> extra = read_fixed_file(a.get("--fixed"));
     ids.insert(ids.end(), extra.begin(), extra.end());  // file's RequiredVertices stay fixed
     check(tetmesh_set_fixed_nodes(mesh.get(), static_cast<int64_t>(ids.size()), ids.data()));
