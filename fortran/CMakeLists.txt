@@ -18,36 +18,37 @@ enable_language(Fortran)
 # -Wpedantic checks against (error stop with a run-time message is Fortran 2018).
 set(TETMESH_FORTRAN_OPTIONS -std=f2018)
 
-# The module's TETMESH_VERSION_NUMBER (the default of tetmesh_version_compatible) must be the
-# header's: checked here, at configure time.
-file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/tetmesh.f90 TETMESH_FORTRAN_VERSION_LINE
-     REGEX "parameter, public :: TETMESH_VERSION_NUMBER = [0-9]+")
-string(REGEX REPLACE ".*= *([0-9]+).*" "\\1" TETMESH_FORTRAN_VERSION "${TETMESH_FORTRAN_VERSION_LINE}")
-foreach(part MAJOR MINOR PATCH)
-  file(STRINGS ${PROJECT_SOURCE_DIR}/capi/include/tetmesh.h TETMESH_HEADER_LINE
-       REGEX "^#define TETMESH_VERSION_${part} [0-9]+")
-  string(REGEX REPLACE ".* ([0-9]+).*" "\\1" TETMESH_HEADER_${part} "${TETMESH_HEADER_LINE}")
-endforeach()
-math(EXPR TETMESH_HEADER_VERSION
-     "${TETMESH_HEADER_MAJOR} * 10000 + ${TETMESH_HEADER_MINOR} * 100 + ${TETMESH_HEADER_PATCH}")
-if(NOT TETMESH_FORTRAN_VERSION STREQUAL TETMESH_HEADER_VERSION)
-  message(FATAL_ERROR "fortran/tetmesh.f90: TETMESH_VERSION_NUMBER = '${TETMESH_FORTRAN_VERSION}', "
-                      "but capi/include/tetmesh.h says ${TETMESH_HEADER_VERSION}")
-endif()
+# The module's version constants come from project(VERSION), like the header's macros: no
+# number is typed by hand anywhere.
+configure_file(tetmesh_version.inc.in ${CMAKE_CURRENT_BINARY_DIR}/tetmesh_version.inc @ONLY)
 
 set(TETMESH_FORTRAN_MODULE_DIR ${PROJECT_BINARY_DIR}/fortran/mod)
-add_library(tetmesh_fortran STATIC tetmesh.f90)
+add_library(tetmesh_fortran STATIC tetmesh_c.f90 tetmesh.f90)
 target_compile_options(tetmesh_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})
-set_target_properties(tetmesh_fortran PROPERTIES Fortran_MODULE_DIRECTORY ${TETMESH_FORTRAN_MODULE_DIR})
-target_include_directories(tetmesh_fortran PUBLIC ${TETMESH_FORTRAN_MODULE_DIR})
-target_link_libraries(tetmesh_fortran PUBLIC tetmesh)
-
-# Installed next to the C API: tetmesh.mod into the include directory (use -I<prefix>/include)
-# and libtetmesh_fortran.a into the library directory (link it before -ltetmesh). The .mod is
-# specific to the compiler (and its version) that built it.
+target_include_directories(tetmesh_fortran PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+set_target_properties(tetmesh_fortran PROPERTIES Fortran_MODULE_DIRECTORY ${TETMESH_FORTRAN_MODULE_DIR}
+                                                 EXPORT_NAME fortran)
+# ${CMAKE_INSTALL_INCLUDEDIR} holds the installed .mod files, next to tetmesh.h.
 include(GNUInstallDirs)
-install(TARGETS tetmesh_fortran ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES ${TETMESH_FORTRAN_MODULE_DIR}/tetmesh.mod DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+target_include_directories(tetmesh_fortran PUBLIC $<BUILD_INTERFACE:${TETMESH_FORTRAN_MODULE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(tetmesh_fortran PUBLIC tetmesh)
+add_library(tetmesh::fortran ALIAS tetmesh_fortran)
+
+# ---- install: libtetmesh_fortran.a, tetmesh.mod + tetmesh_c.mod, the CMake target
+# tetmesh::fortran (find_package(tetmesh COMPONENTS fortran)) and tetmesh-fortran.pc.
+# The .mod files are specific to the compiler (and its version) that built them.
+install(TARGETS tetmesh_fortran EXPORT tetmeshFortranTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${TETMESH_FORTRAN_MODULE_DIR}/tetmesh.mod ${TETMESH_FORTRAN_MODULE_DIR}/tetmesh_c.mod
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tetmeshFortranTargets NAMESPACE tetmesh::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tetmesh)
+include(${PROJECT_SOURCE_DIR}/cmake/TetmeshPkgConfig.cmake)
+tetmesh_pkgconfig_dirs(TETMESH_FORTRAN_PC)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/tetmesh-fortran.pc.in
+               ${PROJECT_BINARY_DIR}/tetmesh-fortran.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/tetmesh-fortran.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 add_executable(legacy_solver_step examples/legacy_solver_step.f90)
 # The example compares fixed-node coordinates with == on purpose (they must be bit-identical).

@@ -1,0 +1,343 @@
+! Raw Fortran interfaces of every C function of tetmesh.h, and the bind(C) struct types.
+!
+! Module tetmesh (tetmesh.f90) is the Fortran API built on these; use this module directly
+! only to call a C function exactly as the header declares it (0-based options_info index,
+! explicit capacities, nullable pointers as type(c_ptr)). tests/bindings checks that every
+! TETMESH_API function of the header has a bind(C, name="...") here and that the struct
+! layouts match the C ones.
+module tetmesh_c
+  use, intrinsic :: iso_c_binding
+  implicit none
+  private
+
+  ! ---- structs: field for field the C layouts of tetmesh.h ----
+  type, bind(C), public :: tetmesh_report
+    integer(c_size_t) :: struct_size = 0  ! set by the wrapper to c_sizeof(report)
+    real(c_double) :: initial_max_cost = 0, final_max_cost = 0
+    real(c_double) :: initial_max_wcn = 0, final_max_wcn = 0
+    integer(c_int64_t) :: flips_2_3 = 0, flips_3_2 = 0, flips_4_4 = 0
+    integer(c_int64_t) :: edge_removals = 0
+    integer(c_int64_t) :: boundary_flips = 0
+    integer(c_int64_t) :: node_moves = 0
+    integer(c_int) :: cycles_run = 0
+    integer(c_int) :: stop_reason = 0
+    real(c_double) :: seconds = 0
+  end type tetmesh_report
+
+  ! Filled by the library and handed to the progress callback.
+  type, bind(C), public :: tetmesh_progress
+    integer(c_size_t) :: struct_size
+    type(c_ptr) :: stage  ! const char*: use tetmesh_c_string(info%stage)
+    integer(c_int) :: cycle, cycles
+    real(c_double) :: fraction
+    real(c_double) :: max_cost
+    integer(c_int64_t) :: flips, node_moves
+    real(c_double) :: seconds
+  end type tetmesh_progress
+
+  type, bind(C), public :: tetmesh_quality_stats
+    integer(c_size_t) :: struct_size = 0  ! set by the wrapper to c_sizeof(stats)
+    integer(c_int64_t) :: node_count = 0, tet_count = 0
+    real(c_double) :: wcn(7) = 0           ! min, p20, p40, median, p60, p80, max
+    real(c_double) :: aspect_ratio(7) = 0  ! same order
+    real(c_double) :: min_dihedral_deg = 0, max_dihedral_deg = 0
+    real(c_double) :: max_cost = 0
+    integer(c_int64_t) :: wcn_at_least_2 = 0
+    integer(c_int64_t) :: inverted = 0
+    integer(c_int64_t) :: reoriented = 0  ! 1: every tet was given negatively oriented
+  end type tetmesh_quality_stats
+
+  ! tetmesh_progress_fn: called on the calling thread; return non-zero to cancel.
+  abstract interface
+    function tetmesh_progress_callback(info, user_data) bind(C) result(cancel)
+      import :: tetmesh_progress, c_ptr, c_int
+      type(tetmesh_progress), intent(in) :: info
+      type(c_ptr), value :: user_data
+      integer(c_int) :: cancel
+    end function tetmesh_progress_callback
+  end interface
+  public :: tetmesh_progress_callback
+
+  ! tetmesh_log_fn: one log line; message is a const char* valid only during the call (copy it
+  ! with tetmesh_c_string(message)). Called on the thread that runs tetmesh_optimize.
+  abstract interface
+    subroutine tetmesh_log_callback(level, message, user_data) bind(C)
+      import :: c_int, c_ptr
+      integer(c_int), value :: level
+      type(c_ptr), value :: message
+      type(c_ptr), value :: user_data
+    end subroutine tetmesh_log_callback
+  end interface
+  public :: tetmesh_log_callback
+
+  public :: c_version, c_version_compatible, c_status_string, c_stop_reason_string
+  public :: c_last_error, c_strlen
+  public :: c_create, c_destroy, c_clone, c_set_index_base, c_get_index_base
+  public :: c_set_log_callback, c_read, c_write, c_generate_tetgen
+  public :: c_set_boundary, c_set_fixed_nodes
+  public :: c_options_create, c_options_destroy, c_options_set_int, c_options_set_real
+  public :: c_options_get_real, c_options_get_bounds, c_options_count, c_options_info
+  public :: c_optimize, c_cost, c_tet_measure, c_quality, c_check
+  public :: c_get_sizes, c_get_nodes, c_get_tets, c_get_boundary_sizes, c_get_boundary
+  public :: c_get_fixed_node_count, c_get_fixed_nodes
+
+  ! In the order of tetmesh.h. Nullable C pointers are type(c_ptr), value; required arrays
+  ! are assumed-size; capacities (ABI 0.2) count items: nodes, tets, triangles, values.
+  interface
+    ! ---- version, status, errors ----
+    function c_version() bind(C, name="tetmesh_version")
+      import :: c_int
+      integer(c_int) :: c_version
+    end function
+    function c_version_compatible(header_version) bind(C, name="tetmesh_version_compatible")
+      import :: c_int
+      integer(c_int), value :: header_version
+      integer(c_int) :: c_version_compatible
+    end function
+    function c_status_string(status) bind(C, name="tetmesh_status_string")
+      import :: c_int, c_ptr
+      integer(c_int), value :: status
+      type(c_ptr) :: c_status_string
+    end function
+    function c_stop_reason_string(reason) bind(C, name="tetmesh_stop_reason_string")
+      import :: c_int, c_ptr
+      integer(c_int), value :: reason
+      type(c_ptr) :: c_stop_reason_string
+    end function
+    function c_last_error() bind(C, name="tetmesh_last_error")
+      import :: c_ptr
+      type(c_ptr) :: c_last_error
+    end function
+    ! The C library's strlen, to copy the library's strings.
+    function c_strlen(s) bind(C, name="strlen")
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: s
+      integer(c_size_t) :: c_strlen
+    end function
+
+    ! ---- handles ----
+    function c_create(out, index_base, nnodes, xyz, ntets, tets, tet_refs) &
+        bind(C, name="tetmesh_create")
+      import :: c_ptr, c_int, c_int64_t, c_double, c_int32_t
+      type(c_ptr), intent(out) :: out
+      integer(c_int), value :: index_base
+      integer(c_int64_t), value :: nnodes
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int64_t), value :: ntets
+      integer(c_int32_t), intent(in) :: tets(*)
+      type(c_ptr), value :: tet_refs
+      integer(c_int) :: c_create
+    end function
+    subroutine c_destroy(mesh) bind(C, name="tetmesh_destroy")
+      import :: c_ptr
+      type(c_ptr), value :: mesh
+    end subroutine
+    function c_clone(mesh, out) bind(C, name="tetmesh_clone")
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_clone
+    end function
+    function c_set_index_base(mesh, index_base) bind(C, name="tetmesh_set_index_base")
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int), value :: index_base
+      integer(c_int) :: c_set_index_base
+    end function
+    function c_get_index_base(mesh, index_base) bind(C, name="tetmesh_get_index_base")
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int), intent(out) :: index_base
+      integer(c_int) :: c_get_index_base
+    end function
+    function c_set_log_callback(mesh, fn, user_data, max_level) &
+        bind(C, name="tetmesh_set_log_callback")
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user_data
+      integer(c_int), value :: max_level
+      integer(c_int) :: c_set_log_callback
+    end function
+
+    ! ---- files ----
+    function c_read(path, out) bind(C, name="tetmesh_read")
+      import :: c_char, c_ptr, c_int
+      character(kind=c_char), intent(in) :: path(*)
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_read
+    end function
+    function c_write(mesh, path) bind(C, name="tetmesh_write")
+      import :: c_char, c_ptr, c_int
+      type(c_ptr), value :: mesh
+      character(kind=c_char), intent(in) :: path(*)
+      integer(c_int) :: c_write
+    end function
+    function c_generate_tetgen(surface_path, switches, out) &
+        bind(C, name="tetmesh_generate_tetgen")
+      import :: c_char, c_ptr, c_int
+      character(kind=c_char), intent(in) :: surface_path(*)
+      character(kind=c_char), intent(in) :: switches(*)
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_generate_tetgen
+    end function
+
+    ! ---- constraints ----
+    function c_set_boundary(mesh, ntri, tri, tags) bind(C, name="tetmesh_set_boundary")
+      import :: c_ptr, c_int64_t, c_int32_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: ntri
+      integer(c_int32_t), intent(in) :: tri(*)
+      type(c_ptr), value :: tags
+      integer(c_int) :: c_set_boundary
+    end function
+    function c_set_fixed_nodes(mesh, n, nodes) bind(C, name="tetmesh_set_fixed_nodes")
+      import :: c_ptr, c_int64_t, c_int32_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: n
+      integer(c_int32_t), intent(in) :: nodes(*)
+      integer(c_int) :: c_set_fixed_nodes
+    end function
+
+    ! ---- options ----
+    function c_options_create(out) bind(C, name="tetmesh_options_create")
+      import :: c_ptr, c_int
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_options_create
+    end function
+    subroutine c_options_destroy(options) bind(C, name="tetmesh_options_destroy")
+      import :: c_ptr
+      type(c_ptr), value :: options
+    end subroutine
+    function c_options_set_int(options, key, value) bind(C, name="tetmesh_options_set_int")
+      import :: c_ptr, c_char, c_int64_t, c_int
+      type(c_ptr), value :: options
+      character(kind=c_char), intent(in) :: key(*)
+      integer(c_int64_t), value :: value
+      integer(c_int) :: c_options_set_int
+    end function
+    function c_options_set_real(options, key, value) bind(C, name="tetmesh_options_set_real")
+      import :: c_ptr, c_char, c_double, c_int
+      type(c_ptr), value :: options
+      character(kind=c_char), intent(in) :: key(*)
+      real(c_double), value :: value
+      integer(c_int) :: c_options_set_real
+    end function
+    function c_options_get_real(options, key, value) bind(C, name="tetmesh_options_get_real")
+      import :: c_ptr, c_char, c_double, c_int
+      type(c_ptr), value :: options
+      character(kind=c_char), intent(in) :: key(*)
+      real(c_double), intent(out) :: value
+      integer(c_int) :: c_options_get_real
+    end function
+    function c_options_get_bounds(key, min_value, max_value, default_value) &
+        bind(C, name="tetmesh_options_get_bounds")
+      import :: c_char, c_double, c_int
+      character(kind=c_char), intent(in) :: key(*)
+      real(c_double), intent(out) :: min_value, max_value, default_value
+      integer(c_int) :: c_options_get_bounds
+    end function
+    function c_options_count() bind(C, name="tetmesh_options_count")
+      import :: c_int
+      integer(c_int) :: c_options_count
+    end function
+    function c_options_info(index, key, doc, is_integer) bind(C, name="tetmesh_options_info")
+      import :: c_int, c_ptr
+      integer(c_int), value :: index  ! 0-based, as in C
+      type(c_ptr), intent(out) :: key, doc
+      integer(c_int), intent(out) :: is_integer
+      integer(c_int) :: c_options_info
+    end function
+
+    ! ---- optimization ----
+    function c_optimize(mesh, options, report, progress, user_data) &
+        bind(C, name="tetmesh_optimize")
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: mesh, options, report
+      type(c_funptr), value :: progress
+      type(c_ptr), value :: user_data
+      integer(c_int) :: c_optimize
+    end function
+
+    ! ---- quality ----
+    function c_cost(mesh, capacity, per_tet, max_cost) bind(C, name="tetmesh_cost")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity  ! in tets; ignored when per_tet is NULL
+      type(c_ptr), value :: per_tet
+      real(c_double), intent(out) :: max_cost
+      integer(c_int) :: c_cost
+    end function
+    function c_tet_measure(mesh, measure, capacity, per_tet) bind(C, name="tetmesh_tet_measure")
+      import :: c_ptr, c_int, c_int64_t, c_double
+      type(c_ptr), value :: mesh
+      integer(c_int), value :: measure
+      integer(c_int64_t), value :: capacity  ! in tets
+      real(c_double), intent(inout) :: per_tet(*)
+      integer(c_int) :: c_tet_measure
+    end function
+    function c_quality(mesh, stats) bind(C, name="tetmesh_quality")
+      import :: c_ptr, tetmesh_quality_stats, c_int
+      type(c_ptr), value :: mesh
+      type(tetmesh_quality_stats), intent(inout) :: stats
+      integer(c_int) :: c_quality
+    end function
+    function c_check(mesh, bad_tet) bind(C, name="tetmesh_check")
+      import :: c_ptr, c_int64_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), intent(out) :: bad_tet
+      integer(c_int) :: c_check
+    end function
+
+    ! ---- arrays back ----
+    function c_get_sizes(mesh, nnodes, ntets) bind(C, name="tetmesh_get_sizes")
+      import :: c_ptr, c_int64_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), intent(out) :: nnodes, ntets
+      integer(c_int) :: c_get_sizes
+    end function
+    function c_get_nodes(mesh, capacity, xyz) bind(C, name="tetmesh_get_nodes")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity  ! in nodes; xyz holds 3 * capacity
+      real(c_double), intent(inout) :: xyz(*)
+      integer(c_int) :: c_get_nodes
+    end function
+    function c_get_tets(mesh, capacity, tets, refs) bind(C, name="tetmesh_get_tets")
+      import :: c_ptr, c_int64_t, c_int32_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity  ! in tets
+      integer(c_int32_t), intent(inout) :: tets(*)
+      type(c_ptr), value :: refs
+      integer(c_int) :: c_get_tets
+    end function
+    function c_get_boundary_sizes(mesh, ntri) bind(C, name="tetmesh_get_boundary_sizes")
+      import :: c_ptr, c_int64_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), intent(out) :: ntri
+      integer(c_int) :: c_get_boundary_sizes
+    end function
+    function c_get_boundary(mesh, capacity, tris, tags) bind(C, name="tetmesh_get_boundary")
+      import :: c_ptr, c_int64_t, c_int32_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity  ! in triangles
+      integer(c_int32_t), intent(inout) :: tris(*)
+      type(c_ptr), value :: tags
+      integer(c_int) :: c_get_boundary
+    end function
+    function c_get_fixed_node_count(mesh, n) bind(C, name="tetmesh_get_fixed_node_count")
+      import :: c_ptr, c_int64_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), intent(out) :: n
+      integer(c_int) :: c_get_fixed_node_count
+    end function
+    function c_get_fixed_nodes(mesh, capacity, nodes) bind(C, name="tetmesh_get_fixed_nodes")
+      import :: c_ptr, c_int64_t, c_int32_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity  ! in nodes
+      integer(c_int32_t), intent(inout) :: nodes(*)
+      integer(c_int) :: c_get_fixed_nodes
+    end function
+  end interface
+
+end module tetmesh_c
