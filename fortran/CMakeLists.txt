@@ -70,3 +70,16 @@ if(TETMESH_BUILD_TESTS)
   set_tests_properties(fortran_error_stop_message PROPERTIES
     PASS_REGULAR_EXPRESSION "ERROR STOP tetmesh: tetmesh_read: cannot open")
 endif()
+
+if(TETMESH_BUILD_TESTS)
+  # Every wrapper legacy_solver_step leaves out, on a cube built in the test (no data file).
+  add_executable(fortran_wrappers_test tests/wrappers_test.f90)
+  target_compile_options(fortran_wrappers_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
+                                                       -Wno-compare-reals -ffpe-summary=none)
+  set_target_properties(fortran_wrappers_test PROPERTIES
+    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod)
+  target_link_libraries(fortran_wrappers_test PRIVATE tetmesh::fortran)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
+  add_test(NAME fortran_wrappers COMMAND fortran_wrappers_test
+                                         ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
+endif()
