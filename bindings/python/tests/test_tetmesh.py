@@ -85,7 +85,11 @@ def assert_error(excinfo, *words):
 # ---- basics ----
 
 def test_version():
-    assert tetmesh.version() == "0.1.0"
+    # The package's version (generated from CMake's project(VERSION)) is the library's;
+    # tests/bindings/version_agreement_test.py ties both to the header and the Fortran module.
+    assert tetmesh.version() == tetmesh.__version__
+    major, minor, patch = (int(p) for p in tetmesh.__version__.split("."))
+    assert tetmesh._lib.VERSION_NUMBER == major * 10000 + minor * 100 + patch
 
 
 def test_version_compatible():
@@ -95,18 +99,6 @@ def test_version_compatible():
     assert not tetmesh.version_compatible(v + 100)    # newer minor
     assert not tetmesh.version_compatible(v + 10000)  # newer major
     assert not tetmesh.version_compatible(-1)
-    # The binding's VERSION_NUMBER is the header's, when the source tree is at hand.
-    header = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "capi",
-                          "include", "tetmesh.h")
-    if os.path.exists(header):
-        parts = {}
-        with open(header) as f:
-            for line in f:
-                words = line.split()
-                if len(words) == 3 and words[0] == "#define" and words[1] in (
-                        "TETMESH_VERSION_MAJOR", "TETMESH_VERSION_MINOR", "TETMESH_VERSION_PATCH"):
-                    parts[words[1].rsplit("_", 1)[1]] = int(words[2])
-        assert v == parts["MAJOR"] * 10000 + parts["MINOR"] * 100 + parts["PATCH"]
 
 
 def test_sizes_and_arrays_round_trip(grid):
@@ -151,6 +143,38 @@ def test_cost_and_quality(mesh):
 
 
 # ---- optimize ----
+
+def test_tet_measure(mesh):
+    vol = mesh.tet_measure("volume")
+    assert vol.shape == (mesh.sizes[1],) and np.all(vol > 0)
+    assert vol.sum() == pytest.approx(1.0)  # the unit cube
+    assert np.array_equal(mesh.tet_measure("cost"), mesh.cost()[0])
+    assert np.all(mesh.tet_measure("region") == 0)
+    with pytest.raises(ValueError):
+        mesh.tet_measure("no_such_measure")
+    assert mesh.quality()["reoriented"] == 0
+
+
+def test_capacity_too_small_writes_nothing(mesh):
+    """ABI 0.2: a buffer smaller than the mesh is refused with the needed size; the
+    binding always passes the length of the array it allocated."""
+    import ctypes
+
+    lib = tetmesh._lib.lib
+    n, m = mesh.sizes
+    xyz = np.full((n - 1, 3), -7.0)
+    st = lib.tetmesh_get_nodes(mesh._handle, n - 1, xyz.ctypes.data_as(tetmesh._lib.dbl_p))
+    assert st == tetmesh._lib.ERROR_BUFFER_TOO_SMALL
+    assert "too small" in lib.tetmesh_last_error().decode() and str(n) in lib.tetmesh_last_error().decode()
+    assert np.all(xyz == -7.0)
+    vals = np.full(m - 1, -7.0)
+    st = lib.tetmesh_tet_measure(mesh._handle, 0, m - 1, vals.ctypes.data_as(tetmesh._lib.dbl_p))
+    assert st == tetmesh._lib.ERROR_BUFFER_TOO_SMALL and np.all(vals == -7.0)
+    st = lib.tetmesh_tet_measure(mesh._handle, 99, m, vals.ctypes.data_as(tetmesh._lib.dbl_p))
+    assert st == tetmesh._lib.ERROR_INVALID_ARGUMENT
+    cost = ctypes.c_double()
+    assert lib.tetmesh_cost(mesh._handle, 0, None, ctypes.byref(cost)) == tetmesh._lib.OK
+
 
 def test_readme_example(tmp_path):
     # Use from Python: a jittered 4x4x4 cube grid, optimized with its hull nodes kept.

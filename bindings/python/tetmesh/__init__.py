@@ -1,7 +1,9 @@
 """Python binding of tetmesh, the tetrahedral mesh optimizer, over its C ABI via ctypes.
 
-The library is found through $TETMESH_LIBRARY (full path), else the source tree's
-build/lib/libtetmesh.so, else ctypes.util.find_library("tetmesh").
+The library is found through $TETMESH_LIBRARY (full path), else the library this package
+was installed with by CMake, else the source tree's build/lib/libtetmesh.so, else
+ctypes.util.find_library("tetmesh"). tetmesh.__version__ is the version the package was
+built from (CMake's project(VERSION)); tetmesh.version() is the loaded library's.
 
 Example::
 
@@ -27,9 +29,9 @@ import os
 import numpy as np
 
 from . import _lib
-from ._lib import lib
+from ._lib import __version__, lib
 
-__all__ = ["Error", "Mesh", "version", "version_compatible", "options"]
+__all__ = ["Error", "Mesh", "version", "version_compatible", "options", "__version__"]
 
 
 class Error(RuntimeError):
@@ -54,7 +56,8 @@ def _check(status):
 
 
 def version():
-    """Version of the loaded library as a string, e.g. "0.1.0"."""
+    """Version of the loaded library as a string, e.g. "0.2.0" (tetmesh.__version__ is the
+    package's)."""
     v = lib.tetmesh_version()
     return "%d.%d.%d" % (v // 10000, v // 100 % 100, v % 100)
 
@@ -359,14 +362,26 @@ class Mesh:
             "max_cost": s.max_cost,
             "wcn_at_least_2": s.wcn_at_least_2,
             "inverted": s.inverted,
+            "reoriented": s.reoriented,
         }
 
     def cost(self):
         """(per-tet cost c_W as a float64 array, max cost)."""
         per_tet = np.empty(self.sizes[1], dtype=np.float64)
         max_cost = ctypes.c_double()
-        _check(lib.tetmesh_cost(self._handle, _ptr(per_tet, ctypes.c_double), ctypes.byref(max_cost)))
+        _check(lib.tetmesh_cost(self._handle, per_tet.shape[0], _ptr(per_tet, ctypes.c_double),
+                                ctypes.byref(max_cost)))
         return per_tet, max_cost.value
+
+    def tet_measure(self, measure):
+        """One value per tet, a new float64 array: measure is one of "wcn", "cost",
+        "aspect_ratio", "min_dihedral", "max_dihedral" (degrees), "volume" (signed), "region"."""
+        if measure not in _lib.MEASURES:
+            raise ValueError("measure %r is not one of %s" % (measure, ", ".join(_lib.MEASURES)))
+        out = np.empty(self.sizes[1], dtype=np.float64)
+        _check(lib.tetmesh_tet_measure(self._handle, _lib.MEASURES[measure], out.shape[0],
+                                       _ptr(out, ctypes.c_double)))
+        return out
 
     def check(self):
         """Full validity check; raises Error (with .bad_tet, in the mesh's base, or -1)."""
@@ -402,14 +417,14 @@ class Mesh:
     def xyz(self):
         """Node coordinates, a new float64 (n, 3) array."""
         out = np.empty((self.sizes[0], 3), dtype=np.float64)
-        _check(lib.tetmesh_get_nodes(self._handle, _ptr(out, ctypes.c_double)))
+        _check(lib.tetmesh_get_nodes(self._handle, out.shape[0], _ptr(out, ctypes.c_double)))
         return out
 
     @property
     def tets(self):
         """Tets, a new int32 (m, 4) array of node ids in the mesh's base."""
         out = np.empty((self.sizes[1], 4), dtype=np.int32)
-        _check(lib.tetmesh_get_tets(self._handle, _ptr(out, ctypes.c_int32), None))
+        _check(lib.tetmesh_get_tets(self._handle, out.shape[0], _ptr(out, ctypes.c_int32), None))
         return out
 
     @property
@@ -418,7 +433,7 @@ class Mesh:
         m = self.sizes[1]
         tets = np.empty((m, 4), dtype=np.int32)
         out = np.empty(m, dtype=np.int32)
-        _check(lib.tetmesh_get_tets(self._handle, _ptr(tets, ctypes.c_int32), _ptr(out, ctypes.c_int32)))
+        _check(lib.tetmesh_get_tets(self._handle, m, _ptr(tets, ctypes.c_int32), _ptr(out, ctypes.c_int32)))
         return out
 
     @property
@@ -428,7 +443,8 @@ class Mesh:
         _check(lib.tetmesh_get_boundary_sizes(self._handle, ctypes.byref(k)))
         tris = np.empty((k.value, 3), dtype=np.int32)
         tags = np.empty(k.value, dtype=np.int32)
-        _check(lib.tetmesh_get_boundary(self._handle, _ptr(tris, ctypes.c_int32), _ptr(tags, ctypes.c_int32)))
+        _check(lib.tetmesh_get_boundary(self._handle, k.value, _ptr(tris, ctypes.c_int32),
+                                        _ptr(tags, ctypes.c_int32)))
         return tris, tags
 
     @property
@@ -437,5 +453,5 @@ class Mesh:
         n = ctypes.c_int64()
         _check(lib.tetmesh_get_fixed_node_count(self._handle, ctypes.byref(n)))
         out = np.empty(n.value, dtype=np.int32)
-        _check(lib.tetmesh_get_fixed_nodes(self._handle, _ptr(out, ctypes.c_int32)))
+        _check(lib.tetmesh_get_fixed_nodes(self._handle, n.value, _ptr(out, ctypes.c_int32)))
         return out

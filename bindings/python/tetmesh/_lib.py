@@ -1,8 +1,13 @@
-"""ctypes declarations of the tetmesh C ABI (capi/include/tetmesh.h).
+"""ctypes declarations of the tetmesh C ABI 0.2 (tetmesh.h).
 
 Everything here mirrors the header one to one; the Pythonic layer lives in __init__.py.
 Structs are exact mirrors (field order and C types) because the library copies
-min(struct_size, sizeof its own struct) bytes into them.
+min(struct_size, sizeof its own struct) bytes into them. tests/bindings checks that every
+TETMESH_API function has a prototype here and that the struct layouts match C's.
+
+The library is looked up, in order: $TETMESH_LIBRARY (a full path, no fallback when set);
+the library installed with this package (_location.py, written by CMake's build and
+install); the source tree's build/lib; the system (ctypes.util.find_library).
 """
 
 import ctypes
@@ -18,9 +23,14 @@ c_char_p = ctypes.c_char_p
 c_void_p = ctypes.c_void_p
 P = ctypes.POINTER
 
-# TETMESH_VERSION_NUMBER of the tetmesh.h this binding mirrors (major * 10000 + minor * 100 +
-# patch); the test suite checks it against the header.
-VERSION_NUMBER = 100
+try:
+    from ._version import VERSION_NUMBER, __version__
+except ImportError:  # imported straight from a source checkout, before any build
+    from . import _source_version
+
+    _v = _source_version.read_version()
+    __version__ = "%d.%d.%d" % _v
+    VERSION_NUMBER = _v[0] * 10000 + _v[1] * 100 + _v[2]
 
 # tetmesh_log_level: name -> value; messages with level <= max_level are delivered.
 LOG_LEVELS = {"error": 0, "warning": 1, "info": 2, "debug": 3}
@@ -31,6 +41,11 @@ STOPPED_EARLY = 1
 CANCELLED = -5
 ERROR_INVALID_ARGUMENT = -1
 ERROR_INVALID_MESH = -2
+ERROR_BUFFER_TOO_SMALL = -8
+
+# tetmesh_measure: name -> value, for tetmesh_tet_measure.
+MEASURES = {"wcn": 0, "cost": 1, "aspect_ratio": 2, "min_dihedral": 3, "max_dihedral": 4,
+            "volume": 5, "region": 6}
 
 
 class tetmesh_report(ctypes.Structure):
@@ -78,6 +93,7 @@ class tetmesh_quality_stats(ctypes.Structure):
         ("max_cost", c_double),
         ("wcn_at_least_2", c_int64),
         ("inverted", c_int64),
+        ("reoriented", c_int64),
     ]
 
 
@@ -119,29 +135,43 @@ _PROTOTYPES = {
     "tetmesh_options_count": (c_int, []),
     "tetmesh_options_info": (c_int, [c_int, P(c_char_p), P(c_char_p), P(c_int)]),
     "tetmesh_optimize": (c_int, [handle_p, handle_p, P(tetmesh_report), PROGRESS_FN, c_void_p]),
-    "tetmesh_cost": (c_int, [handle_p, dbl_p, dbl_p]),
-    "tetmesh_tet_measure": (c_int, [handle_p, c_int, dbl_p]),
+    "tetmesh_cost": (c_int, [handle_p, c_int64, dbl_p, dbl_p]),
+    "tetmesh_tet_measure": (c_int, [handle_p, c_int, c_int64, dbl_p]),
     "tetmesh_quality": (c_int, [handle_p, P(tetmesh_quality_stats)]),
     "tetmesh_check": (c_int, [handle_p, i64_p]),
     "tetmesh_get_sizes": (c_int, [handle_p, i64_p, i64_p]),
-    "tetmesh_get_nodes": (c_int, [handle_p, dbl_p]),
-    "tetmesh_get_tets": (c_int, [handle_p, i32_p, i32_p]),
+    "tetmesh_get_nodes": (c_int, [handle_p, c_int64, dbl_p]),
+    "tetmesh_get_tets": (c_int, [handle_p, c_int64, i32_p, i32_p]),
     "tetmesh_get_boundary_sizes": (c_int, [handle_p, i64_p]),
-    "tetmesh_get_boundary": (c_int, [handle_p, i32_p, i32_p]),
+    "tetmesh_get_boundary": (c_int, [handle_p, c_int64, i32_p, i32_p]),
     "tetmesh_get_fixed_node_count": (c_int, [handle_p, i64_p]),
-    "tetmesh_get_fixed_nodes": (c_int, [handle_p, i32_p]),
+    "tetmesh_get_fixed_nodes": (c_int, [handle_p, c_int64, i32_p]),
 }
 
 
+def _installed_library(here):
+    """The library this package was built or installed with (_location.py), or None."""
+    try:
+        from ._location import LIBRARY
+    except ImportError:  # pip-installed from the source tree: no library of its own
+        return None
+    return os.path.normpath(os.path.join(here, LIBRARY))  # LIBRARY may be relative to here
+
+
 def _candidates():
-    """Library paths to try, in order: $TETMESH_LIBRARY, the source tree's build/lib, the system."""
+    """Library paths to try, in order (see the module docstring)."""
     env = os.environ.get("TETMESH_LIBRARY")
     if env:
         # An explicit path is authoritative: do not silently fall back to another copy.
         return [env]
-    here = os.path.dirname(os.path.abspath(__file__))  # .../bindings/python/tetmesh
-    python_dir = os.path.dirname(here)  # .../bindings/python
-    paths = [os.path.normpath(os.path.join(python_dir, "..", "..", "build", "lib", "libtetmesh.so"))]
+    here = os.path.dirname(os.path.abspath(__file__))  # .../tetmesh
+    paths = []
+    own = _installed_library(here)
+    if own:
+        paths.append(own)
+    # A source checkout: bindings/python/tetmesh -> build/lib of the repository root.
+    paths.append(os.path.normpath(os.path.join(here, "..", "..", "..", "build", "lib",
+                                               "libtetmesh.so")))
     found = ctypes.util.find_library("tetmesh")
     if found:
         paths.append(found)
