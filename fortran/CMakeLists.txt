@@ -82,4 +82,10 @@ if(TETMESH_BUILD_TESTS)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
   add_test(NAME fortran_wrappers COMMAND fortran_wrappers_test
                                          ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
+  # The Fortran side of tests/bindings (struct layouts and version), run by its tests there.
+  add_executable(binding_probe_fortran ${PROJECT_SOURCE_DIR}/tests/bindings/fortran_probe.f90)
+  target_compile_options(binding_probe_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})
+  set_target_properties(binding_probe_fortran PROPERTIES
+    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod)
+  target_link_libraries(binding_probe_fortran PRIVATE tetmesh::fortran)
 endif()

@@ -72,3 +72,6 @@ add_executable(handle_validation_test handle_validation_test.c)
 target_link_libraries(handle_validation_test PRIVATE tetmesh)
 set_target_properties(handle_validation_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 add_test(NAME handle_validation_test COMMAND handle_validation_test)
+
+# Binding coverage, struct layouts and versions of C, Fortran and Python (tests/bindings).
+add_subdirectory(bindings)

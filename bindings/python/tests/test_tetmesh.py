@@ -176,6 +176,27 @@ def test_capacity_too_small_writes_nothing(mesh):
     assert lib.tetmesh_cost(mesh._handle, 0, None, ctypes.byref(cost)) == tetmesh._lib.OK
 
 
+def test_generate_tetgen(tmp_path):
+    """The hull of a cube grid as an OFF surface, meshed by TetGen (when built in)."""
+    xyz, tets, _ = cube_grid(n=1, jitter=0.0)
+    with tetmesh.Mesh(xyz, tets) as cube:
+        tris, _ = cube.boundary
+    off = tmp_path / "cube.off"
+    off.write_text("OFF\n%d %d 0\n" % (len(xyz), len(tris))
+                   + "".join("%r %r %r\n" % tuple(p) for p in xyz)
+                   + "".join("3 %d %d %d\n" % tuple(t) for t in tris))
+    try:
+        m = tetmesh.Mesh.generate_tetgen(off, "pq1.414Y")
+    except tetmesh.Error as e:
+        assert e.status_name == "unsupported", e
+        return
+    with m:
+        m.check()
+        assert m.base == 0 and m.tet_measure("volume").sum() == pytest.approx(1.0)
+    with pytest.raises(tetmesh.Error):
+        tetmesh.Mesh.generate_tetgen(tmp_path / "missing.off")
+
+
 def test_readme_example(tmp_path):
     # Use from Python: a jittered 4x4x4 cube grid, optimized with its hull nodes kept.
     xyz, tets, boundary = cube_grid(n=4)  # float64 (125, 3), int32 (384, 4)

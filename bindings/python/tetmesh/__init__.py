@@ -190,6 +190,16 @@ class Mesh:
         _check(lib.tetmesh_read(os.fsencode(path), ctypes.byref(h)))
         return cls._from_handle(h)
 
+    @classmethod
+    def generate_tetgen(cls, surface_path, switches="pq1.414Y"):
+        """Volume mesh of a closed surface file (.off .stl .obj .mesh) by TetGen with the
+        given switches; index base 0. Error with status "unsupported" when the library was
+        built without TetGen."""
+        h = _lib.handle_p()
+        _check(lib.tetmesh_generate_tetgen(os.fsencode(surface_path), switches.encode(),
+                                           ctypes.byref(h)))
+        return cls._from_handle(h)
+
     def write(self, path):
         """Writes the mesh with boundary and fixed nodes; the format follows the extension."""
         _check(lib.tetmesh_write(self._handle, os.fsencode(path)))

@@ -124,6 +124,7 @@ _PROTOTYPES = {
     "tetmesh_set_log_callback": (c_int, [handle_p, LOG_FN, c_void_p, c_int]),
     "tetmesh_read": (c_int, [c_char_p, P(handle_p)]),
     "tetmesh_write": (c_int, [handle_p, c_char_p]),
+    "tetmesh_generate_tetgen": (c_int, [c_char_p, c_char_p, P(handle_p)]),
     "tetmesh_set_boundary": (c_int, [handle_p, c_int64, i32_p, i32_p]),
     "tetmesh_set_fixed_nodes": (c_int, [handle_p, c_int64, i32_p]),
     "tetmesh_options_create": (c_int, [P(handle_p)]),
