@@ -28,10 +28,25 @@ set(TETMESH_CONSUMER_SAN_FLAGS "")
 if(TETMESH_SANITIZERS)
   set(TETMESH_CONSUMER_SAN_FLAGS "-fsanitize=${TETMESH_SANITIZERS} -fno-omit-frame-pointer")
 endif()
+# The Fortran consumers when the module is built, the Python one when python can load the
+# library here (bindings/ sets TETMESH_PYTHON_TEST_ENV; only its preload goes to python).
+set(TETMESH_CONSUMER_OPTIONS --version ${PROJECT_VERSION} --soversion $<TARGET_PROPERTY:tetmesh,SOVERSION>)
+if(TARGET tetmesh_fortran)
+  list(APPEND TETMESH_CONSUMER_OPTIONS --fortran ${CMAKE_Fortran_COMPILER})
+endif()
+if(TETMESH_PYTHON_TEST_ENV)
+  set(_consumer_py_env ${TETMESH_PYTHON_TEST_ENV})
+  list(FILTER _consumer_py_env INCLUDE REGEX "^(LD_PRELOAD|ASAN_OPTIONS)=")
+  string(REPLACE ";" " " _consumer_py_env "${_consumer_py_env}")
+  list(APPEND TETMESH_CONSUMER_OPTIONS --python ${TETMESH_PYTHON})
+  if(_consumer_py_env)  # an empty argument would be dropped by add_test
+    list(APPEND TETMESH_CONSUMER_OPTIONS --python-env "${_consumer_py_env}")
+  endif()
+endif()
 add_test(NAME install_consume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consume_test.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consume ${CMAKE_C_COMPILER}
-                 "${TETMESH_CONSUMER_SAN_FLAGS}")
+                 "${TETMESH_CONSUMER_SAN_FLAGS}" ${TETMESH_CONSUMER_OPTIONS})
 set_tests_properties(install_consume PROPERTIES TIMEOUT 300)
 
 # The ABI by dlopen/dlsym of a private copy of the library, compared bit for bit with the

@@ -1,19 +1,47 @@
 #!/usr/bin/env bash
-# Installs the build tree into a fresh prefix and builds tests/consumer against it twice:
-#   1. as a CMake project: find_package(tetmesh REQUIRED) + tetmesh::tetmesh
-#   2. with `cc $(pkg-config --cflags --libs tetmesh)`
-# then runs both (LD_LIBRARY_PATH = prefix lib, no RPATH into the build tree needed).
-# Also checks the installed layout: header, SOVERSION links, package and version files.
+# Installs the build tree into a fresh prefix and uses it from outside, as a solver would:
+#   C:       tests/consumer as a CMake project (find_package(tetmesh) + tetmesh::tetmesh)
+#            and with `cc $(pkg-config --cflags --libs tetmesh)`
+#   Fortran: tests/consumer_fortran as a CMake project (find_package(tetmesh COMPONENTS
+#            fortran) + tetmesh::fortran) and with `pkg-config tetmesh-fortran`
+#   Python:  tests/consumer_python/consumer.py on the package the install put where it says
+#            (it must load the installed library by itself)
+#   CLI:     <prefix>/bin/tetmesh version (found its library through its RPATH)
+# The C and Fortran programs run with LD_LIBRARY_PATH = prefix lib (no RPATH into the build
+# tree needed). Also checks the installed layout: header, SOVERSION links, package, version
+# and pkg-config files, and that none of them names the build or source tree.
 #
-# usage: install_consume_test.sh BUILD_DIR WORK_DIR [C_COMPILER [SAN_FLAGS]]
+# usage: install_consume_test.sh BUILD_DIR WORK_DIR [C_COMPILER [SAN_FLAGS]] [options]
 #   C_COMPILER  compiler of the tetmesh build (the consumer uses the same one)
 #   SAN_FLAGS   sanitizer flags of a sanitizer build, e.g. "-fsanitize=address,undefined"
+# options:
+#   --version X.Y.Z   the project's version (default: read from the installed tetmesh.pc)
+#   --soversion S     the library's SOVERSION (default: major of --version)
+#   --fortran FC      Fortran compiler of the build; without it the Fortran part is skipped
+#   --python PY       python with numpy; without it the Python part is skipped
+#   --python-env "K=V ..."   environment for python only (the ASan runtime preload)
 set -euo pipefail
 
-build=${1:?usage: install_consume_test.sh BUILD_DIR WORK_DIR [C_COMPILER [SAN_FLAGS]]}
-work=${2:?usage: install_consume_test.sh BUILD_DIR WORK_DIR [C_COMPILER [SAN_FLAGS]]}
-cc=${3:-cc}
-san=${4:-}
+usage="usage: install_consume_test.sh BUILD_DIR WORK_DIR [C_COMPILER [SAN_FLAGS]] [options]"
+build=${1:?$usage}
+work=${2:?$usage}
+shift 2
+cc=cc
+san=
+if [[ $# -gt 0 && $1 != --* ]]; then cc=$1; shift; fi
+if [[ $# -gt 0 && $1 != --* ]]; then san=$1; shift; fi
+version= soversion= fc= python= python_env=
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --version) version=$2 ;;
+    --soversion) soversion=$2 ;;
+    --fortran) fc=$2 ;;
+    --python) python=$2 ;;
+    --python-env) python_env=$2 ;;
+    *) echo "$usage" >&2; exit 2 ;;
+  esac
+  shift 2
+done
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
 fail() { echo "install_consume: FAIL: $*" >&2; exit 1; }
@@ -29,18 +57,36 @@ cmake --install "$build" --prefix "$prefix" > "$work/install.log" || { cat "$wor
 pc=$(find "$prefix" -name tetmesh.pc -path '*/pkgconfig/*' | head -n 1)
 [[ -n "$pc" ]] || fail "no tetmesh.pc installed"
 libdir=$(dirname "$(dirname "$pc")")
+[[ -n "$version" ]] || version=$(sed -n 's/^Version: *//p' "$pc")
+[[ -n "$soversion" ]] || soversion=${version%%.*}
+minor_version=$(echo "$version" | cut -d. -f1,2)
+echo "version $version, SOVERSION $soversion"
 [[ -f "$prefix/include/tetmesh.h" ]] || fail "header not installed in include/"
-[[ -f "$libdir/libtetmesh.so.0.1.0" || -n "$(ls "$libdir"/libtetmesh.so.*.*.* 2>/dev/null)" ]] ||
-  fail "no versioned libtetmesh.so.X.Y.Z in $libdir"
-[[ -L "$libdir/libtetmesh.so" && -L "$libdir/libtetmesh.so.0" ]] ||
-  fail "SOVERSION symlinks libtetmesh.so -> libtetmesh.so.0 -> ... missing in $libdir"
+[[ -f "$libdir/libtetmesh.so.$version" ]] || fail "no libtetmesh.so.$version in $libdir"
+[[ -L "$libdir/libtetmesh.so" && -L "$libdir/libtetmesh.so.$soversion" ]] ||
+  fail "SOVERSION symlinks libtetmesh.so -> libtetmesh.so.$soversion -> ... missing in $libdir"
 for f in tetmeshConfig.cmake tetmeshConfigVersion.cmake tetmeshTargets.cmake; do
   [[ -f "$libdir/cmake/tetmesh/$f" ]] || fail "$libdir/cmake/tetmesh/$f not installed"
 done
+if [[ -n "$fc" ]]; then
+  for f in "$libdir/libtetmesh_fortran.a" "$prefix/include/tetmesh.mod" "$prefix/include/tetmesh_c.mod" \
+           "$libdir/cmake/tetmesh/tetmeshFortranTargets.cmake" "$libdir/pkgconfig/tetmesh-fortran.pc"; do
+    [[ -f "$f" ]] || fail "$f not installed"
+  done
+fi
 # The package must stand alone: no build- or source-tree path, no engine target.
-if grep -rn -e "$build" -e "$(cd "$here/.." && pwd)" -e tetmesh_core "$libdir/cmake/tetmesh" "$pc"; then
+if grep -rn -e "$build" -e "$(cd "$here/.." && pwd)" -e tetmesh_core "$libdir/cmake/tetmesh" "$libdir/pkgconfig"; then
   fail "installed package files name the build/source tree or tetmesh_core"
 fi
+
+echo "== the installed CLI (RPATH to the installed library, no LD_LIBRARY_PATH)"
+[[ -x "$prefix/bin/tetmesh" ]] || fail "cmake --install did not install bin/tetmesh"
+cli_version=$(env -u LD_LIBRARY_PATH "$prefix/bin/tetmesh" version) || fail "bin/tetmesh version"
+[[ "$cli_version" == "tetmesh $version" ]] || fail "bin/tetmesh version says '$cli_version'"
+loaded=$(env -u LD_LIBRARY_PATH ldd "$prefix/bin/tetmesh" | sed -n "s/^\s*libtetmesh\.so\.$soversion => \(\S*\).*/\1/p")
+[[ -n "$loaded" && "$(readlink -f "$loaded")" == "$(readlink -f "$libdir/libtetmesh.so.$soversion")" ]] ||
+  fail "bin/tetmesh does not load $libdir/libtetmesh.so.$soversion: $(ldd "$prefix/bin/tetmesh")"
+echo "$cli_version"
 echo "installed: $(cd "$prefix" && find . -type f -o -type l | sort | tr '\n' ' ')"
 
 export LD_LIBRARY_PATH="$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -59,7 +105,7 @@ cmake --build "$work/consumer-build" > "$work/consumer-build.log" 2>&1 ||
 echo "== pkg-config consumer"
 command -v pkg-config > /dev/null || fail "pkg-config not installed (scripts/install-deps.sh)"
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
-pkg-config --exists --print-errors "tetmesh >= 0.1" || fail "pkg-config does not find tetmesh"
+pkg-config --exists --print-errors "tetmesh = $version" || fail "pkg-config does not find tetmesh $version"
 flags=$(pkg-config --cflags --libs tetmesh)
 echo "pkg-config --cflags --libs tetmesh: $flags"
 case "$flags" in *"$prefix"*) ;; *) fail "pkg-config flags do not point into $prefix: $flags" ;; esac
@@ -67,5 +113,52 @@ case "$flags" in *"$prefix"*) ;; *) fail "pkg-config flags do not point into $pr
 "$cc" -std=c99 -Wall -Wextra -Wpedantic -Werror $san "$here/consumer/main.c" $flags -lm \
   -o "$work/consumer-pc" || fail "pkg-config consumer build"
 "$work/consumer-pc" || fail "pkg-config consumer run"
+
+if [[ -n "$fc" ]]; then
+  echo "== find_package(tetmesh COMPONENTS fortran) consumer"
+  cmake -S "$here/consumer_fortran" -B "$work/consumer-fortran-build" -DCMAKE_PREFIX_PATH="$prefix" \
+    -DCMAKE_Fortran_COMPILER="$fc" -DCMAKE_BUILD_TYPE=Release -DSAN_FLAGS="$san" \
+    -DTETMESH_VERSION="$minor_version" \
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF \
+    > "$work/consumer-fortran-configure.log" 2>&1 ||
+    { cat "$work/consumer-fortran-configure.log"; fail "Fortran consumer configure"; }
+  cmake --build "$work/consumer-fortran-build" > "$work/consumer-fortran-build.log" 2>&1 ||
+    { cat "$work/consumer-fortran-build.log"; fail "Fortran consumer build"; }
+  "$work/consumer-fortran-build/consumer_fortran" || fail "find_package Fortran consumer run"
+
+  echo "== pkg-config tetmesh-fortran consumer"
+  pkg-config --exists --print-errors "tetmesh-fortran = $version" ||
+    fail "pkg-config does not find tetmesh-fortran $version"
+  fflags=$(pkg-config --cflags --libs tetmesh-fortran)
+  echo "pkg-config --cflags --libs tetmesh-fortran: $fflags"
+  case "$fflags" in *"$prefix"*-ltetmesh_fortran*-ltetmesh*) ;;
+    *) fail "tetmesh-fortran flags do not give $prefix, -ltetmesh_fortran, -ltetmesh: $fflags" ;; esac
+  # shellcheck disable=SC2086 # word splitting of the flags is intended
+  "$fc" -std=f2018 -Wall -Werror -Wno-compare-reals -ffpe-summary=none $san "$here/consumer_fortran/main.f90" $fflags \
+    -J "$work" -o "$work/consumer-fortran-pc" || fail "pkg-config Fortran consumer build"
+  "$work/consumer-fortran-pc" || fail "pkg-config Fortran consumer run"
+else
+  echo "== Fortran consumers: skipped (no --fortran compiler: built without TETMESH_WITH_FORTRAN)"
+fi
+
+if [[ -n "$python" ]]; then
+  echo "== the installed Python package (the folder the install printed)"
+  pydir=$(sed -n 's/.*Python package tetmesh installed to: \(.*\) (add that folder to PYTHONPATH)$/\1/p' \
+          "$work/install.log")
+  [[ -n "$pydir" ]] || { cat "$work/install.log"; fail "the install did not print the Python package folder"; }
+  echo "printed: $pydir"
+  [[ -f "$pydir/tetmesh/__init__.py" && -f "$pydir/tetmesh/_version.py" ]] ||
+    fail "no Python package tetmesh in $pydir"
+  if grep -rn -e "$build" -e "$(cd "$here/.." && pwd)" "$pydir/tetmesh"; then
+    fail "the installed Python package names the build/source tree"
+  fi
+  # Neither TETMESH_LIBRARY nor LD_LIBRARY_PATH: the package finds the library it came with.
+  # shellcheck disable=SC2086 # python_env is a list of K=V words
+  (cd "$work" && env -u TETMESH_LIBRARY -u LD_LIBRARY_PATH $python_env PYTHONPATH="$pydir" \
+     PYTHONDONTWRITEBYTECODE=1 "$python" "$here/consumer_python/consumer.py" "$prefix" "$version") ||
+    fail "the installed Python package"
+else
+  echo "== Python consumer: skipped (no --python with numpy in this configuration)"
+fi
 
 echo "install_consume: ok"

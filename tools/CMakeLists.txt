@@ -5,3 +5,15 @@ target_link_libraries(tetmesh_cli PRIVATE tetmesh)
 target_compile_definitions(tetmesh_cli PRIVATE TETMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                TETMESH_DATA_DIR="${TETMESH_DATA_DIR}")
 set_target_properties(tetmesh_cli PROPERTIES OUTPUT_NAME tetmesh)
+
+# Installed as <prefix>/bin/tetmesh; it finds the installed libtetmesh.so through an RPATH
+# relative to itself, so the installed tree works from any prefix without LD_LIBRARY_PATH.
+include(GNUInstallDirs)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}")
+  set(_cli_rpath "${CMAKE_INSTALL_FULL_LIBDIR}")
+else()
+  file(RELATIVE_PATH _cli_lib_from_bin "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+  set(_cli_rpath "$ORIGIN/${_cli_lib_from_bin}")
+endif()
+set_target_properties(tetmesh_cli PROPERTIES INSTALL_RPATH "${_cli_rpath}")
+install(TARGETS tetmesh_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
