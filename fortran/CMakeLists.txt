@@ -1,6 +1,7 @@
-# Fortran bindings: module tetmesh (fortran/tetmesh.f90) binds straight onto the C symbols of
-# libtetmesh.so, so it needs no C helper and no generated files. On by default when a Fortran
-# compiler is found; builds without one simply skip this folder.
+# Fortran bindings: module tetmesh_c (tetmesh_c.f90) binds straight onto the C symbols of
+# libtetmesh.so (no C helper), module tetmesh (tetmesh.f90) wraps it; the only generated file
+# is tetmesh_version.inc (the version constants). On by default when a Fortran compiler is
+# found; builds without one simply skip this folder.
 include(CheckLanguage)
 check_language(Fortran)
 if(CMAKE_Fortran_COMPILER)

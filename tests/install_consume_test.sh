@@ -5,7 +5,8 @@
 #   Fortran: tests/consumer_fortran as a CMake project (find_package(tetmesh COMPONENTS
 #            fortran) + tetmesh::fortran) and with `pkg-config tetmesh-fortran`
 #   Python:  tests/consumer_python/consumer.py on the package the install put where it says
-#            (it must load the installed library by itself)
+#            (it must load the installed library by itself), and the binding coverage
+#            check on the installed header and package
 #   CLI:     <prefix>/bin/tetmesh version (found its library through its RPATH)
 # The C and Fortran programs run with LD_LIBRARY_PATH = prefix lib (no RPATH into the build
 # tree needed). Also checks the installed layout: header, SOVERSION links, package, version
@@ -152,6 +153,10 @@ if [[ -n "$python" ]]; then
   if grep -rn -e "$build" -e "$(cd "$here/.." && pwd)" "$pydir/tetmesh"; then
     fail "the installed Python package names the build/source tree"
   fi
+  echo "== binding coverage against the installed header and Python package"
+  "$python" "$here/bindings/binding_coverage_test.py" --header "$prefix/include/tetmesh.h" \
+    --fortran "$here/../fortran/tetmesh_c.f90" --python "$pydir/tetmesh/_lib.py" ||
+    fail "binding coverage of the installed tree"
   # Neither TETMESH_LIBRARY nor LD_LIBRARY_PATH: the package finds the library it came with.
   # shellcheck disable=SC2086 # python_env is a list of K=V words
   (cd "$work" && env -u TETMESH_LIBRARY -u LD_LIBRARY_PATH $python_env PYTHONPATH="$pydir" \
