@@ -134,6 +134,9 @@ program wrappers_test
   if (ierr >= 0) call fail("generate_tetgen accepted a missing file")
 
   call tetmesh_destroy(mesh)
+  ! Main-program allocatables live in MAIN__'s frame: free them, or LeakSanitizer reports them.
+  deallocate(tris, tags, key)
+  if (allocated(doc)) deallocate(doc)
   print '(a)', "wrappers_test: all checks passed"
 
 contains
