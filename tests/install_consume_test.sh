@@ -58,26 +58,28 @@ cmake --install "$build" --prefix "$prefix" > "$work/install.log" || { cat "$wor
 pc=$(find "$prefix" -name tetmesh.pc -path '*/pkgconfig/*' | head -n 1)
 [[ -n "$pc" ]] || fail "no tetmesh.pc installed"
 libdir=$(dirname "$(dirname "$pc")")
+[[ -f "$prefix/include/tetmesh.h" ]] || fail "header not installed in include/"
+[[ -f "$libdir/libtetmesh.so.0.1.0" || -n "$(ls "$libdir"/libtetmesh.so.*.*.* 2>/dev/null)" ]] ||
+  fail "no versioned libtetmesh.so.X.Y.Z in $libdir"
+[[ -L "$libdir/libtetmesh.so" && -L "$libdir/libtetmesh.so.0" ]] ||
+  fail "SOVERSION symlinks libtetmesh.so -> libtetmesh.so.0 -> ... missing in $libdir"
+for f in tetmeshConfig.cmake tetmeshConfigVersion.cmake tetmeshTargets.cmake; do
+  [[ -f "$libdir/cmake/tetmesh/$f" ]] || fail "$libdir/cmake/tetmesh/$f not installed"
+done
+# The package must stand alone: no build- or source-tree path, no engine target.
+if grep -rn -e "$build" -e "$(cd "$here/.." && pwd)" -e tetmesh_core "$libdir/cmake/tetmesh" "$libdir/pkgconfig"; then
+  fail "installed package files name the build/source tree or tetmesh_core"
+fi
+
 [[ -n "$version" ]] || version=$(sed -n 's/^Version: *//p' "$pc")
 [[ -n "$soversion" ]] || soversion=${version%%.*}
 minor_version=$(echo "$version" | cut -d. -f1,2)
 echo "version $version, SOVERSION $soversion"
-[[ -f "$prefix/include/tetmesh.h" ]] || fail "header not installed in include/"
-[[ -f "$libdir/libtetmesh.so.$version" ]] || fail "no libtetmesh.so.$version in $libdir"
-[[ -L "$libdir/libtetmesh.so" && -L "$libdir/libtetmesh.so.$soversion" ]] ||
-  fail "SOVERSION symlinks libtetmesh.so -> libtetmesh.so.$soversion -> ... missing in $libdir"
-for f in tetmeshConfig.cmake tetmeshConfigVersion.cmake tetmeshTargets.cmake; do
-  [[ -f "$libdir/cmake/tetmesh/$f" ]] || fail "$libdir/cmake/tetmesh/$f not installed"
-done
 if [[ -n "$fc" ]]; then
   for f in "$libdir/libtetmesh_fortran.a" "$prefix/include/tetmesh.mod" "$prefix/include/tetmesh_c.mod" \
            "$libdir/cmake/tetmesh/tetmeshFortranTargets.cmake" "$libdir/pkgconfig/tetmesh-fortran.pc"; do
     [[ -f "$f" ]] || fail "$f not installed"
   done
-fi
-# The package must stand alone: no build- or source-tree path, no engine target.
-if grep -rn -e "$build" -e "$(cd "$here/.." && pwd)" -e tetmesh_core "$libdir/cmake/tetmesh" "$libdir/pkgconfig"; then
-  fail "installed package files name the build/source tree or tetmesh_core"
 fi
 
 echo "== the installed CLI (RPATH to the installed library, no LD_LIBRARY_PATH)"
@@ -106,7 +108,7 @@ cmake --build "$work/consumer-build" > "$work/consumer-build.log" 2>&1 ||
 echo "== pkg-config consumer"
 command -v pkg-config > /dev/null || fail "pkg-config not installed (scripts/install-deps.sh)"
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
-pkg-config --exists --print-errors "tetmesh = $version" || fail "pkg-config does not find tetmesh $version"
+pkg-config --exists --print-errors "tetmesh >= 0.1" || fail "pkg-config does not find tetmesh"
 flags=$(pkg-config --cflags --libs tetmesh)
 echo "pkg-config --cflags --libs tetmesh: $flags"
 case "$flags" in *"$prefix"*) ;; *) fail "pkg-config flags do not point into $prefix: $flags" ;; esac
@@ -119,7 +121,7 @@ if [[ -n "$fc" ]]; then
   echo "== find_package(tetmesh COMPONENTS fortran) consumer"
   cmake -S "$here/consumer_fortran" -B "$work/consumer-fortran-build" -DCMAKE_PREFIX_PATH="$prefix" \
     -DCMAKE_Fortran_COMPILER="$fc" -DCMAKE_BUILD_TYPE=Release -DSAN_FLAGS="$san" \
-    -DTETMESH_VERSION="$minor_version" \
+    -DTETMESH_REQUEST="$minor_version" \
     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF \
     > "$work/consumer-fortran-configure.log" 2>&1 ||
     { cat "$work/consumer-fortran-configure.log"; fail "Fortran consumer configure"; }

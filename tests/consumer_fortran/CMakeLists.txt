@@ -1,14 +1,14 @@
 # A stand-alone Fortran project that uses an installed tetmesh the way a solver would:
 #   cmake -S tests/consumer_fortran -B out -DCMAKE_PREFIX_PATH=<install prefix>
 # Built by tests/install_consume_test.sh; SAN_FLAGS carries the sanitizer flags of a
-# sanitizer build of tetmesh (its runtime must come first in the executable), TETMESH_VERSION
+# sanitizer build of tetmesh (its runtime must come first in the executable), TETMESH_REQUEST
 # the version to ask for (SameMinorVersion: 0.2 accepts 0.2.x only).
 cmake_minimum_required(VERSION 3.20)
 project(tetmesh_fortran_consumer LANGUAGES Fortran)
 set(SAN_FLAGS "" CACHE STRING "Sanitizer compile and link flags of the tetmesh build")
-set(TETMESH_VERSION "" CACHE STRING "tetmesh version to require")
+set(TETMESH_REQUEST "" CACHE STRING "Version asked of find_package(tetmesh)")
 
-find_package(tetmesh ${TETMESH_VERSION} REQUIRED COMPONENTS fortran)
+find_package(tetmesh ${TETMESH_REQUEST} REQUIRED COMPONENTS fortran)
 
 add_executable(consumer_fortran main.f90)
 target_link_libraries(consumer_fortran PRIVATE tetmesh::fortran)
