@@ -364,7 +364,8 @@ def test_create_errors(grid):
     bad[5, 1] = np.nan
     with pytest.raises(tetmesh.Error) as e:
         tetmesh.Mesh(bad, tets)
-    assert_error(e, "tetmesh_create", "node 5", "not finite")
+    # "finite": 0.1 says "not finite", 0.2's counted messages "non-finite coordinate".
+    assert_error(e, "tetmesh_create", "node 5", "finite")
 
     bad = tets.copy()
     bad[3, 2] = 125
