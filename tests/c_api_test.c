@@ -121,10 +121,10 @@ static Snapshot snapshot(const tetmesh_t* h) {
   s.tris = malloc(sizeof(int32_t) * (3 * (size_t)s.ntri + 1));
   s.tags = malloc(sizeof(int32_t) * ((size_t)s.ntri + 1));
   s.fixed = malloc(sizeof(int32_t) * ((size_t)s.nfixed + 1));
-  CHECK_OK(tetmesh_get_nodes(h, INT64_MAX, s.xyz));
-  CHECK_OK(tetmesh_get_tets(h, INT64_MAX, s.tets, s.refs));
-  CHECK_OK(tetmesh_get_boundary(h, INT64_MAX, s.tris, s.tags));
-  CHECK_OK(tetmesh_get_fixed_nodes(h, INT64_MAX, s.fixed));
+  CHECK_OK(tetmesh_get_nodes(h, s.xyz));
+  CHECK_OK(tetmesh_get_tets(h, s.tets, s.refs));
+  CHECK_OK(tetmesh_get_boundary(h, s.tris, s.tags));
+  CHECK_OK(tetmesh_get_fixed_nodes(h, s.fixed));
   return s;
 }
 
@@ -182,9 +182,9 @@ static void test_single_tet(void) {
   int64_t bad = 7, ntri = 0;
   CHECK_OK(tetmesh_create(&h, 0, 4, xyz, 1, tet, NULL));
   CHECK(h != NULL);
-  CHECK_OK(tetmesh_cost(h, INT64_MAX, cost, &max_cost));
+  CHECK_OK(tetmesh_cost(h, cost, &max_cost));
   CHECK(near(cost[0], 0.18350342, 1e-7) && near(max_cost, cost[0], 0));
-  CHECK_OK(tetmesh_tet_measure(h, TETMESH_MEASURE_WCN, INT64_MAX, &wcn));
+  CHECK_OK(tetmesh_tet_measure(h, TETMESH_MEASURE_WCN, &wcn));
   CHECK(near(wcn, 1.22474487, 1e-7));
   memset(&q, 0, sizeof q);
   q.struct_size = sizeof q;
@@ -215,21 +215,21 @@ static void test_cube_bases(void) {
     if (!h) continue;
     CHECK_OK(tetmesh_get_sizes(h, &nn, &nt));
     CHECK(nn == 8 && nt == 6);
-    CHECK_OK(tetmesh_get_nodes(h, INT64_MAX, xyz));
+    CHECK_OK(tetmesh_get_nodes(h, xyz));
     CHECK(memcmp(xyz, a.xyz, sizeof xyz) == 0);
-    CHECK_OK(tetmesh_get_tets(h, INT64_MAX, tets, refs));
+    CHECK_OK(tetmesh_get_tets(h, tets, refs));
     for (i = 0; i < 24; ++i) CHECK(tets[i] == a.tets[i] + base);
-    CHECK_OK(tetmesh_get_tets(h, INT64_MAX, tets, NULL));
+    CHECK_OK(tetmesh_get_tets(h, tets, NULL));
     CHECK_OK(tetmesh_get_boundary_sizes(h, &ntri));
     CHECK(ntri == 12);
-    CHECK_OK(tetmesh_get_boundary(h, INT64_MAX, tris, NULL));
+    CHECK_OK(tetmesh_get_boundary(h, tris, NULL));
     for (i = 0; i < 36; ++i) CHECK(tris[i] >= base && tris[i] < 8 + base);
-    CHECK_OK(tetmesh_tet_measure(h, TETMESH_MEASURE_VOLUME, INT64_MAX, vol));
+    CHECK_OK(tetmesh_tet_measure(h, TETMESH_MEASURE_VOLUME, vol));
     for (i = 0; i < 6; ++i) total += vol[i];
     CHECK(near(total, 1.0, 1e-12));
     /* switching the base renumbers what comes out */
     CHECK_OK(tetmesh_set_index_base(h, 1 - base));
-    CHECK_OK(tetmesh_get_tets(h, INT64_MAX, tets, NULL));
+    CHECK_OK(tetmesh_get_tets(h, tets, NULL));
     CHECK(tets[0] == a.tets[0] + 1 - base);
     tetmesh_destroy(h);
   }
@@ -309,9 +309,9 @@ static void test_null_handles(void) {
   tetmesh_options_destroy(NULL);
   CHECK_FAILS(tetmesh_get_sizes(NULL, &a, &b), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(tetmesh_last_error(), "tetmesh_get_sizes: mesh is NULL") != NULL);
-  CHECK_FAILS(tetmesh_get_nodes(NULL, INT64_MAX, &d), TETMESH_ERROR_INVALID_ARGUMENT);
-  CHECK_FAILS(tetmesh_get_tets(NULL, INT64_MAX, i32, NULL), TETMESH_ERROR_INVALID_ARGUMENT);
-  CHECK_FAILS(tetmesh_cost(NULL, INT64_MAX, NULL, &d), TETMESH_ERROR_INVALID_ARGUMENT);
+  CHECK_FAILS(tetmesh_get_nodes(NULL, &d), TETMESH_ERROR_INVALID_ARGUMENT);
+  CHECK_FAILS(tetmesh_get_tets(NULL, i32, NULL), TETMESH_ERROR_INVALID_ARGUMENT);
+  CHECK_FAILS(tetmesh_cost(NULL, NULL, &d), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK_FAILS(tetmesh_quality(NULL, &q), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK_FAILS(tetmesh_check(NULL, NULL), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK_FAILS(tetmesh_optimize(NULL, NULL, NULL, NULL, NULL), TETMESH_ERROR_INVALID_ARGUMENT);
@@ -389,13 +389,13 @@ static void test_constraints(void) {
   CHECK(ntri == 6 * 9 * 2);
   all_tris = malloc(sizeof(int32_t) * 3 * (size_t)ntri);
   all_tags = malloc(sizeof(int32_t) * (size_t)ntri);
-  CHECK_OK(tetmesh_get_boundary(h, INT64_MAX, all_tris, all_tags));
+  CHECK_OK(tetmesh_get_boundary(h, all_tris, all_tags));
   for (i = 0; i < ntri; ++i) CHECK(all_tags[i] == 0);
   /* retag two hull triangles, given in reversed winding */
   tri[0] = all_tris[2], tri[1] = all_tris[1], tri[2] = all_tris[0];
   tri[3] = all_tris[5], tri[4] = all_tris[3], tri[5] = all_tris[4];
   CHECK_OK(tetmesh_set_boundary(h, 2, tri, tags));
-  CHECK_OK(tetmesh_get_boundary(h, INT64_MAX, all_tris, all_tags));
+  CHECK_OK(tetmesh_get_boundary(h, all_tris, all_tags));
   {
     int sevens = 0, eights = 0;
     for (i = 0; i < ntri; ++i) sevens += all_tags[i] == 7, eights += all_tags[i] == 8;
@@ -404,7 +404,7 @@ static void test_constraints(void) {
   CHECK_OK(tetmesh_set_fixed_nodes(h, 3, fixed));
   CHECK_OK(tetmesh_get_fixed_node_count(h, &nfixed));
   CHECK(nfixed == 2);
-  CHECK_OK(tetmesh_get_fixed_nodes(h, INT64_MAX, fixed_back));
+  CHECK_OK(tetmesh_get_fixed_nodes(h, fixed_back));
   CHECK(fixed_back[0] == 22 && fixed_back[1] == 43);
 
   s = snapshot(h);
@@ -429,7 +429,7 @@ static void test_constraints(void) {
   CHECK_FAILS(tetmesh_set_boundary(h, 1, NULL, tags), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK_FAILS(tetmesh_set_boundary(h, (int64_t)1 << 33, tri, tags), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK_FAILS(tetmesh_set_index_base(h, 5), TETMESH_ERROR_INVALID_ARGUMENT);
-  CHECK_FAILS(tetmesh_get_nodes(h, INT64_MAX, NULL), TETMESH_ERROR_INVALID_ARGUMENT);
+  CHECK_FAILS(tetmesh_get_nodes(h, NULL), TETMESH_ERROR_INVALID_ARGUMENT);
   check_unchanged(h, &s, __LINE__);
   CHECK_OK(tetmesh_set_boundary(h, 0, NULL, NULL)); /* nothing to declare: fine */
   CHECK_OK(tetmesh_set_fixed_nodes(h, 0, NULL));    /* clears the set */
@@ -449,7 +449,7 @@ static double total_volume(const tetmesh_t* h) {
   double sum = 0;
   CHECK_OK(tetmesh_get_sizes(h, &nn, &nt));
   v = malloc(sizeof(double) * (size_t)nt);
-  CHECK_OK(tetmesh_tet_measure(h, TETMESH_MEASURE_VOLUME, INT64_MAX, v));
+  CHECK_OK(tetmesh_tet_measure(h, TETMESH_MEASURE_VOLUME, v));
   for (i = 0; i < nt; ++i) sum += v[i];
   free(v);
   return sum;
@@ -476,7 +476,7 @@ static void test_optimize(void) {
   tetmesh_status st;
   if (!h) return;
   CHECK_OK(tetmesh_set_fixed_nodes(h, 2, fixed));
-  CHECK_OK(tetmesh_cost(h, INT64_MAX, NULL, &cost0));
+  CHECK_OK(tetmesh_cost(h, NULL, &cost0));
   memset(&q0, 0, sizeof q0);
   q0.struct_size = sizeof q0;
   q1 = q0;
@@ -504,7 +504,7 @@ static void test_optimize(void) {
   CHECK(r.boundary_flips == 0);
   CHECK_OK(tetmesh_check(h, &bad));
   CHECK(bad == -1);
-  CHECK_OK(tetmesh_cost(h, INT64_MAX, NULL, &cost1));
+  CHECK_OK(tetmesh_cost(h, NULL, &cost1));
   CHECK(near(cost1, r.final_max_cost, 1e-12) && cost1 < cost0);
   CHECK_OK(tetmesh_quality(h, &q1));
   CHECK(q1.inverted == 0 && q1.max_cost <= q0.max_cost && q1.wcn[6] <= q0.wcn[6]);
@@ -536,7 +536,7 @@ static void test_optimize(void) {
   /* a second run with the defaults (NULL options) must not make it worse */
   st = tetmesh_optimize(h, NULL, NULL, NULL, NULL);
   CHECK(st == TETMESH_OK || st == TETMESH_STOPPED_EARLY);
-  CHECK_OK(tetmesh_cost(h, INT64_MAX, NULL, &cost0));
+  CHECK_OK(tetmesh_cost(h, NULL, &cost0));
   CHECK(cost0 <= cost1);
   CHECK_OK(tetmesh_check(h, NULL));
   free_snapshot(&before);
@@ -569,7 +569,7 @@ static void test_progress_and_cancel(void) {
   tetmesh_status st;
   double cost0 = 0, cost1 = 0;
   if (!h) return;
-  CHECK_OK(tetmesh_cost(h, INT64_MAX, NULL, &cost0));
+  CHECK_OK(tetmesh_cost(h, NULL, &cost0));
   memset(&log, 0, sizeof log);
   st = tetmesh_optimize(h, NULL, NULL, on_progress, &log);
   CHECK(st == TETMESH_OK || st == TETMESH_STOPPED_EARLY);
@@ -585,7 +585,7 @@ static void test_progress_and_cancel(void) {
   CHECK(log.calls == 1); /* no more calls once it said stop */
   CHECK(r.stop_reason == TETMESH_STOP_CANCELLED);
   CHECK_OK(tetmesh_check(h, NULL)); /* the partial result is valid and no worse */
-  CHECK_OK(tetmesh_cost(h, INT64_MAX, NULL, &cost1));
+  CHECK_OK(tetmesh_cost(h, NULL, &cost1));
   CHECK(cost1 <= cost0);
   tetmesh_destroy(h);
   free_arrays(&a);
@@ -631,7 +631,7 @@ static void test_regions_and_clone(void) {
   CHECK(ntri == 108 + 18); /* hull + the x = 1 interface between regions 1 and 0 */
   refs = malloc(sizeof(int32_t) * (size_t)a.ntets);
   tets = malloc(sizeof(int32_t) * 4 * (size_t)a.ntets);
-  CHECK_OK(tetmesh_get_tets(h, INT64_MAX, tets, refs));
+  CHECK_OK(tetmesh_get_tets(h, tets, refs));
   CHECK(memcmp(refs, a.refs, sizeof(int32_t) * (size_t)a.ntets) == 0);
   s = snapshot(h);
   CHECK_OK(tetmesh_clone(h, &c));
@@ -641,7 +641,7 @@ static void test_regions_and_clone(void) {
   check_unchanged(h, &s, __LINE__);
   CHECK_OK(tetmesh_get_fixed_node_count(c, &nfixed));
   CHECK(nfixed == 1);
-  CHECK_OK(tetmesh_get_tets(c, INT64_MAX, tets, NULL));
+  CHECK_OK(tetmesh_get_tets(c, tets, NULL));
   for (i = 0; i < 4 * a.ntets; ++i) CHECK(tets[i] == a.tets[i] + 1);
   free_snapshot(&s);
   free(refs);

@@ -92,10 +92,9 @@ Result optimize(const Mesh& m, int job) {
   r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
   r.tets.resize(4 * static_cast<size_t>(r.ntets));
   r.refs.resize(static_cast<size_t>(r.ntets));
-  if (tetmesh_get_nodes(h, INT64_MAX, r.xyz.data()) != TETMESH_OK) return fail("get_nodes");
-  if (tetmesh_get_tets(h, INT64_MAX, r.tets.data(), r.refs.data()) != TETMESH_OK)
-    return fail("get_tets");
-  if (tetmesh_cost(h, INT64_MAX, nullptr, &r.max_cost) != TETMESH_OK) return fail("cost");
+  if (tetmesh_get_nodes(h, r.xyz.data()) != TETMESH_OK) return fail("get_nodes");
+  if (tetmesh_get_tets(h, r.tets.data(), r.refs.data()) != TETMESH_OK) return fail("get_tets");
+  if (tetmesh_cost(h, nullptr, &r.max_cost) != TETMESH_OK) return fail("cost");
   tetmesh_options_destroy(o);
   tetmesh_destroy(h);
   return r;

@@ -37,10 +37,10 @@ typedef tetmesh_status (*fn_options_set_int)(tetmesh_options_t*, const char*, in
 typedef tetmesh_status (*fn_options_set_real)(tetmesh_options_t*, const char*, double);
 typedef tetmesh_status (*fn_optimize)(tetmesh_t*, const tetmesh_options_t*, tetmesh_report*,
                                       tetmesh_progress_fn, void*);
-typedef tetmesh_status (*fn_cost)(const tetmesh_t*, int64_t, double*, double*);
+typedef tetmesh_status (*fn_cost)(const tetmesh_t*, double*, double*);
 typedef tetmesh_status (*fn_get_sizes)(const tetmesh_t*, int64_t*, int64_t*);
-typedef tetmesh_status (*fn_get_nodes)(const tetmesh_t*, int64_t, double*);
-typedef tetmesh_status (*fn_get_tets)(const tetmesh_t*, int64_t, int32_t*, int32_t*);
+typedef tetmesh_status (*fn_get_nodes)(const tetmesh_t*, double*);
+typedef tetmesh_status (*fn_get_tets)(const tetmesh_t*, int32_t*, int32_t*);
 
 /* One table of entry points: filled from the linked library (to check the typedefs against
  * the prototypes: a mismatch is an incompatible-pointer error under -Werror) or by dlsym. */
@@ -178,10 +178,9 @@ static int run(const api* a, const grid_mesh* g, result* r) {
   r->xyz = (double*)malloc(sizeof(double) * 3 * (size_t)r->nnodes);
   r->tets = (int32_t*)malloc(sizeof(int32_t) * 4 * (size_t)r->ntets);
   r->refs = (int32_t*)malloc(sizeof(int32_t) * (size_t)r->ntets);
-  st = (r->xyz && r->tets && r->refs) ? a->get_nodes(h, INT64_MAX, r->xyz)
-                                      : TETMESH_ERROR_OUT_OF_MEMORY;
-  if (st == TETMESH_OK) st = a->get_tets(h, INT64_MAX, r->tets, r->refs);
-  if (st == TETMESH_OK) st = a->cost(h, INT64_MAX, NULL, &r->max_cost);
+  st = (r->xyz && r->tets && r->refs) ? a->get_nodes(h, r->xyz) : TETMESH_ERROR_OUT_OF_MEMORY;
+  if (st == TETMESH_OK) st = a->get_tets(h, r->tets, r->refs);
+  if (st == TETMESH_OK) st = a->cost(h, NULL, &r->max_cost);
   a->destroy(h);
   return st == TETMESH_OK ? 0 : -1;
 }

@@ -30,9 +30,9 @@ int main(void) {
   tetmesh_quality_stats q;
   q.struct_size = sizeof q;
   expect_rejected(tetmesh_get_sizes(fake, &n, &m), "get_sizes");
-  expect_rejected(tetmesh_get_nodes(fake, INT64_MAX, xyz), "get_nodes");
-  expect_rejected(tetmesh_get_tets(fake, INT64_MAX, ids, NULL), "get_tets");
-  expect_rejected(tetmesh_cost(fake, INT64_MAX, NULL, &cost), "cost");
+  expect_rejected(tetmesh_get_nodes(fake, xyz), "get_nodes");
+  expect_rejected(tetmesh_get_tets(fake, ids, NULL), "get_tets");
+  expect_rejected(tetmesh_cost(fake, NULL, &cost), "cost");
   expect_rejected(tetmesh_quality(fake, &q), "quality");
   expect_rejected(tetmesh_check(fake, NULL), "check");
   expect_rejected(tetmesh_clone(fake, &copy), "clone");

@@ -44,8 +44,8 @@ int main(void) {
   tetmesh_get_sizes(mesh, &nnodes, &ntets);
   double new_xyz[6 * 3];
   int32_t new_tets[16 * 4];
-  tetmesh_get_nodes(mesh, INT64_MAX, new_xyz);
-  tetmesh_get_tets(mesh, INT64_MAX, new_tets, NULL);
+  tetmesh_get_nodes(mesh, new_xyz);
+  tetmesh_get_tets(mesh, new_tets, NULL);
   tetmesh_options_destroy(options);
   tetmesh_destroy(mesh);
   /* END README */

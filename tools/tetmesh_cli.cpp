@@ -76,7 +76,7 @@ std::vector<double> wcn_values(const tetmesh_t* mesh) {
   int64_t nnodes = 0, ntets = 0;
   check(tetmesh_get_sizes(mesh, &nnodes, &ntets));
   std::vector<double> v(static_cast<size_t>(ntets));
-  check(tetmesh_tet_measure(mesh, TETMESH_MEASURE_WCN, ntets, v.data()));
+  check(tetmesh_tet_measure(mesh, TETMESH_MEASURE_WCN, v.data()));
   return v;
 }
 
@@ -329,7 +329,7 @@ int cmd_optimize(int argc, char** argv) {
     int64_t n = 0;
     check(tetmesh_get_fixed_node_count(mesh.get(), &n));
     std::vector<int32_t> ids(static_cast<size_t>(n));
-    check(tetmesh_get_fixed_nodes(mesh.get(), n, ids.data()));
+    check(tetmesh_get_fixed_nodes(mesh.get(), ids.data()));
     const std::vector<int32_t> extra = read_fixed_file(a.get("--fixed"));
     ids.insert(ids.end(), extra.begin(), extra.end());  // file's RequiredVertices stay fixed
     check(tetmesh_set_fixed_nodes(mesh.get(), static_cast<int64_t>(ids.size()), ids.data()));

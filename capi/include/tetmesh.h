@@ -51,8 +51,7 @@ typedef enum tetmesh_status {
   TETMESH_ERROR_OUT_OF_MEMORY = -4,
   TETMESH_CANCELLED = -5,
   TETMESH_ERROR_UNSUPPORTED = -6,
-  TETMESH_ERROR_INTERNAL = -7,
-  TETMESH_ERROR_BUFFER_TOO_SMALL = -8
+  TETMESH_ERROR_INTERNAL = -7
 } tetmesh_status;
 
 /* Why tetmesh_optimize stopped (tetmesh_report.stop_reason). */
@@ -128,8 +127,6 @@ typedef struct tetmesh_quality_stats {
   double max_cost;
   int64_t wcn_at_least_2; /* tets with WCN >= 2, inverted ones included */
   int64_t inverted;       /* tets with volume <= 0 */
-  int64_t reoriented;     /* 1 when the mesh was given with every tet negatively oriented and was
-                             reoriented on create/read, else 0 */
 } tetmesh_quality_stats;
 
 /* ---- version, status, errors ---- */
@@ -140,7 +137,7 @@ TETMESH_API int tetmesh_version(void);
  * (same major, same minor while major is 0, library not older), else 0. */
 TETMESH_API int tetmesh_version_compatible(int header_version);
 /* Static name of a status code, e.g. "invalid argument"; never NULL. */
-TETMESH_API const char* tetmesh_status_string(int status);
+TETMESH_API const char* tetmesh_status_string(tetmesh_status status);
 /* Static name of a stop reason, e.g. "converged"; never NULL. */
 TETMESH_API const char* tetmesh_stop_reason_string(int stop_reason);
 /* Message of the last failed call on this thread ("" if none); valid until the next failure. */
@@ -230,10 +227,9 @@ TETMESH_API tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_optio
 /* ---- quality ---- */
 
 /* Cost c_W per tet (per_tet may be NULL, else ntets values) and the max cost. */
-TETMESH_API tetmesh_status tetmesh_cost(const tetmesh_t* mesh, int64_t capacity, double* per_tet,
-                                        double* max_cost);
+TETMESH_API tetmesh_status tetmesh_cost(const tetmesh_t* mesh, double* per_tet, double* max_cost);
 /* One measure per tet, ntets values in tet order. */
-TETMESH_API tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, int measure, int64_t capacity,
+TETMESH_API tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, tetmesh_measure measure,
                                                double* per_tet);
 /* The seed's statistics table of the mesh. */
 TETMESH_API tetmesh_status tetmesh_quality(const tetmesh_t* mesh, tetmesh_quality_stats* stats);
@@ -247,20 +243,18 @@ TETMESH_API tetmesh_status tetmesh_check(const tetmesh_t* mesh, int64_t* bad_tet
 TETMESH_API tetmesh_status tetmesh_get_sizes(const tetmesh_t* mesh, int64_t* nnodes,
                                              int64_t* ntets);
 /* Copies 3 * nnodes coordinates. */
-TETMESH_API tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, int64_t capacity, double* xyz);
+TETMESH_API tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, double* xyz);
 /* Copies 4 * ntets node ids (handle's base) and ntets region refs (refs may be NULL). */
-TETMESH_API tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int64_t capacity, int32_t* tets,
-                                            int32_t* refs);
+TETMESH_API tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int32_t* tets, int32_t* refs);
 /* Number of boundary triangles (hull, region interfaces and declared ones). */
 TETMESH_API tetmesh_status tetmesh_get_boundary_sizes(const tetmesh_t* mesh, int64_t* ntri);
 /* Copies 3 * ntri node ids (outward winding, canonical order) and ntri tags (tags nullable). */
-TETMESH_API tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int64_t capacity,
-                                                int32_t* tris, int32_t* tags);
+TETMESH_API tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int32_t* tris,
+                                                int32_t* tags);
 /* Number of user-fixed nodes. */
 TETMESH_API tetmesh_status tetmesh_get_fixed_node_count(const tetmesh_t* mesh, int64_t* n);
 /* Copies the user-fixed node ids in increasing order. */
-TETMESH_API tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int64_t capacity,
-                                                   int32_t* nodes);
+TETMESH_API tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int32_t* nodes);
 
 #ifdef __cplusplus
 } /* extern "C" */

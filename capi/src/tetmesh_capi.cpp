@@ -37,17 +37,6 @@ constexpr int64_t kMaxNodes = std::numeric_limits<int32_t>::max();
 // Neighbor codes are 4 * tet + face in an int32_t.
 constexpr int64_t kMaxTets = std::numeric_limits<int32_t>::max() / 4;
 
-// 0.2 capacity rule of the array getters: OK (true) when capacity items fit needed ones.
-bool capacity_fits(const char* function, int64_t capacity, int64_t needed, const char* items) {
-  if (capacity < 0)
-    invalid("capacity = " + std::to_string(capacity) + " " + items + " must be >= 0");
-  if (capacity >= needed) return true;
-  const std::string message = "capacity = " + std::to_string(capacity) + " " + items +
-                              " is too small, the mesh has " + std::to_string(needed) + " " + items;
-  set_error(TETMESH_ERROR_BUFFER_TOO_SMALL, function, message.c_str());
-  return false;
-}
-
 }  // namespace
 
 tetmesh_status set_error(tetmesh_status status, const char* function,
@@ -143,7 +132,7 @@ int tetmesh_version_compatible(int header_version) {
   return TETMESH_VERSION_NUMBER >= header_version ? 1 : 0;
 }
 
-const char* tetmesh_status_string(int status) {
+const char* tetmesh_status_string(tetmesh_status status) {
   switch (status) {
     case TETMESH_OK:
       return "ok";
@@ -163,8 +152,6 @@ const char* tetmesh_status_string(int status) {
       return "unsupported";
     case TETMESH_ERROR_INTERNAL:
       return "internal error";
-    case TETMESH_ERROR_BUFFER_TOO_SMALL:
-      return "buffer too small";
   }
   return "unknown status";
 }
@@ -313,14 +300,10 @@ tetmesh_status tetmesh_set_fixed_nodes(tetmesh_t* mesh, int64_t n, const int32_t
   });
 }
 
-tetmesh_status tetmesh_cost(const tetmesh_t* mesh, int64_t capacity, double* per_tet,
-                            double* max_cost) {
+tetmesh_status tetmesh_cost(const tetmesh_t* mesh, double* per_tet, double* max_cost) {
   return guarded("tetmesh_cost", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(max_cost, "max_cost");
-    if (per_tet &&
-        !tetmesh::capi::capacity_fits("tetmesh_cost", capacity, h.mesh.live_tet_count(), "tets"))
-      return TETMESH_ERROR_BUFFER_TOO_SMALL;
     const std::vector<double> cost = tetmesh::capi::tet_measure(h.mesh, TETMESH_MEASURE_COST);
     double worst = 0;
     for (double c : cost) worst = std::max(worst, c);
@@ -330,18 +313,12 @@ tetmesh_status tetmesh_cost(const tetmesh_t* mesh, int64_t capacity, double* per
   });
 }
 
-tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, int measure, int64_t capacity,
+tetmesh_status tetmesh_tet_measure(const tetmesh_t* mesh, tetmesh_measure measure,
                                    double* per_tet) {
   return guarded("tetmesh_tet_measure", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(per_tet, "per_tet");
-    if (measure < TETMESH_MEASURE_WCN || measure > TETMESH_MEASURE_REGION)
-      invalid("measure = " + std::to_string(measure) + " is unknown");
-    if (!tetmesh::capi::capacity_fits("tetmesh_tet_measure", capacity, h.mesh.live_tet_count(),
-                                      "tets"))
-      return TETMESH_ERROR_BUFFER_TOO_SMALL;
-    const std::vector<double> values =
-        tetmesh::capi::tet_measure(h.mesh, static_cast<tetmesh_measure>(measure));
+    const std::vector<double> values = tetmesh::capi::tet_measure(h.mesh, measure);
     std::copy(values.begin(), values.end(), per_tet);
     return TETMESH_OK;
   });
@@ -398,26 +375,20 @@ tetmesh_status tetmesh_get_sizes(const tetmesh_t* mesh, int64_t* nnodes, int64_t
   });
 }
 
-tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, int64_t capacity, double* xyz) {
+tetmesh_status tetmesh_get_nodes(const tetmesh_t* mesh, double* xyz) {
   return guarded("tetmesh_get_nodes", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(xyz, "xyz");
-    if (!tetmesh::capi::capacity_fits("tetmesh_get_nodes", capacity, h.mesh.node_count(), "nodes"))
-      return TETMESH_ERROR_BUFFER_TOO_SMALL;
     const std::vector<double>& c = h.mesh.coordinates();
     std::copy(c.begin(), c.end(), xyz);
     return TETMESH_OK;
   });
 }
 
-tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int64_t capacity, int32_t* tets,
-                                int32_t* refs) {
+tetmesh_status tetmesh_get_tets(const tetmesh_t* mesh, int32_t* tets, int32_t* refs) {
   return guarded("tetmesh_get_tets", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(tets, "tets");
-    if (!tetmesh::capi::capacity_fits("tetmesh_get_tets", capacity, h.mesh.live_tet_count(),
-                                      "tets"))
-      return TETMESH_ERROR_BUFFER_TOO_SMALL;
     // Both arrays are computed before either is written, so a failure writes nothing.
     const std::vector<int32_t> nodes = h.mesh.live_tet_nodes();
     std::vector<int32_t> regions;
@@ -439,16 +410,12 @@ tetmesh_status tetmesh_get_boundary_sizes(const tetmesh_t* mesh, int64_t* ntri) 
   });
 }
 
-tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int64_t capacity, int32_t* tris,
-                                    int32_t* tags) {
+tetmesh_status tetmesh_get_boundary(const tetmesh_t* mesh, int32_t* tris, int32_t* tags) {
   return guarded("tetmesh_get_boundary", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
     require(tris, "tris");
     std::vector<int32_t> faces, face_tags;
     h.mesh.boundary_faces(faces, face_tags);
-    if (!tetmesh::capi::capacity_fits("tetmesh_get_boundary", capacity,
-                                      static_cast<int64_t>(face_tags.size()), "triangles"))
-      return TETMESH_ERROR_BUFFER_TOO_SMALL;
     tetmesh::capi::indices_to_base(faces, h.base, tris);
     if (tags) std::copy(face_tags.begin(), face_tags.end(), tags);
     return TETMESH_OK;
@@ -466,13 +433,9 @@ tetmesh_status tetmesh_get_fixed_node_count(const tetmesh_t* mesh, int64_t* n) {
   });
 }
 
-tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int64_t capacity, int32_t* nodes) {
+tetmesh_status tetmesh_get_fixed_nodes(const tetmesh_t* mesh, int32_t* nodes) {
   return guarded("tetmesh_get_fixed_nodes", [&] {
     const tetmesh_handle& h = require_mesh(mesh);
-    int64_t count = 0;
-    for (int32_t v = 0; v < h.mesh.node_count(); ++v) count += h.mesh.node_fixed(v);
-    if (!tetmesh::capi::capacity_fits("tetmesh_get_fixed_nodes", capacity, count, "nodes"))
-      return TETMESH_ERROR_BUFFER_TOO_SMALL;
     int64_t k = 0;
     for (int32_t v = 0; v < h.mesh.node_count(); ++v)
       if (h.mesh.node_fixed(v)) {

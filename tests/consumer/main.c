@@ -27,7 +27,7 @@ int main(void) {
             tetmesh_last_error());
     return 1;
   }
-  st = tetmesh_cost(mesh, INT64_MAX, per_tet, &max_cost);
+  st = tetmesh_cost(mesh, per_tet, &max_cost);
   if (st != TETMESH_OK || fabs(max_cost - 0.18350342) > 1e-7 || per_tet[0] != max_cost) {
     fprintf(stderr, "consumer: tetmesh_cost: %s, max %.9f, per tet %.9f\n",
             tetmesh_status_string(st), max_cost, per_tet[0]);
