@@ -5,6 +5,7 @@ option(TETMESH_WITH_TETGEN "Build the TetGen adapter (AGPL-3+, libtet1.5-dev)" O
 option(TETMESH_WERROR "Treat warnings as errors" ON)
 option(TETMESH_BUILD_TESTS "Build the tests" ON)
 set(TETMESH_SANITIZERS "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+option(TETMESH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; use with TETMESH_SANITIZERS)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,7 +29,21 @@ if(TETMESH_SANITIZERS)
   add_link_options(-fsanitize=${TETMESH_SANITIZERS})
 endif()
 
-set(TETMESH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test data")
+# Test inputs, defined here only and handed to every test by compile definition or argument.
+# The small meshes and surfaces live in the tree (tests/data, see its README); the large ones
+# only the benchmark needs stay outside, and the tests that use them skip when they are absent.
+# libFuzzer's coverage instrumentation goes into all of the code, so that the fuzzers see into
+# the engine and the C API; only the fuzz_* executables link libFuzzer itself.
+if(TETMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TETMESH_FUZZ needs clang (e.g. CC=clang-14 CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+set(TETMESH_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/data")
+set(TETMESH_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Optional large test inputs (V01, V05, ...); tests that need them skip without")
 
 find_package(Threads REQUIRED)
 
@@ -45,8 +60,10 @@ if(TETMESH_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_executable(tetmesh_unit_tests)
   target_link_libraries(tetmesh_unit_tests PRIVATE tetmesh_core GTest::gtest_main)
-  target_compile_definitions(tetmesh_unit_tests PRIVATE TETMESH_DATA_DIR="${TETMESH_DATA_DIR}"
-                                                        TETMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(tetmesh_unit_tests PRIVATE
+    TETMESH_TEST_DATA_DIR="${TETMESH_TEST_DATA_DIR}"
+    TETMESH_SHARED_DATA_DIR="${TETMESH_SHARED_DATA_DIR}"
+    TETMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   include(GoogleTest)
 endif()
 
@@ -58,5 +75,8 @@ add_subdirectory(bindings)
 if(TETMESH_BUILD_TESTS)
   gtest_discover_tests(tetmesh_unit_tests DISCOVERY_TIMEOUT 60)
   add_subdirectory(tests)
+endif()
+if(TETMESH_BUILD_TESTS OR TETMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 add_subdirectory(bench)

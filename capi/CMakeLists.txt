@@ -12,8 +12,12 @@ target_include_directories(tetmesh PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tetmesh PRIVATE tetmesh_core)
 set(TETMESH_VERSION_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/tetmesh.map)
-target_link_options(tetmesh PRIVATE "LINKER:--version-script=${TETMESH_VERSION_SCRIPT}"
-                                    "LINKER:--no-undefined")
+target_link_options(tetmesh PRIVATE "LINKER:--version-script=${TETMESH_VERSION_SCRIPT}")
+# Every symbol resolved at link time, except under clang's sanitizers and fuzzer coverage: clang
+# links their runtime statically into each executable, so the library leaves those symbols open.
+if(NOT ((TETMESH_SANITIZERS OR TETMESH_FUZZ) AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
+  target_link_options(tetmesh PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(tetmesh PROPERTIES
   C_VISIBILITY_PRESET hidden
   CXX_VISIBILITY_PRESET hidden

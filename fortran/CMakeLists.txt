@@ -62,7 +62,7 @@ target_link_libraries(legacy_solver_step PRIVATE tetmesh_fortran)
 
 if(TETMESH_BUILD_TESTS)
   add_test(NAME fortran_legacy_solver_step
-           COMMAND legacy_solver_step ${TETMESH_DATA_DIR}/volumes/V06_cgal_sphere/sphere.mesh)
+           COMMAND legacy_solver_step ${TETMESH_TEST_DATA_DIR}/volumes/V06_cgal_sphere/sphere.mesh)
   # Without stat a failing call must stop with the library's message.
   add_test(NAME fortran_error_stop_message
            COMMAND legacy_solver_step ${CMAKE_CURRENT_BINARY_DIR}/no_such_file.mesh)

@@ -1,7 +1,10 @@
-// Cross-module: read each shared volume mesh (io), optimize it (topology + smoothing) in
-// default and seed mode, and check every invariant the optimizer promises.
+// Cross-module: read each volume mesh of the test data (io), optimize it (topology +
+// smoothing) in default and seed mode, and check every invariant the optimizer promises.
+// V01 and V05 are large and live outside the tree (TETMESH_SHARED_DATA_DIR): without them
+// their cases skip, naming the missing file.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "io/mesh_io.hpp"
@@ -15,16 +18,21 @@ namespace {
 struct Case {
   const char* name;
   const char* path;
+  bool bundled;  // in tests/data, else an optional large input
 };
 
 const Case kCases[] = {
-    {"V01_bullet", "volumes/V01_cape_bullet_inviscid/bullet-inviscid.mesh"},
-    {"V02_hand", "volumes/V02_libigl_hand/hand.mesh"},
-    {"V03_octopus", "volumes/V03_libigl_octopus_low/octopus-low.mesh"},
-    {"V04_cube_cylinder", "volumes/V04_ugawg_cube_cylinder/cube-cylinder.mesh"},
-    {"V05_brick", "volumes/V05_su2_brick_tets/mesh_brick_tets_ffd.mesh"},
-    {"V06_sphere", "volumes/V06_cgal_sphere/sphere.mesh"},
+    {"V01_bullet", "volumes/V01_cape_bullet_inviscid/bullet-inviscid.mesh", false},
+    {"V02_hand", "volumes/V02_libigl_hand/hand.mesh", true},
+    {"V03_octopus", "volumes/V03_libigl_octopus_low/octopus-low.mesh", true},
+    {"V04_cube_cylinder", "volumes/V04_ugawg_cube_cylinder/cube-cylinder.mesh", true},
+    {"V05_brick", "volumes/V05_su2_brick_tets/mesh_brick_tets_ffd.mesh", false},
+    {"V06_sphere", "volumes/V06_cgal_sphere/sphere.mesh", true},
 };
+
+std::string input_path(const Case& c) {
+  return std::string(c.bundled ? TETMESH_TEST_DATA_DIR : TETMESH_SHARED_DATA_DIR) + "/" + c.path;
+}
 
 TetMesh load(const std::string& path) {
   io::MeshData d = io::read_mesh(path);
@@ -34,10 +42,17 @@ TetMesh load(const std::string& path) {
   return m;
 }
 
-class SharedVolume : public ::testing::TestWithParam<Case> {};
+class SharedVolume : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    // A bundled input must be there (its absence fails in load); an optional one may not.
+    if (!GetParam().bundled && !std::ifstream(input_path(GetParam())).good())
+      GTEST_SKIP() << "missing optional input " << input_path(GetParam());
+  }
+};
 
 TEST_P(SharedVolume, DefaultModeKeepsInvariantsAndDoesNotWorsen) {
-  TetMesh m = load(std::string(TETMESH_DATA_DIR) + "/" + GetParam().path);
+  TetMesh m = load(input_path(GetParam()));
   const MeshSnapshot before = snapshot(m, quality::cost);
   OptimizeOptions o;
   o.cycles = 4;
@@ -48,7 +63,7 @@ TEST_P(SharedVolume, DefaultModeKeepsInvariantsAndDoesNotWorsen) {
 }
 
 TEST_P(SharedVolume, SeedModeKeepsInvariantsAndDoesNotWorsen) {
-  TetMesh m = load(std::string(TETMESH_DATA_DIR) + "/" + GetParam().path);
+  TetMesh m = load(input_path(GetParam()));
   const MeshSnapshot before = snapshot(m, quality::cost_seed);
   OptimizeOptions o;
   o.cycles = 2;
@@ -66,7 +81,7 @@ INSTANTIATE_TEST_SUITE_P(SharedData, SharedVolume, ::testing::ValuesIn(kCases),
 // none helps it must not stop the optimizer from improving the rest (it once stalled the
 // run after two cycles at the locked tet's cost).
 TEST(Regression, LockedBoundaryTetDoesNotStallTheRun) {
-  TetMesh m = load(std::string(TETMESH_DATA_DIR) + "/volumes/V02_libigl_hand/hand.mesh");
+  TetMesh m = load(std::string(TETMESH_TEST_DATA_DIR) + "/volumes/V02_libigl_hand/hand.mesh");
   const MeshSnapshot before = snapshot(m, quality::cost);
   OptimizeOptions o;
   const OptimizeReport r = optimize(m, o);

@@ -2,6 +2,5 @@
 # engine, so it exercises the same ABI a solver uses.
 add_executable(tetmesh_cli tetmesh_cli.cpp table.cpp histogram_svg.cpp)
 target_link_libraries(tetmesh_cli PRIVATE tetmesh)
-target_compile_definitions(tetmesh_cli PRIVATE TETMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                               TETMESH_DATA_DIR="${TETMESH_DATA_DIR}")
+target_compile_definitions(tetmesh_cli PRIVATE TETMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(tetmesh_cli PROPERTIES OUTPUT_NAME tetmesh)

@@ -21,9 +21,6 @@
 #ifndef TETMESH_SOURCE_DIR
 #define TETMESH_SOURCE_DIR "."
 #endif
-#ifndef TETMESH_DATA_DIR
-#define TETMESH_DATA_DIR TETMESH_SOURCE_DIR "/../shared/data"
-#endif
 
 namespace {
 
@@ -434,11 +431,6 @@ int cmd_demo(int argc, char** argv) {
     throw CliError("demo: unexpected argument '" + a.positional[0] + "'", 2);
   const std::string dir = a.get("--out", "tetmesh-demo");
   std::string surface = a.get("--surface", TETMESH_SOURCE_DIR "/data/bunny.off");
-  // Without a copy in the repository, the same bunny from the shared test data.
-  const char* const shared_bunny = TETMESH_DATA_DIR "/surfaces/S02_npm_bunny/npm_bunny.off";
-  if (!a.has("--surface") && !std::filesystem::exists(surface) &&
-      std::filesystem::exists(shared_bunny))
-    surface = shared_bunny;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw CliError("cannot create directory '" + dir + "': " + ec.message());

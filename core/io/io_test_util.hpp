@@ -18,10 +18,6 @@
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
 
-#ifndef TETMESH_DATA_DIR
-#define TETMESH_DATA_DIR "/work/shared/data"
-#endif
-
 namespace tetmesh::io::test {
 
 class IoTest : public ::testing::Test {

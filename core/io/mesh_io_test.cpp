@@ -92,16 +92,21 @@ constexpr Volume kVolumes[] = {
     {"V06_cgal_sphere/sphere.mesh", 757, 3586},
 };
 
-std::string volume_path(const Volume& v) {
-  return std::string(TETMESH_DATA_DIR) + "/volumes/" + v.file;
-}
-
 bool have(const std::string& p) { return std::ifstream(p).good(); }
+
+// tests/data has the small volumes; V01 and V05 are large optional inputs beside the tree.
+std::string volume_path(const Volume& v) {
+  const std::string bundled = std::string(TETMESH_TEST_DATA_DIR) + "/volumes/" + v.file;
+  return have(bundled) ? bundled : std::string(TETMESH_SHARED_DATA_DIR) + "/volumes/" + v.file;
+}
 
 TEST_F(MeshIo, SharedVolumesReadAndRoundTrip) {
   for (const Volume& v : kVolumes) {
     SCOPED_TRACE(v.file);
-    if (!have(volume_path(v))) GTEST_SKIP() << "no shared data";
+    if (!have(volume_path(v))) {  // skip only this one, naming what is missing
+      std::printf("[ SKIPPED  ] missing optional input %s\n", volume_path(v).c_str());
+      continue;
+    }
     const MeshData m = read_mesh(volume_path(v));
     EXPECT_EQ(m.xyz.size(), 3 * v.nodes);
     EXPECT_EQ(m.tets.size(), 4 * v.tets);

@@ -18,7 +18,7 @@ namespace {
 using Surface = IoTest;
 
 std::string surface_path(const std::string& file) {
-  return std::string(TETMESH_DATA_DIR) + "/surfaces/" + file;
+  return std::string(TETMESH_TEST_DATA_DIR) + "/surfaces/" + file;
 }
 
 bool have(const std::string& p) { return std::ifstream(p).good(); }

@@ -12,7 +12,7 @@ import pytest
 
 import tetmesh
 
-DATA_DIR = os.environ.get("TETMESH_DATA_DIR", "/work/shared/data")
+DATA_DIR = os.environ.get("TETMESH_TEST_DATA_DIR", "")  # set by CTest: tests/data
 SPHERE = os.path.join(DATA_DIR, "volumes", "V06_cgal_sphere", "sphere.mesh")
 
 
@@ -207,7 +207,7 @@ def test_fixed_nodes_bit_identical(grid):
 
 def test_sphere_file():
     if not os.path.exists(SPHERE):
-        pytest.skip("no shared data at " + SPHERE)
+        pytest.skip("missing test input " + SPHERE)
     with tetmesh.Mesh.read(SPHERE) as m:
         n, ntets = m.sizes
         assert n > 0 and ntets > 0
