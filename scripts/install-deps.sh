@@ -13,6 +13,7 @@ PACKAGES=(
   python3 python3-numpy python3-pytest               # Python (ctypes) binding and its tests
   valgrind                                           # leak checks of the C API
   libclang-rt-14-dev                                 # sanitizer runtimes
+  clang-14 libfuzzer-14-dev                          # fuzz targets (tests/fuzz)
   clang-format git                                   # the format check of scripts/test.sh
 )
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The project's test command (the README's `bash scripts/test.sh`, also run by CI):
-# a Release build with all tests, the same tests under AddressSanitizer and UBSan, and the
-# multi-threaded ones under ThreadSanitizer.
+# a Release build with all tests (the fuzz corpus replays among them), the same tests under
+# AddressSanitizer and UBSan, the multi-threaded ones under ThreadSanitizer, the libFuzzer
+# targets for a short fixed run under clang, and the Release tests once more from a fresh
+# clone in an empty folder, to prove the repository needs nothing beside it.
 # One command per line: under `set -e` a failure inside an `a && b` list does not stop the
 # script, so a failing first half would be hidden by a passing second half.
 set -euo pipefail
@@ -22,3 +24,24 @@ ctest --test-dir build-asan --output-on-failure -j2
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTETMESH_SANITIZERS=thread
 cmake --build build-tsan -j2 --target tetmesh concurrency_test c_api_test dlopen_test
 ctest --test-dir build-tsan --output-on-failure -R "concurrency_determinism|c_api_test|dlopen_test"
+
+# libFuzzer under clang with ASan + UBSan (this build is also the proof that clang's sanitizer
+# configuration links libtetmesh.so): each target for a fixed 2000 inputs over its corpus.
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DTETMESH_FUZZ=ON -DTETMESH_SANITIZERS=address,undefined \
+  -DTETMESH_BUILD_TESTS=OFF -DTETMESH_WITH_FORTRAN=OFF
+cmake --build build-fuzz -j2 --target fuzz_all
+bash scripts/run_fuzzers.sh build-fuzz 2000
+
+# A clone of the committed HEAD in an empty temporary folder: no ../shared beside it (the
+# optional large inputs are absent, their tests skip), no build tree, nothing untracked.
+clone_root=$(mktemp -d)
+git clone --quiet --no-hardlinks "$PWD" "$clone_root/tetmesh"
+if [[ -e $clone_root/shared ]]; then
+  echo "test.sh: $clone_root/shared exists, the clone would not stand alone" >&2
+  exit 1
+fi
+cmake -S "$clone_root/tetmesh" -B "$clone_root/tetmesh/build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$clone_root/tetmesh/build" -j2
+ctest --test-dir "$clone_root/tetmesh/build" --output-on-failure -j2
+rm -rf "$clone_root"
