@@ -15,6 +15,7 @@
 #include "mesh/mesh_invariants.hpp"
 #include "optimize/optimize.hpp"
 #include "quality/quality.hpp"
+#include "quality/statistics.hpp"
 
 using namespace tetmesh;
 

@@ -11,6 +11,7 @@
 #include "mesh/mesh_invariants.hpp"
 #include "optimize/optimize.hpp"
 #include "quality/quality.hpp"
+#include "quality/statistics.hpp"
 
 namespace tetmesh {
 namespace {

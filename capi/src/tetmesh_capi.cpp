@@ -12,6 +12,7 @@
 #include "capi_internal.hpp"
 #include "common/geometry.hpp"
 #include "quality/quality.hpp"
+#include "quality/statistics.hpp"
 
 namespace tetmesh::capi {
 

@@ -233,4 +233,18 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   return report;
 }
 
+const char* stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::kConverged:
+      return "converged";
+    case StopReason::kNoImprovement:
+      return "no_improvement";
+    case StopReason::kCycleLimit:
+      return "cycle_limit";
+    case StopReason::kCancelled:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
 }  // namespace tetmesh

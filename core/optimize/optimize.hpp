@@ -9,35 +9,9 @@
 #include <string>
 
 #include "mesh/tet_mesh.hpp"
+#include "optimize/options.hpp"
 
 namespace tetmesh {
-
-enum class OptimizeMode : int { kDefault = 0, kSeed = 1 };
-
-struct OptimizeOptions {
-  int cycles = 10;                // convergence cycles                        [0, 10000]
-  int sweeps = 10;                // smoothing sweeps per cycle                [0, 1000]
-  double threshold = 0.5;         // cost threshold c: tets above it seed a pass [0, 1]
-  double beta = 0.3;              // smoothing step multiplier (x min inradius) [1e-6, 10]
-  double tolerance = 1e-6;        // a flip must lower the max cost by this     [0, 0.1]
-  int max_ring = 12;              // largest edge ring considered for removal   [3, 64]
-  int boundary_flips = 0;         // 1: allow boundary 2-2 / edge flips (keeps the surface) [0,1]
-  int mode = 0;                   // OptimizeMode                               [0, 1]
-  double min_improvement = 1e-4;  // stop when a cycle lowers max cost less than this [0, 1]
-};
-
-// Options by key, for the C API and the CLI. Keys are the member names above.
-struct OptionSpec {
-  const char* key;
-  bool is_integer;
-  double default_value, min_value, max_value;
-  const char* doc;
-};
-// The table of all options; *count receives its length.
-const OptionSpec* option_specs(int* count);
-// Throws Error(kInvalidArgument) naming the key on an unknown key or out-of-bounds value.
-void set_option(OptimizeOptions& options, const std::string& key, double value);
-double get_option(const OptimizeOptions& options, const std::string& key);
 
 enum class StopReason : int {
   kConverged = 0,      // no tet above the threshold is left / nothing more to do

@@ -1,9 +1,11 @@
+// The option table and setting options by key, with bounds and integer checks.
+#include "optimize/options.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <string>
 
 #include "common/status.hpp"
-#include "optimize/optimize.hpp"
 
 namespace tetmesh {
 
@@ -66,20 +68,6 @@ void set_option(OptimizeOptions& options, const std::string& key, double value) 
 
 double get_option(const OptimizeOptions& options, const std::string& key) {
   return visit(options, key, [](const auto& member) { return static_cast<double>(member); });
-}
-
-const char* stop_reason_name(StopReason reason) {
-  switch (reason) {
-    case StopReason::kConverged:
-      return "converged";
-    case StopReason::kNoImprovement:
-      return "no_improvement";
-    case StopReason::kCycleLimit:
-      return "cycle_limit";
-    case StopReason::kCancelled:
-      return "cancelled";
-  }
-  return "unknown";
 }
 
 }  // namespace tetmesh

@@ -1,5 +1,7 @@
 // The seed's quality table over a whole mesh: one fused pass over the tets, then nearest-rank
 // percentiles by successive std::nth_element (linear time, no full sort).
+#include "quality/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,4 +1,6 @@
 // Tests of the mesh quality table (nearest-rank percentiles, counts, extremes) and per_tet_wcn.
+#include "quality/statistics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -80,7 +80,6 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       completed = false;
       break;
     }
-    ++stats_.sweeps_run;
     if (options_.seed_mode) {
       seed_sweep(marked, touched_tets);
       continue;
@@ -173,7 +172,6 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count,
   x[0] = old[0];
   x[1] = old[1];
   x[2] = old[2];
-  ++stats_.rejected;
   return false;
 }
 

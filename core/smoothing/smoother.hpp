@@ -13,7 +13,7 @@
 
 #include "common/geometry.hpp"
 #include "mesh/tet_mesh.hpp"
-#include "topology/topology_pass.hpp"
+#include "quality/tet_costs.hpp"
 
 namespace tetmesh {
 
@@ -25,9 +25,7 @@ struct SmoothingOptions {
 };
 
 struct SmoothingStats {
-  int64_t moves = 0;     // accepted node moves
-  int64_t rejected = 0;  // default mode: proposals that never lowered the star's max cost
-  int sweeps_run = 0;
+  int64_t moves = 0;  // accepted node moves
 };
 
 class Smoother {

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace tetmesh {
+#include "quality/tet_costs.hpp"
 
-using TetCostFn = double (*)(const double*, const double*, const double*, const double*);
+namespace tetmesh {
 
 struct RingTriangulation {
   double max_cost = 0;

@@ -72,18 +72,11 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
   return true;
 }
 
-bool TopologyPass::any_checked(const std::vector<int32_t>& tets) const {
-  if (!options_.skip_checked) return false;
-  for (int32_t u : tets)
-    if (checked_[u]) return true;
-  return false;
-}
-
 bool TopologyPass::improve(int32_t t) {
   Candidate best;
   best.max_cost = kInfinity;
   best.kind = -1;
-  for (int f = 0; f < 4; ++f) try_face_flip(t, f, kInfinity, best);
+  for (int f = 0; f < 4; ++f) try_face_flip(t, f, best);
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
   for (const auto& e : kLocalEdgeNodes) try_edge_removal(t, nodes[e[0]], nodes[e[1]], best);
   if (best.kind < 0) {
@@ -94,7 +87,7 @@ bool TopologyPass::improve(int32_t t) {
   return true;
 }
 
-void TopologyPass::try_face_flip(int32_t t, int f, double, Candidate& best) {
+void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) {
   if (mesh_.face_is_boundary(t, f)) return;
   const int32_t nb = mesh_.neighbor(t, f);
   if (nb < 0) return;

@@ -10,35 +10,10 @@
 #include <vector>
 
 #include "mesh/tet_mesh.hpp"
+#include "quality/tet_costs.hpp"
 #include "topology/ring_triangulation.hpp"
 
 namespace tetmesh {
-
-// Cost of every tet slot, kept current by whoever changes the mesh.
-struct TetCosts {
-  TetCostFn cost_fn = nullptr;
-  std::vector<double> cost;  // per slot; dead slots hold -1
-
-  double compute(const TetMesh& m, int32_t t) const {
-    const int32_t* n = m.tet(t);
-    return cost_fn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3]));
-  }
-  void refresh(const TetMesh& m, int32_t t) {
-    if (cost.size() < static_cast<size_t>(m.tet_slot_count())) cost.resize(m.tet_slot_count(), -1);
-    cost[t] = compute(m, t);
-  }
-  void refresh_all(const TetMesh& m) {
-    cost.assign(m.tet_slot_count(), -1);
-    for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-      if (m.tet_alive(t)) cost[t] = compute(m, t);
-  }
-  double max_cost(const TetMesh& m) const {
-    double worst = 0;
-    for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-      if (m.tet_alive(t) && cost[t] > worst) worst = cost[t];
-    return worst;
-  }
-};
 
 struct TopologyOptions {
   double tolerance = 1e-6;
@@ -85,12 +60,11 @@ class TopologyPass {
   };
 
   bool improve(int32_t t);
-  void try_face_flip(int32_t t, int f, double old_max_bound, Candidate& best);
+  void try_face_flip(int32_t t, int f, Candidate& best);
   void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
   void push(int32_t t);
   void grow_slot_arrays();
-  bool any_checked(const std::vector<int32_t>& tets) const;
 
   TetMesh& mesh_;
   TetCosts& costs_;
