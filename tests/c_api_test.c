@@ -172,7 +172,8 @@ static void test_version_and_strings(void) {
   CHECK(tetmesh_last_error() != NULL);
 }
 
-/* The right-angle corner tet: WCN sqrt(1.5), cost 1 - 1/sqrt(1.5) (DESIGN.md). */
+/* The right-angle corner tet: WCN sqrt(1.5), cost 1 - 1/sqrt(1.5) (docs/architecture.md, Quality).
+ */
 static void test_single_tet(void) {
   const double xyz[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   const int32_t tet[4] = {0, 1, 2, 3};

@@ -69,7 +69,7 @@ w = q["wcn"]
 order = [w[k] for k in ("min", "p20", "p40", "median", "p60", "p80", "max")]
 assert order == sorted(order) and order[0] >= 1.0, order
 assert q["inverted"] == 0
-# DESIGN/data README: min dihedral of V06 is 1.2 degrees
+# tests/data/README.md: min dihedral of V06 is 1.2 degrees
 assert 1.0 < q["min_dihedral_deg"] < 1.4, q["min_dihedral_deg"]
 EOF
 contains "$WORK/v06.svg" "^<svg " "svg root"

@@ -1,5 +1,6 @@
-// Thread safety and determinism of the public C API (DESIGN.md: "different handles may be
-// used from different threads at once", "no global mutable state", thread-local last error).
+// Thread safety and determinism of the public C API (docs/c-abi.md, "Threads": different
+// handles on different threads at the same time, no global mutable state, a thread-local
+// last error).
 // Links only libtetmesh (the C ABI) and Threads; meant to run under ThreadSanitizer too
 // (-DTETMESH_SANITIZERS=thread), where any data race inside the library fails the test.
 //

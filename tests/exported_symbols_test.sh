@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The export table and the header, as promised in DESIGN.md ("only tetmesh_* symbols are
-# exported", "C99 header"):
+# The export table and the header, as promised in docs/c-abi.md ("The header": only tetmesh_*
+# symbols are exported, the header is plain C99):
 #  1. every symbol libtetmesh.so defines in its dynamic symbol table starts with tetmesh_
 #     (nothing of the engine, of libstdc++ or of a sanitizer runtime leaks out);
 #  2. tetmesh.h compiles alone as C99 (-pedantic -Werror -Wall -Wextra) and as C++17

@@ -5,7 +5,7 @@
 #include <tetmesh.h>
 
 int main(void) {
-  /* The right-angle corner tet: c_W = 0.18350342 (DESIGN.md). */
+  /* The right-angle corner tet: c_W = 0.18350342 (docs/architecture.md, Quality). */
   static const double xyz[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   static const int32_t tet[4] = {0, 1, 2, 3};
   tetmesh_t* mesh = NULL;
