@@ -27,6 +27,11 @@ endif()
 if(TETMESH_SANITIZERS)
   add_compile_options(-fsanitize=${TETMESH_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TETMESH_SANITIZERS})
+  # clang links UBSan's C++ runtime (the vptr and function checks) only into programs it links
+  # as C++, so a C program using libtetmesh.so would miss those symbols; gcc keeps the checks.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND TETMESH_SANITIZERS MATCHES "undefined")
+    add_compile_options(-fno-sanitize=vptr,function)
+  endif()
 endif()
 
 # Test inputs, defined here only and handed to every test by compile definition or argument.
