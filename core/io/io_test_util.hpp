@@ -17,9 +17,13 @@
 
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
+#include "mesh/tet_mesh.hpp"
 
 #ifndef TETMESH_DATA_DIR
 #define TETMESH_DATA_DIR "/work/shared/data"
+#endif
+#ifndef TETMESH_SOURCE_DIR
+#define TETMESH_SOURCE_DIR "."
 #endif
 
 namespace tetmesh::io::test {
@@ -88,6 +92,39 @@ inline MeshData sample_mesh() {
   m.tri_tags = {10, 20};
   m.fixed_nodes = {0, 4};
   return m;
+}
+
+// A small input committed to the repository (tests/data/<relative>).
+inline std::string repo_data(const std::string& relative) {
+  return std::string(TETMESH_SOURCE_DIR) + "/tests/data/" + relative;
+}
+// A large input of the shared data directory (outside the repository).
+inline std::string shared_data(const std::string& relative) {
+  return std::string(TETMESH_DATA_DIR) + "/" + relative;
+}
+inline bool file_present(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return in.good();
+}
+
+// The arrays make a valid TetMesh: tets positive and conforming, every boundary triangle a
+// face of the mesh.
+inline void expect_valid_mesh(const MeshData& m) {
+  try {
+    TetMesh mesh = TetMesh::from_arrays(m.xyz, m.tets, m.tet_refs);
+    if (!m.tris.empty()) mesh.set_boundary_triangles(m.tris, m.tri_tags);
+    const MeshCheck check = mesh.check();
+    EXPECT_TRUE(check.ok) << check.message;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a valid mesh: " << e.what();
+  }
+}
+
+// Distinct values of a tag array, sorted.
+inline std::vector<int32_t> distinct(std::vector<int32_t> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
 }
 
 inline void expect_same_mesh(const MeshData& a, const MeshData& b) {

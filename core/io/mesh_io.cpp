@@ -1,7 +1,9 @@
 // Dispatch by extension and the file helpers shared by the format readers and writers.
 #include "io/mesh_io.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -18,26 +20,45 @@ namespace tetmesh::io {
 namespace detail {
 
 std::string read_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) io_fail("cannot open '" + path + "' for reading: " + std::strerror(errno));
-  std::string data;
+  // O_NONBLOCK: opening a FIFO must not wait for a writer before we can refuse it.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) io_fail("cannot open '" + path + "' for reading: " + std::strerror(errno));
   struct stat st;
-  if (fstat(fileno(f), &st) == 0) {
-    // Directories open fine and report odd sizes; pipes report none.
-    if (S_ISDIR(st.st_mode)) {
-      std::fclose(f);
-      io_fail("cannot read '" + path + "': is a directory");
-    }
-    if (S_ISREG(st.st_mode) && st.st_size > 0) data.reserve(static_cast<size_t>(st.st_size));
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    io_fail("cannot read '" + path + "': " + std::strerror(err));
   }
-  char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  const int err = errno;
-  std::fclose(f);
-  if (failed) io_fail("cannot read '" + path + "': " + std::strerror(err));
+  // Devices, pipes and sockets can be endless (/dev/zero): only a regular file has a size
+  // that bounds every line, token and count of the parsers.
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    io_fail("cannot read '" + path + "': " +
+            (S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"));
+  }
+  std::string data;
+  const size_t size = static_cast<size_t>(st.st_size);
+  data.resize(size);
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::read(fd, data.data() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      io_fail("cannot read '" + path + "': " + std::strerror(err));
+    }
+    if (n == 0) break;  // shrank while being read
+    done += static_cast<size_t>(n);
+  }
+  ::close(fd);
+  data.resize(done);  // a file growing meanwhile is read up to its size at open
   return data;
+}
+
+bool is_regular_file(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
 void write_file(const std::string& path, std::string_view data) {
@@ -131,7 +152,8 @@ void check_writable(const std::string& path, const MeshData& mesh) {
 namespace {
 
 constexpr const char* kMeshFormats =
-    "supported: .mesh, .meshb, TetGen .node/.ele/.face (or their base name), .vtu (write only)";
+    "supported: .mesh, .meshb, TetGen .node/.ele/.face (or their base name), .vtu, .msh, .su2, "
+    ".ugrid, .b8.ugrid, .lb8.ugrid, .cgns";
 constexpr const char* kSurfaceFormats = "supported: .off, .stl, .obj, .mesh, .meshb";
 
 }  // namespace
@@ -145,6 +167,16 @@ Format format_from_path(const std::string& path) {
   if (ext == ".off") return Format::kOff;
   if (ext == ".stl") return Format::kStl;
   if (ext == ".obj") return Format::kObj;
+  if (ext == ".msh") return Format::kGmsh;
+  if (ext == ".su2") return Format::kSu2;
+  if (ext == ".cgns") return Format::kCgns;
+  if (ext == ".sol") return Format::kMeditSolution;
+  if (ext == ".ugrid") {
+    const std::string stem = detail::extension_of(path.substr(0, path.size() - ext.size()));
+    if (stem == ".lb8") return Format::kUgridLittle;
+    if (stem == ".b8") return Format::kUgridBig;
+    return Format::kUgrid;
+  }
   // TetGen base names such as "mesh.1" carry no known extension.
   if (detail::file_exists(path + ".node")) return Format::kTetgen;
   return Format::kUnknown;
@@ -161,7 +193,21 @@ MeshData read_mesh_unguarded(const std::string& path) {
     case Format::kTetgen:
       return detail::read_tetgen(path);
     case Format::kVtu:
-      detail::io_fail("cannot read '" + path + "': .vtu is write-only; " + kMeshFormats);
+      return read_vtu(path);
+    case Format::kGmsh:
+      return read_gmsh(path);
+    case Format::kSu2:
+      return read_su2(path);
+    case Format::kUgrid:
+    case Format::kUgridBig:
+    case Format::kUgridLittle:
+      return read_ugrid(path);
+    case Format::kCgns:
+      return read_cgns(path);
+    case Format::kMeditSolution:
+      detail::io_fail("cannot read '" + path +
+                      "' as a volume mesh: .sol holds nodal fields (use read_sol); " +
+                      kMeshFormats);
     case Format::kOff:
     case Format::kStl:
     case Format::kObj:
@@ -184,6 +230,17 @@ void write_mesh_unguarded(const std::string& path, const MeshData& mesh) {
       return detail::write_tetgen(path, mesh);
     case Format::kVtu:
       return write_vtu(path, mesh, {});
+    case Format::kGmsh:
+      return write_gmsh(path, mesh, GmshWriteOptions{});
+    case Format::kSu2:
+      return write_su2(path, mesh);
+    case Format::kUgrid:
+    case Format::kUgridBig:
+    case Format::kUgridLittle:
+      return write_ugrid(path, mesh);
+    case Format::kCgns:
+      return write_cgns(path, mesh);
+    case Format::kMeditSolution:
     case Format::kOff:
     case Format::kStl:
     case Format::kObj:

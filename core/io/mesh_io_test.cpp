@@ -45,7 +45,8 @@ TEST_F(MeshIo, UnknownExtensionNamesPathAndFormats) {
   msg = error_of([&] { read_surface(p); });
   EXPECT_CONTAINS(msg, ".off, .stl, .obj");
   EXPECT_CONTAINS(error_of([&] { read_mesh(write("s.off", "OFF\n0 0 0\n")); }), "read_surface");
-  EXPECT_CONTAINS(error_of([&] { read_mesh(path("v.vtu")); }), "write-only");
+  EXPECT_CONTAINS(error_of([&] { read_mesh(write("v.vtu", "<?xml?>\n")); }), "no <VTKFile>");
+  EXPECT_CONTAINS(error_of([&] { read_mesh(write("f.sol", "")); }), "use read_sol");
 }
 
 TEST_F(MeshIo, UnwritableDirectoryNamesPath) {

@@ -23,6 +23,8 @@ std::string read_file(const std::string& path);
 // Writes (truncates) the file; throws kIoError naming the path and the OS error.
 void write_file(const std::string& path, std::string_view data);
 bool file_exists(const std::string& path);
+// True for an existing regular file (not a directory, device, FIFO or socket).
+bool is_regular_file(const std::string& path);
 
 // ASCII case-insensitive comparison for keywords.
 inline bool iequals(std::string_view a, std::string_view b) {
@@ -44,10 +46,43 @@ std::string quote(std::string_view token);
 // 1-based line of every token, for "path:line: what" messages.
 class TextReader {
  public:
-  TextReader(const std::string& path, std::string_view text, bool hash_comments = true)
-      : path_(path), p_(text.data()), end_(text.data() + text.size()), comments_(hash_comments) {}
+  // first_line: the line of text[0] in the file, when text is a part of it.
+  TextReader(const std::string& path, std::string_view text, bool hash_comments = true,
+             int64_t first_line = 1)
+      : line_(first_line),
+        token_line_(first_line),
+        path_(path),
+        begin_(text.data()),
+        p_(text.data()),
+        end_(text.data() + text.size()),
+        comments_(hash_comments) {}
 
   const std::string& path() const { return path_; }
+  // Byte offset of the cursor, and a jump over binary data embedded in a text file (Gmsh);
+  // lines are not counted across the jump.
+  size_t offset() const { return static_cast<size_t>(p_ - begin_); }
+  void seek(size_t offset) {
+    const size_t size = static_cast<size_t>(end_ - begin_);
+    p_ = begin_ + (offset < size ? offset : size);
+  }
+  // The rest of the current line without its newline (and '\r'); the cursor moves to the
+  // newline.
+  std::string_view rest_of_line() {
+    const char* b = p_;
+    while (p_ < end_ && *p_ != '\n') ++p_;
+    const char* e = p_;
+    if (e > b && e[-1] == '\r') --e;
+    return {b, static_cast<size_t>(e - b)};
+  }
+  // Moves past the end of the current line (the newline included), for binary data that
+  // starts on the next byte.
+  void skip_past_newline() {
+    while (p_ < end_ && *p_ != '\n') ++p_;
+    if (p_ < end_) {
+      ++p_;
+      ++line_;
+    }
+  }
   int64_t line() const { return token_line_; }
   size_t remaining() const { return static_cast<size_t>(end_ - p_); }
 
@@ -204,12 +239,13 @@ class TextReader {
   }
   bool is_delimiter(char c) const { return c == '\n' || is_space(c) || (c == '#' && comments_); }
 
+  int64_t line_;
+  int64_t token_line_;
   const std::string& path_;
+  const char* begin_;
   const char* p_;
   const char* end_;
   bool comments_;
-  int64_t line_ = 1;
-  int64_t token_line_ = 1;
 };
 
 // Appends numbers as text; doubles in the shortest form that reads back bit-exactly.

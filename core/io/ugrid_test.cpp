@@ -1,0 +1,1 @@
+#include "io/io_test_util.hpp"
