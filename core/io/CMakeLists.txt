@@ -1,4 +1,4 @@
-# sources of core/io
+# sources of core/io (source properties are set for the directory of the targets, the root)
 target_sources(tetmesh_core PRIVATE mesh_io.cpp medit_ascii.cpp medit_binary.cpp tetgen_files.cpp
                                     vtu.cpp vtu_read.cpp surface.cpp gmsh_read.cpp gmsh_write.cpp
                                     su2.cpp ugrid.cpp medit_sol.cpp cgns_adapter.cpp)
@@ -16,15 +16,22 @@ if(TETMESH_WITH_CGNS)
   if(NOT TETMESH_CGNS_FOUND)
     message(FATAL_ERROR "TETMESH_WITH_CGNS=ON but libcgns was not found (Debian: libcgns-dev)")
   endif()
-  set_source_files_properties(cgns_adapter.cpp PROPERTIES COMPILE_DEFINITIONS TETMESH_HAVE_CGNS=1
-                              INCLUDE_DIRECTORIES ${TETMESH_CGNS_INCLUDE_DIR})
+  set_source_files_properties(cgns_adapter.cpp TARGET_DIRECTORY tetmesh_core PROPERTIES
+                              COMPILE_DEFINITIONS TETMESH_HAVE_CGNS=1)
+  # -I/usr/include would break the compiler's own include order.
+  if(NOT TETMESH_CGNS_INCLUDE_DIR STREQUAL "/usr/include")
+    target_include_directories(tetmesh_core PRIVATE ${TETMESH_CGNS_INCLUDE_DIR})
+    if(TETMESH_BUILD_TESTS)
+      target_include_directories(tetmesh_unit_tests PRIVATE ${TETMESH_CGNS_INCLUDE_DIR})
+    endif()
+  endif()
   target_link_libraries(tetmesh_core PRIVATE ${TETMESH_CGNS_LIBRARY})
 endif()
 
 # zlib for compressed .vtu (vtkZLibDataCompressor); without it those files are refused.
 find_package(ZLIB)
 if(ZLIB_FOUND)
-  set_source_files_properties(vtu_read.cpp PROPERTIES COMPILE_DEFINITIONS TETMESH_HAVE_ZLIB=1)
+  set_source_files_properties(vtu_read.cpp TARGET_DIRECTORY tetmesh_core PROPERTIES COMPILE_DEFINITIONS TETMESH_HAVE_ZLIB=1)
   target_link_libraries(tetmesh_core PRIVATE ZLIB::ZLIB)
 endif()
 
@@ -34,8 +41,8 @@ if(TETMESH_BUILD_TESTS)
                                             ugrid_test.cpp medit_sol_test.cpp cgns_adapter_test.cpp
                                             vtu_read_test.cpp)
   if(TETMESH_WITH_CGNS)
-    set_source_files_properties(cgns_adapter_test.cpp PROPERTIES COMPILE_DEFINITIONS TETMESH_HAVE_CGNS=1
-                                INCLUDE_DIRECTORIES ${TETMESH_CGNS_INCLUDE_DIR})
+    set_source_files_properties(cgns_adapter_test.cpp TARGET_DIRECTORY tetmesh_unit_tests
+                                PROPERTIES COMPILE_DEFINITIONS TETMESH_HAVE_CGNS=1)
     target_link_libraries(tetmesh_unit_tests PRIVATE ${TETMESH_CGNS_LIBRARY})
   endif()
 endif()

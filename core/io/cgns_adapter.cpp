@@ -20,6 +20,8 @@
 #include <cgnslib.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <unordered_set>
 #endif
 
@@ -69,6 +71,33 @@ struct TriSection {
   size_t first;         // index of its first triangle in MeshData::tris
   std::string name;
 };
+
+// Our own files keep the tag values in a Descriptor_t "tetmesh_tag" under each TETRA_4
+// section and BC_t, so that a round trip keeps them; other files number by order.
+constexpr const char* kTagDescriptor = "tetmesh_tag";
+
+bool read_tag_descriptor(int32_t* tag) {
+  int n = 0;
+  if (cg_ndescriptors(&n) != CG_OK) return false;
+  for (int d = 1; d <= n; ++d) {
+    char name[64] = {};
+    char* text = nullptr;
+    if (cg_descriptor_read(d, name, &text) != CG_OK) return false;
+    const std::string value = text ? text : "";
+    if (text) cg_free(text);
+    if (std::string(name) != kTagDescriptor) continue;
+    char* end = nullptr;
+    const long v = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || v < INT32_MIN || v > INT32_MAX) return false;
+    *tag = static_cast<int32_t>(v);
+    return true;
+  }
+  return false;
+}
+
+void write_tag_descriptor(const CgnsFile& f, int32_t tag, const std::string& where) {
+  f.check(cg_descriptor_write(kTagDescriptor, std::to_string(tag).c_str()), where);
+}
 
 MeshData read_cgns_locked(const std::string& path) {
   struct stat st;
@@ -181,8 +210,12 @@ MeshData read_cgns_locked(const std::string& path) {
     }
     if (tet) {
       ++region;
-      m.tet_refs.resize(m.tets.size() / 4, region);
-      m.region_names[region] = name;
+      int32_t value = region;
+      if (cg_goto(fn, 1, "Zone_t", zone, "Elements_t", s, "end") == CG_OK) {
+        read_tag_descriptor(&value);
+      }
+      m.tet_refs.resize(m.tets.size() / 4, value);
+      m.region_names[value] = name;
     } else {
       tri_sections.push_back({start, end, first, name});
     }
@@ -223,7 +256,10 @@ MeshData read_cgns_locked(const std::string& path) {
     std::vector<cgsize_t> pnts(static_cast<size_t>(npnts));
     // Normals are not read (NormalList null).
     f.check(cg_boco_read(fn, 1, zone, bc, pnts.data(), nullptr), bcw);
-    const int32_t tag = bc;
+    int32_t tag = bc;
+    if (cg_goto(fn, 1, "Zone_t", zone, "ZoneBC_t", 1, "BC_t", bc, "end") == CG_OK) {
+      read_tag_descriptor(&tag);
+    }
     m.tag_names[tag] = name;
     if (location == CGNS_ENUMV(Vertex)) {
       std::unordered_set<int64_t> nodes;
@@ -314,6 +350,8 @@ void write_cgns_locked(const std::string& path, const MeshData& mesh) {
     f.check(cg_section_write(fn, base, zone, sec.c_str(), CGNS_ENUMV(TETRA_4), next, end, 0,
                              conn.data(), &index),
             "section " + sec);
+    f.check(cg_goto(fn, base, "Zone_t", zone, "Elements_t", index, "end"), "section " + sec);
+    write_tag_descriptor(f, region, "section " + sec);
     next = end + 1;
   }
   for (const auto& [tag, tris] : by_tag) {
@@ -331,6 +369,8 @@ void write_cgns_locked(const std::string& path, const MeshData& mesh) {
                           CGNS_ENUMV(PointRange), 2, range, &bc),
             "BC " + name);
     f.check(cg_boco_gridlocation_write(fn, base, zone, bc, CGNS_ENUMV(FaceCenter)), "BC " + name);
+    f.check(cg_goto(fn, base, "Zone_t", zone, "ZoneBC_t", 1, "BC_t", bc, "end"), "BC " + name);
+    write_tag_descriptor(f, tag, "BC " + name);
     next = range[1] + 1;
   }
   f.close();

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include "io/io_test_util.hpp"
 
 namespace tetmesh::io::test {
@@ -60,6 +62,49 @@ TEST_F(MeshIo, DirectoryNamesPath) {
   ASSERT_TRUE(std::filesystem::create_directory(p));
   EXPECT_CONTAINS(error_of([&] { read_mesh(p); }), "cannot read '" + p + "': is a directory");
   EXPECT_CONTAINS(error_of([&] { read_surface(p); }), "is a directory");
+}
+
+// Found by fuzzing (issue 6, item 6): a .mesh name pointing at /dev/zero was read without
+// bound. Only regular files are read, so every parser is bounded by the file size.
+TEST_F(MeshIo, EndlessDeviceIsRefusedNotReadForever) {
+  const std::string p = path("zero.mesh");
+  std::filesystem::create_symlink("/dev/zero", p);
+  EXPECT_CONTAINS(error_of([&] { read_mesh(p); }), "cannot read '" + p + "': not a regular file");
+  EXPECT_CONTAINS(error_of([&] { read_surface(p); }), "not a regular file");
+  for (const char* name : {"zero.msh", "zero.su2", "zero.ugrid", "zero.vtu", "zero.cgns"}) {
+    std::filesystem::create_symlink("/dev/zero", path(name));
+    EXPECT_CONTAINS(error_of([&] { read_mesh(path(name)); }), "not a regular file");
+  }
+  std::filesystem::create_symlink("/dev/zero", path("zero.sol"));
+  EXPECT_CONTAINS(error_of([&] { read_sol(path("zero.sol")); }), "not a regular file");
+}
+
+TEST_F(MeshIo, FifoIsRefusedWithoutWaitingForAWriter) {
+  const std::string p = path("pipe.mesh");
+  ASSERT_EQ(mkfifo(p.c_str(), 0600), 0);
+  EXPECT_CONTAINS(error_of([&] { read_mesh(p); }), "not a regular file");
+}
+
+TEST_F(MeshIo, NewFormatsByExtension) {
+  EXPECT_EQ(format_from_path("a.msh"), Format::kGmsh);
+  EXPECT_EQ(format_from_path("a.SU2"), Format::kSu2);
+  EXPECT_EQ(format_from_path("a.ugrid"), Format::kUgrid);
+  EXPECT_EQ(format_from_path("a.b8.ugrid"), Format::kUgridBig);
+  EXPECT_EQ(format_from_path("a.lb8.ugrid"), Format::kUgridLittle);
+  EXPECT_EQ(format_from_path("a.cgns"), Format::kCgns);
+  EXPECT_EQ(format_from_path("a.sol"), Format::kMeditSolution);
+  // Every mesh format the dispatch writes reads back to the same arrays.
+  MeshData m = sample_mesh();
+  m.fixed_nodes.clear();
+  m.tet_refs = {0, 0};
+  m.tri_tags = {1, 2};
+  std::vector<std::string> names = {"a.msh", "a.su2", "a.ugrid", "a.b8.ugrid", "a.lb8.ugrid"};
+  if (cgns_supported()) names.push_back("a.cgns");
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    write_mesh(path(name), m);
+    expect_same_mesh(m, read_mesh(path(name)));
+  }
 }
 
 TEST_F(MeshIo, ReadSurfaceOfMeditMesh) {

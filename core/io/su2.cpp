@@ -137,7 +137,9 @@ class Su2Reader {
     m_.xyz.resize(static_cast<size_t>(n) * 3);
     for (int32_t i = 0; i < n; ++i) {
       for (int k = 0; k < 3; ++k) {
-        m_.xyz[3 * static_cast<size_t>(i) + k] = r_.read_double_on_line("NPOIN: coordinate");
+        // A point starts a line; its coordinates stay on it.
+        m_.xyz[3 * static_cast<size_t>(i) + k] = k == 0 ? r_.read_double("NPOIN: coordinate")
+                                                        : r_.read_double_on_line("NPOIN: coordinate");
       }
       r_.skip_line();
     }
