@@ -14,6 +14,8 @@ PACKAGES=(
   valgrind                                           # leak checks of the C API
   libclang-rt-14-dev                                 # sanitizer runtimes
   clang-format git                                   # the format check of scripts/test.sh
+  libcgns-dev zlib1g-dev                             # .cgns (optional) and compressed .vtu
+  gmsh cgns-convert                                  # interop tests: gmsh -check, cgnscheck
 )
 
 is_installed() {

@@ -240,8 +240,8 @@ MeshData read_cgns_locked(const std::string& path) {
     CGNS_ENUMT(DataType_t) normal_type;
     cgsize_t npnts = 0, normal_size = 0;
     int normal_index[3] = {0, 0, 0}, ndataset = 0;
-    f.check(cg_boco_info(fn, 1, zone, bc, name, &bctype, &ptset, &npnts, normal_index,
-                         &normal_size, &normal_type, &ndataset),
+    f.check(cg_boco_info(fn, 1, zone, bc, name, &bctype, &ptset, &npnts, normal_index, &normal_size,
+                         &normal_type, &ndataset),
             where + " BC " + std::to_string(bc));
     const std::string bcw = where + " BC '" + std::string(name) + "'";
     CGNS_ENUMT(GridLocation_t) location;
@@ -322,15 +322,16 @@ void write_cgns_locked(const std::string& path, const MeshData& mesh) {
   auto node_name = [](const std::map<int32_t, std::string>& names, int32_t tag,
                       const char* fallback) {
     const auto it = names.find(tag);
-    std::string s = it != names.end() && !it->second.empty() ? it->second
-                                                            : fallback + std::to_string(tag);
+    std::string s =
+        it != names.end() && !it->second.empty() ? it->second : fallback + std::to_string(tag);
     for (char& c : s) {
       if (c == '/') c = '_';
     }
     return s.substr(0, 32);
   };
   std::map<int32_t, std::vector<size_t>> by_region, by_tag;
-  for (size_t i = 0; i < nt; ++i) by_region[mesh.tet_refs.empty() ? 0 : mesh.tet_refs[i]].push_back(i);
+  for (size_t i = 0; i < nt; ++i)
+    by_region[mesh.tet_refs.empty() ? 0 : mesh.tet_refs[i]].push_back(i);
   for (size_t i = 0; i < nf; ++i) by_tag[mesh.tri_tags.empty() ? 0 : mesh.tri_tags[i]].push_back(i);
   std::map<std::string, int> used;
   auto unique = [&](std::string s) {
@@ -361,8 +362,8 @@ void write_cgns_locked(const std::string& path, const MeshData& mesh) {
     }
     const cgsize_t range[2] = {next, next + static_cast<cgsize_t>(tris.size()) - 1};
     const std::string name = unique(node_name(mesh.tag_names, tag, "tag_"));
-    f.check(cg_section_write(fn, base, zone, name.c_str(), CGNS_ENUMV(TRI_3), range[0], range[1],
-                             0, conn.data(), &index),
+    f.check(cg_section_write(fn, base, zone, name.c_str(), CGNS_ENUMV(TRI_3), range[0], range[1], 0,
+                             conn.data(), &index),
             "section " + name);
     int bc = 0;
     f.check(cg_boco_write(fn, base, zone, name.c_str(), CGNS_ENUMV(BCTypeUserDefined),

@@ -123,9 +123,9 @@ TEST_F(Cgns, WithoutLibcgnsTheDispatchSaysUnsupported) {
   EXPECT_FALSE(cgns_supported());
   EXPECT_CONTAINS(error_of([&] { read_mesh(path("a.cgns")); }, Status::kUnsupported),
                   "built without CGNS");
-  EXPECT_CONTAINS(error_of([&] { write_mesh(path("a.cgns"), cgns_sample()); },
-                           Status::kUnsupported),
-                  "built without CGNS");
+  EXPECT_CONTAINS(
+      error_of([&] { write_mesh(path("a.cgns"), cgns_sample()); }, Status::kUnsupported),
+      "built without CGNS");
 }
 
 #endif

@@ -12,10 +12,9 @@ namespace {
 
 using Gmsh = IoTest;
 
-const char* const kGmshWritten[] = {"formats/cube_two_regions_v22.msh",
-                                    "formats/cube_two_regions_v22_binary.msh",
-                                    "formats/cube_two_regions_v41.msh",
-                                    "formats/cube_two_regions_v41_binary.msh"};
+const char* const kGmshWritten[] = {
+    "formats/cube_two_regions_v22.msh", "formats/cube_two_regions_v22_binary.msh",
+    "formats/cube_two_regions_v41.msh", "formats/cube_two_regions_v41_binary.msh"};
 
 void expect_cube_two_regions(const MeshData& m) {
   EXPECT_GT(m.tets.size(), 0u);
@@ -130,9 +129,7 @@ TEST_F(Gmsh, GmshChecksAndConvertsWhatWeWrite) {
       EXPECT_CONTAINS(out, "Done checking mesh coherence");
       // Gmsh reads our physical groups: saved again in the other version, they survive.
       const char* other = version == 22 ? "msh41" : "msh22";
-      ASSERT_EQ(run("gmsh -0 '" + ours + "' -format " + other + " -o '" + back + "'",
-                    &out),
-                0)
+      ASSERT_EQ(run("gmsh -0 '" + ours + "' -format " + other + " -o '" + back + "'", &out), 0)
           << out;
       const MeshData again = read_gmsh(back);
       EXPECT_EQ(again.tets.size(), cube.tets.size());

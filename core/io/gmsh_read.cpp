@@ -35,8 +35,8 @@ class NodeIndex {
     }
     for (size_t i = 0; i < tags.size(); ++i) {
       const int32_t index = static_cast<int32_t>(i);
-      const bool fresh = dense_ ? table_[static_cast<size_t>(tags[i])] < 0
-                                : map_.emplace(tags[i], index).second;
+      const bool fresh =
+          dense_ ? table_[static_cast<size_t>(tags[i])] < 0 : map_.emplace(tags[i], index).second;
       if (!fresh) {
         duplicate_ = tags[i];
         return;
@@ -48,7 +48,8 @@ class NodeIndex {
   // -1 if the tag is not a node.
   int32_t find(int64_t tag) const {
     if (tag < 0) return -1;
-    if (dense_) return tag < static_cast<int64_t>(table_.size()) ? table_[static_cast<size_t>(tag)] : -1;
+    if (dense_)
+      return tag < static_cast<int64_t>(table_.size()) ? table_[static_cast<size_t>(tag)] : -1;
     const auto it = map_.find(tag);
     return it == map_.end() ? -1 : it->second;
   }
@@ -118,8 +119,8 @@ class MshReader {
     const std::string_view tok = r_.token();
     if (tok != "$End" + name) {
       if (binary_) {
-        detail::io_fail(path_ + ": byte " + std::to_string(r_.offset()) + ": expected $End" +
-                        name + ", got " + quote(tok));
+        detail::io_fail(path_ + ": byte " + std::to_string(r_.offset()) + ": expected $End" + name +
+                        ", got " + quote(tok));
       }
       r_.fail("expected $End" + name + ", got " + quote(tok));
     }
@@ -240,7 +241,8 @@ class MshReader {
             if (k == 0) physical = v;
           }
           for (int64_t& v : nodes) v = b.i32("$Elements: node");
-          add_element(t, type, physical, nodes, [&](const std::string& msg) { b.fail_at(at, msg); });
+          add_element(t, type, physical, nodes,
+                      [&](const std::string& msg) { b.fail_at(at, msg); });
         }
         done += in_block;
       }
@@ -272,9 +274,7 @@ class MshReader {
   // ---- version 4.1 ----
 
   // Reads an unsigned count: size_t in binary, a number in ASCII.
-  int64_t count4(BinaryStream* b, const char* what) {
-    return b ? b->u64(what) : r_.read_int(what);
-  }
+  int64_t count4(BinaryStream* b, const char* what) { return b ? b->u64(what) : r_.read_int(what); }
   int64_t int4(BinaryStream* b, const char* what) { return b ? b->i32(what) : r_.read_int(what); }
   double real4(BinaryStream* b, const char* what) {
     return b ? b->f64(what) : r_.read_double(what);
@@ -448,8 +448,8 @@ class MshReader {
   bool seen_nodes_ = false, seen_elements_ = false;
   std::vector<int64_t> node_tags_;
   NodeIndex index_;
-  std::map<std::pair<int64_t, int64_t>, std::string> names_;     // (dim, tag) -> name
-  std::map<std::pair<int64_t, int64_t>, int32_t> physical_;      // (dim, entity) -> physical
+  std::map<std::pair<int64_t, int64_t>, std::string> names_;  // (dim, tag) -> name
+  std::map<std::pair<int64_t, int64_t>, int32_t> physical_;   // (dim, entity) -> physical
 };
 
 }  // namespace

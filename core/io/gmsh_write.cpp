@@ -73,7 +73,7 @@ class MshOut {
 };
 
 struct Groups {
-  std::map<int32_t, int> surface_of_tag;   // tag -> entity 1..S
+  std::map<int32_t, int> surface_of_tag;    // tag -> entity 1..S
   std::map<int32_t, int> volume_of_region;  // region -> entity 1..V
 };
 

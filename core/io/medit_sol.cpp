@@ -118,7 +118,8 @@ void write_sol(const std::string& path, const SolData& sol) {
                           std::to_string(nv * c));
       }
       for (const double v : sol.fields[f].values) {
-        if (!std::isfinite(v)) invalid(path, "field " + std::to_string(f) + " has a non-finite value");
+        if (!std::isfinite(v))
+          invalid(path, "field " + std::to_string(f) + " has a non-finite value");
       }
     }
     detail::TextWriter w;

@@ -33,8 +33,8 @@ std::string read_file(const std::string& path) {
   // that bounds every line, token and count of the parsers.
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    io_fail("cannot read '" + path + "': " +
-            (S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"));
+    io_fail("cannot read '" + path +
+            "': " + (S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"));
   }
   std::string data;
   const size_t size = static_cast<size_t>(st.st_size);

@@ -36,9 +36,9 @@ enum class Format {
   kObj,
   kGmsh,
   kSu2,
-  kUgrid,          // AFLR3 ASCII
-  kUgridBig,       // AFLR3 .b8.ugrid: binary, big-endian, 8-byte reals, 4-byte ints
-  kUgridLittle,    // AFLR3 .lb8.ugrid: the same, little-endian
+  kUgrid,        // AFLR3 ASCII
+  kUgridBig,     // AFLR3 .b8.ugrid: binary, big-endian, 8-byte reals, 4-byte ints
+  kUgridLittle,  // AFLR3 .lb8.ugrid: the same, little-endian
   kCgns,
   kMeditSolution,  // .sol: nodal fields, not a mesh (read_sol / write_sol)
   kUnknown
@@ -82,10 +82,12 @@ MeshData read_ugrid(const std::string& path);
 void write_ugrid(const std::string& path, const MeshData& mesh);
 
 // CGNS (HDF5 or ADF, through libcgns; Status::kUnsupported when built without it): the first
-// unstructured zone of the first base, TETRA_4 sections (each section one region, named by
-// the section) and TRI_3 sections, whose BCs (PointList or PointRange of element ids) give
-// tags named by the BC. Writes one zone, one TETRA_4 section per region and one TRI_3
-// section + BC (FamilySpecified-free BCTypeUserDefined) per tag.
+// unstructured zone of the first base. Each TETRA_4 section is a region named by the section;
+// TRI_3 sections get the tags of the BCs listing them (PointRange/PointList of element ids at
+// FaceCenter/CellCenter, or of nodes at Vertex), named by the BC; without BCs each TRI_3
+// section is a tag. Volume elements other than TETRA_4 are refused. The writer writes one
+// zone, one TETRA_4 section per region, one TRI_3 section and BCTypeUserDefined BC per tag,
+// each with a "tetmesh_tag" Descriptor_t holding the tag value so that a round trip keeps it.
 MeshData read_cgns(const std::string& path);
 void write_cgns(const std::string& path, const MeshData& mesh);
 bool cgns_supported();

@@ -1,14 +1,14 @@
 // Dispatch by extension, the shared volume meshes V01-V06 and read/write speed.
 #include "io/mesh_io.hpp"
 
+#include <sys/stat.h>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <sys/stat.h>
 
 #include "io/io_test_util.hpp"
 

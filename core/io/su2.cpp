@@ -123,8 +123,7 @@ class Su2Reader {
       const int64_t type = r_.read_int("NELEM: element type");
       if (type != kVtkTetra) {
         r_.fail("element " + std::to_string(i) + ": VTK type " + std::to_string(type) +
-                (su2_nodes(type) ? " is not a tetrahedron (only tetrahedral meshes)"
-                                 : " unknown"));
+                (su2_nodes(type) ? " is not a tetrahedron (only tetrahedral meshes)" : " unknown"));
       }
       for (int k = 0; k < 4; ++k) m_.tets.push_back(read_node("NELEM: element node"));
       r_.skip_line();
@@ -138,8 +137,9 @@ class Su2Reader {
     for (int32_t i = 0; i < n; ++i) {
       for (int k = 0; k < 3; ++k) {
         // A point starts a line; its coordinates stay on it.
-        m_.xyz[3 * static_cast<size_t>(i) + k] = k == 0 ? r_.read_double("NPOIN: coordinate")
-                                                        : r_.read_double_on_line("NPOIN: coordinate");
+        m_.xyz[3 * static_cast<size_t>(i) + k] = k == 0
+                                                     ? r_.read_double("NPOIN: coordinate")
+                                                     : r_.read_double_on_line("NPOIN: coordinate");
       }
       r_.skip_line();
     }
@@ -233,11 +233,13 @@ void write_su2(const std::string& path, const MeshData& mesh) {
       w.put_int(static_cast<int64_t>(i)).put('\n');
     }
     std::map<int32_t, std::vector<size_t>> by_tag;
-    for (size_t i = 0; i < nf; ++i) by_tag[mesh.tri_tags.empty() ? 0 : mesh.tri_tags[i]].push_back(i);
+    for (size_t i = 0; i < nf; ++i)
+      by_tag[mesh.tri_tags.empty() ? 0 : mesh.tri_tags[i]].push_back(i);
     w.put("NMARK= ").put_int(static_cast<int64_t>(by_tag.size())).put('\n');
     for (const auto& [tag, tris] : by_tag) {
       const auto named = mesh.tag_names.find(tag);
-      std::string name = named != mesh.tag_names.end() ? named->second : "tag_" + std::to_string(tag);
+      std::string name =
+          named != mesh.tag_names.end() ? named->second : "tag_" + std::to_string(tag);
       // A marker name is one token.
       for (char& c : name) {
         if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '%') c = '_';

@@ -18,8 +18,8 @@ namespace {
 
 using detail::io_fail;
 
-const char* const kCountNames[7] = {"nodes",     "triangles", "quadrilaterals", "tetrahedra",
-                                    "pyramids",  "prisms",    "hexahedra"};
+const char* const kCountNames[7] = {"nodes",    "triangles", "quadrilaterals", "tetrahedra",
+                                    "pyramids", "prisms",    "hexahedra"};
 constexpr int kPerItem[7] = {3, 3, 4, 4, 5, 6, 8};
 
 enum class UgridKind { kAscii, kBig, kLittle };
@@ -150,7 +150,8 @@ void read_mapbc(const std::string& path, MeshData& m) {
     std::string name;
     if (r.more_on_line()) name = std::string(r.token());
     r.skip_line();
-    if (!m.tag_names.emplace(tag, name).second) r.fail("tag " + std::to_string(tag) + " listed twice");
+    if (!m.tag_names.emplace(tag, name).second)
+      r.fail("tag " + std::to_string(tag) + " listed twice");
   }
 }
 
@@ -186,8 +187,8 @@ void write_ugrid(const std::string& path, const MeshData& mesh) {
   detail::out_of_memory_as_error(path, [&] {
     detail::check_writable(path, mesh);
     const size_t nv = mesh.xyz.size() / 3, nt = mesh.tets.size() / 4, nf = mesh.tris.size() / 3;
-    const int64_t counts[7] = {static_cast<int64_t>(nv), static_cast<int64_t>(nf), 0,
-                               static_cast<int64_t>(nt), 0, 0, 0};
+    const int64_t counts[7] = {
+        static_cast<int64_t>(nv), static_cast<int64_t>(nf), 0, static_cast<int64_t>(nt), 0, 0, 0};
     const UgridKind kind = ugrid_kind(path);
     auto tag = [&](size_t i) { return mesh.tri_tags.empty() ? 0 : mesh.tri_tags[i]; };
     if (kind == UgridKind::kAscii) {
@@ -198,11 +199,13 @@ void write_ugrid(const std::string& path, const MeshData& mesh) {
         for (int k = 0; k < 3; ++k) w.put_double(mesh.xyz[3 * i + k]).put(k < 2 ? ' ' : '\n');
       }
       for (size_t i = 0; i < nf; ++i) {
-        for (int k = 0; k < 3; ++k) w.put_int(mesh.tris[3 * i + k] + int64_t{1}).put(k < 2 ? ' ' : '\n');
+        for (int k = 0; k < 3; ++k)
+          w.put_int(mesh.tris[3 * i + k] + int64_t{1}).put(k < 2 ? ' ' : '\n');
       }
       for (size_t i = 0; i < nf; ++i) w.put_int(tag(i)).put('\n');
       for (size_t i = 0; i < nt; ++i) {
-        for (int k = 0; k < 4; ++k) w.put_int(mesh.tets[4 * i + k] + int64_t{1}).put(k < 3 ? ' ' : '\n');
+        for (int k = 0; k < 4; ++k)
+          w.put_int(mesh.tets[4 * i + k] + int64_t{1}).put(k < 3 ? ' ' : '\n');
       }
       detail::write_file(path, w.str());
     } else {

@@ -49,7 +49,8 @@ TEST_F(Ugrid, SharedV01WithMapbc) {
   const std::string p = shared_data("volumes/V01_cape_bullet_inviscid/bullet-inviscid.ugrid");
   if (!file_present(p)) GTEST_SKIP() << "shared input missing: " << p;
   const MeshData m = read_mesh(p);
-  const MeshData twin = read_mesh(shared_data("volumes/V01_cape_bullet_inviscid/bullet-inviscid.mesh"));
+  const MeshData twin =
+      read_mesh(shared_data("volumes/V01_cape_bullet_inviscid/bullet-inviscid.mesh"));
   EXPECT_EQ(m.xyz.size(), twin.xyz.size());
   EXPECT_EQ(m.tets.size(), twin.tets.size());
   EXPECT_EQ(m.tag_names.size(), 9u);
@@ -71,8 +72,8 @@ TEST_F(Ugrid, CgnsToolsReadWhatWeWrite) {
   for (const auto& [name, flag] : variants) {
     SCOPED_TRACE(name);
     write_mesh(path(name), m);
-    const std::string cmd = "cd '" + dir_ + "' && aflr3_to_cgns " + flag + " " + name +
-                            " v4.cgns > log 2>&1";
+    const std::string cmd =
+        "cd '" + dir_ + "' && aflr3_to_cgns " + flag + " " + name + " v4.cgns > log 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(path("log"));
     const MeshData back = read_cgns(path("v4.cgns"));
     EXPECT_EQ(back.xyz, m.xyz);
@@ -94,8 +95,8 @@ TEST_F(Ugrid, BadInputNamesFileAndPlace) {
   p = write("d.ugrid", body);
   EXPECT_CONTAINS(error_of([&] { read_ugrid(p); }), "1 prisms: only tetrahedral meshes");
   // Binary: a truncated file names the byte.
-  const std::string lb8 = std::string("\4\0\0\0\0\0\0\0\0\0\0\0\1\0\0\0", 16) +
-                          std::string(12, '\0');
+  const std::string lb8 =
+      std::string("\4\0\0\0\0\0\0\0\0\0\0\0\1\0\0\0", 16) + std::string(12, '\0');
   p = write("e.lb8.ugrid", lb8);
   EXPECT_CONTAINS(error_of([&] { read_ugrid(p); }), p + ": byte 28: header counts: needs");
   p = write("f.ugrid", "4 0 0 1 0 0 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 2 3 4\n");

@@ -24,8 +24,8 @@ using detail::io_fail;
 using detail::quote;
 
 struct Tag {
-  std::string_view name;   // "DataArray", "/Points", ...
-  std::string_view attrs;  // raw attribute text
+  std::string_view name;      // "DataArray", "/Points", ...
+  std::string_view attrs;     // raw attribute text
   size_t begin = 0, end = 0;  // the tag itself: [begin, end)
 };
 
@@ -228,8 +228,8 @@ class VtuReader {
       if (t.name == "VTKFile") {
         seen_file_ = true;
         if (attribute(t.attrs, "type") != "UnstructuredGrid") {
-          fail_at(t.begin, "VTKFile type " + quote(attribute(t.attrs, "type")) +
-                               " is not UnstructuredGrid");
+          fail_at(t.begin,
+                  "VTKFile type " + quote(attribute(t.attrs, "type")) + " is not UnstructuredGrid");
         }
         big_endian_ = attribute(t.attrs, "byte_order") == "BigEndian";
         const std::string_view header = attribute(t.attrs, "header_type");
@@ -382,9 +382,8 @@ class VtuReader {
       c = word("compressed block size");
       total_c += c;
     }
-    const uint64_t total = blocks == 0 ? 0
-                                       : (blocks - 1) * block_size +
-                                             (last_size == 0 ? block_size : last_size);
+    const uint64_t total =
+        blocks == 0 ? 0 : (blocks - 1) * block_size + (last_size == 0 ? block_size : last_size);
     if (total != expected_bytes || total_c > raw.size() - s.pos()) {
       fail_at(a.tag_at, "array '" + std::string(a.name) + "': compressed header says " +
                             std::to_string(total) + " bytes in " + std::to_string(total_c) +
@@ -426,8 +425,7 @@ class VtuReader {
     }
     std::vector<double> out;
     if (a.format == "ascii") {
-      const std::string_view body =
-          text_.substr(a.content_begin, a.content_end - a.content_begin);
+      const std::string_view body = text_.substr(a.content_begin, a.content_end - a.content_begin);
       int64_t line = 1;
       for (size_t i = 0; i < a.content_begin; ++i) line += text_[i] == '\n';
       detail::TextReader r(path_, body, false, line);

@@ -176,8 +176,8 @@ TEST_F(VtuRead, EveryLayoutVtkWrites) {
       for (const bool zlib : {false, true}) {
         for (const bool big : {false, true}) {
           if (std::string(mode) == "ascii" && zlib) continue;
-          SCOPED_TRACE(std::string(mode) + (u64 ? " UInt64" : " UInt32") +
-                       (zlib ? " zlib" : "") + (big ? " big-endian" : ""));
+          SCOPED_TRACE(std::string(mode) + (u64 ? " UInt64" : " UInt32") + (zlib ? " zlib" : "") +
+                       (big ? " big-endian" : ""));
           const std::string text = VtuBuilder({mode, u64, zlib, big}).build();
           expect_tiny(read_mesh(write("t.vtu", text)));
         }
