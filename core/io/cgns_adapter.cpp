@@ -186,9 +186,12 @@ MeshData read_cgns_locked(const std::string& path) {
       }
       continue;  // BAR_2, QUAD_4, NODE...: nothing we keep
     }
-    if (end < start) detail::io_fail(path + ": " + sec + ": element range is empty");
+    if (end < start || start < 1) {
+      detail::io_fail(path + ": " + sec + ": bad element range " + std::to_string(start) + ".." +
+                      std::to_string(end));
+    }
     const int per = tet ? 4 : 3;
-    const uint64_t count = static_cast<uint64_t>(end - start) + 1;
+    const uint64_t count = static_cast<uint64_t>(int64_t{end} - int64_t{start}) + 1;
     bound(count, static_cast<uint64_t>(per) * sizeof(cgsize_t) / 2, sec);
     cgsize_t data_size = 0;
     f.check(cg_ElementDataSize(fn, 1, zone, s, &data_size), sec);
@@ -264,7 +267,9 @@ MeshData read_cgns_locked(const std::string& path) {
     if (location == CGNS_ENUMV(Vertex)) {
       std::unordered_set<int64_t> nodes;
       if (range) {
-        for (cgsize_t v = pnts[0]; v <= pnts[1] && v - pnts[0] <= size[0]; ++v) nodes.insert(v - 1);
+        // 64-bit loop: the range ends may be anything, including the type's maximum.
+        const int64_t lo = std::max<int64_t>(pnts[0], 1), hi = std::min<int64_t>(pnts[1], size[0]);
+        for (int64_t v = lo; v <= hi; ++v) nodes.insert(v - 1);
       } else {
         for (const cgsize_t v : pnts) nodes.insert(v - 1);
       }
@@ -285,9 +290,10 @@ MeshData read_cgns_locked(const std::string& path) {
       }
     };
     if (range) {
-      const cgsize_t lo = pnts[0], hi = pnts[1];
+      const int64_t lo = pnts[0], hi = pnts[1];
       for (const TriSection& t : tri_sections) {
-        for (cgsize_t id = std::max(lo, t.start); id <= std::min(hi, t.end); ++id) tag_element(id);
+        const int64_t first = std::max<int64_t>(lo, t.start), last = std::min<int64_t>(hi, t.end);
+        for (int64_t id = first; id <= last; ++id) tag_element(static_cast<cgsize_t>(id));
       }
     } else {
       for (const cgsize_t id : pnts) tag_element(id);

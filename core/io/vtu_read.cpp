@@ -104,7 +104,7 @@ class VtuReader {
     const std::vector<double> end_values = decode(*offs, static_cast<uint64_t>(num_cells_));
     // The connectivity size is the last offset; it must be sane before it sizes anything.
     const double last = num_cells_ ? end_values.back() : 0;
-    if (last < 0 || last > 64.0 * static_cast<double>(num_cells_)) {
+    if (!(last >= 0 && last <= 64.0 * static_cast<double>(num_cells_))) {
       fail_at(offs->tag_at, "last offset " + std::to_string(last) + " out of range");
     }
     const std::vector<double> ids = decode(*conn, static_cast<uint64_t>(last));
@@ -114,8 +114,12 @@ class VtuReader {
     }
     int64_t begin = 0;
     for (int64_t c = 0; c < num_cells_; ++c) {
-      const int64_t end = static_cast<int64_t>(end_values[static_cast<size_t>(c)]);
-      const int64_t type = static_cast<int64_t>(type_values[static_cast<size_t>(c)]);
+      // Any double may be in the file: convert only what fits (NaN becomes -1 too).
+      auto as_int = [](double v) -> int64_t {
+        return v >= -9e15 && v <= 9e15 ? static_cast<int64_t>(v) : -1;
+      };
+      const int64_t end = as_int(end_values[static_cast<size_t>(c)]);
+      const int64_t type = as_int(type_values[static_cast<size_t>(c)]);
       if (end < begin || end > static_cast<int64_t>(ids.size())) {
         fail_at(offs->tag_at, "cell " + std::to_string(c) + ": offset " + std::to_string(end) +
                                   " out of order or beyond the connectivity");
@@ -128,7 +132,7 @@ class VtuReader {
       } else if (type == 5 && n == 3) {
         out = &m.tris;
         m.tri_tags.push_back(cell_tags.empty() ? 0 : tag_value(cell_tags[static_cast<size_t>(c)]));
-      } else if (type == 10 || type == 5 || type >= 11) {
+      } else if (type == 10 || type == 5 || type >= 11 || type < 0) {
         fail_at(types->tag_at, "cell " + std::to_string(c) + ": VTK type " + std::to_string(type) +
                                    " with " + std::to_string(n) +
                                    " nodes: only tetrahedra (10) and triangles (5) are supported");
@@ -382,9 +386,14 @@ class VtuReader {
       c = word("compressed block size");
       total_c += c;
     }
-    const uint64_t total =
-        blocks == 0 ? 0 : (blocks - 1) * block_size + (last_size == 0 ? block_size : last_size);
-    if (total != expected_bytes || total_c > raw.size() - s.pos()) {
+    // Sizes are checked against the expected size before any of them sizes a buffer.
+    const bool sizes_ok = blocks == 0 ? expected_bytes == 0
+                                      : block_size > 0 && last_size <= block_size &&
+                                            blocks - 1 <= expected_bytes / block_size;
+    const uint64_t total = !sizes_ok || blocks == 0 ? 0
+                                                    : (blocks - 1) * block_size +
+                                                          (last_size == 0 ? block_size : last_size);
+    if (!sizes_ok || total != expected_bytes || total_c > raw.size() - s.pos()) {
       fail_at(a.tag_at, "array '" + std::string(a.name) + "': compressed header says " +
                             std::to_string(total) + " bytes in " + std::to_string(total_c) +
                             ", expected " + std::to_string(expected_bytes));
