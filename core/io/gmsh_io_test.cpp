@@ -105,13 +105,13 @@ TEST_F(Gmsh, ReadsBigEndianBinary) {
 
 bool have_gmsh() { return std::system("gmsh --version > /dev/null 2>&1") == 0; }
 
-// Runs a shell command, returns its exit status and output.
-int run(const std::string& command, std::string* output) {
-  const std::string log = command + " > gmsh_run.log 2>&1";
-  const int rc = std::system(log.c_str());
-  std::ifstream in("gmsh_run.log");
+// Runs a shell command with its output in `log` (inside the test's own directory: tests run
+// in parallel), returns its exit status and output.
+int run(const std::string& command, const std::string& log, std::string* output) {
+  const std::string line = command + " > '" + log + "' 2>&1";
+  const int rc = std::system(line.c_str());
+  std::ifstream in(log);
   output->assign(std::istreambuf_iterator<char>(in), {});
-  std::remove("gmsh_run.log");
   return rc;
 }
 
@@ -124,12 +124,14 @@ TEST_F(Gmsh, GmshChecksAndConvertsWhatWeWrite) {
       const std::string ours = path("ours.msh"), back = path("back.msh");
       write_gmsh(ours, cube, {version, binary});
       std::string out;
-      EXPECT_EQ(run("gmsh -check '" + ours + "'", &out), 0) << out;
+      EXPECT_EQ(run("gmsh -check '" + ours + "'", path("log"), &out), 0) << out;
       EXPECT_FALSE(contains(out, "Error")) << out;
       EXPECT_CONTAINS(out, "Done checking mesh coherence");
       // Gmsh reads our physical groups: saved again in the other version, they survive.
       const char* other = version == 22 ? "msh41" : "msh22";
-      ASSERT_EQ(run("gmsh -0 '" + ours + "' -format " + other + " -o '" + back + "'", &out), 0)
+      ASSERT_EQ(
+          run("gmsh -0 '" + ours + "' -format " + other + " -o '" + back + "'", path("log"), &out),
+          0)
           << out;
       const MeshData again = read_gmsh(back);
       EXPECT_EQ(again.tets.size(), cube.tets.size());
@@ -147,7 +149,7 @@ TEST_F(Gmsh, GmshMeshesTheCommittedGeometry) {
   std::string out;
   ASSERT_EQ(run("gmsh -3 '" + repo_data("formats/cube_two_regions.geo") + "' -format msh41 -o '" +
                     out_path + "'",
-                &out),
+                path("log"), &out),
             0)
       << out;
   expect_cube_two_regions(read_gmsh(out_path));
