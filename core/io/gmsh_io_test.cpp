@@ -103,6 +103,25 @@ TEST_F(Gmsh, ReadsBigEndianBinary) {
   EXPECT_EQ(m.xyz[9 + 2], 1.0);
 }
 
+TEST_F(Gmsh, ParametricNodesSparseTagsAndOtherSectionsIn41) {
+  // Nodes on a surface with (u, v), tags with gaps, a $NodeData section to skip.
+  const std::string p = write("p.msh",
+                              "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                              "$Entities\n0 0 1 1\n5 0 0 0 1 1 0 1 77 0\n"
+                              "9 0 0 0 1 1 1 2 3 4 1 5\n$EndEntities\n"
+                              "$Nodes\n2 4 10 4000\n2 5 1 3\n10\n20\n30\n"
+                              "0 0 0 0.5 0.5\n1 0 0 0.1 0.2\n0 1 0 0.3 0.4\n"
+                              "3 9 0 1\n4000\n0 0 1\n$EndNodes\n"
+                              "$Elements\n2 2 1 2\n2 5 2 1\n1 10 20 30\n"
+                              "3 9 4 1\n2 10 20 30 4000\n$EndElements\n"
+                              "$NodeData\n1\n\"x\"\n$EndNodeData\n");
+  const MeshData m = read_gmsh(p);
+  EXPECT_EQ(m.xyz, (std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}));
+  EXPECT_EQ(m.tets, (std::vector<int32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(m.tet_refs, (std::vector<int32_t>{3}));  // the first physical group of volume 9
+  EXPECT_EQ(m.tri_tags, (std::vector<int32_t>{77}));
+}
+
 bool have_gmsh() { return std::system("gmsh --version > /dev/null 2>&1") == 0; }
 
 // Runs a shell command with its output in `log` (inside the test's own directory: tests run
