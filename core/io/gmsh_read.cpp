@@ -454,11 +454,13 @@ class MshReader {
 
 }  // namespace
 
+MeshData detail::parse_gmsh(const std::string& path, std::string_view bytes) {
+  return out_of_memory_as_error(path, [&] { return MshReader(path, bytes).read(); });
+}
+
 MeshData read_gmsh(const std::string& path) {
-  return detail::out_of_memory_as_error(path, [&] {
-    const std::string bytes = detail::read_file(path);
-    return MshReader(path, bytes).read();
-  });
+  return detail::out_of_memory_as_error(
+      path, [&] { return detail::parse_gmsh(path, detail::read_file(path)); });
 }
 
 }  // namespace tetmesh::io

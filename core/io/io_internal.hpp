@@ -26,6 +26,15 @@ SurfaceData parse_off(const std::string& path, std::string_view text);
 SurfaceData parse_stl(const std::string& path, std::string_view bytes);
 SurfaceData parse_obj(const std::string& path, std::string_view text);
 
+// In-memory parsers behind the path-based readers of mesh_io.hpp (fuzz targets call these);
+// `path` only names the input in messages. parse_ugrid picks ASCII / big / little endian by
+// the name's suffix as read_ugrid does, and reads no .mapbc.
+MeshData parse_gmsh(const std::string& path, std::string_view bytes);
+MeshData parse_su2(const std::string& path, std::string_view text);
+MeshData parse_ugrid(const std::string& path, std::string_view bytes);
+MeshData parse_vtu(const std::string& path, std::string_view text);
+SolData parse_sol(const std::string& path, std::string_view text);
+
 // Throws kInvalidArgument naming the path if the arrays are inconsistent (sizes, node
 // indices out of range, non-finite coordinates), so that no writer emits a broken file.
 void check_writable(const std::string& path, const MeshData& mesh);

@@ -30,7 +30,7 @@ namespace {
 using detail::iequals;
 using detail::quote;
 
-SolData parse_sol(const std::string& path, std::string_view text) {
+SolData parse_sol_unguarded(const std::string& path, std::string_view text) {
   detail::TextReader r(path, text);
   std::string_view tok = r.token();
   if (!iequals(tok, "MeshVersionFormatted")) {
@@ -97,9 +97,13 @@ SolData parse_sol(const std::string& path, std::string_view text) {
 
 }  // namespace
 
+SolData detail::parse_sol(const std::string& path, std::string_view text) {
+  return out_of_memory_as_error(path, [&] { return parse_sol_unguarded(path, text); });
+}
+
 SolData read_sol(const std::string& path) {
-  return detail::out_of_memory_as_error(path,
-                                        [&] { return parse_sol(path, detail::read_file(path)); });
+  return detail::out_of_memory_as_error(
+      path, [&] { return detail::parse_sol(path, detail::read_file(path)); });
 }
 
 void write_sol(const std::string& path, const SolData& sol) {

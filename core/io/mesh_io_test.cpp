@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/io_internal.hpp"
 #include "io/io_test_util.hpp"
 
 namespace tetmesh::io::test {
@@ -105,6 +106,27 @@ TEST_F(MeshIo, NewFormatsByExtension) {
     write_mesh(path(name), m);
     expect_same_mesh(m, read_mesh(path(name)));
   }
+}
+
+// The byte-level entry points the fuzz targets use give what the path-based readers give.
+TEST_F(MeshIo, InMemoryParsersMatchTheReaders) {
+  MeshData m = sample_mesh();
+  m.fixed_nodes.clear();
+  m.tet_refs = {0, 0};
+  m.tri_tags = {1, 2};
+  write_mesh(path("a.msh"), m);
+  expect_same_mesh(m, detail::parse_gmsh("a.msh", slurp(path("a.msh"))));
+  write_mesh(path("a.su2"), m);
+  expect_same_mesh(m, detail::parse_su2("a.su2", slurp(path("a.su2"))));
+  write_mesh(path("a.lb8.ugrid"), m);
+  expect_same_mesh(m, detail::parse_ugrid("x.lb8.ugrid", slurp(path("a.lb8.ugrid"))));
+  write_vtu(path("a.vtu"), m, {});
+  const MeshData v = detail::parse_vtu("a.vtu", slurp(path("a.vtu")));
+  EXPECT_EQ(v.tets, m.tets);
+  const SolData sol =
+      detail::parse_sol("a.sol", "MeshVersionFormatted 2 Dimension 3 SolAtVertices 1 1 1 7 End");
+  EXPECT_EQ(sol.fields.at(0).values, std::vector<double>{7});
+  EXPECT_CONTAINS(error_of([] { detail::parse_gmsh("name.msh", ""); }), "name.msh:1:");
 }
 
 TEST_F(MeshIo, ReadSurfaceOfMeditMesh) {

@@ -208,11 +208,13 @@ class Su2Reader {
 
 }  // namespace
 
+MeshData detail::parse_su2(const std::string& path, std::string_view text) {
+  return out_of_memory_as_error(path, [&] { return Su2Reader(path, text).read(); });
+}
+
 MeshData read_su2(const std::string& path) {
-  return detail::out_of_memory_as_error(path, [&] {
-    const std::string text = detail::read_file(path);
-    return Su2Reader(path, text).read();
-  });
+  return detail::out_of_memory_as_error(
+      path, [&] { return detail::parse_su2(path, detail::read_file(path)); });
 }
 
 void write_su2(const std::string& path, const MeshData& mesh) {

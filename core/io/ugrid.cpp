@@ -166,18 +166,21 @@ void put_be_or_le(std::string& out, const void* p, size_t n, bool big_endian) {
 
 }  // namespace
 
-MeshData read_ugrid(const std::string& path) {
-  return detail::out_of_memory_as_error(path, [&] {
-    const std::string bytes = detail::read_file(path);
+MeshData detail::parse_ugrid(const std::string& path, std::string_view bytes) {
+  return out_of_memory_as_error(path, [&] {
     const UgridKind kind = ugrid_kind(path);
-    MeshData m;
     if (kind == UgridKind::kAscii) {
       TextSource in(path, bytes);
-      m = read_ugrid_from(in, 1);
-    } else {
-      BinarySource in(path, bytes, kind == UgridKind::kBig);
-      m = read_ugrid_from(in, 1);
+      return read_ugrid_from(in, 1);
     }
+    BinarySource in(path, bytes, kind == UgridKind::kBig);
+    return read_ugrid_from(in, 1);
+  });
+}
+
+MeshData read_ugrid(const std::string& path) {
+  return detail::out_of_memory_as_error(path, [&] {
+    MeshData m = detail::parse_ugrid(path, detail::read_file(path));
     read_mapbc(ugrid_base(path) + ".mapbc", m);
     return m;
   });

@@ -476,11 +476,13 @@ class VtuReader {
 
 }  // namespace
 
+MeshData detail::parse_vtu(const std::string& path, std::string_view text) {
+  return out_of_memory_as_error(path, [&] { return VtuReader(path, text).read(); });
+}
+
 MeshData read_vtu(const std::string& path) {
-  return detail::out_of_memory_as_error(path, [&] {
-    const std::string text = detail::read_file(path);
-    return VtuReader(path, text).read();
-  });
+  return detail::out_of_memory_as_error(
+      path, [&] { return detail::parse_vtu(path, detail::read_file(path)); });
 }
 
 }  // namespace tetmesh::io
