@@ -16,6 +16,8 @@ PACKAGES=(
   libclang-rt-14-dev                                 # sanitizer runtimes
   clang-14 libfuzzer-14-dev                          # fuzz targets (tests/fuzz)
   clang-format git                                   # the format check of scripts/test.sh
+  libcgns-dev zlib1g-dev                             # .cgns (optional) and compressed .vtu
+  gmsh cgns-convert                                  # interop tests: gmsh -check, cgnscheck
 )
 
 is_installed() {

@@ -1,6 +1,8 @@
 // Dispatch by extension, the shared volume meshes V01-V06 and read/write speed.
 #include "io/mesh_io.hpp"
 
+#include <sys/stat.h>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/io_internal.hpp"
 #include "io/io_test_util.hpp"
 
 namespace tetmesh::io::test {
@@ -45,7 +48,8 @@ TEST_F(MeshIo, UnknownExtensionNamesPathAndFormats) {
   msg = error_of([&] { read_surface(p); });
   EXPECT_CONTAINS(msg, ".off, .stl, .obj");
   EXPECT_CONTAINS(error_of([&] { read_mesh(write("s.off", "OFF\n0 0 0\n")); }), "read_surface");
-  EXPECT_CONTAINS(error_of([&] { read_mesh(path("v.vtu")); }), "write-only");
+  EXPECT_CONTAINS(error_of([&] { read_mesh(write("v.vtu", "<?xml?>\n")); }), "no <VTKFile>");
+  EXPECT_CONTAINS(error_of([&] { read_mesh(write("f.sol", "")); }), "use read_sol");
 }
 
 TEST_F(MeshIo, UnwritableDirectoryNamesPath) {
@@ -59,6 +63,70 @@ TEST_F(MeshIo, DirectoryNamesPath) {
   ASSERT_TRUE(std::filesystem::create_directory(p));
   EXPECT_CONTAINS(error_of([&] { read_mesh(p); }), "cannot read '" + p + "': is a directory");
   EXPECT_CONTAINS(error_of([&] { read_surface(p); }), "is a directory");
+}
+
+// Found by fuzzing (issue 6, item 6): a .mesh name pointing at /dev/zero was read without
+// bound. Only regular files are read, so every parser is bounded by the file size.
+TEST_F(MeshIo, EndlessDeviceIsRefusedNotReadForever) {
+  const std::string p = path("zero.mesh");
+  std::filesystem::create_symlink("/dev/zero", p);
+  EXPECT_CONTAINS(error_of([&] { read_mesh(p); }), "cannot read '" + p + "': not a regular file");
+  EXPECT_CONTAINS(error_of([&] { read_surface(p); }), "not a regular file");
+  for (const char* name : {"zero.msh", "zero.su2", "zero.ugrid", "zero.vtu", "zero.cgns"}) {
+    std::filesystem::create_symlink("/dev/zero", path(name));
+    EXPECT_CONTAINS(error_of([&] { read_mesh(path(name)); }), "not a regular file");
+  }
+  std::filesystem::create_symlink("/dev/zero", path("zero.sol"));
+  EXPECT_CONTAINS(error_of([&] { read_sol(path("zero.sol")); }), "not a regular file");
+}
+
+TEST_F(MeshIo, FifoIsRefusedWithoutWaitingForAWriter) {
+  const std::string p = path("pipe.mesh");
+  ASSERT_EQ(mkfifo(p.c_str(), 0600), 0);
+  EXPECT_CONTAINS(error_of([&] { read_mesh(p); }), "not a regular file");
+}
+
+TEST_F(MeshIo, NewFormatsByExtension) {
+  EXPECT_EQ(format_from_path("a.msh"), Format::kGmsh);
+  EXPECT_EQ(format_from_path("a.SU2"), Format::kSu2);
+  EXPECT_EQ(format_from_path("a.ugrid"), Format::kUgrid);
+  EXPECT_EQ(format_from_path("a.b8.ugrid"), Format::kUgridBig);
+  EXPECT_EQ(format_from_path("a.lb8.ugrid"), Format::kUgridLittle);
+  EXPECT_EQ(format_from_path("a.cgns"), Format::kCgns);
+  EXPECT_EQ(format_from_path("a.sol"), Format::kMeditSolution);
+  // Every mesh format the dispatch writes reads back to the same arrays.
+  MeshData m = sample_mesh();
+  m.fixed_nodes.clear();
+  m.tet_refs = {0, 0};
+  m.tri_tags = {1, 2};
+  std::vector<std::string> names = {"a.msh", "a.su2", "a.ugrid", "a.b8.ugrid", "a.lb8.ugrid"};
+  if (cgns_supported()) names.push_back("a.cgns");
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    write_mesh(path(name), m);
+    expect_same_mesh(m, read_mesh(path(name)));
+  }
+}
+
+// The byte-level entry points the fuzz targets use give what the path-based readers give.
+TEST_F(MeshIo, InMemoryParsersMatchTheReaders) {
+  MeshData m = sample_mesh();
+  m.fixed_nodes.clear();
+  m.tet_refs = {0, 0};
+  m.tri_tags = {1, 2};
+  write_mesh(path("a.msh"), m);
+  expect_same_mesh(m, detail::parse_gmsh("a.msh", slurp(path("a.msh"))));
+  write_mesh(path("a.su2"), m);
+  expect_same_mesh(m, detail::parse_su2("a.su2", slurp(path("a.su2"))));
+  write_mesh(path("a.lb8.ugrid"), m);
+  expect_same_mesh(m, detail::parse_ugrid("x.lb8.ugrid", slurp(path("a.lb8.ugrid"))));
+  write_vtu(path("a.vtu"), m, {});
+  const MeshData v = detail::parse_vtu("a.vtu", slurp(path("a.vtu")));
+  EXPECT_EQ(v.tets, m.tets);
+  const SolData sol =
+      detail::parse_sol("a.sol", "MeshVersionFormatted 2 Dimension 3 SolAtVertices 1 1 1 7 End");
+  EXPECT_EQ(sol.fields.at(0).values, std::vector<double>{7});
+  EXPECT_CONTAINS(error_of([] { detail::parse_gmsh("name.msh", ""); }), "name.msh:1:");
 }
 
 TEST_F(MeshIo, ReadSurfaceOfMeditMesh) {
