@@ -1,0 +1,235 @@
+#include "insertion/insertion.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "insertion/bounding_box.hpp"
+#include "insertion/insertion_test_util.hpp"
+#include "mesh/mesh_builders.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh {
+namespace {
+
+using insertion_test::first_non_delaunay_face;
+using insertion_test::random_points;
+
+double area(const TetMesh& m, const int32_t* tri) {
+  const double *a = m.node(tri[0]), *b = m.node(tri[1]), *c = m.node(tri[2]);
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                       u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+// Total area of the boundary faces with this tag.
+double tagged_area(const TetMesh& m, int32_t tag) {
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  double sum = 0;
+  for (size_t i = 0; i < tags.size(); ++i)
+    if (tags[i] == tag) sum += area(m, &tris[3 * i]);
+  return sum;
+}
+
+// Inserts every node after the box corners by the method, checking the mesh every `every`.
+void insert_checked(TetMesh& m, InsertMethod method, int every,
+                    const OptimizeOptions& lsoi = lsoi_default_options()) {
+  const double volume = m.total_volume();
+  PointInserter inserter(m);
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < m.node_count(); ++v) nodes.push_back(v);
+  int count = 0;
+  for (int32_t v : brio_order(m, nodes)) {
+    const InsertResult r = inserter.insert(v, method, lsoi);
+    ASSERT_EQ(r.status, InsertStatus::kInserted) << "node " << v;
+    ASSERT_GE(m.node_tet(v), 0);
+    if (++count % every == 0) {
+      const MeshCheck c = m.check();
+      ASSERT_TRUE(c.ok) << "after " << count << ": " << c.message;
+      ASSERT_NEAR(m.total_volume(), volume, 1e-12 * volume);
+    }
+  }
+  const MeshCheck c = m.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_NEAR(m.total_volume(), volume, 1e-12 * volume);
+}
+
+TEST(BowyerWatson, RandomPointsGiveAValidDelaunayMesh) {
+  TetMesh m = bounding_box_mesh(random_points(1500, 11));
+  insert_checked(m, InsertMethod::kBowyerWatson, 10);
+  EXPECT_EQ(first_non_delaunay_face(m), "");
+  for (int32_t v = 0; v < m.node_count(); ++v) EXPECT_GE(m.node_tet(v), 0);
+}
+
+TEST(BowyerWatson, CubicLatticeIsDelaunayThanksToThePerturbation) {
+  std::vector<double> pts;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) pts.insert(pts.end(), {double(i), double(j), double(k)});
+  TetMesh m = bounding_box_mesh(pts, 0.2);
+  insert_checked(m, InsertMethod::kBowyerWatson, 1);
+  EXPECT_EQ(first_non_delaunay_face(m), "");
+  EXPECT_EQ(m.node_count(), kBoxCornerCount + 216);
+}
+
+TEST(BowyerWatson, DuplicateAndOutsidePointsAreRefused) {
+  TetMesh m = bounding_box_mesh({0.2, 0.3, 0.4, 0.2, 0.3, 0.4, 0.9, 0.9, 0.9}, 0.1);
+  m.node(10)[0] = 1e6;  // an isolated node may sit anywhere: this one is outside the box
+  PointInserter ins(m);
+  EXPECT_EQ(ins.insert_bowyer_watson(8).status, InsertStatus::kInserted);
+  const InsertResult dup = ins.insert_bowyer_watson(9);
+  EXPECT_EQ(dup.status, InsertStatus::kDuplicate);
+  EXPECT_EQ(dup.duplicate_of, 8);
+  EXPECT_EQ(m.node_tet(9), -1);
+  EXPECT_EQ(ins.insert_bowyer_watson(10).status, InsertStatus::kOutside);
+  EXPECT_EQ(ins.insert_bowyer_watson(8).status, InsertStatus::kNotIsolated);
+  EXPECT_TRUE(m.check().ok);
+}
+
+TEST(BowyerWatson, CavityStopsAtProtectedFaces) {
+  // A 4x4x4 grid with the plane x = 2 declared as a constraint (tag 5): random points on
+  // both sides must leave the plane covered by tag-5 faces, all still on x = 2.
+  MeshArrays a = structured_box_mesh(4, 4, 4);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, {});
+  std::vector<int32_t> tris;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      const int32_t* n = m.tet(t);
+      bool on_plane = m.neighbor(t, f) > (4 * t + f);
+      for (int i = 0; i < 3 && on_plane; ++i) on_plane = m.node(n[kLocalFaceNodes[f][i]])[0] == 2;
+      if (on_plane)
+        for (int i = 0; i < 3; ++i) tris.push_back(n[kLocalFaceNodes[f][i]]);
+    }
+  ASSERT_EQ(tris.size(), 3u * 32);
+  m.set_boundary_triangles(tris, std::vector<int32_t>(32, 5));
+  const int32_t first = m.node_count();
+  const InsertReport r = insert_points(m, random_points(400, 5, 0.05, 3.95));
+  EXPECT_EQ(r.inserted, 400);
+  ASSERT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_NEAR(tagged_area(m, 5), 16.0, 1e-12);
+  std::vector<int32_t> btris, btags;
+  m.boundary_faces(btris, btags);
+  for (size_t i = 0; i < btags.size(); ++i)
+    if (btags[i] == 5) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.node(btris[3 * i + k])[0], 2.0);
+    }
+  EXPECT_NEAR(m.total_volume(), 64.0, 1e-12);
+  EXPECT_GE(m.node_tet(first + 399), 0);
+}
+
+TEST(BowyerWatson, NonDelaunayMeshStaysValidByShrinkingTheCavity) {
+  // A jittered grid is far from Delaunay: circumsphere cavities are not star-shaped there,
+  // and the tets that hide a cavity face from the point must be dropped.
+  MeshArrays a = structured_box_mesh(5, 5, 5, 0.24, 3);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, {});
+  const double volume = m.total_volume();
+  const int32_t first = append_nodes(m, random_points(300, 8, 0.01, 4.99));
+  PointInserter ins(m);
+  int dropped = 0;
+  for (int32_t v = first; v < m.node_count(); ++v) {
+    const InsertResult r = ins.insert_bowyer_watson(v);
+    ASSERT_EQ(r.status, InsertStatus::kInserted);
+    dropped += r.dropped_tets;
+    const MeshCheck c = m.check();
+    ASSERT_TRUE(c.ok) << "node " << v << ": " << c.message;
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_NEAR(m.total_volume(), volume, 1e-12 * volume);
+}
+
+TEST(LawsonSplit, TetFaceAndEdgeSplitCounts) {
+  // Two tets sharing face (1, 2, 3).
+  TetMesh m = TetMesh::from_arrays(
+      {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 0.2, 0.2, 0.2, 0.25, 0.5, 0.25, 0.5, 0.5, 0},
+      {0, 1, 2, 3, 1, 2, 3, 4}, {});
+  PointInserter ins(m);
+  InsertResult r = ins.insert_split(5);  // inside tet 0: 1-4
+  EXPECT_EQ(r.where, Location::kInside);
+  EXPECT_EQ(r.cavity_tets, 1);
+  EXPECT_EQ(r.new_tets, 4);
+  ASSERT_TRUE(m.check().ok) << m.check().message;
+  r = ins.insert_split(6);  // on the shared face: 2-6
+  EXPECT_EQ(r.where, Location::kOnFace);
+  EXPECT_EQ(r.cavity_tets, 2);
+  EXPECT_EQ(r.new_tets, 6);
+  EXPECT_FALSE(r.protected_split);
+  ASSERT_TRUE(m.check().ok) << m.check().message;
+  r = ins.insert_split(7);  // on hull edge (1, 2): tets around it are split in two
+  EXPECT_EQ(r.where, Location::kOnEdge);
+  EXPECT_EQ(r.new_tets, 2 * r.cavity_tets);
+  EXPECT_TRUE(r.protected_split);  // the hull faces through the edge are split
+  ASSERT_TRUE(m.check().ok) << m.check().message;
+  EXPECT_NEAR(m.total_volume(), 1.0 / 6 + 1.0 / 3, 1e-15);
+  EXPECT_TRUE(m.node_on_boundary(7));
+  EXPECT_FALSE(m.node_on_boundary(6));
+}
+
+TEST(LawsonSplit, ProtectedFaceAndEdgeKeepTheirTags) {
+  MeshArrays a = structured_box_mesh(2, 1, 1);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, {});
+  std::vector<int32_t> tris;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      const int32_t* n = m.tet(t);
+      bool on_plane = m.neighbor(t, f) > (4 * t + f);
+      for (int i = 0; i < 3 && on_plane; ++i) on_plane = m.node(n[kLocalFaceNodes[f][i]])[0] == 1;
+      if (on_plane)
+        for (int i = 0; i < 3; ++i) tris.push_back(n[kLocalFaceNodes[f][i]]);
+    }
+  ASSERT_EQ(tris.size(), 6u);
+  m.set_boundary_triangles(tris, {9, 9});
+  // On the protected plane x = 1: strictly inside a triangle, then on its diagonal edge,
+  // then on a hull face (x = 0) and a hull edge.
+  const int32_t first = append_nodes(m, {1, 0.8, 0.1, 1, 0.5, 0.5, 0, 0.7, 0.2, 2, 1, 0.5});
+  for (InsertMethod method : {InsertMethod::kBowyerWatson, InsertMethod::kSplit}) {
+    TetMesh copy = m;
+    PointInserter ins(copy);
+    for (int32_t v = first; v < first + 4; ++v) {
+      const InsertResult r = ins.insert(v, method);
+      ASSERT_EQ(r.status, InsertStatus::kInserted);
+      EXPECT_TRUE(r.protected_split) << "node " << v;
+      ASSERT_TRUE(copy.check().ok) << copy.check().message;
+      EXPECT_TRUE(copy.node_on_boundary(v));
+    }
+    EXPECT_NEAR(tagged_area(copy, 9), 1.0, 1e-15);
+    EXPECT_NEAR(tagged_area(copy, kDefaultBoundaryTag), 10.0, 1e-14);
+    std::vector<int32_t> btris, btags;
+    copy.boundary_faces(btris, btags);
+    EXPECT_EQ(std::count(btags.begin(), btags.end(), 9), 2 + 2 + 2);  // 1-3 then edge 2-4
+    EXPECT_NEAR(copy.total_volume(), 2.0, 1e-15);
+  }
+}
+
+TEST(Lsoi, RandomPointsStayValidAndBoundaryIsKept) {
+  TetMesh m = bounding_box_mesh(random_points(150, 21), 0.1);
+  std::vector<int32_t> tris0, tags0;
+  m.boundary_faces(tris0, tags0);
+  insert_checked(m, InsertMethod::kLsoi, 10);
+  std::vector<int32_t> tris1, tags1;
+  m.boundary_faces(tris1, tags1);
+  EXPECT_EQ(tris1, tris0);
+  const quality::MeshQuality q = quality::mesh_quality(
+      m.coordinates().data(), m.node_count(), m.live_tet_nodes().data(), m.live_tet_count());
+  EXPECT_EQ(q.inverted, 0);
+}
+
+TEST(InsertPoints, AppendsAndInsertsInOneCall) {
+  TetMesh m = bounding_box_mesh({0, 0, 0, 1, 1, 1});
+  int32_t first = -1;
+  const InsertReport r =
+      insert_points(m, random_points(300, 2), InsertMethod::kBowyerWatson, &first);
+  EXPECT_EQ(first, kBoxCornerCount + 2);
+  EXPECT_EQ(r.inserted, 300);
+  EXPECT_EQ(r.duplicates, 0);
+  ASSERT_TRUE(m.check().ok);
+  EXPECT_EQ(first_non_delaunay_face(m), "");
+  // The two isolated box-sizing points were not asked for.
+  EXPECT_EQ(m.node_tet(kBoxCornerCount), -1);
+}
+
+}  // namespace
+}  // namespace tetmesh
