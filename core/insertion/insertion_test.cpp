@@ -76,6 +76,16 @@ TEST(BowyerWatson, CubicLatticeIsDelaunayThanksToThePerturbation) {
   EXPECT_EQ(m.node_count(), kBoxCornerCount + 216);
 }
 
+TEST(BowyerWatson, LatticeInTheSeedsFiveTetBoxStaysValid) {
+  // The 5-tet box is not Delaunay, so some cavities need shrinking: the mesh stays valid.
+  std::vector<double> pts;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) pts.insert(pts.end(), {double(i), double(j), double(k)});
+  TetMesh m = bounding_box_mesh(pts, 0.1, BoxSplit::kFiveTets);
+  insert_checked(m, InsertMethod::kBowyerWatson, 1);
+}
+
 TEST(BowyerWatson, DuplicateAndOutsidePointsAreRefused) {
   TetMesh m = bounding_box_mesh({0.2, 0.3, 0.4, 0.2, 0.3, 0.4, 0.9, 0.9, 0.9}, 0.1);
   m.node(10)[0] = 1e6;  // an isolated node may sit anywhere: this one is outside the box
