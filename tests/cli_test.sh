@@ -62,6 +62,28 @@ contains "$WORK/stats06.out" "^tets +3586$" "tet count"
 contains "$WORK/stats06.out" "^min dihedral" "min dihedral"
 contains "$WORK/stats06.out" "^tets with WCN >= 2" "WCN >= 2 row"
 contains "$WORK/stats06.out" "^inverted +0$" "inverted"
+# A mesh given with every tet negatively oriented (Stellar's convention) is reoriented, and
+# stats says so; the plain V06 says nothing.
+python3 - "$V06" "$WORK/v06_negative.mesh" <<'EOF'
+import sys
+lines = open(sys.argv[1]).read().split("\n")
+out, i = [], 0
+while i < len(lines):
+    out.append(lines[i])
+    if lines[i].strip() == "Tetrahedra":
+        n = int(lines[i + 1]); out.append(lines[i + 1])
+        for k in range(n):
+            a = lines[i + 2 + k].split(); a[0], a[1] = a[1], a[0]; out.append(" ".join(a))
+        i += 2 + n
+        continue
+    i += 1
+open(sys.argv[2], "w").write("\n".join(out))
+EOF
+expect 0 stats_negative -- "$CLI" stats "$WORK/v06_negative.mesh"
+contains "$WORK/stats_negative.out" "^reoriented +1$" "all-negative mesh reported as reoriented"
+contains "$WORK/stats_negative.out" "^inverted +0$" "reoriented mesh has no inverted tet"
+ok
+if grep -q "^reoriented" "$WORK/stats06.out"; then fail "V06 reported as reoriented"; fi
 expect 0 stats06json -- "$CLI" stats "$V06" --json --histogram "$WORK/v06.svg" --vtu "$WORK/v06.vtu"
 py "$WORK/stats06json.out" <<'EOF'
 import json, sys

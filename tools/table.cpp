@@ -65,6 +65,8 @@ std::string quality_table(const tetmesh_quality_stats& s, const std::string& tit
   out += real_line("max dihedral", s.max_dihedral_deg, " deg");
   out += count_line("tets with WCN >= 2", s.wcn_at_least_2);
   out += count_line("inverted", s.inverted);
+  // Only shown when it happened: a mesh given with every tet negatively oriented.
+  if (s.reoriented) out += count_line("reoriented", s.reoriented);
   return out;
 }
 
@@ -137,7 +139,8 @@ std::string quality_json(const tetmesh_quality_stats& s, int indent) {
                       {"max_dihedral_deg", json_number(s.max_dihedral_deg)},
                       {"max_cost", json_number(s.max_cost)},
                       {"wcn_at_least_2", std::to_string(s.wcn_at_least_2)},
-                      {"inverted", std::to_string(s.inverted)}},
+                      {"inverted", std::to_string(s.inverted)},
+                      {"reoriented", std::to_string(s.reoriented)}},
                      indent);
 }
 
