@@ -106,3 +106,8 @@ add_test(NAME handle_validation_test COMMAND handle_validation_test)
 
 # Binding coverage, struct layouts and versions of C, Fortran and Python (tests/bindings).
 add_subdirectory(bindings)
+
+# tests/grid_mesh.h for the Python tests (loaded with ctypes through TETMESH_TEST_GRID_LIBRARY):
+# one grid generator for the C, C++ and Python tests.
+add_library(tetmesh_test_grid SHARED grid_mesh_export.c)
+set_target_properties(tetmesh_test_grid PROPERTIES C_VISIBILITY_PRESET hidden)

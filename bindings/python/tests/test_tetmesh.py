@@ -4,7 +4,7 @@ progress callback, files, zero-copy input, and errors that leave the mesh as it 
 Run: TETMESH_LIBRARY=.../libtetmesh.so PYTHONPATH=bindings/python /usr/bin/python3 -m pytest
 """
 
-import itertools
+import ctypes
 import os
 
 import numpy as np
@@ -24,31 +24,35 @@ def volumes(xyz, tets):
     return np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a)) / 6.0
 
 
+def _grid_library():
+    """tests/grid_mesh.h built as a library (CTest sets TETMESH_TEST_GRID_LIBRARY): the grids
+    here are the ones the C and C++ tests use."""
+    path = os.environ.get("TETMESH_TEST_GRID_LIBRARY")
+    if not path:
+        pytest.skip("TETMESH_TEST_GRID_LIBRARY is not set (run the tests through CTest)")
+    lib = ctypes.CDLL(path)
+    lib.grid_mesh_box_into.restype = ctypes.c_int
+    lib.grid_mesh_box_into.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_double,
+                                       ctypes.c_uint32, ctypes.c_void_p, ctypes.c_void_p]
+    return lib
+
+
 def cube_grid(n=4, jitter=0.15, seed=1):
-    """Unit cube of n^3 cells, 6 tets per cell (Kuhn split, conforming), interior nodes jittered.
+    """Unit cube of n^3 cells, 6 Kuhn tets per cell (conforming), interior nodes moved by up to
+    jitter / n along each axis, from tests/grid_mesh.h.
 
     Returns (xyz float64 (N, 3), tets int32 (M, 4), boundary mask (N,) of the hull nodes).
     """
-    g = np.linspace(0.0, 1.0, n + 1)
-    # Node (i, j, k) has id (i * (n+1) + j) * (n+1) + k.
-    xyz = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
-    idx = np.arange((n + 1) ** 3).reshape(n + 1, n + 1, n + 1)
-    corner = idx[:-1, :-1, :-1].reshape(-1)
-    step = np.array([(n + 1) ** 2, n + 1, 1])  # id offset of a unit step along x, y, z
-    tets = []
-    # Each permutation of the axes is one monotone path 000 -> 111 through the cell: a tet.
-    for perm in itertools.permutations(range(3)):
-        offsets = np.cumsum([0] + [step[a] for a in perm])
-        tets.append(corner[:, None] + offsets[None, :])
-    tets = np.concatenate(tets).astype(np.int32)
+    xyz = np.empty(((n + 1) ** 3, 3), dtype=np.float64)
+    tets = np.empty((6 * n ** 3, 4), dtype=np.int32)
+    # grid_mesh.h moves a coordinate by jitter * (u - 1/2), u in [0, 1), on unit cells.
+    status = _grid_library().grid_mesh_box_into(n, n, n, 2.0 * jitter, seed,
+                                                xyz.ctypes.data, tets.ctypes.data)
+    assert status == 0, "grid_mesh_box_into failed"
+    xyz /= n
     boundary = np.any((xyz == 0.0) | (xyz == 1.0), axis=1)
-    rng = np.random.default_rng(seed)
-    xyz[~boundary] += rng.uniform(-jitter, jitter, size=(int((~boundary).sum()), 3)) / n
-    # Odd permutations give negative volumes: swap two vertices to orient them positively.
-    neg = volumes(xyz, tets) < 0
-    tets[neg] = tets[neg][:, [0, 1, 3, 2]]
     assert np.all(volumes(xyz, tets) > 0)
-    return np.ascontiguousarray(xyz), tets, boundary
+    return xyz, tets, boundary
 
 
 @pytest.fixture
