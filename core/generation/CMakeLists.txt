@@ -12,3 +12,9 @@ if(TETMESH_WITH_TETGEN)
     target_sources(tetmesh_unit_tests PRIVATE tetgen_adapter_test.cpp)
   endif()
 endif()
+
+# The seed's octree pseudo-tiling: points for the initial mesh, sized by the sizing field.
+target_sources(tetmesh_core PRIVATE octree.cpp pseudo_tiling.cpp)
+if(TETMESH_BUILD_TESTS)
+  target_sources(tetmesh_unit_tests PRIVATE octree_test.cpp pseudo_tiling_test.cpp)
+endif()
