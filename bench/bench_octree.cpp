@@ -2,12 +2,12 @@
 // S09's box (ONERA M6 wing, chord ~1, in a radius-100 hemisphere), with an analytic stand-in
 // for the default surface sizing: h(x) = min(hmax, h0 + 0.3 dist(x, wing box)).
 //   bench_octree [h0 ...]        (default: 0.04 0.02 0.01 0.005)
-// Prints one Markdown row per h0 and leaf-size factor.
+// Prints one Markdown row per h0, leaf-size factor and culling of boxes outside the domain.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <vector>
 
@@ -28,10 +28,22 @@ double distance_to_wing_box(const double* p) {
   return std::sqrt(d2);
 }
 
+// The stand-in's "no part of the domain": inside the wing box, below the symmetry plane or
+// beyond the farfield sphere.
+bool outside_domain(const double* lo, const double* hi) {
+  bool in_wing = true;
+  double near2 = 0;  // squared distance from the origin to the box
+  for (int k = 0; k < 3; ++k) {
+    in_wing = in_wing && lo[k] >= kWingLo[k] && hi[k] <= kWingHi[k];
+    const double d = std::max({lo[k], 0.0, -hi[k]});
+    near2 += d * d;
+  }
+  return in_wing || hi[1] < 0 || near2 > 1e4;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using Clock = std::chrono::steady_clock;
   using namespace tetmesh::generation;
   std::vector<double> h0s = {0.04, 0.02, 0.01, 0.005};
   if (argc > 1) {
@@ -40,10 +52,12 @@ int main(int argc, char** argv) {
   }
   const double hmax = 10;
   std::printf(
-      "| h0 | factor | leaves | depth | balance splits | points | kept | build s | "
-      "ns/leaf |\n|---|---|---|---|---|---|---|---|---|\n");
+      "| h0 | factor | cull | leaves | depth | balance splits | points | kept | CPU s | "
+      "ns/leaf |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (double h0 : h0s) {
-    for (double factor : {kBccLeafSizeFactor, kBccLeafSizeFactor * std::sqrt(2.0)}) {
+    for (int config = 0; config < 3; ++config) {
+      const double factor = kBccLeafSizeFactor * (config == 2 ? std::sqrt(2.0) : 1.0);
+      const bool cull = config > 0;
       const SizingFunction h = [h0, hmax](const double* p) {
         return std::min(hmax, h0 + 0.3 * distance_to_wing_box(p));
       };
@@ -61,13 +75,14 @@ int main(int argc, char** argv) {
           h, 0.5);
       PseudoTilingOptions options;
       options.octree.leaf_size_factor = factor;
+      if (cull) options.octree.outside_domain = outside_domain;
       try {
-        const auto t0 = Clock::now();
+        const std::clock_t t0 = std::clock();  // CPU time: the machine is shared
         const PseudoTiling t = pseudo_tiling(kBoxLo, kBoxHi, h, keep, options);
-        const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-        std::printf("| %g | %.4f | %lld | %d | %lld | %lld | %zu | %.3f | %.0f |\n", h0, factor,
-                    static_cast<long long>(t.stats.leaves), t.stats.depth,
-                    static_cast<long long>(t.stats.balance_splits),
+        const double seconds = double(std::clock() - t0) / CLOCKS_PER_SEC;
+        std::printf("| %g | %.4f | %s | %lld | %d | %lld | %lld | %zu | %.3f | %.0f |\n", h0,
+                    factor, cull ? "yes" : "no", static_cast<long long>(t.stats.leaves),
+                    t.stats.depth, static_cast<long long>(t.stats.balance_splits),
                     static_cast<long long>(t.stats.candidates), t.leaf_side.size(), seconds,
                     1e9 * seconds / double(t.stats.leaves));
       } catch (const std::exception& e) {

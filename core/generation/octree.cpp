@@ -36,7 +36,7 @@ Octree::Octree(const OctreeRoot& root, int max_depth) : root_(root), max_depth_(
       !std::isfinite(root.origin[1]) || !std::isfinite(root.origin[2])) {
     fail(Status::kInvalidArgument, "octree: the root must have a finite origin and side > 0");
   }
-  nodes_.push_back(Node{0, 0, 0, -1, 0, Origin::kRoot});
+  nodes_.push_back(Node{0, 0, 0, -1, -1, 0, Origin::kRoot});
 }
 
 void Octree::to_world(double lx, double ly, double lz, double p[3]) const {
@@ -49,6 +49,12 @@ void Octree::to_world(double lx, double ly, double lz, double p[3]) const {
 void Octree::centre(const Node& node, double p[3]) const {
   const double half = 0.5 * double(lattice_side(node.level));
   to_world(node.x + half, node.y + half, node.z + half, p);
+}
+
+void Octree::box(const Node& node, double lo[3], double hi[3]) const {
+  const double side = double(lattice_side(node.level));
+  to_world(node.x, node.y, node.z, lo);
+  to_world(node.x + side, node.y + side, node.z + side, hi);
 }
 
 void Octree::check_leaf_budget(int64_t max_leaves) const {
@@ -70,7 +76,8 @@ void Octree::split(int32_t node, Origin origin) {
   const auto first = int32_t(nodes_.size());
   for (uint32_t k = 0; k < 8; ++k) {
     nodes_.push_back(Node{parent.x + (k & 1) * half, parent.y + (k >> 1 & 1) * half,
-                          parent.z + (k >> 2 & 1) * half, -1, uint8_t(parent.level + 1), origin});
+                          parent.z + (k >> 2 & 1) * half, -1, node, uint8_t(parent.level + 1),
+                          origin});
   }
   nodes_[size_t(node)].first_child = first;
   leaf_count_ += 7;
@@ -104,13 +111,14 @@ std::vector<int32_t> Octree::leaves() const {
   return out;
 }
 
-int64_t Octree::refine(const SizingFunction& h, double factor, int64_t max_leaves) {
+int64_t Octree::refine(const SizingFunction& h, double factor, int64_t max_leaves,
+                       const BoxFunction& outside_domain) {
   std::vector<int32_t> all = leaves();
-  return refine(h, factor, max_leaves, std::move(all));
+  return refine(h, factor, max_leaves, outside_domain, std::move(all));
 }
 
 int64_t Octree::refine(const SizingFunction& h, double factor, int64_t max_leaves,
-                       std::vector<int32_t> worklist) {
+                       const BoxFunction& outside_domain, std::vector<int32_t> worklist) {
   if (!(factor > 0) || !std::isfinite(factor)) {
     fail(Status::kInvalidArgument, "octree: leaf_size_factor must be finite and > 0");
   }
@@ -130,6 +138,11 @@ int64_t Octree::refine(const SizingFunction& h, double factor, int64_t max_leave
       fail(Status::kInvalidArgument, msg.str());
     }
     if (world_side(n.level) > factor * target) {
+      if (outside_domain) {
+        double lo[3], hi[3];
+        box(n, lo, hi);
+        if (outside_domain(lo, hi)) continue;
+      }
       check_leaf_budget(max_leaves);
       split(at, Origin::kSizing);
       const int32_t first = nodes_[size_t(at)].first_child;
@@ -141,34 +154,48 @@ int64_t Octree::refine(const SizingFunction& h, double factor, int64_t max_leave
 }
 
 int64_t Octree::balance(int64_t max_leaves, std::vector<int32_t>* created) {
-  // Finest level first: once the leaves of level l have seen their 26 neighbours, later
-  // splits (of leaves coarser than l - 1) only refine and cannot unbalance them.
-  std::vector<std::vector<int32_t>> by_level(size_t(max_depth_) + 1);
-  for (int32_t leaf : leaves()) by_level[nodes_[size_t(leaf)].level].push_back(leaf);
+  // Balanced 2:1 over the 26 neighbours <=> every split node P has its 26 same-size
+  // neighbour cells as nodes (a coarser leaf touching P touches one of P's children). So one
+  // check per split node rather than per leaf. Finest first: the splits made for level k
+  // nodes are of nodes coarser than k, checked at their own (later) stage, and only refine.
+  std::vector<std::vector<int32_t>> split_by_level(size_t(max_depth_) + 1);
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].first_child >= 0) split_by_level[nodes_[i].level].push_back(int32_t(i));
+  }
   const int64_t limit = int64_t(extent());
   int64_t splits = 0;
-  for (int level = max_depth_; level >= 2; --level) {
-    const int want = level - 1;  // the coarsest level a neighbour may have
-    for (size_t i = 0; i < by_level[size_t(level)].size(); ++i) {
-      const Node n = nodes_[size_t(by_level[size_t(level)][i])];
+  for (int level = max_depth_ - 1; level >= 1; --level) {
+    const std::vector<int32_t>& stage = split_by_level[size_t(level)];
+    for (size_t i = 0; i < stage.size(); ++i) {  // stage does not grow during its own pass
+      const int32_t self = stage[i];
+      const Node n = nodes_[size_t(self)];
       const int64_t s = lattice_side(level);
       for (int d = 0; d < 27; ++d) {
-        if (d == 13) continue;  // (0, 0, 0): the leaf itself
+        if (d == 13) continue;  // (0, 0, 0): the node itself
         const int64_t q[3] = {n.x + (d % 3 - 1) * s, n.y + (d / 3 % 3 - 1) * s,
                               n.z + (d / 9 - 1) * s};
         if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= limit || q[1] >= limit || q[2] >= limit) {
           continue;
         }
-        int32_t at = 0;
-        while (nodes_[size_t(at)].level < want) {
+        // Up to the first ancestor holding q (usually a level or two), then down to `level`.
+        int32_t at = self;
+        for (;;) {
+          const Node& a = nodes_[size_t(at)];
+          const int64_t side = lattice_side(a.level);
+          if (q[0] >= a.x && q[1] >= a.y && q[2] >= a.z && q[0] - a.x < side && q[1] - a.y < side &&
+              q[2] - a.z < side) {
+            break;
+          }
+          at = a.parent;
+        }
+        while (nodes_[size_t(at)].level < level) {
           if (nodes_[size_t(at)].first_child < 0) {
             check_leaf_budget(max_leaves);
             split(at, Origin::kBalance);
             ++splits;
-            const int32_t first = nodes_[size_t(at)].first_child;
-            for (int k = 0; k < 8; ++k) {
-              by_level[size_t(nodes_[size_t(at)].level) + 1].push_back(first + k);
-              if (created) created->push_back(first + k);
+            split_by_level[nodes_[size_t(at)].level].push_back(at);
+            if (created) {
+              for (int k = 0; k < 8; ++k) created->push_back(nodes_[size_t(at)].first_child + k);
             }
           }
           const Node& m = nodes_[size_t(at)];
@@ -188,11 +215,12 @@ Octree Octree::build(const OctreeRoot& root, const SizingFunction& h,
   if (!h) fail(Status::kInvalidArgument, "octree: no sizing function");
   if (options.max_leaves < 1) fail(Status::kInvalidArgument, "octree: max_leaves must be >= 1");
   Octree tree(root, options.max_depth);
-  tree.refine(h, options.leaf_size_factor, options.max_leaves);
+  tree.refine(h, options.leaf_size_factor, options.max_leaves, options.outside_domain);
   for (;;) {
     std::vector<int32_t> created;
     if (tree.balance(options.max_leaves, &created) == 0) break;
-    if (tree.refine(h, options.leaf_size_factor, options.max_leaves, std::move(created)) == 0) {
+    if (tree.refine(h, options.leaf_size_factor, options.max_leaves, options.outside_domain,
+                    std::move(created)) == 0) {
       break;
     }
   }

@@ -1,7 +1,7 @@
 // Linear octree with a cubic root for the seed's octree pseudo-tiling (seed 2.5.2): leaves
 // sized by a sizing field h(x) (target edge length), regularized (a split makes all 8 children)
 // and balanced 2:1 across faces, edges and corners. Nodes live in one flat array; the 8
-// children of a node are consecutive, so a node is 20 bytes and no pointers are stored.
+// children of a node are consecutive, so a node is 24 bytes and no pointers are stored.
 //
 // Coordinates are integers on the finest lattice: a node at level l has lower corner (x, y, z)
 // and side 2^(max_depth - l) lattice units; the root (level 0) spans [0, 2^max_depth)^3.
@@ -34,10 +34,17 @@ struct OctreeRoot {
 // extent gets side 1 (times 1 + 2 margin).
 OctreeRoot cubic_root(const double lo[3], const double hi[3], double margin);
 
+// True when the closed box [lo, hi] (world) holds no part of the domain: entirely outside it
+// and crossed by no surface triangle (e.g. the inside of a solid body). Optional.
+using BoxFunction = std::function<bool(const double lo[3], const double hi[3])>;
+
 struct OctreeOptions {
   int max_depth = 20;                            // 1..Octree::kMaxDepth
   double leaf_size_factor = kBccLeafSizeFactor;  // split while side > factor * h(centre)
   int64_t max_leaves = int64_t(1) << 27;         // refuse trees larger than this
+  // Leaves for which this returns true are not split by the sizing (only by the balance):
+  // their points are dropped by the keep filter anyway, so refining them is wasted work.
+  BoxFunction outside_domain;
 };
 
 class Octree {
@@ -49,6 +56,7 @@ class Octree {
   struct Node {
     uint32_t x, y, z;     // lower corner, finest-lattice units
     int32_t first_child;  // -1 for a leaf; else the index of child 0 of 8 consecutive
+    int32_t parent;       // -1 for the root
     uint8_t level;        // 0 for the root
     Origin origin;
   };
@@ -67,9 +75,11 @@ class Octree {
 
   // Splits leaves (all current leaves, or those in `worklist`) while side > factor * h(centre)
   // and level < max_depth. Returns the number of splits.
-  int64_t refine(const SizingFunction& h, double factor, int64_t max_leaves);
+  // Leaves with outside_domain(box) true are not split (when the function is given).
   int64_t refine(const SizingFunction& h, double factor, int64_t max_leaves,
-                 std::vector<int32_t> worklist);
+                 const BoxFunction& outside_domain = {});
+  int64_t refine(const SizingFunction& h, double factor, int64_t max_leaves,
+                 const BoxFunction& outside_domain, std::vector<int32_t> worklist);
 
   // 2:1 balance over the 26 neighbours (faces, edges and corners): afterwards no two leaves
   // whose closed cubes touch differ by more than one level. Appends the leaves it creates
@@ -91,6 +101,7 @@ class Octree {
   // World position of a point given in finest-lattice units (may be fractional).
   void to_world(double lx, double ly, double lz, double p[3]) const;
   void centre(const Node& node, double p[3]) const;
+  void box(const Node& node, double lo[3], double hi[3]) const;
 
  private:
   double extent() const { return double(uint64_t(1) << max_depth_); }

@@ -231,6 +231,38 @@ TEST(Octree, DeepGradedSizingIsBalanced) {
   expect_tiles_root(tree);
 }
 
+TEST(Octree, BoxesOutsideTheDomainAreNotRefinedButStayBalanced) {
+  // Domain: the unit cube minus a solid ball of radius 0.45 at its centre (a body). Leaves
+  // entirely inside the ball are outside the domain: the sizing does not refine them.
+  const SizingFunction h = [](const double*) { return 0.04; };
+  OctreeOptions options;
+  options.outside_domain = [](const double* lo, const double* hi) {
+    double far2 = 0;  // the box's farthest corner from the centre must be inside the ball
+    for (int k = 0; k < 3; ++k) {
+      const double d = std::max(std::abs(lo[k] - 0.5), std::abs(hi[k] - 0.5));
+      far2 += d * d;
+    }
+    return far2 < 0.45 * 0.45;
+  };
+  const Octree full = Octree::build(OctreeRoot{}, h, OctreeOptions{});
+  const Octree culled = Octree::build(OctreeRoot{}, h, options);
+  EXPECT_LT(culled.leaf_count(), full.leaf_count() * 8 / 10);  // the ball: 38% of the cube
+  EXPECT_EQ(unbalanced_leaves(culled), 0);
+  expect_tiles_root(culled);
+  int64_t coarse = 0;
+  for (int32_t leaf : culled.leaves()) {
+    const Node& n = culled.nodes()[size_t(leaf)];
+    double c[3], lo[3], hi[3];
+    culled.centre(n, c);
+    culled.box(n, lo, hi);
+    if (culled.world_side(n.level) > kBccLeafSizeFactor * h(c)) {
+      EXPECT_TRUE(options.outside_domain(lo, hi));
+      ++coarse;
+    }
+  }
+  EXPECT_GT(coarse, 0);
+}
+
 TEST(Octree, LeavesComeInMortonOrder) {
   const SizingFunction h = [](const double* p) { return 0.01 + 0.5 * std::abs(p[0] - 0.37); };
   const Octree tree = Octree::build(OctreeRoot{}, h, OctreeOptions{});
