@@ -27,10 +27,11 @@ using Tds = CGAL::Triangulation_data_structure_3<Vb>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 
 void report(const std::string& name, const tetmesh::generation::SizingFunction& h,
-            const double lo[3], const double hi[3]) {
+            const double lo[3], const double hi[3], bool all_corners) {
   using namespace tetmesh::generation;
   PseudoTilingOptions options;
   options.close_upper_faces = true;  // the hull is the root cube
+  options.all_corners = all_corners;
   const PseudoTiling t = pseudo_tiling(lo, hi, h, KeepFunction{}, options);
   const size_t n = t.leaf_side.size();
   std::vector<std::pair<Kernel::Point_3, int32_t>> points;
@@ -59,10 +60,11 @@ void report(const std::string& name, const tetmesh::generation::SizingFunction& 
   const tetmesh::quality::MeshQuality q =
       tetmesh::quality::mesh_quality(t.xyz.data(), int64_t(n), tets.data(), tet_count);
   std::printf(
-      "| %s | %zu | %lld | %lld | %.1f%% | %.3f | %.3f | %.3f | %lld | %lld | %.1f | %.2f |\n",
-      name.c_str(), n, static_cast<long long>(t.stats.leaves), static_cast<long long>(tet_count),
-      100.0 * double(bcc) / double(tet_count), q.wcn.median, q.wcn.p80, q.wcn.max,
-      static_cast<long long>(above2), static_cast<long long>(above3), q.min_dihedral_deg, seconds);
+      "| %s | %s | %zu | %lld | %lld | %.1f%% | %.3f | %.3f | %.3f | %lld | %lld | %.1f | %.2f |\n",
+      name.c_str(), all_corners ? "all" : "lower", n, static_cast<long long>(t.stats.leaves),
+      static_cast<long long>(tet_count), 100.0 * double(bcc) / double(tet_count), q.wcn.median,
+      q.wcn.p80, q.wcn.max, static_cast<long long>(above2), static_cast<long long>(above3),
+      q.min_dihedral_deg, seconds);
 }
 
 double distance_to_box(const double* p, const double* lo, const double* hi) {
@@ -76,27 +78,35 @@ double distance_to_box(const double* p, const double* lo, const double* hi) {
 
 }  // namespace
 
+void report_both(const std::string& name, const tetmesh::generation::SizingFunction& h,
+                 const double lo[3], const double hi[3]) {
+  report(name, h, lo, hi, false);
+  report(name, h, lo, hi, true);
+}
+
 int main() {
   std::printf(
-      "| field | points | leaves | tets | BCC tets | median WCN | p80 | max WCN | WCN>=2 | "
-      "WCN>=3 | min dihedral | Delaunay s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| field | corners | points | leaves | tets | BCC tets | median WCN | p80 | max WCN | WCN>=2 "
+      "| "
+      "WCN>=3 | min dihedral | Delaunay s "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-  report(
+  report_both(
       "uniform h = 0.05", [](const double*) { return 0.05; }, lo, hi);
-  report(
+  report_both(
       "h = 0.002 + 0.3 r (point source)",
       [](const double* p) {
         const double dx = p[0] - 0.3, dy = p[1] - 0.6, dz = p[2] - 0.45;
         return 0.002 + 0.3 * std::sqrt(dx * dx + dy * dy + dz * dz);
       },
       lo, hi);
-  report(
+  report_both(
       "h = 0.01 + 0.6 |x - 0.37| (plane)",
       [](const double* p) { return 0.01 + 0.6 * std::abs(p[0] - 0.37); }, lo, hi);
   // S09 stand-in (see bench_octree.cpp), coarser near the wing to stay small.
   const double box_lo[3] = {-99.7204, 0.0, -100.0}, box_hi[3] = {99.7204, 99.8457, 100.0};
   const double wing_lo[3] = {0.0, 0.0, -0.04865}, wing_hi[3] = {1.41466, 1.50338, 0.04864};
-  report(
+  report_both(
       "S09 stand-in, h0 = 0.04",
       [&](const double* p) {
         return std::min(10.0, 0.04 + 0.3 * distance_to_box(p, wing_lo, wing_hi));

@@ -36,7 +36,7 @@ bool morton_less(const uint32_t a[3], const uint32_t b[3]) {
 }
 
 PseudoTiling pseudo_tiling_points(const Octree& tree, const KeepFunction& keep,
-                                  bool close_upper_faces) {
+                                  const PseudoTilingOptions& options) {
   const std::vector<int32_t> leaves = tree.leaves();
   const auto top = uint32_t(uint64_t(2) << tree.max_depth());  // upper faces, doubled units
   std::vector<LatticePoint> points;
@@ -50,11 +50,12 @@ PseudoTiling pseudo_tiling_points(const Octree& tree, const KeepFunction& keep,
     const uint32_t x = 2 * n.x, y = 2 * n.y, z = 2 * n.z;
     points.push_back(LatticePoint{{x, y, z}, side, 0});
     points.push_back(LatticePoint{{x + s, y + s, z + s}, side, 1});
-    if (close_upper_faces && (x + 2 * s == top || y + 2 * s == top || z + 2 * s == top)) {
+    if (options.all_corners ||
+        (options.close_upper_faces && (x + 2 * s == top || y + 2 * s == top || z + 2 * s == top))) {
       for (uint32_t k = 1; k < 8; ++k) {
         const uint32_t c[3] = {x + (k & 1) * 2 * s, y + (k >> 1 & 1) * 2 * s,
                                z + (k >> 2 & 1) * 2 * s};
-        if (c[0] == top || c[1] == top || c[2] == top) {
+        if (options.all_corners || c[0] == top || c[1] == top || c[2] == top) {
           points.push_back(LatticePoint{{c[0], c[1], c[2]}, side, 0});
         }
       }
@@ -103,7 +104,7 @@ PseudoTiling pseudo_tiling(const double lo[3], const double hi[3], const SizingF
                            const KeepFunction& keep, const PseudoTilingOptions& options) {
   const OctreeRoot root = cubic_root(lo, hi, options.margin);
   const Octree tree = Octree::build(root, h, options.octree);
-  return pseudo_tiling_points(tree, keep, options.close_upper_faces);
+  return pseudo_tiling_points(tree, keep, options);
 }
 
 KeepFunction keep_inside_away_from_surface(std::function<bool(const double p[3])> inside,

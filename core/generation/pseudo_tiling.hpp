@@ -25,6 +25,9 @@ struct PseudoTilingOptions {
   // true, leaf corners lying on those faces are emitted too (then a uniform tree of n^3
   // leaves gives (n+1)^3 corners instead of n^3).
   bool close_upper_faces = false;
+  // Every corner of every leaf (implies close_upper_faces): at a 2:1 transition the fine
+  // leaves' corners on the coarse leaf's faces and edges (hanging corners) are emitted too.
+  bool all_corners = false;
 };
 
 struct PseudoTilingStats {
@@ -52,7 +55,7 @@ PseudoTiling pseudo_tiling(const double lo[3], const double hi[3], const SizingF
 
 // The same from a built octree (for tests and for trees built by hand).
 PseudoTiling pseudo_tiling_points(const Octree& tree, const KeepFunction& keep,
-                                  bool close_upper_faces);
+                                  const PseudoTilingOptions& options);
 
 // A keep filter: inside(p) and distance_to_surface(p) >= fraction * h(p). Points closer to
 // the surface than a fraction of the local size would make slivers against the boundary
