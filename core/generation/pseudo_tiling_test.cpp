@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -79,6 +80,35 @@ TEST(PseudoTiling, UniformSizingGivesTheBccLattice) {
   options.close_upper_faces = true;
   const PseudoTiling closed = pseudo_tiling(lo, hi, h, KeepFunction{}, options);
   EXPECT_EQ(int64_t(closed.leaf_side.size()), (n + 1) * (n + 1) * (n + 1) + n * n * n);
+}
+
+TEST(PseudoTiling, AllCornersAddsTheHangingCornersOfTransitions) {
+  const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+  const SizingFunction h = [](const double* p) { return 0.03 + 0.6 * std::abs(p[0] - 0.37); };
+  PseudoTilingOptions options;
+  const PseudoTiling seed = pseudo_tiling(lo, hi, h, KeepFunction{}, options);
+  options.all_corners = true;
+  const PseudoTiling all = pseudo_tiling(lo, hi, h, KeepFunction{}, options);
+  EXPECT_EQ(all.stats.leaves, seed.stats.leaves);
+  // Every leaf corner, once: count them independently on the doubled lattice.
+  const Octree tree = Octree::build(cubic_root(lo, hi, options.margin), h, options.octree);
+  std::vector<uint64_t> keys;
+  for (int32_t leaf : tree.leaves()) {
+    const Octree::Node& n = tree.nodes()[size_t(leaf)];
+    const uint64_t s = tree.lattice_side(n.level);
+    for (uint64_t k = 0; k < 8; ++k) {
+      keys.push_back((n.x + (k & 1) * s) << 42 | (n.y + (k >> 1 & 1) * s) << 21 |
+                     (n.z + (k >> 2 & 1) * s));
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  const auto corners = int64_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+  EXPECT_EQ(int64_t(all.leaf_side.size()), corners + all.stats.leaves);
+  int64_t centres = 0;
+  for (uint8_t c : all.is_centre) centres += c;
+  EXPECT_EQ(centres, all.stats.leaves);
+  // More than the seed's lower corners plus the upper faces: the hanging corners.
+  EXPECT_GT(int64_t(all.leaf_side.size()), int64_t(seed.leaf_side.size()) * 105 / 100);
 }
 
 TEST(PseudoTiling, MortonLessMatchesInterleavedKeys) {
