@@ -7,3 +7,8 @@ add_executable(bench_surface_check bench_surface_check.cpp)
 target_link_libraries(bench_surface_check PRIVATE tetmesh_core)
 add_executable(bench_insertion bench_insertion.cpp)
 target_link_libraries(bench_insertion PRIVATE tetmesh_core)
+add_executable(bench_octree bench_octree.cpp)
+target_link_libraries(bench_octree PRIVATE tetmesh_core)
+# Quality of the pseudo-tiling points' Delaunay mesh, made by core/insertion.
+add_executable(bench_pseudo_tiling_quality bench_pseudo_tiling_quality.cpp)
+target_link_libraries(bench_pseudo_tiling_quality PRIVATE tetmesh_core)
