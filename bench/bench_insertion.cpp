@@ -7,6 +7,8 @@
 //                                      relative-frequency histograms of WCN over all runs
 //   bench_insertion refine             §3.3: interior edges of the cube split at their
 //                                      midpoints by LSOI, longest first, until 172 points
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,6 +29,13 @@
 using namespace tetmesh;
 
 namespace {
+
+// Peak resident set of the process (Linux reports ru_maxrss in KiB).
+double peak_rss_bytes() {
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return 1024.0 * static_cast<double>(usage.ru_maxrss);
+}
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -67,12 +76,13 @@ int speed(size_t n, uint32_t seed) {
   const int64_t bad = non_delaunay_faces(m);
   std::printf(
       "bowyer-watson %zu points: %.3f s, %.0f points/s, %d tets (%.0f tets/s), mean cavity %.2f "
-      "tets, %lld scans, %lld duplicates, check %s, non-Delaunay faces %lld, %.1f bytes/tet\n",
+      "tets, %lld scans, %lld duplicates, check %s, non-Delaunay faces %lld, peak RSS %.1f "
+      "bytes/tet\n",
       n, t1 - t0, n / (t1 - t0), m.live_tet_count(), m.live_tet_count() / (t1 - t0),
       static_cast<double>(r.cavity_tets) / std::max<int64_t>(1, r.inserted),
       static_cast<long long>(r.scans), static_cast<long long>(r.duplicates),
       c.ok ? "ok" : c.message.c_str(), static_cast<long long>(bad),
-      static_cast<double>(m.memory_bytes()) / m.live_tet_count());
+      peak_rss_bytes() / m.live_tet_count());
   return c.ok && bad == 0 ? 0 : 1;
 }
 

@@ -9,6 +9,7 @@
 #include "insertion/insertion_test_util.hpp"
 #include "mesh/mesh_builders.hpp"
 #include "quality/quality.hpp"
+#include "quality/statistics.hpp"
 
 namespace tetmesh {
 namespace {
