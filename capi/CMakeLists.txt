@@ -65,21 +65,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/tetmeshConfigVersio
 install(FILES ${PROJECT_BINARY_DIR}/cmake/tetmeshConfig.cmake
               ${PROJECT_BINARY_DIR}/cmake/tetmeshConfigVersion.cmake
         DESTINATION ${TETMESH_CMAKE_DIR})
-# pkg-config: prefix relative to the .pc file's folder (${pcfiledir}), so the tree installed
-# with --prefix DIR (or moved later) still finds itself; absolute LIBDIR/INCLUDEDIR stay absolute.
-if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
-  set(TETMESH_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
-  set(TETMESH_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
-else()
-  file(RELATIVE_PATH TETMESH_PC_UP "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
-  string(REGEX REPLACE "/$" "" TETMESH_PC_UP "${TETMESH_PC_UP}")
-  set(TETMESH_PC_PREFIX "\${pcfiledir}/${TETMESH_PC_UP}")
-  set(TETMESH_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
-endif()
-if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
-  set(TETMESH_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
-else()
-  set(TETMESH_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
-endif()
+# pkg-config: prefix relative to the .pc file's folder (see cmake/TetmeshPkgConfig.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/TetmeshPkgConfig.cmake)
+tetmesh_pkgconfig_dirs(TETMESH_PC)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/tetmesh.pc.in ${PROJECT_BINARY_DIR}/tetmesh.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/tetmesh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

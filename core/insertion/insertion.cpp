@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "common/morton.hpp"
 #include "common/status.hpp"
 #include "geometry/predicates.hpp"
 #include "insertion/bounding_box.hpp"
@@ -11,28 +12,10 @@ namespace tetmesh {
 
 namespace {
 
-// orient3d of the tet n with local vertex f replaced by p: > 0 when p sees face f from the
-// inner side, so joining p to the face gives a positive tet.
-int side_of_face(const TetMesh& mesh, const int32_t* n, int f, const double* p) {
-  const double* q[4] = {mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])};
-  q[f] = p;
-  return geometry::orient3d(q[0], q[1], q[2], q[3]);
-}
-
 bool in_circumsphere(const TetMesh& mesh, int32_t t, const double* p) {
   const int32_t* n = mesh.tet(t);
   return geometry::insphere(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]), p) >
          0;
-}
-
-uint64_t spread_bits(uint64_t x) {  // 21 bits -> every third bit of 63
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
 }
 
 }  // namespace
@@ -292,7 +275,7 @@ std::vector<int32_t> brio_order(const TetMesh& mesh, const std::vector<int32_t>&
     uint64_t code = 0;
     for (int k = 0; k < 3; ++k) {
       const double u = (x[k] - lo[k]) / extent;
-      code |= spread_bits(static_cast<uint64_t>(std::min(u, 1.0) * 2097151.0)) << k;
+      code |= morton_spread_bits(static_cast<uint64_t>(std::min(u, 1.0) * 2097151.0)) << k;
     }
     keyed[i] = {round, code, nodes[i]};
   }

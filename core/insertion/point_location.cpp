@@ -7,17 +7,11 @@
 
 namespace tetmesh {
 
-namespace {
-
-// orient3d of tet t with local vertex f replaced by p: > 0 when p is on the inner side of
-// face f.
 int side_of_face(const TetMesh& mesh, const int32_t* n, int f, const double* p) {
   const double* q[4] = {mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])};
   q[f] = p;
   return geometry::orient3d(q[0], q[1], q[2], q[3]);
 }
-
-}  // namespace
 
 bool classify_in_tet(const TetMesh& mesh, int32_t t, const double* p, PointLocation& out) {
   const int32_t* n = mesh.tet(t);

@@ -28,6 +28,10 @@ struct PointLocation {
   bool scanned = false;              // the walk gave up and the exact scan answered
 };
 
+// orient3d (exact) of the tet with nodes n whose local vertex f is replaced by p: > 0 when
+// p is on the inner side of face f, so joining p to that face gives a positive tet.
+int side_of_face(const TetMesh& mesh, const int32_t* n, int f, const double* p);
+
 // Classifies p against live tet t: false if some face separates them, else fills `out`.
 // Exact.
 bool classify_in_tet(const TetMesh& mesh, int32_t t, const double* p, PointLocation& out);

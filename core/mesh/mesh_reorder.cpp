@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/morton.hpp"
 #include "mesh/tet_mesh.hpp"
 
 namespace tetmesh {
@@ -38,17 +39,6 @@ void TetMesh::compact() {
 
 namespace {
 
-// Spreads the low 21 bits of x so that two zero bits follow each (3D Morton code).
-uint64_t spread_bits(uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 // Morton codes of points in the bounding box of a point set.
 struct MortonKey {
   double lo[3] = {INFINITY, INFINITY, INFINITY};
@@ -66,7 +56,7 @@ struct MortonKey {
   uint64_t operator()(const double p[3]) const {
     uint64_t code = 0;
     for (int k = 0; k < 3; ++k)
-      code |= spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
+      code |= morton_spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
     return code;
   }
 };
