@@ -11,6 +11,7 @@ PACKAGES=(
   libtet1.5-dev tetgen                               # TetGen adapter and benchmark baseline
   libtbb-dev                                         # threads
   libembree-dev libcgal-dev libgmp-dev libmpfr-dev   # Embree (core/locate), CGAL predicates (core/geometry)
+  libopenvdb-dev libimath-dev libblosc-dev          # OpenVDB sizing grids (core/sizing); links openvdb, Imath, tbb
   python3 python3-numpy python3-pytest               # Python (ctypes) binding and its tests
   valgrind                                           # leak checks of the C API
   libclang-rt-14-dev                                 # sanitizer runtimes

@@ -1,0 +1,382 @@
+// The only translation unit that includes OpenVDB.
+#include "sizing/vdb_sizing.hpp"
+
+// tetmesh_core is built with hidden visibility; OpenVDB's templates must keep default
+// visibility, or their static members get a second, uninitialized copy here and
+// openvdb::initialize() crashes (libtetmesh.so's version script still exports only tetmesh_*).
+#pragma GCC visibility push(default)
+#include <openvdb/io/File.h>
+#include <openvdb/math/Maps.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#pragma GCC visibility pop
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <sstream>
+
+#include "common/status.hpp"
+#include "sizing/rasterize.hpp"
+
+namespace tetmesh::sizing {
+namespace {
+
+using Accessor = openvdb::tree::ValueAccessor<const openvdb::FloatTree, /*IsSafe=*/false>;
+
+std::atomic<uint64_t> g_next_id{1};
+
+void initialize_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+std::string coord_text(const openvdb::Coord& c) {
+  std::ostringstream s;
+  s << "(" << c.x() << ", " << c.y() << ", " << c.z() << ")";
+  return s.str();
+}
+
+bool valid_size(double h) { return std::isfinite(h) && h > 0.0; }
+
+}  // namespace
+
+struct VdbSizing::Impl {
+  openvdb::FloatGrid::Ptr grid;
+  double dx = 1.0;
+  double offset[3] = {0.0, 0.0, 0.0};
+  double hmin = 0.0, hmax = 0.0, hgrad = 0.0;
+  double box_lo[3] = {0, 0, 0}, box_hi[3] = {0, 0, 0};  // the graded box, index space
+  double slope = 0.0;  // (hgrad - 1) * dx per index unit, 0 when ungraded
+  uint64_t id = 0;
+
+  // World point to index space, or false when it is not finite or absurdly far away.
+  bool to_index(const double p[3], openvdb::Vec3R& x) const {
+    for (int a = 0; a < 3; ++a) {
+      const double v = (p[a] - offset[a]) / dx;
+      if (!(std::fabs(v) < 1073741824.0)) return false;
+      x[a] = v;
+    }
+    return true;
+  }
+  double sample(const Accessor& accessor, const double p[3]) const {
+    openvdb::Vec3R x;
+    if (!to_index(p, x)) return hmax;
+    // Outside the graded box the field keeps growing from the box's boundary at the
+    // gradation rate, up to hmax, instead of jumping to hmax.
+    double outside = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double c = std::clamp(x[a], box_lo[a], box_hi[a]);
+      outside += (x[a] - c) * (x[a] - c);
+      x[a] = c;
+    }
+    const double h = openvdb::tools::BoxSampler::sample(accessor, x);
+    if (outside == 0.0) return h;
+    return slope > 0.0 ? std::min(hmax, h + slope * std::sqrt(outside)) : hmax;
+  }
+};
+
+VdbSizing::VdbSizing(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+VdbSizing::~VdbSizing() = default;
+
+std::shared_ptr<const VdbSizing> VdbSizing::from_dense(DenseField field, SizingParams params) {
+  validate(params);
+  const size_t n = field.count();
+  if (n == 0 || field.values.size() != n)
+    fail(Status::kInvalidArgument, "sizing: the dense box is empty or its value count is wrong");
+  float top = 0.0f;
+  for (size_t v = 0; v < n; ++v) {
+    if (!valid_size(field.values[v])) {
+      const int64_t i = static_cast<int64_t>(v) % field.dims[0];
+      const int64_t j = (static_cast<int64_t>(v) / field.dims[0]) % field.dims[1];
+      const int64_t k = static_cast<int64_t>(v) / (field.dims[0] * field.dims[1]);
+      fail(Status::kInvalidArgument,
+           "sizing: voxel (" + std::to_string(field.lo[0] + i) + ", " +
+               std::to_string(field.lo[1] + j) + ", " + std::to_string(field.lo[2] + k) +
+               ") has size " + std::to_string(field.values[v]) + "; sizes must be finite and > 0");
+    }
+    top = std::max(top, field.values[v]);
+  }
+  if (params.hmax == 0.0) params.hmax = std::max<double>(top, params.hmin);
+  const auto lo_clamp = static_cast<float>(params.hmin);
+  const auto hi_clamp = static_cast<float>(params.hmax);
+  for (float& h : field.values) h = std::clamp(h, lo_clamp, hi_clamp);
+  if (params.grade) grade(field, params.hgrad);
+
+  auto impl = std::make_unique<Impl>();
+  impl->dx = field.voxel_size;
+  for (int a = 0; a < 3; ++a) impl->offset[a] = field.offset[a];
+  impl->hmax = hi_clamp;
+  impl->hgrad = params.grade ? params.hgrad : std::numeric_limits<double>::infinity();
+  impl->slope = params.grade ? (params.hgrad - 1.0) * field.voxel_size : 0.0;
+  for (int a = 0; a < 3; ++a) {
+    impl->box_lo[a] = static_cast<double>(field.lo[a]);
+    impl->box_hi[a] = static_cast<double>(field.lo[a] + field.dims[a] - 1);
+  }
+  impl->id = g_next_id.fetch_add(1);
+  try {
+    impl->grid = openvdb::FloatGrid::create(hi_clamp);
+    openvdb::math::Transform::Ptr xform =
+        openvdb::math::Transform::createLinearTransform(field.voxel_size);
+    if (field.offset[0] != 0.0 || field.offset[1] != 0.0 || field.offset[2] != 0.0)
+      xform->postTranslate(openvdb::Vec3d(field.offset[0], field.offset[1], field.offset[2]));
+    impl->grid->setTransform(xform);
+    impl->grid->setName("size");
+    float smallest = hi_clamp;
+    openvdb::FloatGrid::Accessor accessor = impl->grid->getAccessor();
+    for (int64_t k = 0; k < field.dims[2]; ++k)
+      for (int64_t j = 0; j < field.dims[1]; ++j)
+        for (int64_t i = 0; i < field.dims[0]; ++i) {
+          const float h = field.values[field.index(i, j, k)];
+          if (h >= hi_clamp) continue;
+          smallest = std::min(smallest, h);
+          accessor.setValue(openvdb::Coord(static_cast<int32_t>(field.lo[0] + i),
+                                           static_cast<int32_t>(field.lo[1] + j),
+                                           static_cast<int32_t>(field.lo[2] + k)),
+                            h);
+        }
+    impl->hmin = smallest;
+  } catch (const std::bad_alloc&) {
+    fail(Status::kOutOfMemory, "sizing: out of memory while building the grid");
+  } catch (const openvdb::Exception& e) {
+    fail(Status::kInternal, std::string("sizing: OpenVDB: ") + e.what());
+  }
+  return std::shared_ptr<const VdbSizing>(new VdbSizing(std::move(impl)));
+}
+
+std::shared_ptr<const VdbSizing> VdbSizing::from_surface(const double* xyz, size_t nnodes,
+                                                         const int32_t* tris, size_t ntris,
+                                                         SizingParams params) {
+  DenseField field = rasterize_surface(xyz, nnodes, tris, ntris, params);
+  return from_dense(std::move(field), params);
+}
+
+std::shared_ptr<const VdbSizing> VdbSizing::from_points(const double* xyz, const double* sizes,
+                                                        size_t npoints, SizingParams params) {
+  DenseField field = rasterize_points(xyz, sizes, npoints, params);
+  return from_dense(std::move(field), params);
+}
+
+std::shared_ptr<const VdbSizing> VdbSizing::read(const std::string& path, SizingParams params) {
+  validate(params);
+  initialize_openvdb();
+  auto bad = [&path](const std::string& what) { fail(Status::kIoError, path + ": " + what); };
+  openvdb::GridBase::Ptr base;
+  double file_hgrad = std::numeric_limits<double>::infinity();
+  try {
+    openvdb::io::File file(path);
+    file.open(/*delayLoad=*/false);
+    if (!file.hasGrid("size")) {
+      std::string names;
+      for (auto it = file.beginName(); it != file.endName(); ++it)
+        names += (names.empty() ? "" : ", ") + ("'" + it.gridName() + "'");
+      file.close();
+      bad("no grid named 'size' (the file has " + (names.empty() ? "no grids" : names) + ")");
+    }
+    base = file.readGrid("size");
+    file.close();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    fail(Status::kOutOfMemory, path + ": out of memory while reading");
+  } catch (const std::exception& e) {
+    bad(std::string("cannot read as a .vdb file (") + e.what() + ")");
+  }
+  openvdb::FloatGrid::Ptr grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+  if (!grid) bad("grid 'size' holds " + base->valueType() + " values, not float");
+  const openvdb::math::Transform& xform = grid->transform();
+  const openvdb::Name map = xform.mapType();
+  if (map != openvdb::math::UniformScaleMap::mapType() &&
+      map != openvdb::math::UniformScaleTranslateMap::mapType())
+    bad("grid 'size' has a " + map +
+        " transform; only uniform scale and translation are supported");
+  if (auto meta = grid->getMetadata<openvdb::DoubleMetadata>("hgrad")) file_hgrad = meta->value();
+
+  const double background = grid->background();
+  if (!valid_size(background))
+    bad("grid 'size' has background " + std::to_string(background) +
+        "; sizes must be finite and > 0");
+  float smallest = static_cast<float>(background);
+  for (auto it = grid->cbeginValueOn(); it; ++it) {
+    if (!valid_size(*it))
+      bad("grid 'size' has value " + std::to_string(*it) + " at voxel " +
+          coord_text(it.getCoord()) + "; sizes must be finite and > 0");
+    smallest = std::min(smallest, *it);
+  }
+
+  DenseField field;
+  field.voxel_size = xform.voxelSize()[0];
+  const openvdb::Vec3d origin = xform.indexToWorld(openvdb::Vec3d(0.0, 0.0, 0.0));
+  for (int a = 0; a < 3; ++a) field.offset[a] = origin[a];
+  if (params.hmax == 0.0) params.hmax = std::max(background, params.hmin);
+  openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+  if (box.empty()) box = openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(0));
+  auto meta_lo = grid->getMetadata<openvdb::Vec3IMetadata>("graded_box_min");
+  auto meta_hi = grid->getMetadata<openvdb::Vec3IMetadata>("graded_box_max");
+  const bool has_box = meta_lo && meta_hi;
+  if (has_box) {
+    const openvdb::Vec3i a = meta_lo->value(), b = meta_hi->value();
+    if (!(a[0] <= b[0] && a[1] <= b[1] && a[2] <= b[2]))
+      bad("grid 'size' has an empty graded_box_min/max");
+    box.expand(openvdb::CoordBBox(openvdb::Coord(a), openvdb::Coord(b)));
+  }
+  // Grading can lower values up to (hmax - smallest) / slope voxels away from the data.
+  int64_t margin = has_box ? 0 : 1;
+  if (params.grade) {
+    const double slope = (params.hgrad - 1.0) * field.voxel_size;
+    const double reach = slope > 0.0 ? (params.hmax - smallest) / slope : 1e18;
+    margin = static_cast<int64_t>(std::min(1e9, std::ceil(std::max(0.0, reach)))) + 1;
+  }
+  auto voxels_with = [&box](int64_t m) {
+    double count = 1.0;
+    for (int a = 0; a < 3; ++a) count *= static_cast<double>(box.dim()[a]) + 2.0 * m;
+    return count;
+  };
+  const auto budget = static_cast<double>(params.max_voxels);
+  if (voxels_with(0) > budget)
+    bad("grid 'size' spans " + std::to_string(static_cast<int64_t>(voxels_with(0))) +
+        " voxels, more than max_voxels = " + std::to_string(params.max_voxels));
+  while (margin > 0 && voxels_with(margin) > budget) margin = margin * 9 / 10;
+  for (int a = 0; a < 3; ++a) {
+    field.lo[a] = static_cast<int64_t>(box.min()[a]) - margin;
+    field.dims[a] = static_cast<int64_t>(box.dim()[a]) + 2 * margin;
+  }
+  field.values.assign(field.count(), static_cast<float>(params.hmax));
+  for (auto it = grid->cbeginValueOn(); it; ++it) {
+    openvdb::CoordBBox cells;
+    it.getBoundingBox(cells);  // one voxel, or a whole active tile
+    for (auto c = cells.begin(); c; ++c)
+      field.values[field.index((*c)[0] - field.lo[0], (*c)[1] - field.lo[1],
+                               (*c)[2] - field.lo[2])] = *it;
+  }
+  grid.reset();
+  base.reset();
+  std::shared_ptr<const VdbSizing> result;
+  try {
+    result = from_dense(std::move(field), params);
+  } catch (const Error& e) {
+    bad(e.what());
+  }
+  if (!params.grade && std::isfinite(file_hgrad) && file_hgrad >= 1.0) {
+    result->impl_->hgrad = file_hgrad;
+    result->impl_->slope = (file_hgrad - 1.0) * result->impl_->dx;
+  }
+  return result;
+}
+
+void VdbSizing::write(const std::string& path) const {
+  initialize_openvdb();
+  try {
+    openvdb::FloatGrid::Ptr copy = impl_->grid->deepCopy();
+    copy->insertMeta("hmin", openvdb::DoubleMetadata(impl_->hmin));
+    if (std::isfinite(impl_->hgrad))
+      copy->insertMeta("hgrad", openvdb::DoubleMetadata(impl_->hgrad));
+    // The graded box, so that a reader extends the field beyond it the same way.
+    openvdb::Vec3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = static_cast<int32_t>(impl_->box_lo[a]);
+      hi[a] = static_cast<int32_t>(impl_->box_hi[a]);
+    }
+    copy->insertMeta("graded_box_min", openvdb::Vec3IMetadata(lo));
+    copy->insertMeta("graded_box_max", openvdb::Vec3IMetadata(hi));
+    openvdb::GridPtrVec grids{copy};
+    openvdb::io::File file(path);
+    file.write(grids);
+    file.close();
+  } catch (const std::bad_alloc&) {
+    fail(Status::kOutOfMemory, path + ": out of memory while writing");
+  } catch (const std::exception& e) {
+    fail(Status::kIoError, path + ": cannot write the .vdb file (" + e.what() + ")");
+  }
+}
+
+double VdbSizing::size_at(const double p[3]) const {
+  struct Cached {
+    uint64_t id = 0;
+    std::optional<Accessor> accessor;
+  };
+  thread_local Cached cached;
+  if (cached.id != impl_->id) {
+    cached.accessor.emplace(impl_->grid->constTree());
+    cached.id = impl_->id;
+  }
+  return impl_->sample(*cached.accessor, p);
+}
+
+double VdbSizing::size_at_uncached(const double p[3]) const {
+  const Accessor accessor(impl_->grid->constTree());
+  return impl_->sample(accessor, p);
+}
+
+void VdbSizing::evaluate(size_t n, const double* xyz, double* h) const {
+  const Accessor accessor(impl_->grid->constTree());
+  for (size_t i = 0; i < n; ++i) h[i] = impl_->sample(accessor, xyz + 3 * i);
+}
+
+double VdbSizing::hmin() const { return impl_->hmin; }
+double VdbSizing::hmax() const { return impl_->hmax; }
+double VdbSizing::hgrad() const { return impl_->hgrad; }
+double VdbSizing::voxel_size() const { return impl_->dx; }
+size_t VdbSizing::active_voxels() const {
+  return static_cast<size_t>(impl_->grid->activeVoxelCount());
+}
+
+std::vector<Voxel> VdbSizing::voxels() const {
+  std::vector<Voxel> out;
+  out.reserve(active_voxels());
+  for (auto it = impl_->grid->cbeginValueOn(); it; ++it) {
+    openvdb::CoordBBox cells;
+    it.getBoundingBox(cells);
+    for (auto c = cells.begin(); c; ++c) out.push_back({(*c)[0], (*c)[1], (*c)[2], *it});
+  }
+  std::sort(out.begin(), out.end(), [](const Voxel& a, const Voxel& b) {
+    return std::tie(a.i, a.j, a.k) < std::tie(b.i, b.j, b.k);
+  });
+  return out;
+}
+
+namespace detail {
+
+template <typename GridT>
+void write_grid_of(const std::string& path, const std::string& name,
+                   const std::vector<Voxel>& voxels, float background, double voxel_size,
+                   bool sheared) {
+  using V = typename GridT::ValueType;
+  typename GridT::Ptr grid = GridT::create(static_cast<V>(background));
+  grid->setName(name);
+  if (sheared) {
+    openvdb::Mat4d m = openvdb::Mat4d::identity();
+    m.setToScale(openvdb::Vec3d(voxel_size, 2.0 * voxel_size, voxel_size));
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
+  } else {
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(voxel_size));
+  }
+  auto accessor = grid->getAccessor();
+  for (const Voxel& v : voxels)
+    accessor.setValue(openvdb::Coord(v.i, v.j, v.k), static_cast<V>(v.h));
+  openvdb::GridPtrVec grids{grid};
+  openvdb::io::File file(path);
+  file.write(grids);
+  file.close();
+}
+
+void write_test_grid(const std::string& path, const std::string& name, GridKind kind,
+                     const std::vector<Voxel>& voxels, float background, double voxel_size) {
+  initialize_openvdb();
+  switch (kind) {
+    case GridKind::kFloat:
+      return write_grid_of<openvdb::FloatGrid>(path, name, voxels, background, voxel_size, false);
+    case GridKind::kDouble:
+      return write_grid_of<openvdb::DoubleGrid>(path, name, voxels, background, voxel_size, false);
+    case GridKind::kInt32:
+      return write_grid_of<openvdb::Int32Grid>(path, name, voxels, background, voxel_size, false);
+    case GridKind::kFloatSheared:
+      return write_grid_of<openvdb::FloatGrid>(path, name, voxels, background, voxel_size, true);
+  }
+}
+
+}  // namespace detail
+}  // namespace tetmesh::sizing
