@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
@@ -51,6 +52,8 @@ void splat_min(DenseField& f, const double p[3], float h) {
 void grade(DenseField& f, double hgrad) {
   const size_t n = f.count();
   if (n == 0) return;
+  if (n > static_cast<size_t>(INT32_MAX))  // sources are stored as 32-bit voxel indices
+    fail(Status::kInvalidArgument, "sizing: more than 2^31 voxels to grade");
   const double slope = (hgrad - 1.0) * f.voxel_size;  // per unit of index distance
   const float top = *std::max_element(f.values.begin(), f.values.end());
   std::vector<int32_t> source(n);
