@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <utility>
 
@@ -55,59 +54,75 @@ void grade(DenseField& f, double hgrad) {
   if (n > static_cast<size_t>(INT32_MAX))  // sources are stored as 32-bit voxel indices
     fail(Status::kInvalidArgument, "sizing: more than 2^31 voxels to grade");
   const double slope = (hgrad - 1.0) * f.voxel_size;  // per unit of index distance
-  const float top = *std::max_element(f.values.begin(), f.values.end());
+  const auto [low_it, top_it] = std::minmax_element(f.values.begin(), f.values.end());
+  const double low = *low_it;
+  const float top = *top_it;
+  // A bucket queue (Dial's algorithm) in place of a heap: bucket b holds voxels whose value
+  // lies in [low + b w, low + (b + 1) w), w = one voxel step of the slope. Within a bucket
+  // the order is free; a voxel lowered again is simply queued again and expanded once per
+  // value (label correcting), so the result is the same as with a strict priority order.
+  const double width = slope > 0.0 ? slope : 1.0;
+  const double span = (static_cast<double>(top) - low) / width;
+  const size_t nbuckets = static_cast<size_t>(std::min(span, 1e7)) + 1;
+  auto bucket_of = [&](float value) {
+    const double b = (static_cast<double>(value) - low) / width;
+    return static_cast<size_t>(std::min(std::max(b, 0.0), static_cast<double>(nbuckets - 1)));
+  };
   std::vector<int32_t> source(n);
-  using Entry = std::pair<float, int32_t>;
-  std::vector<Entry> heap;
+  std::vector<float> expanded(n, -1.0f);  // the value a voxel was last expanded with
+  std::vector<std::vector<int32_t>> buckets(nbuckets);
   for (size_t v = 0; v < n; ++v) {
     source[v] = static_cast<int32_t>(v);
-    if (f.values[v] < top) heap.emplace_back(f.values[v], static_cast<int32_t>(v));
+    if (f.values[v] < top) buckets[bucket_of(f.values[v])].push_back(static_cast<int32_t>(v));
   }
-  const std::greater<Entry> later;  // min-heap on the value
-  std::make_heap(heap.begin(), heap.end(), later);
   const int64_t nx = f.dims[0], ny = f.dims[1], nz = f.dims[2];
   auto coords = [&](int64_t v, int64_t c[3]) {
     c[0] = v % nx;
     c[1] = (v / nx) % ny;
     c[2] = v / (nx * ny);
   };
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), later);
-    const auto [value, v] = heap.back();
-    heap.pop_back();
-    if (value > f.values[v]) continue;  // stale entry: lowered since it was pushed
-    const int32_t s = source[v];
-    int64_t cv[3], cs[3];
-    coords(v, cv);
-    coords(s, cs);
-    const double hv = f.values[v], hs = f.values[s];
-    for (int64_t dz = -1; dz <= 1; ++dz) {
-      const int64_t k = cv[2] + dz;
-      if (k < 0 || k >= nz) continue;
-      for (int64_t dy = -1; dy <= 1; ++dy) {
-        const int64_t j = cv[1] + dy;
-        if (j < 0 || j >= ny) continue;
-        for (int64_t dx = -1; dx <= 1; ++dx) {
-          const int64_t i = cv[0] + dx;
-          if (i < 0 || i >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
-          const size_t m = f.index(i, j, k);
-          // Cone from the neighbour's own value, and from the voxel its value came from.
-          const double step =
-              hv + slope * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
-          const double ex = static_cast<double>(i - cs[0]), ey = static_cast<double>(j - cs[1]),
-                       ez = static_cast<double>(k - cs[2]);
-          const double cone = hs + slope * std::sqrt(ex * ex + ey * ey + ez * ez);
-          const bool from_source = cone <= step;
-          const auto candidate = static_cast<float>(from_source ? cone : step);
-          if (candidate < f.values[m]) {
-            f.values[m] = candidate;
-            source[m] = from_source ? s : v;
-            heap.emplace_back(candidate, static_cast<int32_t>(m));
-            std::push_heap(heap.begin(), heap.end(), later);
+  for (size_t b = 0; b < nbuckets; ++b) {
+    // The bucket can grow while it is processed (values lowered into it).
+    for (size_t e = 0; e < buckets[b].size(); ++e) {
+      const int32_t v = buckets[b][e];
+      const float value = f.values[v];
+      if (value == expanded[v] || bucket_of(value) != b) continue;  // done, or queued lower
+      expanded[v] = value;
+      const int32_t s = source[v];
+      int64_t cv[3], cs[3];
+      coords(v, cv);
+      coords(s, cs);
+      const double hv = value, hs = f.values[s];
+      for (int64_t dz = -1; dz <= 1; ++dz) {
+        const int64_t k = cv[2] + dz;
+        if (k < 0 || k >= nz) continue;
+        for (int64_t dy = -1; dy <= 1; ++dy) {
+          const int64_t j = cv[1] + dy;
+          if (j < 0 || j >= ny) continue;
+          for (int64_t dx = -1; dx <= 1; ++dx) {
+            const int64_t i = cv[0] + dx;
+            if (i < 0 || i >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
+            const size_t m = f.index(i, j, k);
+            // Cone from the neighbour's own value, and from the voxel its value came from.
+            const double step =
+                hv + slope * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+            const double ex = static_cast<double>(i - cs[0]), ey = static_cast<double>(j - cs[1]),
+                         ez = static_cast<double>(k - cs[2]);
+            const double cone = hs + slope * std::sqrt(ex * ex + ey * ey + ez * ez);
+            const bool from_source = cone <= step;
+            const auto candidate = static_cast<float>(from_source ? cone : step);
+            // Only a real improvement (beyond float rounding) is propagated again:
+            // rounding-level changes would otherwise re-sweep whole regions.
+            if (candidate < f.values[m] * (1.0f - 4e-7f)) {
+              f.values[m] = candidate;
+              source[m] = from_source ? s : v;
+              buckets[std::max(b, bucket_of(candidate))].push_back(static_cast<int32_t>(m));
+            }
           }
         }
       }
     }
+    std::vector<int32_t>().swap(buckets[b]);
   }
 }
 
