@@ -44,12 +44,15 @@ int main(int argc, char** argv) {
       const io::SurfaceData s = io::read_surface(file);
       const size_t nn = s.xyz.size() / 3, nt = s.tris.size() / 3;
       auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();  // CPU time too: the machine is shared
       auto field = sizing::VdbSizing::from_surface(s.xyz.data(), nn, s.tris.data(), nt, params);
       const double build = seconds_since(t0);
+      const double build_cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       std::printf(
-          "%s: %zu triangles, build %.3f s, voxel %.4g, %zu active voxels, h in [%.4g, %.4g]\n",
-          file.c_str(), nt, build, field->voxel_size(), field->active_voxels(), field->hmin(),
-          field->hmax());
+          "%s: %zu triangles, build %.3f s wall, %.3f s CPU, voxel %.4g, %zu active "
+          "voxels, h in [%.4g, %.4g]\n",
+          file.c_str(), nt, build, build_cpu, field->voxel_size(), field->active_voxels(),
+          field->hmin(), field->hmax());
       double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
       for (size_t v = 0; v < nn; ++v)
         for (int a = 0; a < 3; ++a) {
