@@ -33,10 +33,10 @@ DenseField make_dense_box(const double lo[3], const double hi[3], double dx, int
 void splat_min(DenseField& field, const double p[3], float h);
 
 // Lowers values so that h(x) <= h(y) + (g - 1)|x - y| between voxel centres: a Dijkstra-like
-// sweep from the smallest values outward over the 26 neighbours, where each voxel carries
-// the voxel its value came from, so values are Euclidean cones h(s) + (g - 1)|x - s| and not
-// the longer chamfer paths. Values never rise. g = 1 makes the field constant per component
-// of voxels below the maximum, as it should.
+// sweep (bucket queue) from the smallest values outward over the 26 neighbours, where each voxel
+// carries the voxel its value came from, so values are Euclidean cones h(s) + (g - 1)|x - s| and
+// not the longer chamfer paths. Values never rise. g = 1 makes the field constant per component of
+// voxels below the maximum, as it should.
 void grade(DenseField& field, double hgrad);
 
 }  // namespace tetmesh::sizing

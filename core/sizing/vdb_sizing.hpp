@@ -6,9 +6,15 @@
 // keeps one grid accessor per thread (thread_local, keyed by the field's id), evaluate() makes
 // one accessor for the whole batch.
 //
-// Voxels whose value is below hmax are stored (active); everywhere else, including outside
-// the grid's box, the field is the background value hmax. Building (rasterize, clamp to
-// [hmin, hmax], grade) happens on a dense box of at most params.max_voxels voxels.
+// Voxels whose value is below hmax are stored (active); the rest of the graded box is the
+// background value hmax. Outside the graded box (the data's bounding box plus 2 voxels) the
+// field grows from the box's boundary: h(p) = min(hmax, h(q) + (hgrad - 1)|p - q|), q the
+// nearest point of the box, so there is no jump to hmax (slope there <= sqrt(2)(hgrad - 1)).
+// Building (rasterize, clamp to [hmin, hmax], grade) happens on a dense box of at most
+// params.max_voxels voxels (default 2^23): the voxel size is half the smallest size, made
+// coarser until the box fits. Inside the box, for any x, y:
+//   |h(x) - h(y)| <= (hgrad - 1)(|x - y| + sqrt(3) voxel)
+// (exact between voxel centres; trilinear interpolation adds the voxel term).
 #pragma once
 
 #include <cstddef>
