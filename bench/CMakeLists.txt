@@ -12,3 +12,5 @@ target_link_libraries(bench_octree PRIVATE tetmesh_core)
 # Quality of the pseudo-tiling points' Delaunay mesh, made by core/insertion.
 add_executable(bench_pseudo_tiling_quality bench_pseudo_tiling_quality.cpp)
 target_link_libraries(bench_pseudo_tiling_quality PRIVATE tetmesh_core)
+add_executable(bench_sizing bench_sizing.cpp)
+target_link_libraries(bench_sizing PRIVATE tetmesh_core)
