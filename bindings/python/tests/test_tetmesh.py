@@ -211,11 +211,16 @@ def test_readme_example(tmp_path):
         report = mesh.optimize(progress=progress, cycles=20, threshold=0.4)
         print(report["stop_reason"], report["initial_max_cost"], "->", report["final_max_cost"])
         new_xyz, new_tets = mesh.xyz, mesh.tets  # new numpy arrays
-        mesh.write(tmp_path / "cube.mesh")  # by extension: .mesh .meshb .node/.ele .vtu
+        mesh.write(tmp_path / "cube.mesh")  # by extension: .mesh .meshb .node/.ele .vtu .msh .su2 .ugrid .cgns
+    # All tets inverted is a convention (Stellar's) and is reoriented; one inverted tet among
+    # positive ones is a mixed orientation and is refused.
+    mixed = tets.copy()
+    mixed[0] = mixed[0, [0, 1, 3, 2]]
     try:
-        tetmesh.Mesh(xyz, tets[:, [0, 1, 3, 2]])  # inverted tets
+        tetmesh.Mesh(xyz, mixed)
+        raise AssertionError("a mixed orientation must be refused")
     except tetmesh.Error as e:
-        print(e.status_name, e.message)  # "tetmesh_create: tet 0 has negative volume ..."
+        print(e.status_name, e.message)  # "... 1 of 384 tets has negative volume, the others positive (mixed orientation) ..."
     assert report["final_max_cost"] < max_cost and np.array_equal(new_xyz[boundary], xyz[boundary])
     assert new_tets.shape[1] == 4
 
