@@ -20,6 +20,7 @@
 
 #include "common/geometry.hpp"
 #include "common/status.hpp"
+#include "mesh/mesh_faces.hpp"
 #include "surface/surface_check.hpp"
 
 // Library mode: TetGen throws int instead of calling exit() (Debian's libtet is built so).
@@ -215,18 +216,12 @@ void run_tetgen(const std::string& switches, tetgenio& in, tetgenio& out) {
 // Output.
 
 struct FaceHash {
-  size_t operator()(const std::array<int32_t, 3>& f) const {
+  size_t operator()(const FaceKey& f) const {
     uint64_t h = 0x9e3779b97f4a7c15ull;
     for (int32_t v : f) h = (h ^ static_cast<uint32_t>(v)) * 0x100000001b3ull;
     return static_cast<size_t>(h ^ (h >> 29));
   }
 };
-
-std::array<int32_t, 3> sorted_face(int32_t a, int32_t b, int32_t c) {
-  std::array<int32_t, 3> f{a, b, c};
-  std::sort(f.begin(), f.end());
-  return f;
-}
 
 // Turns TetGen's output into MeshData: positive tets, boundary triangles oriented out of
 // the tet on their side (for a face between two regions: the side with the smaller ref).
@@ -279,17 +274,16 @@ io::MeshData convert_output(const tetgenio& out, const std::string& switches) {
 
   // Orient each boundary triangle out of an incident tet: for a positive (v0,v1,v2,v3) the
   // outward faces are (v1,v2,v3), (v0,v3,v2), (v0,v1,v3), (v0,v2,v1), opposite v0..v3.
-  std::unordered_map<std::array<int32_t, 3>, size_t, FaceHash> tri_of_face;
+  std::unordered_map<FaceKey, size_t, FaceHash> tri_of_face;
   tri_of_face.reserve(2 * nf);
   for (size_t f = 0; f < nf; ++f) {
     tri_of_face.emplace(sorted_face(mesh.tris[3 * f], mesh.tris[3 * f + 1], mesh.tris[3 * f + 2]),
                         f);
   }
   std::vector<size_t> owner(nf, SIZE_MAX);
-  static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
   for (size_t t = 0; t < nt && nf > 0; ++t) {
     const int32_t* v = &mesh.tets[4 * t];
-    for (const auto& face : kFace) {
+    for (const auto& face : kLocalFaceNodes) {
       const int32_t a = v[face[0]], b = v[face[1]], c = v[face[2]];
       const auto it = tri_of_face.find(sorted_face(a, b, c));
       if (it == tri_of_face.end()) continue;
