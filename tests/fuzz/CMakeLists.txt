@@ -53,10 +53,18 @@ tetmesh_add_surface_reader_fuzzer(surface_off .off)
 tetmesh_add_surface_reader_fuzzer(surface_stl .stl)
 tetmesh_add_surface_reader_fuzzer(surface_obj .obj)
 tetmesh_add_fuzz_target(create_arrays create_arrays_fuzzer.cpp LIBS tetmesh)
-# The CFD formats (gmsh, su2, ugrid, vtu, cgns) go here, one line each, e.g.
-#   tetmesh_add_volume_reader_fuzzer(gmsh_msh .msh)
-# and a reader that is not a volume mesh (Medit .sol) gets its own source:
-#   tetmesh_add_fuzz_target(medit_sol medit_sol_fuzzer.cpp LIBS tetmesh_core)
+# The CFD formats, each through tetmesh_read's dispatch on the extension.
+tetmesh_add_volume_reader_fuzzer(gmsh_msh .msh)
+tetmesh_add_volume_reader_fuzzer(su2 .su2)
+tetmesh_add_volume_reader_fuzzer(ugrid .ugrid)
+tetmesh_add_volume_reader_fuzzer(ugrid_b8 .b8.ugrid)
+tetmesh_add_volume_reader_fuzzer(ugrid_lb8 .lb8.ugrid)
+tetmesh_add_volume_reader_fuzzer(vtu .vtu)
+if(TETMESH_WITH_CGNS)
+  tetmesh_add_volume_reader_fuzzer(cgns .cgns)
+endif()
+# Medit .sol holds nodal fields, not a mesh: its own source.
+tetmesh_add_fuzz_target(medit_sol medit_sol_fuzzer.cpp LIBS tetmesh_core)
 
 # The list scripts/run_fuzzers.sh reads: one target name a line.
 if(TETMESH_FUZZ)

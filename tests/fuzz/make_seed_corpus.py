@@ -5,7 +5,10 @@ Each volume case is written once per reader (Medit ASCII and binary, TetGen, raw
 tetmesh_create), so every reader sees the valid shapes and every defect issue 6 found through
 a reader: two identical tets, folded tets, a face shared by three tets, coordinates near 1e150
 and 1e-120, all-negative orientation, a pinched vertex, one node of huge valence. Surface seeds
-are small closed and broken triangulations in OFF, STL (ASCII and binary) and OBJ. Files added
+are small closed and broken triangulations in OFF, STL (ASCII and binary) and OBJ. The CFD
+formats (Gmsh 2.2/4.1 ASCII and binary, SU2, AFLR3 ugrid in three encodings, VTU ASCII and
+base64) get the same volume cases, headers with huge counts, and truncated binary records;
+Medit .sol gets small fields of each type. Files added
 by hand (e.g. crashes libFuzzer found) sit beside these and are never overwritten unless they
 share a name.
 """
@@ -279,6 +282,264 @@ def stl_binary(xyz, tris):
     return bytes(out)
 
 
+# ---- the CFD formats (issue 6, section 3) ----
+def gmsh22_ascii(m):
+    out = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$Nodes", "%d" % len(m.xyz)]
+    out += ["%d %.17g %.17g %.17g" % ((i + 1,) + p) for i, p in enumerate(m.xyz)]
+    out += ["$EndNodes", "$Elements", "%d" % (len(m.tris) + len(m.tets))]
+    n = 0
+    for (a, b, c), t in zip(m.tris, m.tags):
+        n += 1
+        out.append("%d 2 2 %d %d %d %d %d" % (n, t, t, a + 1, b + 1, c + 1))
+    for (a, b, c, d), r in zip(m.tets, m.refs):
+        n += 1
+        out.append("%d 4 2 %d %d %d %d %d %d" % (n, r, r, a + 1, b + 1, c + 1, d + 1))
+    out.append("$EndElements")
+    return "\n".join(out) + "\n"
+
+
+def gmsh22_binary(m):
+    out = bytearray(b"$MeshFormat\n2.2 1 8\n" + struct.pack("<i", 1) + b"\n$EndMeshFormat\n")
+    out += b"$Nodes\n%d\n" % len(m.xyz)
+    for i, p in enumerate(m.xyz):
+        out += struct.pack("<iddd", i + 1, *p)
+    out += b"\n$EndNodes\n$Elements\n%d\n" % (len(m.tris) + len(m.tets))
+    n = 0
+    if m.tris:
+        out += struct.pack("<iii", 2, len(m.tris), 2)
+        for (a, b, c), t in zip(m.tris, m.tags):
+            n += 1
+            out += struct.pack("<6i", n, t, t, a + 1, b + 1, c + 1)
+    out += struct.pack("<iii", 4, len(m.tets), 2)
+    for (a, b, c, d), r in zip(m.tets, m.refs):
+        n += 1
+        out += struct.pack("<7i", n, r, r, a + 1, b + 1, c + 1, d + 1)
+    out += b"\n$EndElements\n"
+    return bytes(out)
+
+
+def gmsh41_ascii(m):
+    """No $Entities: every element block is its own entity (tag = region or boundary tag)."""
+    nv = len(m.xyz)
+    out = ["$MeshFormat", "4.1 0 8", "$EndMeshFormat", "$Nodes", "1 %d 1 %d" % (nv, nv),
+           "3 1 0 %d" % nv]
+    out += ["%d" % (i + 1) for i in range(nv)]
+    out += ["%.17g %.17g %.17g" % p for p in m.xyz]
+    out += ["$EndNodes", "$Elements", "%d %d 1 %d" % (1 + bool(m.tris), len(m.tris) + len(m.tets),
+                                                      len(m.tris) + len(m.tets))]
+    n = 0
+    if m.tris:
+        out.append("2 1 2 %d" % len(m.tris))
+        for a, b, c in m.tris:
+            n += 1
+            out.append("%d %d %d %d" % (n, a + 1, b + 1, c + 1))
+    out.append("3 1 4 %d" % len(m.tets))
+    for a, b, c, d in m.tets:
+        n += 1
+        out.append("%d %d %d %d %d" % (n, a + 1, b + 1, c + 1, d + 1))
+    out.append("$EndElements")
+    return "\n".join(out) + "\n"
+
+
+def gmsh41_binary(m):
+    nv, ne = len(m.xyz), len(m.tris) + len(m.tets)
+    out = bytearray(b"$MeshFormat\n4.1 1 8\n" + struct.pack("<i", 1) + b"\n$EndMeshFormat\n")
+    out += b"$Nodes\n" + struct.pack("<4Q", 1, nv, 1, nv) + struct.pack("<iiiQ", 3, 1, 0, nv)
+    out += b"".join(struct.pack("<Q", i + 1) for i in range(nv))
+    out += b"".join(struct.pack("<ddd", *p) for p in m.xyz)
+    out += b"\n$EndNodes\n$Elements\n" + struct.pack("<4Q", 1 + bool(m.tris), ne, 1, ne)
+    n = 0
+    if m.tris:
+        out += struct.pack("<iiiQ", 2, 1, 2, len(m.tris))
+        for t in m.tris:
+            n += 1
+            out += struct.pack("<4Q", n, *(v + 1 for v in t))
+    out += struct.pack("<iiiQ", 3, 1, 4, len(m.tets))
+    for t in m.tets:
+        n += 1
+        out += struct.pack("<5Q", n, *(v + 1 for v in t))
+    out += b"\n$EndElements\n"
+    return bytes(out)
+
+
+def su2(m):
+    out = ["NDIME= 3", "NELEM= %d" % len(m.tets)]
+    out += ["10 %d %d %d %d %d" % (t + (i,)) for i, t in enumerate(m.tets)]
+    out.append("NPOIN= %d" % len(m.xyz))
+    out += ["%.17g %.17g %.17g %d" % (p + (i,)) for i, p in enumerate(m.xyz)]
+    by_tag = {}
+    for t, tag in zip(m.tris, m.tags):
+        by_tag.setdefault(tag, []).append(t)
+    out.append("NMARK= %d" % len(by_tag))
+    for tag, tris in sorted(by_tag.items()):
+        out += ["MARKER_TAG= marker_%d" % tag, "MARKER_ELEMS= %d" % len(tris)]
+        out += ["5 %d %d %d" % t for t in tris]
+    return "\n".join(out) + "\n"
+
+
+def ugrid_numbers(m):
+    """The AFLR3 layout as (ints and reals in file order, True for a real)."""
+    items = [(c, False) for c in (len(m.xyz), len(m.tris), 0, len(m.tets), 0, 0, 0)]
+    items += [(x, True) for p in m.xyz for x in p]
+    items += [(v + 1, False) for t in m.tris for v in t]
+    items += [(t, False) for t in m.tags[:len(m.tris)]]
+    items += [(v + 1, False) for t in m.tets for v in t]
+    return items
+
+
+def ugrid_ascii(m):
+    counts = "%d %d %d %d %d %d %d\n" % tuple(v for v, _ in ugrid_numbers(m)[:7])
+    rest = ugrid_numbers(m)[7:]
+    return counts + "".join(("%.17g\n" if real else "%d\n") % v for v, real in rest)
+
+
+def ugrid_binary(m, order):
+    return b"".join(struct.pack(order + ("d" if real else "i"), v) for v, real in ugrid_numbers(m))
+
+
+def vtu(m, encoding, header_bytes=None):
+    """VTK XML with every array ascii, or inline base64 with a UInt32 byte-count header
+    (header_bytes, if given, replaces the true count of every array)."""
+    import base64
+    offsets = [4 * (i + 1) for i in range(len(m.tets))]
+    arrays = [("Points", "Float64", None, 3, "<d", [x for p in m.xyz for x in p]),
+              ("Cells", "Int32", "connectivity", 1, "<i", [v for t in m.tets for v in t]),
+              ("Cells", "Int32", "offsets", 1, "<i", offsets),
+              ("Cells", "UInt8", "types", 1, "<B", [10] * len(m.tets)),
+              ("CellData", "Int32", "region", 1, "<i", m.refs)]
+    out = ['<?xml version="1.0"?>',
+           '<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" '
+           'header_type="UInt32">', "<UnstructuredGrid>",
+           '<Piece NumberOfPoints="%d" NumberOfCells="%d">' % (len(m.xyz), len(m.tets))]
+    section = None
+    for sec, vtype, name, ncomp, fmt, values in arrays:
+        if sec != section:
+            if section:
+                out.append("</%s>" % section)
+            out.append("<%s>" % sec)
+            section = sec
+        attrs = 'type="%s"%s NumberOfComponents="%d"' % (vtype, ' Name="%s"' % name if name
+                                                        else "", ncomp)
+        if encoding == "ascii":
+            body = " ".join(("%.17g" if vtype == "Float64" else "%d") % v for v in values)
+        else:
+            raw = b"".join(struct.pack(fmt, v) for v in values)
+            count = len(raw) if header_bytes is None else header_bytes
+            body = base64.b64encode(struct.pack("<I", count) + raw).decode()
+        out.append('<DataArray %s format="%s">%s</DataArray>' %
+                   (attrs, "ascii" if encoding == "ascii" else "binary", body))
+    out += ["</%s>" % section, "</Piece>", "</UnstructuredGrid>", "</VTKFile>"]
+    return "\n".join(out) + "\n"
+
+
+VOLUME_WRITERS = [  # (target, file suffix, writer)
+    ("gmsh_msh", "_v22.msh", gmsh22_ascii),
+    ("gmsh_msh", "_v22_binary.msh", gmsh22_binary),
+    ("gmsh_msh", "_v41.msh", gmsh41_ascii),
+    ("gmsh_msh", "_v41_binary.msh", gmsh41_binary),
+    ("su2", ".su2", su2),
+    ("ugrid", ".ugrid", ugrid_ascii),
+    ("ugrid_b8", ".b8.ugrid", lambda m: ugrid_binary(m, ">")),
+    ("ugrid_lb8", ".lb8.ugrid", lambda m: ugrid_binary(m, "<")),
+    ("vtu", "_ascii.vtu", lambda m: vtu(m, "ascii")),
+    ("vtu", "_base64.vtu", lambda m: vtu(m, "base64")),
+]
+
+BIG = 2147483647  # INT32_MAX: a count no seed file can hold
+# Headers that announce far more than the file holds: refused before any allocation.
+HUGE_COUNTS = [
+    ("gmsh_msh", "regression_huge_node_count_v22.msh",
+     "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n%d\n1 0 0 0\n$EndNodes\n" % BIG),
+    ("gmsh_msh", "regression_huge_element_count_v22.msh",
+     "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n$Elements\n"
+     "%d\n1 4 0 1 1 1 1\n$EndElements\n" % BIG),
+    ("gmsh_msh", "regression_huge_node_count_v22_binary.msh",
+     b"$MeshFormat\n2.2 1 8\n" + struct.pack("<i", 1) + b"\n$EndMeshFormat\n$Nodes\n%d\n" % BIG +
+     struct.pack("<iddd", 1, 0, 0, 0)),
+    ("gmsh_msh", "regression_huge_element_block_v22_binary.msh",
+     b"$MeshFormat\n2.2 1 8\n" + struct.pack("<i", 1) + b"\n$EndMeshFormat\n$Nodes\n1\n" +
+     struct.pack("<iddd", 1, 0, 0, 0) + b"\n$EndNodes\n$Elements\n1\n" +
+     struct.pack("<iii", 4, BIG, 0) + struct.pack("<5i", 1, 1, 1, 1, 1)),
+    ("gmsh_msh", "regression_huge_node_count_v41.msh",
+     "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 %d 1 %d\n3 1 0 %d\n1\n0 0 0\n$EndNodes\n"
+     % (BIG, BIG, BIG)),
+    ("gmsh_msh", "regression_huge_block_count_v41_binary.msh",
+     b"$MeshFormat\n4.1 1 8\n" + struct.pack("<i", 1) + b"\n$EndMeshFormat\n$Nodes\n" +
+     struct.pack("<4Q", 1 << 62, 1 << 62, 1, 1 << 62)),
+    ("su2", "regression_huge_element_count.su2", "NDIME= 3\nNELEM= %d\n10 0 1 2 3 0\n" % BIG),
+    ("su2", "regression_huge_point_count.su2",
+     "NDIME= 3\nNELEM= 1\n10 0 1 2 3 0\nNPOIN= 99999999999\n0 0 0 0\n"),
+    ("su2", "regression_huge_marker_count.su2", su2(UNIT_TET).replace("NMARK= 0\n", "") +
+     "NMARK= %d\nMARKER_TAG= a\nMARKER_ELEMS= 1\n5 0 1 2\n" % BIG),
+    ("su2", "regression_huge_marker_elements.su2", su2(UNIT_TET).replace("NMARK= 0\n", "") +
+     "NMARK= 1\nMARKER_TAG= a\nMARKER_ELEMS= %d\n5 0 1 2\n" % BIG),
+    ("ugrid", "regression_huge_counts.ugrid", "%d 0 0 %d 0 0 0\n0 0 0\n" % (BIG, BIG)),
+    ("ugrid_b8", "regression_huge_counts.b8.ugrid",
+     struct.pack(">7i", BIG, 0, 0, BIG, 0, 0, 0) + struct.pack(">d", 0)),
+    ("ugrid_lb8", "regression_huge_counts.lb8.ugrid",
+     struct.pack("<7i", BIG, BIG, 0, BIG, 0, 0, 0) + struct.pack("<d", 0)),
+    ("ugrid_lb8", "regression_negative_count.lb8.ugrid", struct.pack("<7i", 4, -1, 0, 1, 0, 0, 0)),
+    ("vtu", "regression_huge_counts.vtu",
+     vtu(UNIT_TET, "ascii").replace('NumberOfPoints="4" NumberOfCells="1"',
+                                    'NumberOfPoints="%d" NumberOfCells="%d"' % (BIG, BIG))),
+    ("vtu", "regression_huge_base64_header.vtu",
+     vtu(UNIT_TET, "base64", header_bytes=0xFFFFFFF0)),
+    ("medit_sol", "regression_huge_vertex_count.sol",
+     "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%d\n1 3\n0 0 0\nEnd\n" % BIG),
+    ("medit_sol", "regression_huge_field_count.sol",
+     "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n1\n%d 1\n0\nEnd\n" % BIG),
+]
+
+SOLS = {  # nodal fields on the 4 nodes of UNIT_TET: (types, values per vertex)
+    "scalar": ([1], lambda i: [0.1 * (i + 1)]),
+    "vector": ([2], lambda i: [i, -i, 0.5]),
+    "symmetric_tensor": ([3], lambda i: [1, 0, 1, 0, 0, 1 + i]),
+    "three_fields": ([1, 2, 3], lambda i: [i] + [1, 2, 3] + [2, 0, 2, 0, 0, 2]),
+}
+
+
+def sol(types, values, n=4):
+    out = ["MeshVersionFormatted 2", "", "Dimension 3", "", "SolAtVertices", "%d" % n,
+           "%d %s" % (len(types), " ".join("%d" % t for t in types))]
+    out += [" ".join("%.17g" % v for v in values(i)) for i in range(n)]
+    return "\n".join(out + ["", "End"]) + "\n"
+
+
+def truncations(data, last_record_end):
+    """Cuts of a binary file inside its header, in the middle, and two bytes into the end of
+    its last record (which ends where the last `last_record_end` marker begins)."""
+    n = len(data)
+    last = data.rindex(last_record_end) - 2
+    return {"header": data[:min(n - 1, 40)], "middle": data[:n // 2], "last_record": data[:last]}
+
+
+def cfd_formats():
+    for name, m in CASES.items():
+        for target, suffix, write in VOLUME_WRITERS:
+            corpus(target, name + suffix, write(m))
+    for target, name, data in HUGE_COUNTS:
+        corpus(target, name, data)
+    # Truncated binary records: the octahedron cut in its header, mid-record and at the end.
+    for target, suffix, write in VOLUME_WRITERS:
+        if "binary" in suffix or "b8" in suffix or "base64" in suffix:
+            data = write(OCTAHEDRON)
+            if isinstance(data, str):
+                data = data.encode()
+            end = {"gmsh_msh": b"\n$EndElements", "vtu": b"</DataArray>"}.get(target, data[-1:])
+            for where, cut in truncations(data, end).items():
+                corpus(target, "regression_truncated_%s_octahedron%s" % (where, suffix), cut)
+    # A base64 record four characters short of its header's byte count, the file intact.
+    text = vtu(OCTAHEDRON, "base64")
+    at = text.rindex("</DataArray>")
+    corpus("vtu", "regression_short_base64_record_octahedron.vtu", text[:at - 4] + text[at:])
+    for name, (types, values) in SOLS.items():
+        corpus("medit_sol", name + ".sol", sol(types, values))
+    corpus("medit_sol", "regression_truncated_values.sol", sol([3], SOLS["symmetric_tensor"][1])[:-40])
+    corpus("medit_sol", "regression_coordinates_1e150_values.sol",
+           sol([1], lambda i: [1e150 * (i + 1)]))
+    corpus("medit_sol", "regression_non_finite_value.sol", sol([1], lambda i: [float("nan")]))
+
+
 def main():
     for name, m in CASES.items():
         corpus("medit_ascii", name + ".mesh", medit_ascii(m))
@@ -299,6 +560,7 @@ def main():
         corpus("surface_stl", name + "_ascii.stl", stl_ascii(xyz, tris))
         if max(abs(c) for p in xyz for c in p) < 3e38:  # binary STL has float32 only
             corpus("surface_stl", name + "_binary.stl", stl_binary(xyz, tris))
+    cfd_formats()
 
 
 if __name__ == "__main__":

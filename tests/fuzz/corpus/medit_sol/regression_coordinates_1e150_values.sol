@@ -1,0 +1,13 @@
+MeshVersionFormatted 2
+
+Dimension 3
+
+SolAtVertices
+4
+1 1
+9.9999999999999998e+149
+2e+150
+2.9999999999999998e+150
+3.9999999999999999e+150
+
+End
