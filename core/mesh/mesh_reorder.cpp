@@ -49,10 +49,13 @@ uint64_t spread_bits(uint64_t x) {
   return x;
 }
 
-// Morton codes of points in the bounding box of a point set.
+// Morton codes of points in the bounding box of a point set. Positions are normalized by
+// division, on halved coordinates: neither a subnormal extent (whose reciprocal overflows to
+// inf, and 0 * inf is NaN) nor one near DBL_MAX (whose difference overflows) reaches the
+// integer cast as a value out of range.
 struct MortonKey {
   double lo[3] = {INFINITY, INFINITY, INFINITY};
-  double scale = 0;
+  double extent = 0;  // the largest half-extent of the box
   explicit MortonKey(const std::vector<double>& xyz) {
     double hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < xyz.size(); i += 3)
@@ -60,13 +63,16 @@ struct MortonKey {
         lo[k] = std::min(lo[k], xyz[i + k]);
         hi[k] = std::max(hi[k], xyz[i + k]);
       }
-    for (int k = 0; k < 3; ++k) scale = std::max(scale, hi[k] - lo[k]);
-    scale = scale > 0 ? 2097151.0 / scale : 0;
+    for (int k = 0; k < 3; ++k) extent = std::max(extent, hi[k] / 2 - lo[k] / 2);
   }
   uint64_t operator()(const double p[3]) const {
     uint64_t code = 0;
-    for (int k = 0; k < 3; ++k)
-      code |= spread_bits(static_cast<uint64_t>((p[k] - lo[k]) * scale)) << k;
+    for (int k = 0; k < 3; ++k) {
+      double t = extent > 0 ? (p[k] / 2 - lo[k] / 2) / extent : 0;
+      if (!(t > 0)) t = 0;  // also NaN
+      if (t > 1) t = 1;
+      code |= spread_bits(static_cast<uint64_t>(t * 2097151.0)) << k;
+    }
     return code;
   }
 };

@@ -157,6 +157,26 @@ TEST(TetMesh, RenumberNodesAndBackIsIdentityAndSpatialOrdersKeepValidity) {
   EXPECT_EQ(a, b);
 }
 
+// Found by fuzz_ugrid_b8: a tet with subnormal coordinates (extent 3.6e-304) made the Morton
+// key's 2^21 / extent overflow to inf, and 0 * inf = NaN reached an integer cast (UB; UBSan
+// aborts). The spatial order must be scale-free: the same at every power-of-two scale.
+TEST(TetMesh, SpatialNodeOrderIsTheSameForSubnormalAndHugeCoordinates) {
+  const MeshArrays a = structured_box_mesh(4, 4, 4, 0.0, 7);  // dyadic coordinates: exact
+  const std::vector<int32_t> reference =
+      TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs).spatial_node_order();
+  std::vector<int32_t> identity(reference.size());
+  for (size_t v = 0; v < identity.size(); ++v) identity[v] = static_cast<int32_t>(v);
+  ASSERT_NE(reference, identity);  // else the comparison below would prove nothing
+  for (const int exponent : {-1060, -1000, 1000}) {
+    std::vector<double> xyz = a.xyz;
+    for (double& x : xyz) x = std::ldexp(x, exponent);
+    TetMesh m = TetMesh::from_arrays(xyz, a.tets, a.tet_refs);
+    EXPECT_EQ(m.spatial_node_order(), reference) << "scale 2^" << exponent;
+    m.compact_spatially();
+    EXPECT_TRUE(m.check().ok) << "scale 2^" << exponent << ": " << m.check().message;
+  }
+}
+
 TEST(TetMesh, FlagsNodesWhereTwoPartsTouch) {
   // Two tets sharing only the edge (0, 1): both ends are non-manifold, the others are not.
   std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1};
