@@ -17,4 +17,12 @@ inline uint64_t morton_spread_bits(uint64_t x) {
   return x;
 }
 
+// A position t in [0, 1] along one axis as 21 bits; values below 0, NaN included, give 0 and
+// values above 1 give the last cell, so no out-of-range double reaches the integer cast.
+inline uint64_t morton_quantize(double t) {
+  if (!(t > 0)) return 0;
+  if (t > 1) t = 1;
+  return static_cast<uint64_t>(t * 2097151.0);
+}
+
 }  // namespace tetmesh

@@ -274,8 +274,7 @@ std::vector<int32_t> brio_order(const TetMesh& mesh, const std::vector<int32_t>&
     const double* x = mesh.node(nodes[i]);
     uint64_t code = 0;
     for (int k = 0; k < 3; ++k) {
-      const double u = (x[k] - lo[k]) / extent;
-      code |= morton_spread_bits(static_cast<uint64_t>(std::min(u, 1.0) * 2097151.0)) << k;
+      code |= morton_spread_bits(morton_quantize((x[k] - lo[k]) / extent)) << k;
     }
     keyed[i] = {round, code, nodes[i]};
   }
