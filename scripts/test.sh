@@ -23,7 +23,9 @@ ctest --test-dir build-asan --output-on-failure -j2
 # ThreadSanitizer on the tests that run several handles on several threads.
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTETMESH_SANITIZERS=thread
 cmake --build build-tsan -j2 --target tetmesh concurrency_test c_api_test dlopen_test
-ctest --test-dir build-tsan --output-on-failure -R "concurrency_determinism|c_api_test|dlopen_test"
+# tests/tsan.supp: Embree's TBB workers are not instrumented (see the file).
+TSAN_OPTIONS="suppressions=$PWD/tests/tsan.supp" \
+  ctest --test-dir build-tsan --output-on-failure -R "concurrency_determinism|c_api_test|dlopen_test"
 
 # libFuzzer under clang with ASan + UBSan (this build is also the proof that clang's sanitizer
 # configuration links libtetmesh.so): each target for a fixed 2000 inputs over its corpus.
