@@ -83,6 +83,16 @@ if(TETMESH_BUILD_TESTS)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
   add_test(NAME fortran_wrappers COMMAND fortran_wrappers_test
                                          ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
+  # The sizing wrappers on a cube surface built in the test.
+  add_executable(fortran_sizing_test tests/sizing_test.f90)
+  target_compile_options(fortran_sizing_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
+                                                     -Wno-compare-reals -ffpe-summary=none)
+  set_target_properties(fortran_sizing_test PROPERTIES
+    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_sizing)
+  target_link_libraries(fortran_sizing_test PRIVATE tetmesh::fortran)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
+  add_test(NAME fortran_sizing COMMAND fortran_sizing_test
+                                       ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
   # The Fortran side of tests/bindings (struct layouts and version), run by its tests there.
   add_executable(binding_probe_fortran ${PROJECT_SOURCE_DIR}/tests/bindings/fortran_probe.f90)
   target_compile_options(binding_probe_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})

@@ -62,6 +62,11 @@ module tetmesh
     type(c_ptr) :: handle = c_null_ptr
   end type tetmesh_options
 
+  ! An immutable sizing field h(x); one may be evaluated from several threads at once.
+  type, public :: tetmesh_sizing
+    type(c_ptr) :: handle = c_null_ptr
+  end type tetmesh_sizing
+
   ! the bind(C) structs and callback interfaces of tetmesh_c
   public :: tetmesh_report, tetmesh_progress, tetmesh_quality_stats
   public :: tetmesh_progress_callback, tetmesh_log_callback
@@ -84,6 +89,9 @@ module tetmesh
   public :: tetmesh_get_sizes, tetmesh_get_nodes, tetmesh_get_tets
   public :: tetmesh_get_boundary_sizes, tetmesh_get_boundary
   public :: tetmesh_get_fixed_node_count, tetmesh_get_fixed_nodes
+  public :: tetmesh_sizing_create_uniform, tetmesh_sizing_create_surface
+  public :: tetmesh_sizing_create_vdb, tetmesh_sizing_write_vdb, tetmesh_sizing_evaluate
+  public :: tetmesh_sizing_destroy
 
 contains
 
@@ -571,5 +579,68 @@ contains
     integer, intent(out), optional :: stat
     call finish(c_get_fixed_nodes(mesh%handle, size(nodes, kind=c_int64_t), nodes), stat)
   end subroutine tetmesh_get_fixed_nodes
+
+  ! ---- sizing fields (hmin, hmax, hgrad through an optional option set) ----
+
+  function params_handle(params) result(ptr)
+    type(tetmesh_options), intent(in), optional :: params
+    type(c_ptr) :: ptr
+    ptr = c_null_ptr
+    if (present(params)) ptr = params%handle
+  end function params_handle
+
+  subroutine tetmesh_sizing_create_uniform(sizing, h, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    real(c_double), intent(in) :: h
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_create_uniform(h, params_handle(params), sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_uniform
+
+  ! The default field of a closed surface; tri holds node ids in base 1.
+  subroutine tetmesh_sizing_create_surface(sizing, nnodes, xyz, ntri, tri, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    integer(c_int64_t), intent(in) :: nnodes, ntri
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(in) :: tri(3, *)
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_create_surface(1_c_int, nnodes, xyz, ntri, tri, params_handle(params), &
+                                        sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_surface
+
+  ! A .vdb file holding a float grid named "size".
+  subroutine tetmesh_sizing_create_vdb(sizing, path, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    character(len=*), intent(in) :: path
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_create_vdb(c_str(path), params_handle(params), sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_vdb
+
+  subroutine tetmesh_sizing_write_vdb(sizing, path, stat)
+    type(tetmesh_sizing), intent(in) :: sizing
+    character(len=*), intent(in) :: path
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_write_vdb(sizing%handle, c_str(path)), stat)
+  end subroutine tetmesh_sizing_write_vdb
+
+  ! h(i) = h at point xyz(:, i), i = 1..n.
+  subroutine tetmesh_sizing_evaluate(sizing, n, xyz, h, stat)
+    type(tetmesh_sizing), intent(in) :: sizing
+    integer(c_int64_t), intent(in) :: n
+    real(c_double), intent(in) :: xyz(3, *)
+    real(c_double), intent(inout) :: h(*)
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_evaluate(sizing%handle, n, xyz, h), stat)
+  end subroutine tetmesh_sizing_evaluate
+
+  subroutine tetmesh_sizing_destroy(sizing, stat)
+    type(tetmesh_sizing), intent(inout) :: sizing
+    integer, intent(out), optional :: stat
+    call c_sizing_destroy(sizing%handle)
+    sizing%handle = c_null_ptr
+    call finish(TETMESH_OK, stat)
+  end subroutine tetmesh_sizing_destroy
 
 end module tetmesh

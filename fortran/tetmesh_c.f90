@@ -80,6 +80,8 @@ module tetmesh_c
   public :: c_optimize, c_cost, c_tet_measure, c_quality, c_check
   public :: c_get_sizes, c_get_nodes, c_get_tets, c_get_boundary_sizes, c_get_boundary
   public :: c_get_fixed_node_count, c_get_fixed_nodes
+  public :: c_sizing_create_uniform, c_sizing_create_surface, c_sizing_create_vdb
+  public :: c_sizing_write_vdb, c_sizing_evaluate, c_sizing_destroy
 
   ! In the order of tetmesh.h. Nullable C pointers are type(c_ptr), value; required arrays
   ! are assumed-size; capacities (ABI 0.2) count items: nodes, tets, triangles, values.
@@ -338,6 +340,52 @@ module tetmesh_c
       integer(c_int32_t), intent(inout) :: nodes(*)
       integer(c_int) :: c_get_fixed_nodes
     end function
+
+    ! ---- sizing fields (params: a nullable option set) ----
+    function c_sizing_create_uniform(h, params, out) bind(C, name="tetmesh_sizing_create_uniform")
+      import :: c_ptr, c_double, c_int
+      real(c_double), value :: h
+      type(c_ptr), value :: params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_uniform
+    end function
+    function c_sizing_create_surface(index_base, nnodes, xyz, ntri, tri, params, out) &
+        bind(C, name="tetmesh_sizing_create_surface")
+      import :: c_ptr, c_int, c_int64_t, c_double, c_int32_t
+      integer(c_int), value :: index_base
+      integer(c_int64_t), value :: nnodes
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int64_t), value :: ntri
+      integer(c_int32_t), intent(in) :: tri(*)
+      type(c_ptr), value :: params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_surface
+    end function
+    function c_sizing_create_vdb(path, params, out) bind(C, name="tetmesh_sizing_create_vdb")
+      import :: c_ptr, c_char, c_int
+      character(kind=c_char), intent(in) :: path(*)
+      type(c_ptr), value :: params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_vdb
+    end function
+    function c_sizing_write_vdb(sizing, path) bind(C, name="tetmesh_sizing_write_vdb")
+      import :: c_ptr, c_char, c_int
+      type(c_ptr), value :: sizing
+      character(kind=c_char), intent(in) :: path(*)
+      integer(c_int) :: c_sizing_write_vdb
+    end function
+    function c_sizing_evaluate(sizing, n, xyz, h) bind(C, name="tetmesh_sizing_evaluate")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: sizing
+      integer(c_int64_t), value :: n
+      real(c_double), intent(in) :: xyz(*)
+      real(c_double), intent(inout) :: h(*)
+      integer(c_int) :: c_sizing_evaluate
+    end function
+    subroutine c_sizing_destroy(sizing) bind(C, name="tetmesh_sizing_destroy")
+      import :: c_ptr
+      type(c_ptr), value :: sizing
+    end subroutine
   end interface
 
 end module tetmesh_c

@@ -111,3 +111,10 @@ add_subdirectory(bindings)
 # one grid generator for the C, C++ and Python tests.
 add_library(tetmesh_test_grid SHARED grid_mesh_export.c)
 set_target_properties(tetmesh_test_grid PROPERTIES C_VISIBILITY_PRESET hidden)
+
+# The sizing handles (tetmesh_sizing_*) from C99, one handle evaluated from 4 threads.
+add_executable(c_api_sizing_test c_api_sizing_test.c)
+target_link_libraries(c_api_sizing_test PRIVATE tetmesh m Threads::Threads)
+set_target_properties(c_api_sizing_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                   C_EXTENSIONS OFF)
+add_test(NAME c_api_sizing_test COMMAND c_api_sizing_test ${CMAKE_CURRENT_BINARY_DIR})

@@ -28,7 +28,7 @@ thread_local const char* t_fallback_error = nullptr;
 // Never destroyed: handles may still be destroyed from atexit handlers or static destructors.
 struct Registry {
   std::mutex mutex;
-  std::unordered_set<const void*> live[2];
+  std::unordered_set<const void*> live[3];  // by Kind
 };
 
 Registry& registry() {

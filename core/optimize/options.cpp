@@ -24,6 +24,11 @@ const OptionSpec kSpecs[] = {
     {"mode", true, 0, 0, 1, "0: default, 1: the seed's algorithms exactly as published"},
     {"min_improvement", false, 1e-4, 0, 1,
      "stop when a cycle lowers the max cost by less than this"},
+    {"hmin", false, 0, 0, 1e30, "sizing: smallest target edge length (0: no floor)"},
+    {"hmax", false, 0, 0, 1e30,
+     "sizing: largest target edge length, also the size far away (0: chosen from the data)"},
+    {"hgrad", false, 1.3, 1, 10,
+     "sizing: gradation factor g, |h(x) - h(y)| <= (g - 1)|x - y| (like MMG's -hgrad)"},
 };
 
 template <typename Options, typename F>
@@ -37,6 +42,9 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "boundary_flips") return f(o.boundary_flips);
   if (key == "mode") return f(o.mode);
   if (key == "min_improvement") return f(o.min_improvement);
+  if (key == "hmin") return f(o.hmin);
+  if (key == "hmax") return f(o.hmax);
+  if (key == "hgrad") return f(o.hgrad);
   fail(Status::kInvalidArgument, "unknown option key '" + key + "'");
 }
 

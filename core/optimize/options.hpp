@@ -18,6 +18,11 @@ struct OptimizeOptions {
   int boundary_flips = 0;         // 1: allow boundary 2-2 / edge flips (keeps the surface) [0,1]
   int mode = 0;                   // OptimizeMode                               [0, 1]
   double min_improvement = 1e-4;  // stop when a cycle lowers max cost less than this [0, 1]
+  // Sizing fields built from an option set (tetmesh_sizing_create_*), as in SizingParams;
+  // the optimizer ignores them.
+  double hmin = 0.0;   // floor of the sizes, 0: none                   [0, 1e30]
+  double hmax = 0.0;   // cap of the sizes, 0: chosen by the builder    [0, 1e30]
+  double hgrad = 1.3;  // gradation factor                              [1, 10]
 };
 
 // Options by key, for the C API and the CLI. Keys are the member names above.

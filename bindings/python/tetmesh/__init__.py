@@ -31,7 +31,7 @@ import numpy as np
 from . import _lib
 from ._lib import __version__, lib
 
-__all__ = ["Error", "Mesh", "version", "version_compatible", "options", "__version__"]
+__all__ = ["Error", "Mesh", "Sizing", "version", "version_compatible", "options", "__version__"]
 
 
 class Error(RuntimeError):
@@ -148,6 +148,100 @@ def _as_c_vector(a, name):
 def _ptr(arr, ctype):
     """Pointer to an array's data for ctypes (NULL for None)."""
     return None if arr is None else arr.ctypes.data_as(ctypes.POINTER(ctype))
+
+
+def _options_handle(options):
+    """A new tetmesh_options_t holding `options` by key (caller destroys it)."""
+    opts = _lib.handle_p()
+    _check(lib.tetmesh_options_create(ctypes.byref(opts)))
+    try:
+        for key, value in options.items():
+            k = key.encode()
+            if isinstance(value, numbers.Integral):
+                _check(lib.tetmesh_options_set_int(opts, k, int(value)))
+            elif isinstance(value, numbers.Real):
+                _check(lib.tetmesh_options_set_real(opts, k, float(value)))
+            else:
+                raise TypeError("option %r must be an int or a float, got %r" % (key, value))
+    except BaseException:
+        lib.tetmesh_options_destroy(opts)
+        raise
+    return opts
+
+
+class Sizing:
+    """An immutable sizing field h(x) (a tetmesh_sizing_t handle), safe to evaluate from
+    several threads. Build it with Sizing.uniform, Sizing.surface or Sizing.vdb; hmin, hmax
+    and hgrad are keyword arguments of the constructors (there are no setters)."""
+
+    def __init__(self):
+        raise TypeError("use Sizing.uniform, Sizing.surface or Sizing.vdb")
+
+    @classmethod
+    def _build(cls, create, params):
+        opts = _options_handle(params)
+        try:
+            h = _lib.handle_p()
+            _check(create(opts, ctypes.byref(h)))
+        finally:
+            lib.tetmesh_options_destroy(opts)
+        s = cls.__new__(cls)
+        s._h = h
+        return s
+
+    @classmethod
+    def uniform(cls, h, **params):
+        """h(x) = h everywhere (h > 0)."""
+        return cls._build(lambda o, out: lib.tetmesh_sizing_create_uniform(float(h), o, out), params)
+
+    @classmethod
+    def surface(cls, xyz, tris, base=0, **params):
+        """The default field of a closed surface: xyz float64 (n, 3), tris int32 (m, 3) in
+        index base `base`; params hmin, hmax, hgrad."""
+        xyz = _as_c_array(xyz, np.float64, 3, "xyz")
+        tris = _as_c_array(tris, np.int32, 3, "tris")
+        return cls._build(lambda o, out: lib.tetmesh_sizing_create_surface(
+            int(base), xyz.shape[0], _ptr(xyz, ctypes.c_double), tris.shape[0],
+            _ptr(tris, ctypes.c_int32), o, out), params)
+
+    @classmethod
+    def vdb(cls, path, **params):
+        """A .vdb file holding a float grid named "size"."""
+        return cls._build(lambda o, out: lib.tetmesh_sizing_create_vdb(os.fsencode(path), o, out),
+                          params)
+
+    def write_vdb(self, path):
+        """Writes a grid field (not a uniform one) as a .vdb float grid named "size"."""
+        _check(lib.tetmesh_sizing_write_vdb(self._handle, os.fsencode(path)))
+
+    def evaluate(self, xyz):
+        """h at each point of xyz (k, 3), as a float64 array of k values."""
+        pts = _as_c_array(xyz, np.float64, 3, "xyz")
+        out = np.empty(pts.shape[0], dtype=np.float64)
+        _check(lib.tetmesh_sizing_evaluate(self._handle, pts.shape[0], _ptr(pts, ctypes.c_double),
+                                           _ptr(out, ctypes.c_double)))
+        return out
+
+    @property
+    def _handle(self):
+        if self._h is None:
+            raise ValueError("the sizing field is closed")
+        return self._h
+
+    def close(self):
+        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
+        h, self._h = getattr(self, "_h", None), None
+        if h is not None:
+            lib.tetmesh_sizing_destroy(h)
+
+    def __del__(self):
+        self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 class Mesh:

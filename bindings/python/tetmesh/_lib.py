@@ -147,6 +147,13 @@ _PROTOTYPES = {
     "tetmesh_get_boundary": (c_int, [handle_p, c_int64, i32_p, i32_p]),
     "tetmesh_get_fixed_node_count": (c_int, [handle_p, i64_p]),
     "tetmesh_get_fixed_nodes": (c_int, [handle_p, c_int64, i32_p]),
+    "tetmesh_sizing_create_uniform": (c_int, [c_double, handle_p, P(handle_p)]),
+    "tetmesh_sizing_create_surface": (c_int, [c_int, c_int64, dbl_p, c_int64, i32_p, handle_p,
+                                              P(handle_p)]),
+    "tetmesh_sizing_create_vdb": (c_int, [c_char_p, handle_p, P(handle_p)]),
+    "tetmesh_sizing_write_vdb": (c_int, [handle_p, c_char_p]),
+    "tetmesh_sizing_evaluate": (c_int, [handle_p, c_int64, dbl_p, dbl_p]),
+    "tetmesh_sizing_destroy": (None, [handle_p]),
 }
 
 
