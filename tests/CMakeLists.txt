@@ -117,4 +117,5 @@ add_executable(c_api_sizing_test c_api_sizing_test.c)
 target_link_libraries(c_api_sizing_test PRIVATE tetmesh m Threads::Threads)
 set_target_properties(c_api_sizing_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                                                    C_EXTENSIONS OFF)
-add_test(NAME c_api_sizing_test COMMAND c_api_sizing_test ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME c_api_sizing_test
+         COMMAND c_api_sizing_test ${CMAKE_CURRENT_BINARY_DIR} ${TETMESH_TEST_DATA_DIR})

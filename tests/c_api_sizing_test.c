@@ -189,9 +189,70 @@ static void test_threads(void) {
   tetmesh_sizing_destroy(s);
 }
 
+/* The default field of the bunny surface (tests/data, read with a minimal OFF reader): positive
+ * and finite at the nodes, at most max(bbox diagonal / 5, longest edge) there, and no smaller
+ * far away than at any node (it grows away from the surface). */
+static void test_bunny(const char* data_dir) {
+  char path[1024];
+  FILE* f;
+  long nv = 0, nf = 0, ne = 0, i, k, ok = 1;
+  double *xyz, *h, lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  double diag = 0, longest = 0, hmax_node = 0, far[3], h_far = 0;
+  int32_t* tri;
+  tetmesh_sizing_t* s = NULL;
+  snprintf(path, sizeof path, "%s/surfaces/S02_npm_bunny/npm_bunny.off", data_dir);
+  f = fopen(path, "r");
+  CHECK(f != NULL);
+  if (!f) return;
+  CHECK(fscanf(f, "OFF %ld %ld %ld", &nv, &nf, &ne) == 3 && nv > 3 && nf > 3);
+  xyz = (double*)malloc(sizeof(double) * 3 * (size_t)nv);
+  h = (double*)malloc(sizeof(double) * (size_t)nv);
+  tri = (int32_t*)malloc(sizeof(int32_t) * 3 * (size_t)nf);
+  for (i = 0; i < 3 * nv && ok; ++i) ok = fscanf(f, "%lf", &xyz[i]) == 1;
+  for (i = 0; i < nf && ok; ++i) {
+    int n = 0, a = 0, b = 0, c = 0;
+    ok = fscanf(f, "%d %d %d %d", &n, &a, &b, &c) == 4 && n == 3;
+    tri[3 * i] = a;
+    tri[3 * i + 1] = b;
+    tri[3 * i + 2] = c;
+  }
+  fclose(f);
+  CHECK(ok);
+  for (i = 0; i < nv; ++i)
+    for (k = 0; k < 3; ++k) {
+      if (xyz[3 * i + k] < lo[k]) lo[k] = xyz[3 * i + k];
+      if (xyz[3 * i + k] > hi[k]) hi[k] = xyz[3 * i + k];
+    }
+  for (k = 0; k < 3; ++k) diag += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  diag = sqrt(diag);
+  for (i = 0; i < 3 * nf; ++i) {
+    const double* p = &xyz[3 * tri[i]];
+    const double* q = &xyz[3 * tri[i % 3 == 2 ? i - 2 : i + 1]];
+    const double d = sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                          (p[2] - q[2]) * (p[2] - q[2]));
+    if (d > longest) longest = d;
+  }
+  CHECK_OK(tetmesh_sizing_create_surface(0, nv, xyz, nf, tri, NULL, &s));
+  CHECK_OK(tetmesh_sizing_evaluate(s, nv, xyz, h));
+  for (i = 0; i < nv; ++i) {
+    CHECK(isfinite(h[i]) && h[i] > 0);
+    CHECK(h[i] <= (diag / 5 > longest ? diag / 5 : longest) * (1 + 1e-6));
+    if (h[i] > hmax_node) hmax_node = h[i];
+  }
+  for (k = 0; k < 3; ++k) far[k] = hi[k] + 10 * diag;
+  CHECK_OK(tetmesh_sizing_evaluate(s, 1, far, &h_far));
+  CHECK(h_far >= hmax_node);
+  tetmesh_sizing_destroy(s);
+  free(tri);
+  free(h);
+  free(xyz);
+}
+
 int main(int argc, char** argv) {
   const char* out_dir = argc > 1 ? argv[1] : ".";
+  const char* data_dir = argc > 2 ? argv[2] : "tests/data";
   make_points();
+  test_bunny(data_dir);
   test_uniform();
   test_surface_and_vdb(out_dir);
   test_errors(out_dir);
