@@ -56,6 +56,8 @@ program sizing_test
   if (any(abs(h_back - h) > 1e-6_c_double * h)) call fail("vdb round trip changed the values")
   call tetmesh_sizing_destroy(back)
   call tetmesh_sizing_destroy(surface)
+  ! Main-program allocatables are never freed implicitly: LeakSanitizer would report it.
+  deallocate(path)
 
   ! ---- errors through stat ----
   call tetmesh_sizing_create_uniform(uniform, -1.0_c_double, stat=ierr)
