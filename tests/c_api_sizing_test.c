@@ -90,7 +90,9 @@ static void test_errors(const char* out_dir) {
   CHECK_FAILS_WITH(tetmesh_sizing_create_uniform(0.0, NULL, &s), TETMESH_ERROR_INVALID_ARGUMENT,
                    "h = ");
   CHECK(s == NULL);
-  CHECK_FAILS(tetmesh_sizing_create_uniform(-1.0, NULL, &s), TETMESH_ERROR_INVALID_ARGUMENT);
+  /* %g, not std::to_string's fixed "-1.000000". */
+  CHECK_FAILS_WITH(tetmesh_sizing_create_uniform(-1.0, NULL, &s), TETMESH_ERROR_INVALID_ARGUMENT,
+                   "h = -1 must be");
   CHECK_FAILS(tetmesh_sizing_create_uniform(NAN, NULL, &s), TETMESH_ERROR_INVALID_ARGUMENT);
   CHECK_FAILS_WITH(tetmesh_sizing_create_uniform(1.0, NULL, NULL), TETMESH_ERROR_INVALID_ARGUMENT,
                    "out is NULL");

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "capi_internal.hpp"
+#include "common/format.hpp"
 #include "sizing/sizing_field.hpp"
 #include "sizing/vdb_sizing.hpp"
 
@@ -60,7 +61,7 @@ tetmesh_status tetmesh_sizing_create_uniform(double h, const tetmesh_options_t* 
     *out = nullptr;
     params_from(params);
     if (!std::isfinite(h) || h <= 0)
-      invalid("h = " + std::to_string(h) + " must be finite and > 0");
+      invalid("h = " + tetmesh::format_g(h) + " must be finite and > 0");
     auto s = std::make_unique<tetmesh_sizing>();
     s->field = std::make_shared<const tetmesh::sizing::UniformSizing>(h);
     *out = publish_sizing(std::move(s));

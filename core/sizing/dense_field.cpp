@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "common/format.hpp"
 #include "common/status.hpp"
 
 namespace tetmesh::sizing {
@@ -25,7 +26,7 @@ DenseField make_dense_box(const double lo[3], const double hi[3], double dx, int
     count *= last - first + 1.0;
     if (count > static_cast<double>(max_voxels))
       fail(Status::kInvalidArgument,
-           "sizing: voxel size " + std::to_string(dx) + " needs more than max_voxels = " +
+           "sizing: voxel size " + format_g(dx) + " needs more than max_voxels = " +
                std::to_string(max_voxels) + " voxels; use a larger voxel size or budget");
     f.lo[a] = static_cast<int64_t>(first);
     f.dims[a] = static_cast<int64_t>(last - first) + 1;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/status.hpp"
 
 namespace tetmesh::sizing {
@@ -139,8 +140,7 @@ DenseField rasterize_points(const double* xyz, const double* sizes, size_t npoin
   for (size_t v = 0; v < npoints; ++v) {
     if (!(std::isfinite(sizes[v]) && sizes[v] > 0.0))
       fail(Status::kInvalidArgument, "sizing: the size of point " + std::to_string(v) + " is " +
-                                         std::to_string(sizes[v]) +
-                                         "; sizes must be finite and > 0");
+                                         format_g(sizes[v]) + "; sizes must be finite and > 0");
     smallest = std::min(smallest, sizes[v]);
     largest = std::max(largest, sizes[v]);
   }

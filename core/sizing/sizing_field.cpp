@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/status.hpp"
 
 namespace tetmesh::sizing {
@@ -14,7 +15,7 @@ void SizingField::evaluate(size_t n, const double* xyz, double* h) const {
 UniformSizing::UniformSizing(double h) : h_(h) {
   if (!(std::isfinite(h) && h > 0.0))
     fail(Status::kInvalidArgument,
-         "uniform sizing: the size must be finite and > 0, got " + std::to_string(h));
+         "uniform sizing: the size must be finite and > 0, got " + format_g(h));
 }
 
 double UniformSizing::size_at(const double*) const { return h_; }
@@ -26,7 +27,7 @@ void UniformSizing::evaluate(size_t n, const double*, double* h) const {
 void validate(const SizingParams& p) {
   auto bad = [](const char* name, double v, const char* rule) {
     fail(Status::kInvalidArgument,
-         std::string("sizing: ") + name + " = " + std::to_string(v) + " " + rule);
+         std::string("sizing: ") + name + " = " + format_g(v) + " " + rule);
   };
   if (!(std::isfinite(p.hmin) && p.hmin >= 0.0)) bad("hmin", p.hmin, "must be finite and >= 0");
   if (!(std::isfinite(p.hmax) && p.hmax >= 0.0)) bad("hmax", p.hmax, "must be finite and >= 0");
