@@ -66,19 +66,7 @@ TetMesh bounding_box_mesh(const std::vector<double>& points, double margin, BoxS
 int32_t append_nodes(TetMesh& mesh, const std::vector<double>& xyz) {
   if (xyz.size() % 3 != 0)
     fail(Status::kInvalidArgument, "appended coordinate array length is not a multiple of 3");
-  const int32_t first = mesh.node_count();
-  std::vector<double> all = mesh.coordinates();
-  all.insert(all.end(), xyz.begin(), xyz.end());
-  std::vector<int32_t> tris, tags, fixed;
-  mesh.boundary_faces(tris, tags);
-  for (int32_t v = 0; v < first; ++v)
-    if (mesh.node_fixed(v)) fixed.push_back(v);
-  TetMesh rebuilt =
-      TetMesh::from_arrays(std::move(all), mesh.live_tet_nodes(), mesh.live_tet_regions());
-  rebuilt.set_boundary_triangles(tris, tags);
-  rebuilt.set_fixed_nodes(fixed);
-  mesh = std::move(rebuilt);
-  return first;
+  return mesh.add_nodes(xyz.data(), static_cast<int32_t>(xyz.size() / 3));
 }
 
 }  // namespace tetmesh

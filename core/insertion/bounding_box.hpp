@@ -1,6 +1,6 @@
 // The initial mesh of the seed's pipeline (§2.5.2, Fig. 2.11): a box of 8 corners split into
 // tets around given points, plus the points themselves as isolated nodes waiting to be
-// inserted (TetMesh has no node-append operation; see append_nodes).
+// inserted.
 #pragma once
 
 #include <cstdint>
@@ -29,9 +29,8 @@ TetMesh bounding_box_mesh(const std::vector<double>& points, double margin = 0.1
 
 inline constexpr int32_t kBoxCornerCount = 8;
 
-// Appends isolated nodes (3 doubles each) to the mesh and returns the id of the first one.
-// The mesh is rebuilt from its arrays: tets are compacted (slot numbers change), regions,
-// boundary faces with their tags and fixed nodes are kept. O(mesh size): append in batches.
+// Appends isolated nodes (3 doubles each) to the mesh and returns the id of the first one
+// (TetMesh::add_nodes: tets, slots, tags and flags are untouched).
 int32_t append_nodes(TetMesh& mesh, const std::vector<double>& xyz);
 
 }  // namespace tetmesh

@@ -7,7 +7,7 @@
 //    A protected (tagged boundary) face or edge through the point is split into pieces that
 //    keep its tag. LSOI = split followed by the convergence cycle (core/optimize).
 // Nodes are inserted by id: a node must exist and be isolated (node_tet == -1); see
-// bounding_box_mesh and append_nodes, since TetMesh cannot grow its node arrays itself.
+// bounding_box_mesh and TetMesh::add_nodes.
 #pragma once
 
 #include <cstdint>
@@ -90,7 +90,7 @@ std::vector<int32_t> brio_order(const TetMesh& mesh, const std::vector<int32_t>&
 InsertReport insert_nodes(TetMesh& mesh, const std::vector<int32_t>& nodes, InsertMethod method,
                           const OptimizeOptions& lsoi_options = lsoi_default_options());
 
-// Appends the points (3 doubles each) as nodes (append_nodes: one rebuild) and inserts them;
+// Appends the points (3 doubles each) as nodes (TetMesh::add_nodes) and inserts them;
 // *first_node receives the id of the first appended point when not null.
 InsertReport insert_points(TetMesh& mesh, const std::vector<double>& points,
                            InsertMethod method = InsertMethod::kBowyerWatson,

@@ -307,6 +307,24 @@ void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris,
   update_boundary_nodes();
 }
 
+int32_t TetMesh::add_nodes(const double* xyz, int32_t n) {
+  const int32_t first = node_count();
+  if (n < 0 || static_cast<int64_t>(first) + n > INT32_MAX)
+    throw Error(Status::kInvalidArgument, "add_nodes: node count " + std::to_string(n) +
+                                              " out of range for a mesh of " +
+                                              std::to_string(first) + " nodes");
+  for (int32_t i = 0; i < 3 * n; ++i)
+    if (!std::isfinite(xyz[i]))
+      throw Error(Status::kInvalidArgument,
+                  "add_nodes: coordinate of new node " + std::to_string(i / 3) + " is not finite");
+  xyz_.insert(xyz_.end(), xyz, xyz + 3 * static_cast<size_t>(n));
+  node_fixed_.resize(first + static_cast<size_t>(n), 0);
+  node_on_boundary_.resize(first + static_cast<size_t>(n), 0);
+  node_nonmanifold_.resize(first + static_cast<size_t>(n), 0);
+  node_tet_.resize(first + static_cast<size_t>(n), -1);
+  return first;
+}
+
 void TetMesh::set_fixed_nodes(const std::vector<int32_t>& nodes) {
   for (size_t i = 0; i < nodes.size(); ++i)
     if (nodes[i] < 0 || nodes[i] >= node_count())

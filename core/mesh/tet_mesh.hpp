@@ -73,6 +73,10 @@ class TetMesh {
                               int message_base = 0);
   // Replaces the set of user-fixed nodes. Strong guarantee.
   void set_fixed_nodes(const std::vector<int32_t>& nodes);
+  // Appends n isolated nodes (no tet, not fixed, not on the boundary) with coordinates
+  // xyz[3i..3i+2], amortized O(n); returns the id of the first. Insertion gives them tets.
+  // Throws Error(kInvalidArgument) for non-finite coordinates or a node count past INT32_MAX.
+  int32_t add_nodes(const double* xyz, int32_t n);
 
   // Sizes
   int32_t node_count() const { return static_cast<int32_t>(node_fixed_.size()); }

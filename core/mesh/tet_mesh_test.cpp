@@ -124,6 +124,25 @@ TEST(TetMesh, CompactKeepsAdjacencyAndVolume) {
   EXPECT_NEAR(m.total_volume(), v0, 1e-12);
 }
 
+TEST(TetMesh, AddNodesAppendsIsolatedNodesAndKeepsTheMesh) {
+  TetMesh m = box(2, 0.1);
+  const int32_t n0 = m.node_count(), t0 = m.live_tet_count();
+  const double p[6] = {0.25, 0.25, 0.25, 2.0, 2.0, 2.0};
+  EXPECT_EQ(m.add_nodes(p, 2), n0);
+  EXPECT_EQ(m.node_count(), n0 + 2);
+  EXPECT_EQ(m.live_tet_count(), t0);
+  for (int32_t v = n0; v < n0 + 2; ++v) {
+    EXPECT_EQ(m.node_tet(v), -1);
+    EXPECT_FALSE(m.node_fixed(v));
+    EXPECT_FALSE(m.node_on_boundary(v));
+  }
+  EXPECT_EQ(m.node(n0 + 1)[2], 2.0);
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  const double bad[3] = {0.0, NAN, 0.0};
+  EXPECT_THROW(m.add_nodes(bad, 1), Error);
+  EXPECT_EQ(m.node_count(), n0 + 2);  // unchanged by the failed call
+}
+
 TEST(TetMesh, RenumberNodesAndBackIsIdentityAndSpatialOrdersKeepValidity) {
   TetMesh m = box(4, 0.2);
   m.set_fixed_nodes({30, 31});
