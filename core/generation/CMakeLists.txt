@@ -18,3 +18,11 @@ target_sources(tetmesh_core PRIVATE octree.cpp pseudo_tiling.cpp)
 if(TETMESH_BUILD_TESTS)
   target_sources(tetmesh_unit_tests PRIVATE octree_test.cpp pseudo_tiling_test.cpp)
 endif()
+
+# The seed's pipeline: boundary recovery, outside removal, simply partitioned tets, and
+# generate_mesh (both meshers behind one call).
+target_sources(tetmesh_core PRIVATE boundary_recovery.cpp domain_parts.cpp simply_partitioned.cpp
+                                    generate.cpp)
+if(TETMESH_BUILD_TESTS)
+  target_sources(tetmesh_unit_tests PRIVATE boundary_recovery_test.cpp generate_test.cpp)
+endif()

@@ -1,0 +1,49 @@
+// Boundary recovery (seed §2.5.3): make every prescribed surface triangle a face of a
+// tetrahedralization of its nodes, without any Steiner point on the surface.
+//
+//  - A missing edge (a, b): the faces and edges that the open segment crosses are found by a
+//    walk from the star of a; 2-3 flips of crossed faces and removals of crossed edges (3-2,
+//    4-4, rings of 5+ retriangulated by dynamic programming) are applied while each one
+//    strictly lowers the number of crossed faces and edges. Strictly lower means no cycle.
+//  - A missing triangle whose edges exist: the mesh edges that pierce it are removed the
+//    same way, while the number of piercing edges drops.
+//  - Last resort: a Steiner point inside the mesh (the centroid of a tet the segment or the
+//    triangle crosses, split in 1-4), then the flips again.
+// Recovered triangles are protected from then on (no flip removes them or their edges).
+// Exact predicates decide every test.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+
+namespace tetmesh::generation {
+
+struct RecoveryOptions {
+  int max_ring = 10;               // edge rings larger than this are not retriangulated
+  int max_steiner_per_item = 6;    // Steiner points per missing edge or triangle
+  int64_t max_steiner_total = -1;  // -1: no global bound; 0: flips only
+};
+
+struct RecoveryStats {
+  int64_t triangles = 0;
+  int64_t missing_after_insertion = 0;  // triangles not faces of the mesh at the start
+  int64_t recovered_by_flips = 0;       // of those, recovered with flips only
+  int64_t recovered_with_steiner = 0;   // needed Steiner points
+  int64_t unrecovered = 0;
+  int64_t steiner_points = 0;
+  int64_t flips_2_3 = 0, edge_removals = 0;
+  std::vector<int32_t> unrecovered_triangles;  // indices into tris, ascending
+};
+
+// tris: 3 mesh node ids per triangle; every node must be in the mesh (have tets). Steiner
+// points are appended as nodes (TetMesh::add_nodes). The mesh stays valid throughout.
+RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
+                               const RecoveryOptions& options = {});
+
+// True if (a, b, c) is a face of the mesh (a must have tets).
+bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c);
+bool mesh_has_edge(const TetMesh& mesh, int32_t a, int32_t b);
+
+}  // namespace tetmesh::generation

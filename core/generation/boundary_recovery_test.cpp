@@ -1,0 +1,145 @@
+#include "generation/boundary_recovery.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "geometry/predicates.hpp"
+#include "insertion/bounding_box.hpp"
+#include "insertion/insertion.hpp"
+
+namespace tetmesh::generation {
+namespace {
+
+// Points in a Delaunay box; the triangles refer to the points (0-based), shifted here to
+// mesh ids.
+struct Case {
+  TetMesh mesh;
+  std::vector<int32_t> tris;
+};
+
+Case delaunay_case(const std::vector<double>& points, const std::vector<int32_t>& tris) {
+  Case c{bounding_box_mesh(points, 0.3), tris};
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < c.mesh.node_count(); ++v) nodes.push_back(v);
+  PointInserter inserter(c.mesh);
+  for (int32_t v : brio_order(c.mesh, nodes, 7))
+    EXPECT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  for (int32_t& v : c.tris) v += kBoxCornerCount;
+  return c;
+}
+
+void expect_recovered(Case& c, const RecoveryStats& stats, double volume) {
+  EXPECT_EQ(stats.unrecovered, 0);
+  EXPECT_TRUE(stats.unrecovered_triangles.empty());
+  for (size_t i = 0; i < c.tris.size() / 3; ++i)
+    EXPECT_TRUE(mesh_has_face(c.mesh, c.tris[3 * i], c.tris[3 * i + 1], c.tris[3 * i + 2]))
+        << "triangle " << i;
+  const MeshCheck check = c.mesh.check();
+  EXPECT_TRUE(check.ok) << check.message;
+  EXPECT_NEAR(c.mesh.total_volume(), volume, 1e-12 * volume);
+}
+
+TEST(BoundaryRecovery, EdgeThroughAColumnOfTetsComesBackByFlips) {
+  // a = node 0, b = node 1 on the z axis; rings of points around the axis at radius 0.6 make
+  // the Delaunay mesh connect ring points across the axis instead of a to b.
+  std::vector<double> pts = {0, 0, 0, 0, 0, 4, 5, 0, 2};
+  for (int level = 1; level <= 3; ++level)
+    for (int k = 0; k < 4; ++k) {
+      const double angle = M_PI / 4 + k * M_PI / 2 + level * 0.2;
+      pts.insert(pts.end(), {0.6 * std::cos(angle), 0.6 * std::sin(angle), double(level)});
+    }
+  Case c = delaunay_case(pts, {0, 2, 1});
+  ASSERT_FALSE(mesh_has_edge(c.mesh, c.tris[0], c.tris[2]) &&
+               mesh_has_edge(c.mesh, c.tris[2], c.tris[1]) &&
+               mesh_has_edge(c.mesh, c.tris[0], c.tris[1]) &&
+               mesh_has_face(c.mesh, c.tris[0], c.tris[1], c.tris[2]));
+  const double volume = c.mesh.total_volume();
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_EQ(stats.missing_after_insertion, 1);
+  EXPECT_EQ(stats.recovered_by_flips + stats.recovered_with_steiner, 1);
+  EXPECT_GT(stats.flips_2_3 + stats.edge_removals, 0);
+  expect_recovered(c, stats, volume);
+}
+
+// Schönhardt's twisted prism: its interior has no tetrahedralization without a Steiner
+// point, so recovering all 8 triangles needs one.
+TEST(BoundaryRecovery, SchoenhardtPrismIsRecovered) {
+  std::vector<double> pts;
+  const double twist = M_PI / 6;
+  for (int level = 0; level < 2; ++level)
+    for (int k = 0; k < 3; ++k) {
+      const double angle = 2 * M_PI * k / 3 + level * twist;
+      pts.insert(pts.end(), {std::cos(angle), std::sin(angle), double(level)});
+    }
+  // Bottom 0 1 2, top 3 4 5; side quads (k, k+1, k+1+3, k+3) split by the diagonal that
+  // makes the prism non-convex (the reflex diagonals k -> k+1+3 for a positive twist).
+  std::vector<int32_t> tris = {0, 2, 1, 3, 4, 5};
+  for (int k = 0; k < 3; ++k) {
+    const int32_t b0 = k, b1 = (k + 1) % 3, t0 = 3 + k, t1 = 3 + (k + 1) % 3;
+    tris.insert(tris.end(), {b0, b1, t0, b1, t1, t0});
+  }
+  // The chosen diagonal (b1, t0) must be reflex: some vertex beyond a side face.
+  bool reflex = false;
+  for (size_t i = 0; i < tris.size() / 3; ++i)
+    for (int32_t v = 0; v < 6; ++v)
+      if (geometry::orient3d(&pts[3 * tris[3 * i]], &pts[3 * tris[3 * i + 1]],
+                             &pts[3 * tris[3 * i + 2]], &pts[3 * v]) > 0)
+        reflex = true;
+  ASSERT_TRUE(reflex);
+  Case c = delaunay_case(pts, tris);
+  const double volume = c.mesh.total_volume();
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_GT(stats.missing_after_insertion, 0);
+  expect_recovered(c, stats, volume);
+  EXPECT_GT(stats.steiner_points, 0);
+}
+
+// The boundary of a 3x3x3 block of unit cubes (every lattice point a node, the interior
+// ones too): cospherical everywhere, so the perturbation picks the face diagonals, and the
+// surface's alternating diagonals disagree with many of them.
+TEST(BoundaryRecovery, CosphericalLatticeBoundaryIsRecovered) {
+  std::vector<double> pts;
+  auto id = [](int i, int j, int k) { return int32_t(16 * i + 4 * j + k); };
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) pts.insert(pts.end(), {double(i), double(j), double(k)});
+  std::vector<int32_t> tris;
+  // Each face of the block: 9 squares, each split by a diagonal alternating with parity.
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side)
+      for (int u = 0; u < 3; ++u)
+        for (int v = 0; v < 3; ++v) {
+          int32_t q[4];
+          for (int c = 0; c < 4; ++c) {
+            int p[3];
+            p[axis] = 3 * side;
+            p[(axis + 1) % 3] = u + (c == 1 || c == 2);
+            p[(axis + 2) % 3] = v + (c >= 2);
+            q[c] = id(p[0], p[1], p[2]);
+          }
+          if ((u + v + axis + side) % 2 == 0)
+            tris.insert(tris.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+          else
+            tris.insert(tris.end(), {q[0], q[1], q[3], q[1], q[2], q[3]});
+        }
+  Case c = delaunay_case(pts, tris);
+  const double volume = c.mesh.total_volume();
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_EQ(stats.triangles, 108);
+  expect_recovered(c, stats, volume);
+}
+
+TEST(BoundaryRecovery, FacesAlreadyPresentNeedNothing) {
+  const std::vector<double> pts = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  Case c = delaunay_case(pts, {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2});
+  const double volume = c.mesh.total_volume();
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_EQ(stats.missing_after_insertion, 0);
+  EXPECT_EQ(stats.flips_2_3 + stats.edge_removals + stats.steiner_points, 0);
+  expect_recovered(c, stats, volume);
+}
+
+}  // namespace
+}  // namespace tetmesh::generation

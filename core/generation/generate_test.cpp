@@ -1,0 +1,297 @@
+#include "generation/generate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "common/status.hpp"
+#include "generation/domain_parts.hpp"
+#include "generation/simply_partitioned.hpp"
+#include "io/mesh_io.hpp"
+#include "mesh/mesh_faces.hpp"
+#include "sizing/sizing_field.hpp"
+#include "surface/surface_check.hpp"
+#include "surface/surface_tags.hpp"
+
+namespace tetmesh::generation {
+namespace {
+
+const std::string kData = TETMESH_TEST_DATA_DIR "/surfaces/";
+
+// The volume the mesh must fill: the largest shell minus the shells inside it (holes and
+// Cart3D bodies alike), all taken by absolute value.
+double domain_volume(const io::SurfaceData& s) {
+  const surface::SurfaceInfo info = surface::check_surface(s);
+  std::vector<double> v;
+  for (double x : info.shell_volume) v.push_back(std::fabs(x));
+  std::sort(v.rbegin(), v.rend());
+  double volume = v[0];
+  for (size_t i = 1; i < v.size(); ++i) volume -= v[i];
+  return volume;
+}
+
+// Every invariant of the contract in generate.hpp.
+void expect_valid_output(const io::SurfaceData& s, const io::MeshData& out, double volume) {
+  const size_t ns = s.xyz.size() / 3;
+  ASSERT_GE(out.xyz.size(), s.xyz.size());
+  EXPECT_TRUE(std::equal(s.xyz.begin(), s.xyz.end(), out.xyz.begin()))
+      << "surface nodes are not bit-identical";
+  EXPECT_EQ(out.tris, s.tris);
+  const std::vector<int32_t> tags =
+      s.tri_tags.empty() ? std::vector<int32_t>(s.tris.size() / 3, 0) : s.tri_tags;
+  EXPECT_EQ(out.tri_tags, tags);
+  TetMesh m = TetMesh::from_arrays(out.xyz, out.tets, out.tet_refs);
+  EXPECT_FALSE(m.reoriented());
+  m.set_boundary_triangles(out.tris, out.tri_tags);
+  const MeshCheck check = m.check();
+  EXPECT_TRUE(check.ok) << check.message;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_GT(m.tet_volume(t), 0) << "tet " << t;
+  EXPECT_NEAR(m.total_volume(), volume, 1e-10 * volume);
+  // The hull of the mesh is exactly the surface: every hull face is an input triangle with
+  // its tag, and no input triangle is interior to one part.
+  std::vector<int32_t> tris, face_tags;
+  m.boundary_faces(tris, face_tags);
+  std::set<std::pair<FaceKey, int32_t>> wanted, got;
+  for (size_t i = 0; i < s.tris.size() / 3; ++i)
+    wanted.insert({sorted_face(s.tris[3 * i], s.tris[3 * i + 1], s.tris[3 * i + 2]), tags[i]});
+  for (size_t i = 0; i < tris.size() / 3; ++i)
+    got.insert({sorted_face(tris[3 * i], tris[3 * i + 1], tris[3 * i + 2]), face_tags[i]});
+  EXPECT_EQ(got, wanted);
+  // No Steiner point on the surface: every boundary face uses surface nodes only.
+  for (int32_t v : tris) EXPECT_LT(v, static_cast<int32_t>(ns));
+}
+
+io::SurfaceData load(const std::string& relative) { return io::read_surface(kData + relative); }
+
+struct SurfaceCase {
+  const char* path;
+  const char* tags;
+};
+
+class GenerateSeed : public ::testing::TestWithParam<SurfaceCase> {};
+
+TEST_P(GenerateSeed, RecoversEveryTriangleAndFillsTheEnclosedVolume) {
+  io::SurfaceData s = load(GetParam().path);
+  if (GetParam().tags[0])
+    s.tri_tags = surface::read_tags(kData + GetParam().tags, s.tris.size() / 3);
+  GenerateOptions options;
+  options.optimize = false;
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, nullptr, options, &report);
+  expect_valid_output(s, out, domain_volume(s));
+  EXPECT_EQ(report.tets, static_cast<int64_t>(out.tets.size() / 4));
+  EXPECT_GT(report.interior_points, 0);
+  EXPECT_GE(report.stages.size(), 6u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedSurfaces, GenerateSeed,
+    ::testing::Values(SurfaceCase{"S00_netgen_part1/netgen_part1.off", ""},
+                      SurfaceCase{"S01_netgen_hinge/hinge.stl", ""},
+                      SurfaceCase{"S02_npm_bunny/npm_bunny.off", ""},
+                      SurfaceCase{"S03_spot/spot.off", ""},
+                      SurfaceCase{"S04_cape_bullet_farfield/cape_bullet_farfield.off",
+                                  "S04_cape_bullet_farfield/cape_bullet_farfield.tags"},
+                      SurfaceCase{"S07_queso_cube_with_cavity/queso_cube_with_cavity.off", ""}));
+
+TEST(Generate, OptimizedBunnyKeepsTheContractAndImproves) {
+  const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, nullptr, GenerateOptions{}, &report);
+  expect_valid_output(s, out, domain_volume(s));
+  EXPECT_LE(report.optimize.final_max_cost, report.optimize.initial_max_cost);
+  EXPECT_GT(report.max_wcn, 1.0);
+  EXPECT_GT(report.min_dihedral_deg, 0.0);
+}
+
+TEST(Generate, DeterministicForASeed) {
+  const io::SurfaceData s = load("S00_netgen_part1/netgen_part1.off");
+  GenerateOptions options;
+  options.optimize = false;
+  const io::MeshData a = generate_mesh(s, nullptr, options);
+  const io::MeshData b = generate_mesh(s, nullptr, options);
+  EXPECT_EQ(a.xyz, b.xyz);
+  EXPECT_EQ(a.tets, b.tets);
+}
+
+TEST(Generate, UniformSizingGivesMorePointsWhenSmaller) {
+  const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
+  GenerateOptions options;
+  options.optimize = false;
+  const sizing::UniformSizing coarse(0.02), fine(0.01);
+  GenerateReport rc, rf;
+  const io::MeshData a = generate_mesh(s, &coarse, options, &rc);
+  const io::MeshData b = generate_mesh(s, &fine, options, &rf);
+  expect_valid_output(s, b, domain_volume(s));
+  EXPECT_GT(rf.interior_points, rc.interior_points);
+}
+
+// The cube's cavity is a hole by orientation; a hole point in the cube's material removes
+// the rest as well, so nothing is left.
+TEST(Generate, CavityIsAHoleAndAHolePointEmptiesItsPart) {
+  const io::SurfaceData s = load("S07_queso_cube_with_cavity/queso_cube_with_cavity.off");
+  GenerateOptions options;
+  options.optimize = false;
+  const io::MeshData out = generate_mesh(s, nullptr, options);
+  const surface::SurfaceInfo info = surface::check_surface(s);
+  ASSERT_EQ(info.shells, 2);
+  double signed_sum = 0;
+  for (double v : info.shell_volume) signed_sum += v;
+  const TetMesh m = TetMesh::from_arrays(out.xyz, out.tets, out.tet_refs);
+  EXPECT_NEAR(m.total_volume(), signed_sum, 1e-10 * signed_sum);
+  // A point in the material (inside the box, away from the cavity): every node's
+  // coordinate extremes give the box; its corner region is material.
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = s.xyz[k];
+  for (size_t i = 0; i < s.xyz.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], s.xyz[i]);
+    hi[i % 3] = std::max(hi[i % 3], s.xyz[i]);
+  }
+  options.holes.push_back({lo[0] + 0.02 * (hi[0] - lo[0]), lo[1] + 0.02 * (hi[1] - lo[1]),
+                           lo[2] + 0.02 * (hi[2] - lo[2])});
+  try {
+    generate_mesh(s, nullptr, options);
+    ADD_FAILURE() << "expected an error: nothing left to mesh";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kInvalidMesh);
+    EXPECT_NE(std::string(e.what()).find("no volume"), std::string::npos) << e.what();
+  }
+}
+
+// Cart3D's convention (S04): the body's shell faces outward too; it is excluded by parity.
+// A region point in the fluid labels every tet.
+TEST(Generate, RegionPointLabelsItsPart) {
+  io::SurfaceData s = load("S04_cape_bullet_farfield/cape_bullet_farfield.off");
+  GenerateOptions options;
+  options.optimize = false;
+  options.regions.push_back({{90, 90, 90}, 7});
+  const io::MeshData out = generate_mesh(s, nullptr, options);
+  ASSERT_FALSE(out.tet_refs.empty());
+  for (int32_t r : out.tet_refs) ASSERT_EQ(r, 7);
+  expect_valid_output(s, out, domain_volume(s));
+}
+
+TEST(Generate, CancelFromProgressStopsWithKCancelled) {
+  const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
+  std::vector<std::string> seen;
+  const GenerateProgressFn progress = [&](const GenerateProgress& p) {
+    seen.push_back(p.stage);
+    return std::string(p.stage) == "recovery";
+  };
+  try {
+    generate_mesh(s, nullptr, GenerateOptions{}, nullptr, progress);
+    ADD_FAILURE() << "expected kCancelled";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kCancelled);
+  }
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back(), "recovery");
+  EXPECT_EQ(seen.front(), "check");
+}
+
+// A closed tetrahedron surface, then broken in each way check_surface refuses.
+io::SurfaceData tetrahedron() {
+  io::SurfaceData s;
+  s.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  s.tris = {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2};
+  return s;
+}
+
+void expect_invalid(const io::SurfaceData& s, const std::string& needle) {
+  try {
+    generate_mesh(s, nullptr, GenerateOptions{});
+    ADD_FAILURE() << "expected kInvalidMesh (" << needle << ")";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kInvalidMesh) << e.what();
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Generate, TetrahedronSurfaceGivesOneTetOrMore) {
+  const io::SurfaceData s = tetrahedron();
+  const io::MeshData out = generate_mesh(s, nullptr, GenerateOptions{});
+  expect_valid_output(s, out, 1.0 / 6.0);
+}
+
+TEST(Generate, BadSurfacesAreRefusedNamingTriangles) {
+  io::SurfaceData open = tetrahedron();
+  open.tris.resize(9);
+  open.xyz.insert(open.xyz.end(), {2, 2, 2});
+  open.tris.insert(open.tris.end(), {0, 1, 4});
+  expect_invalid(open, "triangle");
+  io::SurfaceData flipped = tetrahedron();
+  std::swap(flipped.tris[1], flipped.tris[2]);
+  expect_invalid(flipped, "triangle");
+  io::SurfaceData degenerate = tetrahedron();
+  degenerate.tris[2] = degenerate.tris[1];
+  expect_invalid(degenerate, "triangle");
+  // Two tetrahedra pierced through each other.
+  io::SurfaceData crossing = tetrahedron();
+  const std::vector<double> shifted = {0.2, 0.2, -0.5, 1.2, 0.2, 0.5, 0.2, 1.2, 0.5, 0.2, 0.2, 1.5};
+  crossing.xyz.insert(crossing.xyz.end(), shifted.begin(), shifted.end());
+  for (int k = 0; k < 12; ++k) crossing.tris.push_back(crossing.tris[k] + 4);
+  expect_invalid(crossing, "intersect");
+  // Non-manifold: a third triangle on one edge.
+  io::SurfaceData fin = tetrahedron();
+  fin.xyz.insert(fin.xyz.end(), {-1, -1, 0.5});
+  fin.tris.insert(fin.tris.end(), {0, 1, 4});
+  expect_invalid(fin, "edge");
+}
+
+TEST(Generate, BadOptionsAreInvalidArguments) {
+  GenerateOptions options;
+  options.feature_angle_deg = -1;
+  EXPECT_THROW(generate_mesh(tetrahedron(), nullptr, options), Error);
+  options = GenerateOptions{};
+  options.holes.push_back({NAN, 0, 0});
+  try {
+    generate_mesh(tetrahedron(), nullptr, options);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kInvalidArgument);
+  }
+}
+
+TEST(Generate, TetGenMesherKeepsTheContractOrIsUnsupported) {
+  const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
+  GenerateOptions options;
+  options.mesher = Mesher::kTetGen;
+#if TETMESH_HAVE_TETGEN
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, nullptr, options, &report);
+  expect_valid_output(s, out, domain_volume(s));
+#else
+  try {
+    generate_mesh(s, nullptr, options);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kUnsupported);
+  }
+#endif
+}
+
+TEST(SimplyPartitioned, CentreNodeOfASplitTetIsRemoved) {
+  const std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.25, 0.25, 0.25};
+  const std::vector<int32_t> tets = {4, 1, 2, 3, 0, 4, 2, 3, 0, 1, 4, 3, 0, 1, 2, 4};
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {});
+  ASSERT_TRUE(m.check().ok);
+  EXPECT_EQ(remove_simply_partitioned(m), 1);
+  EXPECT_EQ(m.live_tet_count(), 1);
+  EXPECT_NEAR(m.total_volume(), 1.0 / 6.0, 1e-15);
+}
+
+TEST(DomainParts, PartsAreSeparatedByBoundaryFaces) {
+  // Two tets sharing a face, declared as a boundary triangle: two parts.
+  const std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1};
+  TetMesh m = TetMesh::from_arrays(xyz, {0, 1, 2, 3, 0, 2, 1, 4}, {});
+  EXPECT_EQ(connected_parts(m).count(), 1);
+  m.set_boundary_triangles({0, 1, 2}, {5});
+  const DomainParts parts = connected_parts(m);
+  EXPECT_EQ(parts.count(), 2);
+}
+
+}  // namespace
+}  // namespace tetmesh::generation
