@@ -6,6 +6,8 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "common/geometry.hpp"
+#include "common/status.hpp"
 #include "geometry/predicates.hpp"
 #include "insertion/insertion.hpp"
 #include "mesh/mesh_faces.hpp"
@@ -48,7 +50,7 @@ class Recoverer {
       if (exists(t)) return true;
       collect(t);
       if (crossings_.empty()) return false;
-      if (!flip_best(t)) return false;
+      if (!flip_best(t, options_.search_depth, 0)) return false;
     }
     return false;
   }
@@ -79,6 +81,10 @@ class Recoverer {
   const double* p(int32_t v) const { return m_.node(v); }
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
     return geometry::orient3d(p(a), p(b), p(c), p(d));
+  }
+  // A new tet must be positive exactly and in the floating-point sign TetMesh::check uses.
+  bool positive(int32_t a, int32_t b, int32_t c, int32_t d) const {
+    return orient(a, b, c, d) > 0 && orientation(p(a), p(b), p(c), p(d)) > 0;
   }
 
   // The open segment (a, b) crosses the open triangle (u, v, w) at one point.
@@ -171,20 +177,23 @@ class Recoverer {
     for (int32_t s : queue_) visited_[s] = 0;
   }
 
-  struct Candidate {
+  // A flip described by nodes, so it stays meaningful after other flips renumber slots:
+  // a 2-3 flip of face (x, y, z), or the removal of edge (x, y) by a ring triangulation.
+  struct Move {
     int delta = 0;
-    std::vector<int32_t> old_tets, new_nodes;
     bool edge_removal = false;
+    int32_t x = -1, y = -1, z = -1;
+    std::vector<int32_t> new_nodes;
   };
 
-  void try_face_flip(const Target& t, const Crossing& c, Candidate& best) {
-    const int32_t nb = m_.neighbor(c.tet, c.face);
-    if (nb < 0 || m_.face_is_boundary(c.tet, c.face)) return;
-    const int32_t* n = m_.tet(c.tet);
-    const int32_t x = n[kLocalFaceNodes[c.face][0]], y = n[kLocalFaceNodes[c.face][1]],
-                  z = n[kLocalFaceNodes[c.face][2]];
+  void face_flip_move(const Target& t, int32_t tet, int face, std::vector<Move>& moves) {
+    const int32_t nb = m_.neighbor(tet, face);
+    if (nb < 0 || m_.face_is_boundary(tet, face)) return;
+    const int32_t* n = m_.tet(tet);
+    const int32_t x = n[kLocalFaceNodes[face][0]], y = n[kLocalFaceNodes[face][1]],
+                  z = n[kLocalFaceNodes[face][2]];
     if (recovered.count(sorted_face(x, y, z))) return;
-    const int32_t pa = n[c.face], qa = m_.tet(nb >> 2)[nb & 3];
+    const int32_t pa = n[face], qa = m_.tet(nb >> 2)[nb & 3];
     const int32_t f[3] = {x, y, z};
     int sign = 0;
     for (int i = 0; i < 3; ++i) {
@@ -192,34 +201,44 @@ class Recoverer {
       if (s == 0 || (sign != 0 && s != sign)) return;
       sign = s;
     }
-    int delta = edge_cost(t, pa, qa) - face_cost(t, x, y, z);
-    for (int i = 0; i < 3; ++i) delta += face_cost(t, pa, qa, f[i]);
-    if (delta >= best.delta) return;
-    best.delta = delta;
-    best.edge_removal = false;
-    best.old_tets = {c.tet, nb >> 2};
-    best.new_nodes.clear();
+    for (int i = 0; i < 3; ++i) {
+      const int32_t u = f[i], v = f[(i + 1) % 3];
+      if (sign > 0 ? !positive(u, v, pa, qa) : !positive(u, v, qa, pa)) return;
+    }
+    Move m;
+    m.delta = edge_cost(t, pa, qa) - face_cost(t, x, y, z);
+    for (int i = 0; i < 3; ++i) m.delta += face_cost(t, pa, qa, f[i]);
+    m.x = x;
+    m.y = y;
+    m.z = z;
     for (int i = 0; i < 3; ++i) {
       const int32_t u = f[i], v = f[(i + 1) % 3];
       if (sign > 0)
-        best.new_nodes.insert(best.new_nodes.end(), {u, v, pa, qa});
+        m.new_nodes.insert(m.new_nodes.end(), {u, v, pa, qa});
       else
-        best.new_nodes.insert(best.new_nodes.end(), {u, v, qa, pa});
+        m.new_nodes.insert(m.new_nodes.end(), {u, v, qa, pa});
     }
+    moves.push_back(std::move(m));
   }
 
-  void try_edge_removal(const Target& t, const Crossing& c, Candidate& best) {
-    if (required.count(edge_key(c.u, c.v))) return;
-    m_.edge_ring(c.tet, c.u, c.v, ring_, true, options_.max_ring);
-    if (!ring_.closed) return;
+  // Fills ring_ for edge (u, v) of tet; false if the edge may not or cannot be removed.
+  bool removable_ring(int32_t tet, int32_t u, int32_t v) {
+    if (required.count(edge_key(u, v))) return false;
+    m_.edge_ring(tet, u, v, ring_, true, options_.max_ring);
     const int n = static_cast<int>(ring_.ring.size());
-    if (n < 3 || n > options_.max_ring) return;
+    return ring_.closed && n >= 3 && n <= options_.max_ring;
+  }
+
+  void edge_removal_move(const Target& t, int32_t tet, int32_t u, int32_t v,
+                         std::vector<Move>& moves) {
+    if (!removable_ring(tet, u, v)) return;
+    const int n = static_cast<int>(ring_.ring.size());
     const int32_t A = ring_.a, B = ring_.b;
     const std::vector<int32_t>& r = ring_.ring;
     int old_cost = edge_cost(t, A, B);
     for (int i = 0; i < n; ++i) old_cost += face_cost(t, A, B, r[i]);
     // Interval DP over the ring polygon: cost[i][k] = cheapest triangulation of r_i..r_k.
-    int cost[12][12], split[12][12];
+    int cost[16][16], split[16][16];  // max_ring <= 16
     auto diagonal = [&](int i, int j) {
       if (j - i < 2 || (i == 0 && j == n - 1)) return 0;
       return edge_cost(t, r[i], r[j]) + face_cost(t, A, r[i], r[j]) + face_cost(t, B, r[i], r[j]);
@@ -232,7 +251,7 @@ class Recoverer {
         split[i][k] = -1;
         for (int j = i + 1; j < k; ++j) {
           if (cost[i][j] >= kInfinity || cost[j][k] >= kInfinity) continue;
-          if (orient(r[i], r[j], r[k], B) <= 0 || orient(r[i], r[k], r[j], A) <= 0) continue;
+          if (!positive(r[i], r[j], r[k], B) || !positive(r[i], r[k], r[j], A)) continue;
           const int total = cost[i][j] + cost[j][k] + face_cost(t, r[i], r[j], r[k]) +
                             diagonal(i, j) + diagonal(j, k);
           if (total < cost[i][k]) {
@@ -242,49 +261,183 @@ class Recoverer {
         }
       }
     if (cost[0][n - 1] >= kInfinity) return;
-    const int delta = cost[0][n - 1] - old_cost;
-    if (delta >= best.delta) return;
-    best.delta = delta;
-    best.edge_removal = true;
-    best.old_tets = ring_.tets;
-    best.new_nodes.clear();
+    Move m;
+    m.delta = cost[0][n - 1] - old_cost;
+    m.edge_removal = true;
+    m.x = A;
+    m.y = B;
     std::vector<std::array<int, 2>> stack = {{0, n - 1}};
     while (!stack.empty()) {
       const auto [i, k] = stack.back();
       stack.pop_back();
       if (k - i < 2) continue;
       const int j = split[i][k];
-      best.new_nodes.insert(best.new_nodes.end(), {r[i], r[j], r[k], B});
-      best.new_nodes.insert(best.new_nodes.end(), {r[i], r[k], r[j], A});
+      m.new_nodes.insert(m.new_nodes.end(), {r[i], r[j], r[k], B});
+      m.new_nodes.insert(m.new_nodes.end(), {r[i], r[k], r[j], A});
       stack.push_back({i, j});
       stack.push_back({j, k});
     }
+    moves.push_back(std::move(m));
   }
 
-  bool flip_best(const Target& t) {
-    Candidate best;
+  // Every flip of a crossed element; with `around`, also the 2-3 flips of the faces around
+  // crossed edges (they shrink the edge's ring, so that its removal may become possible).
+  void gather_moves(const Target& t, bool around, std::vector<Move>& moves) {
+    moves.clear();
     for (const Crossing& c : crossings_) {
-      if (c.face >= 0)
-        try_face_flip(t, c, best);
-      else
-        try_edge_removal(t, c, best);
+      if (c.face >= 0) {
+        face_flip_move(t, c.tet, c.face, moves);
+        if (!around) continue;
+        // A crossed face whose 2-3 flip is not convex: removing one of its edges (the
+        // reflex one) changes the tets on both sides.
+        const int32_t* n = m_.tet(c.tet);
+        for (int i = 0; i < 3; ++i) {
+          const int32_t u = n[kLocalFaceNodes[c.face][i]],
+                        v = n[kLocalFaceNodes[c.face][(i + 1) % 3]];
+          edge_removal_move(t, c.tet, u, v, moves);
+        }
+        continue;
+      }
+      edge_removal_move(t, c.tet, c.u, c.v, moves);
+      if (!around || !removable_ring(c.tet, c.u, c.v)) continue;
+      const std::vector<int32_t> ring_tets = ring_.tets, ring_nodes = ring_.ring;
+      for (int32_t rt : ring_tets) {
+        const int32_t* n = m_.tet(rt);
+        // The faces of rt holding the edge are opposite its two other nodes.
+        for (int f = 0; f < 4; ++f)
+          if (n[f] != c.u && n[f] != c.v) face_flip_move(t, rt, f, moves);
+      }
+      // Edges from the crossed edge's ends to its ring (TetGen's flipnm recursion): where a
+      // face of the ring cannot be flipped, one of these is what makes it non-convex.
+      for (size_t i = 0; i < ring_nodes.size(); ++i) {
+        const int32_t rt = ring_tets[i % ring_tets.size()];
+        if (local_index(m_.tet(rt), ring_nodes[i]) < 0) continue;
+        edge_removal_move(t, rt, c.u, ring_nodes[i], moves);
+        edge_removal_move(t, rt, c.v, ring_nodes[i], moves);
+      }
     }
-    if (best.delta >= 0) return false;
-    const int32_t region = m_.region(best.old_tets[0]);
-    m_.replace_tets(best.old_tets.data(), static_cast<int>(best.old_tets.size()),
-                    best.new_nodes.data(), static_cast<int>(best.new_nodes.size() / 4), region,
-                    kInteriorFace, slots_);
-    if (best.edge_removal)
+  }
+
+  // The tets a move replaces, found from its nodes in the current mesh; false if gone.
+  bool old_tets_of(const Move& m, std::vector<int32_t>& old) {
+    old.clear();
+    m_.tets_around_node(m.x, star_);
+    for (int32_t s : star_) {
+      const int32_t* n = m_.tet(s);
+      if (local_index(n, m.y) < 0) continue;
+      if (m.edge_removal) {
+        m_.edge_ring(s, m.x, m.y, ring_, true, options_.max_ring);
+        if (!ring_.closed || 2 * (ring_.tets.size() - 2) != m.new_nodes.size() / 4) return false;
+        old = ring_.tets;
+        return true;
+      }
+      const int lz = local_index(n, m.z);
+      if (lz < 0) continue;
+      int f = 0;
+      while (n[f] == m.x || n[f] == m.y || n[f] == m.z) ++f;
+      const int32_t nb = m_.neighbor(s, f);
+      if (nb < 0) return false;
+      old = {s, nb >> 2};
+      return true;
+    }
+    return false;
+  }
+
+  // Faces that appear once among the tets (4 node ids each), sorted.
+  static std::vector<FaceKey> hull_faces(const std::vector<int32_t>& nodes) {
+    std::vector<FaceKey> all;
+    for (size_t i = 0; i < nodes.size(); i += 4)
+      for (int f = 0; f < 4; ++f) all.push_back(face_key(&nodes[i], f));
+    std::sort(all.begin(), all.end());
+    std::vector<FaceKey> once;
+    for (size_t i = 0; i < all.size();) {
+      size_t j = i;
+      while (j < all.size() && all[j] == all[i]) ++j;
+      if (j - i == 1) once.push_back(all[i]);
+      i = j;
+    }
+    return once;
+  }
+  // The move still fits the mesh: its new tets fill exactly the old tets' cavity.
+  bool same_hull(const std::vector<int32_t>& old, const std::vector<int32_t>& new_nodes) const {
+    std::vector<int32_t> old_nodes;
+    for (int32_t s : old) old_nodes.insert(old_nodes.end(), m_.tet(s), m_.tet(s) + 4);
+    return hull_faces(old_nodes) == hull_faces(new_nodes);
+  }
+
+  // Applies the move; the replaced tets' nodes go to undo_nodes, the new slots to slots_.
+  bool apply(const Move& m, std::vector<int32_t>& undo_nodes) {
+    if (!old_tets_of(m, old_) || !same_hull(old_, m.new_nodes)) return false;
+    undo_nodes.clear();
+    for (int32_t s : old_) undo_nodes.insert(undo_nodes.end(), m_.tet(s), m_.tet(s) + 4);
+    m_.replace_tets(old_.data(), static_cast<int>(old_.size()), m.new_nodes.data(),
+                    static_cast<int>(m.new_nodes.size() / 4), m_.region(old_[0]), kInteriorFace,
+                    slots_);
+    if (m.edge_removal)
       ++stats.edge_removals;
     else
       ++stats.flips_2_3;
     return true;
   }
 
+  // Puts back the tets a move replaced. Its new tets are found by their nodes: a nested
+  // move that was undone in between may have put them in other slots.
+  void undo(const Move& m, const std::vector<int32_t>& undo_nodes) {
+    std::vector<int32_t> made;
+    for (size_t i = 0; i < m.new_nodes.size(); i += 4) {
+      m_.tets_around_node(m.new_nodes[i], star_);
+      for (int32_t s : star_)
+        if (same_nodes(m_.tet(s), &m.new_nodes[i])) {
+          made.push_back(s);
+          break;
+        }
+    }
+    if (made.size() != m.new_nodes.size() / 4)
+      fail(Status::kInternal, "boundary recovery: a flip to undo is no longer in the mesh");
+    m_.replace_tets(made.data(), static_cast<int>(made.size()), undo_nodes.data(),
+                    static_cast<int>(undo_nodes.size() / 4), m_.region(made[0]), kInteriorFace,
+                    slots_);
+    if (m.edge_removal)
+      --stats.edge_removals;
+    else
+      --stats.flips_2_3;
+  }
+
+  static const Move* best_of(const std::vector<Move>& moves) {
+    const Move* best = nullptr;
+    for (const Move& m : moves)
+      if (!best || m.delta < best->delta) best = &m;
+    return best;
+  }
+
+  // One step: the best flip that lowers the crossing count, else a sequence of up to
+  // `depth` flips that lowers it in sum (the first ones may raise it), else false. A failed
+  // sequence is undone.
+  bool flip_best(const Target& t, int depth, int raised) {
+    std::vector<Move> moves;
+    gather_moves(t, false, moves);
+    const Move* best = best_of(moves);
+    std::vector<int32_t> undo_nodes;
+    if (best && raised + best->delta < 0) return apply(*best, undo_nodes);
+    if (depth <= 1) return false;
+    gather_moves(t, true, moves);
+    std::sort(moves.begin(), moves.end(),
+              [](const Move& a, const Move& b) { return a.delta < b.delta; });
+    const size_t tries = std::min<size_t>(moves.size(), depth > 2 ? 24 : 48);
+    for (size_t i = 0; i < tries; ++i) {
+      const Move first = moves[i];
+      if (raised + first.delta > 2 || !apply(first, undo_nodes)) continue;
+      collect(t);
+      if (flip_best(t, depth - 1, raised + first.delta)) return true;
+      undo(first, undo_nodes);
+    }
+    return false;
+  }
+
   TetMesh& m_;
   RecoveryOptions options_;
   std::vector<Crossing> crossings_;
-  std::vector<int32_t> hit_, queue_, slots_;
+  std::vector<int32_t> hit_, queue_, slots_, star_, old_;
   std::vector<uint8_t> visited_;
   EdgeRing ring_;
 };

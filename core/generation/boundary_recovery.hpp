@@ -21,8 +21,9 @@
 namespace tetmesh::generation {
 
 struct RecoveryOptions {
-  int max_ring = 10;               // edge rings larger than this are not retriangulated
-  int max_steiner_per_item = 6;    // Steiner points per missing edge or triangle
+  int max_ring = 14;               // edge rings larger than this are not retriangulated (<= 16)
+  int search_depth = 3;            // longest flip sequence tried when no single flip helps
+  int max_steiner_per_item = 6;    // Steiner points per missing triangle
   int64_t max_steiner_total = -1;  // -1: no global bound; 0: flips only
 };
 

@@ -80,13 +80,18 @@ TEST(BoundaryRecovery, SchoenhardtPrismIsRecovered) {
     const int32_t b0 = k, b1 = (k + 1) % 3, t0 = 3 + k, t1 = 3 + (k + 1) % 3;
     tris.insert(tris.end(), {b0, b1, t0, b1, t1, t0});
   }
-  // The chosen diagonal (b1, t0) must be reflex: some vertex beyond a side face.
+  // Not convex: the plane of some side triangle has prism vertices strictly on both sides.
   bool reflex = false;
-  for (size_t i = 0; i < tris.size() / 3; ++i)
-    for (int32_t v = 0; v < 6; ++v)
-      if (geometry::orient3d(&pts[3 * tris[3 * i]], &pts[3 * tris[3 * i + 1]],
-                             &pts[3 * tris[3 * i + 2]], &pts[3 * v]) > 0)
-        reflex = true;
+  for (size_t i = 2; i < tris.size() / 3; ++i) {
+    int above = 0, below = 0;
+    for (int32_t v = 0; v < 6; ++v) {
+      const int s = geometry::orient3d(&pts[3 * tris[3 * i]], &pts[3 * tris[3 * i + 1]],
+                                       &pts[3 * tris[3 * i + 2]], &pts[3 * v]);
+      above += s > 0;
+      below += s < 0;
+    }
+    reflex = reflex || (above > 0 && below > 0);
+  }
   ASSERT_TRUE(reflex);
   Case c = delaunay_case(pts, tris);
   const double volume = c.mesh.total_volume();

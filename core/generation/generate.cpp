@@ -268,6 +268,8 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const sizing::SizingF
   const RecoveryStats rec = recover_boundary(mesh, mesh_tris);
   report.recovered_by_flips = rec.recovered_by_flips;
   report.steiner_points = rec.steiner_points;
+  report.missing_after_insertion = rec.missing_after_insertion;
+  report.recovered_with_steiner = rec.recovered_with_steiner;
   if (rec.unrecovered > 0) fail(Status::kInvalidMesh, unrecovered_message(rec, surface));
   mesh.set_boundary_triangles(mesh_tris, tags_of(surface));
   if (log)

@@ -47,10 +47,12 @@ struct GenerateStage {
 
 struct GenerateReport {
   int64_t surface_nodes = 0, surface_triangles = 0;
-  int64_t recovered_by_flips = 0;  // surface triangles missing after insertion, recovered
-  int64_t steiner_points = 0;      // interior Steiner points added by the recovery
-  int64_t interior_points = 0;     // pseudo-tiling points kept
-  int64_t refinement_points = 0;   // points added by the sizing-driven refinement
+  int64_t recovered_by_flips = 0;       // surface triangles missing after insertion, recovered
+  int64_t steiner_points = 0;           // interior Steiner points added by the recovery
+  int64_t missing_after_insertion = 0;  // surface triangles not faces once the nodes are in
+  int64_t recovered_with_steiner = 0;   // of those, recovered only after Steiner points
+  int64_t interior_points = 0;          // pseudo-tiling points kept
+  int64_t refinement_points = 0;        // points added by the sizing-driven refinement
   int64_t simply_partitioned_removed = 0;
   int64_t nodes = 0, tets = 0;
   double max_wcn = 0, min_dihedral_deg = 0;
