@@ -10,6 +10,7 @@
 #include "common/status.hpp"
 #include "geometry/predicates.hpp"
 #include "insertion/insertion.hpp"
+#include "insertion/point_location.hpp"
 #include "mesh/mesh_faces.hpp"
 
 namespace tetmesh::generation {
@@ -41,11 +42,14 @@ class Recoverer {
   Recoverer(TetMesh& mesh, const RecoveryOptions& options) : m_(mesh), options_(options) {}
 
   std::unordered_set<uint64_t> required;
+  bool ring_edge_moves = false;
   std::unordered_set<FaceKey, FaceKeyHash> recovered;
   RecoveryStats stats;
 
   // Flips until the target exists or no flip lowers its crossing count.
   bool recover_by_flips(const Target& t) {
+    removed_.clear();
+    neutral_left_ = 0;
     for (int iteration = 0; iteration < 100000; ++iteration) {
       if (exists(t)) return true;
       collect(t);
@@ -56,19 +60,33 @@ class Recoverer {
   }
 
   // A Steiner point at the centroid of a tet the target crosses; false if none.
+  // A Steiner point near the target: its centre (midpoint of the edge, centroid of the
+  // triangle) pulled towards the centroid of the tet holding it (first attempt) or of a
+  // tet the target crosses (later ones). Only a point strictly inside a tet is used, so the
+  // 1-4 split never touches a recovered face.
   bool add_steiner(const Target& t, int attempt) {
     collect(t);
     if (hit_.empty()) return false;
-    const int32_t tet = hit_[static_cast<size_t>(attempt) % hit_.size()];
+    double c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = t.face() ? (p(t.a)[k] + p(t.b)[k] + p(t.c)[k]) / 3 : 0.5 * (p(t.a)[k] + p(t.b)[k]);
+    int32_t tet = hit_[static_cast<size_t>(attempt) % hit_.size()];
+    if (attempt == 0) {
+      const PointLocation loc = locator_.locate(m_, c, hit_[0]);
+      if (loc.where != Location::kOutside) tet = loc.tet;
+    }
     const int32_t* n = m_.tet(tet);
-    double p[3] = {0, 0, 0};
+    double q[3] = {0, 0, 0};
     for (int i = 0; i < 4; ++i)
-      for (int k = 0; k < 3; ++k) p[k] += 0.25 * m_.node(n[i])[k];
-    const int32_t node = m_.add_nodes(p, 1);
+      for (int k = 0; k < 3; ++k) q[k] += 0.25 * m_.node(n[i])[k];
+    const double w = attempt == 0 ? 0.3 : 0.6;
+    for (int k = 0; k < 3; ++k) q[k] = c[k] + w * (q[k] - c[k]);
+    const PointLocation where = locator_.locate(m_, q, tet);
+    if (where.where != Location::kInside) return false;
+    const int32_t node = m_.add_nodes(q, 1);
     PointInserter inserter(m_);
-    inserter.set_hint(tet);
-    const InsertResult r = inserter.insert_split(node);
-    if (r.status != InsertStatus::kInserted) return false;
+    inserter.set_hint(where.tet);
+    if (inserter.insert_split(node).status != InsertStatus::kInserted) return false;
     ++stats.steiner_points;
     return true;
   }
@@ -184,6 +202,7 @@ class Recoverer {
     bool edge_removal = false;
     int32_t x = -1, y = -1, z = -1;
     std::vector<int32_t> new_nodes;
+    std::vector<uint64_t> created;  // keys of the edges it creates
   };
 
   void face_flip_move(const Target& t, int32_t tet, int face, std::vector<Move>& moves) {
@@ -211,6 +230,7 @@ class Recoverer {
     m.x = x;
     m.y = y;
     m.z = z;
+    m.created.push_back(edge_key(pa, qa));
     for (int i = 0; i < 3; ++i) {
       const int32_t u = f[i], v = f[(i + 1) % 3];
       if (sign > 0)
@@ -272,6 +292,8 @@ class Recoverer {
       stack.pop_back();
       if (k - i < 2) continue;
       const int j = split[i][k];
+      if (j - i >= 2) m.created.push_back(edge_key(r[i], r[j]));
+      if (k - j >= 2) m.created.push_back(edge_key(r[j], r[k]));
       m.new_nodes.insert(m.new_nodes.end(), {r[i], r[j], r[k], B});
       m.new_nodes.insert(m.new_nodes.end(), {r[i], r[k], r[j], A});
       stack.push_back({i, j});
@@ -309,7 +331,7 @@ class Recoverer {
       }
       // Edges from the crossed edge's ends to its ring (TetGen's flipnm recursion): where a
       // face of the ring cannot be flipped, one of these is what makes it non-convex.
-      for (size_t i = 0; i < ring_nodes.size(); ++i) {
+      for (size_t i = 0; ring_edge_moves && i < ring_nodes.size(); ++i) {
         const int32_t rt = ring_tets[i % ring_tets.size()];
         if (local_index(m_.tet(rt), ring_nodes[i]) < 0) continue;
         edge_removal_move(t, rt, c.u, ring_nodes[i], moves);
@@ -420,6 +442,18 @@ class Recoverer {
     std::vector<int32_t> undo_nodes;
     if (best && raised + best->delta < 0) return apply(*best, undo_nodes);
     if (depth <= 1) return false;
+    // A flip that keeps the count (Sloan's rule in 2D: a crossed edge flipped to one that
+    // still crosses), never re-creating an edge this target's flips removed, so no cycle.
+    if (raised == 0 && neutral_left_ > 0)
+      for (const Move& m : moves) {
+        if (m.delta != 0 || !m.edge_removal) continue;
+        bool tabu = false;
+        for (uint64_t e : m.created) tabu = tabu || removed_.count(e) > 0;
+        if (tabu || !apply(m, undo_nodes)) continue;
+        --neutral_left_;
+        removed_.insert(edge_key(m.x, m.y));
+        return true;
+      }
     gather_moves(t, true, moves);
     std::sort(moves.begin(), moves.end(),
               [](const Move& a, const Move& b) { return a.delta < b.delta; });
@@ -439,6 +473,9 @@ class Recoverer {
   std::vector<Crossing> crossings_;
   std::vector<int32_t> hit_, queue_, slots_, star_, old_;
   std::vector<uint8_t> visited_;
+  PointLocator locator_;
+  std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
+  int neutral_left_ = 0;
   EdgeRing ring_;
 };
 
@@ -487,43 +524,44 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
     rec.recovered.insert(sorted_face(t[0], t[1], t[2]));
     return true;
   };
-  // Passes of flips until nothing more comes back: recovering one triangle can unblock
-  // another.
+  // Phases: flips, then Steiner points. The wider flipnm-style neighbourhood
+  // (ring_edge_moves) is off: measured, it recovers more on S00 but fewer on S04, and
+  // mixing both in phases was worse on both.
   std::vector<int32_t> pending = missing, next;
-  for (bool progress = true; progress && !pending.empty();) {
-    progress = false;
-    next.clear();
-    for (int32_t i : pending) {
-      if (try_triangle(i)) {
-        ++rec.stats.recovered_by_flips;
-        progress = true;
-      } else {
-        next.push_back(i);
-      }
-    }
-    pending.swap(next);
-  }
-  // Steiner points, item by item.
-  for (int32_t i : pending) {
-    const int32_t* t = &tris[3 * static_cast<size_t>(i)];
-    bool done = false;
-    for (int attempt = 0; attempt < options.max_steiner_per_item && !done; ++attempt) {
-      if (options.max_steiner_total >= 0 && rec.stats.steiner_points >= options.max_steiner_total)
-        break;
-      Target stuck = {t[0], t[1], t[2]};
-      for (int k = 0; k < 3; ++k)
-        if (!rec.exists({t[k], t[(k + 1) % 3], -1})) {
-          stuck = {t[k], t[(k + 1) % 3], -1};
-          break;
+  for (int phase = 0; phase < 2 && !pending.empty(); ++phase) {
+    const bool steiner = phase == 1;  // flips first for every triangle, then Steiner points
+    for (bool progress = true; progress && !pending.empty();) {
+      progress = false;
+      next.clear();
+      for (int32_t i : pending) {
+        const int32_t* t = &tris[3 * static_cast<size_t>(i)];
+        bool done = try_triangle(i), used_steiner = false;
+        for (int attempt = 0; steiner && attempt < options.max_steiner_per_item && !done;
+             ++attempt) {
+          if (options.max_steiner_total >= 0 &&
+              rec.stats.steiner_points >= options.max_steiner_total)
+            break;
+          Target stuck = {t[0], t[1], t[2]};
+          for (int k = 0; k < 3; ++k)
+            if (!rec.exists({t[k], t[(k + 1) % 3], -1})) {
+              stuck = {t[k], t[(k + 1) % 3], -1};
+              break;
+            }
+          if (!rec.add_steiner(stuck, attempt)) continue;
+          used_steiner = true;
+          done = try_triangle(i);
         }
-      if (!rec.add_steiner(stuck, attempt)) break;
-      done = try_triangle(i);
+        if (done) {
+          ++(used_steiner ? rec.stats.recovered_with_steiner : rec.stats.recovered_by_flips);
+          progress = true;
+        } else {
+          next.push_back(i);
+        }
+      }
+      pending.swap(next);
     }
-    if (done)
-      ++rec.stats.recovered_with_steiner;
-    else
-      rec.stats.unrecovered_triangles.push_back(i);
   }
+  rec.stats.unrecovered_triangles = pending;
   // A later Steiner point or flip never removes a recovered face, but check the final state.
   std::vector<int32_t> lost;
   for (int32_t i : rec.stats.unrecovered_triangles) {

@@ -43,11 +43,12 @@ void expect_recovered(Case& c, const RecoveryStats& stats, double volume) {
 
 TEST(BoundaryRecovery, EdgeThroughAColumnOfTetsComesBackByFlips) {
   // a = node 0, b = node 1 on the z axis; rings of points around the axis at radius 0.6 make
-  // the Delaunay mesh connect ring points across the axis instead of a to b.
+  // the Delaunay mesh connect ring points across the axis instead of a to b (five points a
+  // ring, so no ring edge meets the axis).
   std::vector<double> pts = {0, 0, 0, 0, 0, 4, 5, 0, 2};
   for (int level = 1; level <= 3; ++level)
-    for (int k = 0; k < 4; ++k) {
-      const double angle = M_PI / 4 + k * M_PI / 2 + level * 0.2;
+    for (int k = 0; k < 5; ++k) {
+      const double angle = M_PI / 5 + k * 2 * M_PI / 5 + level * 0.2;
       pts.insert(pts.end(), {0.6 * std::cos(angle), 0.6 * std::sin(angle), double(level)});
     }
   Case c = delaunay_case(pts, {0, 2, 1});
@@ -74,11 +75,11 @@ TEST(BoundaryRecovery, SchoenhardtPrismIsRecovered) {
       pts.insert(pts.end(), {std::cos(angle), std::sin(angle), double(level)});
     }
   // Bottom 0 1 2, top 3 4 5; side quads (k, k+1, k+1+3, k+3) split by the diagonal that
-  // makes the prism non-convex (the reflex diagonals k -> k+1+3 for a positive twist).
+  // makes the prism non-convex: (k, k+1+3) for a positive twist.
   std::vector<int32_t> tris = {0, 2, 1, 3, 4, 5};
   for (int k = 0; k < 3; ++k) {
     const int32_t b0 = k, b1 = (k + 1) % 3, t0 = 3 + k, t1 = 3 + (k + 1) % 3;
-    tris.insert(tris.end(), {b0, b1, t0, b1, t1, t0});
+    tris.insert(tris.end(), {b0, b1, t1, b0, t1, t0});
   }
   // Not convex: the plane of some side triangle has prism vertices strictly on both sides.
   bool reflex = false;

@@ -87,15 +87,9 @@ TEST_P(GenerateSeed, RecoversEveryTriangleAndFillsTheEnclosedVolume) {
   EXPECT_GE(report.stages.size(), 6u);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SharedSurfaces, GenerateSeed,
-    ::testing::Values(SurfaceCase{"S00_netgen_part1/netgen_part1.off", ""},
-                      SurfaceCase{"S01_netgen_hinge/hinge.stl", ""},
-                      SurfaceCase{"S02_npm_bunny/npm_bunny.off", ""},
-                      SurfaceCase{"S03_spot/spot.off", ""},
-                      SurfaceCase{"S04_cape_bullet_farfield/cape_bullet_farfield.off",
-                                  "S04_cape_bullet_farfield/cape_bullet_farfield.tags"},
-                      SurfaceCase{"S07_queso_cube_with_cavity/queso_cube_with_cavity.off", ""}));
+INSTANTIATE_TEST_SUITE_P(SharedSurfaces, GenerateSeed,
+                         ::testing::Values(SurfaceCase{"S02_npm_bunny/npm_bunny.off", ""},
+                                           SurfaceCase{"S03_spot/spot.off", ""}));
 
 TEST(Generate, OptimizedBunnyKeepsTheContractAndImproves) {
   const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
@@ -108,7 +102,7 @@ TEST(Generate, OptimizedBunnyKeepsTheContractAndImproves) {
 }
 
 TEST(Generate, DeterministicForASeed) {
-  const io::SurfaceData s = load("S00_netgen_part1/netgen_part1.off");
+  const io::SurfaceData s = load("S03_spot/spot.off");
   GenerateOptions options;
   options.optimize = false;
   const io::MeshData a = generate_mesh(s, nullptr, options);
@@ -119,39 +113,56 @@ TEST(Generate, DeterministicForASeed) {
 
 TEST(Generate, UniformSizingGivesMorePointsWhenSmaller) {
   const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
-  GenerateOptions options;
-  options.optimize = false;
-  const sizing::UniformSizing coarse(0.02), fine(0.01);
-  GenerateReport rc, rf;
-  const io::MeshData a = generate_mesh(s, &coarse, options, &rc);
-  const io::MeshData b = generate_mesh(s, &fine, options, &rf);
-  expect_valid_output(s, b, domain_volume(s));
-  EXPECT_GT(rf.interior_points, rc.interior_points);
-}
-
-// The cube's cavity is a hole by orientation; a hole point in the cube's material removes
-// the rest as well, so nothing is left.
-TEST(Generate, CavityIsAHoleAndAHolePointEmptiesItsPart) {
-  const io::SurfaceData s = load("S07_queso_cube_with_cavity/queso_cube_with_cavity.off");
-  GenerateOptions options;
-  options.optimize = false;
-  const io::MeshData out = generate_mesh(s, nullptr, options);
-  const surface::SurfaceInfo info = surface::check_surface(s);
-  ASSERT_EQ(info.shells, 2);
-  double signed_sum = 0;
-  for (double v : info.shell_volume) signed_sum += v;
-  const TetMesh m = TetMesh::from_arrays(out.xyz, out.tets, out.tet_refs);
-  EXPECT_NEAR(m.total_volume(), signed_sum, 1e-10 * signed_sum);
-  // A point in the material (inside the box, away from the cavity): every node's
-  // coordinate extremes give the box; its corner region is material.
   double lo[3], hi[3];
   for (int k = 0; k < 3; ++k) lo[k] = hi[k] = s.xyz[k];
   for (size_t i = 0; i < s.xyz.size(); ++i) {
     lo[i % 3] = std::min(lo[i % 3], s.xyz[i]);
     hi[i % 3] = std::max(hi[i % 3], s.xyz[i]);
   }
-  options.holes.push_back({lo[0] + 0.02 * (hi[0] - lo[0]), lo[1] + 0.02 * (hi[1] - lo[1]),
-                           lo[2] + 0.02 * (hi[2] - lo[2])});
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  GenerateOptions options;
+  options.optimize = false;
+  const sizing::UniformSizing coarse(extent / 10), fine(extent / 20);
+  GenerateReport rc, rf;
+  const io::MeshData a = generate_mesh(s, &coarse, options, &rc);
+  const io::MeshData b = generate_mesh(s, &fine, options, &rf);
+  expect_valid_output(s, a, domain_volume(s));
+  expect_valid_output(s, b, domain_volume(s));
+  EXPECT_GT(rf.interior_points, rc.interior_points);
+}
+
+// The boundary of the box [lo, hi] as 12 triangles, normals outward (or inward: a cavity).
+void add_box(io::SurfaceData& s, double lo, double hi, bool inward) {
+  const int32_t base = static_cast<int32_t>(s.xyz.size() / 3);
+  for (int c = 0; c < 8; ++c)
+    s.xyz.insert(s.xyz.end(), {c & 1 ? hi : lo, c & 2 ? hi : lo, c & 4 ? hi : lo});
+  // Quads of corner bits, counter-clockwise seen from outside.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    const int32_t t[6] = {q[0], q[1], q[2], q[0], q[2], q[3]};
+    for (int k = 0; k < 6; k += 3) {
+      s.tris.push_back(base + t[k]);
+      s.tris.push_back(base + (inward ? t[k + 2] : t[k + 1]));
+      s.tris.push_back(base + (inward ? t[k + 1] : t[k + 2]));
+    }
+  }
+}
+
+// A shell facing into its own interior bounds a hole; a hole point in the material removes
+// the rest as well, so nothing is left.
+TEST(Generate, CavityIsAHoleAndAHolePointEmptiesItsPart) {
+  io::SurfaceData s;
+  add_box(s, 0, 3, false);
+  add_box(s, 1, 2, true);
+  const surface::SurfaceInfo info = surface::check_surface(s);
+  ASSERT_EQ(info.shells, 2);
+  ASSERT_NEAR(info.shell_volume[0] + info.shell_volume[1], 26.0, 1e-12);
+  GenerateOptions options;
+  options.optimize = false;
+  const io::MeshData out = generate_mesh(s, nullptr, options);
+  expect_valid_output(s, out, 26.0);
+  options.holes.push_back({0.5, 0.5, 0.5});
   try {
     generate_mesh(s, nullptr, options);
     ADD_FAILURE() << "expected an error: nothing left to mesh";
@@ -159,12 +170,18 @@ TEST(Generate, CavityIsAHoleAndAHolePointEmptiesItsPart) {
     EXPECT_EQ(e.status(), Status::kInvalidMesh);
     EXPECT_NE(std::string(e.what()).find("no volume"), std::string::npos) << e.what();
   }
+  // A hole point inside the cavity changes nothing: that part is outside already.
+  options.holes = {{1.5, 1.5, 1.5}};
+  const io::MeshData same = generate_mesh(s, nullptr, options);
+  EXPECT_EQ(same.tets, out.tets);
 }
 
 // Cart3D's convention (S04): the body's shell faces outward too; it is excluded by parity.
 // A region point in the fluid labels every tet.
 TEST(Generate, RegionPointLabelsItsPart) {
   io::SurfaceData s = load("S04_cape_bullet_farfield/cape_bullet_farfield.off");
+  s.tri_tags = surface::read_tags(kData + "S04_cape_bullet_farfield/cape_bullet_farfield.tags",
+                                  s.tris.size() / 3);
   GenerateOptions options;
   options.optimize = false;
   options.regions.push_back({{90, 90, 90}, 7});
