@@ -24,17 +24,42 @@ int32_t TetMesh::allocate_slot() {
     tet_neighbors_.reserve(4 * slots);
     face_tags_.reserve(4 * slots);
     tet_region_.reserve(slots);
+    tet_origin_.reserve(slots);
   }
   tet_nodes_.insert(tet_nodes_.end(), 4, -1);
   tet_neighbors_.insert(tet_neighbors_.end(), 4, kNoNeighbor);
   face_tags_.insert(face_tags_.end(), 4, kInteriorFace);
   tet_region_.push_back(0);
+  tet_origin_.push_back(-1);
   return t;
 }
 
 void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
                            int new_count, int32_t region, int32_t unmatched_face_tag,
                            std::vector<int32_t>& new_slots) {
+  replace_cavity(old_tets, old_count, new_tet_nodes, new_count, region, nullptr, unmatched_face_tag,
+                 new_slots);
+}
+
+void TetMesh::set_face_tag(int32_t code, int32_t tag) {
+  face_tags_[code] = tag;
+  const int32_t twin = tet_neighbors_[code];
+  if (twin >= 0) face_tags_[twin] = tag;
+  if (tag == kInteriorFace) return;
+  const int32_t* n = tet(code >> 2);
+  for (int i = 0; i < 3; ++i) node_on_boundary_[n[kLocalFaceNodes[code & 3][i]]] = 1;
+}
+
+void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
+                           int new_count, const int32_t* regions, int32_t unmatched_face_tag,
+                           std::vector<int32_t>& new_slots) {
+  replace_cavity(old_tets, old_count, new_tet_nodes, new_count, 0, regions, unmatched_face_tag,
+                 new_slots);
+}
+
+void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
+                             int new_count, int32_t region, const int32_t* regions,
+                             int32_t unmatched_face_tag, std::vector<int32_t>& new_slots) {
   struct External {
     FaceKey key;
     int32_t neighbor, tag;
@@ -84,8 +109,10 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
       fail(Status::kInternal,
            "replace_tets: cavity face " + face_string(e.key) + " is not covered by the new tets");
 
+  std::vector<int32_t> old_nodes(4 * static_cast<size_t>(old_count));
   for (int i = 0; i < old_count; ++i) {
     const int32_t t = old_tets[i];
+    std::copy(&tet_nodes_[4 * t], &tet_nodes_[4 * t] + 4, &old_nodes[4 * i]);
     tet_nodes_[4 * t] = -1;
     free_slots_.push_back(t);
   }
@@ -94,9 +121,17 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
     const int32_t t = allocate_slot();
     new_slots[i] = t;
     std::copy(new_tet_nodes + 4 * i, new_tet_nodes + 4 * i + 4, &tet_nodes_[4 * t]);
-    tet_region_[t] = region;
+    tet_region_[t] = regions ? regions[i] : region;
+    tet_origin_[t] = -1;
     for (int k = 0; k < 4; ++k) node_tet_[new_tet_nodes[4 * i + k]] = t;
   }
+  // A node of the cavity that no new tet holds (an edge collapse removed it) is isolated now.
+  for (int i = 0; i < old_count; ++i)
+    for (int k = 0; k < 4; ++k) {
+      const int32_t v = old_nodes[4 * i + k];
+      const int32_t t = node_tet_[v];
+      if (t >= 0 && (!tet_alive(t) || local_index(tet(t), v) < 0)) node_tet_[v] = -1;
+    }
   for (int j = 0; j < new_faces; ++j) {
     const int32_t code = 4 * new_slots[j / 4] + j % 4;
     if (link[j] >= 0) {

@@ -9,6 +9,54 @@
 
 namespace tetmesh {
 
+void TetMesh::reset_tet_origins() {
+  for (int32_t t = 0; t < tet_slot_count(); ++t) tet_origin_[t] = t;
+}
+
+void TetMesh::compact_by_origin() {
+  std::vector<std::pair<int64_t, int32_t>> keyed;
+  keyed.reserve(live_tet_count());
+  const int64_t after_all = int64_t{1} << 32;
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t)) keyed.push_back({tet_origin_[t] >= 0 ? tet_origin_[t] : after_all + t, t});
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> order(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  compact_in_order(order);
+}
+
+std::vector<int32_t> TetMesh::drop_isolated_nodes() {
+  const int32_t n = node_count();
+  std::vector<uint8_t> used(n, 0);
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t))
+      for (int k = 0; k < 4; ++k) used[tet_nodes_[4 * t + k]] = 1;
+  std::vector<int32_t> new_id(n, -1), old_id;
+  for (int32_t v = 0; v < n; ++v)
+    if (used[v]) {
+      new_id[v] = static_cast<int32_t>(old_id.size());
+      old_id.push_back(v);
+    }
+  const size_t kept = old_id.size();
+  for (size_t w = 0; w < kept; ++w) {
+    const int32_t v = old_id[w];
+    std::copy(&xyz_[3 * v], &xyz_[3 * v] + 3, &xyz_[3 * w]);
+    node_tet_[w] = node_tet_[v];
+    node_fixed_[w] = node_fixed_[v];
+    node_on_boundary_[w] = node_on_boundary_[v];
+    node_nonmanifold_[w] = node_nonmanifold_[v];
+  }
+  xyz_.resize(3 * kept);
+  node_tet_.resize(kept);
+  node_fixed_.resize(kept);
+  node_on_boundary_.resize(kept);
+  node_nonmanifold_.resize(kept);
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t))
+      for (int k = 0; k < 4; ++k) tet_nodes_[4 * t + k] = new_id[tet_nodes_[4 * t + k]];
+  return old_id;
+}
+
 void TetMesh::compact() {
   // In place: live slots only move down, so no second copy of the arrays is needed (this
   // runs at the end of optimize, when the optimizer's own arrays are still allocated).
@@ -27,11 +75,13 @@ void TetMesh::compact() {
       face_tags_[4 * u + k] = face_tags_[4 * t + k];
     }
     tet_region_[u] = tet_region_[t];
+    tet_origin_[u] = tet_origin_[t];
   }
   tet_nodes_.resize(4 * static_cast<size_t>(live));
   tet_neighbors_.resize(4 * static_cast<size_t>(live));
   face_tags_.resize(4 * static_cast<size_t>(live));
   tet_region_.resize(live);
+  tet_origin_.resize(live);
   free_slots_.clear();
   for (int32_t& t : node_tet_)
     if (t >= 0) t = new_index[t];
@@ -141,6 +191,9 @@ void TetMesh::compact_in_order(const std::vector<int32_t>& order) {
   std::vector<int32_t> regions(live);
   for (int32_t u = 0; u < live; ++u) regions[u] = tet_region_[order[u]];
   tet_region_ = std::move(regions);
+  std::vector<int32_t> origins(live);
+  for (int32_t u = 0; u < live; ++u) origins[u] = tet_origin_[order[u]];
+  tet_origin_ = std::move(origins);
   free_slots_.clear();
   for (int32_t& t : node_tet_)
     if (t >= 0) t = new_index[t];

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <string>
 #include <utility>
 
@@ -137,6 +138,8 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
   m.xyz_ = std::move(xyz);
   m.tet_nodes_ = std::move(tets);
   m.tet_region_ = tet_refs.empty() ? std::vector<int32_t>(tet_count, 0) : std::move(tet_refs);
+  m.tet_origin_.resize(tet_count);
+  std::iota(m.tet_origin_.begin(), m.tet_origin_.end(), 0);
   m.node_fixed_.assign(node_count, 0);
   m.node_on_boundary_.assign(node_count, 0);
   m.node_tet_.assign(node_count, -1);

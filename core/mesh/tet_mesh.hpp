@@ -131,6 +131,28 @@ class TetMesh {
   void replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
                     int new_count, int32_t region, int32_t unmatched_face_tag,
                     std::vector<int32_t>& new_slots);
+  // Same, with a region per new tet (regions[i] for new tet i): the cavity of an edge on a
+  // region interface. Faces between new tets of different regions come out interior; the
+  // caller tags them (set_face_tag) before the mesh is checked.
+  void replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
+                    int new_count, const int32_t* regions, int32_t unmatched_face_tag,
+                    std::vector<int32_t>& new_slots);
+  // Sets the tag of face `code` (4 t + f of a live tet) and of its twin across the face; a
+  // boundary tag also marks the face's three nodes as boundary nodes. For cavity operations
+  // that split a tagged face into pieces (edge split on the surface).
+  void set_face_tag(int32_t code, int32_t tag);
+
+  // Where each tet slot came from: the slot it had at the last reset_tet_origins() (at
+  // from_arrays: its index in the input), or -1 for a tet made since by replace_tets (a flip,
+  // split, collapse or insertion). compact and compact_spatially carry it along.
+  int32_t tet_origin(int32_t t) const { return tet_origin_[t]; }
+  void reset_tet_origins();
+  // Compacts with the tets that kept an origin first, in increasing origin (so untouched tets
+  // keep their relative order), then the new tets in slot order.
+  void compact_by_origin();
+  // Removes the nodes that no live tet holds (an edge collapse leaves them) and renumbers the
+  // others in order; returns the old id of each remaining node.
+  std::vector<int32_t> drop_isolated_nodes();
 
   // Moves live tets to slots 0..n-1 (keeping their order) and drops the free list.
   void compact();
@@ -166,12 +188,17 @@ class TetMesh {
   void mark_default_boundary();
   void update_boundary_nodes();
   int32_t allocate_slot();
+  // replace_tets with one region, or one per new tet when `regions` is not null.
+  void replace_cavity(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
+                      int new_count, int32_t region, const int32_t* regions,
+                      int32_t unmatched_face_tag, std::vector<int32_t>& new_slots);
 
   std::vector<double> xyz_;
   std::vector<int32_t> tet_nodes_;
   std::vector<int32_t> tet_neighbors_;
   std::vector<int32_t> face_tags_;
   std::vector<int32_t> tet_region_;
+  std::vector<int32_t> tet_origin_;
   std::vector<int32_t> free_slots_;
   std::vector<int32_t> node_tet_;
   std::vector<uint8_t> node_fixed_;

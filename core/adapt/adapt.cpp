@@ -1,0 +1,139 @@
+#include "adapt/adapt.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "adapt/collapse.hpp"
+#include "adapt/refine.hpp"
+#include "common/status.hpp"
+#include "insertion/insertion.hpp"
+
+namespace tetmesh::adapt {
+
+AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {}
+
+const char* adapt_stop_name(AdaptStop stop) {
+  switch (stop) {
+    case AdaptStop::kConverged:
+      return "converged";
+    case AdaptStop::kStalled:
+      return "stalled";
+    case AdaptStop::kPassLimit:
+      return "pass limit";
+    case AdaptStop::kCancelled:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void validate(const AdaptOptions& o) {
+  auto bad = [](const std::string& what) { fail(Status::kInvalidArgument, "adapt: " + what); };
+  if (!(o.min_ratio > 0) || !(o.max_ratio > 1) || !std::isfinite(o.max_ratio))
+    bad("min_ratio must be > 0 and max_ratio finite and > 1");
+  // A collapse must not make an edge that the next pass splits again: collapse below
+  // max_ratio / 2 at most.
+  if (!(2 * o.min_ratio <= o.max_ratio))
+    bad("min_ratio must be at most max_ratio / 2 (" + std::to_string(o.max_ratio / 2) + ")");
+  if (o.max_passes < 0) bad("max_passes must be >= 0");
+  if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
+  if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
+  if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
+    bad("ridge_angle_deg must be in (0, 180)");
+}
+
+double box_extent(const TetMesh& mesh) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int32_t v = 0; v < mesh.node_count(); ++v) {
+    if (mesh.node_tet(v) < 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], mesh.node(v)[k]);
+      hi[k] = std::max(hi[k], mesh.node(v)[k]);
+    }
+  }
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+}
+
+void add_flips(const OptimizeReport& r, AdaptReport& report) {
+  report.flips += r.flips_2_3 + r.flips_3_2 + r.flips_4_4 + r.edge_removals + r.boundary_flips;
+  report.node_moves += r.node_moves;
+}
+
+}  // namespace
+
+AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
+                          const AdaptOptions& options, std::vector<int32_t>* node_origin,
+                          const AdaptProgressFn& progress) {
+  validate(options);
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  AdaptReport report;
+  report.max_wcn_before = max_wcn(mesh, &report.inverted_after);
+  if (report.inverted_after > 0)
+    fail(Status::kInvalidMesh, "adapt: the mesh has " + std::to_string(report.inverted_after) +
+                                   " inverted or flat tets; untangle it first (optimize)");
+  report.before = size_conformity(mesh, sizing);
+  report.nodes_before = mesh.node_count();
+  report.tets_before = mesh.live_tet_count();
+  report.hausd = options.hausd > 0 ? options.hausd : 0.01 * box_extent(mesh);
+  mesh.compact();
+  mesh.reset_tet_origins();
+  const int32_t input_nodes = mesh.node_count();
+
+  RefineOptions refine;
+  refine.max_ratio = options.max_ratio;
+  refine.split_boundary = options.split_boundary;
+  CollapseOptions collapse;
+  collapse.min_ratio = options.min_ratio;
+  collapse.max_ratio = options.max_ratio;
+  collapse.max_wcn = options.collapse_max_wcn;
+  collapse.collapse_boundary = options.collapse_boundary;
+  collapse.hausd = report.hausd;
+  collapse.ridge_angle_deg = options.ridge_angle_deg;
+
+  report.stop = AdaptStop::kPassLimit;
+  for (int pass = 0; pass < options.max_passes; ++pass) {
+    const RefinePass split = refine_pass(mesh, sizing, refine);
+    const CollapseReport merged = collapse_pass(mesh, sizing, collapse);
+    report.splits += split.splits;
+    report.boundary_splits += split.boundary_splits;
+    report.collapses += merged.collapses;
+    report.boundary_collapses += merged.boundary_collapses;
+    const int64_t changes = split.splits + merged.collapses;
+    if (changes == 0) {
+      const bool left = split.long_edges > split.protected_edges || merged.rejected > 0;
+      report.stop = left ? AdaptStop::kStalled : AdaptStop::kConverged;
+      break;
+    }
+    ++report.passes;
+    add_flips(optimize(mesh, options.pass_optimize), report);
+    if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
+                              mesh.live_tet_count(), seconds()})) {
+      report.stop = AdaptStop::kCancelled;
+      break;
+    }
+  }
+  add_flips(optimize(mesh, options.final_optimize), report);
+
+  const std::vector<int32_t> old_id = mesh.drop_isolated_nodes();
+  mesh.compact_by_origin();
+  if (node_origin) {
+    node_origin->resize(old_id.size());
+    for (size_t v = 0; v < old_id.size(); ++v)
+      (*node_origin)[v] = old_id[v] < input_nodes ? old_id[v] : -1;
+  }
+  report.after = size_conformity(mesh, sizing);
+  report.max_wcn_after = max_wcn(mesh, &report.inverted_after);
+  report.nodes_after = mesh.node_count();
+  report.tets_after = mesh.live_tet_count();
+  report.seconds = seconds();
+  return report;
+}
+
+}  // namespace tetmesh::adapt

@@ -1,0 +1,74 @@
+// The adaptation loop: passes of refinement (edge splits), coarsening (edge collapses) and
+// the LSOI cycle toward L = |e| / h in [min_ratio, max_ratio], then the worst-first
+// optimizer. Bounded: at most max_passes passes; the report says why it stopped.
+// The mesh stays valid throughout, fixed nodes keep their coordinates, and the surface keeps
+// its tags, ridges and corners (boundary splits lie on the discrete surface, boundary
+// collapses stay within hausd). On return, the mesh is compacted: nodes removed by collapses
+// are dropped, untouched tets keep their relative order (new tets follow), tet_origin()
+// gives the input tet of each tet (-1 for a new one) and node_origin the input node of each
+// node (-1 for a new one).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "adapt/conformity.hpp"
+#include "mesh/tet_mesh.hpp"
+#include "optimize/optimize.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace tetmesh::adapt {
+
+struct AdaptOptions {
+  double min_ratio = kMinConformRatio;
+  double max_ratio = kMaxConformRatio;
+  int max_passes = 12;
+  double hausd = 0.0;  // Hausdorff tolerance of boundary collapses; 0: 1% of the box extent
+  double collapse_max_wcn = 2.0;  // quality bound of the tets a collapse makes
+  double ridge_angle_deg = 45.0;
+  bool split_boundary = true;
+  bool collapse_boundary = true;
+  OptimizeOptions pass_optimize;   // the cycle after each pass (LSOI's by default)
+  OptimizeOptions final_optimize;  // the worst-first optimizer at the end
+  AdaptOptions();
+};
+
+enum class AdaptStop : int {
+  kConverged = 0,  // no edge outside [min_ratio, max_ratio] that an operation may change
+  kStalled = 1,    // edges are left outside, but no split or collapse passes its checks
+  kPassLimit = 2,  // ran max_passes
+  kCancelled = 3,  // the progress callback asked to stop
+};
+const char* adapt_stop_name(AdaptStop stop);
+
+struct AdaptReport {
+  int64_t splits = 0, boundary_splits = 0;
+  int64_t collapses = 0, boundary_collapses = 0;
+  int64_t flips = 0, node_moves = 0;
+  int passes = 0;
+  AdaptStop stop = AdaptStop::kConverged;
+  RatioStats before, after;
+  double max_wcn_before = 0, max_wcn_after = 0;
+  int64_t inverted_after = 0;
+  int64_t nodes_before = 0, nodes_after = 0, tets_before = 0, tets_after = 0;
+  double hausd = 0;  // the tolerance used
+  double seconds = 0;
+};
+
+struct AdaptProgress {
+  int pass, passes;
+  int64_t splits, collapses;
+  int64_t tets;
+  double seconds;
+};
+// Return true to cancel: the loop stops after the current pass (the mesh stays valid).
+using AdaptProgressFn = std::function<bool(const AdaptProgress&)>;
+
+// Throws Error(kInvalidArgument) naming the option for out-of-range options, and
+// Error(kInvalidMesh) for a mesh with an inverted tet.
+AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
+                          const AdaptOptions& options, std::vector<int32_t>* node_origin = nullptr,
+                          const AdaptProgressFn& progress = {});
+
+}  // namespace tetmesh::adapt

@@ -1,0 +1,148 @@
+#include "adapt/adapt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adapt/adapt_test_util.hpp"
+#include "common/status.hpp"
+#include "mesh/mesh_faces.hpp"
+#include "mesh/mesh_test_util.hpp"
+
+namespace tetmesh::adapt {
+namespace {
+
+using adapt_test::area_by_tag;
+using adapt_test::expect_maps_near;
+using adapt_test::LinearSizing;
+using adapt_test::tagged_box;
+using adapt_test::volume_by_region;
+
+struct Input {
+  TetMesh mesh;
+  std::vector<double> xyz;
+  std::vector<int32_t> tets;
+};
+
+Input input_box(int n, double jitter, bool two_regions = false) {
+  Input in{tagged_box(n, jitter, two_regions), {}, {}};
+  in.xyz = in.mesh.coordinates();
+  in.tets = in.mesh.live_tet_nodes();
+  return in;
+}
+
+// Origins are consistent: a surviving boundary or fixed node has its input coordinates, a
+// surviving tet has its input tet's nodes.
+void expect_origins(const TetMesh& m, const Input& in, const std::vector<int32_t>& node_origin) {
+  ASSERT_EQ(node_origin.size(), static_cast<size_t>(m.node_count()));
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    const int32_t o = node_origin[v];
+    if (o < 0) continue;
+    ASSERT_LT(o, static_cast<int32_t>(in.xyz.size() / 3));
+    if (m.node_on_boundary(v) || m.node_fixed(v)) {
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(m.node(v)[k], in.xyz[3 * o + k]) << "node " << v;
+    }
+  }
+  int32_t last_origin = -1;
+  bool new_seen = false;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    ASSERT_TRUE(m.tet_alive(t));
+    const int32_t o = m.tet_origin(t);
+    if (o < 0) {
+      new_seen = true;
+      continue;
+    }
+    ASSERT_FALSE(new_seen) << "kept tets come first";
+    ASSERT_GT(o, last_origin) << "kept tets keep their relative order";
+    last_origin = o;
+    int32_t mapped[4];
+    for (int i = 0; i < 4; ++i) mapped[i] = node_origin[m.tet(t)[i]];
+    ASSERT_TRUE(same_nodes(mapped, &in.tets[4 * o])) << "tet " << t;
+  }
+}
+
+TEST(AdaptToSize, GradedSizeFromACoarseGridConverges) {
+  Input in = input_box(4, 0.1);
+  const auto volumes = volume_by_region(in.mesh);
+  const auto areas = area_by_tag(in.mesh);
+  const LinearSizing h(0.35, 0.2, 2, 4.0);
+  std::vector<int32_t> origin;
+  const AdaptReport r = adapt_to_size(in.mesh, h, AdaptOptions{}, &origin);
+  const MeshCheck c = in.mesh.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+  expect_origins(in.mesh, in, origin);
+  EXPECT_LE(r.passes, AdaptOptions{}.max_passes);
+  EXPECT_GT(r.splits, 0);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_GT(r.after.within, r.before.within);
+  EXPECT_GT(r.after.within, 0.8);
+  EXPECT_LT(r.after.max, 2.0);
+  EXPECT_EQ(r.tets_after, in.mesh.live_tet_count());
+  EXPECT_EQ(r.nodes_after, in.mesh.node_count());
+  EXPECT_TRUE(std::isfinite(r.max_wcn_after));
+  EXPECT_GE(r.seconds, 0.0);
+}
+
+TEST(AdaptToSize, CoarseningAFineMeshCollapsesAndKeepsTheBox) {
+  Input in = input_box(6, 0.0, true);
+  const auto volumes = volume_by_region(in.mesh);
+  const auto areas = area_by_tag(in.mesh);
+  std::vector<int32_t> origin;
+  const AdaptReport r = adapt_to_size(in.mesh, sizing::UniformSizing(2.2), AdaptOptions{}, &origin);
+  const MeshCheck c = in.mesh.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_GT(r.collapses, 0);
+  EXPECT_GT(r.boundary_collapses, 0);
+  EXPECT_LT(r.nodes_after, r.nodes_before);
+  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+  expect_origins(in.mesh, in, origin);
+  EXPECT_GT(r.after.within, r.before.within);
+}
+
+TEST(AdaptToSize, ProgressCanCancelAfterAPass) {
+  Input in = input_box(3, 0.1);
+  int calls = 0;
+  const AdaptReport r = adapt_to_size(in.mesh, sizing::UniformSizing(0.3), AdaptOptions{}, nullptr,
+                                      [&](const AdaptProgress& p) {
+                                        ++calls;
+                                        EXPECT_EQ(p.pass, 1);
+                                        return true;
+                                      });
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(r.stop, AdaptStop::kCancelled);
+  EXPECT_EQ(r.passes, 1);
+  EXPECT_TRUE(in.mesh.check().ok);
+}
+
+TEST(AdaptToSize, PassLimitBoundsTheLoop) {
+  Input in = input_box(2, 0.0);
+  AdaptOptions options;
+  options.max_passes = 1;
+  const AdaptReport r = adapt_to_size(in.mesh, sizing::UniformSizing(0.1), options);
+  EXPECT_EQ(r.stop, AdaptStop::kPassLimit) << adapt_stop_name(r.stop);
+  EXPECT_EQ(r.passes, 1);
+  EXPECT_TRUE(in.mesh.check().ok);
+}
+
+TEST(AdaptToSize, BadOptionsNameTheOption) {
+  Input in = input_box(1, 0.0);
+  AdaptOptions options;
+  options.hausd = -1;
+  EXPECT_NE(
+      message_of([&] { adapt_to_size(in.mesh, sizing::UniformSizing(1), options); }).find("hausd"),
+      std::string::npos);
+  options = AdaptOptions{};
+  options.min_ratio = 0.9;
+  EXPECT_EQ(status_of([&] { adapt_to_size(in.mesh, sizing::UniformSizing(1), options); }),
+            Status::kInvalidArgument);
+  options = AdaptOptions{};
+  options.max_passes = -2;
+  EXPECT_EQ(status_of([&] { adapt_to_size(in.mesh, sizing::UniformSizing(1), options); }),
+            Status::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace tetmesh::adapt

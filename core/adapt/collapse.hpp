@@ -1,0 +1,45 @@
+// Edge collapse as a cavity operation: node a is merged into node b, the tets around edge
+// (a, b) disappear and the other tets around a get b in its place. A collapse is taken only
+// when
+//  - every new tet is positively oriented (exact test) and its WCN is no worse than
+//    max(max_wcn, the worst WCN of the old star of a),
+//  - no new edge (b, x) is longer than max_ratio in units of the size,
+//  - the link condition holds (no face or edge would be doubled),
+//  - a is not fixed and no tet holding a fixed node is removed,
+//  - on the boundary: a and b are on the surface and (a, b) is a surface edge; a is not a
+//    corner; a ridge node moves only along its ridge; the new surface triangles keep their
+//    tags, stay within hausd of the removed node and do not turn by more than the ridge angle.
+// A pass collapses an independent set of short edges (shortest first): the stars of a and b
+// of one collapse share no tet with another's, so the set could be applied in threads.
+#pragma once
+
+#include <cstdint>
+
+#include "mesh/tet_mesh.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace tetmesh::adapt {
+
+struct CollapseOptions {
+  double min_ratio = 0.7071067811865476;  // collapse edges with L below this
+  double max_ratio = 1.4142135623730951;  // no new edge may be longer than this
+  double max_wcn = 2.0;                   // quality bound of the new tets
+  bool collapse_boundary = true;          // allow collapses on the surface
+  double hausd = 0.0;                     // Hausdorff tolerance (absolute); 0: planar only
+  double ridge_angle_deg = 45.0;          // dihedral angle above which a surface edge is a ridge
+};
+
+struct CollapseReport {
+  int64_t short_edges = 0;  // edges with L below min_ratio at the start of the pass
+  int64_t collapses = 0;
+  int64_t boundary_collapses = 0;
+  int64_t conflicts = 0;  // short edges left for the next pass: a neighbor was collapsed
+  int64_t rejected = 0;   // short edges neither of whose directions passes the checks
+};
+
+// One pass. Removed nodes stay in the mesh as isolated nodes (node_tet == -1); see
+// TetMesh::drop_isolated_nodes.
+CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
+                             const CollapseOptions& options);
+
+}  // namespace tetmesh::adapt

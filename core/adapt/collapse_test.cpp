@@ -1,0 +1,162 @@
+#include "adapt/collapse.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adapt/adapt_test_util.hpp"
+#include "adapt/conformity.hpp"
+#include "adapt/refine.hpp"
+
+namespace tetmesh::adapt {
+namespace {
+
+using adapt_test::area_by_tag;
+using adapt_test::expect_maps_near;
+using adapt_test::LinearSizing;
+using adapt_test::tagged_box;
+using adapt_test::volume_by_region;
+
+// A grid refined to h = 0.4, the raw material of the coarsening tests.
+TetMesh fine_box(int n, bool two_regions = false) {
+  TetMesh m = tagged_box(n, 0.0, two_regions);
+  RefineOptions refine;
+  refine.split_boundary = true;
+  refine_to_size(m, sizing::UniformSizing(0.4), refine);
+  return m;
+}
+
+int64_t live_nodes(const TetMesh& m) {
+  int64_t count = 0;
+  for (int32_t v = 0; v < m.node_count(); ++v) count += m.node_tet(v) >= 0;
+  return count;
+}
+
+// Nodes on two or more sides of the box (its edges and corners).
+std::vector<int32_t> box_feature_nodes(const TetMesh& m, double n) {
+  std::vector<int32_t> out;
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    if (m.node_tet(v) < 0) continue;
+    int sides = 0;
+    for (int k = 0; k < 3; ++k) sides += m.node(v)[k] == 0.0 || m.node(v)[k] == n;
+    if (sides >= 2) out.push_back(v);
+  }
+  return out;
+}
+
+TEST(CollapsePass, CoarseningKeepsTheMeshValidAndTheSurfaceExact) {
+  TetMesh m = fine_box(3);
+  const auto volumes = volume_by_region(m);
+  const auto areas = area_by_tag(m);
+  const std::vector<int32_t> features = box_feature_nodes(m, 3.0);
+  const int64_t nodes_before = live_nodes(m);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  const sizing::UniformSizing coarse(1.2);
+  int64_t collapses = 0, boundary = 0;
+  for (int pass = 0; pass < 6; ++pass) {
+    const CollapseReport r = collapse_pass(m, coarse, options);
+    collapses += r.collapses;
+    boundary += r.boundary_collapses;
+    const MeshCheck c = m.check();
+    ASSERT_TRUE(c.ok) << "pass " << pass << ": " << c.message;
+    int64_t inverted = -1;
+    max_wcn(m, &inverted);
+    ASSERT_EQ(inverted, 0);
+  }
+  EXPECT_GT(collapses, 0);
+  EXPECT_GT(boundary, 0);
+  EXPECT_LT(live_nodes(m), nodes_before);
+  expect_maps_near(volumes, volume_by_region(m), 1e-11);
+  expect_maps_near(areas, area_by_tag(m), 1e-11);
+  // Corners and box edges (ridges) stay: every feature node that is gone was on a ridge,
+  // and the corners are all there.
+  int corners = 0;
+  for (int32_t v : features) {
+    int sides = 0;
+    for (int k = 0; k < 3; ++k) sides += m.node(v)[k] == 0.0 || m.node(v)[k] == 3.0;
+    if (sides == 3) {
+      EXPECT_GE(m.node_tet(v), 0) << "corner " << v << " was removed";
+      ++corners;
+    }
+  }
+  EXPECT_EQ(corners, 8);
+  // Every boundary face is still on the side its tag names.
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  for (size_t i = 0; i < tags.size(); ++i) {
+    const int k = (tags[i] - 1) / 2;
+    const double side = tags[i] % 2 ? 0.0 : 3.0;
+    for (int j = 0; j < 3; ++j) ASSERT_EQ(m.node(tris[3 * i + j])[k], side);
+  }
+}
+
+TEST(CollapsePass, NoNewEdgeIsLongerThanMaxRatio) {
+  TetMesh m = fine_box(2);
+  const sizing::UniformSizing h(0.9);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  const double before_max = size_conformity(m, h).max;
+  collapse_pass(m, h, options);
+  ASSERT_TRUE(m.check().ok);
+  EXPECT_LE(size_conformity(m, h).max, std::max(before_max, options.max_ratio) + 1e-12);
+}
+
+TEST(CollapsePass, FixedNodesAndTheirTetsStay) {
+  TetMesh m = fine_box(2);
+  std::vector<int32_t> fixed;
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (!m.node_on_boundary(v) && v % 2 == 0) fixed.push_back(v);
+  m.set_fixed_nodes(fixed);
+  std::vector<double> xyz;
+  for (int32_t v : fixed) xyz.insert(xyz.end(), m.node(v), m.node(v) + 3);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  for (int pass = 0; pass < 4; ++pass) collapse_pass(m, sizing::UniformSizing(1.5), options);
+  ASSERT_TRUE(m.check().ok);
+  std::vector<double> after;
+  for (int32_t v : fixed) {
+    EXPECT_GE(m.node_tet(v), 0) << "fixed node " << v << " was removed";
+    after.insert(after.end(), m.node(v), m.node(v) + 3);
+  }
+  EXPECT_EQ(after, xyz);
+}
+
+TEST(CollapsePass, ZeroHausdorffKeepsACurvedSurfaceNode) {
+  // A box whose top side has a bump: the node on it cannot collapse within hausd = 0.
+  TetMesh m = fine_box(2);
+  int32_t top = -1;
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    const double* p = m.node(v);
+    if (p[2] == 2.0 && p[0] > 0.5 && p[0] < 1.5 && p[1] > 0.5 && p[1] < 1.5) top = v;
+  }
+  ASSERT_GE(top, 0);
+  m.node(top)[2] = 2.05;  // still valid: the tets below grow
+  ASSERT_TRUE(m.check().ok);
+  CollapseOptions options;
+  options.hausd = 0.0;
+  options.ridge_angle_deg = 60.0;
+  for (int pass = 0; pass < 4; ++pass) collapse_pass(m, sizing::UniformSizing(2.0), options);
+  ASSERT_TRUE(m.check().ok);
+  EXPECT_GE(m.node_tet(top), 0);
+  EXPECT_EQ(m.node(top)[2], 2.05);
+}
+
+TEST(CollapsePass, RegionInterfaceKeepsRegionVolumes) {
+  TetMesh m = fine_box(2, true);
+  const auto volumes = volume_by_region(m);
+  const auto areas = area_by_tag(m);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  int64_t collapses = 0;
+  for (int pass = 0; pass < 4; ++pass)
+    collapses += collapse_pass(m, LinearSizing(0.8, 0.3, 1, 2.0), options).collapses;
+  EXPECT_GT(collapses, 0);
+  const MeshCheck c = m.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  expect_maps_near(volumes, volume_by_region(m), 1e-11);
+  expect_maps_near(areas, area_by_tag(m), 1e-11);
+}
+
+}  // namespace
+}  // namespace tetmesh::adapt

@@ -1,0 +1,157 @@
+#include "adapt/refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "adapt/edge_split.hpp"
+#include "adapt/mesh_edges.hpp"
+#include "common/status.hpp"
+#include "insertion/insertion.hpp"
+#include "optimize/optimize.hpp"
+
+namespace tetmesh::adapt {
+
+const char* refine_stop_name(RefineStop stop) {
+  switch (stop) {
+    case RefineStop::kConverged:
+      return "converged";
+    case RefineStop::kStalled:
+      return "stalled";
+    case RefineStop::kPassLimit:
+      return "pass limit";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// A pass's plan: the cavities of an independent set of long edges, and their midpoints.
+struct SplitPlan {
+  std::vector<EdgeCavity> cavities;
+  std::vector<double> midpoints;
+};
+
+// Plans the splits of one pass; counts the long edges by why they are left.
+RefinePass plan_pass(const TetMesh& mesh, const sizing::SizingField& sizing,
+                     const RefineOptions& options, SplitPlan& plan) {
+  RefinePass counts;
+  const std::vector<MeshEdge> edges = unique_edges(mesh);
+  const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
+  std::vector<size_t> order;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    counts.max_ratio = std::max(counts.max_ratio, ratios[i]);
+    if (ratios[i] > options.max_ratio) order.push_back(i);
+  }
+  counts.long_edges = static_cast<int64_t>(order.size());
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    return ratios[x] != ratios[y] ? ratios[x] > ratios[y] : x < y;
+  });
+  std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  std::vector<int32_t> marked;
+  EdgeCavity cavity;
+  for (size_t i : order) {
+    const MeshEdge& e = edges[i];
+    const size_t before = marked.size();
+    if (!gather_edge_cavity(mesh, e.tet, e.a, e.b, cavity, mark, marked)) continue;
+    auto reject = [&] {
+      for (size_t k = before; k < marked.size(); ++k) mark[marked[k]] = 0;
+      marked.resize(before);
+    };
+    if ((cavity.tagged && !options.split_boundary) || cavity.pinched) {
+      ++counts.protected_edges;
+      reject();
+      continue;
+    }
+    double mid[3];
+    edge_midpoint(mesh, e.a, e.b, mid);
+    if (!split_keeps_validity(mesh, cavity, mid)) {
+      ++counts.invalid;
+      reject();
+      continue;
+    }
+    plan.cavities.push_back(cavity);
+    plan.midpoints.insert(plan.midpoints.end(), mid, mid + 3);
+  }
+  return counts;
+}
+
+// Max L over the unprotected edges, and the long edges left by kind.
+void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
+                  const RefineOptions& options, RefineReport& report) {
+  const std::vector<MeshEdge> edges = unique_edges(mesh);
+  const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
+  std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  std::vector<int32_t> marked;
+  EdgeCavity cavity;
+  report.max_ratio_after = 0;
+  report.max_interior_ratio_after = 0;
+  report.long_left = 0;
+  report.protected_left = 0;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    report.max_ratio_after = std::max(report.max_ratio_after, ratios[i]);
+    gather_edge_cavity(mesh, edges[i].tet, edges[i].a, edges[i].b, cavity, mark, marked);
+    for (int32_t t : marked) mark[t] = 0;
+    marked.clear();
+    const bool is_protected = (cavity.tagged && !options.split_boundary) || cavity.pinched;
+    if (!is_protected)
+      report.max_interior_ratio_after = std::max(report.max_interior_ratio_after, ratios[i]);
+    if (ratios[i] > options.max_ratio) {
+      ++report.long_left;
+      report.protected_left += is_protected;
+    }
+  }
+}
+
+}  // namespace
+
+RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
+                       const RefineOptions& options) {
+  SplitPlan plan;
+  RefinePass counts = plan_pass(mesh, sizing, options, plan);
+  const int32_t count = static_cast<int32_t>(plan.cavities.size());
+  if (count == 0) return counts;
+  const int32_t first = mesh.add_nodes(plan.midpoints.data(), count);
+  SplitScratch scratch;
+  for (int32_t i = 0; i < count; ++i) {
+    split_edge(mesh, plan.cavities[i], first + i, scratch);
+    counts.boundary_splits += plan.cavities[i].tagged;
+  }
+  counts.splits = count;
+  return counts;
+}
+
+RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
+                            const RefineOptions& options) {
+  if (!(options.max_ratio > 1.0) || !std::isfinite(options.max_ratio))
+    fail(Status::kInvalidArgument, "refine: max_ratio must be a finite number above 1, not " +
+                                       std::to_string(options.max_ratio));
+  if (options.max_passes < 0)
+    fail(Status::kInvalidArgument,
+         "refine: max_passes must be >= 0, not " + std::to_string(options.max_passes));
+  RefineReport report;
+  report.stop = RefineStop::kPassLimit;
+  for (int pass = 0; pass < options.max_passes; ++pass) {
+    const RefinePass counts = refine_pass(mesh, sizing, options);
+    if (pass == 0) report.max_ratio_before = counts.max_ratio;
+    report.invalid_skipped += counts.invalid;
+    if (counts.long_edges == counts.protected_edges) {
+      report.stop = RefineStop::kConverged;
+      break;
+    }
+    if (counts.splits == 0) {
+      report.stop = RefineStop::kStalled;
+      break;
+    }
+    ++report.passes;
+    report.splits += counts.splits;
+    report.boundary_splits += counts.boundary_splits;
+    if (options.lsoi_cycle) optimize(mesh, lsoi_default_options());
+  }
+  final_counts(mesh, sizing, options, report);
+  if (options.max_passes == 0) report.max_ratio_before = report.max_ratio_after;
+  return report;
+}
+
+}  // namespace tetmesh::adapt

@@ -1,0 +1,58 @@
+// Refinement toward a sizing field: edges with L = |e| / h(midpoint) above max_ratio are split
+// at their midpoints, longest first, in passes. Each pass splits an independent set of edges
+// (no two cavities share a tet, Omega_h's style, so a pass can later run in threads), then
+// runs the seed's LSOI convergence cycle (optimize with lsoi_default_options) on the result.
+// The mesh stays valid (every tet positive), fixed nodes keep their coordinates bit for bit,
+// and protected (tagged) edges are split only with split_boundary, on the discrete surface.
+#pragma once
+
+#include <cstdint>
+
+#include "mesh/tet_mesh.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace tetmesh::adapt {
+
+struct RefineOptions {
+  double max_ratio = 1.4142135623730951;  // split edges with L above this
+  bool split_boundary = false;            // also split edges of tagged faces (on the surface)
+  int max_passes = 20;
+  bool lsoi_cycle = true;  // the LSOI convergence cycle after each pass
+};
+
+enum class RefineStop : int {
+  kConverged = 0,  // no splittable edge above max_ratio is left
+  kStalled = 1,    // a pass found long edges but could split none of them
+  kPassLimit = 2,  // ran max_passes
+};
+const char* refine_stop_name(RefineStop stop);
+
+struct RefineReport {
+  int64_t splits = 0;
+  int passes = 0;
+  int64_t boundary_splits = 0;  // splits of edges on tagged faces
+  int64_t invalid_skipped = 0;  // planned splits dropped: a piece would not be positive
+  int64_t protected_left = 0;   // at the end: long edges left because they are protected
+  int64_t long_left = 0;        // at the end: all edges with L above max_ratio
+  double max_ratio_before = 0;  // max L over all edges before and after
+  double max_ratio_after = 0;
+  double max_interior_ratio_after = 0;  // max L over the unprotected edges after
+  RefineStop stop = RefineStop::kConverged;
+};
+
+// One pass, without the LSOI cycle: an independent set of the long edges is split.
+struct RefinePass {
+  int64_t splits = 0, boundary_splits = 0;
+  int64_t long_edges = 0;       // edges above max_ratio at the start of the pass
+  int64_t protected_edges = 0;  // of those, left because protected (or pinched)
+  int64_t invalid = 0;          // of those, left because a piece would not be positive
+  double max_ratio = 0;         // max L at the start of the pass
+};
+RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
+                       const RefineOptions& options);
+
+// Throws Error(kInvalidArgument) for max_ratio not above 1 or max_passes < 0.
+RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
+                            const RefineOptions& options);
+
+}  // namespace tetmesh::adapt

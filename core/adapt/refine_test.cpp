@@ -1,0 +1,196 @@
+#include "adapt/refine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adapt/adapt_test_util.hpp"
+#include "adapt/edge_split.hpp"
+#include "adapt/mesh_edges.hpp"
+#include "common/status.hpp"
+#include "mesh/mesh_test_util.hpp"
+
+namespace tetmesh::adapt {
+namespace {
+
+using adapt_test::area_by_tag;
+using adapt_test::expect_maps_near;
+using adapt_test::LinearSizing;
+using adapt_test::tagged_box;
+using adapt_test::volume_by_region;
+
+// Max L over the edges that no tagged face holds (or over all edges).
+double max_ratio(const TetMesh& m, const sizing::SizingField& h, bool unprotected_only) {
+  const std::vector<MeshEdge> edges = unique_edges(m);
+  const std::vector<double> ratios = edge_ratios(m, edges, h);
+  std::vector<uint8_t> mark(m.tet_slot_count(), 0);
+  std::vector<int32_t> marked;
+  double worst = 0;
+  EdgeCavity cavity;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    gather_edge_cavity(m, edges[i].tet, edges[i].a, edges[i].b, cavity, mark, marked);
+    for (int32_t t : marked) mark[t] = 0;
+    marked.clear();
+    if (unprotected_only && cavity.tagged) continue;
+    worst = std::max(worst, ratios[i]);
+  }
+  return worst;
+}
+
+// Node ids with their exact coordinates.
+std::vector<double> coordinates_of(const TetMesh& m, const std::vector<int32_t>& nodes) {
+  std::vector<double> xyz;
+  for (int32_t v : nodes) xyz.insert(xyz.end(), m.node(v), m.node(v) + 3);
+  return xyz;
+}
+
+struct Snapshot {
+  std::vector<int32_t> tris, tags;
+  std::map<int32_t, double> volumes, areas;
+  std::vector<double> fixed_xyz;
+};
+
+Snapshot snapshot(const TetMesh& m, const std::vector<int32_t>& fixed) {
+  Snapshot s;
+  m.boundary_faces(s.tris, s.tags);
+  s.volumes = volume_by_region(m);
+  s.areas = area_by_tag(m);
+  s.fixed_xyz = coordinates_of(m, fixed);
+  return s;
+}
+
+// Interior nodes of the grid, every third one, fixed.
+std::vector<int32_t> fix_some_interior_nodes(TetMesh& m) {
+  std::vector<int32_t> fixed;
+  int count = 0;
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (!m.node_on_boundary(v) && count++ % 3 == 0) fixed.push_back(v);
+  m.set_fixed_nodes(fixed);
+  return fixed;
+}
+
+void expect_invariants(const TetMesh& m, const Snapshot& before, const std::vector<int32_t>& fixed,
+                       bool boundary_unchanged) {
+  const MeshCheck c = m.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  expect_maps_near(before.volumes, volume_by_region(m), 1e-11);
+  expect_maps_near(before.areas, area_by_tag(m), 1e-11);
+  EXPECT_EQ(coordinates_of(m, fixed), before.fixed_xyz);  // bit for bit
+  for (int32_t v : fixed) EXPECT_TRUE(m.node_fixed(v));
+  if (boundary_unchanged) {
+    std::vector<int32_t> tris, tags;
+    m.boundary_faces(tris, tags);
+    EXPECT_EQ(tris, before.tris);
+    EXPECT_EQ(tags, before.tags);
+  }
+}
+
+TEST(RefineToSize, UniformSizeConvergesWithTheBoundaryProtected) {
+  TetMesh m = tagged_box(4, 0.15);
+  const std::vector<int32_t> fixed = fix_some_interior_nodes(m);
+  const Snapshot before = snapshot(m, fixed);
+  const sizing::UniformSizing h(1.0);
+  const int32_t tets_before = m.live_tet_count();
+  const RefineReport r = refine_to_size(m, h, RefineOptions{});
+  expect_invariants(m, before, fixed, true);
+  EXPECT_EQ(r.stop, RefineStop::kConverged) << refine_stop_name(r.stop);
+  EXPECT_GT(r.splits, 0);
+  EXPECT_EQ(r.boundary_splits, 0);
+  EXPECT_GT(m.live_tet_count(), tets_before);
+  EXPECT_LE(max_ratio(m, h, true), RefineOptions{}.max_ratio);
+  EXPECT_LE(r.max_interior_ratio_after, RefineOptions{}.max_ratio);
+  EXPECT_GT(r.max_ratio_before, RefineOptions{}.max_ratio);
+}
+
+TEST(RefineToSize, GradedSizeWithBoundarySplitsConvergesEverywhere) {
+  TetMesh m = tagged_box(3, 0.1);
+  const std::vector<int32_t> fixed = fix_some_interior_nodes(m);
+  const Snapshot before = snapshot(m, fixed);
+  const LinearSizing h(0.25, 0.25, 2, 3.0);  // 0.25 at z = 0 to 1.0 at z = 3
+  RefineOptions options;
+  options.split_boundary = true;
+  const RefineReport r = refine_to_size(m, h, options);
+  expect_invariants(m, before, fixed, false);
+  EXPECT_EQ(r.stop, RefineStop::kConverged) << refine_stop_name(r.stop);
+  EXPECT_GT(r.boundary_splits, 0);
+  EXPECT_EQ(r.long_left, 0);
+  EXPECT_LE(max_ratio(m, h, false), options.max_ratio);
+  EXPECT_LE(r.passes, options.max_passes);
+  // Every boundary node still lies on the side of each of its faces.
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  for (size_t i = 0; i < tags.size(); ++i) {
+    const int k = (tags[i] - 1) / 2;
+    const double side = tags[i] % 2 ? 0.0 : 3.0;
+    for (int j = 0; j < 3; ++j) ASSERT_EQ(m.node(tris[3 * i + j])[k], side);
+  }
+}
+
+TEST(RefineToSize, GradedSizeWithProtectedBoundaryRefinesTheInteriorOnly) {
+  TetMesh m = tagged_box(4, 0.1);
+  const std::vector<int32_t> fixed = fix_some_interior_nodes(m);
+  const Snapshot before = snapshot(m, fixed);
+  const LinearSizing h(1.0, 0.25, 0, 4.0);  // boundary edges (<= sqrt2) never too long
+  const RefineReport r = refine_to_size(m, h, RefineOptions{});
+  expect_invariants(m, before, fixed, true);
+  EXPECT_EQ(r.stop, RefineStop::kConverged);
+  EXPECT_LE(max_ratio(m, h, true), RefineOptions{}.max_ratio);
+}
+
+TEST(RefineToSize, TwoRegionsKeepTheirVolumesAndInterface) {
+  TetMesh m = tagged_box(4, 0.0, true);
+  const Snapshot before = snapshot(m, {});
+  const sizing::UniformSizing h(0.6);
+  RefineOptions options;
+  options.split_boundary = true;
+  const RefineReport r = refine_to_size(m, h, options);
+  expect_invariants(m, before, {}, false);
+  EXPECT_EQ(r.stop, RefineStop::kConverged);
+  EXPECT_EQ(r.long_left, 0);
+  EXPECT_EQ(before.volumes.size(), 2u);
+}
+
+TEST(RefineToSize, PassLimitIsReportedAndBounded) {
+  TetMesh m = tagged_box(2, 0.0);
+  const sizing::UniformSizing h(0.05);
+  RefineOptions options;
+  options.split_boundary = true;
+  options.max_passes = 2;
+  const RefineReport r = refine_to_size(m, h, options);
+  EXPECT_EQ(r.stop, RefineStop::kPassLimit);
+  EXPECT_EQ(r.passes, 2);
+  EXPECT_GT(r.long_left, 0);
+  EXPECT_TRUE(m.check().ok);
+}
+
+TEST(RefineToSize, AlreadyFineMeshIsUntouched) {
+  TetMesh m = tagged_box(2, 0.1);
+  const std::vector<int32_t> tets = m.live_tet_nodes();
+  const std::vector<double> xyz = m.coordinates();
+  const RefineReport r = refine_to_size(m, sizing::UniformSizing(10.0), RefineOptions{});
+  EXPECT_EQ(r.stop, RefineStop::kConverged);
+  EXPECT_EQ(r.splits, 0);
+  EXPECT_EQ(r.passes, 0);
+  EXPECT_EQ(m.live_tet_nodes(), tets);
+  EXPECT_EQ(m.coordinates(), xyz);
+}
+
+TEST(RefineToSize, BadOptionsAreRejected) {
+  TetMesh m = tagged_box(1, 0.0);
+  RefineOptions options;
+  options.max_ratio = 1.0;
+  EXPECT_EQ(status_of([&] { refine_to_size(m, sizing::UniformSizing(1.0), options); }),
+            Status::kInvalidArgument);
+  options.max_ratio = NAN;
+  EXPECT_EQ(status_of([&] { refine_to_size(m, sizing::UniformSizing(1.0), options); }),
+            Status::kInvalidArgument);
+  options = RefineOptions{};
+  options.max_passes = -1;
+  EXPECT_NE(message_of([&] {
+              refine_to_size(m, sizing::UniformSizing(1.0), options);
+            }).find("max_passes"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace tetmesh::adapt
