@@ -14,3 +14,6 @@ add_executable(bench_pseudo_tiling_quality bench_pseudo_tiling_quality.cpp)
 target_link_libraries(bench_pseudo_tiling_quality PRIVATE tetmesh_core)
 add_executable(bench_sizing bench_sizing.cpp)
 target_link_libraries(bench_sizing PRIVATE tetmesh_core)
+# The size-conformity protocol of issue 8 on V05 / V04 (core/adapt).
+add_executable(adapt_bench adapt_bench.cpp)
+target_link_libraries(adapt_bench PRIVATE tetmesh_core)

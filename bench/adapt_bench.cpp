@@ -1,0 +1,124 @@
+// The size-conformity protocol of issue 8 (bench, run by hand, not a test):
+//   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh]
+// The analytic size (coordinates normalized to [0,1] by the bounding box, h scaled by its
+// largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
+// graded with hgrad 1.3), and the mesh is adapted; for more passes the sizes are
+// re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "adapt/adapt.hpp"
+#include "adapt/conformity.hpp"
+#include "adapt/solver_sizing.hpp"
+#include "common/status.hpp"
+#include "io/mesh_io.hpp"
+
+using namespace tetmesh;
+
+namespace {
+
+struct Box {
+  double lo[3], hi[3], d;
+};
+
+Box box_of(const std::vector<double>& xyz) {
+  Box b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, 0};
+  for (size_t i = 0; i < xyz.size(); i += 3)
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(b.lo[k], xyz[i + k]);
+      b.hi[k] = std::max(b.hi[k], xyz[i + k]);
+    }
+  for (int k = 0; k < 3; ++k) b.d = std::max(b.d, b.hi[k] - b.lo[k]);
+  return b;
+}
+
+// The analytic field of a case, in the input's box.
+class CaseSizing final : public sizing::SizingField {
+ public:
+  CaseSizing(bool v04, const Box& box) : v04_(v04), box_(box) {}
+  double size_at(const double p[3]) const override {
+    double u[3];
+    for (int k = 0; k < 3; ++k) u[k] = (p[k] - box_.lo[k]) / (box_.hi[k] - box_.lo[k]);
+    if (v04_) return box_.d * (0.01 + 0.1 * std::min(1.0, std::fabs(u[0] - 0.5) / 0.5));
+    return box_.d * (0.02 + 0.18 * std::clamp(u[2], 0.0, 1.0));
+  }
+  double hmin() const override { return box_.d * (v04_ ? 0.01 : 0.02); }
+  double hmax() const override { return box_.d * (v04_ ? 0.11 : 0.2); }
+  double hgrad() const override { return v04_ ? 1.2 : 1.18; }
+
+ private:
+  bool v04_;
+  Box box_;
+};
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh]\n");
+    return 2;
+  }
+  const bool v04 = std::strcmp(argv[1], "v04") == 0;
+  const int passes = argc > 3 ? std::atoi(argv[3]) : 1;
+  try {
+    io::MeshData data = io::read_mesh(argv[2]);
+    const Box box = box_of(data.xyz);
+    TetMesh mesh = TetMesh::from_arrays(data.xyz, data.tets, data.tet_refs);
+    if (!data.tris.empty()) mesh.set_boundary_triangles(data.tris, data.tri_tags);
+    if (!data.fixed_nodes.empty()) mesh.set_fixed_nodes(data.fixed_nodes);
+    const CaseSizing exact(v04, box);
+    const adapt::RatioStats first = adapt::size_conformity(mesh, exact);
+    std::printf(
+        "| case | pass | tets | within [1/sqrt2, sqrt2] | L min | L q10 | L median | L q90 | "
+        "L max | max WCN | splits | collapses | flips | passes | stop | seconds |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| %s | input | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | | | | | | |\n",
+        argv[1], mesh.live_tet_count(), first.within, first.min, first.q10, first.median, first.q90,
+        first.max, adapt::max_wcn(mesh));
+    double total = 0;
+    for (int pass = 1; pass <= passes; ++pass) {
+      const double t0 = now();
+      std::vector<double> h(mesh.node_count());
+      exact.evaluate(h.size(), mesh.coordinates().data(), h.data());
+      sizing::SizingParams params;
+      params.hgrad = 1.3;
+      const auto nodal = adapt::nodal_sizing(mesh, h.data(), params);
+      const adapt::AdaptReport r = adapt::adapt_to_size(mesh, *nodal, adapt::AdaptOptions{});
+      const double seconds = now() - t0;
+      total += seconds;
+      const adapt::RatioStats s = adapt::size_conformity(mesh, exact);
+      const MeshCheck c = mesh.check();
+      std::printf(
+          "| %s | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %lld | %lld | %lld | "
+          "%d | %s%s | %.2f |\n",
+          argv[1], pass, mesh.live_tet_count(), s.within, s.min, s.q10, s.median, s.q90, s.max,
+          r.max_wcn_after, static_cast<long long>(r.splits), static_cast<long long>(r.collapses),
+          static_cast<long long>(r.flips), r.passes, adapt::adapt_stop_name(r.stop),
+          c.ok ? "" : " INVALID", seconds);
+      std::fflush(stdout);
+    }
+    std::printf("total %.2f s\n", total);
+    if (argc > 4) {
+      io::MeshData out;
+      out.xyz = mesh.coordinates();
+      out.tets = mesh.live_tet_nodes();
+      out.tet_refs = mesh.live_tet_regions();
+      mesh.boundary_faces(out.tris, out.tri_tags);
+      io::write_mesh(argv[4], out);
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "adapt_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
