@@ -119,3 +119,11 @@ set_target_properties(c_api_sizing_test PROPERTIES C_STANDARD 99 C_STANDARD_REQU
                                                    C_EXTENSIONS OFF)
 add_test(NAME c_api_sizing_test
          COMMAND c_api_sizing_test ${CMAKE_CURRENT_BINARY_DIR} ${TETMESH_TEST_DATA_DIR})
+
+# The adaptation entry points (tetmesh_adapt, origins, conformity, nodal and callback sizing).
+add_executable(c_api_adapt_test c_api_adapt_test.c)
+target_link_libraries(c_api_adapt_test PRIVATE tetmesh m)
+target_include_directories(c_api_adapt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(c_api_adapt_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                  C_EXTENSIONS OFF)
+add_test(NAME c_api_adapt_test COMMAND c_api_adapt_test)

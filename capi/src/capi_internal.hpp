@@ -28,6 +28,9 @@ struct tetmesh_handle {
   // INFO notes from building the mesh (e.g. it was reoriented), passed to the log callback
   // when one is set: a new handle has none yet.
   std::vector<std::string> notes;
+  // Input node of each node for a handle made by tetmesh_adapt (-1: a new node); empty
+  // otherwise (every node is its own origin).
+  std::vector<int32_t> node_origin;
 };
 
 struct tetmesh_options {

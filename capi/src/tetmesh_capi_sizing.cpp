@@ -6,51 +6,17 @@
 #include <vector>
 
 #include "capi_internal.hpp"
+#include "capi_sizing.hpp"
 #include "common/format.hpp"
 #include "sizing/sizing_field.hpp"
 #include "sizing/vdb_sizing.hpp"
 
-// Immutable after construction: evaluate() only reads, so sharing across threads is safe.
-struct tetmesh_sizing {
-  std::shared_ptr<const tetmesh::sizing::SizingField> field;
-  std::shared_ptr<const tetmesh::sizing::VdbSizing> grid;  // null for a uniform field
-};
-
 using tetmesh::capi::guarded;
 using tetmesh::capi::invalid;
+using tetmesh::capi::params_from;
+using tetmesh::capi::publish_sizing;
 using tetmesh::capi::require;
-
-namespace {
-
-tetmesh::sizing::SizingParams params_from(const tetmesh_options_t* options) {
-  tetmesh::sizing::SizingParams p;
-  if (!options) return p;
-  tetmesh::capi::require_live(options);
-  p.hmin = options->options.hmin;
-  p.hmax = options->options.hmax;
-  p.hgrad = options->options.hgrad;
-  if (p.hmax > 0 && p.hmin > p.hmax)
-    invalid("params: hmin = " + std::to_string(p.hmin) +
-            " is larger than hmax = " + std::to_string(p.hmax));
-  tetmesh::sizing::validate(p);
-  return p;
-}
-
-const tetmesh_sizing& require_sizing(const tetmesh_sizing_t* sizing) {
-  require(sizing, "sizing");
-  if (!tetmesh::capi::is_live(tetmesh::capi::Kind::kSizing, sizing))
-    invalid(
-        "sizing is not a live sizing handle (destroyed, or not made by a "
-        "tetmesh_sizing_create_* function)");
-  return *sizing;
-}
-
-tetmesh_sizing_t* publish_sizing(std::unique_ptr<tetmesh_sizing> s) {
-  tetmesh::capi::register_live(tetmesh::capi::Kind::kSizing, s.get());
-  return s.release();
-}
-
-}  // namespace
+using tetmesh::capi::require_sizing;
 
 extern "C" {
 

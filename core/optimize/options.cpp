@@ -29,6 +29,9 @@ const OptionSpec kSpecs[] = {
      "sizing: largest target edge length, also the size far away (0: chosen from the data)"},
     {"hgrad", false, 1.3, 1, 10,
      "sizing: gradation factor g, |h(x) - h(y)| <= (g - 1)|x - y| (like MMG's -hgrad)"},
+    {"hausd", false, 0, 0, 1e30,
+     "adapt: how far a boundary collapse may move the surface (0: 1% of the bounding box)"},
+    {"adapt_passes", true, 12, 0, 1000, "adapt: split and collapse passes at most"},
 };
 
 template <typename Options, typename F>
@@ -45,6 +48,8 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "hmin") return f(o.hmin);
   if (key == "hmax") return f(o.hmax);
   if (key == "hgrad") return f(o.hgrad);
+  if (key == "hausd") return f(o.hausd);
+  if (key == "adapt_passes") return f(o.adapt_passes);
   fail(Status::kInvalidArgument, "unknown option key '" + key + "'");
 }
 
