@@ -92,6 +92,14 @@ module tetmesh
   public :: tetmesh_sizing_create_uniform, tetmesh_sizing_create_surface
   public :: tetmesh_sizing_create_vdb, tetmesh_sizing_write_vdb, tetmesh_sizing_evaluate
   public :: tetmesh_sizing_destroy
+  public :: tetmesh_ratio_stats, tetmesh_adapt_report, tetmesh_size_callback
+  public :: tetmesh_adapt, tetmesh_get_node_origin, tetmesh_get_tet_origin
+  public :: tetmesh_size_conformity, tetmesh_sizing_create_nodal, tetmesh_sizing_create_callback
+
+  integer(c_int), parameter, public :: TETMESH_ADAPT_CONVERGED = 0
+  integer(c_int), parameter, public :: TETMESH_ADAPT_STALLED = 1
+  integer(c_int), parameter, public :: TETMESH_ADAPT_PASS_LIMIT = 2
+  integer(c_int), parameter, public :: TETMESH_ADAPT_CANCELLED = 3
 
 contains
 
@@ -642,5 +650,90 @@ contains
     sizing%handle = c_null_ptr
     call finish(TETMESH_OK, stat)
   end subroutine tetmesh_sizing_destroy
+
+  ! ---- adaptation to a sizing field ----
+
+  ! adapted = mesh adapted to sizing (a new handle; mesh is unchanged). Without stat, a
+  ! stop before convergence (TETMESH_STOPPED_EARLY) or a cancel is not an error.
+  subroutine tetmesh_adapt(mesh, sizing, adapted, options, report, progress, user_data, stat)
+    type(tetmesh_mesh), intent(in) :: mesh
+    type(tetmesh_sizing), intent(in) :: sizing
+    type(tetmesh_mesh), intent(out) :: adapted
+    type(tetmesh_options), intent(in), optional :: options
+    type(tetmesh_adapt_report), intent(out), optional, target :: report
+    procedure(tetmesh_progress_callback), optional :: progress
+    type(c_ptr), intent(in), optional :: user_data
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: options_ptr, report_ptr, data_ptr
+    type(c_funptr) :: progress_ptr
+    integer(c_int) :: status
+
+    options_ptr = c_null_ptr
+    report_ptr = c_null_ptr
+    progress_ptr = c_null_funptr
+    data_ptr = c_null_ptr
+    if (present(options)) options_ptr = options%handle
+    if (present(report)) then
+      report%struct_size = c_sizeof(report)
+      report_ptr = c_loc(report)
+    end if
+    if (present(progress)) progress_ptr = c_funloc(progress)
+    if (present(user_data)) data_ptr = user_data
+    status = c_adapt(mesh%handle, sizing%handle, options_ptr, report_ptr, progress_ptr, &
+                     data_ptr, adapted%handle)
+    if ((status == TETMESH_CANCELLED .or. status == TETMESH_STOPPED_EARLY) &
+        .and. .not. present(stat)) status = TETMESH_OK
+    call finish(status, stat)
+  end subroutine tetmesh_adapt
+
+  ! origin(i) = the input node of node i (base 1), or -1 for a new node; size(origin) is the
+  ! capacity.
+  subroutine tetmesh_get_node_origin(mesh, origin, stat)
+    type(tetmesh_mesh), intent(in) :: mesh
+    integer(c_int64_t), intent(inout), contiguous :: origin(:)
+    integer, intent(out), optional :: stat
+    call finish(c_get_node_origin(mesh%handle, size(origin, kind=c_int64_t), origin), stat)
+  end subroutine tetmesh_get_node_origin
+
+  ! origin(t) = the input tet of tet t (base 1), or -1 for a tet made by the adaptation.
+  subroutine tetmesh_get_tet_origin(mesh, origin, stat)
+    type(tetmesh_mesh), intent(in) :: mesh
+    integer(c_int64_t), intent(inout), contiguous :: origin(:)
+    integer, intent(out), optional :: stat
+    call finish(c_get_tet_origin(mesh%handle, size(origin, kind=c_int64_t), origin), stat)
+  end subroutine tetmesh_get_tet_origin
+
+  subroutine tetmesh_size_conformity(mesh, sizing, stats, stat)
+    type(tetmesh_mesh), intent(in) :: mesh
+    type(tetmesh_sizing), intent(in) :: sizing
+    type(tetmesh_ratio_stats), intent(out) :: stats
+    integer, intent(out), optional :: stat
+    call finish(c_size_conformity(mesh%handle, sizing%handle, stats), stat)
+  end subroutine tetmesh_size_conformity
+
+  ! A size per node of mesh (size(h) must be its node count), interpolated, graded.
+  subroutine tetmesh_sizing_create_nodal(sizing, mesh, h, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    type(tetmesh_mesh), intent(in) :: mesh
+    real(c_double), intent(in), contiguous :: h(:)
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_create_nodal(mesh%handle, size(h, kind=c_int64_t), h, &
+                                      params_handle(params), sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_nodal
+
+  ! A field that calls fn(n, xyz, h, user_data) (bind(C), see tetmesh_size_callback).
+  subroutine tetmesh_sizing_create_callback(sizing, fn, user_data, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    procedure(tetmesh_size_callback) :: fn
+    type(c_ptr), intent(in), optional :: user_data
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: data_ptr
+    data_ptr = c_null_ptr
+    if (present(user_data)) data_ptr = user_data
+    call finish(c_sizing_create_callback(c_funloc(fn), data_ptr, params_handle(params), &
+                                         sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_callback
 
 end module tetmesh

@@ -70,6 +70,39 @@ module tetmesh_c
   end interface
   public :: tetmesh_log_callback
 
+  ! Distribution of L = |e| / h(midpoint) over the edges (tetmesh_size_conformity).
+  type, bind(C), public :: tetmesh_ratio_stats
+    integer(c_int64_t) :: edges = 0
+    real(c_double) :: min = 0, q10 = 0, q25 = 0, median = 0, q75 = 0, q90 = 0, max = 0, mean = 0
+    real(c_double) :: within = 0, too_short = 0, too_long = 0
+  end type tetmesh_ratio_stats
+
+  type, bind(C), public :: tetmesh_adapt_report
+    integer(c_size_t) :: struct_size = 0  ! set by the wrapper to c_sizeof(report)
+    integer(c_int64_t) :: splits = 0, boundary_splits = 0, collapses = 0, boundary_collapses = 0
+    integer(c_int64_t) :: flips = 0, node_moves = 0
+    integer(c_int) :: passes = 0
+    integer(c_int) :: stop_reason = 0
+    type(tetmesh_ratio_stats) :: before, after
+    real(c_double) :: max_wcn_before = 0, max_wcn_after = 0
+    integer(c_int64_t) :: inverted_after = 0
+    integer(c_int64_t) :: nodes_before = 0, nodes_after = 0, tets_before = 0, tets_after = 0
+    real(c_double) :: hausd = 0
+    real(c_double) :: seconds = 0
+  end type tetmesh_adapt_report
+
+  ! tetmesh_size_fn: h(i) for the n points xyz(:, i); values must be finite and > 0.
+  abstract interface
+    subroutine tetmesh_size_callback(n, xyz, h, user_data) bind(C)
+      import :: c_int64_t, c_double, c_ptr
+      integer(c_int64_t), value :: n
+      real(c_double), intent(in) :: xyz(3, n)
+      real(c_double), intent(out) :: h(n)
+      type(c_ptr), value :: user_data
+    end subroutine tetmesh_size_callback
+  end interface
+  public :: tetmesh_size_callback
+
   public :: c_version, c_version_compatible, c_status_string, c_stop_reason_string
   public :: c_last_error, c_strlen
   public :: c_create, c_destroy, c_clone, c_set_index_base, c_get_index_base
@@ -82,6 +115,8 @@ module tetmesh_c
   public :: c_get_fixed_node_count, c_get_fixed_nodes
   public :: c_sizing_create_uniform, c_sizing_create_surface, c_sizing_create_vdb
   public :: c_sizing_write_vdb, c_sizing_evaluate, c_sizing_destroy
+  public :: c_adapt, c_get_node_origin, c_get_tet_origin, c_size_conformity
+  public :: c_sizing_create_nodal, c_sizing_create_callback
 
   ! In the order of tetmesh.h. Nullable C pointers are type(c_ptr), value; required arrays
   ! are assumed-size; capacities (ABI 0.2) count items: nodes, tets, triangles, values.
@@ -386,6 +421,55 @@ module tetmesh_c
       import :: c_ptr
       type(c_ptr), value :: sizing
     end subroutine
+
+    ! ---- adaptation to a sizing field ----
+    function c_adapt(in, sizing, options, report, progress, user_data, out) &
+        bind(C, name="tetmesh_adapt")
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: in, sizing, options, report
+      type(c_funptr), value :: progress
+      type(c_ptr), value :: user_data
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_adapt
+    end function
+    function c_get_node_origin(mesh, capacity, origin) bind(C, name="tetmesh_get_node_origin")
+      import :: c_ptr, c_int64_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity
+      integer(c_int64_t), intent(inout) :: origin(*)
+      integer(c_int) :: c_get_node_origin
+    end function
+    function c_get_tet_origin(mesh, capacity, origin) bind(C, name="tetmesh_get_tet_origin")
+      import :: c_ptr, c_int64_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: capacity
+      integer(c_int64_t), intent(inout) :: origin(*)
+      integer(c_int) :: c_get_tet_origin
+    end function
+    function c_size_conformity(mesh, sizing, stats) bind(C, name="tetmesh_size_conformity")
+      import :: c_ptr, tetmesh_ratio_stats, c_int
+      type(c_ptr), value :: mesh, sizing
+      type(tetmesh_ratio_stats), intent(inout) :: stats
+      integer(c_int) :: c_size_conformity
+    end function
+    function c_sizing_create_nodal(mesh, n, h, params, out) &
+        bind(C, name="tetmesh_sizing_create_nodal")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: n
+      real(c_double), intent(in) :: h(*)
+      type(c_ptr), value :: params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_nodal
+    end function
+    function c_sizing_create_callback(fn, user_data, params, out) &
+        bind(C, name="tetmesh_sizing_create_callback")
+      import :: c_ptr, c_funptr, c_int
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user_data, params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_callback
+    end function
   end interface
 
 end module tetmesh_c

@@ -210,6 +210,45 @@ class Sizing:
         return cls._build(lambda o, out: lib.tetmesh_sizing_create_vdb(os.fsencode(path), o, out),
                           params)
 
+    @classmethod
+    def nodal(cls, mesh, h, **params):
+        """A size per node of `mesh` (h: one float per node, finite and > 0), interpolated
+        linearly over its tets into a grid, clamped to [hmin, hmax] and graded with hgrad."""
+        h = np.ascontiguousarray(_checked_cast(h, np.float64, "h"))
+        if h.ndim != 1:
+            raise ValueError("h must be 1-D, got shape %s" % (h.shape,))
+        return cls._build(lambda o, out: lib.tetmesh_sizing_create_nodal(
+            mesh._handle, h.shape[0], _ptr(h, ctypes.c_double), o, out), params)
+
+    @classmethod
+    def callback(cls, fn, **params):
+        """A field that calls fn(xyz) -> h: xyz a float64 (k, 3) array, h k positive values.
+        An exception in fn makes the call that evaluates the field fail; Mesh.adapt and
+        evaluate re-raise it."""
+        raised = []
+
+        def trampoline(n, xyz, h, _user):
+            out = np.ctypeslib.as_array(h, shape=(n,))
+            try:
+                pts = np.ctypeslib.as_array(xyz, shape=(n, 3))
+                out[:] = np.asarray(fn(pts), dtype=np.float64).reshape(n)
+            except BaseException as e:  # noqa: B902 - must not unwind through C
+                raised.append(e)
+                out[:] = np.nan
+        thunk = _lib.SIZE_FN(trampoline)
+        s = cls._build(lambda o, out: lib.tetmesh_sizing_create_callback(thunk, None, o, out),
+                       params)
+        s._thunk = thunk  # the C function pointer lives as long as the field
+        s._raised = raised
+        return s
+
+    def _reraise(self):
+        raised = getattr(self, "_raised", None)
+        if raised:
+            e = raised[0]
+            del raised[:]
+            raise e
+
     def write_vdb(self, path):
         """Writes a grid field (not a uniform one) as a .vdb float grid named "size"."""
         _check(lib.tetmesh_sizing_write_vdb(self._handle, os.fsencode(path)))
@@ -218,8 +257,10 @@ class Sizing:
         """h at each point of xyz (k, 3), as a float64 array of k values."""
         pts = _as_c_array(xyz, np.float64, 3, "xyz")
         out = np.empty(pts.shape[0], dtype=np.float64)
-        _check(lib.tetmesh_sizing_evaluate(self._handle, pts.shape[0], _ptr(pts, ctypes.c_double),
-                                           _ptr(out, ctypes.c_double)))
+        status = lib.tetmesh_sizing_evaluate(self._handle, pts.shape[0],
+                                             _ptr(pts, ctypes.c_double), _ptr(out, ctypes.c_double))
+        self._reraise()
+        _check(status)
         return out
 
     @property
@@ -445,6 +486,80 @@ class Mesh:
         out["stop_reason"] = lib.tetmesh_stop_reason_string(report.stop_reason).decode()
         out["status"] = lib.tetmesh_status_string(status).decode()
         return out
+
+    # ---- adaptation ----
+
+    def adapt(self, sizing, progress=None, **options):
+        """Adapts a copy of the mesh to `sizing` (a Sizing); returns (new Mesh, report dict).
+
+        options by key: hausd, adapt_passes and the optimizer's keys (its final run).
+        progress: optional callable(pass_, passes) -> bool, after each pass; True cancels
+        (the result holds the valid partial mesh). Report keys: the tetmesh_adapt_report
+        fields (before/after as dicts), stop_reason as a string and status.
+        """
+        opts = _options_handle(options)
+        raised = []
+        try:
+            report = _lib.tetmesh_adapt_report()
+            report.struct_size = ctypes.sizeof(report)
+            cb = ctypes.cast(None, _lib.PROGRESS_FN)
+            if progress is not None:
+                def trampoline(info, _user):
+                    try:
+                        p = info.contents
+                        return 1 if progress(p.cycle, p.cycles) else 0
+                    except BaseException as e:  # noqa: B902
+                        raised.append(e)
+                        return 1
+                cb = _lib.PROGRESS_FN(trampoline)
+            out = _lib.handle_p()
+            status = lib.tetmesh_adapt(self._handle, sizing._handle, opts, ctypes.byref(report),
+                                       cb, None, ctypes.byref(out))
+        finally:
+            lib.tetmesh_options_destroy(opts)
+        result = Mesh._from_handle(out) if out else None
+        if raised:
+            raise raised[0]
+        sizing._reraise()
+        if status not in (_lib.CANCELLED, _lib.STOPPED_EARLY):
+            _check(status)
+
+        def stats(s):
+            return {name: getattr(s, name) for name, _ in _lib.tetmesh_ratio_stats._fields_}
+        rep = {}
+        for name, _ in _lib.tetmesh_adapt_report._fields_:
+            if name == "struct_size":
+                continue
+            value = getattr(report, name)
+            rep[name] = stats(value) if name in ("before", "after") else value
+        rep["stop_reason"] = _lib.ADAPT_STOP.get(report.stop_reason, "unknown")
+        rep["status"] = lib.tetmesh_status_string(status).decode()
+        return result, rep
+
+    @property
+    def node_origin(self):
+        """For each node: its id in the mesh it was adapted from (this mesh's base), or -1 for
+        a new node; for a mesh not made by adapt, each node's own id. int64 array."""
+        out = np.empty(self.sizes[0], dtype=np.int64)
+        _check(lib.tetmesh_get_node_origin(self._handle, out.shape[0], _ptr(out, ctypes.c_int64)))
+        return out
+
+    @property
+    def tet_origin(self):
+        """For each tet: the tet it was in the input (this mesh's base), or -1 for a tet made
+        by a split, collapse or flip. int64 array."""
+        out = np.empty(self.sizes[1], dtype=np.int64)
+        _check(lib.tetmesh_get_tet_origin(self._handle, out.shape[0], _ptr(out, ctypes.c_int64)))
+        return out
+
+    def size_conformity(self, sizing):
+        """Statistics of L = |e| / h(midpoint) over the edges, as a dict (within: the fraction
+        in [1/sqrt2, sqrt2])."""
+        s = _lib.tetmesh_ratio_stats()
+        status = lib.tetmesh_size_conformity(self._handle, sizing._handle, ctypes.byref(s))
+        sizing._reraise()
+        _check(status)
+        return {name: getattr(s, name) for name, _ in _lib.tetmesh_ratio_stats._fields_}
 
     # ---- quality ----
 

@@ -97,6 +97,54 @@ class tetmesh_quality_stats(ctypes.Structure):
     ]
 
 
+class tetmesh_ratio_stats(ctypes.Structure):
+    _fields_ = [
+        ("edges", c_int64),
+        ("min", c_double),
+        ("q10", c_double),
+        ("q25", c_double),
+        ("median", c_double),
+        ("q75", c_double),
+        ("q90", c_double),
+        ("max", c_double),
+        ("mean", c_double),
+        ("within", c_double),
+        ("too_short", c_double),
+        ("too_long", c_double),
+    ]
+
+
+class tetmesh_adapt_report(ctypes.Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("splits", c_int64),
+        ("boundary_splits", c_int64),
+        ("collapses", c_int64),
+        ("boundary_collapses", c_int64),
+        ("flips", c_int64),
+        ("node_moves", c_int64),
+        ("passes", c_int),
+        ("stop_reason", c_int),
+        ("before", tetmesh_ratio_stats),
+        ("after", tetmesh_ratio_stats),
+        ("max_wcn_before", c_double),
+        ("max_wcn_after", c_double),
+        ("inverted_after", c_int64),
+        ("nodes_before", c_int64),
+        ("nodes_after", c_int64),
+        ("tets_before", c_int64),
+        ("tets_after", c_int64),
+        ("hausd", c_double),
+        ("seconds", c_double),
+    ]
+
+
+# tetmesh_adapt_stop values, by name.
+ADAPT_STOP = {0: "converged", 1: "stalled", 2: "pass_limit", 3: "cancelled"}
+
+# typedef void (*tetmesh_size_fn)(int64_t n, const double* xyz, double* h, void* user_data);
+SIZE_FN = ctypes.CFUNCTYPE(None, c_int64, P(c_double), P(c_double), c_void_p)
+
 # typedef int (*tetmesh_progress_fn)(const tetmesh_progress* info, void* user_data);
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, P(tetmesh_progress), c_void_p)
 
@@ -154,6 +202,13 @@ _PROTOTYPES = {
     "tetmesh_sizing_write_vdb": (c_int, [handle_p, c_char_p]),
     "tetmesh_sizing_evaluate": (c_int, [handle_p, c_int64, dbl_p, dbl_p]),
     "tetmesh_sizing_destroy": (None, [handle_p]),
+    "tetmesh_adapt": (c_int, [handle_p, handle_p, handle_p, P(tetmesh_adapt_report), PROGRESS_FN,
+                              c_void_p, P(handle_p)]),
+    "tetmesh_get_node_origin": (c_int, [handle_p, c_int64, i64_p]),
+    "tetmesh_get_tet_origin": (c_int, [handle_p, c_int64, i64_p]),
+    "tetmesh_size_conformity": (c_int, [handle_p, handle_p, P(tetmesh_ratio_stats)]),
+    "tetmesh_sizing_create_nodal": (c_int, [handle_p, c_int64, dbl_p, handle_p, P(handle_p)]),
+    "tetmesh_sizing_create_callback": (c_int, [SIZE_FN, c_void_p, handle_p, P(handle_p)]),
 }
 
 
