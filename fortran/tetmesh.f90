@@ -95,6 +95,7 @@ module tetmesh
   public :: tetmesh_ratio_stats, tetmesh_adapt_report, tetmesh_size_callback
   public :: tetmesh_adapt, tetmesh_get_node_origin, tetmesh_get_tet_origin
   public :: tetmesh_size_conformity, tetmesh_sizing_create_nodal, tetmesh_sizing_create_callback
+  public :: tetmesh_sizing_create_nodal_sol
 
   integer(c_int), parameter, public :: TETMESH_ADAPT_CONVERGED = 0
   integer(c_int), parameter, public :: TETMESH_ADAPT_STALLED = 1
@@ -721,6 +722,17 @@ contains
     call finish(c_sizing_create_nodal(mesh%handle, size(h, kind=c_int64_t), h, &
                                       params_handle(params), sizing%handle), stat)
   end subroutine tetmesh_sizing_create_nodal
+
+  ! The nodal sizes of a Medit .sol file (first field scalar, one value per node of mesh).
+  subroutine tetmesh_sizing_create_nodal_sol(sizing, mesh, path, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    type(tetmesh_mesh), intent(in) :: mesh
+    character(len=*), intent(in) :: path
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_create_nodal_sol(mesh%handle, c_str(path), params_handle(params), &
+                                          sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_nodal_sol
 
   ! A field that calls fn(n, xyz, h, user_data) (bind(C), see tetmesh_size_callback).
   subroutine tetmesh_sizing_create_callback(sizing, fn, user_data, params, stat)

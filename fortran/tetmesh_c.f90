@@ -116,7 +116,7 @@ module tetmesh_c
   public :: c_sizing_create_uniform, c_sizing_create_surface, c_sizing_create_vdb
   public :: c_sizing_write_vdb, c_sizing_evaluate, c_sizing_destroy
   public :: c_adapt, c_get_node_origin, c_get_tet_origin, c_size_conformity
-  public :: c_sizing_create_nodal, c_sizing_create_callback
+  public :: c_sizing_create_nodal, c_sizing_create_nodal_sol, c_sizing_create_callback
 
   ! In the order of tetmesh.h. Nullable C pointers are type(c_ptr), value; required arrays
   ! are assumed-size; capacities (ABI 0.2) count items: nodes, tets, triangles, values.
@@ -461,6 +461,15 @@ module tetmesh_c
       type(c_ptr), value :: params
       type(c_ptr), intent(out) :: out
       integer(c_int) :: c_sizing_create_nodal
+    end function
+    function c_sizing_create_nodal_sol(mesh, path, params, out) &
+        bind(C, name="tetmesh_sizing_create_nodal_sol")
+      import :: c_ptr, c_char, c_int
+      type(c_ptr), value :: mesh
+      character(kind=c_char), intent(in) :: path(*)
+      type(c_ptr), value :: params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_nodal_sol
     end function
     function c_sizing_create_callback(fn, user_data, params, out) &
         bind(C, name="tetmesh_sizing_create_callback")

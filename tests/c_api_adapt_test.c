@@ -183,6 +183,40 @@ static void test_nodal_and_callback(void) {
   tetmesh_destroy(in);
 }
 
+/* Writes a Medit .sol with n scalar values h. */
+static int write_sol(const char* path, int64_t n, double h) {
+  FILE* f = fopen(path, "w");
+  int64_t i;
+  if (!f) return 0;
+  fprintf(f, "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%lld\n1 1\n", (long long)n);
+  for (i = 0; i < n; ++i) fprintf(f, "%.17g\n", h);
+  fprintf(f, "End\n");
+  fclose(f);
+  return 1;
+}
+
+static void test_nodal_sol(void) {
+  tetmesh_t* in = make_grid(0);
+  tetmesh_sizing_t* s = NULL;
+  int64_t nin, tin;
+  double x[3] = {1.0, 2.0, 0.5}, hx = 0;
+  CHECK_OK(tetmesh_get_sizes(in, &nin, &tin));
+  CHECK(write_sol("c_api_adapt_sizes.sol", nin, 0.8));
+  CHECK_OK(tetmesh_sizing_create_nodal_sol(in, "c_api_adapt_sizes.sol", NULL, &s));
+  CHECK_OK(tetmesh_sizing_evaluate(s, 1, x, &hx));
+  CHECK(fabs(hx - 0.8) < 1e-5);
+  tetmesh_sizing_destroy(s);
+  CHECK(write_sol("c_api_adapt_short.sol", nin - 2, 0.8));
+  CHECK_FAILS_WITH(tetmesh_sizing_create_nodal_sol(in, "c_api_adapt_short.sol", NULL, &s),
+                   TETMESH_ERROR_IO, "c_api_adapt_short.sol");
+  CHECK_FAILS_WITH(tetmesh_sizing_create_nodal_sol(in, "no_such_file.sol", NULL, &s),
+                   TETMESH_ERROR_IO, "no_such_file.sol");
+  CHECK(write_sol("c_api_adapt_zero.sol", nin, 0.0));
+  CHECK_FAILS_WITH(tetmesh_sizing_create_nodal_sol(in, "c_api_adapt_zero.sol", NULL, &s),
+                   TETMESH_ERROR_INVALID_ARGUMENT, "node 0");
+  tetmesh_destroy(in);
+}
+
 static int cancel_at_once(const tetmesh_progress* p, void* user_data) {
   (void)p;
   (void)user_data;
@@ -210,5 +244,6 @@ int main(void) {
   test_uniform_adapt(1);
   test_nodal_and_callback();
   test_cancel();
+  test_nodal_sol();
   return check_summary("c_api_adapt_test");
 }

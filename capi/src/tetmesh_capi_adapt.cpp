@@ -9,6 +9,7 @@
 #include "adapt/solver_sizing.hpp"
 #include "capi_internal.hpp"
 #include "capi_sizing.hpp"
+#include "io/mesh_io.hpp"
 
 using tetmesh::capi::guarded;
 using tetmesh::capi::invalid;
@@ -190,6 +191,38 @@ tetmesh_status tetmesh_sizing_create_nodal(const tetmesh_t* mesh, int64_t n, con
     const tetmesh::sizing::SizingParams p = tetmesh::capi::params_from(params);
     auto s = std::make_unique<tetmesh_sizing>();
     s->grid = tetmesh::adapt::nodal_sizing(m.mesh, h, p);
+    s->field = s->grid;
+    *out = tetmesh::capi::publish_sizing(std::move(s));
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_sizing_create_nodal_sol(const tetmesh_t* mesh, const char* path,
+                                               const tetmesh_options_t* params,
+                                               tetmesh_sizing_t** out) {
+  return guarded("tetmesh_sizing_create_nodal_sol", [&] {
+    require(out, "out");
+    *out = nullptr;
+    const tetmesh_handle& m = tetmesh::capi::require_mesh(mesh);
+    require(path, "path");
+    const tetmesh::sizing::SizingParams p = tetmesh::capi::params_from(params);
+    const tetmesh::io::SolData sol = tetmesh::io::read_sol(path);
+    const std::string file(path);
+    if (sol.fields.empty() || sol.fields[0].type != tetmesh::io::SolType::kScalar)
+      tetmesh::fail(tetmesh::Status::kIoError,
+                    file + ": the first field is not a scalar size (SolAtVertices type 1)");
+    if (sol.num_vertices != m.mesh.node_count())
+      tetmesh::fail(tetmesh::Status::kIoError, file + ": " + std::to_string(sol.num_vertices) +
+                                                   " vertices, the mesh has " +
+                                                   std::to_string(m.mesh.node_count()) + " nodes");
+    std::vector<double> h(static_cast<size_t>(sol.num_vertices));
+    for (size_t v = 0; v < h.size(); ++v) h[v] = sol.fields[0].values[v];
+    auto s = std::make_unique<tetmesh_sizing>();
+    try {
+      s->grid = tetmesh::adapt::nodal_sizing(m.mesh, h.data(), p);
+    } catch (const tetmesh::Error& e) {
+      tetmesh::fail(e.status(), file + ": " + e.what());
+    }
     s->field = s->grid;
     *out = tetmesh::capi::publish_sizing(std::move(s));
     return TETMESH_OK;

@@ -190,6 +190,7 @@ bool Collapser::link_holds(int32_t a, int32_t b) {
     int32_t n[4];
     std::copy(mesh_.tet(t), mesh_.tet(t) + 4, n);
     const int ia = local_index(n, a);
+    if (ia < 0) return false;  // never: kept tets hold a
     n[ia] = b;
     for (int f = 0; f < 4; ++f) {
       if (f == ia) continue;

@@ -23,7 +23,7 @@ program adapt_test
 
   integer, parameter :: n = 3
   type(tetmesh_mesh) :: mesh, adapted
-  type(tetmesh_sizing) :: uniform, nodal, callback
+  type(tetmesh_sizing) :: uniform, nodal, callback, from_file
   type(tetmesh_options) :: opts
   type(tetmesh_adapt_report) :: report
   type(tetmesh_ratio_stats) :: stats
@@ -31,7 +31,7 @@ program adapt_test
   integer(c_int32_t), allocatable :: tets(:, :)
   integer(c_int64_t), allocatable :: node_origin(:), tet_origin(:)
   integer(c_int64_t) :: nnodes, ntets, nout, tout
-  integer :: ierr
+  integer :: ierr, unit, i
 
   call make_grid(xyz, tets)
   nnodes = size(xyz, 2, kind=c_int64_t)
@@ -78,6 +78,21 @@ program adapt_test
   call tetmesh_adapt(mesh, nodal, adapted, opts)
   call tetmesh_check(adapted)
   call tetmesh_destroy(adapted)
+
+  ! ---- nodal sizes from a .sol file ----
+  open (newunit=unit, file="fortran_adapt_sizes.sol", status="replace", action="write")
+  write (unit, '(a)') "MeshVersionFormatted 2", "Dimension 3", "SolAtVertices"
+  write (unit, *) nnodes
+  write (unit, '(a)') "1 1"
+  write (unit, *) (0.7_c_double, i = 1, int(nnodes))
+  write (unit, '(a)') "End"
+  close (unit)
+  call tetmesh_sizing_create_nodal_sol(from_file, mesh, "fortran_adapt_sizes.sol", opts)
+  call tetmesh_sizing_evaluate(from_file, 1_c_int64_t, xyz(:, 1:1), h(1:1))
+  if (abs(h(1) - 0.7_c_double) > 1e-5_c_double) call fail(".sol sizes not read")
+  call tetmesh_sizing_destroy(from_file)
+  call tetmesh_sizing_create_nodal_sol(from_file, mesh, "no_such.sol", stat=ierr)
+  if (ierr /= TETMESH_ERROR_IO) call fail("missing .sol not an IO error")
 
   ! ---- callback ----
   call tetmesh_sizing_create_callback(callback, constant_size)

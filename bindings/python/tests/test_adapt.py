@@ -65,6 +65,19 @@ def test_nodal_sizing_and_options(unit_cube):
         unit_cube.adapt(tetmesh.Sizing.uniform(1.0), adapt_passes=-1)
 
 
+def test_nodal_sol_file(unit_cube, tmp_path):
+    n = unit_cube.sizes[0]
+    path = tmp_path / "sizes.sol"
+    path.write_text("MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%d\n1 1\n%s\nEnd\n"
+                    % (n, "\n".join(["0.4"] * n)))
+    with tetmesh.Sizing.nodal_sol(unit_cube, path) as h:
+        np.testing.assert_allclose(h.evaluate(unit_cube.xyz), 0.4, rtol=1e-6)
+    short = tmp_path / "short.sol"
+    short.write_text("MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n2\n1 1\n1\n1\nEnd\n")
+    with pytest.raises(tetmesh.Error, match="short.sol"):
+        tetmesh.Sizing.nodal_sol(unit_cube, short)
+
+
 def test_callback_sizing_and_its_errors(unit_cube):
     calls = []
 

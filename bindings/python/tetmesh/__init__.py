@@ -221,6 +221,12 @@ class Sizing:
             mesh._handle, h.shape[0], _ptr(h, ctypes.c_double), o, out), params)
 
     @classmethod
+    def nodal_sol(cls, mesh, path, **params):
+        """The nodal sizes of a Medit .sol file (first field scalar, one value per node)."""
+        return cls._build(lambda o, out: lib.tetmesh_sizing_create_nodal_sol(
+            mesh._handle, os.fsencode(path), o, out), params)
+
+    @classmethod
     def callback(cls, fn, **params):
         """A field that calls fn(xyz) -> h: xyz a float64 (k, 3) array, h k positive values.
         An exception in fn makes the call that evaluates the field fail; Mesh.adapt and

@@ -208,6 +208,7 @@ _PROTOTYPES = {
     "tetmesh_get_tet_origin": (c_int, [handle_p, c_int64, i64_p]),
     "tetmesh_size_conformity": (c_int, [handle_p, handle_p, P(tetmesh_ratio_stats)]),
     "tetmesh_sizing_create_nodal": (c_int, [handle_p, c_int64, dbl_p, handle_p, P(handle_p)]),
+    "tetmesh_sizing_create_nodal_sol": (c_int, [handle_p, c_char_p, handle_p, P(handle_p)]),
     "tetmesh_sizing_create_callback": (c_int, [SIZE_FN, c_void_p, handle_p, P(handle_p)]),
 }
 
