@@ -269,5 +269,31 @@ expect nonzero unwritable -- "$CLI" convert "$V04" "$WORK/no/such/dir/out.mesh"
 ok
 [[ -e $WORK/x.mesh ]] && fail "a failed optimize wrote its output"
 
+# adapt: a uniform size, a nodal size map (.sol), and its errors.
+expect 0 adapt_uniform -- "$CLI" adapt "$V04" -o "$WORK/v04_adapt.mesh" --size 0.15 --quiet
+contains "$WORK/adapt_uniform.out" "within \[1/sqrt2, sqrt2\]" "adapt prints conformity"
+expect 0 adapt_check -- "$CLI" stats "$WORK/v04_adapt.mesh" --json
+py "$WORK/adapt_check.out" <<'PY'
+import json, sys
+q = json.load(open(sys.argv[1]))["quality"]
+assert q["inverted"] == 0 and q["tets"] > 952, q
+PY
+py "$V04" "$WORK/v04_sizes.sol" <<'PY'
+import sys
+lines = open(sys.argv[1]).read().split()
+n = int(lines[lines.index("Vertices") + 1])
+with open(sys.argv[2], "w") as f:
+    f.write("MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%d\n1 1\n" % n)
+    f.write("\n".join(["0.2"] * n) + "\nEnd\n")
+PY
+expect 0 adapt_sol -- "$CLI" adapt "$V04" -o "$WORK/v04_adapt_sol.mesh" --nodal-size "$WORK/v04_sizes.sol" --hgrad 1.5 --passes 4 --quiet
+contains "$WORK/adapt_sol.out" "passes" "adapt prints its passes"
+expect nonzero adapt_nosize -- "$CLI" adapt "$V04" -o "$WORK/x.mesh"
+contains "$WORK/adapt_nosize.err" "exactly one of" "adapt without a size says so"
+expect nonzero adapt_badsize -- "$CLI" adapt "$V04" -o "$WORK/x.mesh" --size -1
+contains "$WORK/adapt_badsize.err" "h = -1" "adapt names the bad size"
+expect nonzero adapt_nosol -- "$CLI" adapt "$V04" -o "$WORK/x.mesh" --nodal-size "$WORK/nope.sol"
+contains "$WORK/adapt_nosol.err" "nope.sol" "adapt names the missing .sol"
+
 echo "cli_test: $checks checks, $failures failures (work dir $WORK)"
 [[ $failures -eq 0 ]]
