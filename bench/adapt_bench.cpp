@@ -1,5 +1,6 @@
 // The size-conformity protocol of issue 8 (bench, run by hand, not a test):
-//   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh]
+//   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh|-] [key=value ...]
+// keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing).
 // The analytic size (coordinates normalized to [0,1] by the bounding box, h scaled by its
 // largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
 // graded with hgrad 1.3), and the mesh is adapted; for more passes the sizes are
@@ -69,6 +70,30 @@ int main(int argc, char** argv) {
   }
   const bool v04 = std::strcmp(argv[1], "v04") == 0;
   const int passes = argc > 3 ? std::atoi(argv[3]) : 1;
+  adapt::AdaptOptions options;
+  double hgrad = 1.3;
+  for (int i = 5; i < argc; ++i) {
+    const std::string kv = argv[i];
+    const size_t eq = kv.find('=');
+    const std::string key = kv.substr(0, eq);
+    const double value = eq == std::string::npos ? 0 : std::atof(kv.c_str() + eq + 1);
+    if (key == "collapse_max_wcn")
+      options.collapse_max_wcn = value;
+    else if (key == "collapse_rounds")
+      options.collapse_rounds = static_cast<int>(value);
+    else if (key == "max_passes")
+      options.max_passes = static_cast<int>(value);
+    else if (key == "hgrad")
+      hgrad = value;
+    else if (key == "pass_threshold")
+      options.pass_optimize.threshold = value;
+    else if (key == "pass_cycles")
+      options.pass_optimize.cycles = static_cast<int>(value);
+    else {
+      std::fprintf(stderr, "adapt_bench: unknown key '%s'\n", key.c_str());
+      return 2;
+    }
+  }
   try {
     io::MeshData data = io::read_mesh(argv[2]);
     const Box box = box_of(data.xyz);
@@ -91,9 +116,9 @@ int main(int argc, char** argv) {
       std::vector<double> h(mesh.node_count());
       exact.evaluate(h.size(), mesh.coordinates().data(), h.data());
       sizing::SizingParams params;
-      params.hgrad = 1.3;
+      params.hgrad = hgrad;
       const auto nodal = adapt::nodal_sizing(mesh, h.data(), params);
-      const adapt::AdaptReport r = adapt::adapt_to_size(mesh, *nodal, adapt::AdaptOptions{});
+      const adapt::AdaptReport r = adapt::adapt_to_size(mesh, *nodal, options);
       const double seconds = now() - t0;
       total += seconds;
       const adapt::RatioStats s = adapt::size_conformity(mesh, exact);
@@ -105,10 +130,17 @@ int main(int argc, char** argv) {
           r.max_wcn_after, static_cast<long long>(r.splits), static_cast<long long>(r.collapses),
           static_cast<long long>(r.flips), r.passes, adapt::adapt_stop_name(r.stop),
           c.ok ? "" : " INVALID", seconds);
+      std::printf(
+          "collapse rejections in the last pass: topology %lld, quality %lld, length %lld, "
+          "surface %lld\n",
+          static_cast<long long>(r.collapse_rejected_by[0]),
+          static_cast<long long>(r.collapse_rejected_by[1]),
+          static_cast<long long>(r.collapse_rejected_by[2]),
+          static_cast<long long>(r.collapse_rejected_by[3]));
       std::fflush(stdout);
     }
     std::printf("total %.2f s\n", total);
-    if (argc > 4) {
+    if (argc > 4 && std::strcmp(argv[4], "-") != 0) {
       io::MeshData out;
       out.xyz = mesh.coordinates();
       out.tets = mesh.live_tet_nodes();

@@ -13,7 +13,10 @@
 
 namespace tetmesh::adapt {
 
-AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {}
+AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
+  pass_optimize.boundary_flips = 1;
+  final_optimize.boundary_flips = 1;
+}
 
 const char* adapt_stop_name(AdaptStop stop) {
   switch (stop) {
@@ -40,6 +43,8 @@ void validate(const AdaptOptions& o) {
   if (!(2 * o.min_ratio <= o.max_ratio))
     bad("min_ratio must be at most max_ratio / 2 (" + std::to_string(o.max_ratio / 2) + ")");
   if (o.max_passes < 0) bad("max_passes must be >= 0");
+  if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
+    bad("converged_fraction must be in [0, 1)");
   if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
   if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
   if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
@@ -100,12 +105,19 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     const RefinePass split = refine_pass(mesh, sizing, refine);
-    const CollapseReport merged = collapse_pass(mesh, sizing, collapse);
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
-    report.collapses += merged.collapses;
-    report.boundary_collapses += merged.boundary_collapses;
-    const int64_t changes = split.splits + merged.collapses;
+    int64_t collapses = 0;
+    CollapseReport merged;
+    for (int round = 0; round < std::max(1, options.collapse_rounds); ++round) {
+      merged = collapse_pass(mesh, sizing, collapse);
+      collapses += merged.collapses;
+      report.boundary_collapses += merged.boundary_collapses;
+      if (merged.collapses == 0) break;
+    }
+    report.collapses += collapses;
+    std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
+    const int64_t changes = split.splits + collapses;
     if (changes == 0) {
       const bool left = split.long_edges > split.protected_edges || merged.rejected > 0;
       report.stop = left ? AdaptStop::kStalled : AdaptStop::kConverged;
@@ -116,6 +128,11 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds()})) {
       report.stop = AdaptStop::kCancelled;
+      break;
+    }
+    if (static_cast<double>(changes) <
+        options.converged_fraction * static_cast<double>(mesh.live_tet_count())) {
+      report.stop = AdaptStop::kConverged;
       break;
     }
   }

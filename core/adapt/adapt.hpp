@@ -23,19 +23,25 @@ namespace tetmesh::adapt {
 struct AdaptOptions {
   double min_ratio = kMinConformRatio;
   double max_ratio = kMaxConformRatio;
-  int max_passes = 12;
+  int max_passes = 20;
+  int collapse_rounds = 6;  // collapse passes per pass (each an independent set)
+  // Converged when a pass changes (splits + collapses) fewer than this fraction of the tets:
+  // a split can make an edge a later pass collapses, so exact stillness may never come.
+  double converged_fraction = 0.002;
   double hausd = 0.0;  // Hausdorff tolerance of boundary collapses; 0: 1% of the box extent
   double collapse_max_wcn = 2.0;  // quality bound of the tets a collapse makes
   double ridge_angle_deg = 45.0;
   bool split_boundary = true;
   bool collapse_boundary = true;
-  OptimizeOptions pass_optimize;   // the cycle after each pass (LSOI's by default)
-  OptimizeOptions final_optimize;  // the worst-first optimizer at the end
+  // The cycle after each pass (LSOI's) and the worst-first optimizer at the end; both with
+  // boundary flips, which keep the surface geometry (the passes change its triangulation).
+  OptimizeOptions pass_optimize;
+  OptimizeOptions final_optimize;
   AdaptOptions();
 };
 
 enum class AdaptStop : int {
-  kConverged = 0,  // no edge outside [min_ratio, max_ratio] that an operation may change
+  kConverged = 0,  // no (or fewer than converged_fraction) edges left that an operation changes
   kStalled = 1,    // edges are left outside, but no split or collapse passes its checks
   kPassLimit = 2,  // ran max_passes
   kCancelled = 3,  // the progress callback asked to stop
@@ -48,6 +54,8 @@ struct AdaptReport {
   int64_t flips = 0, node_moves = 0;
   int passes = 0;
   AdaptStop stop = AdaptStop::kConverged;
+  // Short edges the last pass could not collapse, by reason (CollapseReport::rejected_by).
+  int64_t collapse_rejected_by[4] = {0, 0, 0, 0};
   RatioStats before, after;
   double max_wcn_before = 0, max_wcn_after = 0;
   int64_t inverted_after = 0;

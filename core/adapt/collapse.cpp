@@ -92,6 +92,9 @@ class Collapser {
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
   void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark);
   double new_max_wcn() const { return new_max_wcn_; }
+  // Why the last evaluate() rejected: one of the kWhy* below.
+  int why() const { return why_; }
+  static constexpr int kWhyTopology = 0, kWhyQuality = 1, kWhyLength = 2, kWhySurface = 3;
 
  private:
   bool surface_allows(int32_t a, int32_t b);
@@ -102,10 +105,16 @@ class Collapser {
   const CollapseOptions& options_;
   double cos_ridge_ = 0;
   double new_max_wcn_ = 0;
+  int why_ = kWhyTopology;
   Scratch s_;
+  Verdict reject(int why) {
+    why_ = why;
+    return Verdict::kRejected;
+  }
 };
 
 Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark) {
+  why_ = kWhyTopology;
   if (mesh_.node_fixed(a) || mesh_.node_nonmanifold(a) || mesh_.node_nonmanifold(b))
     return Verdict::kRejected;
   if (mesh_.node_on_boundary(a) && (!options_.collapse_boundary || !mesh_.node_on_boundary(b)))
@@ -142,9 +151,9 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
     const int32_t* n = mesh_.tet(t);
     const double* x[4];
     for (int i = 0; i < 4; ++i) x[i] = mesh_.node(n[i] == a ? b : n[i]);
-    if (geometry::orient3d(x[0], x[1], x[2], x[3]) <= 0) return Verdict::kRejected;
+    if (geometry::orient3d(x[0], x[1], x[2], x[3]) <= 0) return reject(kWhyQuality);
     new_max_wcn_ = std::max(new_max_wcn_, quality::wcn(x[0], x[1], x[2], x[3]));
-    if (new_max_wcn_ > bound) return Verdict::kRejected;
+    if (new_max_wcn_ > bound) return reject(kWhyQuality);
   }
   // New edges (b, x) not too long.
   s_.adjacent_a.clear();
@@ -157,10 +166,10 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
     double m[3];
     edge_midpoint(mesh_, b, x, m);
     const Vec3 d = load(mesh_.node(b)) - load(mesh_.node(x));
-    if (norm(d) > options_.max_ratio * sizing_.size_at(m)) return Verdict::kRejected;
+    if (norm(d) > options_.max_ratio * sizing_.size_at(m)) return reject(kWhyLength);
   }
-  if (!link_holds(a, b)) return Verdict::kRejected;
-  if (mesh_.node_on_boundary(a) && !surface_allows(a, b)) return Verdict::kRejected;
+  if (!link_holds(a, b)) return reject(kWhyTopology);
+  if (mesh_.node_on_boundary(a) && !surface_allows(a, b)) return reject(kWhySurface);
   return Verdict::kOk;
 }
 
@@ -331,6 +340,7 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
     // The better of the two directions that pass.
     const Verdict forward = collapser.evaluate(a, b, mark);
     const double forward_wcn = collapser.new_max_wcn();
+    const int forward_why = collapser.why();
     const Verdict backward = collapser.evaluate(b, a, mark);
     if (forward == Verdict::kConflict || backward == Verdict::kConflict) {
       ++report.conflicts;
@@ -338,6 +348,8 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
     }
     if (forward != Verdict::kOk && backward != Verdict::kOk) {
       ++report.rejected;
+      // The reason of the direction that got further.
+      ++report.rejected_by[std::max(forward_why, collapser.why())];
       continue;
     }
     const bool use_backward = backward == Verdict::kOk &&

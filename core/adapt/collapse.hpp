@@ -35,6 +35,9 @@ struct CollapseReport {
   int64_t boundary_collapses = 0;
   int64_t conflicts = 0;  // short edges left for the next pass: a neighbor was collapsed
   int64_t rejected = 0;   // short edges neither of whose directions passes the checks
+  // Of those, by the check that failed: topology (fixed, non-manifold, link), quality
+  // (inverted or WCN above the bound), length (a new edge too long), surface (hausd, ridges).
+  int64_t rejected_by[4] = {0, 0, 0, 0};
 };
 
 // One pass. Removed nodes stay in the mesh as isolated nodes (node_tet == -1); see

@@ -31,7 +31,7 @@ const OptionSpec kSpecs[] = {
      "sizing: gradation factor g, |h(x) - h(y)| <= (g - 1)|x - y| (like MMG's -hgrad)"},
     {"hausd", false, 0, 0, 1e30,
      "adapt: how far a boundary collapse may move the surface (0: 1% of the bounding box)"},
-    {"adapt_passes", true, 12, 0, 1000, "adapt: split and collapse passes at most"},
+    {"adapt_passes", true, 20, 0, 1000, "adapt: split and collapse passes at most"},
 };
 
 template <typename Options, typename F>

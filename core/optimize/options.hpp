@@ -25,7 +25,7 @@ struct OptimizeOptions {
   double hgrad = 1.3;  // gradation factor                              [1, 10]
   // Adaptation (tetmesh_adapt, core/adapt); the optimizer ignores them.
   double hausd = 0.0;     // Hausdorff tolerance of boundary collapses, 0: 1% of the box [0, 1e30]
-  int adapt_passes = 12;  // split/collapse passes at most                 [0, 1000]
+  int adapt_passes = 20;  // split/collapse passes at most                 [0, 1000]
 };
 
 // Options by key, for the C API and the CLI. Keys are the member names above.

@@ -108,6 +108,6 @@ def test_progress_can_cancel(unit_cube):
         out, report = unit_cube.adapt(h, progress=lambda p, n: seen.append((p, n)) or True)
         with out:
             out.check()
-    assert seen == [(1, 12)]
+    assert seen == [(1, 20)]
     assert report["stop_reason"] == "cancelled"
     assert report["status"] == "cancelled" or "cancel" in report["status"]
