@@ -93,6 +93,15 @@ if(TETMESH_BUILD_TESTS)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
   add_test(NAME fortran_sizing COMMAND fortran_sizing_test
                                        ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
+  # The generation wrappers on a cube built in the test and a tests/data surface.
+  add_executable(fortran_generate_test tests/generate_test.f90)
+  target_compile_options(fortran_generate_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
+                                                       -Wno-compare-reals -ffpe-summary=none)
+  set_target_properties(fortran_generate_test PROPERTIES
+    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_generate)
+  target_link_libraries(fortran_generate_test PRIVATE tetmesh::fortran)
+  add_test(NAME fortran_generate COMMAND fortran_generate_test ${TETMESH_TEST_DATA_DIR})
+  set_tests_properties(fortran_generate PROPERTIES TIMEOUT 600)
   # The Fortran side of tests/bindings (struct layouts and version), run by its tests there.
   add_executable(binding_probe_fortran ${PROJECT_SOURCE_DIR}/tests/bindings/fortran_probe.f90)
   target_compile_options(binding_probe_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})

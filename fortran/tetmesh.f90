@@ -68,7 +68,7 @@ module tetmesh
   end type tetmesh_sizing
 
   ! the bind(C) structs and callback interfaces of tetmesh_c
-  public :: tetmesh_report, tetmesh_progress, tetmesh_quality_stats
+  public :: tetmesh_report, tetmesh_progress, tetmesh_quality_stats, tetmesh_generate_report
   public :: tetmesh_progress_callback, tetmesh_log_callback
 
   ! option values are small integers: accept default and 64-bit integers alike
@@ -92,6 +92,9 @@ module tetmesh
   public :: tetmesh_sizing_create_uniform, tetmesh_sizing_create_surface
   public :: tetmesh_sizing_create_vdb, tetmesh_sizing_write_vdb, tetmesh_sizing_evaluate
   public :: tetmesh_sizing_destroy
+  public :: tetmesh_options_set_holes, tetmesh_options_set_regions
+  public :: tetmesh_generate, tetmesh_generate_file, tetmesh_sizing_create_surface_file
+  public :: tetmesh_surface_wcn_bound
 
 contains
 
@@ -642,5 +645,138 @@ contains
     sizing%handle = c_null_ptr
     call finish(TETMESH_OK, stat)
   end subroutine tetmesh_sizing_destroy
+
+  ! ---- mesh generation from a closed surface ----
+
+  ! Hole points xyz(:, 1..n): the part of the domain holding one gets no tets; n = 0 clears.
+  subroutine tetmesh_options_set_holes(options, n, xyz, stat)
+    type(tetmesh_options), intent(inout) :: options
+    integer(c_int64_t), intent(in) :: n
+    real(c_double), intent(in) :: xyz(3, *)
+    integer, intent(out), optional :: stat
+    call finish(c_options_set_holes(options%handle, n, xyz), stat)
+  end subroutine tetmesh_options_set_holes
+
+  ! Region points xyz(:, 1..n) with refs(1..n): the part holding one gets its ref; n = 0 clears.
+  subroutine tetmesh_options_set_regions(options, n, xyz, refs, stat)
+    type(tetmesh_options), intent(inout) :: options
+    integer(c_int64_t), intent(in) :: n
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(in) :: refs(*)
+    integer, intent(out), optional :: stat
+    call finish(c_options_set_regions(options%handle, n, xyz, refs), stat)
+  end subroutine tetmesh_options_set_regions
+
+  ! The C pointers of the optional arguments shared by both generate wrappers.
+  subroutine generate_args(sizing, options, report, progress, user_data, sizing_ptr, &
+                           options_ptr, report_ptr, progress_ptr, data_ptr)
+    type(tetmesh_sizing), intent(in), optional :: sizing
+    type(tetmesh_options), intent(in), optional :: options
+    type(tetmesh_generate_report), intent(inout), optional, target :: report
+    procedure(tetmesh_progress_callback), optional :: progress
+    type(c_ptr), intent(in), optional :: user_data
+    type(c_ptr), intent(out) :: sizing_ptr, options_ptr, report_ptr, data_ptr
+    type(c_funptr), intent(out) :: progress_ptr
+
+    sizing_ptr = c_null_ptr
+    options_ptr = c_null_ptr
+    report_ptr = c_null_ptr
+    progress_ptr = c_null_funptr
+    data_ptr = c_null_ptr
+    if (present(sizing)) sizing_ptr = sizing%handle
+    if (present(options)) options_ptr = options%handle
+    if (present(report)) then
+      report%struct_size = c_sizeof(report)  ! the library fills only what fits
+      report_ptr = c_loc(report)
+    end if
+    if (present(progress)) progress_ptr = c_funloc(progress)
+    if (present(user_data)) data_ptr = user_data
+  end subroutine generate_args
+
+  ! Volume mesh of a closed surface: nv nodes xyz(3, nv), ntri triangles tri(3, ntri) in base
+  ! 1, tags optional (default 0); sizing optional (default: the surface's own field built
+  ! with the options' hmin, hmax, hgrad). The mesh has index base 1. A bad surface gives
+  ! TETMESH_ERROR_INVALID_MESH naming the triangles; a cancel by progress gives
+  ! TETMESH_CANCELLED and no mesh (pass stat to tell it from an error).
+  subroutine tetmesh_generate(mesh, nv, xyz, ntri, tri, tags, sizing, options, report, &
+                              progress, user_data, stat)
+    type(tetmesh_mesh), intent(out) :: mesh
+    integer(c_int64_t), intent(in) :: nv, ntri
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(in) :: tri(3, *)
+    integer(c_int32_t), intent(in), optional, target :: tags(*)
+    type(tetmesh_sizing), intent(in), optional :: sizing
+    type(tetmesh_options), intent(in), optional :: options
+    type(tetmesh_generate_report), intent(out), optional, target :: report
+    procedure(tetmesh_progress_callback), optional :: progress
+    type(c_ptr), intent(in), optional :: user_data
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: tags_ptr, sizing_ptr, options_ptr, report_ptr, data_ptr
+    type(c_funptr) :: progress_ptr
+
+    tags_ptr = c_null_ptr
+    if (present(tags)) tags_ptr = c_loc(tags(1))
+    call generate_args(sizing, options, report, progress, user_data, sizing_ptr, options_ptr, &
+                       report_ptr, progress_ptr, data_ptr)
+    call finish(c_generate(1_c_int, nv, xyz, ntri, tri, tags_ptr, sizing_ptr, options_ptr, &
+                           report_ptr, progress_ptr, data_ptr, mesh%handle), stat)
+  end subroutine tetmesh_generate
+
+  ! The same from a surface file (.off .stl .obj .mesh) and an optional .tags file; the mesh
+  ! has index base 1.
+  subroutine tetmesh_generate_file(mesh, surface_path, tags_path, sizing, options, report, &
+                                   progress, user_data, stat)
+    type(tetmesh_mesh), intent(out) :: mesh
+    character(len=*), intent(in) :: surface_path
+    character(len=*), intent(in), optional :: tags_path
+    type(tetmesh_sizing), intent(in), optional :: sizing
+    type(tetmesh_options), intent(in), optional :: options
+    type(tetmesh_generate_report), intent(out), optional, target :: report
+    procedure(tetmesh_progress_callback), optional :: progress
+    type(c_ptr), intent(in), optional :: user_data
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: tags_ptr, sizing_ptr, options_ptr, report_ptr, data_ptr
+    type(c_funptr) :: progress_ptr
+    character(kind=c_char, len=:), allocatable, target :: tags_c
+    integer(c_int) :: status
+
+    tags_ptr = c_null_ptr
+    if (present(tags_path)) then
+      tags_c = c_str(tags_path)
+      tags_ptr = c_loc(tags_c)
+    end if
+    call generate_args(sizing, options, report, progress, user_data, sizing_ptr, options_ptr, &
+                       report_ptr, progress_ptr, data_ptr)
+    status = c_generate_file(c_str(surface_path), tags_ptr, sizing_ptr, options_ptr, report_ptr, &
+                             progress_ptr, data_ptr, mesh%handle)
+    call adopt_base_1(mesh%handle, status)
+    call finish(status, stat)
+  end subroutine tetmesh_generate_file
+
+  ! The default sizing field of a surface file (the one tetmesh_generate_file uses).
+  subroutine tetmesh_sizing_create_surface_file(sizing, surface_path, params, stat)
+    type(tetmesh_sizing), intent(out) :: sizing
+    character(len=*), intent(in) :: surface_path
+    type(tetmesh_options), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    call finish(c_sizing_create_surface_file(c_str(surface_path), params_handle(params), &
+                                             sizing%handle), stat)
+  end subroutine tetmesh_sizing_create_surface_file
+
+  ! The surface's lower bound on the max WCN of any mesh keeping it (tri in base 1);
+  ! worst_triangle (optional) gets the triangle attaining it, base 1.
+  subroutine tetmesh_surface_wcn_bound(nv, xyz, ntri, tri, bound, worst_triangle, stat)
+    integer(c_int64_t), intent(in) :: nv, ntri
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(in) :: tri(3, *)
+    real(c_double), intent(out) :: bound
+    integer(c_int64_t), intent(out), optional :: worst_triangle
+    integer, intent(out), optional :: stat
+    integer(c_int64_t) :: worst
+
+    worst = -1
+    call finish(c_surface_wcn_bound(1_c_int, nv, xyz, ntri, tri, bound, worst), stat)
+    if (present(worst_triangle)) worst_triangle = worst
+  end subroutine tetmesh_surface_wcn_bound
 
 end module tetmesh

@@ -47,6 +47,31 @@ module tetmesh_c
     integer(c_int64_t) :: reoriented = 0  ! 1: every tet was given negatively oriented
   end type tetmesh_quality_stats
 
+  ! Filled by tetmesh_generate / tetmesh_generate_file (stage times 0 for stages not run).
+  type, bind(C), public :: tetmesh_generate_report
+    integer(c_size_t) :: struct_size = 0  ! set by the wrapper to c_sizeof(report)
+    integer(c_int64_t) :: surface_nodes = 0, surface_triangles = 0
+    integer(c_int64_t) :: recovered_by_flips = 0
+    integer(c_int64_t) :: steiner_points = 0
+    integer(c_int64_t) :: interior_points = 0
+    integer(c_int64_t) :: refinement_points = 0
+    integer(c_int64_t) :: simply_partitioned_removed = 0
+    integer(c_int64_t) :: nodes = 0, tets = 0
+    real(c_double) :: max_wcn = 0, min_dihedral_deg = 0
+    real(c_double) :: volume = 0
+    real(c_double) :: optimize_initial_max_wcn = 0, optimize_final_max_wcn = 0
+    integer(c_int64_t) :: optimize_flips = 0
+    integer(c_int64_t) :: optimize_node_moves = 0
+    integer(c_int32_t) :: optimize_cycles_run = 0
+    integer(c_int32_t) :: optimize_stop_reason = 0
+    real(c_double) :: seconds_check = 0, seconds_box = 0, seconds_tiling = 0
+    real(c_double) :: seconds_boundary_nodes = 0
+    real(c_double) :: seconds_recovery = 0, seconds_outside = 0, seconds_refinement = 0
+    real(c_double) :: seconds_simply_partitioned = 0
+    real(c_double) :: seconds_optimize = 0, seconds_tetgen = 0
+    real(c_double) :: seconds = 0
+  end type tetmesh_generate_report
+
   ! tetmesh_progress_fn: called on the calling thread; return non-zero to cancel.
   abstract interface
     function tetmesh_progress_callback(info, user_data) bind(C) result(cancel)
@@ -82,6 +107,8 @@ module tetmesh_c
   public :: c_get_fixed_node_count, c_get_fixed_nodes
   public :: c_sizing_create_uniform, c_sizing_create_surface, c_sizing_create_vdb
   public :: c_sizing_write_vdb, c_sizing_evaluate, c_sizing_destroy
+  public :: c_options_set_holes, c_options_set_regions, c_generate, c_generate_file
+  public :: c_sizing_create_surface_file, c_surface_wcn_bound
 
   ! In the order of tetmesh.h. Nullable C pointers are type(c_ptr), value; required arrays
   ! are assumed-size; capacities (ABI 0.2) count items: nodes, tets, triangles, values.
@@ -386,6 +413,69 @@ module tetmesh_c
       import :: c_ptr
       type(c_ptr), value :: sizing
     end subroutine
+
+    ! ---- mesh generation from a closed surface ----
+    function c_options_set_holes(options, n, xyz) bind(C, name="tetmesh_options_set_holes")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: options
+      integer(c_int64_t), value :: n
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int) :: c_options_set_holes
+    end function
+    function c_options_set_regions(options, n, xyz, refs) &
+        bind(C, name="tetmesh_options_set_regions")
+      import :: c_ptr, c_int64_t, c_double, c_int32_t, c_int
+      type(c_ptr), value :: options
+      integer(c_int64_t), value :: n
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int32_t), intent(in) :: refs(*)
+      integer(c_int) :: c_options_set_regions
+    end function
+    function c_generate(index_base, nv, xyz, ntri, tri, tri_tags, sizing, options, report, &
+                        progress, user_data, out) bind(C, name="tetmesh_generate")
+      import :: c_ptr, c_funptr, c_int, c_int64_t, c_double, c_int32_t
+      integer(c_int), value :: index_base
+      integer(c_int64_t), value :: nv
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int64_t), value :: ntri
+      integer(c_int32_t), intent(in) :: tri(*)
+      type(c_ptr), value :: tri_tags, sizing, options, report
+      type(c_funptr), value :: progress
+      type(c_ptr), value :: user_data
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_generate
+    end function
+    function c_generate_file(surface_path, tags_path, sizing, options, report, progress, &
+                             user_data, out) bind(C, name="tetmesh_generate_file")
+      import :: c_ptr, c_funptr, c_char, c_int
+      character(kind=c_char), intent(in) :: surface_path(*)
+      type(c_ptr), value :: tags_path  ! nullable const char*
+      type(c_ptr), value :: sizing, options, report
+      type(c_funptr), value :: progress
+      type(c_ptr), value :: user_data
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_generate_file
+    end function
+    function c_sizing_create_surface_file(surface_path, params, out) &
+        bind(C, name="tetmesh_sizing_create_surface_file")
+      import :: c_ptr, c_char, c_int
+      character(kind=c_char), intent(in) :: surface_path(*)
+      type(c_ptr), value :: params
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_sizing_create_surface_file
+    end function
+    function c_surface_wcn_bound(index_base, nv, xyz, ntri, tri, bound, worst_triangle) &
+        bind(C, name="tetmesh_surface_wcn_bound")
+      import :: c_int, c_int64_t, c_double, c_int32_t
+      integer(c_int), value :: index_base
+      integer(c_int64_t), value :: nv
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int64_t), value :: ntri
+      integer(c_int32_t), intent(in) :: tri(*)
+      real(c_double), intent(out) :: bound
+      integer(c_int64_t), intent(out) :: worst_triangle
+      integer(c_int) :: c_surface_wcn_bound
+    end function
   end interface
 
 end module tetmesh_c

@@ -14,6 +14,12 @@ add_test(NAME cli_test
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600
                      ENVIRONMENT "TETMESH_PROJECT_VERSION=${PROJECT_VERSION}")
 
+# `tetmesh generate` on small surfaces: outputs, tags, regions, progress and bad input.
+add_test(NAME cli_generate_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_test.sh $<TARGET_FILE:tetmesh_cli>
+                 ${TETMESH_TEST_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_generate_test_out)
+set_tests_properties(cli_generate_test PROPERTIES TIMEOUT 900)
+
 # The engine on every volume mesh of the test data (V01 and V05 only when the optional large
 # inputs are there), checking the invariants after optimizing.
 add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)
@@ -119,3 +125,13 @@ set_target_properties(c_api_sizing_test PROPERTIES C_STANDARD 99 C_STANDARD_REQU
                                                    C_EXTENSIONS OFF)
 add_test(NAME c_api_sizing_test
          COMMAND c_api_sizing_test ${CMAKE_CURRENT_BINARY_DIR} ${TETMESH_TEST_DATA_DIR})
+
+# Mesh generation (tetmesh_generate, tetmesh_generate_file, holes/regions, the WCN bound) from
+# C99: both meshers on a cube and on a tests/data surface.
+add_executable(c_api_generate_test c_api_generate_test.c)
+target_link_libraries(c_api_generate_test PRIVATE tetmesh m)
+set_target_properties(c_api_generate_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                     C_EXTENSIONS OFF)
+add_test(NAME c_api_generate_test
+         COMMAND c_api_generate_test ${CMAKE_CURRENT_BINARY_DIR} ${TETMESH_TEST_DATA_DIR})
+set_tests_properties(c_api_generate_test PROPERTIES TIMEOUT 600)

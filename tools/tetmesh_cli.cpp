@@ -1,5 +1,7 @@
 // The `tetmesh` command-line tool. Built on the public C API only (tetmesh.h), so whatever a
 // CLI user can do a solver linking libtetmesh.so can do too. All formatting lives here.
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -17,6 +19,7 @@
 #include "histogram_svg.hpp"
 #include "table.hpp"
 #include "tetmesh.h"
+#include "vtu_fields.hpp"
 
 #ifndef TETMESH_SOURCE_DIR
 #define TETMESH_SOURCE_DIR "."
@@ -42,6 +45,9 @@ tetmesh_status check(tetmesh_status status) {
   return status;
 }
 
+struct SizingDeleter {
+  void operator()(tetmesh_sizing_t* s) const { tetmesh_sizing_destroy(s); }
+};
 struct MeshDeleter {
   void operator()(tetmesh_t* m) const { tetmesh_destroy(m); }
 };
@@ -50,6 +56,7 @@ struct OptionsDeleter {
 };
 using Mesh = std::unique_ptr<tetmesh_t, MeshDeleter>;
 using Options = std::unique_ptr<tetmesh_options_t, OptionsDeleter>;
+using Sizing = std::unique_ptr<tetmesh_sizing_t, SizingDeleter>;
 
 Mesh read_mesh(const std::string& path) {
   tetmesh_t* raw = nullptr;
@@ -86,7 +93,8 @@ void write_file(const std::string& path, const std::string& text) {
 
 struct Args {
   std::vector<std::string> positional;
-  std::map<std::string, std::string> values;  // flag -> value ("" for switches)
+  std::map<std::string, std::string> values;            // flag -> value ("" for switches)
+  std::map<std::string, std::vector<std::string>> all;  // flag -> every value, in order
   bool has(const std::string& flag) const { return values.count(flag) != 0; }
   std::string get(const std::string& flag, const std::string& fallback = "") const {
     auto it = values.find(flag);
@@ -107,6 +115,7 @@ Args parse(const std::string& command, int argc, char** argv, int first,
       if (it->second) {
         if (i + 1 >= argc) throw CliError(command + ": option '" + a + "' needs a value", 2);
         args.values[a] = argv[++i];
+        args.all[a].push_back(args.values[a]);
       } else {
         args.values[a] = "";
       }
@@ -233,7 +242,10 @@ const char* const kUsage =
     "  convert IN OUT                 convert between .mesh, .meshb, .node/.ele, .vtu, .msh,\n"
     "                                 .su2, .ugrid/.b8.ugrid/.lb8.ugrid, .cgns\n"
     "  demo [--out DIR] [--surface FILE] [--quiet]\n"
-    "                                 TetGen mesh of the bunny, optimized, with plots\n"
+    "                                 the bunny meshed by TetGen + optimize and by both\n"
+    "                                 meshers of `generate`, side by side, with plots\n"
+    "  generate SURFACE -o OUT [options]\n"
+    "                                 volume mesh of a closed surface (.off .stl .obj .mesh)\n"
     "  version                        print the library version\n"
     "\n"
     "optimize options:\n"
@@ -250,7 +262,23 @@ const char* const kUsage =
     "  --histogram FILE.svg  relative-frequency plot of WCN before and after\n"
     "  --vtu FILE.vtu        the optimized mesh with per-tet quality for ParaView\n"
     "  --quiet               no progress on stderr\n"
-    "(defaults and bounds of every option: tetmesh optimize --help)\n";
+    "(defaults and bounds of every option: tetmesh optimize --help)\n"
+    "\n"
+    "generate options:\n"
+    "  -o, --output OUT      output mesh with its boundary triangles and tags (required)\n"
+    "  --tags FILE           per-triangle tags, one integer a line\n"
+    "  --size H              uniform target edge length\n"
+    "  --sizing FILE.vdb     target edge lengths from a float grid named \"size\"\n"
+    "  --hgrad G             gradation of the sizing field (default 1.3)\n"
+    "  --hmin H, --hmax H    floor and cap of the sizing field\n"
+    "  --mesher seed|tetgen  the seed's pipeline (default) or TetGen, then refinement\n"
+    "  --hole X,Y,Z          a point of a hole (repeatable)\n"
+    "  --region X,Y,Z,REF    a point of a region and its ref (repeatable)\n"
+    "  --no-optimize         skip the final convergence cycle\n"
+    "  --set KEY=VALUE       any option by key (see `tetmesh optimize --help`)\n"
+    "  --vtu FILE.vtu        the mesh with per-tet quality and the sizing field at the nodes\n"
+    "  --histogram FILE.svg  relative-frequency plot of WCN\n"
+    "  --quiet               no progress on stderr\n";
 
 void print_option_keys() {
   std::printf("\noptimizer option keys (--set KEY=VALUE):\n");
@@ -422,6 +450,281 @@ int cmd_convert(int argc, char** argv) {
   return 0;
 }
 
+// ---- generate ----
+
+struct GenerateProgressState {
+  bool quiet = false;
+  bool tty = false;
+  std::string stage;
+  double last_print = -1;
+};
+
+// "[##########----------]  50%  recovery      3.2 s": redrawn in place on a terminal, one line
+// a stage otherwise.
+extern "C" int print_generate_progress(const tetmesh_progress* p, void* user_data) {
+  GenerateProgressState& state = *static_cast<GenerateProgressState*>(user_data);
+  if (!state.quiet) {
+    const std::string stage = p->stage ? p->stage : "";
+    const bool new_stage = stage != state.stage;
+    if (new_stage || (state.tty && p->seconds - state.last_print >= 0.2)) {
+      const int width = 30;
+      double f = p->fraction < 0 ? 0 : (p->fraction > 1 ? 1 : p->fraction);
+      const int filled = static_cast<int>(f * width + 0.5);
+      std::string bar(static_cast<size_t>(filled), '#');
+      bar.append(static_cast<size_t>(width - filled), '-');
+      if (state.tty) {
+        std::fprintf(stderr, "%s[%s] %3d%%  %-20s %7.1f s",
+                     new_stage && !state.stage.empty() ? "\n" : "\r", bar.c_str(),
+                     static_cast<int>(f * 100 + 0.5), stage.c_str(), p->seconds);
+      } else {
+        std::fprintf(stderr, "[%s] %3d%%  %-20s %7.1f s\n", bar.c_str(),
+                     static_cast<int>(f * 100 + 0.5), stage.c_str(), p->seconds);
+      }
+      std::fflush(stderr);
+      state.stage = stage;
+      state.last_print = p->seconds;
+    }
+  }
+  return g_interrupted ? 1 : 0;
+}
+
+// "X,Y,Z" (count 3) or "X,Y,Z,REF" (count 4).
+std::vector<double> parse_tuple(const std::string& flag, const std::string& text, size_t count) {
+  std::vector<double> v;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    v.push_back(parse_number(flag, text.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (v.size() != count)
+    throw CliError("option '" + flag + "': '" + text + "' needs " + std::to_string(count) +
+                       " comma-separated numbers",
+                   2);
+  return v;
+}
+
+struct Generated {
+  Mesh mesh;
+  tetmesh_generate_report report;
+};
+
+Generated generate_file(const std::string& surface, const char* tags,
+                        const tetmesh_sizing_t* sizing, const tetmesh_options_t* options,
+                        bool quiet) {
+  Generated g;
+  std::memset(&g.report, 0, sizeof g.report);
+  g.report.struct_size = sizeof g.report;
+  GenerateProgressState state;
+  state.quiet = quiet;
+  state.tty = isatty(STDERR_FILENO) != 0;
+  g_interrupted = 0;
+  void (*previous)(int) = std::signal(SIGINT, on_sigint);
+  tetmesh_t* raw = nullptr;
+  const tetmesh_status status = tetmesh_generate_file(
+      surface.c_str(), tags, sizing, options, &g.report, print_generate_progress, &state, &raw);
+  std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
+  if (!quiet && state.tty && !state.stage.empty()) std::fputc('\n', stderr);
+  check(status);
+  g.mesh.reset(raw);
+  return g;
+}
+
+// The surface's WCN bound, from the generated mesh: its boundary is the input surface.
+double surface_bound(const tetmesh_t* mesh) {
+  int64_t nnodes = 0, ntets = 0, ntri = 0;
+  check(tetmesh_get_sizes(mesh, &nnodes, &ntets));
+  check(tetmesh_get_boundary_sizes(mesh, &ntri));
+  std::vector<double> xyz(static_cast<size_t>(3 * nnodes));
+  std::vector<int32_t> tris(static_cast<size_t>(3 * ntri));
+  check(tetmesh_get_nodes(mesh, nnodes, xyz.data()));
+  check(tetmesh_get_boundary(mesh, ntri, tris.data(), nullptr));
+  int base = 0;
+  check(tetmesh_get_index_base(mesh, &base));
+  double bound = 0;
+  check(tetmesh_surface_wcn_bound(base, nnodes, xyz.data(), ntri, tris.data(), &bound, nullptr));
+  return bound;
+}
+
+std::string generate_report_text(const tetmesh_generate_report& r, double bound) {
+  char buf[160];
+  std::string out = "generation report\n";
+  const std::pair<const char*, int64_t> counts[] = {
+      {"surface triangles", r.surface_triangles},
+      {"recovered by flips", r.recovered_by_flips},
+      {"steiner points", r.steiner_points},
+      {"interior points", r.interior_points},
+      {"refinement points", r.refinement_points},
+      {"simply partitioned removed", r.simply_partitioned_removed},
+      {"optimizer flips", r.optimize_flips},
+      {"optimizer node moves", r.optimize_node_moves}};
+  for (const auto& c : counts) {
+    std::snprintf(buf, sizeof buf, "  %-28s %lld\n", c.first, static_cast<long long>(c.second));
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "  %-28s %.4f (surface bound %.4f)\n", "max WCN", r.max_wcn,
+                bound);
+  out += buf;
+  std::snprintf(buf, sizeof buf, "  %-28s %.3f deg\n", "min dihedral", r.min_dihedral_deg);
+  out += buf;
+  std::snprintf(buf, sizeof buf, "  %-28s %.17g\n", "volume", r.volume);
+  out += buf;
+  const std::pair<const char*, double> stages[] = {
+      {"check", r.seconds_check},           {"box", r.seconds_box},
+      {"tiling", r.seconds_tiling},         {"boundary nodes", r.seconds_boundary_nodes},
+      {"recovery", r.seconds_recovery},     {"outside", r.seconds_outside},
+      {"refinement", r.seconds_refinement}, {"simply partitioned", r.seconds_simply_partitioned},
+      {"tetgen", r.seconds_tetgen},         {"optimize", r.seconds_optimize}};
+  for (const auto& st : stages) {
+    if (st.second <= 0) continue;
+    std::snprintf(buf, sizeof buf, "  %-28s %.3f s\n", (std::string("time ") + st.first).c_str(),
+                  st.second);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "  %-28s %.3f s (%.0f tets/s)\n", "time", r.seconds,
+                r.seconds > 0 ? static_cast<double>(r.tets) / r.seconds : 0.0);
+  out += buf;
+  return out;
+}
+
+// The mesh with quality per tet and the sizing field at its nodes, as ASCII VTU.
+void write_generated_vtu(const tetmesh_t* mesh, const tetmesh_sizing_t* sizing,
+                         const std::string& path) {
+  int64_t nnodes = 0, ntets = 0;
+  check(tetmesh_get_sizes(mesh, &nnodes, &ntets));
+  std::vector<double> xyz(static_cast<size_t>(3 * nnodes));
+  std::vector<int32_t> tets(static_cast<size_t>(4 * ntets));
+  std::vector<int32_t> refs(static_cast<size_t>(ntets));
+  check(tetmesh_get_nodes(mesh, nnodes, xyz.data()));
+  check(tetmesh_get_tets(mesh, ntets, tets.data(), refs.data()));
+  int base = 0;
+  check(tetmesh_get_index_base(mesh, &base));
+  for (int32_t& v : tets) v -= base;
+  tetmesh_cli::NamedValues cells, points;
+  const std::pair<const char*, int> measures[] = {{"wcn", TETMESH_MEASURE_WCN},
+                                                  {"cost", TETMESH_MEASURE_COST},
+                                                  {"aspect_ratio", TETMESH_MEASURE_ASPECT_RATIO},
+                                                  {"min_dihedral", TETMESH_MEASURE_MIN_DIHEDRAL},
+                                                  {"region", TETMESH_MEASURE_REGION}};
+  for (const auto& m : measures) {
+    std::vector<double> v(static_cast<size_t>(ntets));
+    check(tetmesh_tet_measure(mesh, m.second, ntets, v.data()));
+    cells.emplace_back(m.first, std::move(v));
+  }
+  std::vector<double> h(static_cast<size_t>(nnodes));
+  check(tetmesh_sizing_evaluate(sizing, nnodes, xyz.data(), h.data()));
+  points.emplace_back("size", std::move(h));
+  if (!tetmesh_cli::write_vtu_with_fields(path, xyz, tets, cells, points))
+    throw CliError("cannot write '" + path + "': " + std::strerror(errno));
+}
+
+int cmd_generate(int argc, char** argv) {
+  const Args a = parse("generate", argc, argv, 2,
+                       {{"-o", true},
+                        {"--output", true},
+                        {"--tags", true},
+                        {"--size", true},
+                        {"--sizing", true},
+                        {"--hgrad", true},
+                        {"--hmin", true},
+                        {"--hmax", true},
+                        {"--mesher", true},
+                        {"--hole", true},
+                        {"--region", true},
+                        {"--no-optimize", false},
+                        {"--set", true},
+                        {"--vtu", true},
+                        {"--histogram", true},
+                        {"--quiet", false},
+                        {"--help", false},
+                        {"-h", false}});
+  if (a.has("--help") || a.has("-h")) {
+    std::fputs(kUsage, stdout);
+    print_option_keys();
+    return 0;
+  }
+  if (a.positional.size() != 1)
+    throw CliError("generate: expected one surface file, got " +
+                       std::to_string(a.positional.size()) + " (see --help)",
+                   2);
+  const std::string surface = a.positional[0];
+  const std::string out = a.get("-o", a.get("--output"));
+  if (out.empty()) throw CliError("generate: missing -o OUT", 2);
+  if (a.has("--size") && a.has("--sizing"))
+    throw CliError("generate: give --size or --sizing, not both", 2);
+
+  tetmesh_options_t* raw_options = nullptr;
+  check(tetmesh_options_create(&raw_options));
+  Options options(raw_options);
+  for (const char* key : {"hgrad", "hmin", "hmax"}) {
+    const std::string flag = std::string("--") + key;
+    if (a.has(flag)) set_option(options.get(), key, flag, a.get(flag));
+  }
+  if (a.has("--mesher")) {
+    const std::string m = a.get("--mesher");
+    if (m != "seed" && m != "tetgen")
+      throw CliError("option '--mesher': '" + m + "' is not seed or tetgen", 2);
+    check(tetmesh_options_set_int(options.get(), "mesher", m == "tetgen" ? 1 : 0));
+  }
+  if (a.has("--no-optimize")) check(tetmesh_options_set_int(options.get(), "generate_optimize", 0));
+  if (a.all.count("--set"))
+    for (const std::string& kv : a.all.at("--set")) {
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos) throw CliError("option '--set': expected KEY=VALUE", 2);
+      set_option(options.get(), kv.substr(0, eq), "--set", kv.substr(eq + 1));
+    }
+  std::vector<double> holes, region_xyz;
+  std::vector<int32_t> region_refs;
+  if (a.all.count("--hole"))
+    for (const std::string& t : a.all.at("--hole")) {
+      const std::vector<double> p = parse_tuple("--hole", t, 3);
+      holes.insert(holes.end(), p.begin(), p.end());
+    }
+  if (a.all.count("--region"))
+    for (const std::string& t : a.all.at("--region")) {
+      const std::vector<double> p = parse_tuple("--region", t, 4);
+      if (p[3] != static_cast<int32_t>(p[3]))
+        throw CliError("option '--region': ref '" + t + "' is not an integer", 2);
+      region_xyz.insert(region_xyz.end(), p.begin(), p.begin() + 3);
+      region_refs.push_back(static_cast<int32_t>(p[3]));
+    }
+  check(tetmesh_options_set_holes(options.get(), static_cast<int64_t>(holes.size() / 3),
+                                  holes.data()));
+  check(tetmesh_options_set_regions(options.get(), static_cast<int64_t>(region_refs.size()),
+                                    region_xyz.data(), region_refs.data()));
+
+  // The field is built here (not left to the library's default) so that --vtu can sample
+  // exactly the field the mesh was made with.
+  tetmesh_sizing_t* raw_sizing = nullptr;
+  if (a.has("--size"))
+    check(tetmesh_sizing_create_uniform(parse_number("--size", a.get("--size")), options.get(),
+                                        &raw_sizing));
+  else if (a.has("--sizing"))
+    check(tetmesh_sizing_create_vdb(a.get("--sizing").c_str(), options.get(), &raw_sizing));
+  else
+    check(tetmesh_sizing_create_surface_file(surface.c_str(), options.get(), &raw_sizing));
+  Sizing sizing(raw_sizing);
+
+  const std::string tags = a.get("--tags");
+  Generated g = generate_file(surface, a.has("--tags") ? tags.c_str() : nullptr, sizing.get(),
+                              options.get(), a.has("--quiet"));
+  // The CLI speaks 1-based node ids, like the files it writes.
+  check(tetmesh_set_index_base(g.mesh.get(), 1));
+  const tetmesh_quality_stats s = quality(g.mesh.get());
+  std::printf("%s\n", tetmesh_cli::quality_table(s, "generated " + surface).c_str());
+  std::printf("%s", generate_report_text(g.report, surface_bound(g.mesh.get())).c_str());
+  write_mesh(g.mesh.get(), out);
+  if (a.has("--vtu")) write_generated_vtu(g.mesh.get(), sizing.get(), a.get("--vtu"));
+  if (a.has("--histogram")) {
+    const std::string name = std::filesystem::path(surface).filename().string();
+    write_file(a.get("--histogram"),
+               tetmesh_cli::histogram_svg({{"generated", kBlue, wcn_values(g.mesh.get())}},
+                                          "WCN relative frequency: " + name));
+  }
+  return 0;
+}
+
 int cmd_demo(int argc, char** argv) {
   const Args a = parse(
       "demo", argc, argv, 2,
@@ -452,15 +755,74 @@ int cmd_demo(int argc, char** argv) {
   std::printf("%s\n", tetmesh_cli::quality_table(after, "optimized").c_str());
   std::printf("%s\n", tetmesh_cli::report_text(run.report).c_str());
 
+  // The surface meshed by tetmesh_generate, with both meshers, beside TetGen + optimize.
+  struct Run {
+    std::string label, color;
+    Mesh mesh;
+    tetmesh_generate_report report{};
+    std::string error;
+  };
+  std::vector<Run> runs;
+  runs.push_back({"seed mesher", "#d0402b", nullptr, {}, ""});
+  runs.push_back({"tetgen mesher", "#2b9d3c", nullptr, {}, ""});
+  for (size_t i = 0; i < runs.size(); ++i) {
+    tetmesh_options_t* raw_options = nullptr;
+    check(tetmesh_options_create(&raw_options));
+    Options options(raw_options);
+    check(tetmesh_options_set_int(options.get(), "mesher", static_cast<int64_t>(i)));
+    std::printf("generating with the %s\n", runs[i].label.c_str());
+    std::fflush(stdout);
+    try {
+      Generated g = generate_file(surface, nullptr, nullptr, options.get(), a.has("--quiet"));
+      runs[i].mesh = std::move(g.mesh);
+      runs[i].report = g.report;
+      std::printf("%s\n",
+                  tetmesh_cli::quality_table(quality(runs[i].mesh.get()), runs[i].label).c_str());
+    } catch (const CliError& e) {
+      runs[i].error = e.what();
+      std::fprintf(stderr, "tetmesh: %s failed: %s\n", runs[i].label.c_str(), e.what());
+    }
+  }
+  // Side by side: one column a mesher.
+  std::printf("%-22s %16s", "", "TetGen+optimize");
+  for (const Run& r : runs) std::printf(" %16s", r.label.c_str());
+  std::printf("\n%-22s %16lld", "tets", static_cast<long long>(after.tet_count));
+  for (const Run& r : runs)
+    std::printf(" %16lld", r.mesh ? static_cast<long long>(r.report.tets) : -1LL);
+  std::printf("\n%-22s %16lld", "nodes", static_cast<long long>(after.node_count));
+  for (const Run& r : runs)
+    std::printf(" %16lld", r.mesh ? static_cast<long long>(r.report.nodes) : -1LL);
+  std::printf("\n%-22s %16.4f", "max WCN", after.wcn[6]);
+  for (const Run& r : runs) std::printf(" %16.4f", r.mesh ? r.report.max_wcn : 0.0);
+  std::printf("\n%-22s %16.3f", "min dihedral (deg)", after.min_dihedral_deg);
+  for (const Run& r : runs) std::printf(" %16.3f", r.mesh ? r.report.min_dihedral_deg : 0.0);
+  std::printf("\n%-22s %16.3f", "seconds", run.report.seconds);
+  for (const Run& r : runs) std::printf(" %16.3f", r.mesh ? r.report.seconds : 0.0);
+  if (runs[0].mesh)
+    std::printf("\n%-22s %16.4f", "surface WCN bound", surface_bound(runs[0].mesh.get()));
+  std::printf("\n\n");
+
   const std::string base = (std::filesystem::path(dir) / "bunny").string();
   write_mesh(mesh.get(), base + ".mesh");
   write_mesh(mesh.get(), base + ".vtu");
+  std::vector<HistogramSeries> series = {{"TetGen", kGrey, wcn_before},
+                                         {"optimized", kBlue, wcn_values(mesh.get())}};
+  for (const Run& r : runs)
+    if (r.mesh) series.push_back({r.label, r.color, wcn_values(r.mesh.get())});
   write_file(base + "_wcn.svg",
-             tetmesh_cli::histogram_svg(
-                 {{"TetGen", kGrey, wcn_before}, {"optimized", kBlue, wcn_values(mesh.get())}},
-                 "Bunny: WCN relative frequency"));
-  std::printf("wrote %s.mesh, %s.vtu, %s_wcn.svg\n", base.c_str(), base.c_str(), base.c_str());
-  return run.status == TETMESH_CANCELLED ? 130 : 0;
+             tetmesh_cli::histogram_svg(series, "Bunny: WCN relative frequency"));
+  std::printf("wrote %s.mesh, %s.vtu, %s_wcn.svg", base.c_str(), base.c_str(), base.c_str());
+  const char* const suffixes[] = {"_seed.mesh", "_tetgen_generated.mesh"};
+  for (size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].mesh) {
+      write_mesh(runs[i].mesh.get(), base + suffixes[i]);
+      std::printf(", %s%s", base.c_str(), suffixes[i]);
+    }
+  std::printf("\n");
+  if (run.status == TETMESH_CANCELLED) return 130;
+  for (const Run& r : runs)
+    if (!r.error.empty()) return 1;
+  return 0;
 }
 
 }  // namespace
@@ -485,6 +847,7 @@ int main(int argc, char** argv) {
     if (command == "stats") return cmd_stats(argc, argv);
     if (command == "convert") return cmd_convert(argc, argv);
     if (command == "demo") return cmd_demo(argc, argv);
+    if (command == "generate") return cmd_generate(argc, argv);
     throw CliError("unknown command '" + command + "' (see tetmesh --help)", 2);
   } catch (const CliError& e) {
     std::fprintf(stderr, "tetmesh: %s\n", e.what());

@@ -32,7 +32,16 @@ struct tetmesh_handle {
 
 struct tetmesh_options {
   tetmesh::OptimizeOptions options;
+  // Generation only (tetmesh_options_set_holes / _set_regions): 3 coordinates a point.
+  std::vector<double> hole_points;
+  std::vector<double> region_points;
+  std::vector<int32_t> region_refs;
 };
+
+namespace tetmesh::sizing {
+class SizingField;
+struct SizingParams;
+}  // namespace tetmesh::sizing
 
 namespace tetmesh::capi {
 
@@ -180,6 +189,12 @@ void copy_sized(const T& full, T* out, const char* name) {
 // Per-tet values of one measure over the live tets, in compacted order. `measure` is the
 // caller's int, range-checked before any cast to the enum.
 std::vector<double> tet_measure(const TetMesh& mesh, int measure);
+
+// The field of a live sizing handle (shared: the handle may be destroyed while it is used on
+// another thread only against the ABI's rules, but the field outlives the call either way).
+std::shared_ptr<const sizing::SizingField> sizing_field(const tetmesh_sizing_t* sizing);
+// hmin, hmax, hgrad of an option set (NULL: defaults), validated.
+sizing::SizingParams sizing_params(const tetmesh_options_t* options);
 
 // Builds a handle's mesh through TetMesh::from_arrays (the one validation path), recording
 // the INFO note of a reorientation.

@@ -52,6 +52,18 @@ tetmesh_sizing_t* publish_sizing(std::unique_ptr<tetmesh_sizing> s) {
 
 }  // namespace
 
+namespace tetmesh::capi {
+
+std::shared_ptr<const sizing::SizingField> sizing_field(const tetmesh_sizing_t* sizing) {
+  return require_sizing(sizing).field;
+}
+
+sizing::SizingParams sizing_params(const tetmesh_options_t* options) {
+  return params_from(options);
+}
+
+}  // namespace tetmesh::capi
+
 extern "C" {
 
 tetmesh_status tetmesh_sizing_create_uniform(double h, const tetmesh_options_t* params,

@@ -29,6 +29,13 @@ const OptionSpec kSpecs[] = {
      "sizing: largest target edge length, also the size far away (0: chosen from the data)"},
     {"hgrad", false, 1.3, 1, 10,
      "sizing: gradation factor g, |h(x) - h(y)| <= (g - 1)|x - y| (like MMG's -hgrad)"},
+    {"mesher", true, 0, 0, 1, "generation: 0 the seed's pipeline, 1 TetGen (when built in)"},
+    {"feature_angle", false, 30, 0, 180,
+     "generation: edges whose dihedral angle is more than this off flat are ridges (degrees)"},
+    {"generate_optimize", true, 1, 0, 1,
+     "generation: 1 runs the convergence cycle on the generated mesh"},
+    {"generate_seed", true, 1, 0, 2147483647,
+     "generation: seed of the insertion order (the result is deterministic for a seed)"},
 };
 
 template <typename Options, typename F>
@@ -45,6 +52,10 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "hmin") return f(o.hmin);
   if (key == "hmax") return f(o.hmax);
   if (key == "hgrad") return f(o.hgrad);
+  if (key == "mesher") return f(o.mesher);
+  if (key == "feature_angle") return f(o.feature_angle);
+  if (key == "generate_optimize") return f(o.generate_optimize);
+  if (key == "generate_seed") return f(o.generate_seed);
   fail(Status::kInvalidArgument, "unknown option key '" + key + "'");
 }
 

@@ -23,6 +23,12 @@ struct OptimizeOptions {
   double hmin = 0.0;   // floor of the sizes, 0: none                   [0, 1e30]
   double hmax = 0.0;   // cap of the sizes, 0: chosen by the builder    [0, 1e30]
   double hgrad = 1.3;  // gradation factor                              [1, 10]
+  // Mesh generation (tetmesh_generate*, generation::GenerateOptions); the optimizer ignores
+  // them.
+  int mesher = 0;               // generation::Mesher: 0 seed, 1 TetGen      [0, 1]
+  double feature_angle = 30.0;  // ridges: dihedral angle this far off flat [0, 180]
+  int generate_optimize = 1;    // 1: run the convergence cycle at the end  [0, 1]
+  int generate_seed = 1;        // insertion order seed                     [0, 2^31 - 1]
 };
 
 // Options by key, for the C API and the CLI. Keys are the member names above.

@@ -55,6 +55,38 @@ int main(void) {
   FIELD(tetmesh_quality_stats, reoriented);
   SIZE(tetmesh_quality_stats);
 
+  FIELD(tetmesh_generate_report, struct_size);
+  FIELD(tetmesh_generate_report, surface_nodes);
+  FIELD(tetmesh_generate_report, surface_triangles);
+  FIELD(tetmesh_generate_report, recovered_by_flips);
+  FIELD(tetmesh_generate_report, steiner_points);
+  FIELD(tetmesh_generate_report, interior_points);
+  FIELD(tetmesh_generate_report, refinement_points);
+  FIELD(tetmesh_generate_report, simply_partitioned_removed);
+  FIELD(tetmesh_generate_report, nodes);
+  FIELD(tetmesh_generate_report, tets);
+  FIELD(tetmesh_generate_report, max_wcn);
+  FIELD(tetmesh_generate_report, min_dihedral_deg);
+  FIELD(tetmesh_generate_report, volume);
+  FIELD(tetmesh_generate_report, optimize_initial_max_wcn);
+  FIELD(tetmesh_generate_report, optimize_final_max_wcn);
+  FIELD(tetmesh_generate_report, optimize_flips);
+  FIELD(tetmesh_generate_report, optimize_node_moves);
+  FIELD(tetmesh_generate_report, optimize_cycles_run);
+  FIELD(tetmesh_generate_report, optimize_stop_reason);
+  FIELD(tetmesh_generate_report, seconds_check);
+  FIELD(tetmesh_generate_report, seconds_box);
+  FIELD(tetmesh_generate_report, seconds_tiling);
+  FIELD(tetmesh_generate_report, seconds_boundary_nodes);
+  FIELD(tetmesh_generate_report, seconds_recovery);
+  FIELD(tetmesh_generate_report, seconds_outside);
+  FIELD(tetmesh_generate_report, seconds_refinement);
+  FIELD(tetmesh_generate_report, seconds_simply_partitioned);
+  FIELD(tetmesh_generate_report, seconds_optimize);
+  FIELD(tetmesh_generate_report, seconds_tetgen);
+  FIELD(tetmesh_generate_report, seconds);
+  SIZE(tetmesh_generate_report);
+
   printf("version %d %d %d.%d.%d\n", TETMESH_VERSION_NUMBER, tetmesh_version(),
          TETMESH_VERSION_MAJOR, TETMESH_VERSION_MINOR, TETMESH_VERSION_PATCH);
   return 0;

@@ -11,6 +11,7 @@ program fortran_probe
   type(tetmesh_report), target :: r
   type(tetmesh_progress), target :: p
   type(tetmesh_quality_stats), target :: q
+  type(tetmesh_generate_report), target :: g
   integer(c_intptr_t) :: base
 
   base = address(c_loc(r))
@@ -58,6 +59,69 @@ program fortran_probe
   call field("tetmesh_quality_stats", "inverted", c_loc(q%inverted), c_sizeof(q%inverted))
   call field("tetmesh_quality_stats", "reoriented", c_loc(q%reoriented), c_sizeof(q%reoriented))
   print '(a,1x,i0)', "sizeof tetmesh_quality_stats", c_sizeof(q)
+
+  base = address(c_loc(g))
+  call field("tetmesh_generate_report", "struct_size", c_loc(g%struct_size), &
+             c_sizeof(g%struct_size))
+  call field("tetmesh_generate_report", "surface_nodes", c_loc(g%surface_nodes), &
+             c_sizeof(g%surface_nodes))
+  call field("tetmesh_generate_report", "surface_triangles", c_loc(g%surface_triangles), &
+             c_sizeof(g%surface_triangles))
+  call field("tetmesh_generate_report", "recovered_by_flips", c_loc(g%recovered_by_flips), &
+             c_sizeof(g%recovered_by_flips))
+  call field("tetmesh_generate_report", "steiner_points", c_loc(g%steiner_points), &
+             c_sizeof(g%steiner_points))
+  call field("tetmesh_generate_report", "interior_points", c_loc(g%interior_points), &
+             c_sizeof(g%interior_points))
+  call field("tetmesh_generate_report", "refinement_points", c_loc(g%refinement_points), &
+             c_sizeof(g%refinement_points))
+  call field("tetmesh_generate_report", "simply_partitioned_removed", c_loc(g%simply_partitioned_removed), &
+             c_sizeof(g%simply_partitioned_removed))
+  call field("tetmesh_generate_report", "nodes", c_loc(g%nodes), &
+             c_sizeof(g%nodes))
+  call field("tetmesh_generate_report", "tets", c_loc(g%tets), &
+             c_sizeof(g%tets))
+  call field("tetmesh_generate_report", "max_wcn", c_loc(g%max_wcn), &
+             c_sizeof(g%max_wcn))
+  call field("tetmesh_generate_report", "min_dihedral_deg", c_loc(g%min_dihedral_deg), &
+             c_sizeof(g%min_dihedral_deg))
+  call field("tetmesh_generate_report", "volume", c_loc(g%volume), &
+             c_sizeof(g%volume))
+  call field("tetmesh_generate_report", "optimize_initial_max_wcn", c_loc(g%optimize_initial_max_wcn), &
+             c_sizeof(g%optimize_initial_max_wcn))
+  call field("tetmesh_generate_report", "optimize_final_max_wcn", c_loc(g%optimize_final_max_wcn), &
+             c_sizeof(g%optimize_final_max_wcn))
+  call field("tetmesh_generate_report", "optimize_flips", c_loc(g%optimize_flips), &
+             c_sizeof(g%optimize_flips))
+  call field("tetmesh_generate_report", "optimize_node_moves", c_loc(g%optimize_node_moves), &
+             c_sizeof(g%optimize_node_moves))
+  call field("tetmesh_generate_report", "optimize_cycles_run", c_loc(g%optimize_cycles_run), &
+             c_sizeof(g%optimize_cycles_run))
+  call field("tetmesh_generate_report", "optimize_stop_reason", c_loc(g%optimize_stop_reason), &
+             c_sizeof(g%optimize_stop_reason))
+  call field("tetmesh_generate_report", "seconds_check", c_loc(g%seconds_check), &
+             c_sizeof(g%seconds_check))
+  call field("tetmesh_generate_report", "seconds_box", c_loc(g%seconds_box), &
+             c_sizeof(g%seconds_box))
+  call field("tetmesh_generate_report", "seconds_tiling", c_loc(g%seconds_tiling), &
+             c_sizeof(g%seconds_tiling))
+  call field("tetmesh_generate_report", "seconds_boundary_nodes", c_loc(g%seconds_boundary_nodes), &
+             c_sizeof(g%seconds_boundary_nodes))
+  call field("tetmesh_generate_report", "seconds_recovery", c_loc(g%seconds_recovery), &
+             c_sizeof(g%seconds_recovery))
+  call field("tetmesh_generate_report", "seconds_outside", c_loc(g%seconds_outside), &
+             c_sizeof(g%seconds_outside))
+  call field("tetmesh_generate_report", "seconds_refinement", c_loc(g%seconds_refinement), &
+             c_sizeof(g%seconds_refinement))
+  call field("tetmesh_generate_report", "seconds_simply_partitioned", c_loc(g%seconds_simply_partitioned), &
+             c_sizeof(g%seconds_simply_partitioned))
+  call field("tetmesh_generate_report", "seconds_optimize", c_loc(g%seconds_optimize), &
+             c_sizeof(g%seconds_optimize))
+  call field("tetmesh_generate_report", "seconds_tetgen", c_loc(g%seconds_tetgen), &
+             c_sizeof(g%seconds_tetgen))
+  call field("tetmesh_generate_report", "seconds", c_loc(g%seconds), &
+             c_sizeof(g%seconds))
+  print '(a,1x,i0)', "sizeof tetmesh_generate_report", c_sizeof(g)
 
   print '(a,2(1x,i0),1x,a)', "version", TETMESH_VERSION_NUMBER, tetmesh_version(), &
       TETMESH_VERSION_STRING

@@ -13,7 +13,8 @@ import sys
 
 import abi_parse
 
-STRUCTS = ("tetmesh_report", "tetmesh_progress", "tetmesh_quality_stats")
+STRUCTS = ("tetmesh_report", "tetmesh_progress", "tetmesh_quality_stats",
+           "tetmesh_generate_report")
 
 
 def python_layout():

@@ -31,7 +31,8 @@ import numpy as np
 from . import _lib
 from ._lib import __version__, lib
 
-__all__ = ["Error", "Mesh", "Sizing", "version", "version_compatible", "options", "__version__"]
+__all__ = ["Error", "Mesh", "Sizing", "version", "version_compatible", "options",
+           "surface_wcn_bound", "__version__"]
 
 
 class Error(RuntimeError):
@@ -205,6 +206,13 @@ class Sizing:
             _ptr(tris, ctypes.c_int32), o, out), params)
 
     @classmethod
+    def surface_file(cls, path, **params):
+        """The default field of a surface file (.off .stl .obj .mesh), the one
+        Mesh.generate_file uses without a sizing; params hmin, hmax, hgrad."""
+        return cls._build(lambda o, out: lib.tetmesh_sizing_create_surface_file(
+            os.fsencode(path), o, out), params)
+
+    @classmethod
     def vdb(cls, path, **params):
         """A .vdb file holding a float grid named "size"."""
         return cls._build(lambda o, out: lib.tetmesh_sizing_create_vdb(os.fsencode(path), o, out),
@@ -242,6 +250,71 @@ class Sizing:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def surface_wcn_bound(xyz, tris, base=0):
+    """(bound, worst triangle): the surface's lower bound on the max WCN of any mesh keeping
+    it, and the triangle (in `base`) attaining it. xyz float64 (n, 3), tris int (m, 3)."""
+    xyz = _as_c_array(xyz, np.float64, 3, "xyz")
+    tris = _as_c_array(tris, np.int32, 3, "tris")
+    bound, worst = ctypes.c_double(), ctypes.c_int64()
+    _check(lib.tetmesh_surface_wcn_bound(int(base), xyz.shape[0], _ptr(xyz, ctypes.c_double),
+                                         tris.shape[0], _ptr(tris, ctypes.c_int32),
+                                         ctypes.byref(bound), ctypes.byref(worst)))
+    return bound.value, worst.value
+
+
+def _generation_options(holes, regions, options):
+    """An option set with the keys of `options` and the hole and region points."""
+    opts = _options_handle(options)
+    try:
+        if holes is not None:
+            pts = _as_c_array(holes, np.float64, 3, "holes")
+            _check(lib.tetmesh_options_set_holes(opts, pts.shape[0], _ptr(pts, ctypes.c_double)))
+        if regions is not None:
+            rows = list(regions)
+            pts = _as_c_array([r[:3] for r in rows] or np.zeros((0, 3)), np.float64, 3, "regions")
+            refs = _as_c_vector([int(r[3]) for r in rows], "region refs")
+            _check(lib.tetmesh_options_set_regions(opts, pts.shape[0], _ptr(pts, ctypes.c_double),
+                                                   _ptr(refs, ctypes.c_int32)))
+    except BaseException:
+        lib.tetmesh_options_destroy(opts)
+        raise
+    return opts
+
+
+def _run_generate(call, sizing, holes, regions, progress, options):
+    """Runs a tetmesh_generate* call(sizing, opts, report, cb, out); (Mesh, report dict)."""
+    opts = _generation_options(holes, regions, options)
+    try:
+        report = _lib.tetmesh_generate_report()
+        report.struct_size = ctypes.sizeof(report)
+        raised = []
+        cb = ctypes.cast(None, _lib.PROGRESS_FN)
+        if progress is not None:
+            def trampoline(info, _user):
+                try:
+                    p = info.contents
+                    return 1 if progress(p.stage.decode(), p.fraction) else 0
+                except BaseException as e:  # noqa: B902 - KeyboardInterrupt too
+                    raised.append(e)
+                    return 1
+            cb = _lib.PROGRESS_FN(trampoline)
+        h = _lib.handle_p()
+        status = call(None if sizing is None else sizing._handle, opts, ctypes.byref(report), cb,
+                      ctypes.byref(h))
+        if raised:
+            if h:
+                lib.tetmesh_destroy(h)
+            raise raised[0]
+        _check(status)
+    finally:
+        lib.tetmesh_options_destroy(opts)
+    out = {name: getattr(report, name) for name, _ in _lib.tetmesh_generate_report._fields_
+           if name != "struct_size"}
+    out["optimize_stop_reason"] = lib.tetmesh_stop_reason_string(
+        report.optimize_stop_reason).decode()
+    return Mesh._from_handle(h), out
 
 
 class Mesh:
@@ -293,6 +366,42 @@ class Mesh:
         _check(lib.tetmesh_generate_tetgen(os.fsencode(surface_path), switches.encode(),
                                            ctypes.byref(h)))
         return cls._from_handle(h)
+
+    @classmethod
+    def generate(cls, xyz, tris, tags=None, base=0, sizing=None, holes=None, regions=None,
+                 progress=None, **options):
+        """Volume mesh of a closed surface; returns (Mesh, report dict).
+
+        xyz float64 (n, 3), tris int (m, 3) in index base `base` (the mesh gets that base),
+        tags optional int (m,). sizing: a Sizing, or None for the surface's own field
+        (options hmin, hmax, hgrad). holes: points (k, 3); regions: rows (x, y, z, ref).
+        options by key: mesher (0 seed, 1 TetGen), feature_angle, generate_optimize,
+        generate_seed and the optimizer's keys. progress: callable(stage, fraction) -> bool,
+        True cancels (Error with status "cancelled"). A bad surface raises Error with status
+        "invalid mesh" naming the triangles.
+        """
+        xyz = _as_c_array(xyz, np.float64, 3, "xyz")
+        tris = _as_c_array(tris, np.int32, 3, "tris")
+        if tags is not None:
+            tags = _as_c_vector(tags, "tags")
+            if tags.shape[0] != tris.shape[0]:
+                raise ValueError("tags has %d values for %d triangles" % (tags.shape[0], tris.shape[0]))
+        return _run_generate(
+            lambda s, o, r, cb, out: lib.tetmesh_generate(
+                int(base), xyz.shape[0], _ptr(xyz, ctypes.c_double), tris.shape[0],
+                _ptr(tris, ctypes.c_int32), _ptr(tags, ctypes.c_int32), s, o, r, cb, None, out),
+            sizing, holes, regions, progress, options)
+
+    @classmethod
+    def generate_file(cls, surface_path, tags_path=None, sizing=None, holes=None, regions=None,
+                      progress=None, **options):
+        """Mesh.generate from a surface file (.off .stl .obj .mesh) and an optional .tags
+        file; index base 0. Returns (Mesh, report dict)."""
+        tags = None if tags_path is None else os.fsencode(tags_path)
+        return _run_generate(
+            lambda s, o, r, cb, out: lib.tetmesh_generate_file(
+                os.fsencode(surface_path), tags, s, o, r, cb, None, out),
+            sizing, holes, regions, progress, options)
 
     def write(self, path):
         """Writes the mesh with boundary and fixed nodes; the format follows the extension."""

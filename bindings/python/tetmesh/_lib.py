@@ -97,6 +97,41 @@ class tetmesh_quality_stats(ctypes.Structure):
     ]
 
 
+class tetmesh_generate_report(ctypes.Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("surface_nodes", c_int64),
+        ("surface_triangles", c_int64),
+        ("recovered_by_flips", c_int64),
+        ("steiner_points", c_int64),
+        ("interior_points", c_int64),
+        ("refinement_points", c_int64),
+        ("simply_partitioned_removed", c_int64),
+        ("nodes", c_int64),
+        ("tets", c_int64),
+        ("max_wcn", c_double),
+        ("min_dihedral_deg", c_double),
+        ("volume", c_double),
+        ("optimize_initial_max_wcn", c_double),
+        ("optimize_final_max_wcn", c_double),
+        ("optimize_flips", c_int64),
+        ("optimize_node_moves", c_int64),
+        ("optimize_cycles_run", c_int32),
+        ("optimize_stop_reason", c_int32),
+        ("seconds_check", c_double),
+        ("seconds_box", c_double),
+        ("seconds_tiling", c_double),
+        ("seconds_boundary_nodes", c_double),
+        ("seconds_recovery", c_double),
+        ("seconds_outside", c_double),
+        ("seconds_refinement", c_double),
+        ("seconds_simply_partitioned", c_double),
+        ("seconds_optimize", c_double),
+        ("seconds_tetgen", c_double),
+        ("seconds", c_double),
+    ]
+
+
 # typedef int (*tetmesh_progress_fn)(const tetmesh_progress* info, void* user_data);
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, P(tetmesh_progress), c_void_p)
 
@@ -154,6 +189,15 @@ _PROTOTYPES = {
     "tetmesh_sizing_write_vdb": (c_int, [handle_p, c_char_p]),
     "tetmesh_sizing_evaluate": (c_int, [handle_p, c_int64, dbl_p, dbl_p]),
     "tetmesh_sizing_destroy": (None, [handle_p]),
+    "tetmesh_options_set_holes": (c_int, [handle_p, c_int64, dbl_p]),
+    "tetmesh_options_set_regions": (c_int, [handle_p, c_int64, dbl_p, i32_p]),
+    "tetmesh_generate": (c_int, [c_int, c_int64, dbl_p, c_int64, i32_p, i32_p, handle_p, handle_p,
+                                 P(tetmesh_generate_report), PROGRESS_FN, c_void_p, P(handle_p)]),
+    "tetmesh_generate_file": (c_int, [c_char_p, c_char_p, handle_p, handle_p,
+                                      P(tetmesh_generate_report), PROGRESS_FN, c_void_p,
+                                      P(handle_p)]),
+    "tetmesh_sizing_create_surface_file": (c_int, [c_char_p, handle_p, P(handle_p)]),
+    "tetmesh_surface_wcn_bound": (c_int, [c_int, c_int64, dbl_p, c_int64, i32_p, dbl_p, i64_p]),
 }
 
 
