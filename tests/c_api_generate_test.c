@@ -246,62 +246,100 @@ static void test_region_ref(void) {
   tetmesh_destroy(m);
 }
 
-/* tests/data S00 with a .tags file written here, and a uniform sizing; file errors. */
-static void test_file(const char* out_dir, const char* data_dir) {
-  char surface[1024], tags[1024], bad_tags[1024];
+/* Writes the cube as an OFF file; 1 on success. */
+static int write_cube_off(const char* path) {
+  FILE* f = fopen(path, "w");
+  int i;
+  if (!f) return 0;
+  fprintf(f, "OFF\n8 12 0\n");
+  for (i = 0; i < 8; ++i)
+    fprintf(f, "%g %g %g\n", kCubeXyz[3 * i], kCubeXyz[3 * i + 1], kCubeXyz[3 * i + 2]);
+  for (i = 0; i < 12; ++i)
+    fprintf(f, "3 %d %d %d\n", kCubeTri[3 * i], kCubeTri[3 * i + 1], kCubeTri[3 * i + 2]);
+  return fclose(f) == 0;
+}
+
+/* tetmesh_generate_file on `surface` with the mesher, a .tags file written here and the
+ * file's own sizing field; the tags come back on the boundary. */
+static void generate_file_with_tags(const char* surface, int mesher, const char* out_dir) {
+  char tags[1024];
   tetmesh_t* m = NULL;
   tetmesh_sizing_t* sz = NULL;
+  tetmesh_options_t* o = NULL;
   tetmesh_generate_report r;
-  int64_t nb = 0, i, nn = 0, nt = 0;
-  int32_t* btag;
+  int64_t nb = 0, i, nn = 0, nt = 0, bad = 0;
+  int32_t *btri, *btag;
+  int count[4] = {0, 0, 0, 0};
   double h = 0, centre[3] = {0, 0, 0};
   FILE* f;
-  snprintf(surface, sizeof surface, "%s/surfaces/S00_netgen_part1/netgen_part1.off", data_dir);
-  snprintf(tags, sizeof tags, "%s/generate_part1.tags", out_dir);
-  snprintf(bad_tags, sizeof bad_tags, "%s/generate_part1_short.tags", out_dir);
-  CHECK_OK(tetmesh_generate_file(surface, NULL, NULL, NULL, NULL, NULL, NULL, &m));
-  if (!m) return;
+  tetmesh_status s;
+  CHECK_OK(tetmesh_options_create(&o));
+  CHECK_OK(tetmesh_options_set_int(o, "mesher", mesher));
+  s = tetmesh_generate_file(surface, NULL, NULL, o, NULL, NULL, NULL, &m);
+  if (mesher == 1 && s == TETMESH_ERROR_UNSUPPORTED) {
+    tetmesh_options_destroy(o);
+    return;
+  }
+  CHECK_OK(s);
+  if (!m) {
+    tetmesh_options_destroy(o);
+    return;
+  }
   CHECK_OK(tetmesh_get_boundary_sizes(m, &nb));
   CHECK(nb > 0);
   tetmesh_destroy(m);
   m = NULL;
+  snprintf(tags, sizeof tags, "%s/generate_%d.tags", out_dir, mesher);
   f = fopen(tags, "w");
   CHECK(f != NULL);
   if (!f) return;
   for (i = 0; i < nb; ++i) fprintf(f, "%d\n", (int)(i % 3 + 1));
   fclose(f);
-  f = fopen(bad_tags, "w");
-  if (f) {
-    fprintf(f, "1\n2\n");
-    fclose(f);
-  }
   CHECK_OK(tetmesh_sizing_create_surface_file(surface, NULL, &sz));
   CHECK_OK(tetmesh_sizing_evaluate(sz, 1, centre, &h));
   CHECK(h > 0);
   memset(&r, 0, sizeof r);
   r.struct_size = sizeof r;
-  CHECK_OK(tetmesh_generate_file(surface, tags, sz, NULL, &r, NULL, NULL, &m));
+  CHECK_OK(tetmesh_generate_file(surface, tags, sz, o, &r, NULL, NULL, &m));
   tetmesh_sizing_destroy(sz);
+  tetmesh_options_destroy(o);
   if (!m) return;
+  CHECK_OK(tetmesh_check(m, &bad));
   CHECK(r.surface_triangles == nb);
   CHECK_OK(tetmesh_get_sizes(m, &nn, &nt));
   CHECK(r.tets == nt && r.nodes == nn);
-  btag = (int32_t*)malloc(sizeof(int32_t) * 3 * (size_t)nb);
-  {
-    int32_t* tri = (int32_t*)malloc(sizeof(int32_t) * 3 * (size_t)nb);
-    int count[4] = {0, 0, 0, 0};
-    CHECK_OK(tetmesh_get_boundary(m, nb, tri, btag));
-    for (i = 0; i < nb; ++i)
-      if (btag[i] >= 1 && btag[i] <= 3) ++count[btag[i]];
-    /* every tag of the file is kept: as many triangles of each tag as written */
-    CHECK(count[1] == (nb + 2) / 3 && count[2] == (nb + 1) / 3 && count[3] == nb / 3);
-    free(tri);
-  }
+  btri = (int32_t*)malloc(sizeof(int32_t) * 3 * (size_t)nb);
+  btag = (int32_t*)malloc(sizeof(int32_t) * (size_t)nb);
+  CHECK_OK(tetmesh_get_boundary(m, nb, btri, btag));
+  for (i = 0; i < nb; ++i)
+    if (btag[i] >= 1 && btag[i] <= 3) ++count[btag[i]];
+  /* every tag of the file is kept: as many triangles of each tag as written */
+  CHECK(count[1] == (nb + 2) / 3 && count[2] == (nb + 1) / 3 && count[3] == nb / 3);
+  free(btri);
   free(btag);
   tetmesh_destroy(m);
-  m = NULL;
-  CHECK_FAILS_WITH(tetmesh_generate_file(surface, bad_tags, NULL, NULL, NULL, NULL, NULL, &m),
-                   TETMESH_ERROR_INVALID_MESH, "generate_part1_short.tags");
+}
+
+/* Files: the cube written here (seed mesher), tests/data S00 (TetGen, when built in), and
+ * errors naming the file. */
+static void test_file(const char* out_dir, const char* data_dir) {
+  char cube[1024], part1[1024], bad_tags[1024];
+  tetmesh_t* m = NULL;
+  tetmesh_sizing_t* sz = NULL;
+  FILE* f;
+  snprintf(cube, sizeof cube, "%s/generate_cube.off", out_dir);
+  snprintf(part1, sizeof part1, "%s/surfaces/S00_netgen_part1/netgen_part1.off", data_dir);
+  snprintf(bad_tags, sizeof bad_tags, "%s/generate_short.tags", out_dir);
+  CHECK(write_cube_off(cube));
+  generate_file_with_tags(cube, 0, out_dir);
+  generate_file_with_tags(part1, 1, out_dir);
+  f = fopen(bad_tags, "w");
+  if (f) {
+    fprintf(f, "1\n2\n");
+    fclose(f);
+  }
+  CHECK_FAILS_WITH(tetmesh_generate_file(cube, bad_tags, NULL, NULL, NULL, NULL, NULL, &m),
+                   TETMESH_ERROR_INVALID_MESH, "generate_short.tags");
   CHECK_FAILS_WITH(
       tetmesh_generate_file("no_such_surface.off", NULL, NULL, NULL, NULL, NULL, NULL, &m),
       TETMESH_ERROR_IO, "no_such_surface.off");

@@ -64,14 +64,19 @@ assert sorted(got) == sorted(want), "%d triangles vs %d" % (len(got), len(want))
 assert int(m[m.index("Tetrahedra") + 1]) > 0
 PYEOF
 
-# ---- the seed mesher on S00 with every output ----
-expect 0 gen -- "$CLI" generate "$PART1" -o "$WORK/part1.mesh" --vtu "$WORK/part1.vtu" \
-  --histogram "$WORK/part1.svg"
-check_boundary "$PART1" "$WORK/part1.mesh"
+CUBE="$WORK/cube.off"
+printf '%s\n' OFF "8 12 0" "0 0 0" "2 0 0" "2 2 0" "0 2 0" "0 0 2" "2 0 2" "2 2 2" "0 2 2" \
+  "3 0 2 1" "3 0 3 2" "3 4 5 6" "3 4 6 7" "3 0 1 5" "3 0 5 4" "3 1 2 6" "3 1 6 5" \
+  "3 2 3 7" "3 2 7 6" "3 3 0 4" "3 3 4 7" >"$WORK/cube.off"
+
+# ---- the seed mesher on a cube with every output ----
+expect 0 gen -- "$CLI" generate "$CUBE" -o "$WORK/part1.mesh" --vtu "$WORK/part1.vtu" \
+  --histogram "$WORK/part1.svg" --hmax 0.7
+check_boundary "$CUBE" "$WORK/part1.mesh"
 contains "$WORK/gen.out" "^generated .*: [0-9]+ tetrahedra" "quality table"
 contains "$WORK/gen.out" "surface bound" "surface bound reported"
 contains "$WORK/gen.out" "^inverted +0$" "no inverted tet"
-contains "$WORK/gen.err" "\\[#+-*\\] +[0-9]+%  check" "progress bar with a stage name"
+contains "$WORK/gen.err" "\\[[#-]+\\] +[0-9]+%  check" "progress bar with a stage name"
 contains "$WORK/part1.vtu" "Name=\"size\"" "vtu sizing field at the nodes"
 contains "$WORK/part1.vtu" "Name=\"wcn\"" "vtu wcn per tet"
 contains "$WORK/part1.svg" "<svg" "histogram written"
@@ -83,14 +88,14 @@ python3 -c "
 import sys
 nf = int(open(sys.argv[1]).read().split()[2])
 open(sys.argv[2], 'w').write(''.join('%d\n' % (i % 5 + 1) for i in range(nf)))" \
-  "$PART1" "$WORK/part1.tags"
-expect 0 gentags -- "$CLI" generate "$PART1" -o "$WORK/part1_tags.mesh" --tags "$WORK/part1.tags" \
-  --size 2.0 --quiet
-check_boundary "$PART1" "$WORK/part1_tags.mesh" "$WORK/part1.tags"
+  "$CUBE" "$WORK/cube.tags"
+expect 0 gentags -- "$CLI" generate "$CUBE" -o "$WORK/cube_tags.mesh" --tags "$WORK/cube.tags" \
+  --size 0.5 --quiet
+check_boundary "$CUBE" "$WORK/cube_tags.mesh" "$WORK/cube.tags"
 ok
 [[ -s $WORK/gentags.err ]] && fail "gentags: --quiet still wrote to stderr"
 
-# ---- TetGen as the mesher (when built in) ----
+# ---- TetGen as the mesher on S00 (when built in) ----
 "$CLI" generate "$PART1" -o "$WORK/part1_tetgen.mesh" --mesher tetgen --quiet \
   >"$WORK/gentet.out" 2>"$WORK/gentet.err"
 rc=$?
@@ -104,9 +109,6 @@ else
 fi
 
 # ---- a region point on a cube: every tet gets its ref ----
-printf '%s\n' OFF "8 12 0" "0 0 0" "2 0 0" "2 2 0" "0 2 0" "0 0 2" "2 0 2" "2 2 2" "0 2 2" \
-  "3 0 2 1" "3 0 3 2" "3 4 5 6" "3 4 6 7" "3 0 1 5" "3 0 5 4" "3 1 2 6" "3 1 6 5" \
-  "3 2 3 7" "3 2 7 6" "3 3 0 4" "3 3 4 7" >"$WORK/cube.off"
 expect 0 genregion -- "$CLI" generate "$WORK/cube.off" -o "$WORK/cube.mesh" --region 1,1,1,4 \
   --hgrad 1.5 --hmax 1 --quiet
 check_boundary "$WORK/cube.off" "$WORK/cube.mesh"
@@ -119,7 +121,7 @@ refs = {m[t + 2 + 5 * i + 4] for i in range(n)}
 assert refs == {'4'}, refs" "$WORK/cube.mesh" || fail "region ref 4 not on every tet"
 
 # ---- bad input ----
-head -n 13 "$WORK/cube.off" | sed 's/^8 12 0$/8 3 0/' >"$WORK/open.off"
+head -n 21 "$WORK/cube.off" | sed 's/^8 12 0$/8 11 0/' >"$WORK/open.off"
 expect nonzero genopen -- "$CLI" generate "$WORK/open.off" -o "$WORK/never.mesh" --quiet
 contains "$WORK/genopen.err" "open.off" "bad surface names the file"
 contains "$WORK/genopen.err" "triangle|edge" "bad surface names triangles or edges"

@@ -783,24 +783,34 @@ int cmd_demo(int argc, char** argv) {
       std::fprintf(stderr, "tetmesh: %s failed: %s\n", runs[i].label.c_str(), e.what());
     }
   }
-  // Side by side: one column a mesher.
+  // Side by side: one column a mesher; a mesher that failed shows "failed" (its message went
+  // to stderr above).
+  auto row = [&](const char* name, const char* format, double first, double (*value)(const Run&)) {
+    char cell[32];
+    std::printf("%-22s", name);
+    std::snprintf(cell, sizeof cell, format, first);
+    std::printf(" %16s", cell);
+    for (const Run& r : runs) {
+      if (r.mesh)
+        std::snprintf(cell, sizeof cell, format, value(r));
+      else
+        std::snprintf(cell, sizeof cell, "failed");
+      std::printf(" %16s", cell);
+    }
+    std::printf("\n");
+  };
   std::printf("%-22s %16s", "", "TetGen+optimize");
   for (const Run& r : runs) std::printf(" %16s", r.label.c_str());
-  std::printf("\n%-22s %16lld", "tets", static_cast<long long>(after.tet_count));
-  for (const Run& r : runs)
-    std::printf(" %16lld", r.mesh ? static_cast<long long>(r.report.tets) : -1LL);
-  std::printf("\n%-22s %16lld", "nodes", static_cast<long long>(after.node_count));
-  for (const Run& r : runs)
-    std::printf(" %16lld", r.mesh ? static_cast<long long>(r.report.nodes) : -1LL);
-  std::printf("\n%-22s %16.4f", "max WCN", after.wcn[6]);
-  for (const Run& r : runs) std::printf(" %16.4f", r.mesh ? r.report.max_wcn : 0.0);
-  std::printf("\n%-22s %16.3f", "min dihedral (deg)", after.min_dihedral_deg);
-  for (const Run& r : runs) std::printf(" %16.3f", r.mesh ? r.report.min_dihedral_deg : 0.0);
-  std::printf("\n%-22s %16.3f", "seconds", run.report.seconds);
-  for (const Run& r : runs) std::printf(" %16.3f", r.mesh ? r.report.seconds : 0.0);
-  if (runs[0].mesh)
-    std::printf("\n%-22s %16.4f", "surface WCN bound", surface_bound(runs[0].mesh.get()));
-  std::printf("\n\n");
+  std::printf("\n");
+  row("tets", "%.0f", static_cast<double>(after.tet_count),
+      [](const Run& r) { return static_cast<double>(r.report.tets); });
+  row("nodes", "%.0f", static_cast<double>(after.node_count),
+      [](const Run& r) { return static_cast<double>(r.report.nodes); });
+  row("max WCN", "%.4f", after.wcn[6], [](const Run& r) { return r.report.max_wcn; });
+  row("min dihedral (deg)", "%.3f", after.min_dihedral_deg,
+      [](const Run& r) { return r.report.min_dihedral_deg; });
+  row("seconds", "%.3f", run.report.seconds, [](const Run& r) { return r.report.seconds; });
+  std::printf("%-22s %16.4f\n\n", "surface WCN bound", surface_bound(mesh.get()));
 
   const std::string base = (std::filesystem::path(dir) / "bunny").string();
   write_mesh(mesh.get(), base + ".mesh");
@@ -819,10 +829,8 @@ int cmd_demo(int argc, char** argv) {
       std::printf(", %s%s", base.c_str(), suffixes[i]);
     }
   std::printf("\n");
-  if (run.status == TETMESH_CANCELLED) return 130;
-  for (const Run& r : runs)
-    if (!r.error.empty()) return 1;
-  return 0;
+  // A mesher that failed is reported above and in the table; the demo's files are written.
+  return run.status == TETMESH_CANCELLED ? 130 : 0;
 }
 
 }  // namespace

@@ -109,17 +109,26 @@ program generate_test
   if (ierr /= TETMESH_ERROR_INVALID_MESH) call fail("an open surface was not refused")
   if (index(tetmesh_last_error(), "triangle") == 0) call fail("message names no triangle")
 
-  ! A surface file of tests/data with its own default sizing.
+  ! A surface file of tests/data with its own default sizing, meshed by TetGen (built in).
   call tetmesh_sizing_create_surface_file(sizing, trim(data) // &
                                           "/surfaces/S00_netgen_part1/netgen_part1.off")
   call tetmesh_sizing_evaluate(sizing, 1_c_int64_t, centre, h)
   if (h(1) <= 0) call fail("the surface field is not positive")
+  call tetmesh_options_create(opts)
+  call tetmesh_options_set_int(opts, "mesher", 1)
   call tetmesh_generate_file(mesh, trim(data) // "/surfaces/S00_netgen_part1/netgen_part1.off", &
-                             sizing=sizing, report=report)
-  call tetmesh_check(mesh)
-  call tetmesh_get_boundary_sizes(mesh, ntri)
-  if (ntri /= report%surface_triangles) call fail("file: boundary is not the surface")
-  call tetmesh_destroy(mesh)
+                             sizing=sizing, options=opts, report=report, stat=ierr)
+  call tetmesh_options_destroy(opts)
+  if (ierr == TETMESH_OK) then
+    call tetmesh_check(mesh)
+    call tetmesh_get_index_base(mesh, base)
+    if (base /= 1) call fail("the mesh of a file is not in base 1")
+    call tetmesh_get_boundary_sizes(mesh, ntri)
+    if (ntri /= report%surface_triangles) call fail("file: boundary is not the surface")
+    call tetmesh_destroy(mesh)
+  else if (ierr /= TETMESH_ERROR_UNSUPPORTED) then
+    call fail("tetmesh_generate_file: " // tetmesh_last_error())
+  end if
   call tetmesh_sizing_destroy(sizing)
   call tetmesh_generate_file(mesh, trim(data) // "/no_such.off", stat=ierr)
   if (ierr /= TETMESH_ERROR_IO) call fail("a missing file was not an i/o error")

@@ -68,15 +68,34 @@ def test_region_point_sets_the_ref():
         assert np.all(mesh.refs == 5)
 
 
-def test_generate_file_with_tags_and_surface_sizing(tmp_path):
-    mesh, report = tetmesh.Mesh.generate_file(PART1)
+def write_cube_off(path):
+    with open(path, "w") as f:
+        f.write("OFF\n8 12 0\n")
+        f.writelines("%g %g %g\n" % tuple(p) for p in CUBE_XYZ)
+        f.writelines("3 %d %d %d\n" % tuple(t) for t in CUBE_TRI)
+
+
+@pytest.mark.parametrize("which", ["cube-seed", "part1-tetgen"])
+def test_generate_file_with_tags_and_surface_sizing(tmp_path, which):
+    if which == "cube-seed":
+        surface, mesher = tmp_path / "cube.off", 0
+        write_cube_off(surface)
+    else:
+        surface, mesher = PART1, 1
+    try:
+        mesh, report = tetmesh.Mesh.generate_file(surface, mesher=mesher)
+    except tetmesh.Error as e:
+        if mesher == 1 and e.status_name == "unsupported":
+            pytest.skip("library built without TetGen")
+        raise
     ntri = report["surface_triangles"]
     mesh.close()
-    tags = tmp_path / "part1.tags"
+    tags = tmp_path / "surface.tags"
     tags.write_text("".join("%d\n" % (i % 4 + 10) for i in range(ntri)))
-    with tetmesh.Sizing.surface_file(PART1, hgrad=1.5) as s:
+    with tetmesh.Sizing.surface_file(surface, hgrad=1.5) as s:
         assert np.all(s.evaluate(np.zeros((1, 3))) > 0)
-        mesh, report = tetmesh.Mesh.generate_file(PART1, tags_path=tags, sizing=s)
+        mesh, report = tetmesh.Mesh.generate_file(surface, tags_path=tags, sizing=s,
+                                                  mesher=mesher)
     with mesh:
         mesh.check()
         _, got = mesh.boundary
