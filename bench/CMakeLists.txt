@@ -14,3 +14,6 @@ add_executable(bench_pseudo_tiling_quality bench_pseudo_tiling_quality.cpp)
 target_link_libraries(bench_pseudo_tiling_quality PRIVATE tetmesh_core)
 add_executable(bench_sizing bench_sizing.cpp)
 target_link_libraries(bench_sizing PRIVATE tetmesh_core)
+# Issue 7's generation table: one surface, one method a process (bench/generate_bench.sh).
+add_executable(bench_generate bench_generate.cpp)
+target_link_libraries(bench_generate PRIVATE tetmesh_core)
