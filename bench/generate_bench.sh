@@ -34,3 +34,15 @@ for dir in "$data"/S*; do
     echo "$row"
   done
 done
+
+# The seed's numerical experiments as relative-frequency histograms (bench_insertion):
+# §3.2 random points into a recovered cube by Bowyer-Watson and by LSOI, then optimized;
+# §3.3 edge refinement by LSOI. Skipped with EXPERIMENTS=0.
+if [ "${EXPERIMENTS:-1}" != 0 ] && [ -x "$build/bin/bench_insertion" ]; then
+  echo
+  echo "## seed §3.2: random points, Bowyer-Watson vs LSOI"
+  "$build/bin/bench_insertion" random "${RUNS:-20}"
+  echo
+  echo "## seed §3.3: edge refinement by LSOI"
+  "$build/bin/bench_insertion" refine
+fi
