@@ -20,6 +20,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "common/geometry.hpp"
 #include "common/status.hpp"
 #include "generation/generate.hpp"
 #if TETMESH_HAVE_TETGEN
