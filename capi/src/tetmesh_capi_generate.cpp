@@ -278,12 +278,8 @@ tetmesh_status tetmesh_sizing_create_surface_file(const char* surface_path,
     const int64_t nv = static_cast<int64_t>(s.xyz.size() / 3);
     const int64_t ntri = static_cast<int64_t>(s.tris.size() / 3);
     // The array constructor's checks and handle, with the file named on failure.
-    tetmesh_status status;
-    try {
-      status = tetmesh_sizing_create_surface(0, nv, s.xyz.data(), ntri, s.tris.data(), params, out);
-    } catch (...) {
-      status = TETMESH_ERROR_INTERNAL;  // unreachable: the C function catches everything
-    }
+    const tetmesh_status status =
+        tetmesh_sizing_create_surface(0, nv, s.xyz.data(), ntri, s.tris.data(), params, out);
     if (status < 0)
       tetmesh::fail(static_cast<tetmesh::Status>(status),
                     std::string(surface_path) + ": " + tetmesh_last_error());
