@@ -53,6 +53,8 @@ module tetmesh_c
     integer(c_int64_t) :: surface_nodes = 0, surface_triangles = 0
     integer(c_int64_t) :: recovered_by_flips = 0
     integer(c_int64_t) :: steiner_points = 0
+    integer(c_int64_t) :: missing_after_insertion = 0
+    integer(c_int64_t) :: recovered_with_steiner = 0
     integer(c_int64_t) :: interior_points = 0
     integer(c_int64_t) :: refinement_points = 0
     integer(c_int64_t) :: simply_partitioned_removed = 0

@@ -554,6 +554,8 @@ std::string generate_report_text(const tetmesh_generate_report& r, double bound)
       {"surface triangles", r.surface_triangles},
       {"recovered by flips", r.recovered_by_flips},
       {"steiner points", r.steiner_points},
+      {"missing after insertion", r.missing_after_insertion},
+      {"recovered with steiner", r.recovered_with_steiner},
       {"interior points", r.interior_points},
       {"refinement points", r.refinement_points},
       {"simply partitioned removed", r.simply_partitioned_removed},

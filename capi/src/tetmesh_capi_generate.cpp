@@ -76,6 +76,8 @@ tetmesh_generate_report to_c_report(const tetmesh::generation::GenerateReport& r
   c.surface_triangles = r.surface_triangles;
   c.recovered_by_flips = r.recovered_by_flips;
   c.steiner_points = r.steiner_points;
+  c.missing_after_insertion = r.missing_after_insertion;
+  c.recovered_with_steiner = r.recovered_with_steiner;
   c.interior_points = r.interior_points;
   c.refinement_points = r.refinement_points;
   c.simply_partitioned_removed = r.simply_partitioned_removed;

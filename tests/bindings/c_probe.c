@@ -60,6 +60,8 @@ int main(void) {
   FIELD(tetmesh_generate_report, surface_triangles);
   FIELD(tetmesh_generate_report, recovered_by_flips);
   FIELD(tetmesh_generate_report, steiner_points);
+  FIELD(tetmesh_generate_report, missing_after_insertion);
+  FIELD(tetmesh_generate_report, recovered_with_steiner);
   FIELD(tetmesh_generate_report, interior_points);
   FIELD(tetmesh_generate_report, refinement_points);
   FIELD(tetmesh_generate_report, simply_partitioned_removed);

@@ -71,6 +71,10 @@ program fortran_probe
              c_sizeof(g%recovered_by_flips))
   call field("tetmesh_generate_report", "steiner_points", c_loc(g%steiner_points), &
              c_sizeof(g%steiner_points))
+  call field("tetmesh_generate_report", "missing_after_insertion", &
+             c_loc(g%missing_after_insertion), c_sizeof(g%missing_after_insertion))
+  call field("tetmesh_generate_report", "recovered_with_steiner", &
+             c_loc(g%recovered_with_steiner), c_sizeof(g%recovered_with_steiner))
   call field("tetmesh_generate_report", "interior_points", c_loc(g%interior_points), &
              c_sizeof(g%interior_points))
   call field("tetmesh_generate_report", "refinement_points", c_loc(g%refinement_points), &

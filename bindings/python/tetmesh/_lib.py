@@ -104,6 +104,8 @@ class tetmesh_generate_report(ctypes.Structure):
         ("surface_triangles", c_int64),
         ("recovered_by_flips", c_int64),
         ("steiner_points", c_int64),
+        ("missing_after_insertion", c_int64),
+        ("recovered_with_steiner", c_int64),
         ("interior_points", c_int64),
         ("refinement_points", c_int64),
         ("simply_partitioned_removed", c_int64),
