@@ -95,6 +95,7 @@ program generate_test
   allocate(region(ntets))
   call tetmesh_tet_measure(mesh, TETMESH_MEASURE_REGION, region)
   if (any(region /= 9)) call fail("the region point did not set ref 9")
+  deallocate(region)  ! main-program allocatables are not freed at the end (LeakSanitizer)
   call tetmesh_destroy(mesh)
   call tetmesh_options_set_holes(opts, -1_c_int64_t, centre, stat=ierr)
   if (ierr /= TETMESH_ERROR_INVALID_ARGUMENT) call fail("set_holes(n = -1) accepted")
