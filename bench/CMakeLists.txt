@@ -17,3 +17,6 @@ target_link_libraries(bench_sizing PRIVATE tetmesh_core)
 # The size-conformity protocol of issue 8 on V05 / V04 (core/adapt).
 add_executable(adapt_bench adapt_bench.cpp)
 target_link_libraries(adapt_bench PRIVATE tetmesh_core)
+# Issue 7's generation table: one surface, one method a process (bench/generate_bench.sh).
+add_executable(bench_generate bench_generate.cpp)
+target_link_libraries(bench_generate PRIVATE tetmesh_core)

@@ -101,6 +101,15 @@ if(TETMESH_BUILD_TESTS)
     Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_adapt)
   target_link_libraries(fortran_adapt_test PRIVATE tetmesh::fortran)
   add_test(NAME fortran_adapt COMMAND fortran_adapt_test)
+  # The generation wrappers on a cube built in the test and a tests/data surface.
+  add_executable(fortran_generate_test tests/generate_test.f90)
+  target_compile_options(fortran_generate_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
+                                                       -Wno-compare-reals -ffpe-summary=none)
+  set_target_properties(fortran_generate_test PROPERTIES
+    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_generate)
+  target_link_libraries(fortran_generate_test PRIVATE tetmesh::fortran)
+  add_test(NAME fortran_generate COMMAND fortran_generate_test ${TETMESH_TEST_DATA_DIR})
+  set_tests_properties(fortran_generate PROPERTIES TIMEOUT 600)
   # The Fortran side of tests/bindings (struct layouts and version), run by its tests there.
   add_executable(binding_probe_fortran ${PROJECT_SOURCE_DIR}/tests/bindings/fortran_probe.f90)
   target_compile_options(binding_probe_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})

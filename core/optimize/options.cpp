@@ -32,6 +32,13 @@ const OptionSpec kSpecs[] = {
     {"hausd", false, 0, 0, 1e30,
      "adapt: how far a boundary collapse may move the surface (0: 1% of the bounding box)"},
     {"adapt_passes", true, 20, 0, 1000, "adapt: split and collapse passes at most"},
+    {"mesher", true, 0, 0, 1, "generation: 0 the seed's pipeline, 1 TetGen (when built in)"},
+    {"feature_angle", false, 30, 0, 180,
+     "generation: edges whose dihedral angle is more than this off flat are ridges (degrees)"},
+    {"generate_optimize", true, 1, 0, 1,
+     "generation: 1 runs the convergence cycle on the generated mesh"},
+    {"generate_seed", true, 1, 0, 2147483647,
+     "generation: seed of the insertion order (the result is deterministic for a seed)"},
 };
 
 template <typename Options, typename F>
@@ -50,6 +57,10 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "hgrad") return f(o.hgrad);
   if (key == "hausd") return f(o.hausd);
   if (key == "adapt_passes") return f(o.adapt_passes);
+  if (key == "mesher") return f(o.mesher);
+  if (key == "feature_angle") return f(o.feature_angle);
+  if (key == "generate_optimize") return f(o.generate_optimize);
+  if (key == "generate_seed") return f(o.generate_seed);
   fail(Status::kInvalidArgument, "unknown option key '" + key + "'");
 }
 

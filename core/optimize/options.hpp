@@ -26,6 +26,12 @@ struct OptimizeOptions {
   // Adaptation (tetmesh_adapt, core/adapt); the optimizer ignores them.
   double hausd = 0.0;     // Hausdorff tolerance of boundary collapses, 0: 1% of the box [0, 1e30]
   int adapt_passes = 20;  // split/collapse passes at most                 [0, 1000]
+  // Mesh generation (tetmesh_generate*, generation::GenerateOptions); the optimizer ignores
+  // them.
+  int mesher = 0;               // generation::Mesher: 0 seed, 1 TetGen      [0, 1]
+  double feature_angle = 30.0;  // ridges: dihedral angle this far off flat [0, 180]
+  int generate_optimize = 1;    // 1: run the convergence cycle at the end  [0, 1]
+  int generate_seed = 1;        // insertion order seed                     [0, 2^31 - 1]
 };
 
 // Options by key, for the C API and the CLI. Keys are the member names above.
