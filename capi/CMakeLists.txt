@@ -5,7 +5,9 @@ add_library(tetmesh SHARED
   src/tetmesh_capi.cpp
   src/tetmesh_capi_optimize.cpp
   src/tetmesh_capi_io.cpp
-  src/tetmesh_capi_sizing.cpp)
+  src/tetmesh_capi_sizing.cpp
+  src/tetmesh_capi_locate.cpp
+  src/tetmesh_capi_tangled.cpp)
 # The header is generated: its version macros come from project(tetmesh VERSION ...), the one
 # source of the version (SOVERSION, package version file, pkg-config follow it too).
 set(TETMESH_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include

@@ -93,6 +93,14 @@ if(TETMESH_BUILD_TESTS)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
   add_test(NAME fortran_sizing COMMAND fortran_sizing_test
                                        ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
+  # Point location, field transfer, set_nodes and tangled meshes on cubes built in the test.
+  add_executable(fortran_locate_test tests/locate_test.f90)
+  target_compile_options(fortran_locate_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
+                                                     -Wno-compare-reals -ffpe-summary=none)
+  set_target_properties(fortran_locate_test PROPERTIES
+    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_locate)
+  target_link_libraries(fortran_locate_test PRIVATE tetmesh::fortran)
+  add_test(NAME fortran_locate COMMAND fortran_locate_test)
   # The Fortran side of tests/bindings (struct layouts and version), run by its tests there.
   add_executable(binding_probe_fortran ${PROJECT_SOURCE_DIR}/tests/bindings/fortran_probe.f90)
   target_compile_options(binding_probe_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})

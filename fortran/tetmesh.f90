@@ -67,6 +67,11 @@ module tetmesh
     type(c_ptr) :: handle = c_null_ptr
   end type tetmesh_sizing
 
+  ! An immutable point locator (a snapshot of a mesh); one may be used from several threads.
+  type, public :: tetmesh_locator
+    type(c_ptr) :: handle = c_null_ptr
+  end type tetmesh_locator
+
   ! the bind(C) structs and callback interfaces of tetmesh_c
   public :: tetmesh_report, tetmesh_progress, tetmesh_quality_stats
   public :: tetmesh_progress_callback, tetmesh_log_callback
@@ -92,6 +97,10 @@ module tetmesh
   public :: tetmesh_sizing_create_uniform, tetmesh_sizing_create_surface
   public :: tetmesh_sizing_create_vdb, tetmesh_sizing_write_vdb, tetmesh_sizing_evaluate
   public :: tetmesh_sizing_destroy
+  public :: tetmesh_create_flags, tetmesh_read_flags, tetmesh_set_nodes
+  public :: tetmesh_locator_create, tetmesh_locate, tetmesh_locator_destroy
+  public :: tetmesh_transfer_nodal, tetmesh_transfer_cell
+  public :: TETMESH_ALLOW_INVERTED, TETMESH_INVERTED_LEFT
 
 contains
 
@@ -642,5 +651,109 @@ contains
     sizing%handle = c_null_ptr
     call finish(TETMESH_OK, stat)
   end subroutine tetmesh_sizing_destroy
+
+  ! ---- moving nodes, tangled meshes, point location, field transfer ----
+
+  ! tetmesh_create with flags (TETMESH_ALLOW_INVERTED keeps inverted tets as given).
+  subroutine tetmesh_create_flags(mesh, nnodes, xyz, ntets, tets, flags, refs, stat)
+    type(tetmesh_mesh), intent(out) :: mesh
+    integer(c_int64_t), intent(in) :: nnodes, ntets
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(in) :: tets(4, *)
+    integer, intent(in) :: flags
+    integer(c_int32_t), intent(in), optional, target :: refs(*)
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: refs_ptr
+
+    refs_ptr = c_null_ptr
+    if (present(refs)) refs_ptr = c_loc(refs(1))
+    call finish(c_create_flags(mesh%handle, 1_c_int, nnodes, xyz, ntets, tets, refs_ptr, &
+                               int(flags, c_int)), stat)
+  end subroutine tetmesh_create_flags
+
+  ! tetmesh_read with flags; index base 1.
+  subroutine tetmesh_read_flags(mesh, path, flags, stat)
+    type(tetmesh_mesh), intent(out) :: mesh
+    character(len=*), intent(in) :: path
+    integer, intent(in) :: flags
+    integer, intent(out), optional :: stat
+    integer(c_int) :: status
+
+    status = c_read_flags(c_str(path), int(flags, c_int), mesh%handle)
+    call adopt_base_1(mesh%handle, status)
+    call finish(status, stat)
+  end subroutine tetmesh_read_flags
+
+  ! Replaces every coordinate (nnodes must be the mesh's node count); may invert tets.
+  subroutine tetmesh_set_nodes(mesh, nnodes, xyz, stat)
+    type(tetmesh_mesh), intent(inout) :: mesh
+    integer(c_int64_t), intent(in) :: nnodes
+    real(c_double), intent(in) :: xyz(3, *)
+    integer, intent(out), optional :: stat
+    call finish(c_set_nodes(mesh%handle, nnodes, xyz), stat)
+  end subroutine tetmesh_set_nodes
+
+  subroutine tetmesh_locator_create(mesh, locator, stat)
+    type(tetmesh_mesh), intent(in) :: mesh
+    type(tetmesh_locator), intent(out) :: locator
+    integer, intent(out), optional :: stat
+    call finish(c_locator_create(mesh%handle, locator%handle), stat)
+  end subroutine tetmesh_locator_create
+
+  ! For points xyz(:, i), i = 1..n: tet(i) (1-based for meshes made by this module), the
+  ! barycentric coordinates bary(:, i) and distance(i) (0 inside, else to the nearest hull
+  ! point, which the tet and bary then describe).
+  subroutine tetmesh_locate(locator, n, xyz, tet, bary, distance, stat)
+    type(tetmesh_locator), intent(in) :: locator
+    integer(c_int64_t), intent(in) :: n
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(inout) :: tet(*)
+    real(c_double), intent(inout), optional, target :: bary(4, *)
+    real(c_double), intent(inout), optional, target :: distance(*)
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: bary_ptr, distance_ptr
+
+    bary_ptr = c_null_ptr
+    distance_ptr = c_null_ptr
+    if (present(bary)) bary_ptr = c_loc(bary(1, 1))
+    if (present(distance)) distance_ptr = c_loc(distance(1))
+    call finish(c_locate(locator%handle, n, xyz, tet, bary_ptr, distance_ptr), stat)
+  end subroutine tetmesh_locate
+
+  subroutine tetmesh_locator_destroy(locator, stat)
+    type(tetmesh_locator), intent(inout) :: locator
+    integer, intent(out), optional :: stat
+    call c_locator_destroy(locator%handle)
+    locator%handle = c_null_ptr
+    call finish(TETMESH_OK, stat)
+  end subroutine tetmesh_locator_destroy
+
+  ! Nodal fields src(ncomp, nnodes of from) onto dst(ncomp, nnodes of to) by linear
+  ! interpolation; the array sizes are checked against the meshes.
+  subroutine tetmesh_transfer_nodal(from, to, src, dst, n_outside, stat)
+    type(tetmesh_mesh), intent(in) :: from, to
+    real(c_double), intent(in), contiguous :: src(:, :)
+    real(c_double), intent(inout), contiguous :: dst(:, :)
+    integer(c_int64_t), intent(out), optional :: n_outside
+    integer, intent(out), optional :: stat
+    integer(c_int64_t) :: outside
+
+    call finish(c_transfer_nodal(from%handle, to%handle, int(size(src, 1), c_int), &
+                                 int(size(src), c_int64_t), src, int(size(dst), c_int64_t), dst, &
+                                 outside), stat)
+    if (present(n_outside)) n_outside = outside
+  end subroutine tetmesh_transfer_nodal
+
+  ! Cell fields src(ncomp, ntets of from) onto dst(ncomp, ntets of to): the old tet holding
+  ! each new centroid.
+  subroutine tetmesh_transfer_cell(from, to, src, dst, stat)
+    type(tetmesh_mesh), intent(in) :: from, to
+    real(c_double), intent(in), contiguous :: src(:, :)
+    real(c_double), intent(inout), contiguous :: dst(:, :)
+    integer, intent(out), optional :: stat
+    call finish(c_transfer_cell(from%handle, to%handle, int(size(src, 1), c_int), &
+                                int(size(src), c_int64_t), src, int(size(dst), c_int64_t), dst), &
+                stat)
+  end subroutine tetmesh_transfer_cell
 
 end module tetmesh

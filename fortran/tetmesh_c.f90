@@ -82,6 +82,10 @@ module tetmesh_c
   public :: c_get_fixed_node_count, c_get_fixed_nodes
   public :: c_sizing_create_uniform, c_sizing_create_surface, c_sizing_create_vdb
   public :: c_sizing_write_vdb, c_sizing_evaluate, c_sizing_destroy
+  public :: c_create_flags, c_read_flags, c_set_nodes
+  public :: c_locator_create, c_locate, c_locator_destroy, c_transfer_nodal, c_transfer_cell
+  integer(c_int), parameter, public :: TETMESH_ALLOW_INVERTED = 1
+  integer(c_int), parameter, public :: TETMESH_INVERTED_LEFT = 2
 
   ! In the order of tetmesh.h. Nullable C pointers are type(c_ptr), value; required arrays
   ! are assumed-size; capacities (ABI 0.2) count items: nodes, tets, triangles, values.
@@ -386,6 +390,78 @@ module tetmesh_c
       import :: c_ptr
       type(c_ptr), value :: sizing
     end subroutine
+
+    ! ---- moving nodes, tangled meshes, point location, field transfer ----
+    function c_create_flags(out, index_base, nnodes, xyz, ntets, tets, tet_refs, flags) &
+        bind(C, name="tetmesh_create_flags")
+      import :: c_ptr, c_int, c_int64_t, c_double, c_int32_t
+      type(c_ptr), intent(out) :: out
+      integer(c_int), value :: index_base
+      integer(c_int64_t), value :: nnodes
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int64_t), value :: ntets
+      integer(c_int32_t), intent(in) :: tets(*)
+      type(c_ptr), value :: tet_refs
+      integer(c_int), value :: flags
+      integer(c_int) :: c_create_flags
+    end function
+    function c_read_flags(path, flags, out) bind(C, name="tetmesh_read_flags")
+      import :: c_ptr, c_char, c_int
+      character(kind=c_char), intent(in) :: path(*)
+      integer(c_int), value :: flags
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_read_flags
+    end function
+    function c_set_nodes(mesh, nnodes, xyz) bind(C, name="tetmesh_set_nodes")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: nnodes
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int) :: c_set_nodes
+    end function
+    function c_locator_create(mesh, out) bind(C, name="tetmesh_locator_create")
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_ptr), intent(out) :: out
+      integer(c_int) :: c_locator_create
+    end function
+    function c_locate(locator, n, xyz, tet, bary, distance) bind(C, name="tetmesh_locate")
+      import :: c_ptr, c_int64_t, c_double, c_int32_t, c_int
+      type(c_ptr), value :: locator
+      integer(c_int64_t), value :: n
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_int32_t), intent(inout) :: tet(*)
+      type(c_ptr), value :: bary      ! double[4n] or NULL
+      type(c_ptr), value :: distance  ! double[n] or NULL
+      integer(c_int) :: c_locate
+    end function
+    subroutine c_locator_destroy(locator) bind(C, name="tetmesh_locator_destroy")
+      import :: c_ptr
+      type(c_ptr), value :: locator
+    end subroutine
+    function c_transfer_nodal(from, to, ncomp, src_count, src, dst_capacity, dst, n_outside) &
+        bind(C, name="tetmesh_transfer_nodal")
+      import :: c_ptr, c_int, c_int64_t, c_double
+      type(c_ptr), value :: from, to
+      integer(c_int), value :: ncomp
+      integer(c_int64_t), value :: src_count
+      real(c_double), intent(in) :: src(*)
+      integer(c_int64_t), value :: dst_capacity
+      real(c_double), intent(inout) :: dst(*)
+      integer(c_int64_t), intent(out) :: n_outside
+      integer(c_int) :: c_transfer_nodal
+    end function
+    function c_transfer_cell(from, to, ncomp, src_count, src, dst_capacity, dst) &
+        bind(C, name="tetmesh_transfer_cell")
+      import :: c_ptr, c_int, c_int64_t, c_double
+      type(c_ptr), value :: from, to
+      integer(c_int), value :: ncomp
+      integer(c_int64_t), value :: src_count
+      real(c_double), intent(in) :: src(*)
+      integer(c_int64_t), value :: dst_capacity
+      real(c_double), intent(inout) :: dst(*)
+      integer(c_int) :: c_transfer_cell
+    end function
   end interface
 
 end module tetmesh_c

@@ -119,3 +119,11 @@ set_target_properties(c_api_sizing_test PROPERTIES C_STANDARD 99 C_STANDARD_REQU
                                                    C_EXTENSIONS OFF)
 add_test(NAME c_api_sizing_test
          COMMAND c_api_sizing_test ${CMAKE_CURRENT_BINARY_DIR} ${TETMESH_TEST_DATA_DIR})
+
+# Point location, field transfer, set_nodes and tangled meshes (tetmesh_locate*, _transfer_*,
+# _set_nodes, _create_flags) from C99, one locator used from 4 threads.
+add_executable(c_api_locate_test c_api_locate_test.c)
+target_link_libraries(c_api_locate_test PRIVATE tetmesh m Threads::Threads)
+set_target_properties(c_api_locate_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                   C_EXTENSIONS OFF)
+add_test(NAME c_api_locate_test COMMAND c_api_locate_test)

@@ -65,7 +65,7 @@ inline bool is_error_status(int code) {
 // looked up before it is ever dereferenced, so a stale (destroyed) or foreign pointer is
 // refused without reading freed memory. An address freed and then reused by a new object is
 // live again: no registry of addresses can tell the two apart (docs/c-abi.md).
-enum class Kind { kMesh, kOptions, kSizing };
+enum class Kind { kMesh, kOptions, kSizing, kLocator };
 void register_live(Kind kind, const void* pointer);
 // Removes the pointer; false if it was not live (then nothing is freed).
 bool unregister_live(Kind kind, const void* pointer);

@@ -28,7 +28,7 @@ thread_local const char* t_fallback_error = nullptr;
 // Never destroyed: handles may still be destroyed from atexit handlers or static destructors.
 struct Registry {
   std::mutex mutex;
-  std::unordered_set<const void*> live[3];  // by Kind
+  std::unordered_set<const void*> live[4];  // by Kind
 };
 
 Registry& registry() {
@@ -169,6 +169,7 @@ int tetmesh_version_compatible(int header_version) {
 }
 
 const char* tetmesh_status_string(int status) {
+  if (status == TETMESH_INVERTED_LEFT) return "inverted tets left";
   if (status < TETMESH_ERROR_BUFFER_TOO_SMALL || status > TETMESH_STOPPED_EARLY)
     return "unknown status";
   switch (static_cast<tetmesh_status>(status)) {

@@ -170,8 +170,9 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
       r = tetmesh::optimize(mesh->mesh, opts, hook, log);
       // Tet i of the C arrays is slot i, also for tetmesh_check's bad_tet.
       mesh->mesh.compact();
-      // Never report success with an invalid mesh: the full check, then the input back.
-      const tetmesh::MeshCheck c = mesh->mesh.check(true, mesh->base);
+      // Never report success with an invalid mesh: the full check, then the input back. Tets
+      // left inverted by the untangling are reported by TETMESH_INVERTED_LEFT, the rest holds.
+      const tetmesh::MeshCheck c = mesh->mesh.check(r.final_inverted == 0, mesh->base);
       if (!c.ok)
         tetmesh::fail(tetmesh::Status::kInternal,
                       "the optimized mesh fails the check, the input is restored: " + c.message);
@@ -186,9 +187,9 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
         return tetmesh::capi::set_error(TETMESH_CANCELLED, "tetmesh_optimize",
                                         "cancelled by the progress callback");
       case tetmesh::StopReason::kCycleLimit:
-        return TETMESH_STOPPED_EARLY;
+        return r.final_inverted > 0 ? TETMESH_INVERTED_LEFT : TETMESH_STOPPED_EARLY;
       default:
-        return TETMESH_OK;
+        return r.final_inverted > 0 ? TETMESH_INVERTED_LEFT : TETMESH_OK;
     }
   });
 }

@@ -65,7 +65,8 @@ void check_and_rebase_ids(std::vector<int32_t>& tets, size_t node_count, int bas
 
 // One orientation for the whole mesh: zero volumes and a mix of signs are refused; a mesh
 // that is negative throughout (the convention of Stellar and of some exporters) is reversed.
-bool orient_consistently(const std::vector<double>& xyz, std::vector<int32_t>& tets, int base) {
+bool orient_consistently(const std::vector<double>& xyz, std::vector<int32_t>& tets, int base,
+                         bool allow_inverted) {
   const size_t tet_count = tets.size() / 4;
   std::vector<int8_t> sign(tet_count);
   FailureList zero;
@@ -79,6 +80,7 @@ bool orient_consistently(const std::vector<double>& xyz, std::vector<int32_t>& t
                "tet " + std::to_string(t + base) + " " + tet_volume_string(xyz, n, base));
     negative += sign[t] < 0;
   }
+  if (allow_inverted && negative < tet_count) return false;  // tangled: the tets stay as given
   if (!zero.empty())
     fail(Status::kInvalidMesh, zero.message("tet has zero volume", "tets have zero volume"));
   if (negative == tet_count) {
@@ -102,7 +104,7 @@ bool orient_consistently(const std::vector<double>& xyz, std::vector<int32_t>& t
 }  // namespace
 
 TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
-                             std::vector<int32_t> tet_refs, int base) {
+                             std::vector<int32_t> tet_refs, int base, bool allow_inverted) {
   if (base != 0 && base != 1)
     fail(Status::kInvalidArgument, "index base " + std::to_string(base) + " must be 0 or 1");
   if (xyz.size() % 3 != 0)
@@ -130,7 +132,7 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
     fail(Status::kInvalidMesh, not_finite.message("node has a non-finite coordinate",
                                                   "nodes have a non-finite coordinate"));
   check_and_rebase_ids(tets, node_count, base);
-  const bool reoriented = orient_consistently(xyz, tets, base);
+  const bool reoriented = orient_consistently(xyz, tets, base, allow_inverted);
 
   TetMesh m;
   m.reoriented_ = reoriented;
@@ -163,6 +165,20 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
 // Faces through for_each_face (bucketed by smallest node, O(F log d) whatever one node's
 // valence; a search among the tets of a node per face was quadratic in it). Pairs are
 // linked; a face in three or more tets is a non-conforming mesh.
+void TetMesh::set_coordinates(const double* xyz) {
+  std::copy(xyz, xyz + xyz_.size(), xyz_.begin());
+}
+
+int64_t TetMesh::inverted_count() const {
+  int64_t count = 0;
+  for (int32_t t = 0; t < tet_slot_count(); ++t) {
+    if (!tet_alive(t)) continue;
+    const int32_t* v = tet(t);
+    count += orientation(node(v[0]), node(v[1]), node(v[2]), node(v[3])) <= 0;
+  }
+  return count;
+}
+
 void TetMesh::rebuild_adjacency(int base) {
   tet_neighbors_.assign(4 * static_cast<size_t>(tet_slot_count()), kNoNeighbor);
   FailureList crowded;

@@ -57,9 +57,12 @@ class TetMesh {
   // no face in more than two tets, and the embedding: the two tets of an interior face on
   // opposite sides of it, no two tets with the same four nodes. tet_refs may be empty (all
   // 0). Throws Error(kInvalidMesh) whose message counts the failing elements and names the
-  // first ones, with ids in index_base.
+  // first ones, with ids in index_base. allow_inverted (a tangled mesh, e.g. after a boundary
+  // moved): tets with negative or zero volume are kept as given, as inverted tets (only a
+  // mesh with every tet negative is still reoriented); the combinatorial checks still apply.
   static TetMesh from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
-                             std::vector<int32_t> tet_refs, int index_base = 0);
+                             std::vector<int32_t> tet_refs, int index_base = 0,
+                             bool allow_inverted = false);
   // True if from_arrays found every tet negatively oriented and reversed them all.
   bool reoriented() const { return reoriented_; }
 
@@ -77,6 +80,12 @@ class TetMesh {
   // xyz[3i..3i+2], amortized O(n); returns the id of the first. Insertion gives them tets.
   // Throws Error(kInvalidArgument) for non-finite coordinates or a node count past INT32_MAX.
   int32_t add_nodes(const double* xyz, int32_t n);
+
+  // Replaces every coordinate (3 * node_count() finite values, not checked here). Tets may
+  // become inverted: the connectivity, tags and flags stay, check(false) still holds.
+  void set_coordinates(const double* xyz);
+  // Live tets whose orientation is not positive (inverted or flat).
+  int64_t inverted_count() const;
 
   // Sizes
   int32_t node_count() const { return static_cast<int32_t>(node_fixed_.size()); }

@@ -8,6 +8,7 @@
 #include "common/status.hpp"
 #include "quality/quality.hpp"
 #include "smoothing/smoother.hpp"
+#include "smoothing/untangle.hpp"
 #include "topology/topology_pass.hpp"
 
 namespace tetmesh {
@@ -109,6 +110,17 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   auto say = [&log](LogLevel level, const std::string& message) {
     if (log) log(level, message);
   };
+  // A tangled mesh (its nodes moved, e.g. with a boundary) is untangled first.
+  const UntangleStats untangled = untangle(mesh);
+  report.initial_inverted = untangled.initial_inverted;
+  if (untangled.initial_inverted > 0) {
+    costs.refresh_all(mesh);
+    say(LogLevel::kInfo, "untangle: " + std::to_string(untangled.initial_inverted) +
+                             " inverted tets, " + std::to_string(untangled.final_inverted) +
+                             " left after " + std::to_string(untangled.sweeps) + " sweeps (" +
+                             std::to_string(untangled.seed_moves) + " seed smoother moves, " +
+                             std::to_string(untangled.knupp_moves) + " Knupp moves)");
+  }
   say(LogLevel::kInfo, "optimize: " + std::to_string(mesh.live_tet_count()) + " tets, " +
                            std::to_string(mesh.node_count()) + " nodes, max WCN " +
                            std::to_string(report.initial_max_wcn) +
@@ -223,6 +235,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.boundary_flips = t.boundary_flips;
   report.node_moves = smoother.stats().moves;
   report.final_max_cost = current_max;
+  report.final_inverted = mesh.inverted_count();
   report.final_max_wcn = wcn_of_cost(current_max);
   report.seconds = seconds();
   say(LogLevel::kInfo, std::string("stopped (") + stop_reason_name(report.stop_reason) +

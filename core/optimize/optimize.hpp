@@ -30,6 +30,8 @@ struct OptimizeReport {
   int64_t node_moves = 0;      // accepted node moves, summed over sweeps
   int cycles_run = 0;
   double seconds = 0;
+  // Inverted tets before the run and left after it (untangle.hpp runs first on a tangled mesh).
+  int64_t initial_inverted = 0, final_inverted = 0;
   StopReason stop_reason = StopReason::kConverged;
 };
 

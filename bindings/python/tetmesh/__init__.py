@@ -31,7 +31,8 @@ import numpy as np
 from . import _lib
 from ._lib import __version__, lib
 
-__all__ = ["Error", "Mesh", "Sizing", "version", "version_compatible", "options", "__version__"]
+__all__ = ["Error", "Mesh", "Sizing", "Locator", "transfer_nodal", "transfer_cell", "version",
+           "version_compatible", "options", "__version__"]
 
 
 class Error(RuntimeError):
@@ -253,7 +254,7 @@ class Mesh:
     handle deterministically; __del__ frees it otherwise.
     """
 
-    def __init__(self, xyz, tets, base=0, refs=None):
+    def __init__(self, xyz, tets, base=0, refs=None, allow_inverted=False):
         self._h = None
         self._log = None
         xyz = _as_c_array(xyz, np.float64, 3, "xyz")
@@ -263,8 +264,15 @@ class Mesh:
             if refs.shape[0] != tets.shape[0]:
                 raise ValueError("refs has %d values for %d tets" % (refs.shape[0], tets.shape[0]))
         h = _lib.handle_p()
-        _check(lib.tetmesh_create(ctypes.byref(h), int(base), xyz.shape[0], _ptr(xyz, ctypes.c_double),
-                                  tets.shape[0], _ptr(tets, ctypes.c_int32), _ptr(refs, ctypes.c_int32)))
+        if allow_inverted:  # a tangled mesh: inverted tets are kept and counted
+            _check(lib.tetmesh_create_flags(ctypes.byref(h), int(base), xyz.shape[0],
+                                            _ptr(xyz, ctypes.c_double), tets.shape[0],
+                                            _ptr(tets, ctypes.c_int32), _ptr(refs, ctypes.c_int32),
+                                            _lib.ALLOW_INVERTED))
+        else:
+            _check(lib.tetmesh_create(ctypes.byref(h), int(base), xyz.shape[0],
+                                      _ptr(xyz, ctypes.c_double), tets.shape[0],
+                                      _ptr(tets, ctypes.c_int32), _ptr(refs, ctypes.c_int32)))
         self._h = h
 
     @classmethod
@@ -275,13 +283,17 @@ class Mesh:
         return m
 
     @classmethod
-    def read(cls, path):
+    def read(cls, path, allow_inverted=False):
         """Reads a volume mesh (.mesh .meshb .node/.ele .vtu); index base 0.
 
         The file's Triangles become the boundary, its RequiredVertices the fixed nodes.
+        allow_inverted: accept a tangled mesh (inverted tets are kept and counted).
         """
         h = _lib.handle_p()
-        _check(lib.tetmesh_read(os.fsencode(path), ctypes.byref(h)))
+        if allow_inverted:
+            _check(lib.tetmesh_read_flags(os.fsencode(path), _lib.ALLOW_INVERTED, ctypes.byref(h)))
+        else:
+            _check(lib.tetmesh_read(os.fsencode(path), ctypes.byref(h)))
         return cls._from_handle(h)
 
     @classmethod
@@ -334,6 +346,12 @@ class Mesh:
             return "<tetmesh.Mesh closed>"
         n, m = self.sizes
         return "<tetmesh.Mesh %d nodes, %d tets, base %d>" % (n, m, self.base)
+
+    def set_nodes(self, xyz):
+        """Replaces every coordinate (xyz float64 (n, 3), n the node count); tets may become
+        inverted (counted in quality()["inverted"])."""
+        xyz = _as_c_array(xyz, np.float64, 3, "xyz")
+        _check(lib.tetmesh_set_nodes(self._handle, xyz.shape[0], _ptr(xyz, ctypes.c_double)))
 
     # ---- constraints ----
 
@@ -559,3 +577,87 @@ class Mesh:
         out = np.empty(n.value, dtype=np.int32)
         _check(lib.tetmesh_get_fixed_nodes(self._handle, n.value, _ptr(out, ctypes.c_int32)))
         return out
+
+
+class Locator:
+    """Point location in a snapshot of a mesh (a tetmesh_locator_t): immutable, usable from
+    several threads, unaffected by later changes to the mesh. Tet ids are in the mesh's base."""
+
+    def __init__(self, mesh):
+        self._h = None
+        h = _lib.handle_p()
+        _check(lib.tetmesh_locator_create(mesh._handle, ctypes.byref(h)))
+        self._h = h
+
+    def locate(self, xyz):
+        """(tet int32 (k,), bary float64 (k, 4), distance float64 (k,)) for points (k, 3):
+        the tet holding each point (distance 0), or for a point outside the tet and the
+        barycentric coordinates of the nearest hull point, and the distance to it."""
+        pts = _as_c_array(xyz, np.float64, 3, "xyz")
+        k = pts.shape[0]
+        tet = np.empty(k, dtype=np.int32)
+        bary = np.empty((k, 4), dtype=np.float64)
+        dist = np.empty(k, dtype=np.float64)
+        _check(lib.tetmesh_locate(self._handle, k, _ptr(pts, ctypes.c_double),
+                                  _ptr(tet, ctypes.c_int32), _ptr(bary, ctypes.c_double),
+                                  _ptr(dist, ctypes.c_double)))
+        return tet, bary, dist
+
+    @property
+    def _handle(self):
+        if self._h is None:
+            raise ValueError("the locator is closed")
+        return self._h
+
+    def close(self):
+        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
+        h, self._h = getattr(self, "_h", None), None
+        if h is not None:
+            lib.tetmesh_locator_destroy(h)
+
+    def __del__(self):
+        self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _field(values, name):
+    """A C-contiguous float64 (k, ncomp) copy-free view of values ((k,) means ncomp 1)."""
+    arr = np.ascontiguousarray(values, dtype=np.float64)
+    if arr.ndim == 1:
+        arr = arr.reshape(-1, 1)
+    if arr.ndim != 2:
+        raise ValueError("%s must be of shape (k,) or (k, ncomp), got %s" % (name, arr.shape))
+    return arr
+
+
+def transfer_nodal(source, target, values):
+    """Nodal field values (nnodes of source, ncomp) or (nnodes,) onto target's nodes by linear
+    interpolation; returns (values on target, same shape kind, number of target nodes outside
+    source, which got the values at the nearest hull point)."""
+    src = _field(values, "values")
+    ncomp = src.shape[1]
+    n_to = target.sizes[0]
+    dst = np.empty((n_to, ncomp), dtype=np.float64)
+    outside = ctypes.c_int64()
+    _check(lib.tetmesh_transfer_nodal(source._handle, target._handle, ncomp, src.size,
+                                      _ptr(src, ctypes.c_double), dst.size,
+                                      _ptr(dst, ctypes.c_double), ctypes.byref(outside)))
+    return (dst[:, 0] if np.ndim(values) == 1 else dst), outside.value
+
+
+def transfer_cell(source, target, values):
+    """Cell field values (ntets of source, ncomp) or (ntets,) onto target's tets: the value of
+    the source tet holding each target centroid."""
+    src = _field(values, "values")
+    ncomp = src.shape[1]
+    m_to = target.sizes[1]
+    dst = np.empty((m_to, ncomp), dtype=np.float64)
+    _check(lib.tetmesh_transfer_cell(source._handle, target._handle, ncomp, src.size,
+                                     _ptr(src, ctypes.c_double), dst.size,
+                                     _ptr(dst, ctypes.c_double)))
+    return dst[:, 0] if np.ndim(values) == 1 else dst

@@ -42,6 +42,10 @@ CANCELLED = -5
 ERROR_INVALID_ARGUMENT = -1
 ERROR_INVALID_MESH = -2
 ERROR_BUFFER_TOO_SMALL = -8
+INVERTED_LEFT = 2  # tetmesh_optimize: partial success, some tets are still inverted
+
+# Flags of tetmesh_create_flags / tetmesh_read_flags.
+ALLOW_INVERTED = 1
 
 # tetmesh_measure: name -> value, for tetmesh_tet_measure.
 MEASURES = {"wcn": 0, "cost": 1, "aspect_ratio": 2, "min_dihedral": 3, "max_dihedral": 4,
@@ -154,6 +158,16 @@ _PROTOTYPES = {
     "tetmesh_sizing_write_vdb": (c_int, [handle_p, c_char_p]),
     "tetmesh_sizing_evaluate": (c_int, [handle_p, c_int64, dbl_p, dbl_p]),
     "tetmesh_sizing_destroy": (None, [handle_p]),
+    "tetmesh_create_flags": (c_int, [P(handle_p), c_int, c_int64, dbl_p, c_int64, i32_p, i32_p,
+                                     c_int]),
+    "tetmesh_read_flags": (c_int, [c_char_p, c_int, P(handle_p)]),
+    "tetmesh_set_nodes": (c_int, [handle_p, c_int64, dbl_p]),
+    "tetmesh_locator_create": (c_int, [handle_p, P(handle_p)]),
+    "tetmesh_locate": (c_int, [handle_p, c_int64, dbl_p, i32_p, dbl_p, dbl_p]),
+    "tetmesh_locator_destroy": (None, [handle_p]),
+    "tetmesh_transfer_nodal": (c_int, [handle_p, handle_p, c_int, c_int64, dbl_p, c_int64, dbl_p,
+                                       i64_p]),
+    "tetmesh_transfer_cell": (c_int, [handle_p, handle_p, c_int, c_int64, dbl_p, c_int64, dbl_p]),
 }
 
 

@@ -1,0 +1,103 @@
+// C API: tangled meshes. Creating or reading one (TETMESH_ALLOW_INVERTED) and moving the
+// nodes of a live handle (a moving boundary), which may invert tets.
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "capi_internal.hpp"
+#include "common/format.hpp"
+#include "io/mesh_io.hpp"
+
+using tetmesh::capi::guarded;
+using tetmesh::capi::invalid;
+using tetmesh::capi::require;
+
+namespace {
+
+bool allow_inverted(int flags) {
+  if ((flags & ~TETMESH_ALLOW_INVERTED) != 0)
+    invalid("flags = " + std::to_string(flags) +
+            " has unknown bits (known: TETMESH_ALLOW_INVERTED = " +
+            std::to_string(TETMESH_ALLOW_INVERTED) + ")");
+  return (flags & TETMESH_ALLOW_INVERTED) != 0;
+}
+
+}  // namespace
+
+extern "C" {
+
+tetmesh_status tetmesh_create_flags(tetmesh_t** out, int index_base, int64_t nnodes,
+                                    const double* xyz, int64_t ntets, const int32_t* tets,
+                                    const int32_t* tet_refs, int flags) {
+  return guarded("tetmesh_create_flags", [&] {
+    using namespace tetmesh::capi;
+    require(out, "out");
+    *out = nullptr;
+    const bool tangled = allow_inverted(flags);
+    check_base(index_base);
+    check_count(nnodes, "nnodes", 1, std::numeric_limits<int32_t>::max());
+    check_count(ntets, "ntets", 1, std::numeric_limits<int32_t>::max() / 4);
+    require(xyz, "xyz");
+    require(tets, "tets");
+    std::vector<double> coords(xyz, xyz + 3 * nnodes);
+    std::vector<int32_t> tet_nodes(tets, tets + 4 * ntets);
+    std::vector<int32_t> refs;
+    if (tet_refs) refs.assign(tet_refs, tet_refs + ntets);
+    auto handle = std::make_unique<tetmesh_handle>();
+    set_mesh(*handle, tetmesh::TetMesh::from_arrays(std::move(coords), std::move(tet_nodes),
+                                                    std::move(refs), index_base, tangled));
+    handle->base = index_base;
+    *out = publish(std::move(handle));
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_read_flags(const char* path, int flags, tetmesh_t** out) {
+  return guarded("tetmesh_read_flags", [&] {
+    require(out, "out");
+    *out = nullptr;
+    const bool tangled = allow_inverted(flags);
+    require(path, "path");
+    const std::string p(path);
+    tetmesh::io::MeshData data = tetmesh::io::read_mesh(p);
+    tetmesh::TetMesh mesh;
+    try {  // what is wrong with the arrays of a file is the file's fault
+      mesh = tetmesh::TetMesh::from_arrays(std::move(data.xyz), std::move(data.tets),
+                                           std::move(data.tet_refs), 0, tangled);
+      if (!data.tris.empty()) mesh.set_boundary_triangles(data.tris, data.tri_tags);
+      if (!data.fixed_nodes.empty()) mesh.set_fixed_nodes(data.fixed_nodes);
+    } catch (const tetmesh::Error& e) {
+      const tetmesh::Status s = e.status() == tetmesh::Status::kInvalidArgument
+                                    ? tetmesh::Status::kInvalidMesh
+                                    : e.status();
+      throw tetmesh::Error(s, p + ": " + e.what());
+    }
+    mesh.compact();
+    auto handle = std::make_unique<tetmesh_handle>();
+    tetmesh::capi::set_mesh(*handle, std::move(mesh));
+    *out = tetmesh::capi::publish(std::move(handle));
+    return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_set_nodes(tetmesh_t* mesh, int64_t nnodes, const double* xyz) {
+  return guarded("tetmesh_set_nodes", [&] {
+    tetmesh_handle& h = tetmesh::capi::require_mesh(mesh);
+    const int64_t have = h.mesh.node_count();
+    if (nnodes != have)
+      invalid("nnodes = " + std::to_string(nnodes) + " does not match the mesh's " +
+              std::to_string(have) + " nodes");
+    require(xyz, "xyz");
+    for (int64_t i = 0; i < 3 * nnodes; ++i)
+      if (!std::isfinite(xyz[i]))
+        invalid("xyz: node " + std::to_string(i / 3 + h.base) + " coordinate " +
+                std::to_string(i % 3) + " = " + tetmesh::format_g(xyz[i]) + " is not finite");
+    h.mesh.set_coordinates(xyz);
+    return TETMESH_OK;
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,178 @@
+// MeshLocator: walk, BVH fallback and nearest hull point (see mesh_locator.hpp).
+#include "locate/mesh_locator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/geometry.hpp"
+#include "common/status.hpp"
+
+namespace tetmesh::locate {
+namespace {
+
+// A walk longer than this costs more than the BVH query it tries to save.
+constexpr int kAutoWalkSteps = 48;
+
+// Barycentrics of point x in triangle (a, b, c) (x on or near its plane), clamped to the
+// triangle and summing to 1.
+std::array<double, 3> triangle_bary(const double* x, const double* a, const double* b,
+                                    const double* c) {
+  const Vec3 e0 = load(b) - load(a), e1 = load(c) - load(a), d = load(x) - load(a);
+  const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1);
+  const double d20 = dot(d, e0), d21 = dot(d, e1);
+  const double denom = d00 * d11 - d01 * d01;
+  if (!(denom > 0)) return {1.0, 0.0, 0.0};  // degenerate triangle: its first node
+  double v = (d11 * d20 - d01 * d21) / denom, w = (d00 * d21 - d01 * d20) / denom;
+  v = std::clamp(v, 0.0, 1.0);
+  w = std::clamp(w, 0.0, 1.0);
+  if (v + w > 1) {
+    const double s = v + w;
+    v /= s;
+    w /= s;
+  }
+  return {1.0 - v - w, v, w};
+}
+
+}  // namespace
+
+MeshLocator::MeshLocator(const TetMesh& mesh, bool with_tagged_surfaces) {
+  const int32_t slots = mesh.tet_slot_count();
+  std::vector<int32_t> index(static_cast<size_t>(slots), -1);
+  int32_t count = 0;
+  for (int32_t t = 0; t < slots; ++t)
+    if (mesh.tet_alive(t)) index[static_cast<size_t>(t)] = count++;
+  if (count == 0) fail(Status::kInvalidArgument, "mesh locator: the mesh has no tets");
+  xyz_ = mesh.coordinates();
+  tets_.resize(4 * static_cast<size_t>(count));
+  neighbors_.resize(4 * static_cast<size_t>(count));
+  for (int32_t t = 0; t < slots; ++t) {
+    const int32_t i = index[static_cast<size_t>(t)];
+    if (i < 0) continue;
+    for (int f = 0; f < 4; ++f) {
+      tets_[4 * static_cast<size_t>(i) + f] = mesh.tet(t)[f];
+      const int32_t code = mesh.neighbor(t, f);
+      neighbors_[4 * static_cast<size_t>(i) + f] = code < 0 ? -1 : index[code / 4];
+      const bool hull = code < 0;
+      const bool tagged = with_tagged_surfaces && mesh.face_is_boundary(t, f) &&
+                          (hull || index[code / 4] > i);  // an interior face once
+      if (!hull && !tagged) continue;
+      const int32_t tri[3] = {mesh.tet(t)[kLocalFaceNodes[f][0]],
+                              mesh.tet(t)[kLocalFaceNodes[f][1]],
+                              mesh.tet(t)[kLocalFaceNodes[f][2]]};
+      const int32_t owner = 4 * i + f;
+      if (hull) {
+        hull_.tris.insert(hull_.tris.end(), tri, tri + 3);
+        hull_.owner.push_back(owner);
+      }
+      if (tagged) {
+        Surface& s = tagged_[mesh.face_tag(t, f)];
+        s.tris.insert(s.tris.end(), tri, tri + 3);
+        s.owner.push_back(owner);
+      }
+    }
+  }
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::numeric_limits<double>::infinity();
+    hi[k] = -lo[k];
+  }
+  for (const int32_t v : tets_)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], node(v)[k]);
+      hi[k] = std::max(hi[k], node(v)[k]);
+    }
+  diagonal_ = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const size_t nnodes = xyz_.size() / 3;
+  bvh_ = std::make_unique<TetLocator>(xyz_.data(), nnodes, tets_.data(), tets_.size() / 4);
+  hull_.bvh =
+      std::make_unique<SurfaceBvh>(xyz_.data(), nnodes, hull_.tris.data(), hull_.tris.size() / 3);
+  for (auto& [tag, s] : tagged_)
+    s.bvh = std::make_unique<SurfaceBvh>(xyz_.data(), nnodes, s.tris.data(), s.tris.size() / 3);
+}
+
+MeshLocator::~MeshLocator() = default;
+
+std::array<double, 4> MeshLocator::bary(const double* p, int32_t t) const {
+  const int32_t* v = tet(t);
+  const double *a = node(v[0]), *b = node(v[1]), *c = node(v[2]), *d = node(v[3]);
+  const double total = orient3d(a, b, c, d);
+  if (total == 0) return {-1, -1, -1, -1};  // a flat tet holds nothing
+  return {orient3d(p, b, c, d) / total, orient3d(a, p, c, d) / total, orient3d(a, b, p, d) / total,
+          orient3d(a, b, c, p) / total};
+}
+
+bool MeshLocator::walk(const double* p, int32_t start, int max_steps, Location& out) const {
+  int32_t t = start;
+  for (int step = 0; step < max_steps; ++step) {
+    const std::array<double, 4> b = bary(p, t);
+    int worst = 0;
+    for (int f = 1; f < 4; ++f)
+      if (b[f] < b[worst]) worst = f;
+    if (b[worst] >= -kTolerance) {
+      out = {t, b, 0.0};
+      return true;
+    }
+    // Across the face opposite the most negative coordinate: p lies beyond it.
+    const int32_t next = neighbors_[4 * static_cast<size_t>(t) + worst];
+    if (next < 0) return false;
+    t = next;
+  }
+  return false;
+}
+
+Location MeshLocator::nearest_on_hull(const double* p) const {
+  const ClosestPoint c = hull_.bvh->closest(p);
+  const int32_t code = hull_.owner[static_cast<size_t>(c.triangle)];
+  const int32_t t = code / 4, f = code % 4;
+  const int32_t* tri = &hull_.tris[3 * static_cast<size_t>(c.triangle)];
+  const std::array<double, 3> tb =
+      triangle_bary(c.point.data(), node(tri[0]), node(tri[1]), node(tri[2]));
+  Location out;
+  out.tet = t;
+  out.bary = {0, 0, 0, 0};
+  for (int j = 0; j < 3; ++j) out.bary[kLocalFaceNodes[f][j]] = tb[j];
+  out.distance = c.distance;
+  return out;
+}
+
+Location MeshLocator::locate(const double* p, int32_t hint) const {
+  Location out;
+  if (hint >= 0 && hint < tet_count() && walk(p, hint, kAutoWalkSteps, out)) return out;
+  const TetHit hit = bvh_->locate(p, kTolerance);
+  if (hit.tet >= 0) return {hit.tet, hit.bary, 0.0};
+  return nearest_on_hull(p);
+}
+
+void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
+                              LocateStrategy strategy) const {
+  const int steps = strategy == LocateStrategy::kWalkFirst ? tet_count() : kAutoWalkSteps;
+  int32_t last = -1;
+  for (size_t i = 0; i < n; ++i) {
+    const double* p = xyz + 3 * i;
+    if (strategy != LocateStrategy::kBvhOnly && last >= 0 && walk(p, last, steps, out[i])) {
+      last = out[i].tet;
+      continue;
+    }
+    out[i] = locate(p);
+    // Outside points say little about where the next one is.
+    last = out[i].distance == 0 ? out[i].tet : -1;
+  }
+}
+
+SurfaceLocation MeshLocator::nearest_on_tag(int32_t tag, const double* p) const {
+  const auto it = tagged_.find(tag);
+  if (it == tagged_.end())
+    fail(Status::kInternal, "mesh locator: no boundary triangle has tag " + std::to_string(tag));
+  const Surface& s = it->second;
+  const ClosestPoint c = s.bvh->closest(p);
+  SurfaceLocation out;
+  const int32_t* tri = &s.tris[3 * static_cast<size_t>(c.triangle)];
+  out.nodes = {tri[0], tri[1], tri[2]};
+  out.bary = triangle_bary(c.point.data(), node(tri[0]), node(tri[1]), node(tri[2]));
+  out.distance = c.distance;
+  return out;
+}
+
+}  // namespace tetmesh::locate

@@ -1,0 +1,96 @@
+// Nodal and cell field transfer (see field_transfer.hpp).
+#include "transfer/field_transfer.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+namespace tetmesh::transfer {
+namespace {
+
+bool same_point(const double* a, const double* b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+// The smallest tag of the boundary faces at each node of `mesh` (INT32_MIN: none).
+std::vector<int32_t> node_boundary_tags(const TetMesh& mesh) {
+  std::vector<int32_t> tag(static_cast<size_t>(mesh.node_count()), kInteriorFace);
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+    if (!mesh.tet_alive(t)) continue;
+    for (int f = 0; f < 4; ++f) {
+      if (!mesh.face_is_boundary(t, f)) continue;
+      const int32_t face_tag = mesh.face_tag(t, f);
+      for (const int j : kLocalFaceNodes[f]) {
+        int32_t& slot = tag[static_cast<size_t>(mesh.tet(t)[j])];
+        if (slot == kInteriorFace || face_tag < slot) slot = face_tag;
+      }
+    }
+  }
+  return tag;
+}
+
+// dst = sum of weight[j] * src[node j], or src of the node at p when one coincides with it.
+template <int N>
+void interpolate(const locate::MeshLocator& old, const int32_t* nodes, const double* weight,
+                 const double* p, int ncomp, const double* src, double* dst) {
+  for (int j = 0; j < N; ++j) {
+    if (same_point(old.node(nodes[j]), p)) {
+      std::memcpy(dst, src + static_cast<size_t>(ncomp) * nodes[j], sizeof(double) * ncomp);
+      return;
+    }
+  }
+  for (int c = 0; c < ncomp; ++c) dst[c] = 0;
+  for (int j = 0; j < N; ++j) {
+    const double* s = src + static_cast<size_t>(ncomp) * nodes[j];
+    for (int c = 0; c < ncomp; ++c) dst[c] += weight[j] * s[c];
+  }
+}
+
+}  // namespace
+
+int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int ncomp,
+                       const double* src, double* dst) {
+  const std::vector<int32_t> tags = node_boundary_tags(to);
+  const int32_t n = to.node_count();
+  int64_t outside = 0;
+  int32_t last = -1;
+  for (int32_t v = 0; v < n; ++v) {
+    const double* p = to.node(v);
+    double* out = dst + static_cast<size_t>(ncomp) * v;
+    const locate::Location loc = old.locate(p, last);
+    if (loc.distance > 0) {
+      ++outside;
+      last = -1;
+    } else {
+      last = loc.tet;
+    }
+    const int32_t tag = tags[static_cast<size_t>(v)];
+    if (tag != kInteriorFace && old.has_tag(tag)) {
+      const locate::SurfaceLocation s = old.nearest_on_tag(tag, p);
+      interpolate<3>(old, s.nodes.data(), s.bary.data(), p, ncomp, src, out);
+    } else {
+      interpolate<4>(old, old.tet(loc.tet), loc.bary.data(), p, ncomp, src, out);
+    }
+  }
+  return outside;
+}
+
+void transfer_cell(const locate::MeshLocator& old, const TetMesh& to, int ncomp, const double* src,
+                   double* dst) {
+  int32_t last = -1;
+  size_t i = 0;
+  for (int32_t t = 0; t < to.tet_slot_count(); ++t) {
+    if (!to.tet_alive(t)) continue;
+    double c[3] = {0, 0, 0};
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 3; ++k) c[k] += 0.25 * to.node(to.tet(t)[j])[k];
+    const locate::Location loc = old.locate(c, last);
+    last = loc.distance > 0 ? -1 : loc.tet;
+    std::memcpy(dst + static_cast<size_t>(ncomp) * i, src + static_cast<size_t>(ncomp) * loc.tet,
+                sizeof(double) * ncomp);
+    ++i;
+  }
+}
+
+}  // namespace tetmesh::transfer
