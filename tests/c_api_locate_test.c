@@ -368,11 +368,17 @@ static void test_untangle_shell(void) {
   int32_t* tris;
   tetmesh_report report;
   for (i = 0; i < nnodes; ++i)
-    if (inner[i]) xyz[3 * i] += 1.15;
+    if (inner[i]) { /* along the main diagonal */
+      xyz[3 * i] += 1.2;
+      xyz[3 * i + 1] += 1.2;
+      xyz[3 * i + 2] += 1.2;
+    }
   CHECK_OK(tetmesh_set_nodes(mesh, nnodes, xyz));
   CHECK_OK(tetmesh_get_sizes(mesh, &nnodes, &ntets));
   before = inverted(mesh);
   CHECK(before >= ntets / 20);
+  printf("shell: %lld of %lld tets inverted (%.1f%%)\n", (long long)before, (long long)ntets,
+         100.0 * (double)before / (double)ntets);
   memset(&report, 0, sizeof(report));
   report.struct_size = sizeof(report);
   CHECK_OK(tetmesh_optimize(mesh, NULL, &report, NULL, NULL));

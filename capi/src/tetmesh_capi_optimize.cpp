@@ -187,9 +187,11 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
         return tetmesh::capi::set_error(TETMESH_CANCELLED, "tetmesh_optimize",
                                         "cancelled by the progress callback");
       case tetmesh::StopReason::kCycleLimit:
-        return r.final_inverted > 0 ? TETMESH_INVERTED_LEFT : TETMESH_STOPPED_EARLY;
+        return r.final_inverted > 0 ? static_cast<tetmesh_status>(TETMESH_INVERTED_LEFT)
+                                    : TETMESH_STOPPED_EARLY;
       default:
-        return r.final_inverted > 0 ? TETMESH_INVERTED_LEFT : TETMESH_OK;
+        return r.final_inverted > 0 ? static_cast<tetmesh_status>(TETMESH_INVERTED_LEFT)
+                                    : TETMESH_OK;
     }
   });
 }

@@ -41,18 +41,19 @@ TetMesh shell() {
   return mesh;
 }
 
-// Moves the inner body by dx along x (a moving boundary), as set_nodes would.
-void move_inner_body(TetMesh& mesh, double dx) {
+// Moves the inner body by d along the main diagonal (a moving boundary), as set_nodes would.
+void move_inner_body(TetMesh& mesh, double d) {
   std::vector<double> xyz = mesh.coordinates();
   for (int32_t v = 0; v < mesh.node_count(); ++v)
-    if (mesh.node_fixed(v)) xyz[3 * static_cast<size_t>(v)] += dx;
+    if (mesh.node_fixed(v))
+      for (int k = 0; k < 3; ++k) xyz[3 * static_cast<size_t>(v) + k] += d;
   mesh.set_coordinates(xyz.data());
 }
 
 TEST(Untangle, MovingTheInnerBodyOfAShellInvertsTetsAndUntangleFixesAllOfThem) {
   TetMesh mesh = shell();
   ASSERT_TRUE(mesh.check().ok);
-  move_inner_body(mesh, 1.15);
+  move_inner_body(mesh, 1.2);
   const int64_t inverted = mesh.inverted_count();
   EXPECT_GE(inverted, mesh.live_tet_count() / 20);  // at least 5% of the tets
   EXPECT_TRUE(mesh.check(false).ok);                // tangled, but combinatorially valid
@@ -65,10 +66,12 @@ TEST(Untangle, MovingTheInnerBodyOfAShellInvertsTetsAndUntangleFixesAllOfThem) {
   EXPECT_EQ(mesh.inverted_count(), 0);
   const MeshCheck c = mesh.check();
   EXPECT_TRUE(c.ok) << c.message;
-  for (int32_t v = 0; v < mesh.node_count(); ++v)
-    if (!mesh.node_movable(v))
-      for (int k = 0; k < 3; ++k)
-        ASSERT_EQ(mesh.node(v)[k], before[3 * static_cast<size_t>(v) + k]) << "node " << v;
+  for (int32_t v = 0; v < mesh.node_count(); ++v) {
+    if (mesh.node_movable(v)) continue;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(mesh.node(v)[k], before[3 * static_cast<size_t>(v) + k]) << "node " << v;
+    }
+  }
 }
 
 TEST(Untangle, AnUntangledMeshIsLeftAlone) {
