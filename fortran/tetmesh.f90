@@ -97,7 +97,7 @@ module tetmesh
   public :: tetmesh_sizing_create_uniform, tetmesh_sizing_create_surface
   public :: tetmesh_sizing_create_vdb, tetmesh_sizing_write_vdb, tetmesh_sizing_evaluate
   public :: tetmesh_sizing_destroy
-  public :: tetmesh_create_flags, tetmesh_read_flags, tetmesh_set_nodes
+  public :: tetmesh_create_flags, tetmesh_read_flags, tetmesh_set_nodes, tetmesh_displace
   public :: tetmesh_locator_create, tetmesh_locate, tetmesh_locator_destroy
   public :: tetmesh_transfer_nodal, tetmesh_transfer_cell
   public :: TETMESH_ALLOW_INVERTED, TETMESH_INVERTED_LEFT
@@ -692,6 +692,19 @@ contains
     integer, intent(out), optional :: stat
     call finish(c_set_nodes(mesh%handle, nnodes, xyz), stat)
   end subroutine tetmesh_set_nodes
+
+  ! Moves every node by achieved * disp(:, i), achieved the largest fraction in [0, 1] the mesh
+  ! can follow (smoothing in between; options: sweeps, beta). stat TETMESH_STOPPED_EARLY when
+  ! only a part was applied.
+  subroutine tetmesh_displace(mesh, nnodes, disp, achieved, options, stat)
+    type(tetmesh_mesh), intent(inout) :: mesh
+    integer(c_int64_t), intent(in) :: nnodes
+    real(c_double), intent(in) :: disp(3, *)
+    real(c_double), intent(out) :: achieved
+    type(tetmesh_options), intent(in), optional :: options
+    integer, intent(out), optional :: stat
+    call finish(c_displace(mesh%handle, nnodes, disp, params_handle(options), achieved), stat)
+  end subroutine tetmesh_displace
 
   subroutine tetmesh_locator_create(mesh, locator, stat)
     type(tetmesh_mesh), intent(in) :: mesh

@@ -82,7 +82,7 @@ module tetmesh_c
   public :: c_get_fixed_node_count, c_get_fixed_nodes
   public :: c_sizing_create_uniform, c_sizing_create_surface, c_sizing_create_vdb
   public :: c_sizing_write_vdb, c_sizing_evaluate, c_sizing_destroy
-  public :: c_create_flags, c_read_flags, c_set_nodes
+  public :: c_create_flags, c_read_flags, c_set_nodes, c_displace
   public :: c_locator_create, c_locate, c_locator_destroy, c_transfer_nodal, c_transfer_cell
   integer(c_int), parameter, public :: TETMESH_ALLOW_INVERTED = 1
   integer(c_int), parameter, public :: TETMESH_INVERTED_LEFT = 2
@@ -418,6 +418,15 @@ module tetmesh_c
       integer(c_int64_t), value :: nnodes
       real(c_double), intent(in) :: xyz(*)
       integer(c_int) :: c_set_nodes
+    end function
+    function c_displace(mesh, nnodes, disp, options, achieved) bind(C, name="tetmesh_displace")
+      import :: c_ptr, c_int64_t, c_double, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int64_t), value :: nnodes
+      real(c_double), intent(in) :: disp(*)
+      type(c_ptr), value :: options
+      real(c_double), intent(out) :: achieved
+      integer(c_int) :: c_displace
     end function
     function c_locator_create(mesh, out) bind(C, name="tetmesh_locator_create")
       import :: c_ptr, c_int

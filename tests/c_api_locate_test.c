@@ -413,6 +413,49 @@ static void test_untangle_impossible(void) {
   tetmesh_destroy(mesh);
 }
 
+/* tetmesh_displace: a translation of the inner body the shell can take is applied in full,
+ * boundary nodes exactly where asked; a path through the outer wall is refused, mesh unchanged. */
+static void test_displace_shell(void) {
+  double* xyz = NULL;
+  int64_t nnodes = 0, i;
+  unsigned char* inner = NULL;
+  tetmesh_t* mesh = make_shell(&xyz, &nnodes, &inner);
+  double* disp = (double*)calloc(3 * (size_t)nnodes, sizeof(double));
+  double* after = (double*)malloc(sizeof(double) * 3 * (size_t)nnodes);
+  double achieved = -1;
+  for (i = 0; i < nnodes; ++i)
+    if (inner[i]) disp[3 * i] = 2.5; /* the body's far side would end at x = 6.5 > 6 */
+  CHECK_FAILS_WITH(tetmesh_displace(mesh, nnodes, disp, NULL, &achieved),
+                   TETMESH_ERROR_INVALID_ARGUMENT, "would move through the boundary triangle");
+  CHECK_OK(tetmesh_get_nodes(mesh, nnodes, after));
+  CHECK(memcmp(after, xyz, sizeof(double) * 3 * (size_t)nnodes) == 0);
+  CHECK_FAILS_WITH(tetmesh_displace(mesh, nnodes + 1, disp, NULL, &achieved),
+                   TETMESH_ERROR_INVALID_ARGUMENT, "nnodes = ");
+  for (i = 0; i < nnodes; ++i)
+    if (inner[i]) disp[3 * i] = disp[3 * i + 1] = disp[3 * i + 2] = 1.2;
+  disp[3 * 1 + 2] = NAN;
+  CHECK_FAILS_WITH(tetmesh_displace(mesh, nnodes, disp, NULL, &achieved),
+                   TETMESH_ERROR_INVALID_ARGUMENT, "disp: node 1 component 2");
+  disp[3 * 1 + 2] = inner[1] ? 1.2 : 0.0;
+  CHECK_OK(tetmesh_displace(mesh, nnodes, disp, NULL, &achieved));
+  CHECK(achieved == 1.0);
+  CHECK(inverted(mesh) == 0);
+  CHECK_OK(tetmesh_check(mesh, NULL));
+  CHECK_OK(tetmesh_get_nodes(mesh, nnodes, after));
+  for (i = 0; i < nnodes; ++i)
+    if (inner[i]) {
+      int k;
+      for (k = 0; k < 3; ++k) CHECK(after[3 * i + k] == xyz[3 * i + k] + 1.2);
+    } else if (xyz[3 * i] == 0 || xyz[3 * i] == 6) {
+      CHECK(after[3 * i] == xyz[3 * i]); /* the outer wall stays */
+    }
+  free(disp);
+  free(after);
+  free(xyz);
+  free(inner);
+  tetmesh_destroy(mesh);
+}
+
 int main(void) {
   grid_mesh g = {0, 0, NULL, NULL};
   tetmesh_t* mesh = NULL;
@@ -425,6 +468,7 @@ int main(void) {
   test_create_flags(&g);
   test_untangle_shell();
   test_untangle_impossible();
+  test_displace_shell();
   tetmesh_destroy(mesh);
   grid_mesh_free(&g);
   return check_summary("c_api_locate_test");

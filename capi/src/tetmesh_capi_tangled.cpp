@@ -1,5 +1,6 @@
-// C API: tangled meshes. Creating or reading one (TETMESH_ALLOW_INVERTED) and moving the
-// nodes of a live handle (a moving boundary), which may invert tets.
+// C API: tangled meshes and moving boundaries. Creating or reading a tangled mesh
+// (TETMESH_ALLOW_INVERTED), moving the nodes of a live handle (which may invert tets), and
+// displacing the boundary as far as the mesh can follow (tetmesh_displace).
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "capi_internal.hpp"
 #include "common/format.hpp"
 #include "io/mesh_io.hpp"
+#include "smoothing/displace.hpp"
 
 using tetmesh::capi::guarded;
 using tetmesh::capi::invalid;
@@ -97,6 +99,44 @@ tetmesh_status tetmesh_set_nodes(tetmesh_t* mesh, int64_t nnodes, const double* 
                 std::to_string(i % 3) + " = " + tetmesh::format_g(xyz[i]) + " is not finite");
     h.mesh.set_coordinates(xyz);
     return TETMESH_OK;
+  });
+}
+
+tetmesh_status tetmesh_displace(tetmesh_t* mesh, int64_t nnodes, const double* disp,
+                                const tetmesh_options_t* options, double* achieved) {
+  return guarded("tetmesh_displace", [&] {
+    tetmesh_handle& h = tetmesh::capi::require_mesh(mesh);
+    if (achieved) *achieved = 0;
+    const int64_t have = h.mesh.node_count();
+    if (nnodes != have)
+      invalid("nnodes = " + std::to_string(nnodes) + " does not match the mesh's " +
+              std::to_string(have) + " nodes");
+    require(disp, "disp");
+    tetmesh::DisplaceOptions o;
+    if (options) {
+      tetmesh::capi::require_live(options);
+      o.smoothing.sweeps = options->options.sweeps;
+      o.smoothing.beta = options->options.beta;
+    }
+    for (int64_t i = 0; i < 3 * nnodes; ++i)
+      if (!std::isfinite(disp[i]))
+        invalid("disp: node " + std::to_string(i / 3 + h.base) + " component " +
+                std::to_string(i % 3) + " = " + tetmesh::format_g(disp[i]) + " is not finite");
+    const int64_t inverted = h.mesh.inverted_count();
+    if (inverted > 0)
+      tetmesh::fail(tetmesh::Status::kInvalidMesh,
+                    "mesh has " + std::to_string(inverted) +
+                        " inverted tets; untangle it first (tetmesh_optimize)");
+    tetmesh::TetMesh backup = h.mesh;  // strong guarantee if the engine throws midway
+    tetmesh::DisplaceResult r;
+    try {
+      r = tetmesh::displace(h.mesh, disp, o, h.base);
+    } catch (...) {
+      h.mesh = std::move(backup);
+      throw;
+    }
+    if (achieved) *achieved = r.achieved;
+    return r.achieved == 1.0 ? TETMESH_OK : TETMESH_STOPPED_EARLY;
   });
 }
 

@@ -1,4 +1,4 @@
-target_sources(tetmesh_core PRIVATE smoother.cpp untangle.cpp)
+target_sources(tetmesh_core PRIVATE smoother.cpp untangle.cpp displace.cpp)
 if(TETMESH_BUILD_TESTS)
-  target_sources(tetmesh_unit_tests PRIVATE smoother_test.cpp untangle_test.cpp)
+  target_sources(tetmesh_unit_tests PRIVATE smoother_test.cpp untangle_test.cpp displace_test.cpp)
 endif()

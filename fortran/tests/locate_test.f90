@@ -14,6 +14,7 @@ program locate_test
   real(c_double) :: src(2, 8), dst(2, 8), cells(1, 6), cells_back(1, 6), moved(3, 8)
   integer(c_int32_t) :: tets(4, 6), tet(3)
   integer(c_int64_t) :: outside
+  real(c_double) :: achieved
   integer :: ierr, i, j
 
   call cube(xyz, tets)
@@ -75,6 +76,17 @@ program locate_test
   call tetmesh_create_flags(tangled, 8_c_int64_t, moved, 6_c_int64_t, tets, TETMESH_ALLOW_INVERTED)
   call tetmesh_quality(tangled, stats)
   if (stats%inverted /= 1) call fail("create_flags: not the one inverted tet")
+
+  ! ---- displace: corner 1 pushed through the far faces, which do not move ----
+  call tetmesh_set_nodes(a, 8_c_int64_t, xyz)
+  moved = 0
+  moved(:, 1) = 2
+  call tetmesh_displace(a, 8_c_int64_t, moved, achieved, stat=ierr)
+  if (ierr /= TETMESH_ERROR_INVALID_ARGUMENT) call fail("displace through the boundary accepted")
+  if (index(tetmesh_last_error(), "would move through") == 0) call fail("displace message")
+  moved = 0.1_c_double * xyz  ! the cube grows by 10%: every boundary node moves
+  call tetmesh_displace(a, 8_c_int64_t, moved, achieved)
+  if (achieved /= 1) call fail("a 10% growth was not applied in full")
 
   call tetmesh_destroy(tangled)
   call tetmesh_destroy(a)

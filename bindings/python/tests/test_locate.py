@@ -99,3 +99,19 @@ def test_allow_inverted_keeps_a_mixed_orientation_as_inverted_tets():
         tetmesh.Mesh(moved, tets)
     with tetmesh.Mesh(moved, tets, allow_inverted=True) as m:
         assert 0 < m.quality()["inverted"] < len(tets) // 2
+
+
+def test_displace_applies_a_growth_in_full_and_refuses_a_path_through_the_boundary():
+    xyz, tets, boundary = cube_grid(3, 0.15, 1)
+    with tetmesh.Mesh(xyz, tets) as m:
+        achieved = m.displace(0.1 * xyz * boundary[:, None], sweeps=2)
+        assert achieved == 1.0
+        np.testing.assert_array_equal(m.xyz[boundary], (xyz + 0.1 * xyz)[boundary])
+        assert m.quality()["inverted"] == 0
+        corner = np.flatnonzero(np.all(xyz == 0.0, axis=1))[0]
+        through = np.zeros_like(xyz)
+        through[corner] = 2.0
+        with pytest.raises(tetmesh.Error, match="would move through"):
+            m.displace(through)
+        with pytest.raises(tetmesh.Error, match="nnodes"):
+            m.displace(through[:-1])

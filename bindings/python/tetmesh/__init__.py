@@ -353,6 +353,20 @@ class Mesh:
         xyz = _as_c_array(xyz, np.float64, 3, "xyz")
         _check(lib.tetmesh_set_nodes(self._handle, xyz.shape[0], _ptr(xyz, ctypes.c_double)))
 
+    def displace(self, disp, **options):
+        """Moves every node by achieved * disp (float64 (n, 3)), achieved the largest fraction
+        in [0, 1] the mesh can follow while staying valid (smoothing in between; options
+        sweeps, beta). Returns achieved (1.0: all of it)."""
+        disp = _as_c_array(disp, np.float64, 3, "disp")
+        opts = _options_handle(options)
+        achieved = ctypes.c_double()
+        try:
+            _check(lib.tetmesh_displace(self._handle, disp.shape[0], _ptr(disp, ctypes.c_double),
+                                        opts, ctypes.byref(achieved)))
+        finally:
+            lib.tetmesh_options_destroy(opts)
+        return achieved.value
+
     # ---- constraints ----
 
     def set_fixed(self, ids):

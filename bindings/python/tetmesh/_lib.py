@@ -162,6 +162,7 @@ _PROTOTYPES = {
                                      c_int]),
     "tetmesh_read_flags": (c_int, [c_char_p, c_int, P(handle_p)]),
     "tetmesh_set_nodes": (c_int, [handle_p, c_int64, dbl_p]),
+    "tetmesh_displace": (c_int, [handle_p, c_int64, dbl_p, handle_p, dbl_p]),
     "tetmesh_locator_create": (c_int, [handle_p, P(handle_p)]),
     "tetmesh_locate": (c_int, [handle_p, c_int64, dbl_p, i32_p, dbl_p, dbl_p]),
     "tetmesh_locator_destroy": (None, [handle_p]),
