@@ -84,6 +84,13 @@ MeshLocator::MeshLocator(const TetMesh& mesh, bool with_tagged_surfaces) {
     }
   diagonal_ = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  // The edge length of a regular tet of the mean volume: the scale of one walk step.
+  double volume = 0;
+  for (int32_t t = 0; t < count; ++t) {
+    const int32_t* v = tet(t);
+    volume += std::fabs(orient3d(node(v[0]), node(v[1]), node(v[2]), node(v[3]))) / 6;
+  }
+  step_length_ = std::cbrt(6 * std::sqrt(2.0) * volume / count);
   const size_t nnodes = xyz_.size() / 3;
   bvh_ = std::make_unique<TetLocator>(xyz_.data(), nnodes, tets_.data(), tets_.size() / 4);
   hull_.bvh =
@@ -151,7 +158,12 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
   int32_t last = -1;
   for (size_t i = 0; i < n; ++i) {
     const double* p = xyz + 3 * i;
-    if (strategy != LocateStrategy::kBvhOnly && last >= 0 && walk(p, last, steps, out[i])) {
+    // kAuto walks only to a point near the previous one: to a far point the walk would cost
+    // more than the BVH query.
+    int32_t start = -1;
+    if (strategy == LocateStrategy::kWalkFirst) start = last;
+    if (strategy == LocateStrategy::kAuto && i > 0) start = hint_for(p, p - 3, last);
+    if (start >= 0 && walk(p, start, steps, out[i])) {
       last = out[i].tet;
       continue;
     }
@@ -159,6 +171,12 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
     // Outside points say little about where the next one is.
     last = out[i].distance == 0 ? out[i].tet : -1;
   }
+}
+
+int32_t MeshLocator::hint_for(const double* p, const double* previous, int32_t previous_tet) const {
+  if (previous_tet < 0) return -1;
+  const double reach = kAutoWalkSteps / 4 * step_length_;
+  return norm(load(p) - load(previous)) <= reach ? previous_tet : -1;
 }
 
 SurfaceLocation MeshLocator::nearest_on_tag(int32_t tag, const double* p) const {

@@ -49,10 +49,14 @@ class MeshLocator {
   // The tet holding p (barycentrics >= -tolerance), searched by a walk from `hint` first
   // when hint >= 0; for a point in no tet, the hull point nearest to p.
   Location locate(const double* p, int32_t hint = -1) const;
-  // n points (3n coordinates): kAuto walks from the previous answer and falls back on the
-  // BVH; kBvhOnly never walks; kWalkFirst is kAuto without a step limit (for benchmarks).
+  // n points (3n coordinates): kAuto walks from the previous answer when the point is within
+  // a few tets of the previous one, and falls back on the BVH; kBvhOnly never walks;
+  // kWalkFirst always walks first, without a step limit (for benchmarks).
   void locate_many(size_t n, const double* xyz, Location* out,
                    LocateStrategy strategy = LocateStrategy::kAuto) const;
+
+  // previous_tet when p is within a few tets of `previous` (worth a walk), else -1.
+  int32_t hint_for(const double* p, const double* previous, int32_t previous_tet) const;
 
   // Whether some boundary triangle carries `tag` (needs with_tagged_surfaces).
   bool has_tag(int32_t tag) const { return tagged_.count(tag) != 0; }
@@ -82,6 +86,7 @@ class MeshLocator {
   std::vector<int32_t> tets_;
   std::vector<int32_t> neighbors_;  // 4 a tet: neighbor index, -1 on the hull
   double diagonal_ = 0;
+  double step_length_ = 0;  // edge of a regular tet of the mean volume
   std::unique_ptr<TetLocator> bvh_;
   Surface hull_;
   std::map<int32_t, Surface> tagged_;

@@ -58,7 +58,7 @@ int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int nc
   for (int32_t v = 0; v < n; ++v) {
     const double* p = to.node(v);
     double* out = dst + static_cast<size_t>(ncomp) * v;
-    const locate::Location loc = old.locate(p, last);
+    const locate::Location loc = old.locate(p, v > 0 ? old.hint_for(p, to.node(v - 1), last) : -1);
     if (loc.distance > 0) {
       ++outside;
       last = -1;
@@ -79,14 +79,16 @@ int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int nc
 void transfer_cell(const locate::MeshLocator& old, const TetMesh& to, int ncomp, const double* src,
                    double* dst) {
   int32_t last = -1;
+  double previous[3] = {0, 0, 0};
   size_t i = 0;
   for (int32_t t = 0; t < to.tet_slot_count(); ++t) {
     if (!to.tet_alive(t)) continue;
     double c[3] = {0, 0, 0};
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 3; ++k) c[k] += 0.25 * to.node(to.tet(t)[j])[k];
-    const locate::Location loc = old.locate(c, last);
+    const locate::Location loc = old.locate(c, old.hint_for(c, previous, last));
     last = loc.distance > 0 ? -1 : loc.tet;
+    std::memcpy(previous, c, sizeof(c));
     std::memcpy(dst + static_cast<size_t>(ncomp) * i, src + static_cast<size_t>(ncomp) * loc.tet,
                 sizeof(double) * ncomp);
     ++i;
