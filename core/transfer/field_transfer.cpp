@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace tetmesh::transfer {
@@ -13,21 +14,34 @@ bool same_point(const double* a, const double* b) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
 
-// The smallest tag of the boundary faces at each node of `mesh` (INT32_MIN: none).
-std::vector<int32_t> node_boundary_tags(const TetMesh& mesh) {
-  std::vector<int32_t> tag(static_cast<size_t>(mesh.node_count()), kInteriorFace);
+// The tags of the boundary faces at each node, as CSR: tags of node v in
+// tag[offset[v] .. offset[v + 1]), each once.
+struct NodeTags {
+  std::vector<int64_t> offset;
+  std::vector<int32_t> tag;
+};
+
+NodeTags node_boundary_tags(const TetMesh& mesh) {
+  std::vector<std::pair<int32_t, int32_t>> pairs;  // (node, tag)
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
     if (!mesh.tet_alive(t)) continue;
-    for (int f = 0; f < 4; ++f) {
-      if (!mesh.face_is_boundary(t, f)) continue;
-      const int32_t face_tag = mesh.face_tag(t, f);
-      for (const int j : kLocalFaceNodes[f]) {
-        int32_t& slot = tag[static_cast<size_t>(mesh.tet(t)[j])];
-        if (slot == kInteriorFace || face_tag < slot) slot = face_tag;
-      }
-    }
+    for (int f = 0; f < 4; ++f)
+      if (mesh.face_is_boundary(t, f))
+        for (const int j : kLocalFaceNodes[f])
+          pairs.emplace_back(mesh.tet(t)[j], mesh.face_tag(t, f));
   }
-  return tag;
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  NodeTags out;
+  out.offset.assign(static_cast<size_t>(mesh.node_count()) + 1, 0);
+  out.tag.reserve(pairs.size());
+  for (const auto& [v, tag] : pairs) {
+    ++out.offset[static_cast<size_t>(v) + 1];
+    out.tag.push_back(tag);
+  }
+  for (size_t v = 0; v < static_cast<size_t>(mesh.node_count()); ++v)
+    out.offset[v + 1] += out.offset[v];
+  return out;
 }
 
 // dst = sum of weight[j] * src[node j], or src of the node at p when one coincides with it.
@@ -51,7 +65,7 @@ void interpolate(const locate::MeshLocator& old, const int32_t* nodes, const dou
 
 int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int ncomp,
                        const double* src, double* dst) {
-  const std::vector<int32_t> tags = node_boundary_tags(to);
+  const NodeTags tags = node_boundary_tags(to);
   const int32_t n = to.node_count();
   int64_t outside = 0;
   int32_t last = -1;
@@ -65,10 +79,22 @@ int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int nc
     } else {
       last = loc.tet;
     }
-    const int32_t tag = tags[static_cast<size_t>(v)];
-    if (tag != kInteriorFace && old.has_tag(tag)) {
-      const locate::SurfaceLocation s = old.nearest_on_tag(tag, p);
-      interpolate<3>(old, s.nodes.data(), s.bary.data(), p, ncomp, src, out);
+    // Beyond the old mesh, a boundary node goes to the nearest point of the old boundary
+    // with one of its own tags (not to whichever hull face is nearest); inside, the tet
+    // holding it is exact already.
+    bool on_tagged = false;
+    locate::SurfaceLocation best;
+    if (loc.distance > 0)
+      for (int64_t k = tags.offset[static_cast<size_t>(v)];
+           k < tags.offset[static_cast<size_t>(v) + 1]; ++k) {
+        const int32_t tag = tags.tag[static_cast<size_t>(k)];
+        if (!old.has_tag(tag)) continue;
+        const locate::SurfaceLocation s = old.nearest_on_tag(tag, p);
+        if (!on_tagged || s.distance < best.distance) best = s;
+        on_tagged = true;
+      }
+    if (on_tagged) {
+      interpolate<3>(old, best.nodes.data(), best.bary.data(), p, ncomp, src, out);
     } else {
       interpolate<4>(old, old.tet(loc.tet), loc.bary.data(), p, ncomp, src, out);
     }

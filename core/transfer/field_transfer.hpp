@@ -17,10 +17,11 @@ namespace tetmesh::transfer {
 // Nodal transfer. Each node of `to`:
 //  - whose coordinates equal those of a node of the old tet (or triangle) found for it takes
 //    that node's values (so fixed nodes that did not move copy theirs exactly);
-//  - on the boundary of `to`: interpolated on the old boundary triangles with the same tag
-//    (the smallest tag of its boundary faces), when the old mesh has that tag;
-//  - else interpolated in the old tet holding it; a node in no old tet gets the values at
-//    the nearest point of the old hull (clamped) and is counted.
+//  - inside the old mesh: interpolated in the old tet holding it (for a node on the old
+//    boundary that is the interpolation on the old boundary triangle);
+//  - outside it (counted): a boundary node of `to` takes the values at the nearest point of
+//    the old boundary triangles with one of its tags (the tags of its boundary faces that the
+//    old mesh has), any other node those at the nearest point of the old hull.
 // `old` must be a locator of `from` built with tagged surfaces. Returns the number of nodes
 // of `to` that lie outside the old mesh.
 int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int ncomp,

@@ -84,6 +84,40 @@ TEST(FieldTransfer, NodesOutsideAreClampedToTheNearestHullPointAndCounted) {
     EXPECT_NEAR(dst[v], std::clamp(to.node(v)[0], 0.0, 1.0), 1e-12) << v;
 }
 
+// Regression: boundary nodes of a smaller mesh inside the old one were projected onto the old
+// boundary of their tag instead of being interpolated where they are.
+TEST(FieldTransfer, BoundaryNodesInsideTheOldMeshAreInterpolatedWhereTheyAre) {
+  const TetMesh from = unit_cube(3, 2);
+  MeshArrays g = structured_box_mesh(2, 2, 2);
+  for (double& x : g.xyz) x = 0.25 + x / 4;  // [0.25, 0.75]^3, all boundary tags 0
+  const TetMesh to = TetMesh::from_arrays(g.xyz, g.tets, {});
+  std::vector<double> src(2 * from.node_count()), dst(2 * to.node_count());
+  for (int32_t v = 0; v < from.node_count(); ++v) linear(from.node(v), &src[2 * v]);
+  const locate::MeshLocator old(from, true);
+  EXPECT_EQ(transfer_nodal(old, to, 2, src.data(), dst.data()), 0);
+  for (int32_t v = 0; v < to.node_count(); ++v) {
+    double f[2];
+    linear(to.node(v), f);
+    EXPECT_NEAR(dst[2 * v], f[0], 1e-12) << v;
+  }
+}
+
+// Outside the old mesh a boundary node is clamped onto the old boundary with its own tag.
+TEST(FieldTransfer, BoundaryNodesOutsideGoToTheOldBoundaryWithTheirTag) {
+  const TetMesh from = unit_cube(2, 2);  // top z = 1 tagged 5, the rest 0
+  // One tet above the old top, all its faces tagged 5: the sides of the old cube (tag 0) are
+  // nearer to its apex than the old top is, but they carry another tag.
+  TetMesh to = TetMesh::from_arrays({0.5, 0.5, 1.2, 0.9, 0.5, 1.2, 0.5, 0.9, 1.2, 0.5, 0.5, 1.6},
+                                    {0, 2, 1, 3}, {});
+  to.set_boundary_triangles({0, 1, 2, 0, 1, 3, 1, 2, 3, 0, 2, 3}, {5, 5, 5, 5});
+  std::vector<double> src(from.node_count()), dst(to.node_count());
+  for (int32_t v = 0; v < from.node_count(); ++v) src[v] = from.node(v)[2] + from.node(v)[0];
+  const locate::MeshLocator old(from, true);
+  EXPECT_EQ(transfer_nodal(old, to, 1, src.data(), dst.data()), 4);
+  for (int32_t v = 0; v < to.node_count(); ++v)
+    EXPECT_NEAR(dst[v], 1.0 + to.node(v)[0], 1e-12) << v;  // clamped to z = 1
+}
+
 TEST(FieldTransfer, CellValuesComeFromTheOldTetHoldingTheCentroid) {
   const TetMesh from = unit_cube(3, 2), to = unit_cube(4, 7);
   const locate::MeshLocator old(from, true);
