@@ -81,7 +81,11 @@ int main(int argc, char** argv) {
               mesh.node_count(), now() - t0);
   t0 = now();
   const locate::MeshLocator loc(mesh);
-  std::printf("locator build: %.3f s\n\n", now() - t0);
+  std::printf("locator snapshot: %.3f s (the BVHs are built on first use)\n", now() - t0);
+  t0 = now();
+  const double probe[3] = {0.5, 0.5, 0.5};
+  loc.locate(probe);  // builds the tet BVH
+  std::printf("tet BVH build: %.3f s\n\n", now() - t0);
 
   const size_t count = 1000000;
   std::mt19937_64 rng(7);
@@ -98,11 +102,14 @@ int main(int argc, char** argv) {
   }
   std::printf("| points, strategy | n | seconds | points/s | outside |\n|---|---|---|---|---|\n");
   run("random, BVH only", loc, random, locate::LocateStrategy::kBvhOnly);
-  run("random, auto (walk from last hit, BVH fallback)", loc, random,
+  run("random, in order (walk to near points, BVH fallback)", loc, random,
+      locate::LocateStrategy::kInOrder);
+  run("random, auto (Morton-sorted batch, then in order)", loc, random,
       locate::LocateStrategy::kAuto);
-  run("random 10% outside, BVH only", loc, wide_random, locate::LocateStrategy::kBvhOnly);
-  run("random 10% outside, auto", loc, wide_random, locate::LocateStrategy::kAuto);
+  run("random 25% outside, BVH only", loc, wide_random, locate::LocateStrategy::kBvhOnly);
+  run("random 25% outside, auto", loc, wide_random, locate::LocateStrategy::kAuto);
   run("coherent, BVH only", loc, coherent, locate::LocateStrategy::kBvhOnly);
+  run("coherent, in order", loc, coherent, locate::LocateStrategy::kInOrder);
   run("coherent, auto", loc, coherent, locate::LocateStrategy::kAuto);
   run("coherent, walk only (no step limit)", loc, coherent, locate::LocateStrategy::kWalkFirst);
 

@@ -4,8 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 #include "common/geometry.hpp"
+#include "common/morton.hpp"
 #include "common/status.hpp"
 
 namespace tetmesh::locate {
@@ -91,12 +95,26 @@ MeshLocator::MeshLocator(const TetMesh& mesh, bool with_tagged_surfaces) {
     volume += std::fabs(orient3d(node(v[0]), node(v[1]), node(v[2]), node(v[3]))) / 6;
   }
   step_length_ = std::cbrt(6 * std::sqrt(2.0) * volume / count);
-  const size_t nnodes = xyz_.size() / 3;
-  bvh_ = std::make_unique<TetLocator>(xyz_.data(), nnodes, tets_.data(), tets_.size() / 4);
-  hull_.bvh =
-      std::make_unique<SurfaceBvh>(xyz_.data(), nnodes, hull_.tris.data(), hull_.tris.size() / 3);
-  for (auto& [tag, s] : tagged_)
-    s.bvh = std::make_unique<SurfaceBvh>(xyz_.data(), nnodes, s.tris.data(), s.tris.size() / 3);
+  for (int k = 0; k < 3; ++k) lo_[k] = lo[k];
+  extent_ = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+}
+
+// The BVHs are built on first use (std::call_once: safe from several threads): a transfer
+// between close meshes may never need one, and the builds are most of a locator's cost.
+const TetLocator& MeshLocator::tet_bvh() const {
+  std::call_once(bvh_once_, [this] {
+    bvh_ =
+        std::make_unique<TetLocator>(xyz_.data(), xyz_.size() / 3, tets_.data(), tets_.size() / 4);
+  });
+  return *bvh_;
+}
+
+const SurfaceBvh& MeshLocator::surface_bvh(const Surface& s) const {
+  std::call_once(s.once, [this, &s] {
+    s.bvh = std::make_unique<SurfaceBvh>(xyz_.data(), xyz_.size() / 3, s.tris.data(),
+                                         s.tris.size() / 3);
+  });
+  return *s.bvh;
 }
 
 MeshLocator::~MeshLocator() = default;
@@ -130,7 +148,7 @@ bool MeshLocator::walk(const double* p, int32_t start, int max_steps, Location& 
 }
 
 Location MeshLocator::nearest_on_hull(const double* p) const {
-  const ClosestPoint c = hull_.bvh->closest(p);
+  const ClosestPoint c = surface_bvh(hull_).closest(p);
   const int32_t code = hull_.owner[static_cast<size_t>(c.triangle)];
   const int32_t t = code / 4, f = code % 4;
   const int32_t* tri = &hull_.tris[3 * static_cast<size_t>(c.triangle)];
@@ -147,22 +165,42 @@ Location MeshLocator::nearest_on_hull(const double* p) const {
 Location MeshLocator::locate(const double* p, int32_t hint) const {
   Location out;
   if (hint >= 0 && hint < tet_count() && walk(p, hint, kAutoWalkSteps, out)) return out;
-  const TetHit hit = bvh_->locate(p, kTolerance);
+  const TetHit hit = tet_bvh().locate(p, kTolerance);
   if (hit.tet >= 0) return {hit.tet, hit.bary, 0.0};
   return nearest_on_hull(p);
 }
 
 void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
                               LocateStrategy strategy) const {
+  std::vector<size_t> order;
+  if (strategy == LocateStrategy::kAuto && n >= kSortAbove) {
+    // A large batch in Morton order of the points: consecutive points are then close, and
+    // the walk from the last hit wins over the BVH whatever order the caller had.
+    std::vector<std::pair<uint64_t, size_t>> keys(n);
+    const double scale = extent_ > 0 ? 1.0 / extent_ : 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      uint64_t key = 0;
+      for (int k = 0; k < 3; ++k)
+        key |= morton_spread_bits(morton_quantize((xyz[3 * i + k] - lo_[k]) * scale)) << k;
+      keys[i] = {key, i};
+    }
+    std::sort(keys.begin(), keys.end());
+    order.resize(n);
+    for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+  }
   const int steps = strategy == LocateStrategy::kWalkFirst ? tet_count() : kAutoWalkSteps;
   int32_t last = -1;
-  for (size_t i = 0; i < n; ++i) {
+  const double* previous = nullptr;
+  for (size_t r = 0; r < n; ++r) {
+    const size_t i = order.empty() ? r : order[r];
     const double* p = xyz + 3 * i;
-    // kAuto walks only to a point near the previous one: to a far point the walk would cost
-    // more than the BVH query.
+    // kAuto and kInOrder walk only to a point near the previous one: to a far point the walk
+    // would cost more than the BVH query.
     int32_t start = -1;
     if (strategy == LocateStrategy::kWalkFirst) start = last;
-    if (strategy == LocateStrategy::kAuto && i > 0) start = hint_for(p, p - 3, last);
+    if (strategy != LocateStrategy::kWalkFirst && strategy != LocateStrategy::kBvhOnly && previous)
+      start = hint_for(p, previous, last);
+    previous = p;
     if (start >= 0 && walk(p, start, steps, out[i])) {
       last = out[i].tet;
       continue;
@@ -184,7 +222,7 @@ SurfaceLocation MeshLocator::nearest_on_tag(int32_t tag, const double* p) const 
   if (it == tagged_.end())
     fail(Status::kInternal, "mesh locator: no boundary triangle has tag " + std::to_string(tag));
   const Surface& s = it->second;
-  const ClosestPoint c = s.bvh->closest(p);
+  const ClosestPoint c = surface_bvh(s).closest(p);
   SurfaceLocation out;
   const int32_t* tri = &s.tris[3 * static_cast<size_t>(c.triangle)];
   out.nodes = {tri[0], tri[1], tri[2]};

@@ -5,8 +5,9 @@
 //
 // Two strategies, both decided in double precision: a walk through face adjacency from a
 // hint tet (cheap when consecutive queries are close, e.g. nodes that are close in memory),
-// and the Embree BVH of TetLocator (independent of any hint). locate_many walks from the last
-// hit and falls back to the BVH when the walk leaves the mesh or takes too many steps.
+// and the Embree BVH of TetLocator (independent of any hint). locate_many sorts a large batch
+// along a Morton curve, walks from the last hit and falls back to the BVH when the walk leaves
+// the mesh or takes too many steps. The BVHs are built on first use.
 #pragma once
 
 #include <array>
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "locate/surface_bvh.hpp"
@@ -35,7 +37,12 @@ struct SurfaceLocation {
   double distance = 0;
 };
 
-enum class LocateStrategy { kAuto, kBvhOnly, kWalkFirst };
+enum class LocateStrategy {
+  kAuto,       // a large batch is sorted along a Morton curve, then as kInOrder
+  kInOrder,    // walk from the last hit to a point near the previous one, else the BVH
+  kBvhOnly,    // the BVH for every point
+  kWalkFirst,  // always walk from the last hit first, without a step limit (benchmarks)
+};
 
 class MeshLocator {
  public:
@@ -49,9 +56,7 @@ class MeshLocator {
   // The tet holding p (barycentrics >= -tolerance), searched by a walk from `hint` first
   // when hint >= 0; for a point in no tet, the hull point nearest to p.
   Location locate(const double* p, int32_t hint = -1) const;
-  // n points (3n coordinates): kAuto walks from the previous answer when the point is within
-  // a few tets of the previous one, and falls back on the BVH; kBvhOnly never walks;
-  // kWalkFirst always walks first, without a step limit (for benchmarks).
+  // n points (3n coordinates), answers in the order of the points (see LocateStrategy).
   void locate_many(size_t n, const double* xyz, Location* out,
                    LocateStrategy strategy = LocateStrategy::kAuto) const;
 
@@ -70,13 +75,18 @@ class MeshLocator {
 
   // Barycentric tolerance: a point whose smallest coordinate is >= -kTolerance is inside.
   static constexpr double kTolerance = 1e-12;
+  // kAuto sorts batches of at least this many points.
+  static constexpr size_t kSortAbove = 256;
 
  private:
   struct Surface {
     std::vector<int32_t> tris;   // 3 node ids a triangle
     std::vector<int32_t> owner;  // a tet having the triangle as a face
-    std::unique_ptr<SurfaceBvh> bvh;
+    mutable std::once_flag once;
+    mutable std::unique_ptr<SurfaceBvh> bvh;  // built on first use
   };
+  const TetLocator& tet_bvh() const;
+  const SurfaceBvh& surface_bvh(const Surface& s) const;
   std::array<double, 4> bary(const double* p, int32_t t) const;
   // A walk of at most max_steps steps from tet `start`; false when it leaves the mesh.
   bool walk(const double* p, int32_t start, int max_steps, Location& out) const;
@@ -86,8 +96,10 @@ class MeshLocator {
   std::vector<int32_t> tets_;
   std::vector<int32_t> neighbors_;  // 4 a tet: neighbor index, -1 on the hull
   double diagonal_ = 0;
-  double step_length_ = 0;  // edge of a regular tet of the mean volume
-  std::unique_ptr<TetLocator> bvh_;
+  double step_length_ = 0;                 // edge of a regular tet of the mean volume
+  double lo_[3] = {0, 0, 0}, extent_ = 0;  // bounding box corner and largest extent
+  mutable std::once_flag bvh_once_;
+  mutable std::unique_ptr<TetLocator> bvh_;  // built on first use
   Surface hull_;
   std::map<int32_t, Surface> tagged_;
 };

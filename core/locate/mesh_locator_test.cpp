@@ -123,8 +123,8 @@ TEST(MeshLocator, RandomPointsInsideAndOutsideMatchTheBruteForceOracle) {
   for (int i = 0; i < 600; ++i) pts.insert(pts.end(), {u(rng), u(rng), u(rng)});
   for (size_t i = 0; i < pts.size() / 3; ++i)
     expect_matches_oracle(mesh, &pts[3 * i], locator.locate(&pts[3 * i]), "locate");
-  for (const LocateStrategy s :
-       {LocateStrategy::kAuto, LocateStrategy::kBvhOnly, LocateStrategy::kWalkFirst}) {
+  for (const LocateStrategy s : {LocateStrategy::kAuto, LocateStrategy::kInOrder,
+                                 LocateStrategy::kBvhOnly, LocateStrategy::kWalkFirst}) {
     std::vector<Location> out(pts.size() / 3);
     locator.locate_many(out.size(), pts.data(), out.data(), s);
     for (size_t i = 0; i < out.size(); ++i)
