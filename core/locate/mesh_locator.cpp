@@ -188,20 +188,19 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
     order.resize(n);
     for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
   }
-  const int steps = strategy == LocateStrategy::kWalkFirst ? tet_count() : kAutoWalkSteps;
   int32_t last = -1;
   const double* previous = nullptr;
   for (size_t r = 0; r < n; ++r) {
     const size_t i = order.empty() ? r : order[r];
     const double* p = xyz + 3 * i;
-    // kAuto and kInOrder walk only to a point near the previous one: to a far point the walk
-    // would cost more than the BVH query.
-    int32_t start = -1;
-    if (strategy == LocateStrategy::kWalkFirst) start = last;
-    if (strategy != LocateStrategy::kWalkFirst && strategy != LocateStrategy::kBvhOnly && previous)
-      start = hint_for(p, previous, last);
+    // A walk from the last hit with a budget that grows with the distance to the previous
+    // point: a step costs a few orient3d, a BVH query some dozens of them.
+    const int32_t start = strategy == LocateStrategy::kBvhOnly ? -1 : last;
+    const int steps = strategy == LocateStrategy::kWalkFirst ? tet_count()
+                      : previous                             ? walk_budget(p, previous)
+                                                             : 0;
     previous = p;
-    if (start >= 0 && walk(p, start, steps, out[i])) {
+    if (start >= 0 && steps > 0 && walk(p, start, steps, out[i])) {
       last = out[i].tet;
       continue;
     }
@@ -211,10 +210,10 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
   }
 }
 
-int32_t MeshLocator::hint_for(const double* p, const double* previous, int32_t previous_tet) const {
-  if (previous_tet < 0) return -1;
-  const double reach = kAutoWalkSteps / 4 * step_length_;
-  return norm(load(p) - load(previous)) <= reach ? previous_tet : -1;
+int MeshLocator::walk_budget(const double* p, const double* previous) const {
+  const double d = norm(load(p) - load(previous));
+  const double cap = kAutoWalkSteps + 2 * std::cbrt(static_cast<double>(tet_count()));
+  return static_cast<int>(std::min(cap, 16 + 3 * d / step_length_));
 }
 
 SurfaceLocation MeshLocator::nearest_on_tag(int32_t tag, const double* p) const {

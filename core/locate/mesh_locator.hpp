@@ -39,7 +39,7 @@ struct SurfaceLocation {
 
 enum class LocateStrategy {
   kAuto,       // a large batch is sorted along a Morton curve, then as kInOrder
-  kInOrder,    // walk from the last hit to a point near the previous one, else the BVH
+  kInOrder,    // walk from the last hit (budget by distance), else the BVH
   kBvhOnly,    // the BVH for every point
   kWalkFirst,  // always walk from the last hit first, without a step limit (benchmarks)
 };
@@ -59,9 +59,6 @@ class MeshLocator {
   // n points (3n coordinates), answers in the order of the points (see LocateStrategy).
   void locate_many(size_t n, const double* xyz, Location* out,
                    LocateStrategy strategy = LocateStrategy::kAuto) const;
-
-  // previous_tet when p is within a few tets of `previous` (worth a walk), else -1.
-  int32_t hint_for(const double* p, const double* previous, int32_t previous_tet) const;
 
   // Whether some boundary triangle carries `tag` (needs with_tagged_surfaces).
   bool has_tag(int32_t tag) const { return tagged_.count(tag) != 0; }
@@ -90,6 +87,8 @@ class MeshLocator {
   std::array<double, 4> bary(const double* p, int32_t t) const;
   // A walk of at most max_steps steps from tet `start`; false when it leaves the mesh.
   bool walk(const double* p, int32_t start, int max_steps, Location& out) const;
+  // Steps worth walking from the last hit at `previous` to p, rather than asking the BVH.
+  int walk_budget(const double* p, const double* previous) const;
   Location nearest_on_hull(const double* p) const;
 
   std::vector<double> xyz_;

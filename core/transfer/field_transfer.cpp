@@ -68,17 +68,13 @@ int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int nc
   const NodeTags tags = node_boundary_tags(to);
   const int32_t n = to.node_count();
   int64_t outside = 0;
-  int32_t last = -1;
+  std::vector<locate::Location> found(static_cast<size_t>(n));
+  old.locate_many(found.size(), to.coordinates().data(), found.data());
   for (int32_t v = 0; v < n; ++v) {
     const double* p = to.node(v);
     double* out = dst + static_cast<size_t>(ncomp) * v;
-    const locate::Location loc = old.locate(p, v > 0 ? old.hint_for(p, to.node(v - 1), last) : -1);
-    if (loc.distance > 0) {
-      ++outside;
-      last = -1;
-    } else {
-      last = loc.tet;
-    }
+    const locate::Location& loc = found[static_cast<size_t>(v)];
+    outside += loc.distance > 0;
     // Beyond the old mesh, a boundary node goes to the nearest point of the old boundary
     // with one of its own tags (not to whichever hull face is nearest); inside, the tet
     // holding it is exact already.
@@ -104,21 +100,21 @@ int64_t transfer_nodal(const locate::MeshLocator& old, const TetMesh& to, int nc
 
 void transfer_cell(const locate::MeshLocator& old, const TetMesh& to, int ncomp, const double* src,
                    double* dst) {
-  int32_t last = -1;
-  double previous[3] = {0, 0, 0};
-  size_t i = 0;
+  std::vector<double> centroids;
+  centroids.reserve(3 * static_cast<size_t>(to.live_tet_count()));
   for (int32_t t = 0; t < to.tet_slot_count(); ++t) {
     if (!to.tet_alive(t)) continue;
-    double c[3] = {0, 0, 0};
-    for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 3; ++k) c[k] += 0.25 * to.node(to.tet(t)[j])[k];
-    const locate::Location loc = old.locate(c, old.hint_for(c, previous, last));
-    last = loc.distance > 0 ? -1 : loc.tet;
-    std::memcpy(previous, c, sizeof(c));
-    std::memcpy(dst + static_cast<size_t>(ncomp) * i, src + static_cast<size_t>(ncomp) * loc.tet,
-                sizeof(double) * ncomp);
-    ++i;
+    for (int k = 0; k < 3; ++k) {
+      double c = 0;
+      for (int j = 0; j < 4; ++j) c += 0.25 * to.node(to.tet(t)[j])[k];
+      centroids.push_back(c);
+    }
   }
+  std::vector<locate::Location> found(centroids.size() / 3);
+  old.locate_many(found.size(), centroids.data(), found.data());
+  for (size_t i = 0; i < found.size(); ++i)
+    std::memcpy(dst + static_cast<size_t>(ncomp) * i,
+                src + static_cast<size_t>(ncomp) * found[i].tet, sizeof(double) * ncomp);
 }
 
 }  // namespace tetmesh::transfer
