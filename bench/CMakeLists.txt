@@ -20,3 +20,5 @@ target_link_libraries(adapt_bench PRIVATE tetmesh_core)
 # Issue 7's generation table: one surface, one method a process (bench/generate_bench.sh).
 add_executable(bench_generate bench_generate.cpp)
 target_link_libraries(bench_generate PRIVATE tetmesh_core)
+add_executable(locate_bench locate_bench.cpp)
+target_link_libraries(locate_bench PRIVATE tetmesh_core)
