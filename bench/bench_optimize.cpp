@@ -112,6 +112,13 @@ int main(int argc, char** argv) {
         static_cast<long long>(r.boundary_flips), static_cast<long long>(r.node_moves),
         r.cycles_run, stop_reason_name(r.stop_reason),
         invariants.empty() ? "ok" : invariants.c_str());
+    static const char* const kMoves[] = {"none", "flip", "smoothing", "node move + flip"};
+    std::printf(
+        "\nnode move + flip: %lld, distribution stage: %lld moves %lld flips, input restored: %d, "
+        "max last lowered by: %s\n",
+        static_cast<long long>(r.node_move_flips), static_cast<long long>(r.distribution_moves),
+        static_cast<long long>(r.distribution_flips), r.distribution_fallback,
+        kMoves[static_cast<int>(r.last_improvement)]);
     return invariants.empty() ? 0 : 1;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -22,6 +22,14 @@ module tetmesh_c
     integer(c_int) :: cycles_run = 0
     integer(c_int) :: stop_reason = 0
     real(c_double) :: seconds = 0
+    real(c_double) :: initial_median_wcn = 0, final_median_wcn = 0
+    real(c_double) :: initial_p80_wcn = 0, final_p80_wcn = 0
+    real(c_double) :: initial_min_dihedral_deg = 0, final_min_dihedral_deg = 0
+    integer(c_int64_t) :: distribution_flips = 0
+    integer(c_int64_t) :: distribution_moves = 0
+    integer(c_int) :: distribution_fallback = 0
+    integer(c_int) :: last_improvement = 0
+    integer(c_int64_t) :: node_move_flips = 0
   end type tetmesh_report
 
   ! Filled by the library and handed to the progress callback.

@@ -94,6 +94,40 @@ Result optimize(const Mesh& m, int job) {
   return r;
 }
 
+// The default options but `threads` engine threads.
+Result optimize_threads(const Mesh& m, int threads) {
+  Result r;
+  tetmesh_t* h = nullptr;
+  tetmesh_options_t* o = nullptr;
+  if (tetmesh_create(&h, 0, m.nnodes, m.xyz.data(), m.ntets, m.tets.data(), nullptr) !=
+          TETMESH_OK ||
+      tetmesh_options_create(&o) != TETMESH_OK ||
+      tetmesh_options_set_int(o, "threads", threads) != TETMESH_OK ||
+      tetmesh_options_set_int(o, "cycles", 3) != TETMESH_OK) {
+    r.error = tetmesh_last_error();
+  } else {
+    r.report.struct_size = sizeof r.report;
+    r.status = tetmesh_optimize(h, o, &r.report, nullptr, nullptr);
+    r.report.seconds = 0;
+    r.nnodes = m.nnodes;
+    r.ntets = 0;
+    if (r.status < 0 || tetmesh_get_sizes(h, &r.nnodes, &r.ntets) != TETMESH_OK) {
+      r.error = tetmesh_last_error();
+    } else {
+      r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
+      r.tets.resize(4 * static_cast<size_t>(r.ntets));
+      r.refs.resize(static_cast<size_t>(r.ntets));
+      if (tetmesh_get_nodes(h, r.nnodes, r.xyz.data()) != TETMESH_OK ||
+          tetmesh_get_tets(h, r.ntets, r.tets.data(), r.refs.data()) != TETMESH_OK ||
+          tetmesh_cost(h, 0, nullptr, &r.max_cost) != TETMESH_OK)
+        r.error = tetmesh_last_error();
+    }
+  }
+  tetmesh_options_destroy(o);
+  tetmesh_destroy(h);
+  return r;
+}
+
 bool same(const Result& a, const Result& b) {
   const tetmesh_report &x = a.report, &y = b.report;
   return a.status == b.status && a.nnodes == b.nnodes && a.ntets == b.ntets &&
@@ -248,6 +282,27 @@ int main() {
   CHECK(same(first, sequential[0]));
   // The jobs really differ from each other.
   for (int j = 1; j < kJobs; ++j) CHECK(!same(sequential[0], sequential[j]));
+
+  // 4. the engine's own threads (option "threads", smoothing colour by colour): the same
+  // result on 1, 2 and 4 of them, also while other jobs run (TSan checks the sharing).
+  {
+    const Mesh big = make_grid(16, 0.3, 4242u);
+    CHECK(big.nnodes > 0);
+    std::vector<Result> by_threads;
+    for (int threads : {1, 2, 4}) by_threads.push_back(optimize_threads(big, threads));
+    for (const Result& r : by_threads) {
+      CHECK(r.error.empty());
+      if (!r.error.empty()) std::fprintf(stderr, "%s\n", r.error.c_str());
+    }
+    CHECK(same(by_threads[0], by_threads[1]));
+    CHECK(same(by_threads[0], by_threads[2]));
+    CHECK(by_threads[0].report.final_max_cost < by_threads[0].report.initial_max_cost);
+    std::printf("grid 16: %lld moves, %s on 1, 2 and 4 engine threads\n",
+                static_cast<long long>(by_threads[0].report.node_moves),
+                same(by_threads[0], by_threads[1]) && same(by_threads[0], by_threads[2])
+                    ? "identical"
+                    : "DIFFERS");
+  }
 
   // 3. errors per thread.
   test_error_isolation();

@@ -7,6 +7,9 @@
 #include <fstream>
 #include <string>
 
+#if TETMESH_HAVE_TETGEN
+#include "generation/tetgen_adapter.hpp"
+#endif
 #include "io/mesh_io.hpp"
 #include "mesh/mesh_invariants.hpp"
 #include "optimize/optimize.hpp"
@@ -73,10 +76,87 @@ TEST_P(SharedVolume, SeedModeKeepsInvariantsAndDoesNotWorsen) {
   EXPECT_EQ(compare_invariants(before, m, quality::cost_seed), "");
 }
 
+quality::MeshQuality quality_of(const TetMesh& m) {
+  const std::vector<int32_t> tets = m.live_tet_nodes();
+  return quality::mesh_quality(m.coordinates().data(), m.node_count(), tets.data(),
+                               static_cast<int64_t>(tets.size() / 4));
+}
+
+// The lexicographic objective's promise, measured on the result itself (not only the
+// report): median and p80 WCN no higher, min dihedral no lower than the input's, max held.
+TEST_P(SharedVolume, LexicographicObjectiveKeepsTheDistributionNoWorse) {
+  TetMesh m = load(input_path(GetParam()));
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  const quality::MeshQuality in = quality_of(m);
+  OptimizeOptions o;
+  o.cycles = 4;
+  const OptimizeReport r = optimize(m, o);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  const quality::MeshQuality out = quality_of(m);
+  EXPECT_LE(out.wcn.median, in.wcn.median);
+  EXPECT_LE(out.wcn.p80, in.wcn.p80);
+  EXPECT_GE(out.min_dihedral_deg, in.min_dihedral_deg);
+  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
+  EXPECT_DOUBLE_EQ(r.initial_median_wcn, in.wcn.median);
+  EXPECT_DOUBLE_EQ(r.initial_p80_wcn, in.wcn.p80);
+  EXPECT_DOUBLE_EQ(r.initial_min_dihedral_deg, in.min_dihedral_deg);
+  EXPECT_DOUBLE_EQ(r.final_median_wcn, out.wcn.median);
+  EXPECT_DOUBLE_EQ(r.final_p80_wcn, out.wcn.p80);
+  EXPECT_DOUBLE_EQ(r.final_min_dihedral_deg, out.min_dihedral_deg);
+  if (!r.distribution_fallback) EXPECT_GT(r.distribution_moves, 0);
+}
+
+// objective = max only is the first round's optimizer: no lexicographic stage at all.
+TEST_P(SharedVolume, MaxOnlyObjectiveRunsNoDistributionStage) {
+  TetMesh m = load(input_path(GetParam()));
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  OptimizeOptions o;
+  o.cycles = 2;
+  o.objective = static_cast<int>(OptimizeObjective::kMaxOnly);
+  const OptimizeReport r = optimize(m, o);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_EQ(r.distribution_moves, 0);
+  EXPECT_EQ(r.distribution_flips, 0);
+  EXPECT_EQ(r.distribution_fallback, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedData, SharedVolume, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return std::string(info.param.name);
                          });
+
+#if TETMESH_HAVE_TETGEN
+// The same promise on fresh TetGen -pq1.414Y meshes of bundled closed surfaces, whose worst
+// tets are surface-bound (the second round's benchmark inputs, small).
+class TetgenSurface : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(TetgenSurface, LexicographicObjectiveKeepsTheDistributionNoWorse) {
+  const io::SurfaceData surface =
+      io::read_surface(std::string(TETMESH_TEST_DATA_DIR) + "/" + GetParam());
+  const io::MeshData d = generation::tetgen_tetrahedralize(surface, "pq1.414Y");
+  TetMesh m = TetMesh::from_arrays(d.xyz, d.tets, d.tet_refs);
+  m.set_boundary_triangles(d.tris, d.tri_tags);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  const quality::MeshQuality in = quality_of(m);
+  OptimizeOptions o;
+  o.cycles = 4;
+  const OptimizeReport r = optimize(m, o);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  const quality::MeshQuality out = quality_of(m);
+  EXPECT_LE(out.wcn.median, in.wcn.median);
+  EXPECT_LE(out.wcn.p80, in.wcn.p80);
+  EXPECT_GE(out.min_dihedral_deg, in.min_dihedral_deg);
+  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, TetgenSurface,
+                         ::testing::Values("surfaces/S02_npm_bunny/npm_bunny.off",
+                                           "surfaces/S03_spot/spot.off"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return info.index == 0 ? std::string("S02_bunny")
+                                                  : std::string("S03_spot");
+                         });
+#endif
 
 // Regression: a tet whose four nodes are all on the boundary can only change by a flip; if
 // none helps it must not stop the optimizer from improving the rest (it once stalled the
@@ -89,9 +169,7 @@ TEST(Regression, LockedBoundaryTetDoesNotStallTheRun) {
   EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
   EXPECT_GE(r.cycles_run, 3);
   // WCN >= 2 count drops well below the input's 4,395.
-  const std::vector<int32_t> tets = m.live_tet_nodes();
-  const quality::MeshQuality q = quality::mesh_quality(
-      m.coordinates().data(), m.node_count(), tets.data(), static_cast<int64_t>(tets.size() / 4));
+  const quality::MeshQuality q = quality_of(m);
   EXPECT_LT(q.wcn_at_least_2, 2000);
 }
 

@@ -74,6 +74,12 @@ std::string report_text(const tetmesh_report& r) {
   std::string out = "optimization report\n";
   out += real_line("max WCN before", r.initial_max_wcn, "");
   out += real_line("max WCN after", r.final_max_wcn, "");
+  out += real_line("median WCN before", r.initial_median_wcn, "");
+  out += real_line("median WCN after", r.final_median_wcn, "");
+  out += real_line("p80 WCN before", r.initial_p80_wcn, "");
+  out += real_line("p80 WCN after", r.final_p80_wcn, "");
+  out += real_line("min dihedral before", r.initial_min_dihedral_deg, " deg");
+  out += real_line("min dihedral after", r.final_min_dihedral_deg, " deg");
   out += real_line("max cost before", r.initial_max_cost, "");
   out += real_line("max cost after", r.final_max_cost, "");
   out += count_line("2-3 flips", r.flips_2_3);
@@ -82,11 +88,21 @@ std::string report_text(const tetmesh_report& r) {
   out += count_line("edge removals", r.edge_removals);
   out += count_line("boundary flips", r.boundary_flips);
   out += count_line("node moves", r.node_moves);
+  out += count_line("distribution flips", r.distribution_flips);
+  out += count_line("distribution moves", r.distribution_moves);
+  // Only shown when it happened: the input was handed back to keep the distribution promise.
+  if (r.distribution_fallback) out += count_line("input restored", r.distribution_fallback);
+  out += count_line("node move + flip", r.node_move_flips);
   out += count_line("cycles", r.cycles_run);
   out += real_line("time", r.seconds, " s");
   char buf[96];
   std::snprintf(buf, sizeof buf, "%-20s %12s\n", "stop reason",
                 tetmesh_stop_reason_string(r.stop_reason));
+  out += buf;
+  static const char* const kMoves[] = {"none", "flip", "smoothing", "node move + flip"};
+  const int last = r.last_improvement;
+  std::snprintf(buf, sizeof buf, "%-20s %12s\n", "last max lowered by",
+                last >= 0 && last < 4 ? kMoves[last] : "?");
   return out + buf;
 }
 
@@ -157,7 +173,18 @@ std::string report_json(const tetmesh_report& r, int indent) {
                       {"node_moves", std::to_string(r.node_moves)},
                       {"cycles_run", std::to_string(r.cycles_run)},
                       {"seconds", json_number(r.seconds)},
-                      {"stop_reason", json_string(tetmesh_stop_reason_string(r.stop_reason))}},
+                      {"stop_reason", json_string(tetmesh_stop_reason_string(r.stop_reason))},
+                      {"initial_median_wcn", json_number(r.initial_median_wcn)},
+                      {"final_median_wcn", json_number(r.final_median_wcn)},
+                      {"initial_p80_wcn", json_number(r.initial_p80_wcn)},
+                      {"final_p80_wcn", json_number(r.final_p80_wcn)},
+                      {"initial_min_dihedral_deg", json_number(r.initial_min_dihedral_deg)},
+                      {"final_min_dihedral_deg", json_number(r.final_min_dihedral_deg)},
+                      {"distribution_flips", std::to_string(r.distribution_flips)},
+                      {"distribution_moves", std::to_string(r.distribution_moves)},
+                      {"distribution_fallback", std::to_string(r.distribution_fallback)},
+                      {"last_improvement", std::to_string(r.last_improvement)},
+                      {"node_move_flips", std::to_string(r.node_move_flips)}},
                      indent);
 }
 

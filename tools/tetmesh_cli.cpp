@@ -86,7 +86,8 @@ void write_file(const std::string& path, const std::string& text) {
 
 struct Args {
   std::vector<std::string> positional;
-  std::map<std::string, std::string> values;  // flag -> value ("" for switches)
+  std::map<std::string, std::string> values;  // flag -> value ("" for switches), the last one
+  std::vector<std::string> sets;              // every --set KEY=VALUE, in order
   bool has(const std::string& flag) const { return values.count(flag) != 0; }
   std::string get(const std::string& flag, const std::string& fallback = "") const {
     auto it = values.find(flag);
@@ -107,6 +108,7 @@ Args parse(const std::string& command, int argc, char** argv, int first,
       if (it->second) {
         if (i + 1 >= argc) throw CliError(command + ": option '" + a + "' needs a value", 2);
         args.values[a] = argv[++i];
+        if (a == "--set") args.sets.push_back(args.values[a]);
       } else {
         args.values[a] = "";
       }
@@ -245,7 +247,8 @@ const char* const kUsage =
     "  --beta B              smoothing step multiplier\n"
     "  --boundary-flips      allow flips that retriangulate the boundary surface\n"
     "  --mode seed|default   the seed's algorithms as published, or the improved ones\n"
-    "  --set KEY=VALUE       any optimizer option by key (see `tetmesh optimize --help`)\n"
+    "  --set KEY=VALUE       any optimizer option by key, repeatable (see `tetmesh optimize "
+    "--help`)\n"
     "  --report FILE.json    write the report and before/after statistics as JSON\n"
     "  --histogram FILE.svg  relative-frequency plot of WCN before and after\n"
     "  --vtu FILE.vtu        the optimized mesh with per-tet quality for ParaView\n"
@@ -314,8 +317,7 @@ int cmd_optimize(int argc, char** argv) {
       throw CliError("option '--mode': '" + m + "' is not seed or default", 2);
     check(tetmesh_options_set_int(options.get(), "mode", m == "seed" ? 1 : 0));
   }
-  if (a.has("--set")) {
-    const std::string kv = a.get("--set");
+  for (const std::string& kv : a.sets) {
     const size_t eq = kv.find('=');
     if (eq == std::string::npos) throw CliError("option '--set': expected KEY=VALUE", 2);
     set_option(options.get(), kv.substr(0, eq), "--set", kv.substr(eq + 1));

@@ -37,6 +37,17 @@ tetmesh_report to_c_report(const tetmesh::OptimizeReport& r) {
   c.cycles_run = r.cycles_run;
   c.stop_reason = static_cast<int>(r.stop_reason);
   c.seconds = r.seconds;
+  c.initial_median_wcn = r.initial_median_wcn;
+  c.final_median_wcn = r.final_median_wcn;
+  c.initial_p80_wcn = r.initial_p80_wcn;
+  c.final_p80_wcn = r.final_p80_wcn;
+  c.initial_min_dihedral_deg = r.initial_min_dihedral_deg;
+  c.final_min_dihedral_deg = r.final_min_dihedral_deg;
+  c.distribution_flips = r.distribution_flips;
+  c.distribution_moves = r.distribution_moves;
+  c.distribution_fallback = r.distribution_fallback;
+  c.last_improvement = static_cast<int>(r.last_improvement);
+  c.node_move_flips = r.node_move_flips;
   return c;
 }
 

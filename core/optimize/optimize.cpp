@@ -4,15 +4,20 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "common/status.hpp"
 #include "quality/quality.hpp"
+#include "quality/statistics.hpp"
 #include "smoothing/smoother.hpp"
 #include "topology/topology_pass.hpp"
 
 namespace tetmesh {
 
 namespace {
+
+// Rounds of (flips above the median cost, distribution smoothing) after the max stage.
+constexpr int kDistributionRounds = 2;
 
 double wcn_of_cost(double c) {
   return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
@@ -50,6 +55,23 @@ void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
   }
 }
 
+// Stuck tets tried for composite moves per cycle: the worst ones only, so the search (a few
+// hundred trial positions per tet) stays a small share of a cycle.
+constexpr int kCompositeBudget = 32;
+
+// The `count` worst live tets, worst first (ties by slot).
+void worst_tets(const TetMesh& mesh, const TetCosts& costs, int count, std::vector<int32_t>& out) {
+  out.clear();
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+    if (mesh.tet_alive(t)) out.push_back(t);
+  auto worse = [&costs](int32_t a, int32_t b) {
+    return costs.cost[a] != costs.cost[b] ? costs.cost[a] > costs.cost[b] : a < b;
+  };
+  const size_t k = std::min(out.size(), static_cast<size_t>(count));
+  std::partial_sort(out.begin(), out.begin() + k, out.end(), worse);
+  out.resize(k);
+}
+
 // Appends the live tets of `extra` not yet in `tets`; `mark` is zeroed scratch.
 void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets,
                   const std::vector<int32_t>& extra, std::vector<uint8_t>& mark) {
@@ -60,6 +82,31 @@ void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets,
       mark[t] = 1;
       tets.push_back(t);
     }
+}
+
+quality::MeshQuality quality_of(const TetMesh& mesh) {
+  if (mesh.tet_slot_count() == 0) return {};
+  return quality::mesh_quality(mesh.coordinates().data(), mesh.node_count(), mesh.tet(0),
+                               mesh.tet_slot_count());
+}
+
+// The lexicographic objective's promise: the middle of the distribution and the smallest
+// angle are no worse than the input's.
+bool distribution_no_worse(const quality::MeshQuality& input, const quality::MeshQuality& now) {
+  return now.wcn.median <= input.wcn.median && now.wcn.p80 <= input.wcn.p80 &&
+         now.min_dihedral_deg >= input.min_dihedral_deg;
+}
+
+// The cost at the given fraction of the sorted live costs (nearest rank).
+double cost_quantile(const TetMesh& mesh, const TetCosts& costs, double fraction,
+                     std::vector<double>& scratch) {
+  scratch.clear();
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+    if (mesh.tet_alive(t)) scratch.push_back(costs.cost[t]);
+  if (scratch.empty()) return 0;
+  const size_t k = std::min(scratch.size() - 1, static_cast<size_t>(fraction * scratch.size()));
+  std::nth_element(scratch.begin(), scratch.begin() + k, scratch.end());
+  return scratch[k];
 }
 
 }  // namespace
@@ -78,10 +125,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   const bool seed_mode = options.mode == static_cast<int>(OptimizeMode::kSeed);
+  const bool lexicographic =
+      !seed_mode && options.objective == static_cast<int>(OptimizeObjective::kLexicographic);
 
   // Nodes and tets along a space-filling curve while optimizing, so star walks, ring
   // rotations and cost evaluations touch nearby memory (measured on a 1M-tet mesh, see the
   // README's benchmark notes). The caller's node numbering is restored at the end.
+  // Measured in the caller's tet order, like the caller's own statistics of the input.
+  const quality::MeshQuality input_quality = quality_of(mesh);
   const std::vector<int32_t> spatial_id = mesh.spatial_node_order();
   mesh.renumber_nodes(spatial_id);
   // Puts the caller's numbering back on every way out, an exception included.
@@ -104,6 +155,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   costs.cost_fn = seed_mode ? quality::cost_seed : quality::cost;
   costs.refresh_all(mesh);
   OptimizeReport report;
+  report.initial_median_wcn = input_quality.wcn.median;
+  report.initial_p80_wcn = input_quality.wcn.p80;
+  report.initial_min_dihedral_deg = input_quality.min_dihedral_deg;
   report.initial_max_cost = costs.max_cost(mesh);
   report.initial_max_wcn = wcn_of_cost(report.initial_max_cost);
   auto say = [&log](LogLevel level, const std::string& message) {
@@ -113,9 +167,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
                            std::to_string(mesh.node_count()) + " nodes, max WCN " +
                            std::to_string(report.initial_max_wcn) +
                            (seed_mode ? ", seed mode" : ""));
-  // The seed's smoothing has no guard, so keep the input to fall back on.
+  // The seed's smoothing has no guard, and the lexicographic objective promises a middle of
+  // the distribution no worse than the input's: keep the input to fall back on.
   TetMesh backup;
-  if (seed_mode) backup = mesh;
+  if (seed_mode || lexicographic) backup = mesh;
 
   TopologyOptions topology_options;
   topology_options.tolerance = options.tolerance;
@@ -129,6 +184,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   smoothing_options.sweeps = options.sweeps;
   smoothing_options.beta = options.beta;
   smoothing_options.seed_mode = seed_mode;
+  smoothing_options.threads =
+      options.threads > 0 ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   Smoother smoother(mesh, costs, smoothing_options);
 
   bool cancelled = false;
@@ -149,7 +207,15 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   };
   auto cancel_poll = [&] { return report_progress("topology", report.cycles_run); };
 
-  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets;
+  // Which kind of move last lowered the mesh's max cost.
+  double last_max = report.initial_max_cost;
+  auto note_max = [&](MoveKind kind) {
+    const double now = costs.max_cost(mesh);
+    if (now < last_max) report.last_improvement = kind;
+    last_max = std::min(last_max, now);
+  };
+  const bool composite = !seed_mode && options.composite_moves != 0;
+  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes;
   std::vector<uint8_t> mark;
   double free_max = max_free_cost(mesh, costs);
   collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
@@ -166,11 +232,20 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     }
     touched_nodes.clear();
     if (!topology.run(candidates, touched_nodes, cancel_poll)) break;
+    note_max(MoveKind::kFlip);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
       break;
+    note_max(MoveKind::kSmoothing);
+    // The worst tets no flip or node move improved: composite moves around them.
+    composite_nodes.clear();
+    if (composite) {
+      worst_tets(mesh, costs, kCompositeBudget, stuck);
+      topology.run_composite(stuck, kCompositeBudget, composite_nodes);
+      note_max(MoveKind::kNodeMoveFlip);
+    }
     report.cycles_run = cycle;
     const double previous_max = current_max, previous_free_max = free_max;
     current_max = costs.max_cost(mesh);
@@ -178,6 +253,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     candidates.clear();
     nodes.clear();
     collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
+    nodes.insert(nodes.end(), composite_nodes.begin(), composite_nodes.end());
     if (!seed_mode) {
       const double floor = touched_floor * working_threshold(options, free_max);
       touched_tets.erase(
@@ -204,6 +280,33 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     touched_nodes.clear();
     topology.run(candidates, touched_nodes,
                  [&] { return report_progress("final topology", options.cycles); });
+    note_max(MoveKind::kFlip);
+  }
+  // Lexicographic stage: the max held (every move below is never-worse for its local max),
+  // flips that lower the local max of tets above the median cost, and smoothing that lowers
+  // each star's sum of cost^2.
+  if (lexicographic && !cancelled) {
+    const int64_t flips_before = topology.stats().total();
+    smoother.set_distribution(true);
+    std::vector<double> scratch;
+    std::vector<int32_t> all_nodes(mesh.node_count());
+    for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
+    for (int round = 0; round < kDistributionRounds && !cancelled; ++round) {
+      const double floor = cost_quantile(mesh, costs, 0.5, scratch);
+      candidates.clear();
+      nodes.clear();
+      collect_bad(mesh, costs, floor, candidates, nodes);
+      touched_nodes.clear();
+      if (!topology.run(candidates, touched_nodes,
+                        [&] { return report_progress("distribution", options.cycles); }))
+        break;
+      touched_tets.clear();
+      if (!smoother.run(all_nodes, touched_tets,
+                        [&] { return report_progress("distribution", options.cycles); }))
+        break;
+    }
+    report.distribution_flips = topology.stats().total() - flips_before;
+    report.distribution_moves = smoother.stats().distribution_moves;
   }
   if (cancelled) report.stop_reason = StopReason::kCancelled;
 
@@ -215,7 +318,27 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     current_max = costs.max_cost(mesh);
   }
   mesh.compact();  // caller_numbering restores the node ids (of the backup too) on return
+  // Measured on the compacted mesh, in the tet order the caller gets.
+  quality::MeshQuality final_quality = quality_of(mesh);
+  // With inverted input tets the WCN percentiles are over a different set of tets after
+  // untangling, so the promise is only about valid inputs.
+  if (lexicographic && input_quality.inverted == 0 &&
+      !distribution_no_worse(input_quality, final_quality)) {
+    say(LogLevel::kWarning,
+        "the result's median/p80 WCN or min dihedral is worse than the input's; the input is "
+        "restored");
+    mesh = std::move(backup);
+    mesh.compact();
+    costs.refresh_all(mesh);
+    current_max = costs.max_cost(mesh);
+    final_quality = quality_of(mesh);
+    report.distribution_fallback = 1;
+  }
+  report.final_median_wcn = final_quality.wcn.median;
+  report.final_p80_wcn = final_quality.wcn.p80;
+  report.final_min_dihedral_deg = final_quality.min_dihedral_deg;
   const TopologyStats& t = topology.stats();
+  report.node_move_flips = t.node_move_flips;
   report.flips_2_3 = t.flips_2_3;
   report.flips_3_2 = t.flips_3_2;
   report.flips_4_4 = t.flips_4_4;

@@ -21,6 +21,9 @@ enum class StopReason : int {
 };
 const char* stop_reason_name(StopReason reason);
 
+// The kinds of move, for OptimizeReport::last_improvement.
+enum class MoveKind : int { kNone = 0, kFlip = 1, kSmoothing = 2, kNodeMoveFlip = 3 };
+
 struct OptimizeReport {
   double initial_max_cost = 0, final_max_cost = 0;
   double initial_max_wcn = 0, final_max_wcn = 0;
@@ -31,6 +34,21 @@ struct OptimizeReport {
   int cycles_run = 0;
   double seconds = 0;
   StopReason stop_reason = StopReason::kConverged;
+  // The rest of the distribution (nearest-rank WCN percentiles over valid tets, smallest
+  // dihedral angle), before and after.
+  double initial_median_wcn = 0, final_median_wcn = 0;
+  double initial_p80_wcn = 0, final_p80_wcn = 0;
+  double initial_min_dihedral_deg = 0, final_min_dihedral_deg = 0;
+  int64_t distribution_flips = 0;  // flips of the lexicographic stage (in the counts above too)
+  int64_t distribution_moves = 0;  // node moves of the lexicographic stage (in node_moves too)
+  // 1: the result had a worse median, p80 or min dihedral than the input and was replaced by
+  // the max-cost stage's result or the input (whichever is no worse in all three).
+  int distribution_fallback = 0;
+  // Composite moves: a free node near a stuck worst tet moved so that a flip of the tet opens
+  // up (their flips are in the counts above too).
+  int64_t node_move_flips = 0;
+  // The kind of move that last lowered the max cost (of the max stage; kNone: none did).
+  MoveKind last_improvement = MoveKind::kNone;
 };
 
 struct ProgressInfo {

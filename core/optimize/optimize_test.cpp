@@ -6,6 +6,7 @@
 #include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_invariants.hpp"
 #include "quality/quality.hpp"
+#include "quality/statistics.hpp"
 
 namespace tetmesh {
 namespace {
@@ -58,6 +59,69 @@ TEST(Optimize, SameInputGivesBitIdenticalOutput) {
   optimize(b, OptimizeOptions{});
   EXPECT_EQ(a.coordinates(), b.coordinates());
   EXPECT_EQ(a.live_tet_nodes(), b.live_tet_nodes());
+}
+
+quality::MeshQuality quality_of(const TetMesh& m) {
+  const std::vector<int32_t> tets = m.live_tet_nodes();
+  return quality::mesh_quality(m.coordinates().data(), m.node_count(), tets.data(),
+                               static_cast<int64_t>(tets.size() / 4));
+}
+
+TEST(Optimize, LexicographicStageHoldsTheMaxAndImprovesTheMiddle) {
+  TetMesh m = jittered_box(6, 0.3, 11);
+  m.set_fixed_nodes({100, 101});
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  const quality::MeshQuality in = quality_of(m);
+  OptimizeOptions max_only;
+  max_only.objective = static_cast<int>(OptimizeObjective::kMaxOnly);
+  TetMesh reference = m;
+  const OptimizeReport rm = optimize(reference, max_only);
+  const OptimizeReport r = optimize(m, OptimizeOptions{});
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_EQ(r.distribution_fallback, 0);
+  EXPECT_GT(r.distribution_moves, 0);
+  // The max stage is the same run in both, and the second stage never raises the max.
+  EXPECT_LE(r.final_max_cost, rm.final_max_cost);
+  const quality::MeshQuality out = quality_of(m);
+  EXPECT_LT(out.wcn.median, in.wcn.median);
+  EXPECT_LT(out.wcn.p80, in.wcn.p80);
+  EXPECT_GE(out.min_dihedral_deg, in.min_dihedral_deg);
+  EXPECT_LE(r.final_median_wcn, rm.final_median_wcn);
+  EXPECT_DOUBLE_EQ(r.final_median_wcn, out.wcn.median);
+  EXPECT_DOUBLE_EQ(r.final_p80_wcn, out.wcn.p80);
+  EXPECT_DOUBLE_EQ(r.final_min_dihedral_deg, out.min_dihedral_deg);
+  EXPECT_DOUBLE_EQ(r.initial_median_wcn, in.wcn.median);
+  EXPECT_EQ(rm.distribution_moves, 0);
+}
+
+// Smoothing runs colour by colour on `threads` threads: the result must not depend on the
+// count (nor on the run), bit for bit.
+TEST(Optimize, ResultIsBitIdenticalForAnyThreadCount) {
+  std::vector<double> xyz;
+  std::vector<int32_t> tets;
+  OptimizeReport first;
+  for (int threads : {1, 2, 3, 4}) {
+    TetMesh m = jittered_box(14, 0.3, 12);
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    OptimizeOptions o;
+    o.cycles = 3;
+    o.threads = threads;
+    const OptimizeReport r = optimize(m, o);
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << threads << " threads";
+    if (threads == 1) {
+      xyz = m.coordinates();
+      tets = m.live_tet_nodes();
+      first = r;
+      EXPECT_GT(r.node_moves, 1000);
+      continue;
+    }
+    EXPECT_EQ(m.coordinates(), xyz) << threads << " threads";
+    EXPECT_EQ(m.live_tet_nodes(), tets) << threads << " threads";
+    EXPECT_EQ(r.node_moves, first.node_moves);
+    EXPECT_EQ(r.distribution_moves, first.distribution_moves);
+    EXPECT_EQ(r.final_max_cost, first.final_max_cost);
+    EXPECT_EQ(r.final_median_wcn, first.final_median_wcn);
+  }
 }
 
 TEST(Optimize, ZeroCyclesStillRunsFinalTopologyPass) {

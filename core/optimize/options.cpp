@@ -24,6 +24,12 @@ const OptionSpec kSpecs[] = {
     {"mode", true, 0, 0, 1, "0: default, 1: the seed's algorithms exactly as published"},
     {"min_improvement", false, 1e-4, 0, 1,
      "stop when a cycle lowers the max cost by less than this"},
+    {"objective", true, 0, 0, 1,
+     "0: max cost first, then the rest of the distribution with the max held; 1: max cost only"},
+    {"composite_moves", true, 1, 0, 1,
+     "1: at stuck worst tets, move a nearby free node so that a flip opens up (not in seed mode)"},
+    {"threads", true, 0, 0, 256,
+     "threads of the smoothing (0: the hardware concurrency); the result is the same for any"},
     {"hmin", false, 0, 0, 1e30, "sizing: smallest target edge length (0: no floor)"},
     {"hmax", false, 0, 0, 1e30,
      "sizing: largest target edge length, also the size far away (0: chosen from the data)"},
@@ -42,6 +48,9 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "boundary_flips") return f(o.boundary_flips);
   if (key == "mode") return f(o.mode);
   if (key == "min_improvement") return f(o.min_improvement);
+  if (key == "objective") return f(o.objective);
+  if (key == "composite_moves") return f(o.composite_moves);
+  if (key == "threads") return f(o.threads);
   if (key == "hmin") return f(o.hmin);
   if (key == "hmax") return f(o.hmax);
   if (key == "hgrad") return f(o.hgrad);

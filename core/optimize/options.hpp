@@ -7,6 +7,9 @@
 namespace tetmesh {
 
 enum class OptimizeMode : int { kDefault = 0, kSeed = 1 };
+// kLexicographic: lower the max cost, then with the max held improve the rest of the
+// distribution. kMaxOnly: the max cost alone (the first round's behaviour).
+enum class OptimizeObjective : int { kLexicographic = 0, kMaxOnly = 1 };
 
 struct OptimizeOptions {
   int cycles = 10;                // convergence cycles                        [0, 10000]
@@ -18,6 +21,9 @@ struct OptimizeOptions {
   int boundary_flips = 0;         // 1: allow boundary 2-2 / edge flips (keeps the surface) [0,1]
   int mode = 0;                   // OptimizeMode                               [0, 1]
   double min_improvement = 1e-4;  // stop when a cycle lowers max cost less than this [0, 1]
+  int objective = 0;              // OptimizeObjective (ignored in seed mode)   [0, 1]
+  int composite_moves = 1;        // 1: node move + flip at stuck worst tets    [0, 1]
+  int threads = 0;                // smoothing threads, 0: hardware concurrency [0, 256]
   // Sizing fields built from an option set (tetmesh_sizing_create_*), as in SizingParams;
   // the optimizer ignores them.
   double hmin = 0.0;   // floor of the sizes, 0: none                   [0, 1e30]

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <thread>
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
@@ -10,6 +12,9 @@
 namespace tetmesh {
 
 namespace {
+
+// Nodes of one colour per thread below which a colour runs on fewer threads.
+constexpr size_t kNodesPerThread = 64;
 
 // The point of the convex hull of `g` nearest the origin (Gilbert's algorithm). For a
 // max of smooth functions its negative is the steepest common descent direction of all
@@ -67,6 +72,8 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       star_tets_.insert(star_tets_.end(), star_.begin(), star_.end());
       star_offsets_.push_back(static_cast<int32_t>(star_tets_.size()));
     }
+  if (!options_.seed_mode) colour_nodes(marked);
+  scratch_.resize(static_cast<size_t>(std::max(1, options_.threads)));
   // Each tet is reported once per run: with ~25 tets a star and many moves, the list would
   // otherwise be the largest allocation of a run on a big mesh.
   touched_mark_.resize(mesh_.tet_slot_count(), 0);
@@ -83,27 +90,92 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
     }
     // Guarded moves are deterministic, so a node whose star did not change since its last
     // rejected try would be rejected again: only retry nodes next to a node that moved.
+    // Colour by colour: the nodes of one colour share no tet, so they move independently
+    // (in parallel), and the bookkeeping after each colour runs in a fixed order.
     int64_t moved = 0;
-    for (size_t i = 0; i < marked.size(); ++i) {
-      const int32_t v = marked[i];
-      if (marked_[v] != 1) continue;
-      marked_[v] = 2;
-      const int32_t* star = star_tets_.data() + star_offsets_[i];
-      const int count = star_offsets_[i + 1] - star_offsets_[i];
-      if (!move_guarded(v, star, count, touched_tets)) continue;
-      ++moved;
-      for (int j = 0; j < count; ++j)
-        for (int k = 0; k < 4; ++k) {
-          const int32_t t = star[j];
-          const int32_t u = mesh_.tet(t)[k];
-          if (marked_[u]) marked_[u] = 1;
+    for (size_t c = 0; c + 1 < class_offsets_.size(); ++c) {
+      work_.clear();
+      for (int32_t k = class_offsets_[c]; k < class_offsets_[c + 1]; ++k) {
+        const int32_t i = class_items_[k];
+        if (marked_[marked[i]] != 1) continue;
+        marked_[marked[i]] = 2;
+        work_.push_back(i);
+      }
+      accepted_.assign(work_.size(), 0);
+      auto move_range = [&](size_t begin, size_t end, Scratch& scratch) {
+        for (size_t w = begin; w < end; ++w) {
+          const int32_t i = work_[w];
+          const int32_t* star = star_tets_.data() + star_offsets_[i];
+          const int count = star_offsets_[i + 1] - star_offsets_[i];
+          accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
+                                               : move_guarded(marked[i], star, count, scratch);
         }
+      };
+      // Below some tens of nodes a thread costs more than it saves.
+      const size_t threads =
+          std::min(scratch_.size(), std::max<size_t>(1, work_.size() / kNodesPerThread));
+      if (threads <= 1) {
+        move_range(0, work_.size(), scratch_[0]);
+      } else {
+        std::vector<std::thread> pool;
+        const size_t chunk = (work_.size() + threads - 1) / threads;
+        for (size_t k = 1; k < threads; ++k)
+          pool.emplace_back(move_range, std::min(work_.size(), k * chunk),
+                            std::min(work_.size(), (k + 1) * chunk), std::ref(scratch_[k]));
+        move_range(0, std::min(work_.size(), chunk), scratch_[0]);
+        for (std::thread& th : pool) th.join();
+      }
+      for (size_t w = 0; w < work_.size(); ++w) {
+        if (!accepted_[w]) continue;
+        const int32_t i = work_[w];
+        const int32_t* star = star_tets_.data() + star_offsets_[i];
+        const int count = star_offsets_[i + 1] - star_offsets_[i];
+        ++moved;
+        ++stats_.moves;
+        if (options_.distribution) ++stats_.distribution_moves;
+        add_touched(star, count, touched_tets);
+        for (int j = 0; j < count; ++j)
+          for (int k = 0; k < 4; ++k) {
+            const int32_t u = mesh_.tet(star[j])[k];
+            if (marked_[u]) marked_[u] = 1;
+          }
+      }
     }
     if (moved == 0) break;
   }
   for (int32_t v : marked) marked_[v] = 0;
   for (size_t k = touched_begin; k < touched_tets.size(); ++k) touched_mark_[touched_tets[k]] = 0;
   return completed;
+}
+
+void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
+  // Greedy colouring in the (sorted) marked order: the smallest colour no marked node of the
+  // star has. Deterministic, and about as many colours as the largest star.
+  std::vector<int32_t> colour(marked.size(), -1), used;
+  std::vector<int32_t>& index_of = work_;  // marked node -> its index, for this function only
+  index_of.assign(mesh_.node_count(), -1);
+  for (size_t i = 0; i < marked.size(); ++i) index_of[marked[i]] = static_cast<int32_t>(i);
+  int32_t colours = 0;
+  for (size_t i = 0; i < marked.size(); ++i) {
+    used.assign(colours + 1, 0);
+    for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j)
+      for (int k = 0; k < 4; ++k) {
+        const int32_t u = index_of[mesh_.tet(star_tets_[j])[k]];
+        if (u >= 0 && colour[u] >= 0) used[colour[u]] = 1;
+      }
+    int32_t c = 0;
+    while (used[c]) ++c;
+    colour[i] = c;
+    colours = std::max(colours, c + 1);
+  }
+  class_offsets_.assign(colours + 1, 0);
+  for (int32_t c : colour) ++class_offsets_[c + 1];
+  for (int32_t c = 0; c < colours; ++c) class_offsets_[c + 1] += class_offsets_[c];
+  class_items_.resize(marked.size());
+  std::vector<int32_t> fill(class_offsets_.begin(), class_offsets_.end() - 1);
+  for (size_t i = 0; i < marked.size(); ++i)
+    class_items_[fill[colour[i]]++] = static_cast<int32_t>(i);
+  index_of.clear();
 }
 
 void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets) {
@@ -114,15 +186,14 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
     }
 }
 
-bool Smoother::move_guarded(int32_t v, const int32_t* star, int count,
-                            std::vector<int32_t>& touched_tets) {
+bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   double local_max = -1;
   for (int j = 0; j < count; ++j) local_max = std::max(local_max, costs_.cost[star[j]]);
   if (!(local_max > 0)) return false;
   double min_inradius = INFINITY;
   // Gradients (with respect to v) of the tets within a small band of the worst cost.
   const double band = local_max - 0.02 * local_max;
-  std::vector<Vec3>& gradients = gradients_;
+  std::vector<Vec3>& gradients = scratch.gradients;
   gradients.clear();
   double grad[12];
   for (int j = 0; j < count; ++j) {
@@ -155,20 +226,74 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count,
   double step = options_.beta * min_inradius / length;
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
-  trial_costs_.resize(count);
+  scratch.trial_costs.resize(count);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
     x[2] = old[2] - step * g.z;
     bool better = true;
     for (int k = 0; k < count && better; ++k) {
-      trial_costs_[k] = costs_.compute(mesh_, star[k]);
-      better = trial_costs_[k] < local_max;
+      scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
+      better = scratch.trial_costs[k] < local_max;
     }
     if (!better) continue;
-    for (int k = 0; k < count; ++k) costs_.cost[star[k]] = trial_costs_[k];
-    add_touched(star, count, touched_tets);
-    ++stats_.moves;
+    for (int k = 0; k < count; ++k) costs_.cost[star[k]] = scratch.trial_costs[k];
+    return true;
+  }
+  x[0] = old[0];
+  x[1] = old[1];
+  x[2] = old[2];
+  return false;
+}
+
+bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch) {
+  // Descent on the star's sum of cost^p: the steepest direction of the whole star, not of
+  // its worst tets, so the middle of the distribution improves once the max is settled.
+  double local_max = -1, local_sum = 0;
+  for (int j = 0; j < count; ++j) {
+    const double c = costs_.cost[star[j]];
+    local_max = std::max(local_max, c);
+    local_sum += std::pow(c, options_.power);
+  }
+  if (!(local_max > 0) || !(local_max < 1)) return false;
+  std::vector<Vec3>& gradients = scratch.gradients;
+  gradients.clear();
+  double min_inradius = INFINITY;
+  double grad[12];
+  for (int j = 0; j < count; ++j) {
+    const int32_t* n = mesh_.tet(star[j]);
+    const double c = quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
+                                            mesh_.node(n[3]), grad);
+    min_inradius =
+        std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
+                                                         mesh_.node(n[2]), mesh_.node(n[3])));
+    const int i = local_index(n, v);
+    const double w = options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
+    gradients.push_back({w * grad[3 * i], w * grad[3 * i + 1], w * grad[3 * i + 2]});
+  }
+  scale_to_safe(gradients.data(), static_cast<int>(gradients.size()));
+  Vec3 g{0, 0, 0};
+  for (const Vec3& d : gradients) g = g + d;
+  const double length = norm(g);
+  if (!(length > 0) || !std::isfinite(length) || !(min_inradius > 0)) return false;
+  double step = options_.beta * min_inradius / length;
+  double* x = mesh_.node(v);
+  const double old[3] = {x[0], x[1], x[2]};
+  scratch.trial_costs.resize(count);
+  for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
+    x[0] = old[0] - step * g.x;
+    x[1] = old[1] - step * g.y;
+    x[2] = old[2] - step * g.z;
+    bool within = true;
+    double sum = 0;
+    for (int k = 0; k < count && within; ++k) {
+      scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
+      within = scratch.trial_costs[k] <= local_max;
+      sum += std::pow(std::max(scratch.trial_costs[k], 0.0), options_.power);
+    }
+    // A relative margin, so rounding noise does not count as progress and sweeps end.
+    if (!within || !(sum < local_sum * (1 - 1e-9))) continue;
+    for (int k = 0; k < count; ++k) costs_.cost[star[k]] = scratch.trial_costs[k];
     return true;
   }
   x[0] = old[0];

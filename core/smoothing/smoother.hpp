@@ -22,15 +22,26 @@ struct SmoothingOptions {
   double beta = 0.1;
   bool seed_mode = false;
   int halvings = 6;  // default mode: step halvings before a move is rejected
+  // Distribution mode (the lexicographic objective's second stage): a move must lower the
+  // star's sum of cost^p without raising the star's max cost, instead of lowering the max.
+  bool distribution = false;
+  double power = 2;
+  // Default mode: nodes of one colour of the node graph (no two share a tet) move at once on
+  // this many threads; the result does not depend on the count.
+  int threads = 1;
 };
 
 struct SmoothingStats {
-  int64_t moves = 0;  // accepted node moves
+  int64_t moves = 0;               // accepted node moves
+  int64_t distribution_moves = 0;  // of them, moves for the distribution objective
 };
 
 class Smoother {
  public:
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
+
+  // Switches between the max objective and the distribution objective (options above).
+  void set_distribution(bool on) { options_.distribution = on; }
 
   // Runs the sweeps over `nodes` (duplicates, fixed and boundary nodes are ignored).
   // Appends every tet whose node moved to touched_tets (once per run). Returns false if
@@ -41,7 +52,16 @@ class Smoother {
   const SmoothingStats& stats() const { return stats_; }
 
  private:
-  bool move_guarded(int32_t v, const int32_t* star, int count, std::vector<int32_t>& touched_tets);
+  // Per-thread scratch of a move.
+  struct Scratch {
+    std::vector<double> trial_costs;
+    std::vector<Vec3> gradients;  // of the nearly-worst tets, or of the whole star
+  };
+  // A move writes only v's position and its star's cached costs, so moves of nodes that
+  // share no tet can run at once.
+  bool move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch);
+  bool move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch);
+  void colour_nodes(const std::vector<int32_t>& marked);
   void add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets);
   void seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets);
 
@@ -50,12 +70,14 @@ class Smoother {
   SmoothingOptions options_;
   SmoothingStats stats_;
   std::vector<int32_t> star_;
-  std::vector<int32_t> star_offsets_, star_tets_;  // stars of the marked nodes (CSR)
-  std::vector<uint8_t> visited_;                   // scratch for star walks
-  std::vector<uint8_t> marked_;                    // scratch for de-duplicating nodes
-  std::vector<uint8_t> touched_mark_;              // tets already in this run's touched list
-  std::vector<double> trial_costs_;
-  std::vector<Vec3> gradients_;  // scratch: gradients of the nearly-worst tets
+  std::vector<int32_t> star_offsets_, star_tets_;     // stars of the marked nodes (CSR)
+  std::vector<uint8_t> visited_;                      // scratch for star walks
+  std::vector<uint8_t> marked_;                       // scratch for de-duplicating nodes
+  std::vector<uint8_t> touched_mark_;                 // tets already in this run's touched list
+  std::vector<Scratch> scratch_;                      // one per thread
+  std::vector<int32_t> class_offsets_, class_items_;  // indices into the marked nodes, by colour
+  std::vector<int32_t> work_;                         // the items of one class to try
+  std::vector<uint8_t> accepted_;                     // per item of work_
 };
 
 }  // namespace tetmesh

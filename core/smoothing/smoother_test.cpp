@@ -36,6 +36,39 @@ TEST(Smoother, GuardedSweepsLowerMaxCostAndPinBoundaryAndFixedNodes) {
   EXPECT_FALSE(touched.empty());
 }
 
+// The lexicographic stage's smoothing: each star's max cost is held (so the mesh's max never
+// rises) while the sum of cost^2 falls; boundary and fixed nodes stay bit-identical.
+TEST(Smoother, DistributionSweepsLowerSumOfSquaresWithoutRaisingAnyStarMax) {
+  MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 22);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  m.set_fixed_nodes({43, 80});
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  double sum_before = 0;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) sum_before += costs.cost[t] * costs.cost[t];
+  SmoothingOptions options;
+  options.sweeps = 5;
+  options.distribution = true;
+  Smoother s(m, costs, options);
+  std::vector<int32_t> nodes, touched;
+  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  const double x80[3] = {m.node(80)[0], m.node(80)[1], m.node(80)[2]};
+  ASSERT_TRUE(s.run(nodes, touched));
+  EXPECT_GT(s.stats().distribution_moves, 0);
+  EXPECT_EQ(s.stats().distribution_moves, s.stats().moves);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_LE(costs.max_cost(m), before.max_cost);
+  double sum_after = 0;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    EXPECT_EQ(costs.cost[t], costs.compute(m, t));
+    sum_after += costs.cost[t] * costs.cost[t];
+  }
+  EXPECT_LT(sum_after, sum_before);
+  EXPECT_EQ(std::memcmp(x80, m.node(80), sizeof x80), 0);
+}
+
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
   MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 2);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);

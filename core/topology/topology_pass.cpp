@@ -72,19 +72,126 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
   return true;
 }
 
-bool TopologyPass::improve(int32_t t) {
-  Candidate best;
+bool TopologyPass::find_flip(int32_t t, Candidate& best) {
   best.max_cost = kInfinity;
   best.kind = -1;
   for (int f = 0; f < 4; ++f) try_face_flip(t, f, best);
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
   for (const auto& e : kLocalEdgeNodes) try_edge_removal(t, nodes[e[0]], nodes[e[1]], best);
-  if (best.kind < 0) {
+  return best.kind >= 0;
+}
+
+bool TopologyPass::improve(int32_t t) {
+  Candidate best;
+  if (!find_flip(t, best)) {
     checked_[t] = 1;
     return false;
   }
   apply(best, *touched_);
   return true;
+}
+
+int64_t TopologyPass::run_composite(const std::vector<int32_t>& stuck, int budget,
+                                    std::vector<int32_t>& touched_nodes) {
+  grow_slot_arrays();
+  touched_ = &touched_nodes;
+  std::vector<int32_t> order;
+  for (int32_t t : stuck)
+    if (t >= 0 && t < mesh_.tet_slot_count() && mesh_.tet_alive(t)) order.push_back(t);
+  // Worst first, ties by slot: a fixed order, so the result is deterministic.
+  std::sort(order.begin(), order.end(), [this](int32_t a, int32_t b) {
+    return costs_.cost[a] != costs_.cost[b] ? costs_.cost[a] > costs_.cost[b] : a < b;
+  });
+  const int64_t before = stats_.node_move_flips;
+  int tried = 0;
+  for (int32_t t : order) {
+    if (tried >= budget) break;
+    if (!mesh_.tet_alive(t)) continue;  // replaced by an earlier composite move
+    ++tried;
+    if (improve(t)) continue;  // a plain flip opened up since the tet was listed
+    improve_with_node_move(t);
+  }
+  return stats_.node_move_flips - before;
+}
+
+bool TopologyPass::improve_with_node_move(int32_t t) {
+  const double target = costs_.cost[t];
+  if (!(target > options_.tolerance) || !(target < 1)) return false;
+  // Free nodes of the stars of t's nodes: the ones whose move reshapes t's neighbours.
+  std::vector<int32_t> free_nodes;
+  for (int k = 0; k < 4; ++k) {
+    mesh_.tets_around_node(mesh_.tet(t)[k], star_, visited_);
+    for (int32_t u : star_)
+      for (int j = 0; j < 4; ++j)
+        if (mesh_.node_movable(mesh_.tet(u)[j])) free_nodes.push_back(mesh_.tet(u)[j]);
+  }
+  std::sort(free_nodes.begin(), free_nodes.end());
+  free_nodes.erase(std::unique(free_nodes.begin(), free_nodes.end()), free_nodes.end());
+  if (free_nodes.empty()) return false;
+  // The flips' "already useless" flags are about the current geometry, not the trial one.
+  const bool skip_checked = options_.skip_checked;
+  options_.skip_checked = false;
+  static const double kDirections[14][3] = {
+      {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
+      {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+  std::vector<int32_t> node_star;
+  std::vector<double> saved_costs, trial_costs;
+  Candidate flip;
+  bool done = false;
+  for (int32_t q : free_nodes) {
+    mesh_.tets_around_node(q, node_star, visited_);
+    double mean_edge = 0;
+    for (int32_t u : node_star) {
+      const int32_t* n = mesh_.tet(u);
+      for (const auto& e : kLocalEdgeNodes)
+        mean_edge += norm(load(mesh_.node(n[e[1]])) - load(mesh_.node(n[e[0]])));
+    }
+    mean_edge /= 6.0 * static_cast<double>(node_star.size());
+    saved_costs.resize(node_star.size());
+    trial_costs.resize(node_star.size());
+    for (size_t i = 0; i < node_star.size(); ++i) saved_costs[i] = costs_.cost[node_star[i]];
+    double* x = mesh_.node(q);
+    const double old[3] = {x[0], x[1], x[2]};
+    double best_cost = target - options_.tolerance, best_x[3] = {0, 0, 0};
+    bool found = false;
+    for (double scale : {0.3, 0.15, 0.07, 0.03}) {
+      for (const auto& d : kDirections) {
+        const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double h = scale * mean_edge / length;
+        for (int k = 0; k < 3; ++k) x[k] = old[k] + h * d[k];
+        bool within = true;
+        for (size_t i = 0; i < node_star.size() && within; ++i) {
+          trial_costs[i] = costs_.compute(mesh_, node_star[i]);
+          within = trial_costs[i] < target;
+        }
+        if (!within) continue;
+        for (size_t i = 0; i < node_star.size(); ++i) costs_.cost[node_star[i]] = trial_costs[i];
+        if (find_flip(t, flip) && flip.max_cost < best_cost) {
+          best_cost = flip.max_cost;
+          for (int k = 0; k < 3; ++k) best_x[k] = x[k];
+          found = true;
+        }
+        for (size_t i = 0; i < node_star.size(); ++i) costs_.cost[node_star[i]] = saved_costs[i];
+      }
+      if (found) break;  // the largest step that works: the smaller ones move less
+    }
+    for (int k = 0; k < 3; ++k) x[k] = found ? best_x[k] : old[k];
+    if (!found) continue;
+    for (int32_t u : node_star) {
+      costs_.refresh(mesh_, u);
+      ++stamp_[u];
+      const int32_t* n = mesh_.tet(u);
+      touched_->insert(touched_->end(), n, n + 4);
+    }
+    if (find_flip(t, flip)) {
+      apply(flip, *touched_);
+      ++stats_.node_move_flips;
+      done = true;
+    }
+    break;
+  }
+  options_.skip_checked = skip_checked;
+  return done;
 }
 
 void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) {

@@ -27,6 +27,9 @@ struct TopologyOptions {
 
 struct TopologyStats {
   int64_t flips_2_3 = 0, flips_3_2 = 0, flips_4_4 = 0, edge_removals = 0, boundary_flips = 0;
+  // Composite moves (counted apart, their flips also above): a free node near a stuck tet
+  // moved so that a flip of the tet opens up.
+  int64_t node_move_flips = 0;
   int64_t total() const {
     return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips;
   }
@@ -41,6 +44,14 @@ class TopologyPass {
   // cancelled (the mesh is valid either way).
   bool run(const std::vector<int32_t>& candidates, std::vector<int32_t>& touched_nodes,
            const std::function<bool()>& cancel = {});
+
+  // Composite moves at the tets of `stuck` (worst first) that no single flip improves: for
+  // each free node in the stars of the tet's nodes, a pattern search over its position for
+  // one where some flip of the tet lowers the local max; the move and the flip are taken
+  // together only if every tet they change ends below the stuck tet's cost (never worse for
+  // the max). At most `budget` tets are tried. Returns the number of composite moves.
+  int64_t run_composite(const std::vector<int32_t>& stuck, int budget,
+                        std::vector<int32_t>& touched_nodes);
 
   const TopologyStats& stats() const { return stats_; }
 
@@ -60,6 +71,8 @@ class TopologyPass {
   };
 
   bool improve(int32_t t);
+  bool find_flip(int32_t t, Candidate& best);
+  bool improve_with_node_move(int32_t t);
   void try_face_flip(int32_t t, int f, Candidate& best);
   void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mesh/mesh_builders.hpp"
@@ -190,6 +191,65 @@ TEST(TopologyPass, DeclaredInteriorFacesKeepTheirBoundaryListingAcrossFlips) {
   PassResult r = run_pass(m);
   EXPECT_GT(r.stats.total(), 0);
   EXPECT_EQ(r.invariants, "");
+}
+
+// A composite move fixes tets that neither a flip nor smoothing can: the node lattice of a
+// jittered box is fixed except for its interior nodes, flips run to exhaustion, then the
+// composite pass at the worst tets whose nodes are all fixed (smoothing cannot touch them,
+// no flip helps them). On some of the boxes a move of a free neighbour opens a flip; on all
+// of them the max never rises and the invariants hold.
+TEST(TopologyPass, NodeMoveThenFlipFixesTetsNoSingleMoveImproves) {
+  int boxes_fixed = 0;
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, seed);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    // Fix every other lattice node: tets of four fixed nodes with free neighbours abound.
+    std::vector<int32_t> fixed;
+    for (int32_t v = 0; v < m.node_count(); v += 2) fixed.push_back(v);
+    m.set_fixed_nodes(fixed);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    TopologyPass pass(m, costs, TopologyOptions{});
+    std::vector<int32_t> all, touched;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) all.push_back(t);
+    pass.run(all, touched);
+    // The stuck ones: no node of theirs can move, and the exhaustive pass left them.
+    std::vector<int32_t> stuck;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+      if (!m.tet_alive(t)) continue;
+      const int32_t* n = m.tet(t);
+      if (!m.node_movable(n[0]) && !m.node_movable(n[1]) && !m.node_movable(n[2]) &&
+          !m.node_movable(n[3]))
+        stuck.push_back(t);
+    }
+    std::sort(stuck.begin(), stuck.end(),
+              [&](int32_t x, int32_t y) { return costs.cost[x] > costs.cost[y]; });
+    stuck.resize(std::min<size_t>(stuck.size(), 8));
+    std::vector<double> stuck_cost;
+    for (int32_t t : stuck) stuck_cost.push_back(costs.cost[t]);
+    const double max_before = costs.max_cost(m);
+    const int64_t plain_flips = pass.stats().total();
+    const int64_t composites = pass.run_composite(stuck, 8, touched);
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << "seed " << seed;
+    EXPECT_LE(costs.max_cost(m), max_before) << "seed " << seed;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+      if (m.tet_alive(t)) {
+        EXPECT_EQ(costs.cost[t], costs.compute(m, t));
+      }
+    EXPECT_EQ(pass.stats().node_move_flips, composites);
+    if (composites > 0) {
+      ++boxes_fixed;
+      EXPECT_GE(pass.stats().total(), plain_flips + composites);
+      // Some stuck tet was replaced by tets all cheaper than it.
+      bool replaced = false;
+      for (size_t i = 0; i < stuck.size(); ++i)
+        replaced |= !m.tet_alive(stuck[i]) || costs.cost[stuck[i]] < stuck_cost[i];
+      EXPECT_TRUE(replaced) << "seed " << seed;
+    }
+  }
+  EXPECT_GE(boxes_fixed, 1);
 }
 
 }  // namespace

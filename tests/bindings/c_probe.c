@@ -29,6 +29,17 @@ int main(void) {
   FIELD(tetmesh_report, cycles_run);
   FIELD(tetmesh_report, stop_reason);
   FIELD(tetmesh_report, seconds);
+  FIELD(tetmesh_report, initial_median_wcn);
+  FIELD(tetmesh_report, final_median_wcn);
+  FIELD(tetmesh_report, initial_p80_wcn);
+  FIELD(tetmesh_report, final_p80_wcn);
+  FIELD(tetmesh_report, initial_min_dihedral_deg);
+  FIELD(tetmesh_report, final_min_dihedral_deg);
+  FIELD(tetmesh_report, distribution_flips);
+  FIELD(tetmesh_report, distribution_moves);
+  FIELD(tetmesh_report, distribution_fallback);
+  FIELD(tetmesh_report, last_improvement);
+  FIELD(tetmesh_report, node_move_flips);
   SIZE(tetmesh_report);
 
   FIELD(tetmesh_progress, struct_size);

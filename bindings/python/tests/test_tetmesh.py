@@ -245,6 +245,25 @@ def test_optimize_improves_and_keeps_boundary(grid):
         m.check()
 
 
+def test_optimize_report_gives_the_distribution_before_and_after(grid):
+    xyz, tets, _ = grid
+    with tetmesh.Mesh(xyz, tets) as m:
+        q0 = m.quality()
+        report = m.optimize(cycles=10)
+        q1 = m.quality()
+        assert report["initial_median_wcn"] == q0["wcn"]["median"]
+        assert report["initial_p80_wcn"] == q0["wcn"]["p80"]
+        assert report["initial_min_dihedral_deg"] == q0["min_dihedral_deg"]
+        assert report["final_median_wcn"] == q1["wcn"]["median"]
+        assert report["final_p80_wcn"] == q1["wcn"]["p80"]
+        assert report["final_min_dihedral_deg"] == q1["min_dihedral_deg"]
+        # The lexicographic objective (the default): no worse in the middle or the angles.
+        assert report["final_median_wcn"] <= report["initial_median_wcn"]
+        assert report["final_p80_wcn"] <= report["initial_p80_wcn"]
+        assert report["final_min_dihedral_deg"] >= report["initial_min_dihedral_deg"]
+        assert report["last_improvement"] in (0, 1, 2, 3)
+
+
 def test_fixed_nodes_bit_identical(grid):
     xyz, tets, boundary = grid
     interior = np.flatnonzero(~boundary)

@@ -64,6 +64,17 @@ class tetmesh_report(ctypes.Structure):
         ("cycles_run", c_int),
         ("stop_reason", c_int),
         ("seconds", c_double),
+        ("initial_median_wcn", c_double),
+        ("final_median_wcn", c_double),
+        ("initial_p80_wcn", c_double),
+        ("final_p80_wcn", c_double),
+        ("initial_min_dihedral_deg", c_double),
+        ("final_min_dihedral_deg", c_double),
+        ("distribution_flips", c_int64),
+        ("distribution_moves", c_int64),
+        ("distribution_fallback", c_int),
+        ("last_improvement", c_int),
+        ("node_move_flips", c_int64),
     ]
 
 
