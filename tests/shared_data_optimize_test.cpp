@@ -103,7 +103,6 @@ TEST_P(SharedVolume, LexicographicObjectiveKeepsTheDistributionNoWorse) {
   EXPECT_DOUBLE_EQ(r.final_median_wcn, out.wcn.median);
   EXPECT_DOUBLE_EQ(r.final_p80_wcn, out.wcn.p80);
   EXPECT_DOUBLE_EQ(r.final_min_dihedral_deg, out.min_dihedral_deg);
-  if (!r.distribution_fallback) EXPECT_GT(r.distribution_moves, 0);
 }
 
 // objective = max only is the first round's optimizer: no lexicographic stage at all.

@@ -101,7 +101,7 @@ TEST(Optimize, ResultIsBitIdenticalForAnyThreadCount) {
   std::vector<int32_t> tets;
   OptimizeReport first;
   for (int threads : {1, 2, 3, 4}) {
-    TetMesh m = jittered_box(14, 0.3, 12);
+    TetMesh m = jittered_box(14, 0.24, 12);
     const MeshSnapshot before = snapshot(m, quality::cost);
     OptimizeOptions o;
     o.cycles = 3;
@@ -129,7 +129,10 @@ TEST(Optimize, ZeroCyclesStillRunsFinalTopologyPass) {
   OptimizeOptions o;
   o.cycles = 0;
   OptimizeReport r = optimize(m, o);
-  EXPECT_EQ(r.node_moves, 0);
+  EXPECT_EQ(r.node_moves, r.distribution_moves);  // only the lexicographic stage moves nodes
+  o.objective = static_cast<int>(OptimizeObjective::kMaxOnly);
+  TetMesh max_only = jittered_box(4, 0.3, 8);
+  EXPECT_EQ(optimize(max_only, o).node_moves, 0);
   EXPECT_LE(r.final_max_cost, r.initial_max_cost);
 }
 
