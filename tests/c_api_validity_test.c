@@ -210,6 +210,10 @@ static run optimize_scaled(int e) {
   CHECK_OK(tetmesh_cost(h, 0, NULL, &r.cost_before));
   CHECK_OK(tetmesh_options_create(&o));
   CHECK_OK(tetmesh_options_set_int(o, "cycles", 4));
+  /* The max cost alone: on this grid of 27 free nodes the lexicographic objective cannot
+   * bring the median back below the input's after the max stage, and hands the input back;
+   * scale invariance is what this test is about. */
+  CHECK_OK(tetmesh_options_set_int(o, "objective", 1));
   r.optimize = tetmesh_optimize(h, o, NULL, NULL, NULL);
   CHECK_OK(tetmesh_cost(h, 0, NULL, &r.cost_after));
   memset(&q, 0, sizeof q);
@@ -260,6 +264,43 @@ static void test_messages_use_handle_base(void) {
   tetmesh_destroy(h);
 }
 
+/* The lexicographic objective's promise when it cannot keep it otherwise: on this grid the max
+ * stage raises the median WCN and the second stage cannot lower it below the input's again,
+ * so the input comes back bit for bit, and the report says so. */
+static void test_lexicographic_fallback_hands_back_the_input(void) {
+  grid_mesh g;
+  tetmesh_t* h = NULL;
+  tetmesh_options_t* o = NULL;
+  tetmesh_report r;
+  double* xyz;
+  int64_t nn = 0, nt = 0;
+  CHECK(grid_mesh_make(&g, 4, 0.45, 4242u) == 0);
+  CHECK_OK(tetmesh_create(&h, 0, g.nnodes, g.xyz, g.ntets, g.tets, NULL));
+  CHECK_OK(tetmesh_options_create(&o));
+  CHECK_OK(tetmesh_options_set_int(o, "cycles", 4));
+  memset(&r, 0, sizeof r);
+  r.struct_size = sizeof r;
+  CHECK(tetmesh_optimize(h, o, &r, NULL, NULL) >= 0); /* TETMESH_STOPPED_EARLY counts too */
+  CHECK(r.distribution_fallback == 1);
+  CHECK(r.final_max_cost == r.initial_max_cost);
+  CHECK(r.final_median_wcn == r.initial_median_wcn);
+  CHECK(r.final_p80_wcn == r.initial_p80_wcn);
+  CHECK(r.final_min_dihedral_deg == r.initial_min_dihedral_deg);
+  CHECK_OK(tetmesh_get_sizes(h, &nn, &nt));
+  CHECK(nn == g.nnodes && nt == g.ntets);
+  xyz = (double*)malloc(sizeof(double) * 3 * (size_t)nn);
+  CHECK(xyz != NULL);
+  if (xyz) {
+    CHECK_OK(tetmesh_get_nodes(h, nn, xyz));
+    CHECK(memcmp(xyz, g.xyz, sizeof(double) * 3 * (size_t)nn) == 0);
+    free(xyz);
+  }
+  CHECK_OK(tetmesh_check(h, NULL));
+  tetmesh_options_destroy(o);
+  tetmesh_destroy(h);
+  grid_mesh_free(&g);
+}
+
 int main(int argc, char** argv) {
   if (argc > 1) g_dir = argv[1];
   test_identical_tets_refused_on_create();
@@ -270,5 +311,6 @@ int main(int argc, char** argv) {
   test_pinched_node_mesh_round_trips();
   test_messages_use_handle_base();
   test_huge_and_tiny_coordinates_optimize_like_unit_size();
+  test_lexicographic_fallback_hands_back_the_input();
   return check_summary("c_api_validity_test");
 }

@@ -16,8 +16,10 @@ namespace tetmesh {
 
 namespace {
 
-// Rounds of (flips above the median cost, distribution smoothing) after the max stage.
-constexpr int kDistributionRounds = 2;
+// Rounds of (flips above the median cost, distribution smoothing) after the max stage: at
+// least the first, more while the result is still worse than the input in the middle of the
+// distribution or the angles and the last round still moved nodes.
+constexpr int kMinDistributionRounds = 2, kMaxDistributionRounds = 10;
 
 double wcn_of_cost(double c) {
   return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
@@ -282,16 +284,23 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
                  [&] { return report_progress("final topology", options.cycles); });
     note_max(MoveKind::kFlip);
   }
-  // Lexicographic stage: the max held (every move below is never-worse for its local max),
-  // flips that lower the local max of tets above the median cost, and smoothing that lowers
-  // each star's sum of cost^2.
+  // Lexicographic stage: the max held (no move below raises the mesh's max cost), flips that
+  // lower the local max of tets above the median cost, and smoothing that lowers each star's
+  // sum of cost^2.
   if (lexicographic && !cancelled) {
     const int64_t flips_before = topology.stats().total();
-    smoother.set_distribution(true);
+    // The max is held for the mesh, not per star: a star's worst tet may rise up to the worst
+    // improvable tet's cost (not to a locked tet's, which can be far higher). Holding each
+    // star's own max left stars whose worst tets tie (the max stage makes many) unable to
+    // move, and the median above the input's (V06 with fixed nodes: 1.2015 against 1.1760).
+    smoother.set_distribution(true, max_free_cost(mesh, costs));
     std::vector<double> scratch;
     std::vector<int32_t> all_nodes(mesh.node_count());
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
-    for (int round = 0; round < kDistributionRounds && !cancelled; ++round) {
+    for (int round = 0; round < kMaxDistributionRounds && !cancelled; ++round) {
+      const int64_t moves_before = smoother.stats().distribution_moves;
+      if (round >= kMinDistributionRounds && distribution_no_worse(input_quality, quality_of(mesh)))
+        break;
       const double floor = cost_quantile(mesh, costs, 0.5, scratch);
       candidates.clear();
       nodes.clear();
@@ -304,6 +313,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       if (!smoother.run(all_nodes, touched_tets,
                         [&] { return report_progress("distribution", options.cycles); }))
         break;
+      if (smoother.stats().distribution_moves == moves_before) break;
     }
     report.distribution_flips = topology.stats().total() - flips_before;
     report.distribution_moves = smoother.stats().distribution_moves;

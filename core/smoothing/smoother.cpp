@@ -256,6 +256,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     local_sum += std::pow(c, options_.power);
   }
   if (!(local_max > 0) || !(local_max < 1)) return false;
+  const double ceiling = std::max(local_max, options_.distribution_cap);
   std::vector<Vec3>& gradients = scratch.gradients;
   gradients.clear();
   double min_inradius = INFINITY;
@@ -288,7 +289,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     double sum = 0;
     for (int k = 0; k < count && within; ++k) {
       scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
-      within = scratch.trial_costs[k] <= local_max;
+      within = scratch.trial_costs[k] <= ceiling;
       sum += std::pow(std::max(scratch.trial_costs[k], 0.0), options_.power);
     }
     // A relative margin, so rounding noise does not count as progress and sweeps end.

@@ -26,6 +26,9 @@ struct SmoothingOptions {
   // star's sum of cost^p without raising the star's max cost, instead of lowering the max.
   bool distribution = false;
   double power = 2;
+  // Distribution mode: a star's max may rise up to this cost (never above the mesh's max,
+  // which the caller passes at most), so stars whose worst tets tie can still move.
+  double distribution_cap = 0;
   // Default mode: nodes of one colour of the node graph (no two share a tet) move at once on
   // this many threads; the result does not depend on the count.
   int threads = 1;
@@ -41,7 +44,10 @@ class Smoother {
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
 
   // Switches between the max objective and the distribution objective (options above).
-  void set_distribution(bool on) { options_.distribution = on; }
+  void set_distribution(bool on, double cap = 0) {
+    options_.distribution = on;
+    options_.distribution_cap = cap;
+  }
 
   // Runs the sweeps over `nodes` (duplicates, fixed and boundary nodes are ignored).
   // Appends every tet whose node moved to touched_tets (once per run). Returns false if
