@@ -261,7 +261,8 @@ const char* const kUsage =
     "  --beta B              smoothing step multiplier\n"
     "  --boundary-flips      allow flips that retriangulate the boundary surface\n"
     "  --mode seed|default   the seed's algorithms as published, or the improved ones\n"
-    "  --set KEY=VALUE       any optimizer option by key (see `tetmesh optimize --help`)\n"
+    "  --set KEY=VALUE       any optimizer option by key, repeatable (see `tetmesh optimize "
+    "--help`)\n"
     "  --report FILE.json    write the report and before/after statistics as JSON\n"
     "  --histogram FILE.svg  relative-frequency plot of WCN before and after\n"
     "  --vtu FILE.vtu        the optimized mesh with per-tet quality for ParaView\n"
@@ -300,6 +301,17 @@ void print_option_keys() {
 void set_option(tetmesh_options_t* options, const std::string& key, const std::string& flag,
                 const std::string& text) {
   check(tetmesh_options_set_real(options, key.c_str(), parse_number(flag, text)));
+}
+
+// Every --set KEY=VALUE of the command line, in order.
+void apply_set_flags(tetmesh_options_t* options, const Args& a) {
+  const auto it = a.all.find("--set");
+  if (it == a.all.end()) return;
+  for (const std::string& kv : it->second) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw CliError("option '--set': expected KEY=VALUE", 2);
+    set_option(options, kv.substr(0, eq), "--set", kv.substr(eq + 1));
+  }
 }
 
 int cmd_optimize(int argc, char** argv) {
@@ -346,12 +358,7 @@ int cmd_optimize(int argc, char** argv) {
       throw CliError("option '--mode': '" + m + "' is not seed or default", 2);
     check(tetmesh_options_set_int(options.get(), "mode", m == "seed" ? 1 : 0));
   }
-  if (a.has("--set")) {
-    const std::string kv = a.get("--set");
-    const size_t eq = kv.find('=');
-    if (eq == std::string::npos) throw CliError("option '--set': expected KEY=VALUE", 2);
-    set_option(options.get(), kv.substr(0, eq), "--set", kv.substr(eq + 1));
-  }
+  apply_set_flags(options.get(), a);
   const bool quiet = a.has("--quiet");
 
   Mesh mesh = read_mesh(a.positional[0]);
@@ -674,12 +681,7 @@ int cmd_generate(int argc, char** argv) {
     check(tetmesh_options_set_int(options.get(), "mesher", m == "tetgen" ? 1 : 0));
   }
   if (a.has("--no-optimize")) check(tetmesh_options_set_int(options.get(), "generate_optimize", 0));
-  if (a.all.count("--set"))
-    for (const std::string& kv : a.all.at("--set")) {
-      const size_t eq = kv.find('=');
-      if (eq == std::string::npos) throw CliError("option '--set': expected KEY=VALUE", 2);
-      set_option(options.get(), kv.substr(0, eq), "--set", kv.substr(eq + 1));
-    }
+  apply_set_flags(options.get(), a);
   std::vector<double> holes, region_xyz;
   std::vector<int32_t> region_refs;
   if (a.all.count("--hole"))
