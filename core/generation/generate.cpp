@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "adapt/refine.hpp"
 #include "common/status.hpp"
 #include "generation/boundary_recovery.hpp"
 #include "generation/domain_parts.hpp"
@@ -309,6 +310,17 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const sizing::SizingF
 
   stages.begin("outside", 0.5);
   mesh = carve(mesh, bvh, options, kBoxCornerCount, kBoxCornerCount, surface);
+
+  // The sizing-driven edge refinement (seed §2.5.4, with h(x) in place of the seed's two
+  // fixed rules): interior edges longer than sqrt(2) h are split by LSOI; the surface stays.
+  stages.begin("refinement", 0.55);
+  {
+    const int32_t before = mesh.node_count();
+    adapt::RefineOptions refine;
+    refine.split_boundary = false;
+    adapt::refine_to_size(mesh, *sizing, refine);
+    report.refinement_points = mesh.node_count() - before;
+  }
 
   stages.begin("simply partitioned", 0.6);
   report.simply_partitioned_removed = remove_simply_partitioned(mesh);

@@ -185,7 +185,9 @@ TEST(Generate, RegionPointLabelsItsPart) {
   GenerateOptions options;
   options.optimize = false;
   options.regions.push_back({{90, 90, 90}, 7});
-  const io::MeshData out = generate_mesh(s, nullptr, options);
+  // A coarse uniform field (the farfield box is 200 wide) keeps the interior small.
+  const sizing::UniformSizing coarse(25.0);
+  const io::MeshData out = generate_mesh(s, &coarse, options);
   ASSERT_FALSE(out.tet_refs.empty());
   for (int32_t r : out.tet_refs) ASSERT_EQ(r, 7);
   expect_valid_output(s, out, domain_volume(s));
