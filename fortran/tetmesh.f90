@@ -681,39 +681,6 @@ contains
     type(c_funptr) :: progress_ptr
     integer(c_int) :: status
 
-  ! ---- mesh generation from a closed surface ----
-
-  ! Hole points xyz(:, 1..n): the part of the domain holding one gets no tets; n = 0 clears.
-  subroutine tetmesh_options_set_holes(options, n, xyz, stat)
-    type(tetmesh_options), intent(inout) :: options
-    integer(c_int64_t), intent(in) :: n
-    real(c_double), intent(in) :: xyz(3, *)
-    integer, intent(out), optional :: stat
-    call finish(c_options_set_holes(options%handle, n, xyz), stat)
-  end subroutine tetmesh_options_set_holes
-
-  ! Region points xyz(:, 1..n) with refs(1..n): the part holding one gets its ref; n = 0 clears.
-  subroutine tetmesh_options_set_regions(options, n, xyz, refs, stat)
-    type(tetmesh_options), intent(inout) :: options
-    integer(c_int64_t), intent(in) :: n
-    real(c_double), intent(in) :: xyz(3, *)
-    integer(c_int32_t), intent(in) :: refs(*)
-    integer, intent(out), optional :: stat
-    call finish(c_options_set_regions(options%handle, n, xyz, refs), stat)
-  end subroutine tetmesh_options_set_regions
-
-  ! The C pointers of the optional arguments shared by both generate wrappers.
-  subroutine generate_args(sizing, options, report, progress, user_data, sizing_ptr, &
-                           options_ptr, report_ptr, progress_ptr, data_ptr)
-    type(tetmesh_sizing), intent(in), optional :: sizing
-    type(tetmesh_options), intent(in), optional :: options
-    type(tetmesh_generate_report), intent(inout), optional, target :: report
-    procedure(tetmesh_progress_callback), optional :: progress
-    type(c_ptr), intent(in), optional :: user_data
-    type(c_ptr), intent(out) :: sizing_ptr, options_ptr, report_ptr, data_ptr
-    type(c_funptr), intent(out) :: progress_ptr
-
-    sizing_ptr = c_null_ptr
     options_ptr = c_null_ptr
     report_ptr = c_null_ptr
     progress_ptr = c_null_funptr
@@ -721,10 +688,6 @@ contains
     if (present(options)) options_ptr = options%handle
     if (present(report)) then
       report%struct_size = c_sizeof(report)
-    if (present(sizing)) sizing_ptr = sizing%handle
-    if (present(options)) options_ptr = options%handle
-    if (present(report)) then
-      report%struct_size = c_sizeof(report)  ! the library fills only what fits
       report_ptr = c_loc(report)
     end if
     if (present(progress)) progress_ptr = c_funloc(progress)
@@ -796,6 +759,52 @@ contains
     call finish(c_sizing_create_callback(c_funloc(fn), data_ptr, params_handle(params), &
                                          sizing%handle), stat)
   end subroutine tetmesh_sizing_create_callback
+
+  ! ---- mesh generation from a closed surface ----
+
+  ! Hole points xyz(:, 1..n): the part of the domain holding one gets no tets; n = 0 clears.
+  subroutine tetmesh_options_set_holes(options, n, xyz, stat)
+    type(tetmesh_options), intent(inout) :: options
+    integer(c_int64_t), intent(in) :: n
+    real(c_double), intent(in) :: xyz(3, *)
+    integer, intent(out), optional :: stat
+    call finish(c_options_set_holes(options%handle, n, xyz), stat)
+  end subroutine tetmesh_options_set_holes
+
+  ! Region points xyz(:, 1..n) with refs(1..n): the part holding one gets its ref; n = 0 clears.
+  subroutine tetmesh_options_set_regions(options, n, xyz, refs, stat)
+    type(tetmesh_options), intent(inout) :: options
+    integer(c_int64_t), intent(in) :: n
+    real(c_double), intent(in) :: xyz(3, *)
+    integer(c_int32_t), intent(in) :: refs(*)
+    integer, intent(out), optional :: stat
+    call finish(c_options_set_regions(options%handle, n, xyz, refs), stat)
+  end subroutine tetmesh_options_set_regions
+
+  ! The C pointers of the optional arguments shared by both generate wrappers.
+  subroutine generate_args(sizing, options, report, progress, user_data, sizing_ptr, &
+                           options_ptr, report_ptr, progress_ptr, data_ptr)
+    type(tetmesh_sizing), intent(in), optional :: sizing
+    type(tetmesh_options), intent(in), optional :: options
+    type(tetmesh_generate_report), intent(inout), optional, target :: report
+    procedure(tetmesh_progress_callback), optional :: progress
+    type(c_ptr), intent(in), optional :: user_data
+    type(c_ptr), intent(out) :: sizing_ptr, options_ptr, report_ptr, data_ptr
+    type(c_funptr), intent(out) :: progress_ptr
+
+    sizing_ptr = c_null_ptr
+    options_ptr = c_null_ptr
+    report_ptr = c_null_ptr
+    progress_ptr = c_null_funptr
+    data_ptr = c_null_ptr
+    if (present(sizing)) sizing_ptr = sizing%handle
+    if (present(options)) options_ptr = options%handle
+    if (present(report)) then
+      report%struct_size = c_sizeof(report)  ! the library fills only what fits
+      report_ptr = c_loc(report)
+    end if
+    if (present(progress)) progress_ptr = c_funloc(progress)
+    if (present(user_data)) data_ptr = user_data
   end subroutine generate_args
 
   ! Volume mesh of a closed surface: nv nodes xyz(3, nv), ntri triangles tri(3, ntri) in base
@@ -883,6 +892,7 @@ contains
     call finish(c_surface_wcn_bound(1_c_int, nv, xyz, ntri, tri, bound, worst), stat)
     if (present(worst_triangle)) worst_triangle = worst
   end subroutine tetmesh_surface_wcn_bound
+
   ! ---- moving nodes, tangled meshes, point location, field transfer ----
 
   ! tetmesh_create with flags (TETMESH_ALLOW_INVERTED keeps inverted tets as given).

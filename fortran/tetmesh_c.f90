@@ -519,6 +519,8 @@ module tetmesh_c
       type(c_ptr), value :: user_data, params
       type(c_ptr), intent(out) :: out
       integer(c_int) :: c_sizing_create_callback
+    end function
+
     ! ---- mesh generation from a closed surface ----
     function c_options_set_holes(options, n, xyz) bind(C, name="tetmesh_options_set_holes")
       import :: c_ptr, c_int64_t, c_double, c_int
@@ -580,6 +582,8 @@ module tetmesh_c
       real(c_double), intent(out) :: bound
       integer(c_int64_t), intent(out) :: worst_triangle
       integer(c_int) :: c_surface_wcn_bound
+    end function
+
     ! ---- moving nodes, tangled meshes, point location, field transfer ----
     function c_create_flags(out, index_base, nnodes, xyz, ntets, tets, tet_refs, flags) &
         bind(C, name="tetmesh_create_flags")

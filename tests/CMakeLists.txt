@@ -133,6 +133,7 @@ target_include_directories(c_api_adapt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(c_api_adapt_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                                                   C_EXTENSIONS OFF)
 add_test(NAME c_api_adapt_test COMMAND c_api_adapt_test)
+
 # Mesh generation (tetmesh_generate, tetmesh_generate_file, holes/regions, the WCN bound) from
 # C99: both meshers on a cube and on a tests/data surface.
 add_executable(c_api_generate_test c_api_generate_test.c)
@@ -142,6 +143,7 @@ set_target_properties(c_api_generate_test PROPERTIES C_STANDARD 99 C_STANDARD_RE
 add_test(NAME c_api_generate_test
          COMMAND c_api_generate_test ${CMAKE_CURRENT_BINARY_DIR} ${TETMESH_TEST_DATA_DIR})
 set_tests_properties(c_api_generate_test PROPERTIES TIMEOUT 600)
+
 # Point location, field transfer, set_nodes and tangled meshes (tetmesh_locate*, _transfer_*,
 # _set_nodes, _create_flags) from C99, one locator used from 4 threads.
 add_executable(c_api_locate_test c_api_locate_test.c)

@@ -841,11 +841,6 @@ int cmd_demo(int argc, char** argv) {
   return run.status == TETMESH_CANCELLED ? 130 : 0;
 }
 
-struct SizingDeleter {
-  void operator()(tetmesh_sizing_t* s) const { tetmesh_sizing_destroy(s); }
-};
-using Sizing = std::unique_ptr<tetmesh_sizing_t, SizingDeleter>;
-
 std::string ratio_line(const char* label, const tetmesh_ratio_stats& s) {
   char line[256];
   std::snprintf(line, sizeof line,

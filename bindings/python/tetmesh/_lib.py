@@ -150,6 +150,16 @@ class tetmesh_adapt_report(ctypes.Structure):
         ("tets_before", c_int64),
         ("tets_after", c_int64),
         ("hausd", c_double),
+        ("seconds", c_double),
+    ]
+
+
+# tetmesh_adapt_stop values, by name.
+ADAPT_STOP = {0: "converged", 1: "stalled", 2: "pass_limit", 3: "cancelled"}
+
+# typedef void (*tetmesh_size_fn)(int64_t n, const double* xyz, double* h, void* user_data);
+SIZE_FN = ctypes.CFUNCTYPE(None, c_int64, P(c_double), P(c_double), c_void_p)
+
 class tetmesh_generate_report(ctypes.Structure):
     _fields_ = [
         ("struct_size", c_size_t),
@@ -186,12 +196,6 @@ class tetmesh_generate_report(ctypes.Structure):
         ("seconds", c_double),
     ]
 
-
-# tetmesh_adapt_stop values, by name.
-ADAPT_STOP = {0: "converged", 1: "stalled", 2: "pass_limit", 3: "cancelled"}
-
-# typedef void (*tetmesh_size_fn)(int64_t n, const double* xyz, double* h, void* user_data);
-SIZE_FN = ctypes.CFUNCTYPE(None, c_int64, P(c_double), P(c_double), c_void_p)
 
 # typedef int (*tetmesh_progress_fn)(const tetmesh_progress* info, void* user_data);
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, P(tetmesh_progress), c_void_p)
