@@ -18,7 +18,12 @@ ctest --test-dir build --output-on-failure -j2
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DTETMESH_SANITIZERS=address,undefined
 cmake --build build-asan -j2
-ctest --test-dir build-asan --output-on-failure -j2
+# The generation runs on whole shared surfaces (S03, the optimized bunny, sizing and region
+# variants, the CLI's generate script) take 10-180 s each in Release and far longer here; the
+# Release stage above runs them. Under the sanitizers the pipeline is covered by the S02 case,
+# the cavity/hole, cancel, tetrahedron and bad-surface tests, and the C/Fortran/Python ones.
+ctest --test-dir build-asan --output-on-failure -j2 \
+  -E "GenerateSeed.*S03|Generate\.(DeterministicForASeed|OptimizedBunny|UniformSizing|RegionPointLabels)|cli_generate_test"
 
 # ThreadSanitizer on the tests that run several handles on several threads.
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTETMESH_SANITIZERS=thread

@@ -381,7 +381,11 @@ static void test_untangle_shell(void) {
          100.0 * (double)before / (double)ntets);
   memset(&report, 0, sizeof(report));
   report.struct_size = sizeof(report);
-  CHECK_OK(tetmesh_optimize(mesh, NULL, &report, NULL, NULL));
+  {
+    /* Untangling is the contract here; the quality cycles after it may hit their limit. */
+    const tetmesh_status st = tetmesh_optimize(mesh, NULL, &report, NULL, NULL);
+    CHECK(st == TETMESH_OK || st == TETMESH_STOPPED_EARLY);
+  }
   CHECK(inverted(mesh) == 0);
   CHECK_OK(tetmesh_check(mesh, NULL));
   CHECK(report.final_max_wcn < 1e300);

@@ -89,7 +89,10 @@ TEST_P(GenerateSeed, RecoversEveryTriangleAndFillsTheEnclosedVolume) {
 
 INSTANTIATE_TEST_SUITE_P(SharedSurfaces, GenerateSeed,
                          ::testing::Values(SurfaceCase{"S02_npm_bunny/npm_bunny.off", ""},
-                                           SurfaceCase{"S03_spot/spot.off", ""}));
+                                           SurfaceCase{"S03_spot/spot.off", ""}),
+                         [](const ::testing::TestParamInfo<SurfaceCase>& info) {
+                           return std::string(info.param.path).substr(0, 3);  // "S02", "S03"
+                         });
 
 TEST(Generate, OptimizedBunnyKeepsTheContractAndImproves) {
   const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
@@ -102,7 +105,7 @@ TEST(Generate, OptimizedBunnyKeepsTheContractAndImproves) {
 }
 
 TEST(Generate, DeterministicForASeed) {
-  const io::SurfaceData s = load("S03_spot/spot.off");
+  const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
   GenerateOptions options;
   options.optimize = false;
   const io::MeshData a = generate_mesh(s, nullptr, options);
