@@ -264,15 +264,14 @@ static void test_messages_use_handle_base(void) {
   tetmesh_destroy(h);
 }
 
-/* The lexicographic objective's promise when it cannot keep it otherwise: on this grid the max
- * stage raises the median WCN and the second stage cannot lower it below the input's again,
- * so the input comes back bit for bit, and the report says so. */
-static void test_lexicographic_fallback_hands_back_the_input(void) {
+/* The max comes first: on this jittered grid the max-cost stage lowers the max WCN (2.45 ->
+ * 1.40) while the median ends above the input's; the result is kept (fallback 2), valid, with
+ * the nodes and tets it had. */
+static void test_lexicographic_keeps_a_lower_max_over_the_distribution(void) {
   grid_mesh g;
   tetmesh_t* h = NULL;
   tetmesh_options_t* o = NULL;
   tetmesh_report r;
-  double* xyz;
   int64_t nn = 0, nt = 0;
   CHECK(grid_mesh_make(&g, 4, 0.45, 4242u) == 0);
   CHECK_OK(tetmesh_create(&h, 0, g.nnodes, g.xyz, g.ntets, g.tets, NULL));
@@ -281,20 +280,12 @@ static void test_lexicographic_fallback_hands_back_the_input(void) {
   memset(&r, 0, sizeof r);
   r.struct_size = sizeof r;
   CHECK(tetmesh_optimize(h, o, &r, NULL, NULL) >= 0); /* TETMESH_STOPPED_EARLY counts too */
-  CHECK(r.distribution_fallback == 1);
-  CHECK(r.final_max_cost == r.initial_max_cost);
-  CHECK(r.final_median_wcn == r.initial_median_wcn);
-  CHECK(r.final_p80_wcn == r.initial_p80_wcn);
-  CHECK(r.final_min_dihedral_deg == r.initial_min_dihedral_deg);
+  CHECK(r.distribution_fallback == 2);
+  CHECK(r.final_max_cost < r.initial_max_cost);
+  CHECK(r.final_median_wcn > r.initial_median_wcn || r.final_p80_wcn > r.initial_p80_wcn ||
+        r.final_min_dihedral_deg < r.initial_min_dihedral_deg);
   CHECK_OK(tetmesh_get_sizes(h, &nn, &nt));
-  CHECK(nn == g.nnodes && nt == g.ntets);
-  xyz = (double*)malloc(sizeof(double) * 3 * (size_t)nn);
-  CHECK(xyz != NULL);
-  if (xyz) {
-    CHECK_OK(tetmesh_get_nodes(h, nn, xyz));
-    CHECK(memcmp(xyz, g.xyz, sizeof(double) * 3 * (size_t)nn) == 0);
-    free(xyz);
-  }
+  CHECK(nn == g.nnodes);
   CHECK_OK(tetmesh_check(h, NULL));
   tetmesh_options_destroy(o);
   tetmesh_destroy(h);
@@ -311,6 +302,6 @@ int main(int argc, char** argv) {
   test_pinched_node_mesh_round_trips();
   test_messages_use_handle_base();
   test_huge_and_tiny_coordinates_optimize_like_unit_size();
-  test_lexicographic_fallback_hands_back_the_input();
+  test_lexicographic_keeps_a_lower_max_over_the_distribution();
   return check_summary("c_api_validity_test");
 }

@@ -91,7 +91,8 @@ std::string report_text(const tetmesh_report& r) {
   out += count_line("distribution flips", r.distribution_flips);
   out += count_line("distribution moves", r.distribution_moves);
   // Only shown when it happened: the input was handed back to keep the distribution promise.
-  if (r.distribution_fallback) out += count_line("input restored", r.distribution_fallback);
+  if (r.distribution_fallback == 1) out += count_line("input restored", 1);
+  if (r.distribution_fallback == 2) out += count_line("distribution worse, max lower: kept", 1);
   out += count_line("node move + flip", r.node_move_flips);
   out += count_line("cycles", r.cycles_run);
   out += real_line("time", r.seconds, " s");

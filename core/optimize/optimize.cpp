@@ -344,17 +344,28 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   quality::MeshQuality final_quality = quality_of(mesh);
   // With inverted input tets the WCN percentiles are over a different set of tets after
   // untangling, so the promise is only about valid inputs.
+  // The max cost comes first: a result with a lower max is kept even when the rest of its
+  // distribution ends worse than the input's (handing the input back threw away generated
+  // meshes' fixed slivers: the bunny's max WCN went back from 11 to 8771). Only a result that
+  // did not lower the max and has a worse distribution is replaced by the input.
   if (lexicographic && input_quality.inverted == 0 &&
       !distribution_no_worse(input_quality, final_quality)) {
-    say(LogLevel::kWarning,
-        "the result's median/p80 WCN or min dihedral is worse than the input's; the input is "
-        "restored");
-    mesh = std::move(backup);
-    mesh.compact();
-    costs.refresh_all(mesh);
-    current_max = costs.max_cost(mesh);
-    final_quality = quality_of(mesh);
-    report.distribution_fallback = 1;
+    if (current_max < report.initial_max_cost) {
+      say(LogLevel::kInfo,
+          "the result's median/p80 WCN or min dihedral is worse than the input's, its max cost "
+          "is lower: kept (max first)");
+      report.distribution_fallback = 2;
+    } else {
+      say(LogLevel::kWarning,
+          "the result's median/p80 WCN or min dihedral is worse than the input's and its max "
+          "cost is not lower; the input is restored");
+      mesh = std::move(backup);
+      mesh.compact();
+      costs.refresh_all(mesh);
+      current_max = costs.max_cost(mesh);
+      final_quality = quality_of(mesh);
+      report.distribution_fallback = 1;
+    }
   }
   report.final_median_wcn = final_quality.wcn.median;
   report.final_p80_wcn = final_quality.wcn.p80;

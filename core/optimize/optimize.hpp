@@ -43,8 +43,9 @@ struct OptimizeReport {
   double initial_min_dihedral_deg = 0, final_min_dihedral_deg = 0;
   int64_t distribution_flips = 0;  // flips of the lexicographic stage (in the counts above too)
   int64_t distribution_moves = 0;  // node moves of the lexicographic stage (in node_moves too)
-  // 1: the result had a worse median, p80 or min dihedral than the input and was replaced by
-  // the max-cost stage's result or the input (whichever is no worse in all three).
+  // 0: median, p80 and min dihedral no worse than the input's. 1: one of them was worse and
+  // the max cost not lower, so the input was handed back. 2: one of them is worse, but the max
+  // cost is lower, so the result was kept (the max comes first).
   int distribution_fallback = 0;
   // Composite moves: a free node near a stuck worst tet moved so that a flip of the tet opens
   // up (their flips are in the counts above too).
