@@ -73,50 +73,36 @@ if(TETMESH_BUILD_TESTS)
 endif()
 
 if(TETMESH_BUILD_TESTS)
+  # A test program: its source plus the shared tests/test_support.f90 module, its own module
+  # folder, linked to the installed-style target.
+  function(tetmesh_fortran_test target source)
+    add_executable(${target} ${source} tests/test_support.f90)
+    target_compile_options(${target} PRIVATE ${TETMESH_FORTRAN_OPTIONS} -Wno-compare-reals
+                                             -ffpe-summary=none)
+    set_target_properties(${target} PROPERTIES
+      Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${target}_mod)
+    target_link_libraries(${target} PRIVATE tetmesh::fortran)
+  endfunction()
+
   # Every wrapper legacy_solver_step leaves out, on a cube built in the test (no data file).
-  add_executable(fortran_wrappers_test tests/wrappers_test.f90)
-  target_compile_options(fortran_wrappers_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
-                                                       -Wno-compare-reals -ffpe-summary=none)
-  set_target_properties(fortran_wrappers_test PROPERTIES
-    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod)
-  target_link_libraries(fortran_wrappers_test PRIVATE tetmesh::fortran)
+  tetmesh_fortran_test(fortran_wrappers_test tests/wrappers_test.f90)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
   add_test(NAME fortran_wrappers COMMAND fortran_wrappers_test
                                          ${CMAKE_CURRENT_BINARY_DIR}/wrappers_test_work)
   # The sizing wrappers on a cube surface built in the test.
-  add_executable(fortran_sizing_test tests/sizing_test.f90)
-  target_compile_options(fortran_sizing_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
-                                                     -Wno-compare-reals -ffpe-summary=none)
-  set_target_properties(fortran_sizing_test PROPERTIES
-    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_sizing)
-  target_link_libraries(fortran_sizing_test PRIVATE tetmesh::fortran)
+  tetmesh_fortran_test(fortran_sizing_test tests/sizing_test.f90)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
   add_test(NAME fortran_sizing COMMAND fortran_sizing_test
                                        ${CMAKE_CURRENT_BINARY_DIR}/sizing_test_work)
   # The adaptation wrappers on a grid built in the test.
-  add_executable(fortran_adapt_test tests/adapt_test.f90)
-  target_compile_options(fortran_adapt_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
-                                                    -Wno-compare-reals -ffpe-summary=none)
-  set_target_properties(fortran_adapt_test PROPERTIES
-    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_adapt)
-  target_link_libraries(fortran_adapt_test PRIVATE tetmesh::fortran)
+  tetmesh_fortran_test(fortran_adapt_test tests/adapt_test.f90)
   add_test(NAME fortran_adapt COMMAND fortran_adapt_test)
   # The generation wrappers on a cube built in the test and a tests/data surface.
-  add_executable(fortran_generate_test tests/generate_test.f90)
-  target_compile_options(fortran_generate_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
-                                                       -Wno-compare-reals -ffpe-summary=none)
-  set_target_properties(fortran_generate_test PROPERTIES
-    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_generate)
-  target_link_libraries(fortran_generate_test PRIVATE tetmesh::fortran)
+  tetmesh_fortran_test(fortran_generate_test tests/generate_test.f90)
   add_test(NAME fortran_generate COMMAND fortran_generate_test ${TETMESH_TEST_DATA_DIR})
   set_tests_properties(fortran_generate PROPERTIES TIMEOUT 600)
   # Point location, field transfer, set_nodes and tangled meshes on cubes built in the test.
-  add_executable(fortran_locate_test tests/locate_test.f90)
-  target_compile_options(fortran_locate_test PRIVATE ${TETMESH_FORTRAN_OPTIONS}
-                                                     -Wno-compare-reals -ffpe-summary=none)
-  set_target_properties(fortran_locate_test PROPERTIES
-    Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_mod_locate)
-  target_link_libraries(fortran_locate_test PRIVATE tetmesh::fortran)
+  tetmesh_fortran_test(fortran_locate_test tests/locate_test.f90)
   add_test(NAME fortran_locate COMMAND fortran_locate_test)
   # The Fortran side of tests/bindings (struct layouts and version), run by its tests there.
   add_executable(binding_probe_fortran ${PROJECT_SOURCE_DIR}/tests/bindings/fortran_probe.f90)

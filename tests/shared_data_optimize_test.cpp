@@ -82,27 +82,41 @@ quality::MeshQuality quality_of(const TetMesh& m) {
                                static_cast<int64_t>(tets.size() / 4));
 }
 
-// The lexicographic objective's promise, measured on the result itself (not only the
-// report): median and p80 WCN no higher, min dihedral no lower than the input's, max held.
-TEST_P(SharedVolume, LexicographicObjectiveKeepsTheDistributionNoWorse) {
-  TetMesh m = load(input_path(GetParam()));
+// Runs the default (lexicographic) optimizer on m and checks its promise on the result itself
+// (not only the report): invariants, median and p80 WCN no higher, min dihedral no lower than
+// the input's, max cost not higher. Returns the report and the two qualities.
+struct DistributionRun {
+  OptimizeReport report;
+  quality::MeshQuality in, out;
+};
+DistributionRun expect_distribution_no_worse(TetMesh& m) {
+  DistributionRun run;
   const MeshSnapshot before = snapshot(m, quality::cost);
-  const quality::MeshQuality in = quality_of(m);
+  run.in = quality_of(m);
   OptimizeOptions o;
   o.cycles = 4;
-  const OptimizeReport r = optimize(m, o);
+  run.report = optimize(m, o);
   EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
-  const quality::MeshQuality out = quality_of(m);
-  EXPECT_LE(out.wcn.median, in.wcn.median);
-  EXPECT_LE(out.wcn.p80, in.wcn.p80);
-  EXPECT_GE(out.min_dihedral_deg, in.min_dihedral_deg);
-  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
-  EXPECT_DOUBLE_EQ(r.initial_median_wcn, in.wcn.median);
-  EXPECT_DOUBLE_EQ(r.initial_p80_wcn, in.wcn.p80);
-  EXPECT_DOUBLE_EQ(r.initial_min_dihedral_deg, in.min_dihedral_deg);
-  EXPECT_DOUBLE_EQ(r.final_median_wcn, out.wcn.median);
-  EXPECT_DOUBLE_EQ(r.final_p80_wcn, out.wcn.p80);
-  EXPECT_DOUBLE_EQ(r.final_min_dihedral_deg, out.min_dihedral_deg);
+  run.out = quality_of(m);
+  EXPECT_LE(run.out.wcn.median, run.in.wcn.median);
+  EXPECT_LE(run.out.wcn.p80, run.in.wcn.p80);
+  EXPECT_GE(run.out.min_dihedral_deg, run.in.min_dihedral_deg);
+  EXPECT_LE(run.report.final_max_cost, run.report.initial_max_cost);
+  return run;
+}
+
+// The lexicographic objective's promise on the shared volumes, and the report's distribution
+// figures agree with the ones measured on the result.
+TEST_P(SharedVolume, LexicographicObjectiveKeepsTheDistributionNoWorse) {
+  TetMesh m = load(input_path(GetParam()));
+  const DistributionRun run = expect_distribution_no_worse(m);
+  const OptimizeReport& r = run.report;
+  EXPECT_DOUBLE_EQ(r.initial_median_wcn, run.in.wcn.median);
+  EXPECT_DOUBLE_EQ(r.initial_p80_wcn, run.in.wcn.p80);
+  EXPECT_DOUBLE_EQ(r.initial_min_dihedral_deg, run.in.min_dihedral_deg);
+  EXPECT_DOUBLE_EQ(r.final_median_wcn, run.out.wcn.median);
+  EXPECT_DOUBLE_EQ(r.final_p80_wcn, run.out.wcn.p80);
+  EXPECT_DOUBLE_EQ(r.final_min_dihedral_deg, run.out.min_dihedral_deg);
 }
 
 // objective = max only is the first round's optimizer: no lexicographic stage at all.
@@ -135,17 +149,7 @@ TEST_P(TetgenSurface, LexicographicObjectiveKeepsTheDistributionNoWorse) {
   const io::MeshData d = generation::tetgen_tetrahedralize(surface, "pq1.414Y");
   TetMesh m = TetMesh::from_arrays(d.xyz, d.tets, d.tet_refs);
   m.set_boundary_triangles(d.tris, d.tri_tags);
-  const MeshSnapshot before = snapshot(m, quality::cost);
-  const quality::MeshQuality in = quality_of(m);
-  OptimizeOptions o;
-  o.cycles = 4;
-  const OptimizeReport r = optimize(m, o);
-  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
-  const quality::MeshQuality out = quality_of(m);
-  EXPECT_LE(out.wcn.median, in.wcn.median);
-  EXPECT_LE(out.wcn.p80, in.wcn.p80);
-  EXPECT_GE(out.min_dihedral_deg, in.min_dihedral_deg);
-  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
+  expect_distribution_no_worse(m);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, TetgenSurface,

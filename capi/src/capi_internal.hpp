@@ -202,5 +202,9 @@ sizing::SizingParams sizing_params(const tetmesh_options_t* options);
 // Builds a handle's mesh through TetMesh::from_arrays (the one validation path), recording
 // the INFO note of a reorientation.
 void set_mesh(tetmesh_handle& handle, TetMesh mesh);
+// The body of tetmesh_create and tetmesh_create_flags: validates the counts and pointers,
+// copies the arrays and publishes a new handle into *out (NULL on failure). Throws.
+void create_mesh(tetmesh_t** out, int index_base, int64_t nnodes, const double* xyz, int64_t ntets,
+                 const int32_t* tets, const int32_t* tet_refs, bool allow_inverted);
 
 }  // namespace tetmesh::capi

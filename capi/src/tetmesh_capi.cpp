@@ -73,6 +73,27 @@ void set_mesh(tetmesh_handle& handle, TetMesh mesh) {
                            "nodes 2 and 3 of every tet were swapped");
 }
 
+void create_mesh(tetmesh_t** out, int index_base, int64_t nnodes, const double* xyz, int64_t ntets,
+                 const int32_t* tets, const int32_t* tet_refs, bool allow_inverted) {
+  require(out, "out");
+  *out = nullptr;
+  check_base(index_base);
+  check_count(nnodes, "nnodes", 1, kMaxNodes);
+  check_count(ntets, "ntets", 1, kMaxTets);
+  require(xyz, "xyz");
+  require(tets, "tets");
+  // Everything else about the arrays is checked once, by the engine, in the caller's base.
+  std::vector<double> coords(xyz, xyz + 3 * nnodes);
+  std::vector<int32_t> tet_nodes(tets, tets + 4 * ntets);
+  std::vector<int32_t> refs;
+  if (tet_refs) refs.assign(tet_refs, tet_refs + ntets);
+  auto handle = std::make_unique<tetmesh_handle>();
+  set_mesh(*handle, TetMesh::from_arrays(std::move(coords), std::move(tet_nodes), std::move(refs),
+                                         index_base, allow_inverted));
+  handle->base = index_base;
+  *out = publish(std::move(handle));
+}
+
 tetmesh_status set_error(tetmesh_status status, const char* function,
                          const char* message) noexcept {
   try {
@@ -212,24 +233,7 @@ const char* tetmesh_last_error(void) {
 tetmesh_status tetmesh_create(tetmesh_t** out, int index_base, int64_t nnodes, const double* xyz,
                               int64_t ntets, const int32_t* tets, const int32_t* tet_refs) {
   return guarded("tetmesh_create", [&] {
-    using namespace tetmesh::capi;
-    require(out, "out");
-    *out = nullptr;
-    check_base(index_base);
-    check_count(nnodes, "nnodes", 1, kMaxNodes);
-    check_count(ntets, "ntets", 1, kMaxTets);
-    require(xyz, "xyz");
-    require(tets, "tets");
-    // Everything else about the arrays is checked once, by the engine, in the caller's base.
-    std::vector<double> coords(xyz, xyz + 3 * nnodes);
-    std::vector<int32_t> tet_nodes(tets, tets + 4 * ntets);
-    std::vector<int32_t> refs;
-    if (tet_refs) refs.assign(tet_refs, tet_refs + ntets);
-    auto handle = std::make_unique<tetmesh_handle>();
-    set_mesh(*handle, tetmesh::TetMesh::from_arrays(std::move(coords), std::move(tet_nodes),
-                                                    std::move(refs), index_base));
-    handle->base = index_base;
-    *out = publish(std::move(handle));
+    tetmesh::capi::create_mesh(out, index_base, nnodes, xyz, ntets, tets, tet_refs, false);
     return TETMESH_OK;
   });
 }

@@ -39,20 +39,7 @@ tetmesh_status tetmesh_create_flags(tetmesh_t** out, int index_base, int64_t nno
     require(out, "out");
     *out = nullptr;
     const bool tangled = allow_inverted(flags);
-    check_base(index_base);
-    check_count(nnodes, "nnodes", 1, std::numeric_limits<int32_t>::max());
-    check_count(ntets, "ntets", 1, std::numeric_limits<int32_t>::max() / 4);
-    require(xyz, "xyz");
-    require(tets, "tets");
-    std::vector<double> coords(xyz, xyz + 3 * nnodes);
-    std::vector<int32_t> tet_nodes(tets, tets + 4 * ntets);
-    std::vector<int32_t> refs;
-    if (tet_refs) refs.assign(tet_refs, tet_refs + ntets);
-    auto handle = std::make_unique<tetmesh_handle>();
-    set_mesh(*handle, tetmesh::TetMesh::from_arrays(std::move(coords), std::move(tet_nodes),
-                                                    std::move(refs), index_base, tangled));
-    handle->base = index_base;
-    *out = publish(std::move(handle));
+    create_mesh(out, index_base, nnodes, xyz, ntets, tets, tet_refs, tangled);
     return TETMESH_OK;
   });
 }

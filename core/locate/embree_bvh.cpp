@@ -79,6 +79,17 @@ void collect_hit(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// The axis-aligned box of the nodes; nnodes > 0.
+void node_bounds(const double* xyz, size_t nnodes, double lo[3], double hi[3]) {
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = xyz[k];
+  for (size_t i = 0; i < nnodes; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], xyz[3 * i + k]);
+      hi[k] = std::max(hi[k], xyz[3 * i + k]);
+    }
+  }
+}
+
 }  // namespace
 
 struct SurfaceBvh::Impl {
@@ -217,13 +228,7 @@ SurfaceBvh::SurfaceBvh(const double* xyz, size_t nnodes, const int32_t* tris, si
     fail(Status::kInvalidArgument, "surface BVH: too many triangles");
   }
   double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = xyz[k];
-  for (size_t i = 0; i < nnodes; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], xyz[3 * i + k]);
-      hi[k] = std::max(hi[k], xyz[3 * i + k]);
-    }
-  }
+  node_bounds(xyz, nnodes, lo, hi);
   for (int k = 0; k < 3; ++k) m.center[k] = 0.5 * (lo[k] + hi[k]);
   m.diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                          (hi[2] - lo[2]) * (hi[2] - lo[2]));
@@ -434,13 +439,7 @@ TetLocator::TetLocator(const double* xyz, size_t nnodes, const int32_t* tets, si
     fail(Status::kInvalidArgument, "tet locator: too many tets");
   }
   double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = xyz[k];
-  for (size_t i = 0; i < nnodes; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], xyz[3 * i + k]);
-      hi[k] = std::max(hi[k], xyz[3 * i + k]);
-    }
-  }
+  node_bounds(xyz, nnodes, lo, hi);
   double diagonal = 0;
   for (int k = 0; k < 3; ++k) {
     m.center[k] = 0.5 * (lo[k] + hi[k]);

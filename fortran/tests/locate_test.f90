@@ -5,6 +5,7 @@ program locate_test
   use, intrinsic :: iso_c_binding
   use, intrinsic :: ieee_arithmetic, only: ieee_value, ieee_quiet_nan
   use tetmesh
+  use tetmesh_test_support, only: unit_cube
   implicit none
 
   type(tetmesh_mesh) :: a, b, tangled
@@ -17,7 +18,7 @@ program locate_test
   real(c_double) :: achieved
   integer :: ierr, i, j
 
-  call cube(xyz, tets)
+  call unit_cube(xyz, tets)
   call tetmesh_create(a, 8_c_int64_t, xyz, 6_c_int64_t, tets)
 
   ! ---- locate: inside, on a node, outside (nearest hull point (1, 0.5, 0.5) at 1) ----
@@ -94,39 +95,6 @@ program locate_test
   write (*, '(a)') "locate_test: ok"
 
 contains
-
-  subroutine cube(xyz, tets)
-    real(c_double), intent(out) :: xyz(3, 8)
-    integer(c_int32_t), intent(out) :: tets(4, 6)
-    integer, parameter :: order(3, 6) = reshape([1, 2, 3, 1, 3, 2, 2, 1, 3, 2, 3, 1, 3, 1, 2, &
-                                                 3, 2, 1], [3, 6])
-    integer :: corner, t, k, bits
-    real(c_double) :: u(3), v(3), w(3), det
-    integer(c_int32_t) :: swap
-
-    do corner = 0, 7
-      xyz(:, corner + 1) = [real(iand(corner, 1), c_double), real(iand(corner / 2, 1), c_double), &
-                            real(iand(corner / 4, 1), c_double)]
-    end do
-    do t = 1, 6
-      bits = 0
-      tets(1, t) = 1
-      do k = 1, 3
-        bits = bits + 2**(order(k, t) - 1)
-        tets(k + 1, t) = int(bits + 1, c_int32_t)
-      end do
-      u = xyz(:, tets(2, t)) - xyz(:, tets(1, t))
-      v = xyz(:, tets(3, t)) - xyz(:, tets(1, t))
-      w = xyz(:, tets(4, t)) - xyz(:, tets(1, t))
-      det = u(1) * (v(2) * w(3) - v(3) * w(2)) - u(2) * (v(1) * w(3) - v(3) * w(1)) + &
-            u(3) * (v(1) * w(2) - v(2) * w(1))
-      if (det < 0) then
-        swap = tets(3, t)
-        tets(3, t) = tets(4, t)
-        tets(4, t) = swap
-      end if
-    end do
-  end subroutine cube
 
   subroutine fail(msg)
     character(len=*), intent(in) :: msg

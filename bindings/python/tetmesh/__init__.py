@@ -170,10 +170,44 @@ def _options_handle(options):
     return opts
 
 
-class Sizing:
+class _Handle:
+    """The lifetime of one library handle: `_h` holds it, `_destroy_name` names the C function
+    that frees it and `_what` names it in errors. close() frees it now (safe twice), the context
+    manager frees it on exit, __del__ otherwise."""
+
+    _destroy_name = None
+    _what = "handle"
+
+    @property
+    def _handle(self):
+        if getattr(self, "_h", None) is None:
+            raise ValueError("the %s is closed" % self._what)
+        return self._h
+
+    def close(self):
+        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
+        h, self._h = getattr(self, "_h", None), None
+        if h is not None:
+            getattr(lib, self._destroy_name)(h)
+
+    def __del__(self):
+        self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class Sizing(_Handle):
     """An immutable sizing field h(x) (a tetmesh_sizing_t handle), safe to evaluate from
     several threads. Build it with Sizing.uniform, Sizing.surface or Sizing.vdb; hmin, hmax
     and hgrad are keyword arguments of the constructors (there are no setters)."""
+
+    _destroy_name = "tetmesh_sizing_destroy"
+    _what = "sizing field"
+
 
     def __init__(self):
         raise TypeError("use Sizing.uniform, Sizing.surface or Sizing.vdb")
@@ -277,26 +311,6 @@ class Sizing:
         _check(status)
         return out
 
-    @property
-    def _handle(self):
-        if self._h is None:
-            raise ValueError("the sizing field is closed")
-        return self._h
-
-    def close(self):
-        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
-        h, self._h = getattr(self, "_h", None), None
-        if h is not None:
-            lib.tetmesh_sizing_destroy(h)
-
-    def __del__(self):
-        self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def surface_wcn_bound(xyz, tris, base=0):
@@ -364,7 +378,7 @@ def _run_generate(call, sizing, holes, regions, progress, options):
     return Mesh._from_handle(h), out
 
 
-class Mesh:
+class Mesh(_Handle):
     """A tetrahedral mesh owned by the library (a tetmesh_t handle).
 
     Mesh(xyz, tets, base=0, refs=None): xyz float64 (n, 3), tets int32 (m, 4) node ids in
@@ -372,6 +386,10 @@ class Mesh:
     The library copies the arrays. Use as a context manager (or call close()) to free the
     handle deterministically; __del__ frees it otherwise.
     """
+
+    _destroy_name = "tetmesh_destroy"
+    _what = "mesh"
+
 
     def __init__(self, xyz, tets, base=0, refs=None, allow_inverted=False):
         self._h = None
@@ -475,26 +493,6 @@ class Mesh:
 
     # ---- lifetime ----
 
-    @property
-    def _handle(self):
-        if self._h is None:
-            raise ValueError("the mesh is closed")
-        return self._h
-
-    def close(self):
-        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
-        h, self._h = getattr(self, "_h", None), None
-        if h is not None:
-            lib.tetmesh_destroy(h)
-
-    def __del__(self):
-        self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     def __repr__(self):
         if self._h is None:
@@ -822,9 +820,13 @@ class Mesh:
         return out
 
 
-class Locator:
+class Locator(_Handle):
     """Point location in a snapshot of a mesh (a tetmesh_locator_t): immutable, usable from
     several threads, unaffected by later changes to the mesh. Tet ids are in the mesh's base."""
+
+    _destroy_name = "tetmesh_locator_destroy"
+    _what = "locator"
+
 
     def __init__(self, mesh):
         self._h = None
@@ -846,26 +848,6 @@ class Locator:
                                   _ptr(dist, ctypes.c_double)))
         return tet, bary, dist
 
-    @property
-    def _handle(self):
-        if self._h is None:
-            raise ValueError("the locator is closed")
-        return self._h
-
-    def close(self):
-        """Frees the handle now; later calls raise ValueError. Safe to call twice."""
-        h, self._h = getattr(self, "_h", None), None
-        if h is not None:
-            lib.tetmesh_locator_destroy(h)
-
-    def __del__(self):
-        self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def _field(values, name):
