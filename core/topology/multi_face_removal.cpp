@@ -1,0 +1,169 @@
+#include "topology/multi_face_removal.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "common/geometry.hpp"
+
+namespace tetmesh {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+int local_index(const TetMesh& mesh, int32_t t, int32_t v) {
+  const int32_t* n = mesh.tet(t);
+  for (int k = 0; k < 4; ++k)
+    if (n[k] == v) return k;
+  return -1;
+}
+
+// The dynamic program over the triangles sandwiched between p and q. A triangle of G is
+// held by its two tets tp = {p, u, v, w} and tq = {q, u, v, w}; its edges are visited in the
+// orientation whose normal points to q, so that the closing tet of edge (u, v) is
+// (u, v, p, q), positively oriented when valid.
+class Search {
+ public:
+  Search(const TetMesh& mesh, const TetCosts& costs, int32_t p, int32_t q, int max_depth)
+      : mesh_(mesh), costs_(costs), p_(p), q_(q), max_depth_(max_depth) {}
+
+  // The best cost of what lies across edge (u, v) of the triangle (u, v, w) held by tp, tq:
+  // the closing tet, or G grown by the triangle beyond. `depth` bounds the recursion (and so
+  // the size of G, with the final count check).
+  double best_across(int32_t u, int32_t v, int32_t w, int32_t tp, int32_t tq, int depth) {
+    const double close = closing_cost(u, v);
+    int32_t next_p, next_q, x;
+    if (depth >= max_depth_ || !grow(w, tp, tq, next_p, next_q, x)) return close;
+    if (seen(next_p)) return close;  // the sandwiched triangles close a cycle: stop here
+    path_.push_back(next_p);
+    const double grown = std::max(best_across(u, x, v, next_p, next_q, depth + 1),
+                                  best_across(x, v, u, next_p, next_q, depth + 1));
+    path_.pop_back();
+    return std::min(close, grown);
+  }
+
+  // Replays the choices of best_across, collecting G's tets and the closing tets.
+  void collect(int32_t u, int32_t v, int32_t w, int32_t tp, int32_t tq, int depth,
+               MultiFaceRemoval& out) {
+    const double close = closing_cost(u, v);
+    int32_t next_p, next_q, x;
+    bool take_grown = false;
+    if (depth < max_depth_ && grow(w, tp, tq, next_p, next_q, x) && !seen(next_p)) {
+      path_.push_back(next_p);
+      const double grown = std::max(best_across(u, x, v, next_p, next_q, depth + 1),
+                                    best_across(x, v, u, next_p, next_q, depth + 1));
+      take_grown = grown < close;
+      if (take_grown) {
+        out.old_tets.push_back(next_p);
+        out.old_tets.push_back(next_q);
+        collect(u, x, v, next_p, next_q, depth + 1, out);
+        collect(x, v, u, next_p, next_q, depth + 1, out);
+      }
+      path_.pop_back();
+    }
+    if (!take_grown) out.new_nodes.insert(out.new_nodes.end(), {u, v, p_, q_});
+  }
+
+  void start(int32_t tp) { path_.assign(1, tp); }
+
+ private:
+  double closing_cost(int32_t u, int32_t v) const {
+    const double c = costs_.cost_fn(mesh_.node(u), mesh_.node(v), mesh_.node(p_), mesh_.node(q_));
+    return c < 1 ? c : kInfinity;
+  }
+
+  // The triangle across the edge opposite w: tp's neighbour {p, u, v, x} across face
+  // {p, u, v} and tq's neighbour across {q, u, v} must share x, through interior faces of
+  // the region, and the triangle {u, v, x} between them must be interior too.
+  bool grow(int32_t w, int32_t tp, int32_t tq, int32_t& next_p, int32_t& next_q, int32_t& x) const {
+    const int wp = local_index(mesh_, tp, w), wq = local_index(mesh_, tq, w);
+    if (wp < 0 || wq < 0 || mesh_.face_is_boundary(tp, wp) || mesh_.face_is_boundary(tq, wq))
+      return false;
+    const int32_t code_p = mesh_.neighbor(tp, wp), code_q = mesh_.neighbor(tq, wq);
+    if (code_p < 0 || code_q < 0) return false;
+    next_p = code_p >> 2;
+    next_q = code_q >> 2;
+    x = mesh_.tet(next_p)[code_p & 3];
+    if (mesh_.tet(next_q)[code_q & 3] != x || x == p_ || x == q_) return false;
+    if (mesh_.region(next_p) != mesh_.region(tp) || mesh_.region(next_q) != mesh_.region(tp))
+      return false;
+    const int pp = local_index(mesh_, next_p, p_);
+    if (pp < 0 || mesh_.face_is_boundary(next_p, pp)) return false;
+    return mesh_.neighbor(next_p, pp) >> 2 == next_q;
+  }
+
+  bool seen(int32_t tp) const { return std::find(path_.begin(), path_.end(), tp) != path_.end(); }
+
+  const TetMesh& mesh_;
+  const TetCosts& costs_;
+  int32_t p_, q_;
+  int max_depth_;
+  std::vector<int32_t> path_;  // G's p-side tets on the way from the start: a cycle guard
+};
+
+}  // namespace
+
+bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t t, int f,
+                             double bound, int max_depth, MultiFaceRemoval& out) {
+  if (max_depth < 1 || mesh.face_is_boundary(t, f)) return false;
+  const int32_t code = mesh.neighbor(t, f);
+  if (code < 0) return false;
+  const int32_t tq = code >> 2;
+  if (mesh.region(tq) != mesh.region(t)) return false;
+  const int32_t* tn = mesh.tet(t);
+  const int32_t p = tn[f], q = mesh.tet(tq)[code & 3];
+  // Face f's nodes with its normal out of t, that is towards q.
+  const int32_t a = tn[kLocalFaceNodes[f][0]], b = tn[kLocalFaceNodes[f][1]],
+                c = tn[kLocalFaceNodes[f][2]];
+  Search search(mesh, costs, p, q, max_depth);
+  search.start(t);
+  double worst = 0;
+  const std::array<std::array<int32_t, 3>, 3> edges = {{{a, b, c}, {b, c, a}, {c, a, b}}};
+  for (const auto& e : edges) {
+    worst = std::max(worst, search.best_across(e[0], e[1], e[2], t, tq, 1));
+    if (!(worst < bound)) return false;
+  }
+  MultiFaceRemoval found;
+  found.max_cost = worst;
+  found.old_tets = {t, tq};
+  for (const auto& e : edges) {
+    search.start(t);
+    search.collect(e[0], e[1], e[2], t, tq, 1, found);
+  }
+  const size_t faces = found.old_tets.size() / 2, new_tets = found.new_nodes.size() / 4;
+  // A disk of `faces` triangles with every vertex on its boundary has faces + 2 boundary
+  // edges, all distinct; anything else (a cycle of triangles around a vertex) is refused.
+  if (new_tets != faces + 2) return false;
+  std::vector<std::pair<int32_t, int32_t>> boundary_edges;
+  for (size_t i = 0; i < new_tets; ++i) {
+    const int32_t u = found.new_nodes[4 * i], v = found.new_nodes[4 * i + 1];
+    boundary_edges.emplace_back(std::min(u, v), std::max(u, v));
+  }
+  std::sort(boundary_edges.begin(), boundary_edges.end());
+  if (std::adjacent_find(boundary_edges.begin(), boundary_edges.end()) != boundary_edges.end())
+    return false;
+  std::vector<int32_t> old_sorted = found.old_tets;
+  std::sort(old_sorted.begin(), old_sorted.end());
+  if (std::adjacent_find(old_sorted.begin(), old_sorted.end()) != old_sorted.end()) return false;
+  // pq must not be an edge already (elsewhere than in the cavity it cannot be inside it).
+  std::vector<int32_t> star;
+  mesh.tets_around_node(p, star);
+  for (int32_t u : star)
+    if (local_index(mesh, u, q) >= 0) return false;
+  // The new tets must fill the cavity exactly once: equal volumes rule out a polygon that
+  // winds twice around pq.
+  double old_volume = 0, new_volume = 0;
+  for (int32_t u : found.old_tets) old_volume += mesh.tet_volume(u);
+  for (size_t i = 0; i < new_tets; ++i) {
+    const int32_t* n = &found.new_nodes[4 * i];
+    new_volume += tet_volume(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
+  }
+  if (!(std::abs(new_volume - old_volume) <= 1e-9 * old_volume)) return false;
+  out = std::move(found);
+  return true;
+}
+
+}  // namespace tetmesh

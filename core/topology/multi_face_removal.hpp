@@ -1,0 +1,37 @@
+// Multi-face removal (Shewchuk, "Two discrete optimization algorithms for the topological
+// improvement of tetrahedral meshes"): the inverse of edge removal. Take two nodes p and q and
+// a set G of triangles each "sandwiched" between them (both tets {p} + g and {q} + g exist);
+// G must be a disk whose vertices all lie on its boundary polygon. Its 2|G| tets are replaced
+// by the |G| + 2 tets {p, q} + e around the new edge pq, one per boundary edge e of G. The
+// 2-3 flip is the case |G| = 1 and the 4-4 flip the case |G| = 2.
+//
+// Which G: the triangles sandwiched between p and q form a tree across the edges whose ring
+// is exactly (p, x, q, y); from the face of tet t opposite p, a dynamic program over that
+// tree chooses, edge by edge, between closing the edge (its tet {p, q} + e) and growing G
+// across it, so as to minimize the largest cost of the new tets: the optimal G containing
+// the starting face, as for the edge-removal DP over ring triangulations.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+#include "quality/tet_costs.hpp"
+
+namespace tetmesh {
+
+struct MultiFaceRemoval {
+  double max_cost = 0;             // the largest cost of the new tets
+  std::vector<int32_t> old_tets;   // 2 |G| live tets
+  std::vector<int32_t> new_nodes;  // 4 per new tet, positively oriented
+};
+
+// Finds the best multi-face removal that removes local face f of tet t (a face sandwiched
+// between t's apex and the apex of the neighbour across it), with G's triangles at most
+// max_depth steps across edges from the starting one. Returns true and fills `out` only if every
+// new tet is valid (cost < 1), the largest new cost is below `bound`, the cavity is one region with
+// no boundary face inside it, and pq is not an edge yet. Faces on the boundary are never removed.
+bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t t, int f,
+                             double bound, int max_depth, MultiFaceRemoval& out);
+
+}  // namespace tetmesh
