@@ -30,6 +30,7 @@ module tetmesh_c
     integer(c_int) :: distribution_fallback = 0
     integer(c_int) :: last_improvement = 0
     integer(c_int64_t) :: node_move_flips = 0
+    integer(c_int64_t) :: multi_face_removals = 0
   end type tetmesh_report
 
   ! Filled by the library and handed to the progress callback.

@@ -277,6 +277,9 @@ static void test_lexicographic_keeps_a_lower_max_over_the_distribution(void) {
   CHECK_OK(tetmesh_create(&h, 0, g.nnodes, g.xyz, g.ntets, g.tets, NULL));
   CHECK_OK(tetmesh_options_create(&o));
   CHECK_OK(tetmesh_options_set_int(o, "cycles", 4));
+  /* Multi-face removal finds a result with the distribution no worse here (fallback 0): off,
+   * so that this case still takes the path it guards. */
+  CHECK_OK(tetmesh_options_set_int(o, "multi_face_depth", 0));
   memset(&r, 0, sizeof r);
   r.struct_size = sizeof r;
   CHECK(tetmesh_optimize(h, o, &r, NULL, NULL) >= 0); /* TETMESH_STOPPED_EARLY counts too */

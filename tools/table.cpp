@@ -94,6 +94,7 @@ std::string report_text(const tetmesh_report& r) {
   if (r.distribution_fallback == 1) out += count_line("input restored", 1);
   if (r.distribution_fallback == 2) out += count_line("distribution worse, max lower: kept", 1);
   out += count_line("node move + flip", r.node_move_flips);
+  out += count_line("multi-face removals", r.multi_face_removals);
   out += count_line("cycles", r.cycles_run);
   out += real_line("time", r.seconds, " s");
   char buf[96];
@@ -185,7 +186,8 @@ std::string report_json(const tetmesh_report& r, int indent) {
                       {"distribution_moves", std::to_string(r.distribution_moves)},
                       {"distribution_fallback", std::to_string(r.distribution_fallback)},
                       {"last_improvement", std::to_string(r.last_improvement)},
-                      {"node_move_flips", std::to_string(r.node_move_flips)}},
+                      {"node_move_flips", std::to_string(r.node_move_flips)},
+                      {"multi_face_removals", std::to_string(r.multi_face_removals)}},
                      indent);
 }
 

@@ -48,6 +48,7 @@ tetmesh_report to_c_report(const tetmesh::OptimizeReport& r) {
   c.distribution_fallback = r.distribution_fallback;
   c.last_improvement = static_cast<int>(r.last_improvement);
   c.node_move_flips = r.node_move_flips;
+  c.multi_face_removals = r.multi_face_removals;
   return c;
 }
 

@@ -192,6 +192,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   topology_options.boundary_flips = options.boundary_flips != 0;
   topology_options.seed_ring_triangulation = seed_mode;
   topology_options.requeue_unflagged = !seed_mode;
+  // Not one of the seed's moves.
+  topology_options.multi_face_depth = seed_mode ? 0 : options.multi_face_depth;
   TopologyPass topology(mesh, costs, topology_options);
 
   SmoothingOptions smoothing_options;
@@ -372,6 +374,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.final_min_dihedral_deg = final_quality.min_dihedral_deg;
   const TopologyStats& t = topology.stats();
   report.node_move_flips = t.node_move_flips;
+  report.multi_face_removals = t.multi_face_removals;
   report.flips_2_3 = t.flips_2_3;
   report.flips_3_2 = t.flips_3_2;
   report.flips_4_4 = t.flips_4_4;

@@ -50,6 +50,8 @@ struct OptimizeReport {
   // Composite moves: a free node near a stuck worst tet moved so that a flip of the tet opens
   // up (their flips are in the counts above too).
   int64_t node_move_flips = 0;
+  // Multi-face removals of 3 and more triangles (multi_face_removal.hpp).
+  int64_t multi_face_removals = 0;
   // The kind of move that last lowered the max cost (of the max stage; kNone: none did).
   MoveKind last_improvement = MoveKind::kNone;
 };

@@ -28,6 +28,9 @@ const OptionSpec kSpecs[] = {
      "0: max cost first, then the rest of the distribution with the max held; 1: max cost only"},
     {"composite_moves", true, 1, 0, 1,
      "1: at stuck worst tets, move a nearby free node so that a flip opens up (not in seed mode)"},
+    {"multi_face_depth", true, 3, 0, 16,
+     "multi-face removal: sandwiched triangles at most this many steps from the start (< 2: "
+     "off; not in seed mode)"},
     {"threads", true, 0, 0, 256,
      "threads of the smoothing (0: the hardware concurrency); the result is the same for any"},
     {"hmin", false, 0, 0, 1e30, "sizing: smallest target edge length (0: no floor)"},
@@ -60,6 +63,7 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "min_improvement") return f(o.min_improvement);
   if (key == "objective") return f(o.objective);
   if (key == "composite_moves") return f(o.composite_moves);
+  if (key == "multi_face_depth") return f(o.multi_face_depth);
   if (key == "threads") return f(o.threads);
   if (key == "hmin") return f(o.hmin);
   if (key == "hmax") return f(o.hmax);

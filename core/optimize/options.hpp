@@ -23,6 +23,7 @@ struct OptimizeOptions {
   double min_improvement = 1e-4;  // stop when a cycle lowers max cost less than this [0, 1]
   int objective = 0;              // OptimizeObjective (ignored in seed mode)   [0, 1]
   int composite_moves = 1;        // 1: node move + flip at stuck worst tets    [0, 1]
+  int multi_face_depth = 3;       // multi-face removal reach, < 2: off          [0, 16]
   int threads = 0;                // smoothing threads, 0: hardware concurrency [0, 256]
   // Sizing fields built from an option set (tetmesh_sizing_create_*), as in SizingParams;
   // the optimizer ignores them.

@@ -154,13 +154,27 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   for (int32_t u : star)
     if (local_index(mesh, u, q) >= 0) return false;
   // The new tets must fill the cavity exactly once: equal volumes rule out a polygon that
-  // winds twice around pq.
+  // winds twice around pq. Computed on vectors from p scaled by one power of two, so that
+  // the check means the same at any coordinate scale (tets near 1e150 or 1e-120 included).
+  double extent = 0;
+  for (int32_t u : found.old_tets)
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 d = load(mesh.node(mesh.tet(u)[k])) - load(mesh.node(p));
+      extent =
+          std::fmax(extent, std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z))));
+    }
+  const int exponent = safe_scale_exponent(extent);
+  const auto volume = [&](const int32_t* n) {
+    Vec3 e[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 d = load(mesh.node(n[k + 1])) - load(mesh.node(n[0]));
+      e[k] = {std::ldexp(d.x, -exponent), std::ldexp(d.y, -exponent), std::ldexp(d.z, -exponent)};
+    }
+    return dot(e[0], cross(e[1], e[2]));
+  };
   double old_volume = 0, new_volume = 0;
-  for (int32_t u : found.old_tets) old_volume += mesh.tet_volume(u);
-  for (size_t i = 0; i < new_tets; ++i) {
-    const int32_t* n = &found.new_nodes[4 * i];
-    new_volume += tet_volume(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
-  }
+  for (int32_t u : found.old_tets) old_volume += volume(mesh.tet(u));
+  for (size_t i = 0; i < new_tets; ++i) new_volume += volume(&found.new_nodes[4 * i]);
   if (!(std::abs(new_volume - old_volume) <= 1e-9 * old_volume)) return false;
   out = std::move(found);
   return true;

@@ -82,7 +82,9 @@ TEST(MultiFaceRemoval, ReachesAMaxCostThatSingleFlipsDoNot) {
   TetMesh flipped = sandwiched_fan(7, 0.5);
   TetCosts costs = costs_of(flipped);
   const MeshSnapshot before = snapshot(flipped, quality::cost);
-  TopologyPass pass(flipped, costs, TopologyOptions{});
+  TopologyOptions single_flips;
+  single_flips.multi_face_depth = 0;
+  TopologyPass pass(flipped, costs, single_flips);
   std::vector<int32_t> all, touched;
   for (int32_t t = 0; t < flipped.tet_slot_count(); ++t) all.push_back(t);
   pass.run(all, touched);
@@ -99,6 +101,15 @@ TEST(MultiFaceRemoval, ReachesAMaxCostThatSingleFlipsDoNot) {
   // No single flip improves the fan at all (max WCN stays 2.94); the removal reaches 1.05.
   EXPECT_DOUBLE_EQ(by_flips, before.max_cost);
   EXPECT_LT(1 / (1 - costs_of(removed).max_cost(removed)), 1.06);
+
+  // The worst-first pass finds it by itself with multi-face removal on (the default).
+  TetMesh passed = sandwiched_fan(7, 0.5);
+  TetCosts pass_costs = costs_of(passed);
+  TopologyPass with_removal(passed, pass_costs, TopologyOptions{});
+  with_removal.run(all, touched);
+  EXPECT_EQ(compare_invariants(before, passed, quality::cost), "");
+  EXPECT_EQ(with_removal.stats().multi_face_removals, 1);
+  EXPECT_LT(1 / (1 - pass_costs.max_cost(passed)), 1.06);
 }
 
 // Depth 1 allows only the starting triangle: the 2-3 flip. On the pentagon's fan pq crosses

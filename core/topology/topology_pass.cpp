@@ -78,6 +78,10 @@ bool TopologyPass::find_flip(int32_t t, Candidate& best) {
   for (int f = 0; f < 4; ++f) try_face_flip(t, f, best);
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
   for (const auto& e : kLocalEdgeNodes) try_edge_removal(t, nodes[e[0]], nodes[e[1]], best);
+  // Multi-face removal only where no single flip helps: it changes larger cavities, and as a
+  // first choice it steers the greedy pass elsewhere (rocker arm: max WCN 10.24 -> 10.41).
+  if (best.kind < 0 && options_.multi_face_depth >= 2)
+    for (int f = 0; f < 4; ++f) try_multi_face_removal(t, f, best);
   return best.kind >= 0;
 }
 
@@ -227,6 +231,27 @@ void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) {
   best.kind = 0;
 }
 
+void TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best) {
+  const int32_t nb = mesh_.neighbor(t, f);
+  if (nb < 0 || mesh_.face_is_boundary(t, f)) return;
+  const double old_max = std::max(costs_.cost[t], costs_.cost[nb >> 2]);
+  // Only a removal of 3 and more triangles is new here; its old tets include t's, so the
+  // bound below t's own cost (less the tolerance) keeps the move never worse for the max.
+  const double bound = std::min(old_max - options_.tolerance, best.max_cost);
+  if (!(bound > 0)) return;
+  if (!find_multi_face_removal(mesh_, costs_, t, f, bound, options_.multi_face_depth, multi_face_))
+    return;
+  if (multi_face_.old_tets.size() < 6) return;  // the 2-3 and 4-4 flips already cover these
+  double removed_max = 0;
+  for (int32_t u : multi_face_.old_tets) removed_max = std::max(removed_max, costs_.cost[u]);
+  if (!(multi_face_.max_cost < removed_max - options_.tolerance)) return;
+  best.max_cost = multi_face_.max_cost;
+  best.old_tets = multi_face_.old_tets;
+  best.new_nodes = multi_face_.new_nodes;
+  best.unmatched_tag = kInteriorFace;
+  best.kind = 5;
+}
+
 void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best) {
   mesh_.edge_ring(t, a, b, ring_, !options_.boundary_flips, options_.max_ring);
   int32_t unmatched_tag = kInteriorFace;
@@ -313,6 +338,9 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
       break;
     case 3:
       ++stats_.edge_removals;
+      break;
+    case 5:
+      ++stats_.multi_face_removals;
       break;
     default:
       ++stats_.boundary_flips;

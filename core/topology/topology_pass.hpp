@@ -11,6 +11,7 @@
 
 #include "mesh/tet_mesh.hpp"
 #include "quality/tet_costs.hpp"
+#include "topology/multi_face_removal.hpp"
 #include "topology/ring_triangulation.hpp"
 
 namespace tetmesh {
@@ -23,6 +24,10 @@ struct TopologyOptions {
   bool skip_checked = true;              // the seed's flags: skip flips already found useless
   bool requeue_unflagged = true;         // a tet un-flagged by a flip is examined again (the
                                          // seed only un-flags it)
+  // Multi-face removal (multi_face_removal.hpp) from each face of a popped tet, with the
+  // sandwiched triangles at most this many steps from that face; below 2 it is off (depth 1
+  // is the 2-3 flip, tried anyway).
+  int multi_face_depth = 3;
 };
 
 struct TopologyStats {
@@ -30,8 +35,9 @@ struct TopologyStats {
   // Composite moves (counted apart, their flips also above): a free node near a stuck tet
   // moved so that a flip of the tet opens up.
   int64_t node_move_flips = 0;
+  int64_t multi_face_removals = 0;  // of 3 and more triangles
   int64_t total() const {
-    return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips;
+    return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips + multi_face_removals;
   }
 };
 
@@ -61,7 +67,7 @@ class TopologyPass {
     std::vector<int32_t> old_tets;
     std::vector<int32_t> new_nodes;  // 4 per new tet
     int32_t unmatched_tag;           // kInteriorFace unless a boundary flip
-    int kind;                        // 0: 2-3, 1: 3-2, 2: 4-4, 3: ring >= 5, 4: boundary
+    int kind;  // 0: 2-3, 1: 3-2, 2: 4-4, 3: ring >= 5, 4: boundary, 5: multi-face removal
   };
   struct HeapEntry {
     double cost;
@@ -74,6 +80,7 @@ class TopologyPass {
   bool find_flip(int32_t t, Candidate& best);
   bool improve_with_node_move(int32_t t);
   void try_face_flip(int32_t t, int f, Candidate& best);
+  void try_multi_face_removal(int32_t t, int f, Candidate& best);
   void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
   void push(int32_t t);
@@ -87,6 +94,7 @@ class TopologyPass {
   std::vector<uint32_t> stamp_;
   std::vector<uint8_t> checked_;
   EdgeRing ring_;
+  MultiFaceRemoval multi_face_;
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
   std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<int32_t>* touched_ = nullptr;

@@ -40,6 +40,7 @@ int main(void) {
   FIELD(tetmesh_report, distribution_fallback);
   FIELD(tetmesh_report, last_improvement);
   FIELD(tetmesh_report, node_move_flips);
+  FIELD(tetmesh_report, multi_face_removals);
   SIZE(tetmesh_report);
 
   FIELD(tetmesh_progress, struct_size);

@@ -40,6 +40,7 @@ program fortran_probe
   call field("tetmesh_report", "distribution_fallback", c_loc(r%distribution_fallback), c_sizeof(r%distribution_fallback))
   call field("tetmesh_report", "last_improvement", c_loc(r%last_improvement), c_sizeof(r%last_improvement))
   call field("tetmesh_report", "node_move_flips", c_loc(r%node_move_flips), c_sizeof(r%node_move_flips))
+  call field("tetmesh_report", "multi_face_removals", c_loc(r%multi_face_removals), c_sizeof(r%multi_face_removals))
   print '(a,1x,i0)', "sizeof tetmesh_report", c_sizeof(r)
 
   base = address(c_loc(p))

@@ -79,6 +79,7 @@ class tetmesh_report(ctypes.Structure):
         ("distribution_fallback", c_int),
         ("last_improvement", c_int),
         ("node_move_flips", c_int64),
+        ("multi_face_removals", c_int64),
     ]
 
 
