@@ -178,6 +178,9 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
     tetmesh::TetMesh backup = mesh->mesh;
     tetmesh::OptimizeReport r;
     try {
+      // tetmesh_get_tet_origin afterwards names the tets of this call's input.
+      mesh->mesh.compact();
+      mesh->mesh.reset_tet_origins();
       r = tetmesh::optimize(mesh->mesh, opts, hook, log);
       // Tet i of the C arrays is slot i, also for tetmesh_check's bad_tet.
       mesh->mesh.compact();

@@ -124,6 +124,47 @@ TEST(Optimize, ResultIsBitIdenticalForAnyThreadCount) {
   }
 }
 
+// Cell data of the caller must survive an optimize: tets no flip replaced keep their relative
+// order (the optimizer works in a spatial order inside) and name their source tet.
+TEST(Optimize, RunThatChangesNothingKeepsTetOrderAndIdentityOrigins) {
+  TetMesh m = jittered_box(5, 0.0, 1);
+  std::vector<int32_t> all(m.node_count());
+  for (int32_t v = 0; v < m.node_count(); ++v) all[v] = v;
+  m.set_fixed_nodes(all);
+  const std::vector<int32_t> tets_before = m.live_tet_nodes();
+  OptimizeOptions o;
+  o.tolerance = 0.1;  // no flip of the congruent grid tets gains that much
+  const OptimizeReport r = optimize(m, o);
+  ASSERT_EQ(r.flips_2_3 + r.flips_3_2 + r.flips_4_4 + r.edge_removals + r.boundary_flips, 0);
+  ASSERT_EQ(r.node_moves, 0);
+  EXPECT_EQ(m.live_tet_nodes(), tets_before);
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) EXPECT_EQ(m.tet_origin(t), t);
+}
+
+TEST(Optimize, TetsUntouchedByFlipsKeepTheirRelativeOrderAndSourceTet) {
+  TetMesh m = jittered_box(6, 0.3, 21);
+  const std::vector<int32_t> tets_before = m.live_tet_nodes();
+  const OptimizeReport r = optimize(m, OptimizeOptions{});
+  ASSERT_GT(r.flips_2_3 + r.flips_3_2 + r.flips_4_4 + r.edge_removals, 0);
+  int32_t previous = -1, kept = 0;
+  bool new_seen = false;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    const int32_t o = m.tet_origin(t);
+    if (o < 0) {
+      new_seen = true;
+      continue;
+    }
+    ++kept;
+    EXPECT_FALSE(new_seen) << "kept tet " << t << " after a new one";
+    EXPECT_GT(o, previous) << "tet " << t;
+    previous = o;
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(m.tet(t)[k], tets_before[4 * o + k]) << "tet " << t;
+  }
+  EXPECT_TRUE(new_seen);
+  EXPECT_GT(kept, 0);
+  EXPECT_LT(kept, m.tet_slot_count());
+}
+
 TEST(Optimize, ZeroCyclesStillRunsFinalTopologyPass) {
   TetMesh m = jittered_box(4, 0.3, 8);
   OptimizeOptions o;

@@ -10,6 +10,20 @@ constexpr double k3Sqrt2 = 4.24264068711928514641;  // 3 sqrt(2) = 3 det(S) / de
 
 inline Vec3 scaled(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 
+// scale_to_safe of three edges with the common case inline: the same exponent (0 while the
+// largest component lies in [2^-151, 2^150), where safe_scale_exponent gives 0), without
+// its fmax and ilogb calls, which were a tenth of an optimize run. NaN components are
+// skipped, as by fmax.
+inline int edges_to_safe(Vec3 a[3]) {
+  double m = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double c[3] = {std::fabs(a[i].x), std::fabs(a[i].y), std::fabs(a[i].z)};
+    for (double v : c) m = v > m ? v : m;
+  }
+  if (m >= 0x1p-151 && m < 0x1p150) return 0;
+  return scale_to_safe(a, 3);
+}
+
 // WCN = ||S||_F ||adj S||_F / (3 det S), S = A W^-1, in vertex-symmetric form: W^T W =
 // (I + 1 1^T) / 2 makes f = ||S||_F^2 half the sum of the squared edge lengths and
 // g = ||adj S||_F^2 = 2 ||W adj A||_F^2 the sum of |n_f|^2 over the four face normals n_f
@@ -30,7 +44,7 @@ inline WcnTerms wcn_terms(const double* p0, const double* p1, const double* p2, 
   WcnTerms t;
   const Vec3 o = load(p0);
   Vec3 a[3] = {load(p1) - o, load(p2) - o, load(p3) - o};
-  t.length_exponent = scale_to_safe(a, 3);
+  t.length_exponent = edges_to_safe(a);
   t.a1 = a[0];
   t.a2 = a[1];
   t.a3 = a[2];

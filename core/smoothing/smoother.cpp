@@ -54,12 +54,16 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
   // visible share of the run time. marked_ stays set during the sweeps: 1 = marked and its
   // star changed since it was last tried, 2 = marked and nothing to retry.
   marked_.resize(mesh_.node_count(), 0);
+  const bool remember = options_.remember_settled && !options_.seed_mode;
+  if (remember) settled_.resize(mesh_.node_count(), 0);
   std::vector<int32_t> marked;
   marked.reserve(nodes.size());
   for (int32_t v : nodes)
     if (v >= 0 && v < mesh_.node_count() && !marked_[v] && mesh_.node_movable(v) &&
         mesh_.node_tet(v) >= 0) {
-      marked_[v] = 1;
+      // A settled node stays in the colouring (so the order of the others does not change)
+      // but is tried only once its star changes.
+      marked_[v] = remember && settled_[v] ? 2 : 1;
       marked.push_back(v);
     }
   std::sort(marked.begin(), marked.end());  // a fixed visiting order: deterministic output
@@ -138,14 +142,24 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           for (int k = 0; k < 4; ++k) {
             const int32_t u = mesh_.tet(star[j])[k];
             if (marked_[u]) marked_[u] = 1;
+            if (remember) settled_[u] = 0;
           }
       }
     }
     if (moved == 0) break;
   }
-  for (int32_t v : marked) marked_[v] = 0;
+  // A node still at 2 was rejected at its present star: the next run need not try it.
+  for (int32_t v : marked) {
+    if (remember) settled_[v] = marked_[v] == 2;
+    marked_[v] = 0;
+  }
   for (size_t k = touched_begin; k < touched_tets.size(); ++k) touched_mark_[touched_tets[k]] = 0;
   return completed;
+}
+
+void Smoother::invalidate(const std::vector<int32_t>& nodes) {
+  for (int32_t v : nodes)
+    if (v >= 0 && static_cast<size_t>(v) < settled_.size()) settled_[v] = 0;
 }
 
 void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
@@ -249,11 +263,14 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
 bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   // Descent on the star's sum of cost^p: the steepest direction of the whole star, not of
   // its worst tets, so the middle of the distribution improves once the max is settled.
+  // p = 2, the default, without pow: the same values (pow is correctly rounded), cheaper.
+  const bool square = options_.power == 2;
+  auto power_of = [&](double c) { return square ? c * c : std::pow(c, options_.power); };
   double local_max = -1, local_sum = 0;
   for (int j = 0; j < count; ++j) {
     const double c = costs_.cost[star[j]];
     local_max = std::max(local_max, c);
-    local_sum += std::pow(c, options_.power);
+    local_sum += power_of(c);
   }
   if (!(local_max > 0) || !(local_max < 1)) return false;
   const double ceiling = std::max(local_max, options_.distribution_cap);
@@ -269,7 +286,8 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
         std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
                                                          mesh_.node(n[2]), mesh_.node(n[3])));
     const int i = local_index(n, v);
-    const double w = options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
+    const double w = square ? 2 * std::max(c, 0.0)
+                            : options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
     gradients.push_back({w * grad[3 * i], w * grad[3 * i + 1], w * grad[3 * i + 2]});
   }
   scale_to_safe(gradients.data(), static_cast<int>(gradients.size()));
@@ -285,15 +303,18 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
     x[2] = old[2] - step * g.z;
+    // A relative margin, so rounding noise does not count as progress and sweeps end.
+    const double target = local_sum * (1 - 1e-9);
     bool within = true;
     double sum = 0;
+    // The terms are >= 0, so a partial sum at the target already decides: stop there.
     for (int k = 0; k < count && within; ++k) {
       scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
       within = scratch.trial_costs[k] <= ceiling;
-      sum += std::pow(std::max(scratch.trial_costs[k], 0.0), options_.power);
+      sum += power_of(std::max(scratch.trial_costs[k], 0.0));
+      within = within && sum < target;
     }
-    // A relative margin, so rounding noise does not count as progress and sweeps end.
-    if (!within || !(sum < local_sum * (1 - 1e-9))) continue;
+    if (!within) continue;
     for (int k = 0; k < count; ++k) costs_.cost[star[k]] = scratch.trial_costs[k];
     return true;
   }

@@ -32,6 +32,11 @@ struct SmoothingOptions {
   // Default mode: nodes of one colour of the node graph (no two share a tet) move at once on
   // this many threads; the result does not depend on the count.
   int threads = 1;
+  // Default mode: a node whose move was rejected is not tried again by later runs until its
+  // star changes (a guarded move is a function of the star, so the verdict would repeat; the
+  // result is the same, the work is not). The caller must then report every node whose star
+  // it changes through invalidate().
+  bool remember_settled = false;
 };
 
 struct SmoothingStats {
@@ -47,6 +52,7 @@ class Smoother {
   void set_distribution(bool on, double cap = 0) {
     options_.distribution = on;
     options_.distribution_cap = cap;
+    settled_.clear();  // verdicts of the other objective
   }
 
   // Runs the sweeps over `nodes` (duplicates, fixed and boundary nodes are ignored).
@@ -56,6 +62,9 @@ class Smoother {
            const std::function<bool()>& cancel = {});
 
   const SmoothingStats& stats() const { return stats_; }
+  // With remember_settled: the nodes whose star changed outside the smoother (flips, moves
+  // by others) since the last run; they are tried again.
+  void invalidate(const std::vector<int32_t>& nodes);
 
  private:
   // Per-thread scratch of a move.
@@ -84,6 +93,7 @@ class Smoother {
   std::vector<int32_t> class_offsets_, class_items_;  // indices into the marked nodes, by colour
   std::vector<int32_t> work_;                         // the items of one class to try
   std::vector<uint8_t> accepted_;                     // per item of work_
+  std::vector<uint8_t> settled_;  // per node: rejected at its present star (remember_settled)
 };
 
 }  // namespace tetmesh
