@@ -40,7 +40,10 @@ struct WcnTerms {
   int length_exponent;
 };
 
-inline WcnTerms wcn_terms(const double* p0, const double* p1, const double* p2, const double* p3) {
+// Always inlined: cost() needs only f, g and J, and an out-of-line call that stores the whole
+// struct was half the instructions of an optimize run. Same expressions, so same values.
+[[gnu::always_inline]] inline WcnTerms wcn_terms(const double* p0, const double* p1,
+                                                 const double* p2, const double* p3) {
   WcnTerms t;
   const Vec3 o = load(p0);
   Vec3 a[3] = {load(p1) - o, load(p2) - o, load(p3) - o};
