@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "common/geometry.hpp"
@@ -30,14 +29,6 @@ bool flat_convex_quad(const double* a, const double* b, const double* r0, const 
   const double side_0 = dot(normal, cross(ab, a0));
   const double side_m = dot(normal, cross(ab, am));
   return side_a * side_b < 0 && side_0 * side_m < 0;
-}
-
-// One step of a 64-bit hash (splitmix64's finalizer over the running value and the word).
-uint64_t mix_fingerprint(uint64_t h, uint64_t word) {
-  uint64_t z = h + 0x9e3779b97f4a7c15ULL + word * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
 }
 
 }  // namespace
@@ -126,29 +117,10 @@ int64_t TopologyPass::run_composite(const std::vector<int32_t>& stuck, int budge
 bool TopologyPass::improve_with_node_move(int32_t t) {
   const double target = costs_.cost[t];
   if (!(target > options_.tolerance) || !(target < 1)) return false;
-  // The search reads only the stars of t's nodes (t's edge rings and face neighbours are in
-  // them), the stars of the free nodes in those, and the positions of their nodes: a
-  // fingerprint of all that which matches the one of an earlier failed search of this tet
-  // means the search would fail again. The worst tets are the same few cycle after cycle,
-  // and the search costs a few thousand cost evaluations a free node.
-  uint64_t fingerprint = 0;
-  auto add_star = [&](const std::vector<int32_t>& star) {
-    for (int32_t u : star)
-      for (int j = 0; j < 4; ++j) {
-        const int32_t w = mesh_.tet(u)[j];
-        fingerprint = mix_fingerprint(fingerprint, static_cast<uint64_t>(w));
-        for (int c = 0; c < 3; ++c) {
-          uint64_t bits;
-          std::memcpy(&bits, mesh_.node(w) + c, sizeof bits);
-          fingerprint = mix_fingerprint(fingerprint, bits);
-        }
-      }
-  };
   // Free nodes of the stars of t's nodes: the ones whose move reshapes t's neighbours.
   std::vector<int32_t> free_nodes;
   for (int k = 0; k < 4; ++k) {
     mesh_.tets_around_node(mesh_.tet(t)[k], star_, visited_);
-    add_star(star_);
     for (int32_t u : star_)
       for (int j = 0; j < 4; ++j)
         if (mesh_.node_movable(mesh_.tet(u)[j])) free_nodes.push_back(mesh_.tet(u)[j]);
@@ -156,22 +128,16 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
   std::sort(free_nodes.begin(), free_nodes.end());
   free_nodes.erase(std::unique(free_nodes.begin(), free_nodes.end()), free_nodes.end());
   if (free_nodes.empty()) return false;
-  std::vector<int32_t> node_star;
-  for (int32_t q : free_nodes) {
-    mesh_.tets_around_node(q, node_star, visited_);
-    add_star(node_star);
-  }
-  const auto failed = failed_composite_.find(t);
-  if (failed != failed_composite_.end() && failed->second == fingerprint) return false;
   // The flips' "already useless" flags are about the current geometry, not the trial one.
   const bool skip_checked = options_.skip_checked;
   options_.skip_checked = false;
   static const double kDirections[14][3] = {
       {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
       {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+  std::vector<int32_t> node_star;
   std::vector<double> saved_costs, trial_costs;
   Candidate flip;
-  bool done = false, moved = false;
+  bool done = false;
   for (int32_t q : free_nodes) {
     mesh_.tets_around_node(q, node_star, visited_);
     double mean_edge = 0;
@@ -211,7 +177,6 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
     }
     for (int k = 0; k < 3; ++k) x[k] = found ? best_x[k] : old[k];
     if (!found) continue;
-    moved = true;
     for (int32_t u : node_star) {
       costs_.refresh(mesh_, u);
       ++stamp_[u];
@@ -226,11 +191,6 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
     break;
   }
   options_.skip_checked = skip_checked;
-  // Only a search that changed nothing is remembered (a moved node changes the fingerprint).
-  if (!moved)
-    failed_composite_[t] = fingerprint;
-  else
-    failed_composite_.erase(t);
   return done;
 }
 

@@ -7,7 +7,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <unordered_map>
 #include <vector>
 
 #include "mesh/tet_mesh.hpp"
@@ -91,8 +90,6 @@ class TopologyPass {
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
   std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<int32_t>* touched_ = nullptr;
-  // Tets whose composite search failed, with the fingerprint of what the search read.
-  std::unordered_map<int32_t, uint64_t> failed_composite_;
 };
 
 }  // namespace tetmesh
