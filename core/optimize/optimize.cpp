@@ -21,7 +21,6 @@ namespace {
 // least the first, more while the result is still worse than the input in the middle of the
 // distribution or the angles and the last round still moved nodes.
 constexpr int kMinDistributionRounds = 2, kMaxDistributionRounds = 10;
-constexpr bool kChangedFlipCandidates = false;
 
 double wcn_of_cost(double c) {
   return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
@@ -99,25 +98,6 @@ quality::MeshQuality quality_of(const TetMesh& mesh) {
 bool distribution_no_worse(const quality::MeshQuality& input, const quality::MeshQuality& now) {
   return now.wcn.median <= input.wcn.median && now.wcn.p80 <= input.wcn.p80 &&
          now.min_dihedral_deg >= input.min_dihedral_deg;
-}
-
-// The flip candidates of a later distribution round: tets above `floor` that a flip search
-// has not yet seen at their present neighbourhood, i.e. tets with a node of a tet the last
-// smoothing changed (their face and edge neighbours' nodes are among those), plus tets that
-// were at or below the previous round's floor. `near` is scratch.
-void collect_changed(const TetMesh& mesh, const TetCosts& costs, double floor,
-                     double previous_floor, const std::vector<int32_t>& changed_tets,
-                     std::vector<uint8_t>& near, std::vector<int32_t>& out) {
-  near.assign(mesh.node_count(), 0);
-  for (int32_t t : changed_tets)
-    if (mesh.tet_alive(t))
-      for (int k = 0; k < 4; ++k) near[mesh.tet(t)[k]] = 1;
-  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
-    if (!mesh.tet_alive(t) || !(costs.cost[t] > floor)) continue;
-    const int32_t* n = mesh.tet(t);
-    if (!(costs.cost[t] > previous_floor) || near[n[0]] || near[n[1]] || near[n[2]] || near[n[3]])
-      out.push_back(t);
-  }
 }
 
 // The cost at the given fraction of the sorted live costs (nearest rank).
@@ -333,24 +313,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     std::vector<double> scratch;
     std::vector<int32_t> all_nodes(mesh.node_count());
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
-    // Later rounds search flips only where something changed since the last search (the
-    // smoother likewise retries only nodes whose star changed), so the work follows the
-    // parts of the mesh still improving instead of the whole mesh every round.
-    std::vector<uint8_t> near_change;
-    double previous_floor = std::numeric_limits<double>::infinity();
     for (int round = 0; round < kMaxDistributionRounds && !cancelled; ++round) {
       const int64_t moves_before = smoother.stats().distribution_moves;
       if (round >= kMinDistributionRounds && distribution_no_worse(input_quality, quality_of(mesh)))
         break;
       const double floor = cost_quantile(mesh, costs, 0.5, scratch);
       candidates.clear();
-      if (round == 0 || !kChangedFlipCandidates) {
-        nodes.clear();
-        collect_bad(mesh, costs, floor, candidates, nodes);
-      } else {
-        collect_changed(mesh, costs, floor, previous_floor, touched_tets, near_change, candidates);
-      }
-      previous_floor = floor;
+      nodes.clear();
+      collect_bad(mesh, costs, floor, candidates, nodes);
       touched_nodes.clear();
       if (!topology.run(candidates, touched_nodes,
                         [&] { return report_progress("distribution", options.cycles); }))
