@@ -69,6 +69,49 @@ TEST(Smoother, DistributionSweepsLowerSumOfSquaresWithoutRaisingAnyStarMax) {
   EXPECT_EQ(std::memcmp(x80, m.node(80), sizeof x80), 0);
 }
 
+// remember_settled only skips tries whose verdict is known (a node rejected at its present
+// star): runs with it end bit-identical to runs that try every node, also across an outside
+// change reported by invalidate() and a switch of objective.
+TEST(Smoother, RememberingSettledNodesGivesTheSameResultAsTryingEveryNode) {
+  std::vector<double> xyz[2];
+  int64_t moves[2] = {0, 0};
+  for (int remember = 0; remember < 2; ++remember) {
+    MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 23);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    SmoothingOptions options;
+    options.sweeps = 2;  // leaves nodes unsettled between runs
+    options.remember_settled = remember != 0;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> nodes, touched, star, changed;
+    std::vector<uint8_t> visited;
+    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    for (int run = 0; run < 6; ++run) {
+      if (run == 3) s.set_distribution(true, costs.max_cost(m));
+      ASSERT_TRUE(s.run(nodes, touched));
+      // An outside change, as a flip makes: one interior node nudged, its star's costs
+      // refreshed and its star's nodes reported.
+      const int32_t v = 3 * 49 + 3 * 7 + 3;
+      m.node(v)[0] += 1e-3;
+      m.tets_around_node(v, star, visited);
+      changed.clear();
+      for (int32_t t : star) {
+        costs.refresh(m, t);
+        changed.insert(changed.end(), m.tet(t), m.tet(t) + 4);
+      }
+      s.invalidate(changed);
+    }
+    xyz[remember] = m.coordinates();
+    moves[remember] = s.stats().moves;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+  }
+  EXPECT_GT(moves[0], 0);
+  EXPECT_EQ(moves[1], moves[0]);
+  EXPECT_EQ(xyz[1], xyz[0]);
+}
+
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
   MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 2);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
