@@ -200,6 +200,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   smoothing_options.sweeps = options.sweeps;
   smoothing_options.beta = options.beta;
   smoothing_options.seed_mode = seed_mode;
+  smoothing_options.remember_settled = true;  // every flip below reports its nodes
   smoothing_options.threads =
       options.threads > 0 ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -248,6 +249,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     }
     touched_nodes.clear();
     if (!topology.run(candidates, touched_nodes, cancel_poll)) break;
+    smoother.invalidate(touched_nodes);
     note_max(MoveKind::kFlip);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
@@ -260,6 +262,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     if (composite) {
       worst_tets(mesh, costs, kCompositeBudget, stuck);
       topology.run_composite(stuck, kCompositeBudget, composite_nodes);
+      smoother.invalidate(composite_nodes);
       note_max(MoveKind::kNodeMoveFlip);
     }
     report.cycles_run = cycle;
@@ -296,6 +299,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     touched_nodes.clear();
     topology.run(candidates, touched_nodes,
                  [&] { return report_progress("final topology", options.cycles); });
+    smoother.invalidate(touched_nodes);
     note_max(MoveKind::kFlip);
   }
   // Lexicographic stage: the max held (no move below raises the mesh's max cost), flips that
@@ -323,6 +327,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       if (!topology.run(candidates, touched_nodes,
                         [&] { return report_progress("distribution", options.cycles); }))
         break;
+      smoother.invalidate(touched_nodes);
       touched_tets.clear();
       if (!smoother.run(all_nodes, touched_tets,
                         [&] { return report_progress("distribution", options.cycles); }))
@@ -341,7 +346,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     costs.refresh_all(mesh);
     current_max = costs.max_cost(mesh);
   }
-  mesh.compact();  // caller_numbering restores the node ids (of the backup too) on return
+  // Untouched tets back in the caller's relative order (their origins survived every
+  // reordering), the tets made by flips after them; caller_numbering restores the node ids
+  // (of the backup too) on return.
+  mesh.compact_by_origin();
   // Measured on the compacted mesh, in the tet order the caller gets.
   quality::MeshQuality final_quality = quality_of(mesh);
   // With inverted input tets the WCN percentiles are over a different set of tets after
@@ -362,7 +370,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
           "the result's median/p80 WCN or min dihedral is worse than the input's and its max "
           "cost is not lower; the input is restored");
       mesh = std::move(backup);
-      mesh.compact();
+      mesh.compact_by_origin();
       costs.refresh_all(mesh);
       current_max = costs.max_cost(mesh);
       final_quality = quality_of(mesh);
