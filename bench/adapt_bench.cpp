@@ -89,6 +89,12 @@ int main(int argc, char** argv) {
       options.pass_optimize.threshold = value;
     else if (key == "pass_cycles")
       options.pass_optimize.cycles = static_cast<int>(value);
+    else if (key == "pass_objective")
+      options.pass_optimize.objective = static_cast<int>(value);
+    else if (key == "final_objective")
+      options.final_optimize.objective = static_cast<int>(value);
+    else if (key == "collapse_relocate")
+      options.collapse_relocate = value != 0;
     else {
       std::fprintf(stderr, "adapt_bench: unknown key '%s'\n", key.c_str());
       return 2;
@@ -137,6 +143,9 @@ int main(int argc, char** argv) {
           static_cast<long long>(r.collapse_rejected_by[1]),
           static_cast<long long>(r.collapse_rejected_by[2]),
           static_cast<long long>(r.collapse_rejected_by[3]));
+      std::printf("seconds: split %.2f, collapse %.2f, pass optimize %.2f, final optimize %.2f\n",
+                  r.seconds_split, r.seconds_collapse, r.seconds_pass_optimize,
+                  r.seconds_final_optimize);
       std::fflush(stdout);
     }
     std::printf("total %.2f s\n", total);

@@ -98,13 +98,17 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   collapse.min_ratio = options.min_ratio;
   collapse.max_ratio = options.max_ratio;
   collapse.max_wcn = options.collapse_max_wcn;
+  collapse.relocate = options.collapse_relocate;
   collapse.collapse_boundary = options.collapse_boundary;
   collapse.hausd = report.hausd;
   collapse.ridge_angle_deg = options.ridge_angle_deg;
 
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
+    double t = seconds();
     const RefinePass split = refine_pass(mesh, sizing, refine);
+    report.seconds_split += seconds() - t;
+    t = seconds();
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
     int64_t collapses = 0;
@@ -113,9 +117,11 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       merged = collapse_pass(mesh, sizing, collapse);
       collapses += merged.collapses;
       report.boundary_collapses += merged.boundary_collapses;
+      report.relocated_collapses += merged.relocated;
       if (merged.collapses == 0) break;
     }
     report.collapses += collapses;
+    report.seconds_collapse += seconds() - t;
     std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
     const int64_t changes = split.splits + collapses;
     if (changes == 0) {
@@ -124,7 +130,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
     ++report.passes;
+    t = seconds();
     add_flips(optimize(mesh, options.pass_optimize), report);
+    report.seconds_pass_optimize += seconds() - t;
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds()})) {
       report.stop = AdaptStop::kCancelled;
@@ -136,7 +144,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
   }
+  const double final_start = seconds();
   add_flips(optimize(mesh, options.final_optimize), report);
+  report.seconds_final_optimize = seconds() - final_start;
 
   const std::vector<int32_t> old_id = mesh.drop_isolated_nodes();
   mesh.compact_by_origin();

@@ -30,6 +30,7 @@ struct AdaptOptions {
   double converged_fraction = 0.002;
   double hausd = 0.0;  // Hausdorff tolerance of boundary collapses; 0: 1% of the box extent
   double collapse_max_wcn = 2.0;  // quality bound of the tets a collapse makes
+  bool collapse_relocate = true;  // interior collapses may move the survivor to the midpoint
   double ridge_angle_deg = 45.0;
   bool split_boundary = true;
   bool collapse_boundary = true;
@@ -50,7 +51,7 @@ const char* adapt_stop_name(AdaptStop stop);
 
 struct AdaptReport {
   int64_t splits = 0, boundary_splits = 0;
-  int64_t collapses = 0, boundary_collapses = 0;
+  int64_t collapses = 0, boundary_collapses = 0, relocated_collapses = 0;
   int64_t flips = 0, node_moves = 0;
   int passes = 0;
   AdaptStop stop = AdaptStop::kConverged;
@@ -62,6 +63,9 @@ struct AdaptReport {
   int64_t nodes_before = 0, nodes_after = 0, tets_before = 0, tets_after = 0;
   double hausd = 0;  // the tolerance used
   double seconds = 0;
+  // Of those, in the splits, the collapses, the per-pass cycles and the final optimizer.
+  double seconds_split = 0, seconds_collapse = 0, seconds_pass_optimize = 0,
+         seconds_final_optimize = 0;
 };
 
 struct AdaptProgress {

@@ -92,6 +92,7 @@ class Collapser {
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
   void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark);
   double new_max_wcn() const { return new_max_wcn_; }
+  bool relocates() const { return relocate_; }
   // Why the last evaluate() rejected: one of the kWhy* below.
   int why() const { return why_; }
   static constexpr int kWhyTopology = 0, kWhyQuality = 1, kWhyLength = 2, kWhySurface = 3;
@@ -99,12 +100,18 @@ class Collapser {
  private:
   bool surface_allows(int32_t a, int32_t b);
   bool link_holds(int32_t a, int32_t b);
+  // Max WCN of the new tets with b at p (and b's other tets moved along when moved_b);
+  // INFINITY if one is not positive or exceeds bound.
+  double star_quality(int32_t a, int32_t b, const double* p, bool moved_b, double bound);
+  bool lengths_fit(int32_t a, int32_t b, const double* p, bool moved_b);
 
   TetMesh& mesh_;
   const sizing::SizingField& sizing_;
   const CollapseOptions& options_;
   double cos_ridge_ = 0;
   double new_max_wcn_ = 0;
+  bool relocate_ = false;
+  double target_[3] = {0, 0, 0};
   int why_ = kWhyTopology;
   Scratch s_;
   Verdict reject(int why) {
@@ -140,37 +147,78 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
   }
   // New tets: positive, and no worse than the bound.
   double old_max = 0;
-  for (int32_t t : s_.star_a) {
-    const int32_t* n = mesh_.tet(t);
-    old_max = std::max(old_max, quality::wcn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                             mesh_.node(n[3])));
+  const bool movable = options_.relocate && !mesh_.node_fixed(b) && !mesh_.node_on_boundary(a) &&
+                       !mesh_.node_on_boundary(b);
+  for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b}) {
+    if (star == &s_.star_b && !movable) break;
+    for (int32_t t : *star) {
+      const int32_t* n = mesh_.tet(t);
+      old_max = std::max(old_max, quality::wcn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
+                                               mesh_.node(n[3])));
+    }
   }
   const double bound = std::max(options_.max_wcn, old_max);
-  new_max_wcn_ = 0;
-  for (int32_t t : s_.kept) {
-    const int32_t* n = mesh_.tet(t);
-    const double* x[4];
-    for (int i = 0; i < 4; ++i) x[i] = mesh_.node(n[i] == a ? b : n[i]);
-    if (geometry::orient3d(x[0], x[1], x[2], x[3]) <= 0) return reject(kWhyQuality);
-    new_max_wcn_ = std::max(new_max_wcn_, quality::wcn(x[0], x[1], x[2], x[3]));
-    if (new_max_wcn_ > bound) return reject(kWhyQuality);
-  }
-  // New edges (b, x) not too long.
+  // New edges (b, x): the nodes of a's kept tets.
   s_.adjacent_a.clear();
   for (int32_t t : s_.kept)
     for (int i = 0; i < 4; ++i) {
       const int32_t x = mesh_.tet(t)[i];
       if (x != a && !contains(s_.adjacent_a, x)) s_.adjacent_a.push_back(x);
     }
-  for (int32_t x : s_.adjacent_a) {
-    double m[3];
-    edge_midpoint(mesh_, b, x, m);
-    const Vec3 d = load(mesh_.node(b)) - load(mesh_.node(x));
-    if (norm(d) > options_.max_ratio * sizing_.size_at(m)) return reject(kWhyLength);
+  relocate_ = false;
+  const double* pb = mesh_.node(b);
+  new_max_wcn_ = star_quality(a, b, pb, false, bound);
+  const bool stays_fits = std::isfinite(new_max_wcn_) && lengths_fit(a, b, pb, false);
+  if (movable) {
+    double mid[3];
+    for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (mesh_.node(a)[k] + pb[k]);
+    const double moved = star_quality(a, b, mid, true, stays_fits ? new_max_wcn_ : bound);
+    if (std::isfinite(moved) && (!stays_fits || moved < new_max_wcn_) &&
+        lengths_fit(a, b, mid, true)) {
+      relocate_ = true;
+      new_max_wcn_ = moved;
+      std::copy(mid, mid + 3, target_);
+    }
   }
+  if (!relocate_ && !stays_fits)
+    return reject(std::isfinite(new_max_wcn_) ? kWhyLength : kWhyQuality);
   if (!link_holds(a, b)) return reject(kWhyTopology);
   if (mesh_.node_on_boundary(a) && !surface_allows(a, b)) return reject(kWhySurface);
   return Verdict::kOk;
+}
+
+double Collapser::star_quality(int32_t a, int32_t b, const double* p, bool moved_b, double bound) {
+  double worst = 0;
+  auto check = [&](const int32_t* n) {
+    const double* x[4];
+    for (int i = 0; i < 4; ++i) x[i] = (n[i] == a || n[i] == b) ? p : mesh_.node(n[i]);
+    if (geometry::orient3d(x[0], x[1], x[2], x[3]) <= 0) return false;
+    worst = std::max(worst, quality::wcn(x[0], x[1], x[2], x[3]));
+    return worst <= bound;
+  };
+  for (int32_t t : s_.kept)
+    if (!check(mesh_.tet(t))) return INFINITY;
+  if (moved_b)
+    for (int32_t t : s_.star_b)
+      if (local_index(mesh_.tet(t), a) < 0 && !check(mesh_.tet(t))) return INFINITY;
+  return worst;
+}
+
+bool Collapser::lengths_fit(int32_t a, int32_t b, const double* p, bool moved_b) {
+  auto fits = [&](int32_t x) {
+    double m[3];
+    for (int k = 0; k < 3; ++k) m[k] = 0.5 * (p[k] + mesh_.node(x)[k]);
+    return norm(load(p) - load(mesh_.node(x))) <= options_.max_ratio * sizing_.size_at(m);
+  };
+  for (int32_t x : s_.adjacent_a)
+    if (x != b && !fits(x)) return false;
+  if (moved_b)
+    for (int32_t t : s_.star_b)
+      for (int i = 0; i < 4; ++i) {
+        const int32_t x = mesh_.tet(t)[i];
+        if (x != a && x != b && !contains(s_.adjacent_a, x) && !fits(x)) return false;
+      }
+  return true;
 }
 
 // Lk(a) ∩ Lk(b) = Lk(ab): a node adjacent to both is in a removed tet, and a face (b, x, y)
@@ -304,6 +352,7 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
   }
   for (int32_t t : s_.star_a) mark[t] = 1;
   for (int32_t t : s_.star_b) mark[t] = 1;
+  if (relocate_) std::copy(target_, target_ + 3, mesh_.node(b));
   mesh_.replace_tets(s_.star_a.data(), static_cast<int>(s_.star_a.size()), s_.new_nodes.data(),
                      static_cast<int>(s_.kept.size()), s_.regions.data(),
                      hull ? kDefaultBoundaryTag : kInteriorFace, s_.slots);
@@ -357,6 +406,7 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
     if (!use_backward) collapser.evaluate(a, b, mark);  // the plan of the chosen direction
     const bool on_boundary = mesh.node_on_boundary(removed);
+    report.relocated += collapser.relocates();
     collapser.apply(removed, target, mark);
     ++report.collapses;
     report.boundary_collapses += on_boundary;

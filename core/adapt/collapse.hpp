@@ -2,13 +2,15 @@
 // (a, b) disappear and the other tets around a get b in its place. A collapse is taken only
 // when
 //  - every new tet is positively oriented (exact test) and its WCN is no worse than
-//    max(max_wcn, the worst WCN of the old star of a),
+//    max(max_wcn, the worst WCN of the old stars),
 //  - no new edge (b, x) is longer than max_ratio in units of the size,
 //  - the link condition holds (no face or edge would be doubled),
 //  - a is not fixed and no tet holding a fixed node is removed,
 //  - on the boundary: a and b are on the surface and (a, b) is a surface edge; a is not a
 //    corner; a ridge node moves only along its ridge; the new surface triangles keep their
 //    tags, stay within hausd of the removed node and do not turn by more than the ridge angle.
+// With relocate, an interior edge of two free nodes may instead collapse to its midpoint
+// (b moves there; its whole star is then checked), whichever of the two is better.
 // A pass collapses an independent set of short edges (shortest first): the stars of a and b
 // of one collapse share no tet with another's, so the set could be applied in threads.
 #pragma once
@@ -27,12 +29,16 @@ struct CollapseOptions {
   bool collapse_boundary = true;          // allow collapses on the surface
   double hausd = 0.0;                     // Hausdorff tolerance (absolute); 0: planar only
   double ridge_angle_deg = 45.0;          // dihedral angle above which a surface edge is a ridge
+  // Interior collapses may also put the surviving node at the edge's midpoint (when it is
+  // free): taken when that makes the new star better than keeping it where it is.
+  bool relocate = true;
 };
 
 struct CollapseReport {
   int64_t short_edges = 0;  // edges with L below min_ratio at the start of the pass
   int64_t collapses = 0;
   int64_t boundary_collapses = 0;
+  int64_t relocated = 0;  // of the collapses, those that moved the surviving node
   int64_t conflicts = 0;  // short edges left for the next pass: a neighbor was collapsed
   int64_t rejected = 0;   // short edges neither of whose directions passes the checks
   // Of those, by the check that failed: topology (fixed, non-manifold, link), quality
