@@ -112,14 +112,15 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
     int64_t collapses = 0;
-    CollapseReport merged;
-    for (int round = 0; round < std::max(1, options.collapse_rounds); ++round) {
-      merged = collapse_pass(mesh, sizing, collapse);
+    CollapseReport merged = collapse_pass(mesh, sizing, collapse);
+    for (int round = 0;; ++round) {
       collapses += merged.collapses;
       report.boundary_collapses += merged.boundary_collapses;
       report.relocated_collapses += merged.relocated;
-      if (merged.collapses == 0) break;
+      if (merged.collapses == 0 || round + 1 >= std::max(1, options.collapse_rounds)) break;
+      merged = collapse_candidates(mesh, sizing, collapse, merged.left);
     }
+    std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
     report.collapses += collapses;
     report.seconds_collapse += seconds() - t;
     std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);

@@ -368,8 +368,17 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
 
 CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                              const CollapseOptions& options) {
+  return collapse_candidates(mesh, sizing, options, unique_edges(mesh));
+}
+
+CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& sizing,
+                                   const CollapseOptions& options,
+                                   const std::vector<MeshEdge>& candidates) {
   CollapseReport report;
-  const std::vector<MeshEdge> edges = unique_edges(mesh);
+  std::vector<MeshEdge> edges;
+  edges.reserve(candidates.size());
+  for (const MeshEdge& e : candidates)
+    if (mesh.node_tet(e.a) >= 0 && mesh.node_tet(e.b) >= 0) edges.push_back(e);
   const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
   std::vector<size_t> order;
   for (size_t i = 0; i < edges.size(); ++i)
@@ -386,6 +395,7 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
       ++report.conflicts;
       continue;
     }
+    report.left.push_back(edges[i]);  // taken back below if it collapses
     // The better of the two directions that pass.
     const Verdict forward = collapser.evaluate(a, b, mark);
     const double forward_wcn = collapser.new_max_wcn();
@@ -405,6 +415,7 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                               (forward != Verdict::kOk || collapser.new_max_wcn() < forward_wcn);
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
     if (!use_backward) collapser.evaluate(a, b, mark);  // the plan of the chosen direction
+    report.left.pop_back();
     const bool on_boundary = mesh.node_on_boundary(removed);
     report.relocated += collapser.relocates();
     collapser.apply(removed, target, mark);

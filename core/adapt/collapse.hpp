@@ -16,7 +16,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
+#include "adapt/mesh_edges.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "sizing/sizing_field.hpp"
 
@@ -44,11 +46,19 @@ struct CollapseReport {
   // Of those, by the check that failed: topology (fixed, non-manifold, link), quality
   // (inverted or WCN above the bound), length (a new edge too long), surface (hausd, ridges).
   int64_t rejected_by[4] = {0, 0, 0, 0};
+  // The short edges left (conflicts and rejections, both nodes alive): a later round retries
+  // them without rebuilding the whole edge list.
+  std::vector<MeshEdge> left;
 };
 
 // One pass. Removed nodes stay in the mesh as isolated nodes (node_tet == -1); see
 // TetMesh::drop_isolated_nodes.
 CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                              const CollapseOptions& options);
+// The same over the given candidate edges only (their ratios are re-evaluated; edges with a
+// removed node are skipped), e.g. a previous round's CollapseReport::left.
+CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& sizing,
+                                   const CollapseOptions& options,
+                                   const std::vector<MeshEdge>& candidates);
 
 }  // namespace tetmesh::adapt
