@@ -158,5 +158,90 @@ TEST(CollapsePass, RegionInterfaceKeepsRegionVolumes) {
   expect_maps_near(areas, area_by_tag(m), 1e-11);
 }
 
+TEST(CollapsePass, RelocationMovesOnlyFreeInteriorNodesAndKeepsTheBound) {
+  // A jittered grid, so that the midpoint is often the better place for the survivor.
+  TetMesh m = tagged_box(3, 0.25, true);
+  RefineOptions refine;
+  refine.split_boundary = true;
+  refine_to_size(m, sizing::UniformSizing(0.5), refine);
+  std::vector<int32_t> fixed;
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (!m.node_on_boundary(v) && v % 5 == 0) fixed.push_back(v);
+  m.set_fixed_nodes(fixed);
+  std::vector<double> before = m.coordinates();
+  const auto volumes = volume_by_region(m);
+  const auto areas = area_by_tag(m);
+  const double wcn_before = max_wcn(m);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  ASSERT_TRUE(options.relocate);
+  int64_t relocated = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    const CollapseReport r = collapse_pass(m, sizing::UniformSizing(1.1), options);
+    relocated += r.relocated;
+    EXPECT_LE(r.relocated, r.collapses);
+    const MeshCheck c = m.check();
+    ASSERT_TRUE(c.ok) << "pass " << pass << ": " << c.message;
+    int64_t inverted = -1;
+    EXPECT_LE(max_wcn(m, &inverted), std::max(options.max_wcn, wcn_before) + 1e-12);
+    ASSERT_EQ(inverted, 0);
+  }
+  EXPECT_GT(relocated, 0);
+  // Surface, interface and fixed nodes are where they were, bit for bit.
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    if (m.node_tet(v) < 0 || !(m.node_on_boundary(v) || m.node_fixed(v))) continue;
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(m.node(v)[k], before[3 * v + k]) << "node " << v;
+  }
+  for (int32_t v : fixed) EXPECT_GE(m.node_tet(v), 0);
+  expect_maps_near(volumes, volume_by_region(m), 1e-11);
+  expect_maps_near(areas, area_by_tag(m), 1e-11);
+}
+
+TEST(CollapsePass, WithoutRelocationNoSurvivorMoves) {
+  TetMesh m = fine_box(2);
+  const std::vector<double> before = m.coordinates();
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  options.relocate = false;
+  int64_t collapses = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const CollapseReport r = collapse_pass(m, sizing::UniformSizing(1.1), options);
+    EXPECT_EQ(r.relocated, 0);
+    collapses += r.collapses;
+  }
+  EXPECT_GT(collapses, 0);
+  ASSERT_TRUE(m.check().ok);
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    if (m.node_tet(v) < 0) continue;
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(m.node(v)[k], before[3 * v + k]);
+  }
+}
+
+TEST(CollapseCandidates, RetryingTheLeftEdgesCollapsesMoreAndStaysValid) {
+  TetMesh m = fine_box(2);
+  const auto volumes = volume_by_region(m);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  const sizing::UniformSizing h(1.2);
+  CollapseReport r = collapse_pass(m, h, options);
+  ASSERT_GT(r.collapses, 0);
+  ASSERT_FALSE(r.left.empty());
+  // The edges left were short and not collapsed (a later collapse may remove a node).
+  EXPECT_LE(static_cast<int64_t>(r.left.size()), r.short_edges - r.collapses);
+  int64_t more = 0;
+  for (int round = 0; round < 4 && !r.left.empty(); ++round) {
+    r = collapse_candidates(m, h, options, r.left);
+    more += r.collapses;
+    const MeshCheck c = m.check();
+    ASSERT_TRUE(c.ok) << c.message;
+  }
+  EXPECT_GT(more, 0);
+  expect_maps_near(volumes, volume_by_region(m), 1e-11);
+  // No candidates: nothing happens.
+  const int32_t tets = m.live_tet_count();
+  EXPECT_EQ(collapse_candidates(m, h, options, {}).collapses, 0);
+  EXPECT_EQ(m.live_tet_count(), tets);
+}
+
 }  // namespace
 }  // namespace tetmesh::adapt
