@@ -5,6 +5,7 @@
 // largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
 // graded with hgrad 1.3), and the mesh is adapted; for more passes the sizes are
 // re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -124,6 +125,20 @@ int main(int argc, char** argv) {
       sizing::SizingParams params;
       params.hgrad = hgrad;
       const auto nodal = adapt::nodal_sizing(mesh, h.data(), params);
+      if (std::getenv("ADAPT_BENCH_SIZE_CHECK")) {
+        // How far the nodal sizing is from the analytic one, at points spread over the box.
+        std::vector<double> q;
+        for (int i = 0; i < 20000; ++i) {
+          const double p[3] = {
+              box.lo[0] + (box.hi[0] - box.lo[0]) * std::fmod(i * 0.6180339887, 1.0),
+              box.lo[1] + (box.hi[1] - box.lo[1]) * std::fmod(i * 0.7548776662, 1.0),
+              box.lo[2] + (box.hi[2] - box.lo[2]) * std::fmod(i * 0.5698402910, 1.0)};
+          q.push_back(nodal->size_at(p) / exact.size_at(p));
+        }
+        std::sort(q.begin(), q.end());
+        std::printf("nodal / analytic h: min %.3f q10 %.3f median %.3f q90 %.3f max %.3f\n", q[0],
+                    q[q.size() / 10], q[q.size() / 2], q[q.size() * 9 / 10], q.back());
+      }
       const adapt::AdaptReport r = adapt::adapt_to_size(mesh, *nodal, options);
       const double seconds = now() - t0;
       total += seconds;
@@ -143,6 +158,8 @@ int main(int argc, char** argv) {
           static_cast<long long>(r.collapse_rejected_by[1]),
           static_cast<long long>(r.collapse_rejected_by[2]),
           static_cast<long long>(r.collapse_rejected_by[3]));
+      std::printf("against the nodal sizing: within %.3f, L min %.3f, q10 %.3f\n", r.after.within,
+                  r.after.min, r.after.q10);
       std::printf("seconds: split %.2f, collapse %.2f, pass optimize %.2f, final optimize %.2f\n",
                   r.seconds_split, r.seconds_collapse, r.seconds_pass_optimize,
                   r.seconds_final_optimize);
