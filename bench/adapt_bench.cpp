@@ -19,6 +19,7 @@
 #include "adapt/solver_sizing.hpp"
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
+#include "quality/quality.hpp"
 
 using namespace tetmesh;
 
@@ -94,6 +95,8 @@ int main(int argc, char** argv) {
       options.pass_optimize.objective = static_cast<int>(value);
     else if (key == "final_objective")
       options.final_optimize.objective = static_cast<int>(value);
+    else if (key == "pass_optimize_fraction")
+      options.pass_optimize_fraction = value;
     else if (key == "collapse_relocate")
       options.collapse_relocate = value != 0;
     else {
@@ -160,6 +163,26 @@ int main(int argc, char** argv) {
           static_cast<long long>(r.collapse_rejected_by[3]));
       std::printf("against the nodal sizing: within %.3f, L min %.3f, q10 %.3f\n", r.after.within,
                   r.after.min, r.after.q10);
+      {
+        // The tets above WCN 2, by how many of their nodes are on the boundary.
+        int64_t by_boundary_nodes[5] = {0, 0, 0, 0, 0};
+        for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+          if (!mesh.tet_alive(t)) continue;
+          const int32_t* n = mesh.tet(t);
+          if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) <=
+              2.0)
+            continue;
+          int on = 0;
+          for (int i = 0; i < 4; ++i) on += mesh.node_on_boundary(n[i]);
+          ++by_boundary_nodes[on];
+        }
+        std::printf("tets above WCN 2 by boundary nodes 0..4: %lld %lld %lld %lld %lld\n",
+                    static_cast<long long>(by_boundary_nodes[0]),
+                    static_cast<long long>(by_boundary_nodes[1]),
+                    static_cast<long long>(by_boundary_nodes[2]),
+                    static_cast<long long>(by_boundary_nodes[3]),
+                    static_cast<long long>(by_boundary_nodes[4]));
+      }
       std::printf("seconds: split %.2f, collapse %.2f, pass optimize %.2f, final optimize %.2f\n",
                   r.seconds_split, r.seconds_collapse, r.seconds_pass_optimize,
                   r.seconds_final_optimize);

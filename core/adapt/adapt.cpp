@@ -45,6 +45,8 @@ void validate(const AdaptOptions& o) {
   if (o.max_passes < 0) bad("max_passes must be >= 0");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
+  if (!(o.pass_optimize_fraction >= 0 && o.pass_optimize_fraction <= 1))
+    bad("pass_optimize_fraction must be in [0, 1]");
   if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
   if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
   if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
@@ -132,7 +134,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     }
     ++report.passes;
     t = seconds();
-    add_flips(optimize(mesh, options.pass_optimize), report);
+    if (static_cast<double>(changes) >=
+        options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count()))
+      add_flips(optimize(mesh, options.pass_optimize), report);
     report.seconds_pass_optimize += seconds() - t;
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds()})) {

@@ -28,6 +28,9 @@ struct AdaptOptions {
   // Converged when a pass changes (splits + collapses) fewer than this fraction of the tets:
   // a split can make an edge a later pass collapses, so exact stillness may never come.
   double converged_fraction = 0.002;
+  // The per-pass cycle runs only after a pass that changed (split + collapsed) at least this
+  // fraction of the tets; the final optimizer runs anyway. 0: after every pass.
+  double pass_optimize_fraction = 0.0;
   double hausd = 0.0;  // Hausdorff tolerance of boundary collapses; 0: 1% of the box extent
   double collapse_max_wcn = 2.0;  // quality bound of the tets a collapse makes
   bool collapse_relocate = true;  // interior collapses may move the survivor to the midpoint

@@ -102,6 +102,31 @@ TEST(AdaptToSize, CoarseningAFineMeshCollapsesAndKeepsTheBox) {
   EXPECT_GT(r.after.within, r.before.within);
 }
 
+TEST(AdaptToSize, CollapseRelocationIsReportedAndCanBeTurnedOff) {
+  for (const bool relocate : {true, false}) {
+    Input in = input_box(6, 0.2, true);
+    const auto volumes = volume_by_region(in.mesh);
+    AdaptOptions options;
+    options.collapse_relocate = relocate;
+    std::vector<int32_t> origin;
+    const AdaptReport r = adapt_to_size(in.mesh, sizing::UniformSizing(2.0), options, &origin);
+    const MeshCheck c = in.mesh.check();
+    ASSERT_TRUE(c.ok) << c.message;
+    EXPECT_GT(r.collapses, 0);
+    if (relocate) {
+      EXPECT_GT(r.relocated_collapses, 0);
+    } else {
+      EXPECT_EQ(r.relocated_collapses, 0);
+    }
+    EXPECT_LE(r.relocated_collapses, r.collapses);
+    EXPECT_EQ(r.inverted_after, 0);
+    expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+    expect_origins(in.mesh, in, origin);
+    EXPECT_GE(r.seconds, r.seconds_split + r.seconds_collapse + r.seconds_pass_optimize +
+                             r.seconds_final_optimize - 1e-9);
+  }
+}
+
 TEST(AdaptToSize, ProgressCanCancelAfterAPass) {
   Input in = input_box(3, 0.1);
   int calls = 0;
