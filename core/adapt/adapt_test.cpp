@@ -104,7 +104,8 @@ TEST(AdaptToSize, CoarseningAFineMeshCollapsesAndKeepsTheBox) {
 
 TEST(AdaptToSize, CollapseRelocationIsReportedAndCanBeTurnedOff) {
   for (const bool relocate : {true, false}) {
-    Input in = input_box(6, 0.2, true);
+    // One region: a jittered grid's interface would not be planar.
+    Input in = input_box(6, 0.2);
     const auto volumes = volume_by_region(in.mesh);
     AdaptOptions options;
     options.collapse_relocate = relocate;
