@@ -5,6 +5,7 @@
 // largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
 // graded with hgrad 1.3), and the mesh is adapted; for more passes the sizes are
 // re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "adapt/solver_sizing.hpp"
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
+#include "quality/quality.hpp"
 
 using namespace tetmesh;
 
@@ -89,6 +91,14 @@ int main(int argc, char** argv) {
       options.pass_optimize.threshold = value;
     else if (key == "pass_cycles")
       options.pass_optimize.cycles = static_cast<int>(value);
+    else if (key == "pass_objective")
+      options.pass_optimize.objective = static_cast<int>(value);
+    else if (key == "final_objective")
+      options.final_optimize.objective = static_cast<int>(value);
+    else if (key == "pass_optimize_fraction")
+      options.pass_optimize_fraction = value;
+    else if (key == "collapse_relocate")
+      options.collapse_relocate = value != 0;
     else {
       std::fprintf(stderr, "adapt_bench: unknown key '%s'\n", key.c_str());
       return 2;
@@ -118,6 +128,20 @@ int main(int argc, char** argv) {
       sizing::SizingParams params;
       params.hgrad = hgrad;
       const auto nodal = adapt::nodal_sizing(mesh, h.data(), params);
+      if (std::getenv("ADAPT_BENCH_SIZE_CHECK")) {
+        // How far the nodal sizing is from the analytic one, at points spread over the box.
+        std::vector<double> q;
+        for (int i = 0; i < 20000; ++i) {
+          const double p[3] = {
+              box.lo[0] + (box.hi[0] - box.lo[0]) * std::fmod(i * 0.6180339887, 1.0),
+              box.lo[1] + (box.hi[1] - box.lo[1]) * std::fmod(i * 0.7548776662, 1.0),
+              box.lo[2] + (box.hi[2] - box.lo[2]) * std::fmod(i * 0.5698402910, 1.0)};
+          q.push_back(nodal->size_at(p) / exact.size_at(p));
+        }
+        std::sort(q.begin(), q.end());
+        std::printf("nodal / analytic h: min %.3f q10 %.3f median %.3f q90 %.3f max %.3f\n", q[0],
+                    q[q.size() / 10], q[q.size() / 2], q[q.size() * 9 / 10], q.back());
+      }
       const adapt::AdaptReport r = adapt::adapt_to_size(mesh, *nodal, options);
       const double seconds = now() - t0;
       total += seconds;
@@ -137,6 +161,31 @@ int main(int argc, char** argv) {
           static_cast<long long>(r.collapse_rejected_by[1]),
           static_cast<long long>(r.collapse_rejected_by[2]),
           static_cast<long long>(r.collapse_rejected_by[3]));
+      std::printf("against the nodal sizing: within %.3f, L min %.3f, q10 %.3f\n", r.after.within,
+                  r.after.min, r.after.q10);
+      {
+        // The tets above WCN 2, by how many of their nodes are on the boundary.
+        int64_t by_boundary_nodes[5] = {0, 0, 0, 0, 0};
+        for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+          if (!mesh.tet_alive(t)) continue;
+          const int32_t* n = mesh.tet(t);
+          if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) <=
+              2.0)
+            continue;
+          int on = 0;
+          for (int i = 0; i < 4; ++i) on += mesh.node_on_boundary(n[i]);
+          ++by_boundary_nodes[on];
+        }
+        std::printf("tets above WCN 2 by boundary nodes 0..4: %lld %lld %lld %lld %lld\n",
+                    static_cast<long long>(by_boundary_nodes[0]),
+                    static_cast<long long>(by_boundary_nodes[1]),
+                    static_cast<long long>(by_boundary_nodes[2]),
+                    static_cast<long long>(by_boundary_nodes[3]),
+                    static_cast<long long>(by_boundary_nodes[4]));
+      }
+      std::printf("seconds: split %.2f, collapse %.2f, pass optimize %.2f, final optimize %.2f\n",
+                  r.seconds_split, r.seconds_collapse, r.seconds_pass_optimize,
+                  r.seconds_final_optimize);
       std::fflush(stdout);
     }
     std::printf("total %.2f s\n", total);

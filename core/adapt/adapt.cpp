@@ -45,6 +45,8 @@ void validate(const AdaptOptions& o) {
   if (o.max_passes < 0) bad("max_passes must be >= 0");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
+  if (!(o.pass_optimize_fraction >= 0 && o.pass_optimize_fraction <= 1))
+    bad("pass_optimize_fraction must be in [0, 1]");
   if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
   if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
   if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
@@ -98,24 +100,31 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   collapse.min_ratio = options.min_ratio;
   collapse.max_ratio = options.max_ratio;
   collapse.max_wcn = options.collapse_max_wcn;
+  collapse.relocate = options.collapse_relocate;
   collapse.collapse_boundary = options.collapse_boundary;
   collapse.hausd = report.hausd;
   collapse.ridge_angle_deg = options.ridge_angle_deg;
 
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
+    double t = seconds();
     const RefinePass split = refine_pass(mesh, sizing, refine);
+    report.seconds_split += seconds() - t;
+    t = seconds();
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
     int64_t collapses = 0;
-    CollapseReport merged;
-    for (int round = 0; round < std::max(1, options.collapse_rounds); ++round) {
-      merged = collapse_pass(mesh, sizing, collapse);
+    CollapseReport merged = collapse_pass(mesh, sizing, collapse);
+    for (int round = 0;; ++round) {
       collapses += merged.collapses;
       report.boundary_collapses += merged.boundary_collapses;
-      if (merged.collapses == 0) break;
+      report.relocated_collapses += merged.relocated;
+      if (merged.collapses == 0 || round + 1 >= std::max(1, options.collapse_rounds)) break;
+      merged = collapse_candidates(mesh, sizing, collapse, merged.left);
     }
+    std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
     report.collapses += collapses;
+    report.seconds_collapse += seconds() - t;
     std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
     const int64_t changes = split.splits + collapses;
     if (changes == 0) {
@@ -124,7 +133,11 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
     ++report.passes;
-    add_flips(optimize(mesh, options.pass_optimize), report);
+    t = seconds();
+    if (static_cast<double>(changes) >=
+        options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count()))
+      add_flips(optimize(mesh, options.pass_optimize), report);
+    report.seconds_pass_optimize += seconds() - t;
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds()})) {
       report.stop = AdaptStop::kCancelled;
@@ -136,7 +149,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
   }
+  const double final_start = seconds();
   add_flips(optimize(mesh, options.final_optimize), report);
+  report.seconds_final_optimize = seconds() - final_start;
 
   const std::vector<int32_t> old_id = mesh.drop_isolated_nodes();
   mesh.compact_by_origin();
