@@ -72,6 +72,19 @@ if(TETMESH_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "ERROR STOP tetmesh: tetmesh_read: cannot open")
 endif()
 
+# The solver-loop example of issue 8: 5 adaptation passes on a tanh layer across a sphere,
+# sizes from the analytic Hessian, fields transferred, invariants checked after every pass.
+add_executable(adapt_solver_loop examples/adapt_solver_loop.f90)
+target_compile_options(adapt_solver_loop PRIVATE ${TETMESH_FORTRAN_OPTIONS} -ffpe-summary=none)
+set_target_properties(adapt_solver_loop PROPERTIES
+  Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/example_mod_adapt)
+target_link_libraries(adapt_solver_loop PRIVATE tetmesh_fortran)
+if(TETMESH_BUILD_TESTS)
+  add_test(NAME fortran_adapt_solver_loop
+           COMMAND adapt_solver_loop ${TETMESH_TEST_DATA_DIR}/volumes/V06_cgal_sphere/sphere.mesh)
+  set_tests_properties(fortran_adapt_solver_loop PROPERTIES TIMEOUT 600)
+endif()
+
 if(TETMESH_BUILD_TESTS)
   # Every wrapper legacy_solver_step leaves out, on a cube built in the test (no data file).
   add_executable(fortran_wrappers_test tests/wrappers_test.f90)
