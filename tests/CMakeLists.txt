@@ -20,6 +20,12 @@ add_test(NAME cli_generate_test
                  ${TETMESH_TEST_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_generate_test_out)
 set_tests_properties(cli_generate_test PROPERTIES TIMEOUT 900)
 
+# `tetmesh adapt --fields --vtu`: linear fields exact on the adapted nodes, bad field files.
+add_test(NAME cli_adapt_fields_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adapt_fields_test.sh $<TARGET_FILE:tetmesh_cli>
+                 ${TETMESH_TEST_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_adapt_fields_test_out)
+set_tests_properties(cli_adapt_fields_test PROPERTIES TIMEOUT 600)
+
 # The engine on every volume mesh of the test data (V01 and V05 only when the optional large
 # inputs are there), checking the invariants after optimizing.
 add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)

@@ -1,6 +1,6 @@
 # The `tetmesh` CLI, built on the public C API only: it links the shared library, never the
 # engine, so it exercises the same ABI a solver uses.
-add_executable(tetmesh_cli tetmesh_cli.cpp cli_common.cpp cli_optimize.cpp cli_stats.cpp cli_generate.cpp
+add_executable(tetmesh_cli tetmesh_cli.cpp cli_common.cpp sol_file.cpp cli_optimize.cpp cli_stats.cpp cli_generate.cpp
                            cli_demo.cpp cli_adapt.cpp table.cpp histogram_svg.cpp vtu_fields.cpp)
 target_link_libraries(tetmesh_cli PRIVATE tetmesh)
 target_compile_definitions(tetmesh_cli PRIVATE TETMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,11 +1,17 @@
 // `tetmesh adapt`: refine/coarsen a mesh toward a sizing field.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "cli_commands.hpp"
+#include "sol_file.hpp"
+#include "vtu_fields.hpp"
 
 namespace tetmesh_cli {
 
@@ -26,6 +32,95 @@ extern "C" int print_adapt_progress(const tetmesh_progress* p, void* user_data) 
   return g_interrupted ? 1 : 0;
 }
 
+// MMG's convention: the fields of out.mesh are in out.sol.
+std::string sol_path_of(const std::string& mesh_path) {
+  return std::filesystem::path(mesh_path).replace_extension(".sol").string();
+}
+
+// Every field of `fields` (on the nodes of `from`) onto the nodes of `to`, linearly.
+SolFile transfer_fields(const tetmesh_t* from, const tetmesh_t* to, const SolFile& fields,
+                        int64_t* n_outside) {
+  int64_t nnodes = 0, ntets = 0;
+  check(tetmesh_get_sizes(to, &nnodes, &ntets));
+  SolFile moved;
+  moved.vertices = nnodes;
+  moved.types = fields.types;
+  const int nc = fields.components();
+  moved.values.resize(static_cast<size_t>(nnodes * nc));
+  check(tetmesh_transfer_nodal(from, to, nc, static_cast<int64_t>(fields.values.size()),
+                               fields.values.data(), static_cast<int64_t>(moved.values.size()),
+                               moved.values.data(), n_outside));
+  return moved;
+}
+
+// The adapted mesh for ParaView: per tet the max and min edge-length ratio L = |e| / h(mid)
+// of its edges (a VTU of tets has no edge cells) and the WCN; per node the sizing field and
+// the transferred fields, one scalar array a component ("field1", "field2_x", ...).
+void write_adapted_vtu(const tetmesh_t* mesh, const tetmesh_sizing_t* sizing, const SolFile& fields,
+                       const std::string& path) {
+  int64_t nnodes = 0, ntets = 0;
+  check(tetmesh_get_sizes(mesh, &nnodes, &ntets));
+  std::vector<double> xyz(static_cast<size_t>(3 * nnodes));
+  std::vector<int32_t> tets(static_cast<size_t>(4 * ntets));
+  check(tetmesh_get_nodes(mesh, nnodes, xyz.data()));
+  check(tetmesh_get_tets(mesh, ntets, tets.data(), nullptr));
+  int base = 0;
+  check(tetmesh_get_index_base(mesh, &base));
+  for (int32_t& v : tets) v -= base;
+  static const int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  std::vector<double> mid(static_cast<size_t>(18 * ntets)), len(static_cast<size_t>(6 * ntets));
+  for (int64_t t = 0; t < ntets; ++t)
+    for (int e = 0; e < 6; ++e) {
+      const double* p =
+          &xyz[static_cast<size_t>(3 * tets[static_cast<size_t>(4 * t + kEdges[e][0])])];
+      const double* q =
+          &xyz[static_cast<size_t>(3 * tets[static_cast<size_t>(4 * t + kEdges[e][1])])];
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        mid[static_cast<size_t>(18 * t + 3 * e + k)] = 0.5 * (p[k] + q[k]);
+        d2 += (q[k] - p[k]) * (q[k] - p[k]);
+      }
+      len[static_cast<size_t>(6 * t + e)] = std::sqrt(d2);
+    }
+  std::vector<double> h(static_cast<size_t>(6 * ntets));
+  check(tetmesh_sizing_evaluate(sizing, 6 * ntets, mid.data(), h.data()));
+  std::vector<double> lmax(static_cast<size_t>(ntets)), lmin(static_cast<size_t>(ntets));
+  for (size_t t = 0; t < lmax.size(); ++t) {
+    lmax[t] = 0;
+    lmin[t] = HUGE_VAL;
+    for (size_t e = 0; e < 6; ++e) {
+      const double l = len[6 * t + e] / h[6 * t + e];
+      lmax[t] = std::max(lmax[t], l);
+      lmin[t] = std::min(lmin[t], l);
+    }
+  }
+  NamedValues cells, points;
+  cells.emplace_back("L_max", std::move(lmax));
+  cells.emplace_back("L_min", std::move(lmin));
+  std::vector<double> wcn(static_cast<size_t>(ntets));
+  check(tetmesh_tet_measure(mesh, TETMESH_MEASURE_WCN, ntets, wcn.data()));
+  cells.emplace_back("wcn", std::move(wcn));
+  std::vector<double> size(static_cast<size_t>(nnodes));
+  check(tetmesh_sizing_evaluate(sizing, nnodes, xyz.data(), size.data()));
+  points.emplace_back("size", std::move(size));
+  const int nc = fields.components();
+  int offset = 0;
+  for (size_t f = 0; f < fields.types.size(); ++f) {
+    const int comps = fields.types[f] == 1 ? 1 : fields.types[f] == 2 ? 3 : 6;
+    for (int c = 0; c < comps; ++c) {
+      std::string name = "field" + std::to_string(f + 1);
+      if (comps > 1) name += "_" + std::to_string(c + 1);
+      std::vector<double> v(static_cast<size_t>(nnodes));
+      for (int64_t i = 0; i < nnodes; ++i)
+        v[static_cast<size_t>(i)] = fields.values[static_cast<size_t>(i * nc + offset + c)];
+      points.emplace_back(name, std::move(v));
+    }
+    offset += comps;
+  }
+  if (!write_vtu_with_fields(path, xyz, tets, cells, points))
+    throw CliError("cannot write '" + path + "': " + std::strerror(errno));
+}
+
 int cmd_adapt(int argc, char** argv) {
   const Args a = parse("adapt", argc, argv, 2,
                        {{"-o", true},
@@ -38,6 +133,8 @@ int cmd_adapt(int argc, char** argv) {
                         {"--hmax", true},
                         {"--hausd", true},
                         {"--passes", true},
+                        {"--fields", true},
+                        {"--vtu", true},
                         {"--quiet", false},
                         {"--help", false},
                         {"-h", false}});
@@ -76,6 +173,17 @@ int cmd_adapt(int argc, char** argv) {
     check(tetmesh_sizing_create_nodal_sol(mesh.get(), a.get("--nodal-size").c_str(), options.get(),
                                           &raw_sizing));
   Sizing sizing(raw_sizing);
+  // The fields are read and checked against the input before the (long) adaptation.
+  SolFile fields;
+  if (a.has("--fields")) {
+    fields = read_sol_file(a.get("--fields"));
+    int64_t nnodes = 0, ntets = 0;
+    check(tetmesh_get_sizes(mesh.get(), &nnodes, &ntets));
+    if (fields.vertices != nnodes)
+      throw CliError("adapt: field file '" + a.get("--fields") + "' has " +
+                     std::to_string(fields.vertices) + " vertices, the mesh '" + a.positional[0] +
+                     "' has " + std::to_string(nnodes) + " nodes");
+  }
 
   bool quiet = a.has("--quiet");
   tetmesh_adapt_report r;
@@ -90,6 +198,13 @@ int cmd_adapt(int argc, char** argv) {
   if (status != TETMESH_CANCELLED) check(status);
   Mesh adapted(raw_out);
   write_mesh(adapted.get(), out);
+  SolFile moved;
+  int64_t n_outside = 0;
+  if (a.has("--fields")) {
+    moved = transfer_fields(mesh.get(), adapted.get(), fields, &n_outside);
+    write_sol_file(sol_path_of(out), moved);
+  }
+  if (a.has("--vtu")) write_adapted_vtu(adapted.get(), sizing.get(), moved, a.get("--vtu"));
   static const char* const kStops[] = {"converged", "stalled", "pass limit", "cancelled"};
   const char* stop = r.stop_reason >= 0 && r.stop_reason < 4 ? kStops[r.stop_reason] : "?";
   std::printf("%s\n%s\n", ratio_line("before", r.before).c_str(),
@@ -104,6 +219,11 @@ int cmd_adapt(int argc, char** argv) {
       static_cast<long long>(r.collapses), static_cast<long long>(r.boundary_collapses),
       static_cast<long long>(r.flips), r.max_wcn_before, r.max_wcn_after, r.passes, stop, r.hausd,
       r.seconds, out.c_str());
+  if (a.has("--fields"))
+    std::printf("wrote %s (%d fields transferred, %lld nodes outside the input clamped)\n",
+                sol_path_of(out).c_str(), static_cast<int>(moved.types.size()),
+                static_cast<long long>(n_outside));
+  if (a.has("--vtu")) std::printf("wrote %s\n", a.get("--vtu").c_str());
   return status == TETMESH_CANCELLED ? 130 : 0;
 }
 
