@@ -140,6 +140,15 @@ set_target_properties(c_api_adapt_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUI
                                                   C_EXTENSIONS OFF)
 add_test(NAME c_api_adapt_test COMMAND c_api_adapt_test)
 
+# Bad input to the solver-loop entry points: sizes <= 0 or NaN, a sizing that does not cover
+# the mesh, field arrays of the wrong length, a fixed node displaced through the boundary.
+add_executable(c_api_bad_input_test c_api_bad_input_test.c)
+target_link_libraries(c_api_bad_input_test PRIVATE tetmesh m)
+target_include_directories(c_api_bad_input_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(c_api_bad_input_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                      C_EXTENSIONS OFF)
+add_test(NAME c_api_bad_input_test COMMAND c_api_bad_input_test)
+
 # Mesh generation (tetmesh_generate, tetmesh_generate_file, holes/regions, the WCN bound) from
 # C99: both meshers on a cube and on a tests/data surface.
 add_executable(c_api_generate_test c_api_generate_test.c)

@@ -13,6 +13,10 @@
 struct tetmesh_sizing {
   std::shared_ptr<const tetmesh::sizing::SizingField> field;
   std::shared_ptr<const tetmesh::sizing::VdbSizing> grid;  // null for a field without a grid
+  // A nodal sizing holds data only over the mesh it was built from (beyond it the grid just
+  // grows toward hmax): tetmesh_adapt refuses a mesh that leaves this box.
+  bool has_domain = false;
+  double domain_lo[3] = {0, 0, 0}, domain_hi[3] = {0, 0, 0};
 };
 
 namespace tetmesh::capi {

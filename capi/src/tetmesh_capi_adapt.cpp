@@ -1,5 +1,8 @@
 // C API: adaptation to a sizing field (core/adapt), origins of the adapted mesh, size
 // conformity, and the sizing fields made from solver data (nodal sizes, a callback).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,6 +82,41 @@ void write_origins(const std::vector<int32_t>& origin, int base, int64_t* out) {
   for (size_t i = 0; i < origin.size(); ++i) out[i] = origin[i] < 0 ? -1 : origin[i] + base;
 }
 
+// The bounding box of the mesh a nodal sizing is built from: its domain.
+void set_domain(tetmesh_sizing& s, const tetmesh::TetMesh& mesh) {
+  s.has_domain = mesh.node_count() > 0;
+  for (int32_t v = 0; v < mesh.node_count(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      const double x = mesh.node(v)[k];
+      s.domain_lo[k] = v == 0 ? x : std::min(s.domain_lo[k], x);
+      s.domain_hi[k] = v == 0 ? x : std::max(s.domain_hi[k], x);
+    }
+}
+
+// Refuses a mesh with a node outside the sizing's domain (a relative tolerance of 1e-6 of the
+// domain's diagonal): the first such node in the handle's base.
+void require_covered(const tetmesh_sizing& s, const tetmesh_handle& m) {
+  if (!s.has_domain) return;
+  double diag2 = 0;
+  for (int k = 0; k < 3; ++k)
+    diag2 += (s.domain_hi[k] - s.domain_lo[k]) * (s.domain_hi[k] - s.domain_lo[k]);
+  const double tol = 1e-6 * std::sqrt(diag2);
+  for (int32_t v = 0; v < m.mesh.node_count(); ++v) {
+    const double* p = m.mesh.node(v);
+    for (int k = 0; k < 3; ++k)
+      if (p[k] < s.domain_lo[k] - tol || p[k] > s.domain_hi[k] + tol) {
+        char box[256];
+        std::snprintf(
+            box, sizeof box,
+            "(%.9g, %.9g, %.9g) is outside the box [%.9g, %.9g] x [%.9g, %.9g] x [%.9g, %.9g]",
+            p[0], p[1], p[2], s.domain_lo[0], s.domain_hi[0], s.domain_lo[1], s.domain_hi[1],
+            s.domain_lo[2], s.domain_hi[2]);
+        invalid("sizing does not cover the mesh: node " + std::to_string(v + m.base) + " at " +
+                box + " of the mesh its nodal sizes were given on");
+      }
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -94,6 +132,7 @@ tetmesh_status tetmesh_adapt(const tetmesh_t* in, const tetmesh_sizing_t* sizing
     if (report && report->struct_size < sizeof(size_t))
       invalid("report->struct_size = " + std::to_string(report->struct_size) +
               " is too small (set it to sizeof(tetmesh_adapt_report))");
+    require_covered(field, input);
     const tetmesh::adapt::AdaptOptions opts = adapt_options_from(options);
     tetmesh::adapt::AdaptProgressFn hook;
     if (progress)
@@ -192,6 +231,7 @@ tetmesh_status tetmesh_sizing_create_nodal(const tetmesh_t* mesh, int64_t n, con
     auto s = std::make_unique<tetmesh_sizing>();
     s->grid = tetmesh::adapt::nodal_sizing(m.mesh, h, p);
     s->field = s->grid;
+    set_domain(*s, m.mesh);
     *out = tetmesh::capi::publish_sizing(std::move(s));
     return TETMESH_OK;
   });
@@ -224,6 +264,7 @@ tetmesh_status tetmesh_sizing_create_nodal_sol(const tetmesh_t* mesh, const char
       tetmesh::fail(e.status(), file + ": " + e.what());
     }
     s->field = s->grid;
+    set_domain(*s, m.mesh);
     *out = tetmesh::capi::publish_sizing(std::move(s));
     return TETMESH_OK;
   });
