@@ -15,7 +15,7 @@ target_link_libraries(bench_pseudo_tiling_quality PRIVATE tetmesh_core)
 add_executable(bench_sizing bench_sizing.cpp)
 target_link_libraries(bench_sizing PRIVATE tetmesh_core)
 # The size-conformity protocol of issue 8 on V05 / V04 (core/adapt).
-add_executable(adapt_bench adapt_bench.cpp)
+add_executable(adapt_bench adapt_bench.cpp adapt_bench_histogram.cpp)
 target_link_libraries(adapt_bench PRIVATE tetmesh_core)
 # Issue 7's generation table: one surface, one method a process (bench/generate_bench.sh).
 add_executable(bench_generate bench_generate.cpp)

@@ -1,6 +1,7 @@
 // The size-conformity protocol of issue 8 (bench, run by hand, not a test):
 //   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh|-] [key=value ...]
-// keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing).
+// keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing), and
+// svg=FILE.svg: the histogram of L before and after every pass (adapt_bench_histogram.hpp).
 // The analytic size (coordinates normalized to [0,1] by the bounding box, h scaled by its
 // largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
 // graded with hgrad 1.3), and the mesh is adapted; for more passes the sizes are
@@ -15,7 +16,9 @@
 
 #include "adapt/adapt.hpp"
 #include "adapt/conformity.hpp"
+#include "adapt/mesh_edges.hpp"
 #include "adapt/solver_sizing.hpp"
+#include "adapt_bench_histogram.hpp"
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
 
@@ -72,12 +75,15 @@ int main(int argc, char** argv) {
   const int passes = argc > 3 ? std::atoi(argv[3]) : 1;
   adapt::AdaptOptions options;
   double hgrad = 1.3;
+  std::string svg_path;
   for (int i = 5; i < argc; ++i) {
     const std::string kv = argv[i];
     const size_t eq = kv.find('=');
     const std::string key = kv.substr(0, eq);
     const double value = eq == std::string::npos ? 0 : std::atof(kv.c_str() + eq + 1);
-    if (key == "collapse_max_wcn")
+    if (key == "svg")
+      svg_path = kv.substr(eq + 1);
+    else if (key == "collapse_max_wcn")
       options.collapse_max_wcn = value;
     else if (key == "collapse_rounds")
       options.collapse_rounds = static_cast<int>(value);
@@ -102,6 +108,14 @@ int main(int argc, char** argv) {
     if (!data.fixed_nodes.empty()) mesh.set_fixed_nodes(data.fixed_nodes);
     const CaseSizing exact(v04, box);
     const adapt::RatioStats first = adapt::size_conformity(mesh, exact);
+    static const char* const kColors[] = {"#808080", "#1f5fbf", "#d0402b", "#2b9d3c", "#8e44ad"};
+    std::vector<bench::RatioSeries> histogram;
+    auto add_series = [&](const std::string& label) {
+      if (svg_path.empty()) return;
+      histogram.push_back({label, kColors[histogram.size() % 5],
+                           adapt::edge_ratios(mesh, adapt::unique_edges(mesh), exact)});
+    };
+    add_series("input");
     std::printf(
         "| case | pass | tets | within [1/sqrt2, sqrt2] | L min | L q10 | L median | L q90 | "
         "L max | max WCN | splits | collapses | flips | passes | stop | seconds |\n");
@@ -138,8 +152,19 @@ int main(int argc, char** argv) {
           static_cast<long long>(r.collapse_rejected_by[2]),
           static_cast<long long>(r.collapse_rejected_by[3]));
       std::fflush(stdout);
+      add_series("after pass " + std::to_string(pass));
     }
     std::printf("total %.2f s\n", total);
+    if (!svg_path.empty()) {
+      const std::string name = std::string(argv[1]) == "v04" ? "V04 cube-cylinder" : "V05 brick";
+      std::FILE* f = std::fopen(svg_path.c_str(), "w");
+      if (!f) throw Error(Status::kIoError, "cannot write '" + svg_path + "'");
+      const std::string svg = bench::ratio_histogram_svg(
+          histogram, name + ": edge-length ratio L before and after adaptation");
+      std::fputs(svg.c_str(), f);
+      std::fclose(f);
+      std::printf("wrote %s\n", svg_path.c_str());
+    }
     if (argc > 4 && std::strcmp(argv[4], "-") != 0) {
       io::MeshData out;
       out.xyz = mesh.coordinates();
