@@ -72,14 +72,13 @@ program adapt_solver_loop
       fields(2, i) = linear(xyz(:, i))
     end do
     call tetmesh_sizing_create_nodal(sizing, mesh, h, opts, stat=ierr)
-    call require(ierr == TETMESH_OK, "nodal sizing: "//tetmesh_last_error())
+    call require_status(ierr == TETMESH_OK, "nodal sizing")
     call tetmesh_adapt(mesh, sizing, adapted, opts, report, stat=ierr)
-    call require(ierr == TETMESH_OK .or. ierr == TETMESH_STOPPED_EARLY, &
-                 "adapt: "//tetmesh_last_error())
+    call require_status(ierr == TETMESH_OK .or. ierr == TETMESH_STOPPED_EARLY, "adapt")
 
     ! ---- invariants of the adapted mesh ----
     call tetmesh_check(adapted, stat=ierr)
-    call require(ierr == TETMESH_OK, "check: "//tetmesh_last_error())
+    call require_status(ierr == TETMESH_OK, "check")
     call tetmesh_quality(adapted, q)
     call require(q%inverted == 0 .and. report%inverted_after == 0, "inverted tets after adapt")
     call tetmesh_get_sizes(adapted, nnew, tnew)
@@ -142,6 +141,8 @@ program adapt_solver_loop
   call tetmesh_destroy(input)
   call tetmesh_locator_destroy(input_locator)
   call tetmesh_options_destroy(opts)
+  ! Variables of a main program are saved: free them, or a leak checker reports them.
+  deallocate(xyz, new_xyz, tets, tris, tags, input_tags, moved)
   write (*, '(a)') "adapt_solver_loop: ok"
 
 contains
@@ -154,6 +155,13 @@ contains
       error stop 1
     end if
   end subroutine require
+
+  ! A failed library call: its message, fetched only then.
+  subroutine require_status(ok, call_name)
+    logical, intent(in) :: ok
+    character(len=*), intent(in) :: call_name
+    if (.not. ok) call require(.false., call_name//": "//tetmesh_last_error())
+  end subroutine require_status
 
   pure function solution(x) result(u)
     real(c_double), intent(in) :: x(3)
@@ -273,7 +281,7 @@ contains
     real(c_double), pointer :: dst2(:, :)
     dst2(1:2, 1:n) => dst
     call tetmesh_transfer_nodal(mesh, adapted, src, dst2, outside, stat=ierr)
-    call require(ierr == TETMESH_OK, "transfer: "//tetmesh_last_error())
+    call require_status(ierr == TETMESH_OK, "transfer")
   end subroutine transfer
 
 end program adapt_solver_loop
