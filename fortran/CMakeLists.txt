@@ -82,7 +82,8 @@ target_link_libraries(adapt_solver_loop PRIVATE tetmesh_fortran)
 if(TETMESH_BUILD_TESTS)
   add_test(NAME fortran_adapt_solver_loop
            COMMAND adapt_solver_loop ${TETMESH_TEST_DATA_DIR}/volumes/V06_cgal_sphere/sphere.mesh)
-  set_tests_properties(fortran_adapt_solver_loop PROPERTIES TIMEOUT 600)
+  # About 10 s in Release; the ASan build took 7 min on a loaded 2-core machine.
+  set_tests_properties(fortran_adapt_solver_loop PROPERTIES TIMEOUT 1500)
 endif()
 
 if(TETMESH_BUILD_TESTS)
