@@ -20,6 +20,12 @@ add_test(NAME cli_generate_test
                  ${TETMESH_TEST_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_generate_test_out)
 set_tests_properties(cli_generate_test PROPERTIES TIMEOUT 900)
 
+# `tetmesh adapt --fields --vtu`: linear fields exact on the adapted nodes, bad field files.
+add_test(NAME cli_adapt_fields_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adapt_fields_test.sh $<TARGET_FILE:tetmesh_cli>
+                 ${TETMESH_TEST_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_adapt_fields_test_out)
+set_tests_properties(cli_adapt_fields_test PROPERTIES TIMEOUT 600)
+
 # The engine on every volume mesh of the test data (V01 and V05 only when the optional large
 # inputs are there), checking the invariants after optimizing.
 add_executable(shared_data_optimize_test shared_data_optimize_test.cpp)
@@ -133,6 +139,15 @@ target_include_directories(c_api_adapt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(c_api_adapt_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                                                   C_EXTENSIONS OFF)
 add_test(NAME c_api_adapt_test COMMAND c_api_adapt_test)
+
+# Bad input to the solver-loop entry points: sizes <= 0 or NaN, a sizing that does not cover
+# the mesh, field arrays of the wrong length, a fixed node displaced through the boundary.
+add_executable(c_api_bad_input_test c_api_bad_input_test.c)
+target_link_libraries(c_api_bad_input_test PRIVATE tetmesh m)
+target_include_directories(c_api_bad_input_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(c_api_bad_input_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                      C_EXTENSIONS OFF)
+add_test(NAME c_api_bad_input_test COMMAND c_api_bad_input_test)
 
 # Mesh generation (tetmesh_generate, tetmesh_generate_file, holes/regions, the WCN bound) from
 # C99: both meshers on a cube and on a tests/data surface.
