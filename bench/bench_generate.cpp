@@ -120,7 +120,12 @@ int main(int argc, char** argv) {
     if (method == "seed" || method == "tetgen-mesher") {
       tetmesh::generation::GenerateOptions options;
       if (method != "seed") options.mesher = tetmesh::generation::Mesher::kTetGen;
-      mesh = tetmesh::generation::generate_mesh(surface, nullptr, options);
+      tetmesh::generation::GenerateReport report;
+      mesh = tetmesh::generation::generate_mesh(surface, nullptr, options, &report);
+      // The stages on stderr (the table row stays alone on stdout): wall and CPU seconds.
+      for (const auto& st : report.stages)
+        std::fprintf(stderr, "stage %-20s %9.3f s wall %9.3f s cpu\n", st.name.c_str(), st.seconds,
+                     st.cpu_seconds);
 #if TETMESH_HAVE_TETGEN
     } else if (method == "tetgen" || method == "tetgen+opt") {
       mesh = tetmesh::generation::tetgen_tetrahedralize(surface, "pq1.414");

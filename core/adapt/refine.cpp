@@ -6,10 +6,12 @@
 #include <vector>
 
 #include "adapt/edge_split.hpp"
+#include "adapt/local_cycle.hpp"
 #include "adapt/mesh_edges.hpp"
 #include "common/status.hpp"
 #include "insertion/insertion.hpp"
 #include "optimize/optimize.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
 
@@ -113,6 +115,7 @@ RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
   const int32_t count = static_cast<int32_t>(plan.cavities.size());
   if (count == 0) return counts;
   const int32_t first = mesh.add_nodes(plan.midpoints.data(), count);
+  counts.first_node = first;
   SplitScratch scratch;
   for (int32_t i = 0; i < count; ++i) {
     split_edge(mesh, plan.cavities[i], first + i, scratch);
@@ -132,6 +135,12 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
          "refine: max_passes must be >= 0, not " + std::to_string(options.max_passes));
   RefineReport report;
   report.stop = RefineStop::kPassLimit;
+  // The cost of every tet, kept current across passes: a split's new tets all hold its
+  // midpoint, and the local cycle refreshes what it changes.
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  if (options.lsoi_cycle && options.local_cycle) costs.refresh_all(mesh);
+  std::vector<int32_t> new_nodes, star;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     const RefinePass counts = refine_pass(mesh, sizing, options);
     if (pass == 0) report.max_ratio_before = counts.max_ratio;
@@ -147,7 +156,18 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     ++report.passes;
     report.splits += counts.splits;
     report.boundary_splits += counts.boundary_splits;
-    if (options.lsoi_cycle) optimize(mesh, lsoi_default_options());
+    if (!options.lsoi_cycle) continue;
+    if (!options.local_cycle) {
+      optimize(mesh, lsoi_default_options());
+      continue;
+    }
+    new_nodes.resize(static_cast<size_t>(counts.splits));
+    std::iota(new_nodes.begin(), new_nodes.end(), counts.first_node);
+    for (int32_t v : new_nodes) {
+      mesh.tets_around_node(v, star);
+      for (int32_t t : star) costs.refresh(mesh, t);
+    }
+    local_cycle(mesh, costs, new_nodes, options.cycle);
   }
   final_counts(mesh, sizing, options, report);
   if (options.max_passes == 0) report.max_ratio_before = report.max_ratio_after;

@@ -1,13 +1,14 @@
 // Refinement toward a sizing field: edges with L = |e| / h(midpoint) above max_ratio are split
 // at their midpoints, longest first, in passes. Each pass splits an independent set of edges
 // (no two cavities share a tet, Omega_h's style, so a pass can later run in threads), then
-// runs the seed's LSOI convergence cycle (optimize with lsoi_default_options) on the result.
+// runs the seed's LSOI convergence cycle on the region it changed (local_cycle.hpp).
 // The mesh stays valid (every tet positive), fixed nodes keep their coordinates bit for bit,
 // and protected (tagged) edges are split only with split_boundary, on the discrete surface.
 #pragma once
 
 #include <cstdint>
 
+#include "adapt/local_cycle.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "sizing/sizing_field.hpp"
 
@@ -18,6 +19,10 @@ struct RefineOptions {
   bool split_boundary = false;            // also split edges of tagged faces (on the surface)
   int max_passes = 20;
   bool lsoi_cycle = true;  // the LSOI convergence cycle after each pass
+  // The cycle over the pass's cavities and a ring around them (local_cycle.hpp), not over
+  // the whole mesh (optimize with lsoi_default_options): same guarantees, work ~ the splits.
+  bool local_cycle = true;
+  LocalCycleOptions cycle;  // of the local cycle
 };
 
 enum class RefineStop : int {
@@ -47,6 +52,7 @@ struct RefinePass {
   int64_t protected_edges = 0;  // of those, left because protected (or pinched)
   int64_t invalid = 0;          // of those, left because a piece would not be positive
   double max_ratio = 0;         // max L at the start of the pass
+  int32_t first_node = -1;      // the midpoints are nodes [first_node, first_node + splits)
 };
 RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                        const RefineOptions& options);

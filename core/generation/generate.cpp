@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,7 @@ class Stages {
     end();
     name_ = name;
     stage_start_ = Clock::now();
+    cpu_start_ = std::clock();
     poll(fraction);
   }
   void poll(double fraction) const {
@@ -50,8 +52,9 @@ class Stages {
   }
   void end() {
     if (!name_) return;
-    report_.stages.push_back(
-        {name_, std::chrono::duration<double>(Clock::now() - stage_start_).count()});
+    report_.stages.push_back({name_,
+                              std::chrono::duration<double>(Clock::now() - stage_start_).count(),
+                              static_cast<double>(std::clock() - cpu_start_) / CLOCKS_PER_SEC});
     name_ = nullptr;
   }
   double total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
@@ -61,6 +64,7 @@ class Stages {
   GenerateReport& report_;
   const GenerateProgressFn& progress_;
   Clock::time_point start_, stage_start_;
+  std::clock_t cpu_start_ = 0;
   const char* name_ = nullptr;
 };
 

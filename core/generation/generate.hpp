@@ -43,6 +43,7 @@ struct GenerateStage {
   std::string name;  // "check", "box", "tiling", "boundary nodes", "recovery", "outside",
                      // "refinement", "simply partitioned", "optimize", "tetgen"
   double seconds = 0;
+  double cpu_seconds = 0;  // of the process (all threads), for profiling on a busy machine
 };
 
 struct GenerateReport {

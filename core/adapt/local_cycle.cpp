@@ -1,0 +1,124 @@
+#include "adapt/local_cycle.hpp"
+
+#include <algorithm>
+
+#include "smoothing/smoother.hpp"
+#include "topology/topology_pass.hpp"
+
+namespace tetmesh::adapt {
+
+namespace {
+
+// The region's scratch: its nodes and tets, with marks so each enters once.
+class Region {
+ public:
+  explicit Region(const TetMesh& mesh)
+      : mesh_(mesh),
+        node_mark_(static_cast<size_t>(mesh.node_count()), 0),
+        visited_(static_cast<size_t>(mesh.tet_slot_count()), 0) {}
+
+  void add_node(int32_t v) {
+    if (v < 0 || v >= mesh_.node_count() || node_mark_[v] || mesh_.node_tet(v) < 0) return;
+    node_mark_[v] = 1;
+    nodes_.push_back(v);
+  }
+  // Adds the nodes of the stars of the nodes [from, end).
+  void add_ring(size_t from) {
+    const size_t end = nodes_.size();
+    for (size_t i = from; i < end; ++i) {
+      star(nodes_[i]);
+      for (int32_t t : star_)
+        for (int k = 0; k < 4; ++k) add_node(mesh_.tet(t)[k]);
+    }
+  }
+  // The live tets of the stars of the region's nodes, each once.
+  const std::vector<int32_t>& tets() {
+    if (tet_mark_.size() < static_cast<size_t>(mesh_.tet_slot_count()))
+      tet_mark_.resize(static_cast<size_t>(mesh_.tet_slot_count()), 0);
+    tets_.clear();
+    for (int32_t v : nodes_) {
+      star(v);
+      for (int32_t t : star_)
+        if (!tet_mark_[t]) {
+          tet_mark_[t] = 1;
+          tets_.push_back(t);
+        }
+    }
+    for (int32_t t : tets_) tet_mark_[t] = 0;
+    return tets_;
+  }
+  size_t node_count() const { return nodes_.size(); }
+
+ private:
+  void star(int32_t v) {
+    if (visited_.size() < static_cast<size_t>(mesh_.tet_slot_count()))
+      visited_.resize(static_cast<size_t>(mesh_.tet_slot_count()), 0);
+    mesh_.tets_around_node(v, star_, visited_);
+  }
+
+  const TetMesh& mesh_;
+  std::vector<uint8_t> node_mark_, visited_, tet_mark_;
+  std::vector<int32_t> nodes_, tets_, star_;
+};
+
+double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
+  double worst = 0;
+  for (int32_t t : tets) worst = std::max(worst, costs.cost[t]);
+  return worst;
+}
+
+}  // namespace
+
+LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
+                             const LocalCycleOptions& options) {
+  LocalCycleReport report;
+  Region region(mesh);
+  for (int32_t v : seeds) region.add_node(v);
+  if (region.node_count() == 0) return report;
+  for (int r = 0; r < options.rings; ++r) region.add_ring(0);
+  report.region_tets = static_cast<int64_t>(region.tets().size());
+  report.initial_max_cost = max_over(costs, region.tets());
+
+  TopologyOptions topology_options;
+  topology_options.tolerance = options.tolerance;
+  topology_options.max_ring = options.max_ring;
+  TopologyPass topology(mesh, costs, topology_options);
+  SmoothingOptions smoothing_options;
+  smoothing_options.sweeps = options.sweeps;
+  smoothing_options.beta = options.beta;
+  smoothing_options.threads = 1;  // a region is a few thousand tets: threads cost more
+  Smoother smoother(mesh, costs, smoothing_options);
+
+  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets;
+  // The region's tets above the working threshold (a band below its worst tet, as optimize
+  // does, so a region already below the threshold still improves worst-first).
+  auto collect = [&] {
+    const std::vector<int32_t>& tets = region.tets();
+    const double threshold = std::min(options.threshold, 0.8 * max_over(costs, tets));
+    candidates.clear();
+    for (int32_t t : tets)
+      if (costs.cost[t] > threshold) candidates.push_back(t);
+  };
+  for (int cycle = 0; cycle < options.cycles; ++cycle) {
+    collect();
+    if (candidates.empty()) break;
+    nodes.clear();
+    for (int32_t t : candidates) nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
+    touched_nodes.clear();
+    topology.run(candidates, touched_nodes);
+    nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
+    // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
+    // boundary, fixed and isolated nodes itself.
+    touched_tets.clear();
+    smoother.run(nodes, touched_tets);
+  }
+  collect();
+  touched_nodes.clear();
+  if (!candidates.empty()) topology.run(candidates, touched_nodes);
+  report.final_max_cost = max_over(costs, region.tets());
+  report.flips = topology.stats().total();
+  report.node_moves = smoother.stats().moves;
+  return report;
+}
+
+}  // namespace tetmesh::adapt

@@ -1,0 +1,39 @@
+// The LSOI convergence cycle restricted to where a batch of insertions changed the mesh:
+// the stars of the seed nodes (the inserted points) and one more ring of tets around them.
+// Worst-first flips of the region's tets above a threshold, guarded smoothing (max cost only)
+// of their free nodes, a few cycles, then a final flip pass. Work is proportional to the
+// region, not to the mesh, so refinement passes of a few hundred splits stay cheap.
+//
+// Like optimize(): no tet is inverted, the mesh's max cost never rises, boundary faces, fixed
+// and boundary nodes and the node count are unchanged.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+#include "quality/tet_costs.hpp"
+
+namespace tetmesh::adapt {
+
+struct LocalCycleOptions {
+  int cycles = 2;           // flip + smoothing cycles
+  int sweeps = 2;           // smoothing sweeps per cycle
+  double threshold = 0.5;   // cost above which a region tet seeds the flips (WCN 2)
+  double beta = 0.3;        // smoothing step multiplier
+  double tolerance = 1e-6;  // a flip must lower the local max cost by this
+  int max_ring = 12;        // largest edge ring considered for removal
+  int rings = 1;            // rings of tets around the seed nodes' stars
+};
+
+struct LocalCycleReport {
+  int64_t region_tets = 0;  // tets in the region at the start
+  int64_t flips = 0, node_moves = 0;
+  double initial_max_cost = 0, final_max_cost = 0;  // over the region's tets
+};
+
+// `costs` must hold the current cost (quality::cost) of every live tet, and is kept current.
+LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
+                             const LocalCycleOptions& options = {});
+
+}  // namespace tetmesh::adapt

@@ -1,0 +1,154 @@
+#include "adapt/local_cycle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "adapt/adapt_test_util.hpp"
+#include "adapt/refine.hpp"
+#include "quality/quality.hpp"
+
+namespace tetmesh::adapt {
+namespace {
+
+using adapt_test::expect_maps_near;
+using adapt_test::tagged_box;
+using adapt_test::volume_by_region;
+
+TetCosts costs_of(const TetMesh& m) {
+  TetCosts c;
+  c.cost_fn = quality::cost;
+  c.refresh_all(m);
+  return c;
+}
+
+// One refinement pass without a cycle; returns its midpoints.
+std::vector<int32_t> split_once(TetMesh& m, double h) {
+  RefineOptions options;
+  options.lsoi_cycle = false;
+  const RefinePass pass = refine_pass(m, sizing::UniformSizing(h), options);
+  std::vector<int32_t> nodes(static_cast<size_t>(pass.splits));
+  std::iota(nodes.begin(), nodes.end(), pass.first_node);
+  return nodes;
+}
+
+struct Before {
+  std::vector<int32_t> tris, tags;
+  std::map<int32_t, double> volumes;
+  double max_cost = 0;
+  int32_t nodes = 0;
+};
+
+Before before_of(const TetMesh& m) {
+  Before b;
+  m.boundary_faces(b.tris, b.tags);
+  b.volumes = volume_by_region(m);
+  b.max_cost = costs_of(m).max_cost(m);
+  b.nodes = m.node_count();
+  return b;
+}
+
+void expect_kept(const TetMesh& m, const TetCosts& costs, const Before& b) {
+  const MeshCheck c = m.check();  // positive volumes included
+  ASSERT_TRUE(c.ok) << c.message;
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  EXPECT_EQ(tris, b.tris);
+  EXPECT_EQ(tags, b.tags);
+  expect_maps_near(b.volumes, volume_by_region(m), 1e-11);
+  EXPECT_EQ(m.node_count(), b.nodes);
+  const TetCosts fresh = costs_of(m);
+  EXPECT_LE(fresh.max_cost(m), b.max_cost);
+  // The caller's cost table is still current.
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    if (m.tet_alive(t)) {
+      ASSERT_DOUBLE_EQ(costs.cost[t], fresh.cost[t]) << "tet " << t;
+    }
+  }
+}
+
+TEST(LocalCycle, AfterSplitsKeepsInvariantsAndDoesNotRaiseTheMax) {
+  TetMesh m = tagged_box(4, 0.25, true);
+  const std::vector<int32_t> seeds = split_once(m, 0.5);
+  ASSERT_FALSE(seeds.empty());
+  const Before b = before_of(m);
+  TetCosts costs = costs_of(m);
+  const LocalCycleReport r = local_cycle(m, costs, seeds);
+  expect_kept(m, costs, b);
+  EXPECT_GT(r.region_tets, 0);
+  EXPECT_GT(r.flips + r.node_moves, 0);
+  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
+}
+
+TEST(LocalCycle, LeavesTheMeshFarFromTheSeedsAlone) {
+  TetMesh m = tagged_box(6, 0.25);
+  // The free node nearest the corner (1, 1, 1) is the only seed.
+  int32_t seed = -1;
+  double best = 1e30;
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    const double* p = m.node(v);
+    const double d = std::hypot(p[0] - 1, p[1] - 1, p[2] - 1);
+    if (m.node_movable(v) && d < best) {
+      best = d;
+      seed = v;
+    }
+  }
+  ASSERT_GE(seed, 0);
+  const Before b = before_of(m);
+  const std::vector<double> xyz = m.coordinates();
+  TetCosts costs = costs_of(m);
+  LocalCycleOptions options;
+  options.threshold = 0.0;  // every region tet is a candidate
+  local_cycle(m, costs, {seed}, options);
+  expect_kept(m, costs, b);
+  // Nodes more than a few cells away did not move.
+  int far = 0;
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    const double* p = &xyz[3 * static_cast<size_t>(v)];
+    if (std::hypot(p[0] - 1, p[1] - 1, p[2] - 1) < 4.5) continue;
+    ++far;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(m.node(v)[k], p[k]) << "node " << v;
+    }
+  }
+  EXPECT_GT(far, 0);
+}
+
+TEST(LocalCycle, NoSeedsOrIsolatedSeedsChangeNothing) {
+  TetMesh m = tagged_box(3, 0.2);
+  const std::vector<double> xyz = m.coordinates();
+  const double lone[3] = {0.5, 0.5, 0.5};
+  const int32_t isolated = m.add_nodes(lone, 1);
+  TetCosts costs = costs_of(m);
+  const LocalCycleReport r = local_cycle(m, costs, {isolated, -3});
+  EXPECT_EQ(r.region_tets, 0);
+  EXPECT_EQ(r.flips + r.node_moves, 0);
+  EXPECT_EQ(std::vector<double>(m.coordinates().begin(), m.coordinates().begin() + xyz.size()),
+            xyz);
+}
+
+TEST(RefineToSize, LocalAndWholeMeshCyclesBothConvergeValid) {
+  for (const bool local : {true, false}) {
+    TetMesh m = tagged_box(4, 0.2, true);
+    std::vector<int32_t> tris, tags;
+    m.boundary_faces(tris, tags);
+    const std::map<int32_t, double> volumes = volume_by_region(m);
+    RefineOptions options;
+    options.local_cycle = local;
+    const RefineReport r = refine_to_size(m, sizing::UniformSizing(1.0), options);
+    EXPECT_EQ(r.stop, RefineStop::kConverged) << "local " << local;
+    EXPECT_GT(r.splits, 0);
+    const MeshCheck c = m.check();
+    ASSERT_TRUE(c.ok) << c.message;
+    std::vector<int32_t> tris_after, tags_after;
+    m.boundary_faces(tris_after, tags_after);
+    EXPECT_EQ(tris_after, tris);
+    EXPECT_EQ(tags_after, tags);
+    expect_maps_near(volumes, volume_by_region(m), 1e-11);
+    EXPECT_LE(r.max_interior_ratio_after, options.max_ratio);
+  }
+}
+
+}  // namespace
+}  // namespace tetmesh::adapt
