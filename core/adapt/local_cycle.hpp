@@ -1,5 +1,5 @@
 // The LSOI convergence cycle restricted to where a batch of insertions changed the mesh:
-// the stars of the seed nodes (the inserted points) and one more ring of tets around them.
+// the stars of the seed nodes (the inserted points) and their rings of neighbour nodes.
 // Worst-first flips of the region's tets above a threshold, guarded smoothing (max cost only)
 // of their free nodes, a few cycles, then a final flip pass. Work is proportional to the
 // region, not to the mesh, so refinement passes of a few hundred splits stay cheap.
@@ -16,14 +16,16 @@
 
 namespace tetmesh::adapt {
 
+// Defaults measured on S05 (fandisk): 2 cycles, 2 sweeps, threshold 0.5 and one ring left the
+// final optimize at max WCN 2.335; these reach the surface's bound, 1.8098.
 struct LocalCycleOptions {
-  int cycles = 2;           // flip + smoothing cycles
-  int sweeps = 2;           // smoothing sweeps per cycle
-  double threshold = 0.5;   // cost above which a region tet seeds the flips (WCN 2)
+  int cycles = 4;           // flip + smoothing cycles
+  int sweeps = 4;           // smoothing sweeps per cycle
+  double threshold = 0.3;   // cost above which a region tet seeds the flips (WCN 1.43)
   double beta = 0.3;        // smoothing step multiplier
   double tolerance = 1e-6;  // a flip must lower the local max cost by this
   int max_ring = 12;        // largest edge ring considered for removal
-  int rings = 1;            // rings of tets around the seed nodes' stars
+  int rings = 2;            // rings of nodes around the seeds whose stars form the region
 };
 
 struct LocalCycleReport {

@@ -82,7 +82,7 @@ TEST(LocalCycle, AfterSplitsKeepsInvariantsAndDoesNotRaiseTheMax) {
 }
 
 TEST(LocalCycle, LeavesTheMeshFarFromTheSeedsAlone) {
-  TetMesh m = tagged_box(6, 0.25);
+  TetMesh m = tagged_box(10, 0.25);
   // The free node nearest the corner (1, 1, 1) is the only seed.
   int32_t seed = -1;
   double best = 1e30;
@@ -106,7 +106,7 @@ TEST(LocalCycle, LeavesTheMeshFarFromTheSeedsAlone) {
   int far = 0;
   for (int32_t v = 0; v < m.node_count(); ++v) {
     const double* p = &xyz[3 * static_cast<size_t>(v)];
-    if (std::hypot(p[0] - 1, p[1] - 1, p[2] - 1) < 4.5) continue;
+    if (std::hypot(p[0] - 1, p[1] - 1, p[2] - 1) < 8.0) continue;
     ++far;
     for (int k = 0; k < 3; ++k) {
       ASSERT_EQ(m.node(v)[k], p[k]) << "node " << v;
