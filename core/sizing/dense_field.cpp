@@ -104,23 +104,12 @@ void grade(DenseField& f, double hgrad) {
             const int64_t i = cv[0] + dx;
             if (i < 0 || i >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
             const size_t m = f.index(i, j, k);
-            const double ex = static_cast<double>(i - cs[0]), ey = static_cast<double>(j - cs[1]),
-                         ez = static_cast<double>(k - cs[2]);
-            const double e2 = ex * ex + ey * ey + ez * ez;
-            // A voxel's value is its source's cone, so the cone from the source is never above
-            // the step through v (triangle inequality): when the cone cannot beat the
-            // neighbour's value, neither can the step. Tested on squares, without a sqrt;
-            // most neighbours end here once the front has passed.
-            if (slope > 0.0) {
-              // The accept test below, with a little slack so rounding never rejects more.
-              const double room = static_cast<double>(f.values[m]) * (1.0 - 4e-7) - hs;
-              const double reach = room / slope;
-              if (room <= 0.0 || e2 > reach * reach * (1.0 + 1e-6) + 1e-9) continue;
-            }
             // Cone from the neighbour's own value, and from the voxel its value came from.
             const double step =
                 hv + slope * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
-            const double cone = hs + slope * std::sqrt(e2);
+            const double ex = static_cast<double>(i - cs[0]), ey = static_cast<double>(j - cs[1]),
+                         ez = static_cast<double>(k - cs[2]);
+            const double cone = hs + slope * std::sqrt(ex * ex + ey * ey + ez * ez);
             const bool from_source = cone <= step;
             const auto candidate = static_cast<float>(from_source ? cone : step);
             // Only a real improvement (beyond float rounding) is propagated again:
