@@ -82,6 +82,13 @@ void grade(DenseField& f, double hgrad) {
     c[1] = (v / nx) % ny;
     c[2] = v / (nx * ny);
   };
+  // The 26 neighbour steps' lengths, by (dz + 1) * 9 + (dy + 1) * 3 + (dx + 1): the same
+  // values the loop would compute, once.
+  double step_length[27];
+  for (int q = 0; q < 27; ++q) {
+    const int dx = q % 3 - 1, dy = (q / 3) % 3 - 1, dz = q / 9 - 1;
+    step_length[q] = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+  }
   for (size_t b = 0; b < nbuckets; ++b) {
     // The bucket can grow while it is processed (values lowered into it).
     for (size_t e = 0; e < buckets[b].size(); ++e) {
@@ -105,8 +112,7 @@ void grade(DenseField& f, double hgrad) {
             if (i < 0 || i >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
             const size_t m = f.index(i, j, k);
             // Cone from the neighbour's own value, and from the voxel its value came from.
-            const double step =
-                hv + slope * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+            const double step = hv + slope * step_length[(dz + 1) * 9 + (dy + 1) * 3 + (dx + 1)];
             const double ex = static_cast<double>(i - cs[0]), ey = static_cast<double>(j - cs[1]),
                          ez = static_cast<double>(k - cs[2]);
             const double cone = hs + slope * std::sqrt(ex * ex + ey * ey + ez * ez);
