@@ -1,0 +1,41 @@
+// The LSOI convergence cycle restricted to where a batch of insertions changed the mesh:
+// the stars of the seed nodes (the inserted points) and their rings of neighbour nodes.
+// Worst-first flips of the region's tets above a threshold, guarded smoothing (max cost only)
+// of their free nodes, a few cycles, then a final flip pass. Work is proportional to the
+// region, not to the mesh, so refinement passes of a few hundred splits stay cheap.
+//
+// Like optimize(): no tet is inverted, the mesh's max cost never rises, boundary faces, fixed
+// and boundary nodes and the node count are unchanged.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+#include "quality/tet_costs.hpp"
+
+namespace tetmesh::adapt {
+
+// Defaults measured on S05 (fandisk): 2 cycles, 2 sweeps, threshold 0.5 and one ring left the
+// final optimize at max WCN 2.335; these reach the surface's bound, 1.8098.
+struct LocalCycleOptions {
+  int cycles = 4;           // flip + smoothing cycles
+  int sweeps = 4;           // smoothing sweeps per cycle
+  double threshold = 0.3;   // cost above which a region tet seeds the flips (WCN 1.43)
+  double beta = 0.3;        // smoothing step multiplier
+  double tolerance = 1e-6;  // a flip must lower the local max cost by this
+  int max_ring = 12;        // largest edge ring considered for removal
+  int rings = 2;            // rings of nodes around the seeds whose stars form the region
+};
+
+struct LocalCycleReport {
+  int64_t region_tets = 0;  // tets in the region at the start
+  int64_t flips = 0, node_moves = 0;
+  double initial_max_cost = 0, final_max_cost = 0;  // over the region's tets
+};
+
+// `costs` must hold the current cost (quality::cost) of every live tet, and is kept current.
+LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
+                             const LocalCycleOptions& options = {});
+
+}  // namespace tetmesh::adapt
