@@ -7,8 +7,13 @@
 //    strictly lowers the number of crossed faces and edges. Strictly lower means no cycle.
 //  - A missing triangle whose edges exist: the mesh edges that pierce it are removed the
 //    same way, while the number of piercing edges drops.
-//  - Last resort: a Steiner point inside the mesh (the centroid of a tet the segment or the
+//  - Then: a Steiner point inside the mesh (the centroid of a tet the segment or the
 //    triangle crosses, split in 1-4), then the flips again.
+//  - Last resort (Si & Gaertner's, TetGen's order): a missing edge, or the longest edge of a
+//    missing triangle, is split at its midpoint ON the surface; the pieces of the triangles
+//    holding it are recovered the same way, recursively. At the end every such point is
+//    suppressed (steiner_suppression.hpp): moved off the surface into the volume, with the
+//    pieces around it merged, so the boundary is exactly the input triangles.
 // Recovered triangles are protected from then on (no flip removes them or their edges).
 // Exact predicates decide every test.
 #pragma once
@@ -25,6 +30,11 @@ struct RecoveryOptions {
   int search_depth = 3;            // longest flip sequence tried when no single flip helps
   int max_steiner_per_item = 6;    // Steiner points per missing triangle
   int64_t max_steiner_total = -1;  // -1: no global bound; 0: flips only
+  // Splits of surface edges (midpoints ON the surface, suppressed into the volume at the
+  // end); 0: none, the default: on the coplanar CAD fans of S00 the pieces' new edges need
+  // ever more splits (measured: 1584 splits, the same 9 triangles left); -1: 4 per
+  // triangle plus 64.
+  int64_t max_surface_splits = 0;
 };
 
 struct RecoveryStats {
@@ -33,7 +43,9 @@ struct RecoveryStats {
   int64_t recovered_by_flips = 0;       // of those, recovered with flips only
   int64_t recovered_with_steiner = 0;   // needed Steiner points
   int64_t unrecovered = 0;
-  int64_t steiner_points = 0;
+  int64_t steiner_points = 0;             // interior points (also those suppression adds)
+  int64_t surface_steiner_points = 0;     // edge midpoints put on the surface
+  int64_t suppressed_steiner_points = 0;  // of those, moved off the surface at the end
   int64_t flips_2_3 = 0, edge_removals = 0;
   std::vector<int32_t> unrecovered_triangles;  // indices into tris, ascending
 };
