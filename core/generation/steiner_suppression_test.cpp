@@ -77,7 +77,7 @@ TEST(SteinerSuppression, FacePointLeavesTheSurface) {
   TetSurface s = tet_surface();
   const double volume = s.mesh.total_volume();
   const int32_t a = s.tris[6], b = s.tris[7], c = s.tris[8];  // triangle 2 (1, 2, 3)
-  const double centroid[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  const double centroid[3] = {0.25, 0.25, 0.5};               // exactly on the plane x + y + z = 1
   const int32_t m = split_at(s.mesh, centroid);
   const std::vector<SurfacePiece> around = {{{a, b, m}, 2}, {{b, c, m}, 2}, {{c, a, m}, 2}};
   for (const SurfacePiece& piece : around)
@@ -89,7 +89,7 @@ TEST(SteinerSuppression, FacePointLeavesTheSurface) {
 TEST(SteinerSuppression, IncompleteFanIsRefusedAndTheMeshUnchanged) {
   TetSurface s = tet_surface();
   const int32_t a = s.tris[6], b = s.tris[7], c = s.tris[8];
-  const double centroid[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  const double centroid[3] = {0.25, 0.25, 0.5};  // exactly on the plane x + y + z = 1
   const int32_t m = split_at(s.mesh, centroid);
   const int64_t tets = s.mesh.live_tet_count();
   // Two of the three pieces: the star is not cut into sectors.
