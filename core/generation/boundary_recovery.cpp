@@ -93,6 +93,42 @@ class Recoverer {
     return true;
   }
 
+  // A mesh edge that crosses the missing edge t in its plane (tet, x, y); false if none.
+  bool coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y) {
+    collect(t);
+    for (const Crossing& c : crossings_)
+      if (c.face < 0) {
+        tet = c.tet;
+        x = c.u;
+        y = c.v;
+        return true;
+      }
+    return false;
+  }
+
+  // Splits edge (x, y) of tet at the new node `node` (near the edge): every tet around it
+  // in two. False, with the mesh unchanged, if the ring is open or a new tet is not
+  // positive.
+  bool split_edge_at(int32_t tet, int32_t x, int32_t y, int32_t node) {
+    m_.edge_ring(tet, x, y, ring_, true);
+    if (!ring_.closed) return false;
+    std::vector<int32_t> nodes;
+    for (int32_t s : ring_.tets) {
+      const int32_t* n = m_.tet(s);
+      for (int32_t replaced : {x, y}) {
+        const size_t at = nodes.size();
+        nodes.insert(nodes.end(), n, n + 4);
+        for (int i = 0; i < 4; ++i)
+          if (nodes[at + i] == replaced) nodes[at + i] = node;
+        if (!positive(nodes[at], nodes[at + 1], nodes[at + 2], nodes[at + 3])) return false;
+      }
+    }
+    m_.replace_tets(ring_.tets.data(), static_cast<int>(ring_.tets.size()), nodes.data(),
+                    static_cast<int>(nodes.size() / 4), m_.region(ring_.tets[0]), kInteriorFace,
+                    slots_);
+    return true;
+  }
+
   bool exists(const Target& t) {
     return t.face() ? mesh_has_face(m_, t.a, t.b, t.c) : mesh_has_edge(m_, t.a, t.b);
   }
@@ -259,32 +295,35 @@ class Recoverer {
     const std::vector<int32_t>& r = ring_.ring;
     int old_cost = edge_cost(t, A, B);
     for (int i = 0; i < n; ++i) old_cost += face_cost(t, A, B, r[i]);
-    // Interval DP over the ring polygon: cost[i][k] = cheapest triangulation of r_i..r_k.
-    int cost[16][16], split[16][16];  // max_ring <= 16
+    // Interval DP over the ring polygon: cost(i, k) = cheapest triangulation of r_i..r_k.
+    dp_cost_.assign(static_cast<size_t>(n) * n, kInfinity);
+    dp_split_.assign(static_cast<size_t>(n) * n, -1);
+    auto cost = [&](int i, int k) -> int& { return dp_cost_[static_cast<size_t>(i) * n + k]; };
+    auto split = [&](int i, int k) -> int& { return dp_split_[static_cast<size_t>(i) * n + k]; };
     auto diagonal = [&](int i, int j) {
       if (j - i < 2 || (i == 0 && j == n - 1)) return 0;
       return edge_cost(t, r[i], r[j]) + face_cost(t, A, r[i], r[j]) + face_cost(t, B, r[i], r[j]);
     };
-    for (int i = 0; i + 1 < n; ++i) cost[i][i + 1] = 0;
+    for (int i = 0; i + 1 < n; ++i) cost(i, i + 1) = 0;
     for (int len = 2; len < n; ++len)
       for (int i = 0; i + len < n; ++i) {
         const int k = i + len;
-        cost[i][k] = kInfinity;
-        split[i][k] = -1;
+        cost(i, k) = kInfinity;
+        split(i, k) = -1;
         for (int j = i + 1; j < k; ++j) {
-          if (cost[i][j] >= kInfinity || cost[j][k] >= kInfinity) continue;
+          if (cost(i, j) >= kInfinity || cost(j, k) >= kInfinity) continue;
           if (!positive(r[i], r[j], r[k], B) || !positive(r[i], r[k], r[j], A)) continue;
-          const int total = cost[i][j] + cost[j][k] + face_cost(t, r[i], r[j], r[k]) +
+          const int total = cost(i, j) + cost(j, k) + face_cost(t, r[i], r[j], r[k]) +
                             diagonal(i, j) + diagonal(j, k);
-          if (total < cost[i][k]) {
-            cost[i][k] = total;
-            split[i][k] = j;
+          if (total < cost(i, k)) {
+            cost(i, k) = total;
+            split(i, k) = j;
           }
         }
       }
-    if (cost[0][n - 1] >= kInfinity) return;
+    if (cost(0, n - 1) >= kInfinity) return;
     Move m;
-    m.delta = cost[0][n - 1] - old_cost;
+    m.delta = cost(0, n - 1) - old_cost;
     m.edge_removal = true;
     m.x = A;
     m.y = B;
@@ -293,7 +332,7 @@ class Recoverer {
       const auto [i, k] = stack.back();
       stack.pop_back();
       if (k - i < 2) continue;
-      const int j = split[i][k];
+      const int j = split(i, k);
       if (j - i >= 2) m.created.push_back(edge_key(r[i], r[j]));
       if (k - j >= 2) m.created.push_back(edge_key(r[j], r[k]));
       m.new_nodes.insert(m.new_nodes.end(), {r[i], r[j], r[k], B});
@@ -479,6 +518,7 @@ class Recoverer {
   std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
   int neutral_left_ = 0;
   EdgeRing ring_;
+  std::vector<int> dp_cost_, dp_split_;  // the ring triangulation's interval tables
 };
 
 }  // namespace
@@ -554,12 +594,8 @@ class SurfaceSplitter {
   // Splits surface edge (u, w) at its midpoint; the new pieces that are not faces yet go
   // to `queue`. False if the point could not be inserted.
   bool split(int32_t u, int32_t w, std::vector<int32_t>& queue) {
-    double mid[3];
-    for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (m_.node(u)[k] + m_.node(w)[k]);
-    const int32_t node = m_.add_nodes(mid, 1);
-    PointInserter inserter(m_);
-    inserter.set_hint(m_.node_tet(u));
-    if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) return false;
+    const int32_t node = insert_on_edge(u, w);
+    if (node < 0) return false;
     ++rec_.stats.surface_steiner_points;
     steiner_.push_back(node);
     rec_.required.erase(edge_key(u, w));
@@ -628,6 +664,38 @@ class SurfaceSplitter {
 
   static constexpr int32_t kProtected = 1;
 
+  // The point that splits missing edge (u, w): where a mesh edge crosses it in its plane
+  // (that edge is split there, so the crossing is gone: Shewchuk's and Si's segment
+  // splitting), else its midpoint by Bowyer-Watson. The new node, or -1.
+  int32_t insert_on_edge(int32_t u, int32_t w) {
+    int32_t tet = -1, x = -1, y = -1;
+    if (!mesh_has_edge(m_, u, w) && rec_.coplanar_crossing({u, w, -1}, tet, x, y)) {
+      const Vec3 a = load(m_.node(u)), d1 = load(m_.node(w)) - a;
+      const Vec3 b = load(m_.node(x)), d2 = load(m_.node(y)) - b;
+      // a + s d1 = b + t d2, least squares in 3D (the lines meet in exact arithmetic).
+      const double a11 = dot(d1, d1), a12 = -dot(d1, d2), a22 = dot(d2, d2);
+      const double r1 = dot(d1, b - a), r2 = -dot(d2, b - a);
+      const double det = a11 * a22 - a12 * a12;
+      if (det > 0) {
+        const double s = (r1 * a22 - a12 * r2) / det;
+        if (s > 0.01 && s < 0.99) {
+          const Vec3 q = a + s * d1;
+          const double point[3] = {q.x, q.y, q.z};
+          const int32_t node = m_.add_nodes(point, 1);
+          if (rec_.split_edge_at(tet, x, y, node)) return node;
+          isolated_.push_back(node);
+        }
+      }
+    }
+    double mid[3];
+    for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (m_.node(u)[k] + m_.node(w)[k]);
+    const int32_t node = m_.add_nodes(mid, 1);
+    PointInserter inserter(m_);
+    inserter.set_hint(m_.node_tet(u));
+    if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) return -1;
+    return node;
+  }
+
   // Tags face (a, b, c) if it is a face of the mesh.
   void set_tag(const std::array<int32_t, 3>& t, int32_t tag) {
     m_.tets_around_node(t[0], star_);
@@ -666,7 +734,7 @@ class SurfaceSplitter {
   std::vector<uint8_t> alive_;
   std::unordered_map<uint64_t, std::vector<int32_t>> pieces_of_edge_;
   std::unordered_map<int32_t, std::vector<int32_t>> pieces_of_node_;
-  std::vector<int32_t> steiner_, star_;
+  std::vector<int32_t> steiner_, star_, isolated_;
 };
 
 // The last resort for the triangles flips and interior points left: surface edge splits,
@@ -677,7 +745,7 @@ void recover_by_surface_splits(Recoverer& rec, TetMesh& mesh, const std::vector<
   SurfaceSplitter splitter(rec, mesh, tris);
   const int64_t limit = options.max_surface_splits > 0
                             ? options.max_surface_splits
-                            : 64 + 4 * static_cast<int64_t>(tris.size() / 3);
+                            : 64 + 4 * static_cast<int64_t>(pending.size());
   std::vector<int32_t> queue(pending.rbegin(), pending.rend());
   int64_t splits = 0;
   while (!queue.empty()) {

@@ -26,15 +26,13 @@
 namespace tetmesh::generation {
 
 struct RecoveryOptions {
-  int max_ring = 14;               // edge rings larger than this are not retriangulated (<= 16)
+  int max_ring = 14;               // edge rings larger than this are not retriangulated
   int search_depth = 3;            // longest flip sequence tried when no single flip helps
   int max_steiner_per_item = 6;    // Steiner points per missing triangle
   int64_t max_steiner_total = -1;  // -1: no global bound; 0: flips only
-  // Splits of surface edges (midpoints ON the surface, suppressed into the volume at the
-  // end); 0: none, the default: on the coplanar CAD fans of S00 the pieces' new edges need
-  // ever more splits (measured: 1584 splits, the same 9 triangles left); -1: 4 per
-  // triangle plus 64.
-  int64_t max_surface_splits = 0;
+  // Splits of surface edges (ON the surface, suppressed into the volume at the end);
+  // -1: 4 per triangle left by the flips and interior points, plus 64; 0: none.
+  int64_t max_surface_splits = -1;
 };
 
 struct RecoveryStats {
