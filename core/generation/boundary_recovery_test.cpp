@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "geometry/predicates.hpp"
 #include "insertion/bounding_box.hpp"
 #include "insertion/insertion.hpp"
+#include "io/mesh_io.hpp"
 
 namespace tetmesh::generation {
 namespace {
@@ -145,6 +147,45 @@ TEST(BoundaryRecovery, FacesAlreadyPresentNeedNothing) {
   EXPECT_EQ(stats.missing_after_insertion, 0);
   EXPECT_EQ(stats.flips_2_3 + stats.edge_removals + stats.steiner_points, 0);
   expect_recovered(c, stats, volume);
+}
+
+// netgen's part1: fans of long thin coplanar triangles from an apex that is cocircular with
+// the fan's arc. Their spokes are crossed, in the fan's plane, by mesh edges whose rings
+// hold 24 to 37 tets (too many to retriangulate), so flips and interior points left 9
+// triangles. Splitting each such spoke where the crossing edge meets it, then suppressing
+// those surface points, recovers all of them.
+TEST(BoundaryRecovery, CadFansOfNetgenPart1AreRecoveredWithSuppressedSurfacePoints) {
+  const io::SurfaceData surface =
+      io::read_surface(TETMESH_TEST_DATA_DIR "/surfaces/S00_netgen_part1/netgen_part1.off");
+  std::vector<int32_t> tris = surface.tris;
+  Case c{bounding_box_mesh(surface.xyz, 0.1), {}};
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < c.mesh.node_count(); ++v) nodes.push_back(v);
+  PointInserter inserter(c.mesh);
+  for (int32_t v : brio_order(c.mesh, nodes, 1))
+    ASSERT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  for (int32_t& v : tris) v += kBoxCornerCount;
+  c.tris = tris;
+  const double volume = c.mesh.total_volume();
+  const std::vector<double> surface_xyz(
+      c.mesh.coordinates().begin(),
+      c.mesh.coordinates().begin() + 3 * (kBoxCornerCount + surface.xyz.size() / 3));
+  RecoveryOptions flips_and_interior_points;
+  flips_and_interior_points.max_surface_splits = 0;
+  {
+    Case without = c;
+    EXPECT_GT(recover_boundary(without.mesh, without.tris, flips_and_interior_points).unrecovered,
+              0);
+  }
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_EQ(stats.triangles, 380);
+  expect_recovered(c, stats, volume);
+  EXPECT_GT(stats.surface_steiner_points, 0);
+  EXPECT_EQ(stats.suppressed_steiner_points, stats.surface_steiner_points);
+  // The surface nodes did not move, and no node is left inside a surface triangle's plane
+  // region: every boundary face is an input triangle (checked above), so the Steiner
+  // points are all off the surface.
+  EXPECT_TRUE(std::equal(surface_xyz.begin(), surface_xyz.end(), c.mesh.coordinates().begin()));
 }
 
 }  // namespace
