@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "common/geometry.hpp"
 #include "common/status.hpp"
+#include "generation/steiner_suppression.hpp"
 #include "geometry/predicates.hpp"
 #include "insertion/insertion.hpp"
 #include "insertion/point_location.hpp"
@@ -88,6 +90,42 @@ class Recoverer {
     inserter.set_hint(where.tet);
     if (inserter.insert_split(node).status != InsertStatus::kInserted) return false;
     ++stats.steiner_points;
+    return true;
+  }
+
+  // A mesh edge that crosses the missing edge t in its plane (tet, x, y); false if none.
+  bool coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y) {
+    collect(t);
+    for (const Crossing& c : crossings_)
+      if (c.face < 0) {
+        tet = c.tet;
+        x = c.u;
+        y = c.v;
+        return true;
+      }
+    return false;
+  }
+
+  // Splits edge (x, y) of tet at the new node `node` (near the edge): every tet around it
+  // in two. False, with the mesh unchanged, if the ring is open or a new tet is not
+  // positive.
+  bool split_edge_at(int32_t tet, int32_t x, int32_t y, int32_t node) {
+    m_.edge_ring(tet, x, y, ring_, true);
+    if (!ring_.closed) return false;
+    std::vector<int32_t> nodes;
+    for (int32_t s : ring_.tets) {
+      const int32_t* n = m_.tet(s);
+      for (int32_t replaced : {x, y}) {
+        const size_t at = nodes.size();
+        nodes.insert(nodes.end(), n, n + 4);
+        for (int i = 0; i < 4; ++i)
+          if (nodes[at + i] == replaced) nodes[at + i] = node;
+        if (!positive(nodes[at], nodes[at + 1], nodes[at + 2], nodes[at + 3])) return false;
+      }
+    }
+    m_.replace_tets(ring_.tets.data(), static_cast<int>(ring_.tets.size()), nodes.data(),
+                    static_cast<int>(nodes.size() / 4), m_.region(ring_.tets[0]), kInteriorFace,
+                    slots_);
     return true;
   }
 
@@ -257,32 +295,35 @@ class Recoverer {
     const std::vector<int32_t>& r = ring_.ring;
     int old_cost = edge_cost(t, A, B);
     for (int i = 0; i < n; ++i) old_cost += face_cost(t, A, B, r[i]);
-    // Interval DP over the ring polygon: cost[i][k] = cheapest triangulation of r_i..r_k.
-    int cost[16][16], split[16][16];  // max_ring <= 16
+    // Interval DP over the ring polygon: cost(i, k) = cheapest triangulation of r_i..r_k.
+    dp_cost_.assign(static_cast<size_t>(n) * n, kInfinity);
+    dp_split_.assign(static_cast<size_t>(n) * n, -1);
+    auto cost = [&](int i, int k) -> int& { return dp_cost_[static_cast<size_t>(i) * n + k]; };
+    auto split = [&](int i, int k) -> int& { return dp_split_[static_cast<size_t>(i) * n + k]; };
     auto diagonal = [&](int i, int j) {
       if (j - i < 2 || (i == 0 && j == n - 1)) return 0;
       return edge_cost(t, r[i], r[j]) + face_cost(t, A, r[i], r[j]) + face_cost(t, B, r[i], r[j]);
     };
-    for (int i = 0; i + 1 < n; ++i) cost[i][i + 1] = 0;
+    for (int i = 0; i + 1 < n; ++i) cost(i, i + 1) = 0;
     for (int len = 2; len < n; ++len)
       for (int i = 0; i + len < n; ++i) {
         const int k = i + len;
-        cost[i][k] = kInfinity;
-        split[i][k] = -1;
+        cost(i, k) = kInfinity;
+        split(i, k) = -1;
         for (int j = i + 1; j < k; ++j) {
-          if (cost[i][j] >= kInfinity || cost[j][k] >= kInfinity) continue;
+          if (cost(i, j) >= kInfinity || cost(j, k) >= kInfinity) continue;
           if (!positive(r[i], r[j], r[k], B) || !positive(r[i], r[k], r[j], A)) continue;
-          const int total = cost[i][j] + cost[j][k] + face_cost(t, r[i], r[j], r[k]) +
+          const int total = cost(i, j) + cost(j, k) + face_cost(t, r[i], r[j], r[k]) +
                             diagonal(i, j) + diagonal(j, k);
-          if (total < cost[i][k]) {
-            cost[i][k] = total;
-            split[i][k] = j;
+          if (total < cost(i, k)) {
+            cost(i, k) = total;
+            split(i, k) = j;
           }
         }
       }
-    if (cost[0][n - 1] >= kInfinity) return;
+    if (cost(0, n - 1) >= kInfinity) return;
     Move m;
-    m.delta = cost[0][n - 1] - old_cost;
+    m.delta = cost(0, n - 1) - old_cost;
     m.edge_removal = true;
     m.x = A;
     m.y = B;
@@ -291,7 +332,7 @@ class Recoverer {
       const auto [i, k] = stack.back();
       stack.pop_back();
       if (k - i < 2) continue;
-      const int j = split[i][k];
+      const int j = split(i, k);
       if (j - i >= 2) m.created.push_back(edge_key(r[i], r[j]));
       if (k - j >= 2) m.created.push_back(edge_key(r[j], r[k]));
       m.new_nodes.insert(m.new_nodes.end(), {r[i], r[j], r[k], B});
@@ -477,6 +518,7 @@ class Recoverer {
   std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
   int neutral_left_ = 0;
   EdgeRing ring_;
+  std::vector<int> dp_cost_, dp_split_;  // the ring triangulation's interval tables
 };
 
 }  // namespace
@@ -496,6 +538,230 @@ bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c) {
     if (local_index(mesh.tet(t), b) >= 0 && local_index(mesh.tet(t), c) >= 0) return true;
   return false;
 }
+
+namespace {
+
+// The pieces of the input triangles while surface edges are split; piece i < count is
+// triangle i until split.
+class SurfaceSplitter {
+ public:
+  SurfaceSplitter(Recoverer& rec, TetMesh& mesh, const std::vector<int32_t>& tris)
+      : rec_(rec), m_(mesh) {
+    for (size_t i = 0; i < tris.size() / 3; ++i)
+      add_piece({{tris[3 * i], tris[3 * i + 1], tris[3 * i + 2]}, static_cast<int32_t>(i)});
+    for (size_t i = 0; i < pieces_.size(); ++i) set_tag(pieces_[i].nodes, kProtected);
+  }
+
+  // Recovered pieces carry a boundary tag while points are inserted, so that Bowyer-Watson
+  // cavities stop at them; interior again at the end (the caller tags the boundary).
+  void untag_all() {
+    for (size_t i = 0; i < pieces_.size(); ++i)
+      if (alive_[i]) set_tag(pieces_[i].nodes, kInteriorFace);
+  }
+
+  bool alive(int32_t id) const { return alive_[id] != 0; }
+
+  // Flips for the piece's edges and face; true if it is a face now.
+  bool recover(int32_t id) {
+    const std::array<int32_t, 3>& t = pieces_[id].nodes;
+    for (int k = 0; k < 3; ++k)
+      if (!rec_.recover_by_flips({t[k], t[(k + 1) % 3], -1})) return false;
+    if (!rec_.recover_by_flips({t[0], t[1], t[2]})) return false;
+    rec_.recovered.insert(sorted_face(t[0], t[1], t[2]));
+    set_tag(t, kProtected);
+    return true;
+  }
+
+  // The edge to split for a piece that flips do not recover: its longest missing edge, or
+  // its longest edge if all three exist.
+  std::array<int32_t, 2> edge_to_split(int32_t id) const {
+    const std::array<int32_t, 3>& t = pieces_[id].nodes;
+    int best = -1;
+    double best_length = -1;
+    for (int pass = 0; pass < 2 && best < 0; ++pass)
+      for (int k = 0; k < 3; ++k) {
+        const int32_t u = t[k], w = t[(k + 1) % 3];
+        if (pass == 0 && mesh_has_edge(m_, u, w)) continue;
+        const double length = distance2(u, w);
+        if (length > best_length) {
+          best_length = length;
+          best = k;
+        }
+      }
+    return {t[best], t[(best + 1) % 3]};
+  }
+
+  // Splits surface edge (u, w) at its midpoint; the new pieces that are not faces yet go
+  // to `queue`. False if the point could not be inserted.
+  bool split(int32_t u, int32_t w, std::vector<int32_t>& queue) {
+    const int32_t node = insert_on_edge(u, w);
+    if (node < 0) return false;
+    ++rec_.stats.surface_steiner_points;
+    steiner_.push_back(node);
+    rec_.required.erase(edge_key(u, w));
+    const std::vector<int32_t> holders = pieces_of_edge_[edge_key(u, w)];
+    for (int32_t id : holders) {
+      if (!alive_[id]) continue;
+      const SurfacePiece old = pieces_[id];
+      kill(id);
+      int k = 0;
+      while (!((old.nodes[k] == u && old.nodes[(k + 1) % 3] == w) ||
+               (old.nodes[k] == w && old.nodes[(k + 1) % 3] == u)))
+        ++k;
+      const int32_t x = old.nodes[k], y = old.nodes[(k + 1) % 3], z = old.nodes[(k + 2) % 3];
+      for (const std::array<int32_t, 3>& nodes :
+           {std::array<int32_t, 3>{x, node, z}, std::array<int32_t, 3>{node, y, z}}) {
+        const int32_t child = add_piece({nodes, old.parent});
+        if (mesh_has_face(m_, nodes[0], nodes[1], nodes[2])) {
+          rec_.recovered.insert(sorted_face(nodes[0], nodes[1], nodes[2]));
+          set_tag(nodes, kProtected);
+        } else
+          queue.push_back(child);
+      }
+    }
+    return true;
+  }
+
+  // Moves every surface Steiner point off the surface; returns how many.
+  int64_t suppress_all() {
+    int64_t done = 0;
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (size_t i = steiner_.size(); i-- > 0;) {
+        const int32_t v = steiner_[i];
+        if (v < 0) continue;
+        std::vector<SurfacePiece> around;
+        std::vector<int32_t> ids;
+        for (int32_t id : pieces_of_node_[v])
+          if (alive_[id]) {
+            around.push_back(pieces_[id]);
+            ids.push_back(id);
+          }
+        const SuppressionResult r = suppress_surface_steiner(m_, v, around);
+        if (!r.ok) continue;
+        rec_.stats.steiner_points += static_cast<int64_t>(r.moved_nodes.size()) - 1;
+        for (int32_t id : ids) kill(id);
+        for (const SurfacePiece& piece : r.merged) {
+          add_piece(piece);
+          rec_.recovered.insert(sorted_face(piece.nodes[0], piece.nodes[1], piece.nodes[2]));
+          set_tag(piece.nodes, kProtected);
+        }
+        steiner_[i] = -1;
+        ++done;
+        progress = true;
+      }
+    }
+    return done;
+  }
+
+ private:
+  double distance2(int32_t u, int32_t w) const {
+    double d = 0;
+    for (int k = 0; k < 3; ++k)
+      d += (m_.node(u)[k] - m_.node(w)[k]) * (m_.node(u)[k] - m_.node(w)[k]);
+    return d;
+  }
+
+  static constexpr int32_t kProtected = 1;
+
+  // The point that splits missing edge (u, w): where a mesh edge crosses it in its plane
+  // (that edge is split there, so the crossing is gone: Shewchuk's and Si's segment
+  // splitting), else its midpoint by Bowyer-Watson. The new node, or -1.
+  int32_t insert_on_edge(int32_t u, int32_t w) {
+    int32_t tet = -1, x = -1, y = -1;
+    if (!mesh_has_edge(m_, u, w) && rec_.coplanar_crossing({u, w, -1}, tet, x, y)) {
+      const Vec3 a = load(m_.node(u)), d1 = load(m_.node(w)) - a;
+      const Vec3 b = load(m_.node(x)), d2 = load(m_.node(y)) - b;
+      // a + s d1 = b + t d2, least squares in 3D (the lines meet in exact arithmetic).
+      const double a11 = dot(d1, d1), a12 = -dot(d1, d2), a22 = dot(d2, d2);
+      const double r1 = dot(d1, b - a), r2 = -dot(d2, b - a);
+      const double det = a11 * a22 - a12 * a12;
+      if (det > 0) {
+        const double s = (r1 * a22 - a12 * r2) / det;
+        if (s > 0.01 && s < 0.99) {
+          const Vec3 q = a + s * d1;
+          const double point[3] = {q.x, q.y, q.z};
+          const int32_t node = m_.add_nodes(point, 1);
+          if (rec_.split_edge_at(tet, x, y, node)) return node;
+          isolated_.push_back(node);
+        }
+      }
+    }
+    double mid[3];
+    for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (m_.node(u)[k] + m_.node(w)[k]);
+    const int32_t node = m_.add_nodes(mid, 1);
+    PointInserter inserter(m_);
+    inserter.set_hint(m_.node_tet(u));
+    if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) return -1;
+    return node;
+  }
+
+  // Tags face (a, b, c) if it is a face of the mesh.
+  void set_tag(const std::array<int32_t, 3>& t, int32_t tag) {
+    m_.tets_around_node(t[0], star_);
+    for (int32_t s : star_) {
+      const int32_t* n = m_.tet(s);
+      if (local_index(n, t[1]) < 0 || local_index(n, t[2]) < 0) continue;
+      int f = 0;
+      while (n[f] == t[0] || n[f] == t[1] || n[f] == t[2]) ++f;
+      m_.set_face_tag(4 * s + f, tag);
+      return;
+    }
+  }
+
+  int32_t add_piece(const SurfacePiece& piece) {
+    const int32_t id = static_cast<int32_t>(pieces_.size());
+    pieces_.push_back(piece);
+    alive_.push_back(1);
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = piece.nodes[k], b = piece.nodes[(k + 1) % 3];
+      pieces_of_edge_[edge_key(a, b)].push_back(id);
+      pieces_of_node_[a].push_back(id);
+      rec_.required.insert(edge_key(a, b));
+    }
+    return id;
+  }
+
+  void kill(int32_t id) {
+    alive_[id] = 0;
+    const std::array<int32_t, 3>& t = pieces_[id].nodes;
+    rec_.recovered.erase(sorted_face(t[0], t[1], t[2]));
+  }
+
+  Recoverer& rec_;
+  TetMesh& m_;
+  std::vector<SurfacePiece> pieces_;
+  std::vector<uint8_t> alive_;
+  std::unordered_map<uint64_t, std::vector<int32_t>> pieces_of_edge_;
+  std::unordered_map<int32_t, std::vector<int32_t>> pieces_of_node_;
+  std::vector<int32_t> steiner_, star_, isolated_;
+};
+
+// The last resort for the triangles flips and interior points left: surface edge splits,
+// then the suppression of every point they put on the surface.
+void recover_by_surface_splits(Recoverer& rec, TetMesh& mesh, const std::vector<int32_t>& tris,
+                               const std::vector<int32_t>& pending,
+                               const RecoveryOptions& options) {
+  SurfaceSplitter splitter(rec, mesh, tris);
+  const int64_t limit = options.max_surface_splits > 0
+                            ? options.max_surface_splits
+                            : 64 + 4 * static_cast<int64_t>(pending.size());
+  std::vector<int32_t> queue(pending.rbegin(), pending.rend());
+  int64_t splits = 0;
+  while (!queue.empty()) {
+    const int32_t id = queue.back();
+    queue.pop_back();
+    if (!splitter.alive(id) || splitter.recover(id)) continue;
+    if (splits >= limit) break;
+    const std::array<int32_t, 2> e = splitter.edge_to_split(id);
+    if (!splitter.split(e[0], e[1], queue)) continue;
+    ++splits;
+  }
+  rec.stats.suppressed_steiner_points = splitter.suppress_all();
+  splitter.untag_all();
+}
+
+}  // namespace
 
 RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
                                const RecoveryOptions& options) {
@@ -561,12 +827,18 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
       pending.swap(next);
     }
   }
-  rec.stats.unrecovered_triangles = pending;
+  if (!pending.empty() && options.max_surface_splits != 0) {
+    recover_by_surface_splits(rec, mesh, tris, pending, options);
+    for (int32_t i : pending) {
+      const int32_t* t = &tris[3 * static_cast<size_t>(i)];
+      if (mesh_has_face(mesh, t[0], t[1], t[2])) ++rec.stats.recovered_with_steiner;
+    }
+  }
   // A later Steiner point or flip never removes a recovered face, but check the final state.
   std::vector<int32_t> lost;
-  for (int32_t i : rec.stats.unrecovered_triangles) {
-    const int32_t* t = &tris[3 * static_cast<size_t>(i)];
-    if (!mesh_has_face(mesh, t[0], t[1], t[2])) lost.push_back(i);
+  for (size_t i = 0; i < count; ++i) {
+    const int32_t* t = &tris[3 * i];
+    if (!mesh_has_face(mesh, t[0], t[1], t[2])) lost.push_back(static_cast<int32_t>(i));
   }
   rec.stats.unrecovered_triangles = lost;
   rec.stats.unrecovered = static_cast<int64_t>(lost.size());
