@@ -16,6 +16,10 @@ namespace tetmesh::adapt {
 AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
   pass_optimize.boundary_flips = 1;
   final_optimize.boundary_flips = 1;
+  // Multi-face removal makes new edges between two apexes, often longer than the target
+  // size: off here, so that the optimizer does not undo the size conformity adapt reaches.
+  pass_optimize.multi_face_depth = 0;
+  final_optimize.multi_face_depth = 0;
 }
 
 const char* adapt_stop_name(AdaptStop stop) {

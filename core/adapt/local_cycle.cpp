@@ -82,6 +82,10 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   TopologyOptions topology_options;
   topology_options.tolerance = options.tolerance;
   topology_options.max_ring = options.max_ring;
+  // Multi-face removal makes a new edge between two apexes, often longer than the sizing
+  // allows: inside the refinement loop the next pass splits it again, so that the loop hits
+  // its pass limit (RefineToSize.GradedSizeWithBoundarySplitsConvergesEverywhere).
+  topology_options.multi_face_depth = 0;
   TopologyPass topology(mesh, costs, topology_options);
   SmoothingOptions smoothing_options;
   smoothing_options.sweeps = options.sweeps;
