@@ -138,16 +138,9 @@ int cmd_adapt(int argc, char** argv) {
                         {"--quiet", false},
                         {"--help", false},
                         {"-h", false}});
-  if (a.has("--help") || a.has("-h")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1)
-    throw CliError("adapt: expected one input mesh, got " + std::to_string(a.positional.size()) +
-                       " (see --help)",
-                   2);
-  const std::string out = a.get("-o", a.get("--output"));
-  if (out.empty()) throw CliError("adapt: missing -o OUT", 2);
+  if (print_help_if_asked(a, false)) return 0;
+  single_positional(a, "adapt", "input mesh");
+  const std::string out = output_path(a, "adapt");
   const int sources = a.has("--size") + a.has("--sizing") + a.has("--nodal-size");
   if (sources != 1)
     throw CliError("adapt: give exactly one of --size H, --sizing FILE.vdb, --nodal-size FILE.sol",

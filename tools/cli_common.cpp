@@ -157,6 +157,28 @@ const char* const kUsage =
     "  --histogram FILE.svg  relative-frequency plot of WCN\n"
     "  --quiet               no progress on stderr\n";
 
+bool print_help_if_asked(const Args& a, bool with_option_keys) {
+  if (!a.has("--help") && !a.has("-h")) return false;
+  std::fputs(kUsage, stdout);
+  if (with_option_keys) print_option_keys();
+  return true;
+}
+
+const std::string& single_positional(const Args& a, const std::string& command,
+                                     const std::string& what) {
+  if (a.positional.size() != 1)
+    throw CliError(command + ": expected one " + what + ", got " +
+                       std::to_string(a.positional.size()) + " (see --help)",
+                   2);
+  return a.positional[0];
+}
+
+std::string output_path(const Args& a, const std::string& command) {
+  const std::string out = a.get("-o", a.get("--output"));
+  if (out.empty()) throw CliError(command + ": missing -o OUT", 2);
+  return out;
+}
+
 void print_option_keys() {
   std::printf("\noptimizer option keys (--set KEY=VALUE):\n");
   for (int i = 0; i < tetmesh_options_count(); ++i) {

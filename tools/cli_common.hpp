@@ -60,6 +60,13 @@ struct Args {
 Args parse(const std::string& command, int argc, char** argv, int first,
            const std::map<std::string, bool>& flags);
 double parse_number(const std::string& flag, const std::string& text);
+// -h / --help: prints the usage (and the option keys if asked) and returns true.
+bool print_help_if_asked(const Args& a, bool with_option_keys);
+// The command's one positional argument (`what`: "input mesh"), or a usage error.
+const std::string& single_positional(const Args& a, const std::string& command,
+                                     const std::string& what);
+// -o / --output, or a usage error.
+std::string output_path(const Args& a, const std::string& command);
 // 1-based node ids separated by whitespace.
 std::vector<int32_t> read_fixed_file(const std::string& path);
 

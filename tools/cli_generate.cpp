@@ -199,18 +199,10 @@ int cmd_generate(int argc, char** argv) {
                         {"--quiet", false},
                         {"--help", false},
                         {"-h", false}});
-  if (a.has("--help") || a.has("-h")) {
-    std::fputs(kUsage, stdout);
-    print_option_keys();
-    return 0;
-  }
-  if (a.positional.size() != 1)
-    throw CliError("generate: expected one surface file, got " +
-                       std::to_string(a.positional.size()) + " (see --help)",
-                   2);
+  if (print_help_if_asked(a, true)) return 0;
+  single_positional(a, "generate", "surface file");
   const std::string surface = a.positional[0];
-  const std::string out = a.get("-o", a.get("--output"));
-  if (out.empty()) throw CliError("generate: missing -o OUT", 2);
+  const std::string out = output_path(a, "generate");
   if (a.has("--size") && a.has("--sizing"))
     throw CliError("generate: give --size or --sizing, not both", 2);
 

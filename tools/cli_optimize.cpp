@@ -95,17 +95,9 @@ int cmd_optimize(int argc, char** argv) {
                         {"--quiet", false},
                         {"--help", false},
                         {"-h", false}});
-  if (a.has("--help") || a.has("-h")) {
-    std::fputs(kUsage, stdout);
-    print_option_keys();
-    return 0;
-  }
-  if (a.positional.size() != 1)
-    throw CliError("optimize: expected one input mesh, got " + std::to_string(a.positional.size()) +
-                       " (see --help)",
-                   2);
-  const std::string out = a.get("-o", a.get("--output"));
-  if (out.empty()) throw CliError("optimize: missing -o OUT", 2);
+  if (print_help_if_asked(a, true)) return 0;
+  single_positional(a, "optimize", "input mesh");
+  const std::string out = output_path(a, "optimize");
 
   tetmesh_options_t* raw_options = nullptr;
   check(tetmesh_options_create(&raw_options));

@@ -18,14 +18,8 @@ int cmd_stats(int argc, char** argv) {
                         {"--vtu", true},
                         {"--help", false},
                         {"-h", false}});
-  if (a.has("--help") || a.has("-h")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1)
-    throw CliError(
-        "stats: expected one mesh, got " + std::to_string(a.positional.size()) + " (see --help)",
-        2);
+  if (print_help_if_asked(a, false)) return 0;
+  single_positional(a, "stats", "mesh");
   const std::string& path = a.positional[0];
   Mesh mesh = read_mesh(path);
   const tetmesh_quality_stats s = quality(mesh.get());
