@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
   const double total = now() - t0;
   std::printf(
       "\ntransfer of 5 nodal fields onto %d tets (%d nodes): %.3f s (locator with tagged "
-      "surfaces %.3f s), %lld outside\n",
-      target.live_tet_count(), target.node_count(), total, built, static_cast<long long>(outside));
+      "surfaces %.3f s), %lld outside, tet BVH built: %s\n",
+      target.live_tet_count(), target.node_count(), total, built, static_cast<long long>(outside),
+      old.tet_bvh_built() ? "yes" : "no");
   return 0;
 }

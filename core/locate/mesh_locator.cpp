@@ -105,6 +105,7 @@ const TetLocator& MeshLocator::tet_bvh() const {
   std::call_once(bvh_once_, [this] {
     bvh_ =
         std::make_unique<TetLocator>(xyz_.data(), xyz_.size() / 3, tets_.data(), tets_.size() / 4);
+    bvh_built_.store(true, std::memory_order_release);
   });
   return *bvh_;
 }
@@ -195,10 +196,17 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
     const double* p = xyz + 3 * i;
     // A walk from the last hit with a budget that grows with the distance to the previous
     // point: a step costs a few orient3d, a BVH query some dozens of them.
-    const int32_t start = strategy == LocateStrategy::kBvhOnly ? -1 : last;
-    const int steps = strategy == LocateStrategy::kWalkFirst ? tet_count()
-                      : previous                             ? walk_budget(p, previous)
-                                                             : 0;
+    int32_t start = strategy == LocateStrategy::kBvhOnly ? -1 : last;
+    int steps = strategy == LocateStrategy::kWalkFirst ? tet_count()
+                : previous                             ? walk_budget(p, previous)
+                                                       : 0;
+    // The batch's first point walks from the middle tet: about cbrt(tets) steps across a
+    // convex mesh, where the BVH this would otherwise build costs some 0.5 us a tet (and a
+    // transfer between meshes of one domain may then never need it).
+    if (!previous && strategy != LocateStrategy::kBvhOnly) {
+      start = tet_count() / 2;
+      steps = std::max(steps, first_walk_budget());
+    }
     previous = p;
     if (start >= 0 && steps > 0 && walk(p, start, steps, out[i])) {
       last = out[i].tet;
@@ -208,6 +216,10 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
     // Outside points say little about where the next one is.
     last = out[i].distance == 0 ? out[i].tet : -1;
   }
+}
+
+int MeshLocator::first_walk_budget() const {
+  return kAutoWalkSteps + static_cast<int>(8 * std::cbrt(static_cast<double>(tet_count())));
 }
 
 int MeshLocator::walk_budget(const double* p, const double* previous) const {

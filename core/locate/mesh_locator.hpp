@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -69,6 +70,8 @@ class MeshLocator {
   const int32_t* tet(int32_t t) const { return &tets_[4 * static_cast<size_t>(t)]; }
   const double* node(int32_t v) const { return &xyz_[3 * static_cast<size_t>(v)]; }
   double diagonal() const { return diagonal_; }
+  // Whether the tet BVH exists yet (it is built by the first query a walk cannot answer).
+  bool tet_bvh_built() const { return bvh_built_.load(std::memory_order_acquire); }
 
   // Barycentric tolerance: a point whose smallest coordinate is >= -kTolerance is inside.
   static constexpr double kTolerance = 1e-12;
@@ -89,6 +92,8 @@ class MeshLocator {
   bool walk(const double* p, int32_t start, int max_steps, Location& out) const;
   // Steps worth walking from the last hit at `previous` to p, rather than asking the BVH.
   int walk_budget(const double* p, const double* previous) const;
+  // Steps worth walking to a batch's first point from the middle tet.
+  int first_walk_budget() const;
   Location nearest_on_hull(const double* p) const;
 
   std::vector<double> xyz_;
@@ -99,6 +104,7 @@ class MeshLocator {
   double lo_[3] = {0, 0, 0}, extent_ = 0;  // bounding box corner and largest extent
   mutable std::once_flag bvh_once_;
   mutable std::unique_ptr<TetLocator> bvh_;  // built on first use
+  mutable std::atomic<bool> bvh_built_{false};
   Surface hull_;
   std::map<int32_t, Surface> tagged_;
 };

@@ -154,6 +154,30 @@ TEST(MeshLocator, NodesEdgesAndFacesAreInside) {
   }
 }
 
+// Guards the transfer's cost: a batch inside a convex mesh is found by walks alone (the
+// first from the middle tet), so the tet BVH, most of a locator's cost, is never built.
+TEST(MeshLocator, BatchInsideAConvexMeshNeedsNoBvh) {
+  const MeshArrays g = structured_box_mesh(12, 12, 12, 0.2, 7);
+  const TetMesh mesh = TetMesh::from_arrays(g.xyz, g.tets, {});
+  const MeshLocator locator(mesh);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 12.0);
+  std::vector<double> pts;
+  for (int i = 0; i < 2000; ++i) pts.insert(pts.end(), {u(rng), u(rng), u(rng)});
+  std::vector<Location> out(pts.size() / 3);
+  locator.locate_many(out.size(), pts.data(), out.data());
+  for (size_t i = 0; i < out.size(); i += 37)
+    expect_matches_oracle(mesh, &pts[3 * i], out[i], "convex batch");
+  for (const Location& l : out) EXPECT_EQ(l.distance, 0.0);
+  EXPECT_FALSE(locator.tet_bvh_built());
+  // A point outside still gets its nearest hull point (and builds the BVH to know it).
+  const double outside[3] = {13.5, 6.0, 6.0};
+  Location far;
+  locator.locate_many(1, outside, &far);
+  expect_matches_oracle(mesh, outside, far, "outside after walks");
+  EXPECT_TRUE(locator.tet_bvh_built());
+}
+
 TEST(MeshLocator, OutsidePointsGetTheNearestHullPointOnFacesEdgesAndCorners) {
   const TetMesh mesh = l_shape(3);
   const MeshLocator locator(mesh);
