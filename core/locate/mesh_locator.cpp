@@ -129,9 +129,11 @@ std::array<double, 4> MeshLocator::bary(const double* p, int32_t t) const {
           orient3d(a, b, c, p) / total};
 }
 
-bool MeshLocator::walk(const double* p, int32_t start, int max_steps, Location& out) const {
+bool MeshLocator::walk(const double* p, int32_t start, int max_steps, Location& out,
+                       int64_t* steps_taken) const {
   int32_t t = start;
   for (int step = 0; step < max_steps; ++step) {
+    if (steps_taken) ++*steps_taken;
     const std::array<double, 4> b = bary(p, t);
     int worst = 0;
     for (int f = 1; f < 4; ++f)
@@ -191,6 +193,10 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
   }
   int32_t last = -1;
   const double* previous = nullptr;
+  // Steps walked while the BVH does not exist, and the most worth spending so: its build
+  // costs about as much as 5 steps a tet.
+  int64_t walked_without_bvh = 0;
+  const int64_t without_bvh_limit = 4 * static_cast<int64_t>(tet_count());
   for (size_t r = 0; r < n; ++r) {
     const size_t i = order.empty() ? r : order[r];
     const double* p = xyz + 3 * i;
@@ -200,21 +206,24 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
     int steps = strategy == LocateStrategy::kWalkFirst ? tet_count()
                 : previous                             ? walk_budget(p, previous)
                                                        : 0;
-    // The batch's first point walks from the middle tet: about cbrt(tets) steps across a
-    // convex mesh, where the BVH this would otherwise build costs some 0.5 us a tet (and a
-    // transfer between meshes of one domain may then never need it).
-    if (!previous && strategy != LocateStrategy::kBvhOnly) {
-      start = tet_count() / 2;
+    // Until the tet BVH exists, a failed walk costs its build (some 0.5 us a tet), so walks
+    // get a budget of a few mesh diameters, the first one from the middle tet; a transfer
+    // between meshes of one convex domain then never builds it.
+    const bool no_bvh = strategy != LocateStrategy::kBvhOnly && !tet_bvh_built() &&
+                        walked_without_bvh < without_bvh_limit;
+    if (no_bvh) {
+      if (start < 0) start = tet_count() / 2;
       steps = std::max(steps, first_walk_budget());
     }
     previous = p;
-    if (start >= 0 && steps > 0 && walk(p, start, steps, out[i])) {
+    if (start >= 0 && steps > 0 &&
+        walk(p, start, steps, out[i], no_bvh ? &walked_without_bvh : nullptr)) {
       last = out[i].tet;
       continue;
     }
     out[i] = locate(p);
-    // Outside points say little about where the next one is.
-    last = out[i].distance == 0 ? out[i].tet : -1;
+    // An outside point's answer is the hull tet nearest to it: near the next point too.
+    last = out[i].tet;
   }
 }
 

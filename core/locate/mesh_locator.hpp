@@ -89,7 +89,9 @@ class MeshLocator {
   const SurfaceBvh& surface_bvh(const Surface& s) const;
   std::array<double, 4> bary(const double* p, int32_t t) const;
   // A walk of at most max_steps steps from tet `start`; false when it leaves the mesh.
-  bool walk(const double* p, int32_t start, int max_steps, Location& out) const;
+  // steps_taken, when given, is incremented by the steps walked.
+  bool walk(const double* p, int32_t start, int max_steps, Location& out,
+            int64_t* steps_taken = nullptr) const;
   // Steps worth walking from the last hit at `previous` to p, rather than asking the BVH.
   int walk_budget(const double* p, const double* previous) const;
   // Steps worth walking to a batch's first point from the middle tet.
