@@ -1,6 +1,11 @@
 // MeshLocator: walk, BVH fallback and nearest hull point (see mesh_locator.hpp).
 #include "locate/mesh_locator.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -102,9 +107,13 @@ MeshLocator::MeshLocator(const TetMesh& mesh, bool with_tagged_surfaces) {
 // The BVHs are built on first use (std::call_once: safe from several threads): a transfer
 // between close meshes may never need one, and the builds are most of a locator's cost.
 const TetLocator& MeshLocator::tet_bvh() const {
+  // Isolated: a thread waiting inside the build must not pick up another run of
+  // locate_many, which would re-enter this call_once.
   std::call_once(bvh_once_, [this] {
-    bvh_ =
-        std::make_unique<TetLocator>(xyz_.data(), xyz_.size() / 3, tets_.data(), tets_.size() / 4);
+    tbb::this_task_arena::isolate([this] {
+      bvh_ = std::make_unique<TetLocator>(xyz_.data(), xyz_.size() / 3, tets_.data(),
+                                          tets_.size() / 4);
+    });
     bvh_built_.store(true, std::memory_order_release);
   });
   return *bvh_;
@@ -112,8 +121,10 @@ const TetLocator& MeshLocator::tet_bvh() const {
 
 const SurfaceBvh& MeshLocator::surface_bvh(const Surface& s) const {
   std::call_once(s.once, [this, &s] {
-    s.bvh = std::make_unique<SurfaceBvh>(xyz_.data(), xyz_.size() / 3, s.tris.data(),
-                                         s.tris.size() / 3);
+    tbb::this_task_arena::isolate([this, &s] {
+      s.bvh = std::make_unique<SurfaceBvh>(xyz_.data(), xyz_.size() / 3, s.tris.data(),
+                                           s.tris.size() / 3);
+    });
   });
   return *s.bvh;
 }
@@ -175,30 +186,46 @@ Location MeshLocator::locate(const double* p, int32_t hint) const {
 
 void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
                               LocateStrategy strategy) const {
-  std::vector<size_t> order;
-  if (strategy == LocateStrategy::kAuto && n >= kSortAbove) {
-    // A large batch in Morton order of the points: consecutive points are then close, and
-    // the walk from the last hit wins over the BVH whatever order the caller had.
-    std::vector<std::pair<uint64_t, size_t>> keys(n);
-    const double scale = extent_ > 0 ? 1.0 / extent_ : 0.0;
-    for (size_t i = 0; i < n; ++i) {
-      uint64_t key = 0;
-      for (int k = 0; k < 3; ++k)
-        key |= morton_spread_bits(morton_quantize((xyz[3 * i + k] - lo_[k]) * scale)) << k;
-      keys[i] = {key, i};
-    }
-    std::sort(keys.begin(), keys.end());
-    order.resize(n);
-    for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+  if (strategy != LocateStrategy::kAuto || n < kSortAbove) {
+    locate_run(nullptr, 0, n, xyz, out, strategy, 4 * static_cast<int64_t>(tet_count()));
+    return;
   }
+  // A large batch in Morton order of the points: consecutive points are then close, and
+  // the walk from the last hit wins over the BVH whatever order the caller had.
+  std::vector<std::pair<uint64_t, size_t>> keys(n);
+  const double scale = extent_ > 0 ? 1.0 / extent_ : 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t key = 0;
+    for (int k = 0; k < 3; ++k)
+      key |= morton_spread_bits(morton_quantize((xyz[3 * i + k] - lo_[k]) * scale)) << k;
+    keys[i] = {key, i};
+  }
+  tbb::parallel_sort(keys.begin(), keys.end());
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+  // Runs of a fixed length, each walking from its own first point, in parallel: the answers
+  // depend on the run boundaries only, never on the thread count.
+  const size_t runs = (n + kRunLength - 1) / kRunLength;
+  const int64_t per_run_limit =
+      4 * static_cast<int64_t>(tet_count()) / static_cast<int64_t>(runs) + first_walk_budget();
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, runs, 1), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t run = range.begin(); run < range.end(); ++run)
+          locate_run(order.data(), run * kRunLength, std::min(n, (run + 1) * kRunLength), xyz, out,
+                     strategy, per_run_limit);
+      });
+}
+
+void MeshLocator::locate_run(const size_t* order, size_t begin, size_t end, const double* xyz,
+                             Location* out, LocateStrategy strategy,
+                             int64_t without_bvh_limit) const {
   int32_t last = -1;
   const double* previous = nullptr;
-  // Steps walked while the BVH does not exist, and the most worth spending so: its build
-  // costs about as much as 5 steps a tet.
+  // Steps walked while the BVH does not exist, up to without_bvh_limit: its build costs
+  // about as much as 5 steps a tet.
   int64_t walked_without_bvh = 0;
-  const int64_t without_bvh_limit = 4 * static_cast<int64_t>(tet_count());
-  for (size_t r = 0; r < n; ++r) {
-    const size_t i = order.empty() ? r : order[r];
+  for (size_t r = begin; r < end; ++r) {
+    const size_t i = order ? order[r] : r;
     const double* p = xyz + 3 * i;
     // A walk from the last hit with a budget that grows with the distance to the previous
     // point: a step costs a few orient3d, a BVH query some dozens of them.
@@ -206,11 +233,12 @@ void MeshLocator::locate_many(size_t n, const double* xyz, Location* out,
     int steps = strategy == LocateStrategy::kWalkFirst ? tet_count()
                 : previous                             ? walk_budget(p, previous)
                                                        : 0;
-    // Until the tet BVH exists, a failed walk costs its build (some 0.5 us a tet), so walks
-    // get a budget of a few mesh diameters, the first one from the middle tet; a transfer
-    // between meshes of one convex domain then never builds it.
-    const bool no_bvh = strategy != LocateStrategy::kBvhOnly && !tet_bvh_built() &&
-                        walked_without_bvh < without_bvh_limit;
+    // A first failed walk costs the tet BVH's build (some 0.5 us a tet), so walks get a
+    // budget of a few mesh diameters, the first one from the middle tet, up to a total of
+    // about that cost; a transfer between meshes of one convex domain then never builds it.
+    // (Not conditioned on whether the BVH exists: the answers must not depend on timing.)
+    const bool no_bvh =
+        strategy != LocateStrategy::kBvhOnly && walked_without_bvh < without_bvh_limit;
     if (no_bvh) {
       if (start < 0) start = tet_count() / 2;
       steps = std::max(steps, first_walk_budget());

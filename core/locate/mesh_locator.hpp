@@ -77,6 +77,8 @@ class MeshLocator {
   static constexpr double kTolerance = 1e-12;
   // kAuto sorts batches of at least this many points.
   static constexpr size_t kSortAbove = 256;
+  // kAuto locates a sorted batch in runs of this many points, in parallel.
+  static constexpr size_t kRunLength = 16384;
 
  private:
   struct Surface {
@@ -94,6 +96,10 @@ class MeshLocator {
             int64_t* steps_taken = nullptr) const;
   // Steps worth walking from the last hit at `previous` to p, rather than asking the BVH.
   int walk_budget(const double* p, const double* previous) const;
+  // Points order[begin..end) (or begin..end when order is null) in that order, each walking
+  // from the last one's answer.
+  void locate_run(const size_t* order, size_t begin, size_t end, const double* xyz, Location* out,
+                  LocateStrategy strategy, int64_t without_bvh_limit) const;
   // Steps worth walking to a batch's first point from the middle tet.
   int first_walk_budget() const;
   Location nearest_on_hull(const double* p) const;
