@@ -1,6 +1,7 @@
 #include "locate/mesh_locator.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -176,6 +177,33 @@ TEST(MeshLocator, BatchInsideAConvexMeshNeedsNoBvh) {
   locator.locate_many(1, outside, &far);
   expect_matches_oracle(mesh, outside, far, "outside after walks");
   EXPECT_TRUE(locator.tet_bvh_built());
+}
+
+// Guards determinism: a sorted batch runs in parallel runs, and its answers (tets and
+// barycentrics, inside and outside points alike) must not depend on the thread count.
+TEST(MeshLocator, LargeBatchAnswersDoNotDependOnTheThreadCount) {
+  const TetMesh mesh = l_shape(6);
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-0.2, 1.2);
+  std::vector<double> pts;
+  for (size_t i = 0; i < 3 * MeshLocator::kRunLength; ++i)
+    pts.insert(pts.end(), {u(rng), u(rng), u(rng)});
+  const size_t n = pts.size() / 3;
+  std::vector<Location> serial(n), parallel(n);
+  {
+    const MeshLocator locator(mesh);
+    tbb::task_arena one_thread(1);
+    one_thread.execute([&] { locator.locate_many(n, pts.data(), serial.data()); });
+  }
+  const MeshLocator locator(mesh);
+  locator.locate_many(n, pts.data(), parallel.data());
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(serial[i].tet, parallel[i].tet) << "point " << i;
+    ASSERT_EQ(serial[i].bary, parallel[i].bary) << "point " << i;
+    ASSERT_EQ(serial[i].distance, parallel[i].distance) << "point " << i;
+  }
+  for (size_t i = 0; i < n; i += 211)
+    expect_matches_oracle(mesh, &pts[3 * i], parallel[i], "batch");
 }
 
 TEST(MeshLocator, OutsidePointsGetTheNearestHullPointOnFacesEdgesAndCorners) {
