@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "common/status.hpp"
+#include "optimize/lookahead.hpp"
 #include "quality/quality.hpp"
 #include "quality/statistics.hpp"
 #include "smoothing/smoother.hpp"
@@ -61,6 +62,8 @@ void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
 // Stuck tets tried for composite moves per cycle: the worst ones only, so the search (a few
 // hundred trial positions per tet) stays a small share of a cycle.
 constexpr int kCompositeBudget = 32;
+// Worst tets the lookahead tries when a cycle stalls.
+constexpr int kLookaheadBudget = 32;
 
 // The `count` worst live tets, worst first (ties by slot).
 void worst_tets(const TetMesh& mesh, const TetCosts& costs, int count, std::vector<int32_t>& out) {
@@ -232,6 +235,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     last_max = std::min(last_max, now);
   };
   const bool composite = !seed_mode && options.composite_moves != 0;
+  LookaheadOptions lookahead_options;
+  lookahead_options.tolerance = options.tolerance;
+  lookahead_options.max_ring = options.max_ring;
+  Lookahead lookahead(mesh, costs, lookahead_options);
+  const bool use_lookahead = !seed_mode && options.lookahead != 0;
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes;
   std::vector<uint8_t> mark;
   double free_max = max_free_cost(mesh, costs);
@@ -264,6 +272,18 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       topology.run_composite(stuck, kCompositeBudget, composite_nodes);
       smoother.invalidate(composite_nodes);
       note_max(MoveKind::kNodeMoveFlip);
+    }
+    // A stalled cycle: composite moves of depth 2 at the worst tets (only here, so they cost
+    // nothing while plain flips and smoothing still make progress).
+    if (use_lookahead && !(current_max - costs.max_cost(mesh) >= options.min_improvement ||
+                           free_max - max_free_cost(mesh, costs) >= options.min_improvement)) {
+      worst_tets(mesh, costs, kLookaheadBudget, stuck);
+      const size_t before = composite_nodes.size();
+      lookahead.run(stuck, composite_nodes, [&](LookaheadMove move) {
+        note_max(move == LookaheadMove::kFlipFlip ? MoveKind::kFlipFlip : MoveKind::kSmoothFlip);
+      });
+      smoother.invalidate(
+          std::vector<int32_t>(composite_nodes.begin() + before, composite_nodes.end()));
     }
     report.cycles_run = cycle;
     const double previous_max = current_max, previous_free_max = free_max;
@@ -383,6 +403,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   const TopologyStats& t = topology.stats();
   report.node_move_flips = t.node_move_flips;
   report.multi_face_removals = t.multi_face_removals;
+  report.lookahead_flip_flips = lookahead.stats().flip_flips;
+  report.lookahead_smooth_flips = lookahead.stats().smooth_flips;
   report.flips_2_3 = t.flips_2_3;
   report.flips_3_2 = t.flips_3_2;
   report.flips_4_4 = t.flips_4_4;

@@ -22,7 +22,14 @@ enum class StopReason : int {
 const char* stop_reason_name(StopReason reason);
 
 // The kinds of move, for OptimizeReport::last_improvement.
-enum class MoveKind : int { kNone = 0, kFlip = 1, kSmoothing = 2, kNodeMoveFlip = 3 };
+enum class MoveKind : int {
+  kNone = 0,
+  kFlip = 1,
+  kSmoothing = 2,
+  kNodeMoveFlip = 3,
+  kFlipFlip = 4,    // lookahead.hpp: two flips together
+  kSmoothFlip = 5,  // lookahead.hpp: 2-ring smoothing, then a flip
+};
 
 struct OptimizeReport {
   double initial_max_cost = 0, final_max_cost = 0;
@@ -52,6 +59,10 @@ struct OptimizeReport {
   int64_t node_move_flips = 0;
   // Multi-face removals of 3 and more triangles (multi_face_removal.hpp).
   int64_t multi_face_removals = 0;
+  // Lookahead at stalls (lookahead.hpp): (flip, flip) pairs and (2-ring smoothing, flip)
+  // moves taken; their flips and node moves are not in the counts above.
+  int64_t lookahead_flip_flips = 0;
+  int64_t lookahead_smooth_flips = 0;
   // The kind of move that last lowered the max cost (of the max stage; kNone: none did).
   MoveKind last_improvement = MoveKind::kNone;
 };

@@ -31,6 +31,9 @@ const OptionSpec kSpecs[] = {
     {"multi_face_depth", true, 3, 0, 16,
      "multi-face removal: sandwiched triangles at most this many steps from the start (< 2: "
      "off; not in seed mode)"},
+    {"lookahead", true, 1, 0, 1,
+     "1: when a cycle stalls, (flip, flip) pairs and 2-ring smoothing + flip at the worst tets "
+     "(not in seed mode)"},
     {"threads", true, 0, 0, 256,
      "threads of the smoothing (0: the hardware concurrency); the result is the same for any"},
     {"hmin", false, 0, 0, 1e30, "sizing: smallest target edge length (0: no floor)"},
@@ -64,6 +67,7 @@ auto visit(Options& o, const std::string& key, F&& f) {
   if (key == "objective") return f(o.objective);
   if (key == "composite_moves") return f(o.composite_moves);
   if (key == "multi_face_depth") return f(o.multi_face_depth);
+  if (key == "lookahead") return f(o.lookahead);
   if (key == "threads") return f(o.threads);
   if (key == "hmin") return f(o.hmin);
   if (key == "hmax") return f(o.hmax);

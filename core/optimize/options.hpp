@@ -24,6 +24,7 @@ struct OptimizeOptions {
   int objective = 0;              // OptimizeObjective (ignored in seed mode)   [0, 1]
   int composite_moves = 1;        // 1: node move + flip at stuck worst tets    [0, 1]
   int multi_face_depth = 3;       // multi-face removal reach, < 2: off          [0, 16]
+  int lookahead = 1;              // 1: composite moves of lookahead.hpp at stalls [0, 1]
   int threads = 0;                // smoothing threads, 0: hardware concurrency [0, 256]
   // Sizing fields built from an option set (tetmesh_sizing_create_*), as in SizingParams;
   // the optimizer ignores them.
