@@ -31,6 +31,8 @@ module tetmesh_c
     integer(c_int) :: last_improvement = 0
     integer(c_int64_t) :: node_move_flips = 0
     integer(c_int64_t) :: multi_face_removals = 0
+    integer(c_int64_t) :: lookahead_flip_flips = 0
+    integer(c_int64_t) :: lookahead_smooth_flips = 0
   end type tetmesh_report
 
   ! Filled by the library and handed to the progress callback.

@@ -95,16 +95,19 @@ std::string report_text(const tetmesh_report& r) {
   if (r.distribution_fallback == 2) out += count_line("distribution worse, max lower: kept", 1);
   out += count_line("node move + flip", r.node_move_flips);
   out += count_line("multi-face removals", r.multi_face_removals);
+  out += count_line("flip + flip", r.lookahead_flip_flips);
+  out += count_line("2-ring smooth + flip", r.lookahead_smooth_flips);
   out += count_line("cycles", r.cycles_run);
   out += real_line("time", r.seconds, " s");
   char buf[96];
   std::snprintf(buf, sizeof buf, "%-20s %12s\n", "stop reason",
                 tetmesh_stop_reason_string(r.stop_reason));
   out += buf;
-  static const char* const kMoves[] = {"none", "flip", "smoothing", "node move + flip"};
+  static const char* const kMoves[] = {
+      "none", "flip", "smoothing", "node move + flip", "flip + flip", "2-ring smooth + flip"};
   const int last = r.last_improvement;
   std::snprintf(buf, sizeof buf, "%-20s %12s\n", "last max lowered by",
-                last >= 0 && last < 4 ? kMoves[last] : "?");
+                last >= 0 && last < 6 ? kMoves[last] : "?");
   return out + buf;
 }
 
@@ -187,7 +190,9 @@ std::string report_json(const tetmesh_report& r, int indent) {
                       {"distribution_fallback", std::to_string(r.distribution_fallback)},
                       {"last_improvement", std::to_string(r.last_improvement)},
                       {"node_move_flips", std::to_string(r.node_move_flips)},
-                      {"multi_face_removals", std::to_string(r.multi_face_removals)}},
+                      {"multi_face_removals", std::to_string(r.multi_face_removals)},
+                      {"lookahead_flip_flips", std::to_string(r.lookahead_flip_flips)},
+                      {"lookahead_smooth_flips", std::to_string(r.lookahead_smooth_flips)}},
                      indent);
 }
 

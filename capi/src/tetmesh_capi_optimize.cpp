@@ -49,6 +49,8 @@ tetmesh_report to_c_report(const tetmesh::OptimizeReport& r) {
   c.last_improvement = static_cast<int>(r.last_improvement);
   c.node_move_flips = r.node_move_flips;
   c.multi_face_removals = r.multi_face_removals;
+  c.lookahead_flip_flips = r.lookahead_flip_flips;
+  c.lookahead_smooth_flips = r.lookahead_smooth_flips;
   return c;
 }
 

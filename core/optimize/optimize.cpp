@@ -273,10 +273,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       smoother.invalidate(composite_nodes);
       note_max(MoveKind::kNodeMoveFlip);
     }
-    // A stalled cycle: composite moves of depth 2 at the worst tets (only here, so they cost
-    // nothing while plain flips and smoothing still make progress).
-    if (use_lookahead && !(current_max - costs.max_cost(mesh) >= options.min_improvement ||
-                           free_max - max_free_cost(mesh, costs) >= options.min_improvement)) {
+    // A stalled cycle, or the last one: composite moves of depth 2 at the worst tets (only
+    // here, so they cost nothing while plain flips and smoothing still make progress).
+    if (use_lookahead && (cycle == options.cycles ||
+                          !(current_max - costs.max_cost(mesh) >= options.min_improvement ||
+                            free_max - max_free_cost(mesh, costs) >= options.min_improvement))) {
       worst_tets(mesh, costs, kLookaheadBudget, stuck);
       const size_t before = composite_nodes.size();
       lookahead.run(stuck, composite_nodes, [&](LookaheadMove move) {

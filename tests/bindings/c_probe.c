@@ -41,6 +41,8 @@ int main(void) {
   FIELD(tetmesh_report, last_improvement);
   FIELD(tetmesh_report, node_move_flips);
   FIELD(tetmesh_report, multi_face_removals);
+  FIELD(tetmesh_report, lookahead_flip_flips);
+  FIELD(tetmesh_report, lookahead_smooth_flips);
   SIZE(tetmesh_report);
 
   FIELD(tetmesh_progress, struct_size);

@@ -41,6 +41,8 @@ program fortran_probe
   call field("tetmesh_report", "last_improvement", c_loc(r%last_improvement), c_sizeof(r%last_improvement))
   call field("tetmesh_report", "node_move_flips", c_loc(r%node_move_flips), c_sizeof(r%node_move_flips))
   call field("tetmesh_report", "multi_face_removals", c_loc(r%multi_face_removals), c_sizeof(r%multi_face_removals))
+  call field("tetmesh_report", "lookahead_flip_flips", c_loc(r%lookahead_flip_flips), c_sizeof(r%lookahead_flip_flips))
+  call field("tetmesh_report", "lookahead_smooth_flips", c_loc(r%lookahead_smooth_flips), c_sizeof(r%lookahead_smooth_flips))
   print '(a,1x,i0)', "sizeof tetmesh_report", c_sizeof(r)
 
   base = address(c_loc(p))

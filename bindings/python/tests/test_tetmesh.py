@@ -261,7 +261,8 @@ def test_optimize_report_gives_the_distribution_before_and_after(grid):
         assert report["final_median_wcn"] <= report["initial_median_wcn"]
         assert report["final_p80_wcn"] <= report["initial_p80_wcn"]
         assert report["final_min_dihedral_deg"] >= report["initial_min_dihedral_deg"]
-        assert report["last_improvement"] in (0, 1, 2, 3)
+        assert report["last_improvement"] in (0, 1, 2, 3, 4, 5)
+        assert report["lookahead_flip_flips"] >= 0 and report["lookahead_smooth_flips"] >= 0
 
 
 def test_fixed_nodes_bit_identical(grid):

@@ -80,6 +80,8 @@ class tetmesh_report(ctypes.Structure):
         ("last_improvement", c_int),
         ("node_move_flips", c_int64),
         ("multi_face_removals", c_int64),
+        ("lookahead_flip_flips", c_int64),
+        ("lookahead_smooth_flips", c_int64),
     ]
 
 
