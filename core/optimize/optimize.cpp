@@ -240,7 +240,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   lookahead_options.max_ring = options.max_ring;
   Lookahead lookahead(mesh, costs, lookahead_options);
   const bool use_lookahead = !seed_mode && options.lookahead != 0;
-  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes;
+  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes,
+      lookahead_nodes;
   std::vector<uint8_t> mark;
   double free_max = max_free_cost(mesh, costs);
   collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
@@ -273,19 +274,6 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       smoother.invalidate(composite_nodes);
       note_max(MoveKind::kNodeMoveFlip);
     }
-    // A stalled cycle, or the last one: composite moves of depth 2 at the worst tets (only
-    // here, so they cost nothing while plain flips and smoothing still make progress).
-    if (use_lookahead && (cycle == options.cycles ||
-                          !(current_max - costs.max_cost(mesh) >= options.min_improvement ||
-                            free_max - max_free_cost(mesh, costs) >= options.min_improvement))) {
-      worst_tets(mesh, costs, kLookaheadBudget, stuck);
-      const size_t before = composite_nodes.size();
-      lookahead.run(stuck, composite_nodes, [&](LookaheadMove move) {
-        note_max(move == LookaheadMove::kFlipFlip ? MoveKind::kFlipFlip : MoveKind::kSmoothFlip);
-      });
-      smoother.invalidate(
-          std::vector<int32_t>(composite_nodes.begin() + before, composite_nodes.end()));
-    }
     report.cycles_run = cycle;
     const double previous_max = current_max, previous_free_max = free_max;
     current_max = costs.max_cost(mesh);
@@ -311,6 +299,26 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;
     stalled_cycles = improved ? 0 : stalled_cycles + 1;
+    // Where the loop would end (a second stalled cycle, or the last one): composite moves of
+    // depth 2 at the worst tets. Only here, so the run is the same as without them up to
+    // that point; moves taken give the cycles another chance.
+    if (use_lookahead && (stalled_cycles >= 2 || cycle == options.cycles)) {
+      worst_tets(mesh, costs, kLookaheadBudget, stuck);
+      lookahead_nodes.clear();
+      const int64_t taken = lookahead.run(stuck, lookahead_nodes, [&](LookaheadMove move) {
+        note_max(move == LookaheadMove::kFlipFlip ? MoveKind::kFlipFlip : MoveKind::kSmoothFlip);
+      });
+      if (taken > 0) {
+        smoother.invalidate(lookahead_nodes);
+        nodes.insert(nodes.end(), lookahead_nodes.begin(), lookahead_nodes.end());
+        current_max = costs.max_cost(mesh);
+        free_max = max_free_cost(mesh, costs);
+        std::vector<int32_t> bad;
+        collect_bad(mesh, costs, working_threshold(options, free_max), bad, nodes);
+        merge_unique(mesh, candidates, bad, mark);
+        stalled_cycles = 0;
+      }
+    }
     if (stalled_cycles >= 2) {
       report.stop_reason = StopReason::kNoImprovement;
       break;
