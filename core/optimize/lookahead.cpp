@@ -73,6 +73,8 @@ int64_t Lookahead::run(const std::vector<int32_t>& stuck, std::vector<int32_t>& 
       ++stats_.smooth_flips;
       ++taken;
       if (on_move) on_move(LookaheadMove::kSmoothFlip);
+    } else if (options_.stop_at_first_failure) {
+      break;
     }
   }
   return taken;

@@ -24,8 +24,12 @@
 namespace tetmesh {
 
 struct LookaheadOptions {
-  double tolerance = 1e-6;   // the composite move must end below t's cost less this
-  int max_ring = 12;         // largest edge ring removed
+  double tolerance = 1e-6;  // the composite move must end below t's cost less this
+  int max_ring = 12;        // largest edge ring removed
+  // Stop at the first stuck tet no move fixes: then every move taken lowers the mesh's max
+  // (the stuck tets are the worst, worst first), and a mesh whose worst tet is out of reach
+  // is left exactly as it was.
+  bool stop_at_first_failure = false;
   int smoothing_rounds = 2;  // passes over the 2-ring nodes per prospective flip
 };
 

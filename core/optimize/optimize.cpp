@@ -238,6 +238,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   LookaheadOptions lookahead_options;
   lookahead_options.tolerance = options.tolerance;
   lookahead_options.max_ring = options.max_ring;
+  // Moves below the worst tet changed the later stages' path for nothing (three boxes: 1.9442
+  // without the lookahead, 1.9766 with moves at tets below its unfixable worst one).
+  lookahead_options.stop_at_first_failure = true;
   Lookahead lookahead(mesh, costs, lookahead_options);
   const bool use_lookahead = !seed_mode && options.lookahead != 0;
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes,
