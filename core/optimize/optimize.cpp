@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "common/status.hpp"
+#include "optimize/lookahead.hpp"
 #include "quality/quality.hpp"
 #include "quality/statistics.hpp"
 #include "smoothing/smoother.hpp"
@@ -61,6 +62,8 @@ void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
 // Stuck tets tried for composite moves per cycle: the worst ones only, so the search (a few
 // hundred trial positions per tet) stays a small share of a cycle.
 constexpr int kCompositeBudget = 32;
+// Worst tets the lookahead tries when a cycle stalls.
+constexpr int kLookaheadBudget = 32;
 
 // The `count` worst live tets, worst first (ties by slot).
 void worst_tets(const TetMesh& mesh, const TetCosts& costs, int count, std::vector<int32_t>& out) {
@@ -232,7 +235,16 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     last_max = std::min(last_max, now);
   };
   const bool composite = !seed_mode && options.composite_moves != 0;
-  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes;
+  LookaheadOptions lookahead_options;
+  lookahead_options.tolerance = options.tolerance;
+  lookahead_options.max_ring = options.max_ring;
+  // Moves below the worst tet changed the later stages' path for nothing (three boxes: 1.9442
+  // without the lookahead, 1.9766 with moves at tets below its unfixable worst one).
+  lookahead_options.stop_at_first_failure = true;
+  Lookahead lookahead(mesh, costs, lookahead_options);
+  const bool use_lookahead = !seed_mode && options.lookahead != 0;
+  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes,
+      lookahead_nodes;
   std::vector<uint8_t> mark;
   double free_max = max_free_cost(mesh, costs);
   collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
@@ -290,6 +302,26 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;
     stalled_cycles = improved ? 0 : stalled_cycles + 1;
+    // Where the loop would end (a second stalled cycle, or the last one): composite moves of
+    // depth 2 at the worst tets. Only here, so the run is the same as without them up to
+    // that point; moves taken give the cycles another chance.
+    if (use_lookahead && (stalled_cycles >= 2 || cycle == options.cycles)) {
+      worst_tets(mesh, costs, kLookaheadBudget, stuck);
+      lookahead_nodes.clear();
+      const int64_t taken = lookahead.run(stuck, lookahead_nodes, [&](LookaheadMove move) {
+        note_max(move == LookaheadMove::kFlipFlip ? MoveKind::kFlipFlip : MoveKind::kSmoothFlip);
+      });
+      if (taken > 0) {
+        smoother.invalidate(lookahead_nodes);
+        nodes.insert(nodes.end(), lookahead_nodes.begin(), lookahead_nodes.end());
+        current_max = costs.max_cost(mesh);
+        free_max = max_free_cost(mesh, costs);
+        std::vector<int32_t> bad;
+        collect_bad(mesh, costs, working_threshold(options, free_max), bad, nodes);
+        merge_unique(mesh, candidates, bad, mark);
+        stalled_cycles = 0;
+      }
+    }
     if (stalled_cycles >= 2) {
       report.stop_reason = StopReason::kNoImprovement;
       break;
@@ -383,6 +415,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   const TopologyStats& t = topology.stats();
   report.node_move_flips = t.node_move_flips;
   report.multi_face_removals = t.multi_face_removals;
+  report.lookahead_flip_flips = lookahead.stats().flip_flips;
+  report.lookahead_smooth_flips = lookahead.stats().smooth_flips;
   report.flips_2_3 = t.flips_2_3;
   report.flips_3_2 = t.flips_3_2;
   report.flips_4_4 = t.flips_4_4;
