@@ -1,6 +1,9 @@
 // The size-conformity protocol of issue 8 (bench, run by hand, not a test):
 //   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh|-] [key=value ...]
-// keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing), and
+// keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing),
+// local_cycle (0: the whole-mesh cycle after each pass), cycle_rings, cycle_cycles,
+// cycle_threshold, cycle_sweeps, cycle_distribution (rounds), cycle_distribution_flips (of
+// the local cycle), and
 // svg=FILE.svg: the histogram of L before and after every pass (adapt_bench_histogram.hpp).
 // The analytic size (coordinates normalized to [0,1] by the bounding box, h scaled by its
 // largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
@@ -12,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -103,6 +107,20 @@ int main(int argc, char** argv) {
       options.final_optimize.objective = static_cast<int>(value);
     else if (key == "pass_optimize_fraction")
       options.pass_optimize_fraction = value;
+    else if (key == "local_cycle")
+      options.local_pass_cycle = value != 0;
+    else if (key == "cycle_rings")
+      options.pass_cycle.rings = static_cast<int>(value);
+    else if (key == "cycle_cycles")
+      options.pass_cycle.cycles = static_cast<int>(value);
+    else if (key == "cycle_distribution")
+      options.pass_cycle.distribution_rounds = static_cast<int>(value);
+    else if (key == "cycle_distribution_flips")
+      options.pass_cycle.distribution_flips = value != 0;
+    else if (key == "cycle_sweeps")
+      options.pass_cycle.sweeps = static_cast<int>(value);
+    else if (key == "cycle_threshold")
+      options.pass_cycle.threshold = value;
     else if (key == "collapse_relocate")
       options.collapse_relocate = value != 0;
     else {
@@ -203,7 +221,10 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       add_series("after pass " + std::to_string(pass));
     }
-    std::printf("total %.2f s\n", total);
+    // CPU time of the process (all threads): under load from other processes, wall time is not
+    // comparable between runs.
+    std::printf("total %.2f s wall, %.2f s CPU\n", total,
+                static_cast<double>(std::clock()) / CLOCKS_PER_SEC);
     if (!svg_path.empty()) {
       const std::string name = std::string(argv[1]) == "v04" ? "V04 cube-cylinder" : "V05 brick";
       std::FILE* f = std::fopen(svg_path.c_str(), "w");

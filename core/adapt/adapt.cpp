@@ -10,10 +10,12 @@
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
 #include "insertion/insertion.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
 
 AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
+  pass_cycle.boundary_flips = true;
   pass_optimize.boundary_flips = 1;
   final_optimize.boundary_flips = 1;
   // Multi-face removal makes new edges between two apexes, often longer than the target
@@ -109,6 +111,13 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   collapse.hausd = report.hausd;
   collapse.ridge_angle_deg = options.ridge_angle_deg;
 
+  // The cost of every tet, kept current for the local cycle: splits and collapses make new
+  // tets only in the stars of their midpoints and survivors, which are refreshed.
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  if (options.local_pass_cycle) costs.refresh_all(mesh);
+  std::vector<int32_t> seeds, star;
+
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     double t = seconds();
@@ -117,16 +126,18 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     t = seconds();
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
+    seeds.resize(static_cast<size_t>(split.splits));
+    std::iota(seeds.begin(), seeds.end(), split.first_node);
     int64_t collapses = 0;
     CollapseReport merged = collapse_pass(mesh, sizing, collapse);
     for (int round = 0;; ++round) {
+      seeds.insert(seeds.end(), merged.survivors.begin(), merged.survivors.end());
       collapses += merged.collapses;
       report.boundary_collapses += merged.boundary_collapses;
       report.relocated_collapses += merged.relocated;
       if (merged.collapses == 0 || round + 1 >= std::max(1, options.collapse_rounds)) break;
       merged = collapse_candidates(mesh, sizing, collapse, merged.left);
     }
-    std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
     report.collapses += collapses;
     report.seconds_collapse += seconds() - t;
     std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
@@ -139,8 +150,20 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     ++report.passes;
     t = seconds();
     if (static_cast<double>(changes) >=
-        options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count()))
-      add_flips(optimize(mesh, options.pass_optimize), report);
+        options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count())) {
+      if (options.local_pass_cycle) {
+        for (int32_t v : seeds) {
+          if (mesh.node_tet(v) < 0) continue;  // removed by a later collapse
+          mesh.tets_around_node(v, star);
+          for (int32_t t : star) costs.refresh(mesh, t);
+        }
+        const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, options.pass_cycle);
+        report.flips += cycle.flips;
+        report.node_moves += cycle.node_moves;
+      } else {
+        add_flips(optimize(mesh, options.pass_optimize), report);
+      }
+    }
     report.seconds_pass_optimize += seconds() - t;
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds()})) {

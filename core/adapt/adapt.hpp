@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "adapt/conformity.hpp"
+#include "adapt/local_cycle.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "optimize/optimize.hpp"
 #include "sizing/sizing_field.hpp"
@@ -37,8 +38,13 @@ struct AdaptOptions {
   double ridge_angle_deg = 45.0;
   bool split_boundary = true;
   bool collapse_boundary = true;
-  // The cycle after each pass (LSOI's) and the worst-first optimizer at the end; both with
-  // boundary flips, which keep the surface geometry (the passes change its triangulation).
+  // After each pass, the LSOI cycle on the stars of the pass's split midpoints and collapse
+  // survivors and rings around them (local_cycle.hpp): work ~ the changes, not the mesh.
+  // Off: the whole-mesh cycle pass_optimize instead. Then the worst-first optimizer at the
+  // end. All with boundary flips, which keep the surface geometry (the passes change its
+  // triangulation).
+  bool local_pass_cycle = true;
+  LocalCycleOptions pass_cycle;
   OptimizeOptions pass_optimize;
   OptimizeOptions final_optimize;
   AdaptOptions();
@@ -66,7 +72,8 @@ struct AdaptReport {
   int64_t nodes_before = 0, nodes_after = 0, tets_before = 0, tets_after = 0;
   double hausd = 0;  // the tolerance used
   double seconds = 0;
-  // Of those, in the splits, the collapses, the per-pass cycles and the final optimizer.
+  // Of those, in the splits, the collapses, the per-pass cycles (local or whole-mesh) and the
+  // final optimizer.
   double seconds_split = 0, seconds_collapse = 0, seconds_pass_optimize = 0,
          seconds_final_optimize = 0;
 };

@@ -419,6 +419,7 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     const bool on_boundary = mesh.node_on_boundary(removed);
     report.relocated += collapser.relocates();
     collapser.apply(removed, target, mark);
+    report.survivors.push_back(target);
     ++report.collapses;
     report.boundary_collapses += on_boundary;
   }

@@ -49,6 +49,9 @@ struct CollapseReport {
   // The short edges left (conflicts and rejections, both nodes alive): a later round retries
   // them without rebuilding the whole edge list.
   std::vector<MeshEdge> left;
+  // The surviving node of each collapse, in order (a later collapse of the same pass may
+  // remove one): the new tets are in their stars, where a local cycle should look.
+  std::vector<int32_t> survivors;
 };
 
 // One pass. Removed nodes stay in the mesh as isolated nodes (node_tet == -1); see

@@ -48,6 +48,7 @@ class Region {
     return tets_;
   }
   size_t node_count() const { return nodes_.size(); }
+  const std::vector<int32_t>& nodes() const { return nodes_; }
 
  private:
   void star(int32_t v) {
@@ -67,6 +68,35 @@ double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
   return worst;
 }
 
+// The region's lexicographic stage: its max held (a star may rise to the region's max, which is
+// at most the mesh's), flips above its median cost, then sum-of-squares smoothing of its nodes.
+void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology, Smoother& smoother,
+                        const LocalCycleOptions& options) {
+  smoother.set_distribution(true, max_over(costs, region.tets()));
+  std::vector<double> region_costs;
+  std::vector<int32_t> candidates, touched_nodes, touched_tets;
+  for (int round = 0; round < options.distribution_rounds; ++round) {
+    const std::vector<int32_t>& tets = region.tets();
+    if (options.distribution_flips && !tets.empty()) {
+      region_costs.clear();
+      for (int32_t t : tets) region_costs.push_back(costs.cost[t]);
+      std::nth_element(region_costs.begin(), region_costs.begin() + region_costs.size() / 2,
+                       region_costs.end());
+      const double median = region_costs[region_costs.size() / 2];
+      candidates.clear();
+      for (int32_t t : tets)
+        if (costs.cost[t] > median) candidates.push_back(t);
+      touched_nodes.clear();
+      topology.run(candidates, touched_nodes);
+    }
+    const int64_t moves_before = smoother.stats().distribution_moves;
+    touched_tets.clear();
+    smoother.run(region.nodes(), touched_tets);
+    if (smoother.stats().distribution_moves == moves_before) break;
+  }
+  smoother.set_distribution(false);
+}
+
 }  // namespace
 
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
@@ -82,6 +112,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   TopologyOptions topology_options;
   topology_options.tolerance = options.tolerance;
   topology_options.max_ring = options.max_ring;
+  topology_options.boundary_flips = options.boundary_flips;
   // Multi-face removal makes a new edge between two apexes, often longer than the sizing
   // allows: inside the refinement loop the next pass splits it again, so that the loop hits
   // its pass limit (RefineToSize.GradedSizeWithBoundarySplitsConvergesEverywhere).
@@ -119,9 +150,12 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   collect();
   touched_nodes.clear();
   if (!candidates.empty()) topology.run(candidates, touched_nodes);
+  if (options.distribution_rounds > 0)
+    distribution_stage(costs, region, topology, smoother, options);
   report.final_max_cost = max_over(costs, region.tets());
   report.flips = topology.stats().total();
   report.node_moves = smoother.stats().moves;
+  report.distribution_moves = smoother.stats().distribution_moves;
   return report;
 }
 

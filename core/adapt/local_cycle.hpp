@@ -4,8 +4,9 @@
 // of their free nodes, a few cycles, then a final flip pass. Work is proportional to the
 // region, not to the mesh, so refinement passes of a few hundred splits stay cheap.
 //
-// Like optimize(): no tet is inverted, the mesh's max cost never rises, boundary faces, fixed
-// and boundary nodes and the node count are unchanged.
+// Like optimize(): no tet is inverted, the mesh's max cost never rises, the surface geometry
+// (its triangulation too, unless boundary_flips), fixed and boundary nodes and the node count
+// are unchanged.
 #pragma once
 
 #include <cstdint>
@@ -26,11 +27,21 @@ struct LocalCycleOptions {
   double tolerance = 1e-6;  // a flip must lower the local max cost by this
   int max_ring = 12;        // largest edge ring considered for removal
   int rings = 2;            // rings of nodes around the seeds whose stars form the region
+  // Boundary 2-2 and boundary edge flips (they keep the surface geometry): adapt's splits and
+  // collapses change the surface's triangulation, generation's refinement does not.
+  bool boundary_flips = false;
+  // Then rounds of the lexicographic objective's second stage over the region (optimize's):
+  // the region's max held, flips of its tets above its median cost (with distribution_flips)
+  // and smoothing of its free nodes that lowers each star's sum of cost^2. Adapt needs it: a
+  // better middle of the distribution lets more collapses pass their quality bound.
+  int distribution_rounds = 0;
+  bool distribution_flips = true;
 };
 
 struct LocalCycleReport {
   int64_t region_tets = 0;  // tets in the region at the start
   int64_t flips = 0, node_moves = 0;
+  int64_t distribution_moves = 0;  // of node_moves, those of the distribution stage
   double initial_max_cost = 0, final_max_cost = 0;  // over the region's tets
 };
 
