@@ -2,13 +2,12 @@
 //   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh|-] [key=value ...]
 // keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing),
 // local_cycle (0: the whole-mesh cycle after each pass), cycle_rings, cycle_cycles,
-// cycle_threshold, cycle_sweeps, cycle_distribution (rounds), cycle_distribution_flips (of
-// the local cycle), and
-// svg=FILE.svg: the histogram of L before and after every pass (adapt_bench_histogram.hpp).
-// The analytic size (coordinates normalized to [0,1] by the bounding box, h scaled by its
-// largest extent D) is given at the input's nodes, made into a nodal sizing (OpenVDB grid,
-// graded with hgrad 1.3), and the mesh is adapted; for more passes the sizes are
-// re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
+// quality_rounds, quality_max_ratio, cycle_threshold, cycle_sweeps, cycle_distribution (rounds),
+// cycle_distribution_flips (of the local cycle), and svg=FILE.svg: the histogram of L before and
+// after every pass (adapt_bench_histogram.hpp). The analytic size (coordinates normalized to [0,1]
+// by the bounding box, h scaled by its largest extent D) is given at the input's nodes, made into a
+// nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the mesh is adapted; for more passes the
+// sizes are re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -117,6 +116,10 @@ int main(int argc, char** argv) {
       options.pass_cycle.distribution_rounds = static_cast<int>(value);
     else if (key == "cycle_distribution_flips")
       options.pass_cycle.distribution_flips = value != 0;
+    else if (key == "quality_max_ratio")
+      options.quality_max_ratio = value;
+    else if (key == "quality_rounds")
+      options.quality_rounds = static_cast<int>(value);
     else if (key == "cycle_sweeps")
       options.pass_cycle.sweeps = static_cast<int>(value);
     else if (key == "cycle_threshold")
@@ -215,9 +218,11 @@ int main(int argc, char** argv) {
                     static_cast<long long>(by_boundary_nodes[3]),
                     static_cast<long long>(by_boundary_nodes[4]));
       }
-      std::printf("seconds: split %.2f, collapse %.2f, pass optimize %.2f, final optimize %.2f\n",
-                  r.seconds_split, r.seconds_collapse, r.seconds_pass_optimize,
-                  r.seconds_final_optimize);
+      std::printf(
+          "seconds: split %.2f, collapse %.2f, pass optimize %.2f, quality %.2f (%lld "
+          "collapses), final optimize %.2f\n",
+          r.seconds_split, r.seconds_collapse, r.seconds_pass_optimize, r.seconds_quality,
+          static_cast<long long>(r.quality_collapses), r.seconds_final_optimize);
       std::fflush(stdout);
       add_series("after pass " + std::to_string(pass));
     }

@@ -16,6 +16,11 @@ namespace tetmesh::adapt {
 
 AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
   pass_cycle.boundary_flips = true;
+  // Collapses need a good middle of the distribution, not only a good max: without this stage
+  // V05's one-pass conformity fell from 0.923 (whole-mesh lexicographic cycle) to 0.885. Its
+  // flips make new long edges, which the next pass splits again.
+  pass_cycle.distribution_rounds = 2;
+  pass_cycle.distribution_flips = false;
   pass_optimize.boundary_flips = 1;
   final_optimize.boundary_flips = 1;
   // Multi-face removal makes new edges between two apexes, often longer than the target
@@ -55,6 +60,9 @@ void validate(const AdaptOptions& o) {
     bad("pass_optimize_fraction must be in [0, 1]");
   if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
   if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
+  if (o.quality_rounds < 0) bad("quality_rounds must be >= 0");
+  if (!(o.quality_max_ratio >= o.max_ratio) || !std::isfinite(o.quality_max_ratio))
+    bad("quality_max_ratio must be finite and >= max_ratio");
   if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
     bad("ridge_angle_deg must be in (0, 180)");
 }
@@ -74,6 +82,43 @@ double box_extent(const TetMesh& mesh) {
 void add_flips(const OptimizeReport& r, AdaptReport& report) {
   report.flips += r.flips_2_3 + r.flips_3_2 + r.flips_4_4 + r.edge_removals + r.boundary_flips;
   report.node_moves += r.node_moves;
+}
+
+// Collapses for quality at the tets above the bound, each round followed by the local cycle
+// around the survivors.
+void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
+                    const CollapseOptions& length_collapse, const AdaptOptions& options,
+                    TetCosts& costs, AdaptReport& report) {
+  if (options.quality_rounds == 0) return;
+  CollapseOptions collapse = length_collapse;
+  collapse.max_ratio = options.quality_max_ratio;
+  if (!options.local_pass_cycle) costs.refresh_all(mesh);  // not kept current by the passes
+  std::vector<int32_t> bad, star;
+  for (int round = 0; round < options.quality_rounds; ++round) {
+    bad.clear();
+    for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+      if (!mesh.tet_alive(t)) continue;
+      const int32_t* n = mesh.tet(t);
+      if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) >
+          options.collapse_max_wcn)
+        bad.push_back(t);
+    }
+    if (bad.empty()) break;
+    const CollapseReport q = collapse_for_quality(mesh, sizing, collapse, bad);
+    if (q.collapses == 0) break;
+    report.collapses += q.collapses;
+    report.quality_collapses += q.collapses;
+    report.boundary_collapses += q.boundary_collapses;
+    report.relocated_collapses += q.relocated;
+    for (int32_t v : q.survivors) {
+      if (mesh.node_tet(v) < 0) continue;
+      mesh.tets_around_node(v, star);
+      for (int32_t t : star) costs.refresh(mesh, t);
+    }
+    const LocalCycleReport cycle = local_cycle(mesh, costs, q.survivors, options.pass_cycle);
+    report.flips += cycle.flips;
+    report.node_moves += cycle.node_moves;
+  }
 }
 
 }  // namespace
@@ -176,6 +221,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
   }
+  const double quality_start = seconds();
+  quality_rounds(mesh, sizing, collapse, options, costs, report);
+  report.seconds_quality = seconds() - quality_start;
   const double final_start = seconds();
   add_flips(optimize(mesh, options.final_optimize), report);
   report.seconds_final_optimize = seconds() - final_start;

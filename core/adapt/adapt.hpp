@@ -43,6 +43,13 @@ struct AdaptOptions {
   // Off: the whole-mesh cycle pass_optimize instead. Then the worst-first optimizer at the
   // end. All with boundary flips, which keep the surface geometry (the passes change its
   // triangulation).
+  // Then rounds of collapses for quality (collapse_for_quality) at the tets left above
+  // collapse_max_wcn, each followed by the local cycle: the needle and cap surface triangles
+  // the boundary splits leave, which no flip that keeps the surface geometry removes.
+  int quality_rounds = 4;
+  // The longest new edge (in units of the size) a quality collapse may make: at max_ratio,
+  // V04's needles and caps (short edge L 0.3-0.7 next to edges near sqrt2) could not collapse.
+  double quality_max_ratio = 2.0;
   bool local_pass_cycle = true;
   LocalCycleOptions pass_cycle;
   OptimizeOptions pass_optimize;
@@ -61,6 +68,7 @@ const char* adapt_stop_name(AdaptStop stop);
 struct AdaptReport {
   int64_t splits = 0, boundary_splits = 0;
   int64_t collapses = 0, boundary_collapses = 0, relocated_collapses = 0;
+  int64_t quality_collapses = 0;  // of collapses, those of the quality rounds
   int64_t flips = 0, node_moves = 0;
   int passes = 0;
   AdaptStop stop = AdaptStop::kConverged;
@@ -72,9 +80,9 @@ struct AdaptReport {
   int64_t nodes_before = 0, nodes_after = 0, tets_before = 0, tets_after = 0;
   double hausd = 0;  // the tolerance used
   double seconds = 0;
-  // Of those, in the splits, the collapses, the per-pass cycles (local or whole-mesh) and the
-  // final optimizer.
-  double seconds_split = 0, seconds_collapse = 0, seconds_pass_optimize = 0,
+  // Of those, in the splits, the collapses, the per-pass cycles (local or whole-mesh), the
+  // quality rounds and the final optimizer.
+  double seconds_split = 0, seconds_collapse = 0, seconds_pass_optimize = 0, seconds_quality = 0,
          seconds_final_optimize = 0;
 };
 

@@ -85,6 +85,30 @@ TEST(AdaptToSize, GradedSizeFromACoarseGridConverges) {
   EXPECT_GE(r.seconds, 0.0);
 }
 
+// The per-pass cycle on the changed stars (the default) and the whole-mesh one both keep
+// every invariant and reach the size.
+TEST(AdaptToSize, LocalAndWholeMeshPassCyclesBothKeepTheInvariants) {
+  for (const bool local : {true, false}) {
+    Input in = input_box(4, 0.1, true);
+    const auto volumes = volume_by_region(in.mesh);
+    const auto areas = area_by_tag(in.mesh);
+    AdaptOptions options;
+    options.local_pass_cycle = local;
+    std::vector<int32_t> origin;
+    const AdaptReport r = adapt_to_size(in.mesh, LinearSizing(0.3, 0.3, 0, 4.0), options, &origin);
+    const MeshCheck c = in.mesh.check();
+    ASSERT_TRUE(c.ok) << c.message;
+    expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+    expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+    expect_origins(in.mesh, in, origin);
+    EXPECT_EQ(r.inverted_after, 0);
+    EXPECT_GT(r.splits, 0);
+    EXPECT_GT(r.flips, 0) << "local " << local;
+    EXPECT_GT(r.after.within, 0.8) << "local " << local;
+    EXPECT_LE(r.quality_collapses, r.collapses);
+  }
+}
+
 TEST(AdaptToSize, CoarseningAFineMeshCollapsesAndKeepsTheBox) {
   Input in = input_box(6, 0.0, true);
   const auto volumes = volume_by_region(in.mesh);

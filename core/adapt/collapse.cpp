@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "adapt/mesh_edges.hpp"
@@ -91,6 +93,8 @@ class Collapser {
   // Checks the collapse of a into b; on kOk, s_ holds the plan and new_max_wcn_ its quality.
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
   void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark);
+  // > 0: every new tet must have a WCN at most this (instead of max(max_wcn, old stars)).
+  void set_bound(double bound) { bound_override_ = bound; }
   double new_max_wcn() const { return new_max_wcn_; }
   bool relocates() const { return relocate_; }
   // Why the last evaluate() rejected: one of the kWhy* below.
@@ -110,6 +114,7 @@ class Collapser {
   const CollapseOptions& options_;
   double cos_ridge_ = 0;
   double new_max_wcn_ = 0;
+  double bound_override_ = 0;
   bool relocate_ = false;
   double target_[3] = {0, 0, 0};
   int why_ = kWhyTopology;
@@ -157,7 +162,7 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
                                                mesh_.node(n[3])));
     }
   }
-  const double bound = std::max(options_.max_wcn, old_max);
+  const double bound = bound_override_ > 0 ? bound_override_ : std::max(options_.max_wcn, old_max);
   // New edges (b, x): the nodes of a's kept tets.
   s_.adjacent_a.clear();
   for (int32_t t : s_.kept)
@@ -364,7 +369,61 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
                        s_.tags[k]);
 }
 
+double tet_wcn(const TetMesh& mesh, int32_t t) {
+  const int32_t* n = mesh.tet(t);
+  return quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
+}
+
 }  // namespace
+
+CollapseReport collapse_for_quality(TetMesh& mesh, const sizing::SizingField& sizing,
+                                    const CollapseOptions& options,
+                                    const std::vector<int32_t>& bad_tets, double margin) {
+  CollapseReport report;
+  std::vector<std::pair<double, int32_t>> order;
+  for (int32_t t : bad_tets)
+    if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
+      order.push_back({tet_wcn(mesh, t), t});
+  std::sort(order.begin(), order.end(), std::greater<>());
+  std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  Collapser collapser(mesh, sizing, options);
+  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  for (const auto& [worst, t] : order) {
+    if (t >= static_cast<int32_t>(mark.size()) || mark[t] || !mesh.tet_alive(t)) {
+      ++report.conflicts;
+      continue;
+    }
+    ++report.short_edges;  // here: the tets tried
+    // Every new tet must beat the bad tet (which the collapse removes: it holds the edge).
+    collapser.set_bound(worst - margin);
+    int32_t best_a = -1, best_b = -1;
+    double best = INFINITY;
+    bool conflict = false;
+    for (const auto& e : kEdges)
+      for (int dir = 0; dir < 2; ++dir) {
+        const int32_t a = mesh.tet(t)[e[dir]], b = mesh.tet(t)[e[1 - dir]];
+        const Verdict v = collapser.evaluate(a, b, mark);
+        conflict = conflict || v == Verdict::kConflict;
+        if (v == Verdict::kOk && collapser.new_max_wcn() < best) {
+          best = collapser.new_max_wcn();
+          best_a = a;
+          best_b = b;
+        }
+      }
+    if (best_a < 0) {
+      ++(conflict ? report.conflicts : report.rejected);
+      continue;
+    }
+    collapser.evaluate(best_a, best_b, mark);  // the plan of the chosen one
+    const bool on_boundary = mesh.node_on_boundary(best_a);
+    report.relocated += collapser.relocates();
+    collapser.apply(best_a, best_b, mark);
+    report.survivors.push_back(best_b);
+    ++report.collapses;
+    report.boundary_collapses += on_boundary;
+  }
+  return report;
+}
 
 CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                              const CollapseOptions& options) {

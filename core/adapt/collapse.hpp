@@ -63,5 +63,14 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
 CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& sizing,
                                    const CollapseOptions& options,
                                    const std::vector<MeshEdge>& candidates);
+// Collapses for quality, not length: for each given tet (worst first, an independent set),
+// the collapse of one of its edges, of any length, in the direction whose new tets are best,
+// taken only if every new tet's WCN is at most the tet's minus margin (the tet is removed: it
+// holds the edge). All other checks as above (no new edge above max_ratio, link, surface). For
+// tets a pass leaves above the quality bound, e.g. on needle or cap surface triangles.
+// short_edges counts the tets tried; rejected those none of whose edges passes.
+CollapseReport collapse_for_quality(TetMesh& mesh, const sizing::SizingField& sizing,
+                                    const CollapseOptions& options,
+                                    const std::vector<int32_t>& bad_tets, double margin = 1e-3);
 
 }  // namespace tetmesh::adapt

@@ -7,6 +7,7 @@
 #include "adapt/adapt_test_util.hpp"
 #include "adapt/conformity.hpp"
 #include "adapt/refine.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
 namespace {
@@ -24,6 +25,11 @@ TetMesh fine_box(int n, bool two_regions = false) {
   refine.split_boundary = true;
   refine_to_size(m, sizing::UniformSizing(0.4), refine);
   return m;
+}
+
+double wcn_of(const TetMesh& m, int32_t t) {
+  const int32_t* n = m.tet(t);
+  return quality::wcn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3]));
 }
 
 int64_t live_nodes(const TetMesh& m) {
@@ -240,6 +246,64 @@ TEST(CollapseCandidates, RetryingTheLeftEdgesCollapsesMoreAndStaysValid) {
   // No candidates: nothing happens.
   const int32_t tets = m.live_tet_count();
   EXPECT_EQ(collapse_candidates(m, h, options, {}).collapses, 0);
+  EXPECT_EQ(m.live_tet_count(), tets);
+}
+
+TEST(CollapsePass, ReportsOneLiveOrLaterRemovedSurvivorPerCollapse) {
+  TetMesh m = fine_box(2);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  const CollapseReport r = collapse_pass(m, sizing::UniformSizing(1.2), options);
+  ASSERT_GT(r.collapses, 0);
+  ASSERT_EQ(static_cast<int64_t>(r.survivors.size()), r.collapses);
+  // One pass is an independent set: no survivor is removed by a later collapse of the pass.
+  for (int32_t v : r.survivors) EXPECT_GE(m.node_tet(v), 0) << "survivor " << v;
+}
+
+// The quality collapses remove a sliver made by pulling an interior node almost onto a
+// neighbor, whatever the edge's length, and never make a tet worse than the one removed.
+TEST(CollapseForQuality, RemovesASliverAndLowersTheMaxWcn) {
+  TetMesh m = fine_box(2);
+  const auto volumes = volume_by_region(m);
+  const auto areas = area_by_tag(m);
+  // An interior free node and a neighbor; move the node 90% of the way there while valid.
+  std::vector<int32_t> star;
+  bool moved = false;
+  for (int32_t v = 0; v < m.node_count() && !moved; ++v) {
+    if (m.node_tet(v) < 0 || m.node_on_boundary(v)) continue;
+    m.tets_around_node(v, star);
+    const int32_t* n = m.tet(star[0]);
+    const int32_t w = n[0] == v ? n[1] : n[0];
+    const std::vector<double> keep(m.node(v), m.node(v) + 3);
+    for (int k = 0; k < 3; ++k) m.node(v)[k] += 0.9 * (m.node(w)[k] - m.node(v)[k]);
+    int64_t inverted = 0;
+    max_wcn(m, &inverted);
+    moved = inverted == 0;
+    if (!moved) std::copy(keep.begin(), keep.end(), m.node(v));
+  }
+  ASSERT_TRUE(moved);
+  const double before = max_wcn(m);
+  ASSERT_GT(before, 2.0);
+  std::vector<int32_t> bad;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t) && wcn_of(m, t) > 2.0) bad.push_back(t);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  // The edges are far from short for this size: a length collapse would take none of them.
+  const sizing::UniformSizing h(0.4);
+  const CollapseReport r = collapse_for_quality(m, h, options, bad);
+  ASSERT_GT(r.collapses, 0);
+  ASSERT_EQ(static_cast<int64_t>(r.survivors.size()), r.collapses);
+  const MeshCheck c = m.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  int64_t inverted = -1;
+  EXPECT_LT(max_wcn(m, &inverted), before);
+  EXPECT_EQ(inverted, 0);
+  expect_maps_near(volumes, volume_by_region(m), 1e-11);
+  expect_maps_near(areas, area_by_tag(m), 1e-11);
+  // No tets: nothing happens.
+  const int32_t tets = m.live_tet_count();
+  EXPECT_EQ(collapse_for_quality(m, h, options, {}).collapses, 0);
   EXPECT_EQ(m.live_tet_count(), tets);
 }
 
