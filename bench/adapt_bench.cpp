@@ -1,13 +1,14 @@
 // The size-conformity protocol of issue 8 (bench, run by hand, not a test):
 //   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh|-] [key=value ...]
-// keys: collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing),
-// local_cycle (0: the whole-mesh cycle after each pass), cycle_rings, cycle_cycles,
-// quality_rounds, quality_max_ratio, cycle_threshold, cycle_sweeps, cycle_distribution (rounds),
-// cycle_distribution_flips (of the local cycle), and svg=FILE.svg: the histogram of L before and
-// after every pass (adapt_bench_histogram.hpp). The analytic size (coordinates normalized to [0,1]
-// by the bounding box, h scaled by its largest extent D) is given at the input's nodes, made into a
-// nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the mesh is adapted; for more passes the
-// sizes are re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
+// keys: verbose (1: splits and collapses of every pass), collapse_max_wcn, collapse_rounds,
+// max_passes, hgrad (of the nodal sizing), local_cycle (0: the whole-mesh cycle after each pass),
+// cycle_rings, cycle_cycles, quality_rounds, quality_max_ratio, cycle_threshold, cycle_sweeps,
+// cycle_distribution (rounds), cycle_distribution_flips (of the local cycle), and svg=FILE.svg: the
+// histogram of L before and after every pass (adapt_bench_histogram.hpp). The analytic size
+// (coordinates normalized to [0,1] by the bounding box, h scaled by its largest extent D) is given
+// at the input's nodes, made into a nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the
+// mesh is adapted; for more passes the sizes are re-evaluated at the new nodes each time.
+// Conformity is measured against the analytic h.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -81,12 +82,15 @@ int main(int argc, char** argv) {
   adapt::AdaptOptions options;
   double hgrad = 1.3;
   std::string svg_path;
+  bool print_passes = false;
   for (int i = 5; i < argc; ++i) {
     const std::string kv = argv[i];
     const size_t eq = kv.find('=');
     const std::string key = kv.substr(0, eq);
     const double value = eq == std::string::npos ? 0 : std::atof(kv.c_str() + eq + 1);
-    if (key == "svg")
+    if (key == "verbose")
+      print_passes = value != 0;
+    else if (key == "svg")
       svg_path = kv.substr(eq + 1);
     else if (key == "collapse_max_wcn")
       options.collapse_max_wcn = value;
@@ -118,6 +122,8 @@ int main(int argc, char** argv) {
       options.pass_cycle.distribution_flips = value != 0;
     else if (key == "quality_max_ratio")
       options.quality_max_ratio = value;
+    else if (key == "split_rounds")
+      options.split_rounds = static_cast<int>(value);
     else if (key == "quality_rounds")
       options.quality_rounds = static_cast<int>(value);
     else if (key == "cycle_sweeps")
@@ -177,7 +183,19 @@ int main(int argc, char** argv) {
         std::printf("nodal / analytic h: min %.3f q10 %.3f median %.3f q90 %.3f max %.3f\n", q[0],
                     q[q.size() / 10], q[q.size() / 2], q[q.size() * 9 / 10], q.back());
       }
-      const adapt::AdaptReport r = adapt::adapt_to_size(mesh, *nodal, options);
+      int64_t last_splits = 0, last_collapses = 0;
+      auto verbose = [&](const adapt::AdaptProgress& p) {
+        std::printf("  pass %d: %lld splits, %lld collapses, %lld tets, %.2f s\n", p.pass,
+                    static_cast<long long>(p.splits - last_splits),
+                    static_cast<long long>(p.collapses - last_collapses),
+                    static_cast<long long>(p.tets), p.seconds);
+        last_splits = p.splits;
+        last_collapses = p.collapses;
+        return false;
+      };
+      const adapt::AdaptReport r =
+          print_passes ? adapt::adapt_to_size(mesh, *nodal, options, nullptr, verbose)
+                       : adapt::adapt_to_size(mesh, *nodal, options);
       const double seconds = now() - t0;
       total += seconds;
       const adapt::RatioStats s = adapt::size_conformity(mesh, exact);

@@ -21,6 +21,12 @@ AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
   // flips make new long edges, which the next pass splits again.
   pass_cycle.distribution_rounds = 2;
   pass_cycle.distribution_flips = false;
+  // A pass's changes are dense (V05's first collapses most of the mesh): a short cycle over
+  // one ring. On V05, 2 x 2 and one ring cost 4.1 s CPU for conformity 0.930, the generation
+  // defaults (4 x 4, two rings) 5.4 s for 0.921, the whole-mesh cycle 5.9 s for 0.923.
+  pass_cycle.cycles = 2;
+  pass_cycle.sweeps = 2;
+  pass_cycle.rings = 1;
   pass_optimize.boundary_flips = 1;
   final_optimize.boundary_flips = 1;
   // Multi-face removal makes new edges between two apexes, often longer than the target
@@ -54,6 +60,7 @@ void validate(const AdaptOptions& o) {
   if (!(2 * o.min_ratio <= o.max_ratio))
     bad("min_ratio must be at most max_ratio / 2 (" + std::to_string(o.max_ratio / 2) + ")");
   if (o.max_passes < 0) bad("max_passes must be >= 0");
+  if (o.split_rounds < 1) bad("split_rounds must be >= 1");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
   if (!(o.pass_optimize_fraction >= 0 && o.pass_optimize_fraction <= 1))
@@ -166,13 +173,25 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     double t = seconds();
-    const RefinePass split = refine_pass(mesh, sizing, refine);
+    RefinePass split = refine_pass(mesh, sizing, refine);
+    seeds.resize(static_cast<size_t>(split.splits));
+    std::iota(seeds.begin(), seeds.end(), split.first_node);
+    // More rounds of splits while long edges are left that a round's independent set blocked.
+    for (int round = 1; round < options.split_rounds; ++round) {
+      if (split.splits == 0 || split.long_edges - split.splits <= split.protected_edges) break;
+      const RefinePass more = refine_pass(mesh, sizing, refine);
+      for (int64_t i = 0; i < more.splits; ++i)
+        seeds.push_back(more.first_node + static_cast<int32_t>(i));
+      split.splits += more.splits;
+      split.boundary_splits += more.boundary_splits;
+      split.long_edges = more.long_edges;
+      split.protected_edges = more.protected_edges;
+      if (more.splits == 0) break;
+    }
     report.seconds_split += seconds() - t;
     t = seconds();
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
-    seeds.resize(static_cast<size_t>(split.splits));
-    std::iota(seeds.begin(), seeds.end(), split.first_node);
     int64_t collapses = 0;
     CollapseReport merged = collapse_pass(mesh, sizing, collapse);
     for (int round = 0;; ++round) {

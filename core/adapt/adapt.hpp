@@ -26,6 +26,9 @@ struct AdaptOptions {
   double max_ratio = kMaxConformRatio;
   int max_passes = 20;
   int collapse_rounds = 6;  // collapse passes per pass (each an independent set)
+  // Split passes per pass (each an independent set): V04's 200-fold refinement took 20 passes
+  // with one, as each set splits only edges whose cavities share no tet.
+  int split_rounds = 3;
   // Converged when a pass changes (splits + collapses) fewer than this fraction of the tets:
   // a split can make an edge a later pass collapses, so exact stillness may never come.
   double converged_fraction = 0.002;
