@@ -26,9 +26,9 @@ struct AdaptOptions {
   double max_ratio = kMaxConformRatio;
   int max_passes = 20;
   int collapse_rounds = 6;  // collapse passes per pass (each an independent set)
-  // Split passes per pass (each an independent set): V04's 200-fold refinement took 20 passes
-  // with one, as each set splits only edges whose cavities share no tet.
-  int split_rounds = 3;
+  // Split passes per pass (each an independent set), for large refinements (V04 grows 200-fold
+  // over 20 passes with one). 3 lowered V05's one-pass conformity from 0.930 to 0.914.
+  int split_rounds = 1;
   // Converged when a pass changes (splits + collapses) fewer than this fraction of the tets:
   // a split can make an edge a later pass collapses, so exact stillness may never come.
   double converged_fraction = 0.002;
