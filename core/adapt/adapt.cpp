@@ -10,10 +10,23 @@
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
 #include "insertion/insertion.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
 
 AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
+  pass_cycle.boundary_flips = true;
+  // Collapses need a good middle of the distribution, not only a good max: without this stage
+  // V05's one-pass conformity fell from 0.923 (whole-mesh lexicographic cycle) to 0.885. Its
+  // flips make new long edges, which the next pass splits again.
+  pass_cycle.distribution_rounds = 2;
+  pass_cycle.distribution_flips = false;
+  // A pass's changes are dense (V05's first collapses most of the mesh): a short cycle over
+  // one ring. On V05, 2 x 2 and one ring cost 4.1 s CPU for conformity 0.930, the generation
+  // defaults (4 x 4, two rings) 5.4 s for 0.921, the whole-mesh cycle 5.9 s for 0.923.
+  pass_cycle.cycles = 2;
+  pass_cycle.sweeps = 2;
+  pass_cycle.rings = 1;
   pass_optimize.boundary_flips = 1;
   final_optimize.boundary_flips = 1;
   // Multi-face removal makes new edges between two apexes, often longer than the target
@@ -47,12 +60,16 @@ void validate(const AdaptOptions& o) {
   if (!(2 * o.min_ratio <= o.max_ratio))
     bad("min_ratio must be at most max_ratio / 2 (" + std::to_string(o.max_ratio / 2) + ")");
   if (o.max_passes < 0) bad("max_passes must be >= 0");
+  if (o.split_rounds < 1) bad("split_rounds must be >= 1");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
   if (!(o.pass_optimize_fraction >= 0 && o.pass_optimize_fraction <= 1))
     bad("pass_optimize_fraction must be in [0, 1]");
   if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
   if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
+  if (o.quality_rounds < 0) bad("quality_rounds must be >= 0");
+  if (!(o.quality_max_ratio >= o.max_ratio) || !std::isfinite(o.quality_max_ratio))
+    bad("quality_max_ratio must be finite and >= max_ratio");
   if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
     bad("ridge_angle_deg must be in (0, 180)");
 }
@@ -72,6 +89,43 @@ double box_extent(const TetMesh& mesh) {
 void add_flips(const OptimizeReport& r, AdaptReport& report) {
   report.flips += r.flips_2_3 + r.flips_3_2 + r.flips_4_4 + r.edge_removals + r.boundary_flips;
   report.node_moves += r.node_moves;
+}
+
+// Collapses for quality at the tets above the bound, each round followed by the local cycle
+// around the survivors.
+void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
+                    const CollapseOptions& length_collapse, const AdaptOptions& options,
+                    TetCosts& costs, AdaptReport& report) {
+  if (options.quality_rounds == 0) return;
+  CollapseOptions collapse = length_collapse;
+  collapse.max_ratio = options.quality_max_ratio;
+  if (!options.local_pass_cycle) costs.refresh_all(mesh);  // not kept current by the passes
+  std::vector<int32_t> bad, star;
+  for (int round = 0; round < options.quality_rounds; ++round) {
+    bad.clear();
+    for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+      if (!mesh.tet_alive(t)) continue;
+      const int32_t* n = mesh.tet(t);
+      if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) >
+          options.collapse_max_wcn)
+        bad.push_back(t);
+    }
+    if (bad.empty()) break;
+    const CollapseReport q = collapse_for_quality(mesh, sizing, collapse, bad);
+    if (q.collapses == 0) break;
+    report.collapses += q.collapses;
+    report.quality_collapses += q.collapses;
+    report.boundary_collapses += q.boundary_collapses;
+    report.relocated_collapses += q.relocated;
+    for (int32_t v : q.survivors) {
+      if (mesh.node_tet(v) < 0) continue;
+      mesh.tets_around_node(v, star);
+      for (int32_t t : star) costs.refresh(mesh, t);
+    }
+    const LocalCycleReport cycle = local_cycle(mesh, costs, q.survivors, options.pass_cycle);
+    report.flips += cycle.flips;
+    report.node_moves += cycle.node_moves;
+  }
 }
 
 }  // namespace
@@ -109,10 +163,31 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   collapse.hausd = report.hausd;
   collapse.ridge_angle_deg = options.ridge_angle_deg;
 
+  // The cost of every tet, kept current for the local cycle: splits and collapses make new
+  // tets only in the stars of their midpoints and survivors, which are refreshed.
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  if (options.local_pass_cycle) costs.refresh_all(mesh);
+  std::vector<int32_t> seeds, star;
+
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     double t = seconds();
-    const RefinePass split = refine_pass(mesh, sizing, refine);
+    RefinePass split = refine_pass(mesh, sizing, refine);
+    seeds.resize(static_cast<size_t>(split.splits));
+    std::iota(seeds.begin(), seeds.end(), split.first_node);
+    // More rounds of splits while long edges are left that a round's independent set blocked.
+    for (int round = 1; round < options.split_rounds; ++round) {
+      if (split.splits == 0 || split.long_edges - split.splits <= split.protected_edges) break;
+      const RefinePass more = refine_pass(mesh, sizing, refine);
+      for (int64_t i = 0; i < more.splits; ++i)
+        seeds.push_back(more.first_node + static_cast<int32_t>(i));
+      split.splits += more.splits;
+      split.boundary_splits += more.boundary_splits;
+      split.long_edges = more.long_edges;
+      split.protected_edges = more.protected_edges;
+      if (more.splits == 0) break;
+    }
     report.seconds_split += seconds() - t;
     t = seconds();
     report.splits += split.splits;
@@ -120,13 +195,13 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     int64_t collapses = 0;
     CollapseReport merged = collapse_pass(mesh, sizing, collapse);
     for (int round = 0;; ++round) {
+      seeds.insert(seeds.end(), merged.survivors.begin(), merged.survivors.end());
       collapses += merged.collapses;
       report.boundary_collapses += merged.boundary_collapses;
       report.relocated_collapses += merged.relocated;
       if (merged.collapses == 0 || round + 1 >= std::max(1, options.collapse_rounds)) break;
       merged = collapse_candidates(mesh, sizing, collapse, merged.left);
     }
-    std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
     report.collapses += collapses;
     report.seconds_collapse += seconds() - t;
     std::copy(merged.rejected_by, merged.rejected_by + 4, report.collapse_rejected_by);
@@ -139,8 +214,20 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     ++report.passes;
     t = seconds();
     if (static_cast<double>(changes) >=
-        options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count()))
-      add_flips(optimize(mesh, options.pass_optimize), report);
+        options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count())) {
+      if (options.local_pass_cycle) {
+        for (int32_t v : seeds) {
+          if (mesh.node_tet(v) < 0) continue;  // removed by a later collapse
+          mesh.tets_around_node(v, star);
+          for (int32_t t : star) costs.refresh(mesh, t);
+        }
+        const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, options.pass_cycle);
+        report.flips += cycle.flips;
+        report.node_moves += cycle.node_moves;
+      } else {
+        add_flips(optimize(mesh, options.pass_optimize), report);
+      }
+    }
     report.seconds_pass_optimize += seconds() - t;
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds()})) {
@@ -153,6 +240,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
   }
+  const double quality_start = seconds();
+  quality_rounds(mesh, sizing, collapse, options, costs, report);
+  report.seconds_quality = seconds() - quality_start;
   const double final_start = seconds();
   add_flips(optimize(mesh, options.final_optimize), report);
   report.seconds_final_optimize = seconds() - final_start;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "adapt/conformity.hpp"
+#include "adapt/local_cycle.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "optimize/optimize.hpp"
 #include "sizing/sizing_field.hpp"
@@ -25,6 +26,9 @@ struct AdaptOptions {
   double max_ratio = kMaxConformRatio;
   int max_passes = 20;
   int collapse_rounds = 6;  // collapse passes per pass (each an independent set)
+  // Split passes per pass (each an independent set), for large refinements (V04 grows 200-fold
+  // over 20 passes with one). 3 lowered V05's one-pass conformity from 0.930 to 0.914.
+  int split_rounds = 1;
   // Converged when a pass changes (splits + collapses) fewer than this fraction of the tets:
   // a split can make an edge a later pass collapses, so exact stillness may never come.
   double converged_fraction = 0.002;
@@ -37,8 +41,20 @@ struct AdaptOptions {
   double ridge_angle_deg = 45.0;
   bool split_boundary = true;
   bool collapse_boundary = true;
-  // The cycle after each pass (LSOI's) and the worst-first optimizer at the end; both with
-  // boundary flips, which keep the surface geometry (the passes change its triangulation).
+  // After each pass, the LSOI cycle on the stars of the pass's split midpoints and collapse
+  // survivors and rings around them (local_cycle.hpp): work ~ the changes, not the mesh.
+  // Off: the whole-mesh cycle pass_optimize instead. Then the worst-first optimizer at the
+  // end. All with boundary flips, which keep the surface geometry (the passes change its
+  // triangulation).
+  // Then rounds of collapses for quality (collapse_for_quality) at the tets left above
+  // collapse_max_wcn, each followed by the local cycle: the needle and cap surface triangles
+  // the boundary splits leave, which no flip that keeps the surface geometry removes.
+  int quality_rounds = 4;
+  // The longest new edge (in units of the size) a quality collapse may make: at max_ratio,
+  // V04's needles and caps (short edge L 0.3-0.7 next to edges near sqrt2) could not collapse.
+  double quality_max_ratio = 2.0;
+  bool local_pass_cycle = true;
+  LocalCycleOptions pass_cycle;
   OptimizeOptions pass_optimize;
   OptimizeOptions final_optimize;
   AdaptOptions();
@@ -55,6 +71,7 @@ const char* adapt_stop_name(AdaptStop stop);
 struct AdaptReport {
   int64_t splits = 0, boundary_splits = 0;
   int64_t collapses = 0, boundary_collapses = 0, relocated_collapses = 0;
+  int64_t quality_collapses = 0;  // of collapses, those of the quality rounds
   int64_t flips = 0, node_moves = 0;
   int passes = 0;
   AdaptStop stop = AdaptStop::kConverged;
@@ -66,8 +83,9 @@ struct AdaptReport {
   int64_t nodes_before = 0, nodes_after = 0, tets_before = 0, tets_after = 0;
   double hausd = 0;  // the tolerance used
   double seconds = 0;
-  // Of those, in the splits, the collapses, the per-pass cycles and the final optimizer.
-  double seconds_split = 0, seconds_collapse = 0, seconds_pass_optimize = 0,
+  // Of those, in the splits, the collapses, the per-pass cycles (local or whole-mesh), the
+  // quality rounds and the final optimizer.
+  double seconds_split = 0, seconds_collapse = 0, seconds_pass_optimize = 0, seconds_quality = 0,
          seconds_final_optimize = 0;
 };
 
