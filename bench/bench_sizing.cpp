@@ -4,6 +4,7 @@
 // Usage: bench_sizing SURFACE... [--points N] [--max-voxels N]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -29,10 +30,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   size_t npoints = 2000000;
   sizing::SizingParams params;
+  bool compare = false;  // also build the dense-box field and print the ratio of the two
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--points" && i + 1 < argc) {
       npoints = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--dense") {
+      params.multi_level = false;
+    } else if (a == "--compare") {
+      compare = true;
     } else if (a == "--max-voxels" && i + 1 < argc) {
       params.max_voxels = std::strtoll(argv[++i], nullptr, 10);
     } else {
@@ -53,6 +59,31 @@ int main(int argc, char** argv) {
           "voxels, h in [%.4g, %.4g]\n",
           file.c_str(), nt, build, build_cpu, field->voxel_size(), field->active_voxels(),
           field->hmin(), field->hmax());
+      std::printf("  %zu levels\n", field->levels());
+      if (compare) {
+        sizing::SizingParams dense = params;
+        dense.multi_level = false;
+        auto other = sizing::VdbSizing::from_surface(s.xyz.data(), nn, s.tris.data(), nt, dense);
+        // Ratio at the nodes and at points pushed off the surface along random directions.
+        std::mt19937 rng(2);
+        std::normal_distribution<double> normal(0.0, 1.0);
+        for (double away : {0.0, 1.0, 4.0}) {
+          std::vector<double> ratio;
+          for (size_t v = 0; v < nn; v += 1 + nn / 20000) {
+            double p[3], d[3], len = 0.0;
+            for (int a = 0; a < 3; ++a) d[a] = normal(rng), len += d[a] * d[a];
+            const double h0 = other->size_at(&s.xyz[3 * v]);
+            for (int a = 0; a < 3; ++a) p[a] = s.xyz[3 * v + a] + away * h0 * d[a] / std::sqrt(len);
+            ratio.push_back(field->size_at(p) / other->size_at(p));
+          }
+          std::sort(ratio.begin(), ratio.end());
+          std::printf(
+              "  multi-level / dense at %.0f h off the nodes: min %.3f p10 %.3f median %.3f p90 "
+              "%.3f max %.3f\n",
+              away, ratio.front(), ratio[ratio.size() / 10], ratio[ratio.size() / 2],
+              ratio[ratio.size() * 9 / 10], ratio.back());
+        }
+      }
       double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
       for (size_t v = 0; v < nn; ++v)
         for (int a = 0; a < 3; ++a) {

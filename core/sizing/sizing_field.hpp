@@ -48,6 +48,9 @@ struct SizingParams {
   bool grade = true;   // enforce h(x) <= h(y) + (g - 1)|x - y| on the grid
   double voxel_size = 0.0;                // 0: chosen by the builder
   int64_t max_voxels = int64_t{1} << 23;  // bound on the voxels of the working box
+  // VdbSizing::from_surface: the sparse multi-level grid of the exact graded field (when
+  // graded with hgrad > 1 and no voxel_size is given); false: the single dense-box grid.
+  bool multi_level = true;
 };
 
 // Throws Error(kInvalidArgument) naming the parameter when a value is out of range

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "common/status.hpp"
+#include "sizing/cone_field.hpp"
 #include "sizing/rasterize.hpp"
 
 namespace tetmesh::sizing {
@@ -42,6 +43,11 @@ std::string coord_text(const openvdb::Coord& c) {
 
 bool valid_size(double h) { return std::isfinite(h) && h > 0.0; }
 
+// Multi-level fields interpolate on voxels of h / (2 r) to h / r (r = this), so their
+// trilinear error stays a small part of h while the voxel count per surface triangle stays
+// small (r = 2 gave 85 voxels a triangle on S09, 8 times r = 1's).
+constexpr double kVoxelsPerSize = 1.5;
+
 }  // namespace
 
 struct VdbSizing::Impl {
@@ -52,6 +58,12 @@ struct VdbSizing::Impl {
   double box_lo[3] = {0, 0, 0}, box_hi[3] = {0, 0, 0};  // the graded box, index space
   double slope = 0.0;  // (hgrad - 1) * dx per index unit, 0 when ungraded
   uint64_t id = 0;
+  int64_t voxel_budget = 0;  // for write() of a multi-level field
+  // A multi-level field (from_surface): levels[l] has voxel size dx * 2^l on the lattice
+  // through the world origin (level l's voxel i is level l - 1's voxel 2i) and holds the
+  // corners of every cell that level interpolates. grid is levels[0]; empty for one grid.
+  std::vector<openvdb::FloatGrid::Ptr> levels;
+  double surface_lo[3] = {0, 0, 0}, surface_hi[3] = {0, 0, 0}, smallest = 0.0;
 
   // World point to index space, or false when it is not finite or absurdly far away.
   bool to_index(const double p[3], openvdb::Vec3R& x) const {
@@ -78,6 +90,163 @@ struct VdbSizing::Impl {
     return slope > 0.0 ? std::min(hmax, h + slope * std::sqrt(outside)) : hmax;
   }
 };
+
+namespace {
+
+using Accessors = std::vector<Accessor>;
+
+Accessors accessors_of(const std::vector<openvdb::FloatGrid::Ptr>& levels) {
+  Accessors out;
+  out.reserve(levels.size());
+  for (const auto& g : levels) out.emplace_back(g->constTree());
+  return out;
+}
+
+// The finest level whose cell around p has all 8 corners stored, interpolated there; hmax
+// where no level has the cell (the field is capped there). The level comes from a binary
+// search on "the cell's lower corner is stored", which holds from some level up (the levels
+// are nested, see build_levels), then is confirmed on the 8 corners.
+double sample_levels(const VdbSizing::Impl& impl, const Accessors& acc, const double p[3]) {
+  double x0[3];
+  for (int a = 0; a < 3; ++a) {
+    x0[a] = p[a] / impl.dx;
+    if (!(std::fabs(x0[a]) < 1073741824.0)) return impl.hmax;
+  }
+  const int nlevels = static_cast<int>(acc.size());
+  auto index_at = [&](int l, double x[3], openvdb::Coord& c) {
+    const double scale = std::ldexp(1.0, -l);
+    for (int a = 0; a < 3; ++a) {
+      x[a] = x0[a] * scale;
+      c[a] = static_cast<int32_t>(std::floor(x[a]));
+    }
+  };
+  int lo = 0, hi = nlevels;
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    double x[3];
+    openvdb::Coord c;
+    index_at(mid, x, c);
+    if (acc[mid].isValueOn(c))
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  for (int l = lo; l < nlevels; ++l) {
+    double x[3];
+    openvdb::Coord c;
+    index_at(l, x, c);
+    float v[8];
+    bool complete = true;
+    for (int corner = 0; corner < 8 && complete; ++corner) {
+      const openvdb::Coord q(c[0] + (corner & 1), c[1] + ((corner >> 1) & 1), c[2] + (corner >> 2));
+      complete = acc[l].probeValue(q, v[corner]);
+    }
+    if (!complete) continue;
+    const double u = x[0] - c[0], w = x[1] - c[1], t = x[2] - c[2];
+    auto lerp = [](double a, double b, double f) { return a + (b - a) * f; };
+    const double y0 = lerp(lerp(v[0], v[1], u), lerp(v[2], v[3], u), w);
+    const double y1 = lerp(lerp(v[4], v[5], u), lerp(v[6], v[7], u), w);
+    return lerp(y0, y1, t);
+  }
+  return impl.hmax;
+}
+
+struct LatticePoint {
+  int32_t i, j, k;
+  int32_t source;  // the cone that gave its value: the search hint for its children
+  float h;         // min(hmax, c)
+};
+
+// Fills impl.levels from the exact field c (cone_field.hpp, capped at hmax) with voxels of
+// h / (2 r) to h / r: level l covers (stores every cell corner of) the points where
+// c < T_l, T_l = 2 r dx_l below the top level and hmax at the top. A corner is stored when
+// c < T_l + slope sqrt(3) dx_l; its parent (its voxel on level l + 1, within sqrt(3) dx_l)
+// is then stored on level l + 1, so the levels are found top-down, evaluating only the 8
+// children of stored voxels, at a cost in proportion to the stored voxels, not the box.
+void build_levels(VdbSizing::Impl& impl, const ConeField& cone, double hmax, double r,
+                  int64_t max_voxels) {
+  const double k = cone.slope();
+  double dx0 = cone.smallest() / r;
+  double extent = 0.0;
+  const double reach = (hmax - cone.smallest()) / k;  // beyond it every cone exceeds hmax
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = cone.lo()[a] - reach;
+    hi[a] = cone.hi()[a] + reach;
+    extent = std::max({extent, std::fabs(lo[a]), std::fabs(hi[a])});
+  }
+  dx0 = std::max(dx0, extent / 536870912.0);  // lattice indices within 2^29
+  int top = 0;
+  while (2.0 * r * std::ldexp(dx0, top) < hmax) ++top;
+  auto dx_of = [&](int l) { return std::ldexp(dx0, l); };
+  auto threshold = [&](int l) {
+    const double t = l >= top ? hmax : 2.0 * r * dx_of(l);
+    return t + 1.01 * k * std::sqrt(3.0) * dx_of(l);
+  };
+  auto points_in_box = [&](int l) {
+    double n = 1.0;
+    for (int a = 0; a < 3; ++a)
+      n *= std::floor(hi[a] / dx_of(l)) - std::floor(lo[a] / dx_of(l)) + 2.0;
+    return n;
+  };
+  int scan = top;
+  while (points_in_box(scan) > 32768.0) ++scan;
+  std::vector<LatticePoint> current;  // the coarsest level: every lattice point of the box
+  {
+    const double d = dx_of(scan);
+    int32_t first[3], last[3];
+    for (int a = 0; a < 3; ++a) {
+      first[a] = static_cast<int32_t>(std::floor(lo[a] / d));
+      last[a] = static_cast<int32_t>(std::floor(hi[a] / d)) + 1;
+    }
+    int32_t hint = -1;
+    const double bound = threshold(scan);
+    for (int32_t z = first[2]; z <= last[2]; ++z)
+      for (int32_t y = first[1]; y <= last[1]; ++y)
+        for (int32_t x = first[0]; x <= last[0]; ++x) {
+          const double p[3] = {x * d, y * d, z * d};
+          int32_t which = -1;
+          const double c = cone.value(p, bound, hint, &which);
+          if (c < bound) {
+            current.push_back({x, y, z, which, static_cast<float>(std::min(hmax, c))});
+            hint = which;
+          }
+        }
+  }
+  impl.levels.assign(static_cast<size_t>(top) + 1, nullptr);
+  for (int l = scan;; --l) {
+    if (l <= top) {
+      auto grid = openvdb::FloatGrid::create(static_cast<float>(hmax));
+      grid->setTransform(openvdb::math::Transform::createLinearTransform(dx_of(l)));
+      grid->setName("size");
+      auto acc = grid->getAccessor();
+      for (const LatticePoint& q : current) acc.setValue(openvdb::Coord(q.i, q.j, q.k), q.h);
+      impl.levels[l] = grid;
+    }
+    if (l == 0) break;
+    const double d = dx_of(l - 1), bound = threshold(l - 1);
+    std::vector<LatticePoint> next;
+    for (const LatticePoint& q : current)
+      for (int c = 0; c < 8; ++c) {
+        const int32_t x = 2 * q.i + (c & 1), y = 2 * q.j + ((c >> 1) & 1), z = 2 * q.k + (c >> 2);
+        const double p[3] = {x * d, y * d, z * d};
+        int32_t which = -1;
+        const double h = cone.value(p, bound, q.source, &which);
+        if (h < bound) next.push_back({x, y, z, which, static_cast<float>(std::min(hmax, h))});
+      }
+    if (static_cast<int64_t>(next.size()) > max_voxels)
+      fail(Status::kInvalidArgument,
+           "sizing: level " + std::to_string(l - 1) + " of the surface field (voxel size " +
+               std::to_string(d) + ") needs " + std::to_string(next.size()) +
+               " voxels, more than max_voxels = " + std::to_string(max_voxels) +
+               "; raise hmin or max_voxels");
+    current.swap(next);
+  }
+  impl.dx = dx0;
+  impl.grid = impl.levels[0];
+}
+
+}  // namespace
 
 VdbSizing::VdbSizing(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 VdbSizing::~VdbSizing() = default;
@@ -150,8 +319,58 @@ std::shared_ptr<const VdbSizing> VdbSizing::from_dense(DenseField field, SizingP
 std::shared_ptr<const VdbSizing> VdbSizing::from_surface(const double* xyz, size_t nnodes,
                                                          const int32_t* tris, size_t ntris,
                                                          SizingParams params) {
-  DenseField field = rasterize_surface(xyz, nnodes, tris, ntris, params);
-  return from_dense(std::move(field), params);
+  if (!params.multi_level || !params.grade || params.hgrad == 1.0 || params.voxel_size > 0.0) {
+    DenseField field = rasterize_surface(xyz, nnodes, tris, ntris, params);
+    return from_dense(std::move(field), params);
+  }
+  validate(params);
+  if (ntris == 0) fail(Status::kInvalidArgument, "sizing: the surface has no triangles");
+  std::vector<ConeField::Source> sources;
+  {
+    // hmax defaults to max(bbox diagonal / 5, largest local edge length).
+    const std::vector<double> local = node_edge_lengths(xyz, nnodes, tris, ntris);
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    double largest = 0.0;
+    for (size_t v = 0; v < nnodes; ++v) {
+      if (!(local[v] > 0.0)) continue;
+      largest = std::max(largest, local[v]);
+      for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(xyz[3 * v + a]))
+          fail(Status::kInvalidArgument, "sizing: coordinate " + std::to_string(a) + " of point " +
+                                             std::to_string(v) + " is not finite");
+        lo[a] = std::min(lo[a], xyz[3 * v + a]);
+        hi[a] = std::max(hi[a], xyz[3 * v + a]);
+      }
+    }
+    if (!(largest > 0.0)) fail(Status::kInvalidArgument, "sizing: every surface edge has length 0");
+    const double diagonal =
+        std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    if (params.hmax == 0.0) params.hmax = std::max(diagonal / 5.0, std::max(largest, params.hmin));
+    sources = surface_sources(xyz, nnodes, tris, ntris, params.hmin, params.hmax);
+  }
+  const double slope = params.hgrad - 1.0;
+  auto impl = std::make_unique<Impl>();
+  impl->hmax = params.hmax;
+  impl->hgrad = params.hgrad;
+  impl->slope = slope;
+  impl->voxel_budget = params.max_voxels;
+  impl->id = g_next_id.fetch_add(1);
+  try {
+    const ConeField cone(std::move(sources), slope);
+    impl->smallest = std::min(cone.smallest(), params.hmax);
+    impl->hmin = std::max(params.hmin, impl->smallest);
+    for (int a = 0; a < 3; ++a) {
+      impl->surface_lo[a] = cone.lo()[a];
+      impl->surface_hi[a] = cone.hi()[a];
+    }
+    build_levels(*impl, cone, params.hmax, kVoxelsPerSize, params.max_voxels);
+  } catch (const std::bad_alloc&) {
+    fail(Status::kOutOfMemory, "sizing: out of memory while building the grid");
+  } catch (const openvdb::Exception& e) {
+    fail(Status::kInternal, std::string("sizing: OpenVDB: ") + e.what());
+  }
+  return std::shared_ptr<const VdbSizing>(new VdbSizing(std::move(impl)));
 }
 
 std::shared_ptr<const VdbSizing> VdbSizing::from_points(const double* xyz, const double* sizes,
@@ -268,6 +487,33 @@ std::shared_ptr<const VdbSizing> VdbSizing::read(const std::string& path, Sizing
 }
 
 void VdbSizing::write(const std::string& path) const {
+  if (!impl_->levels.empty()) {
+    // A multi-level field is sampled on a dense box over the surface (voxels of half the
+    // smallest size, coarser until max_voxels fit) and written as a single grid, whose
+    // reader grows it beyond the box at the same gradation.
+    SizingParams raw;
+    raw.grade = false;
+    raw.hmax = impl_->hmax;
+    raw.max_voxels = impl_->voxel_budget;
+    const double dx =
+        choose_voxel_size(impl_->surface_lo, impl_->surface_hi, impl_->smallest, 2, raw);
+    DenseField field = make_dense_box(impl_->surface_lo, impl_->surface_hi, dx, 2,
+                                      static_cast<float>(impl_->hmax), impl_->voxel_budget);
+    const Accessors acc = accessors_of(impl_->levels);
+    for (int64_t k = 0; k < field.dims[2]; ++k)
+      for (int64_t j = 0; j < field.dims[1]; ++j)
+        for (int64_t i = 0; i < field.dims[0]; ++i) {
+          const double p[3] = {dx * static_cast<double>(field.lo[0] + i),
+                               dx * static_cast<double>(field.lo[1] + j),
+                               dx * static_cast<double>(field.lo[2] + k)};
+          field.values[field.index(i, j, k)] = static_cast<float>(sample_levels(*impl_, acc, p));
+        }
+    std::shared_ptr<const VdbSizing> single = from_dense(std::move(field), raw);
+    single->impl_->hgrad = impl_->hgrad;
+    single->impl_->slope = impl_->slope * dx;
+    single->write(path);
+    return;
+  }
   initialize_openvdb();
   try {
     openvdb::FloatGrid::Ptr copy = impl_->grid->deepCopy();
@@ -297,21 +543,30 @@ double VdbSizing::size_at(const double p[3]) const {
   struct Cached {
     uint64_t id = 0;
     std::optional<Accessor> accessor;
+    Accessors levels;
   };
   thread_local Cached cached;
   if (cached.id != impl_->id) {
     cached.accessor.emplace(impl_->grid->constTree());
+    cached.levels = accessors_of(impl_->levels);
     cached.id = impl_->id;
   }
+  if (!impl_->levels.empty()) return sample_levels(*impl_, cached.levels, p);
   return impl_->sample(*cached.accessor, p);
 }
 
 double VdbSizing::size_at_uncached(const double p[3]) const {
+  if (!impl_->levels.empty()) return sample_levels(*impl_, accessors_of(impl_->levels), p);
   const Accessor accessor(impl_->grid->constTree());
   return impl_->sample(accessor, p);
 }
 
 void VdbSizing::evaluate(size_t n, const double* xyz, double* h) const {
+  if (!impl_->levels.empty()) {
+    const Accessors acc = accessors_of(impl_->levels);
+    for (size_t i = 0; i < n; ++i) h[i] = sample_levels(*impl_, acc, xyz + 3 * i);
+    return;
+  }
   const Accessor accessor(impl_->grid->constTree());
   for (size_t i = 0; i < n; ++i) h[i] = impl_->sample(accessor, xyz + 3 * i);
 }
@@ -321,8 +576,12 @@ double VdbSizing::hmax() const { return impl_->hmax; }
 double VdbSizing::hgrad() const { return impl_->hgrad; }
 double VdbSizing::voxel_size() const { return impl_->dx; }
 size_t VdbSizing::active_voxels() const {
-  return static_cast<size_t>(impl_->grid->activeVoxelCount());
+  if (impl_->levels.empty()) return static_cast<size_t>(impl_->grid->activeVoxelCount());
+  size_t n = 0;
+  for (const auto& g : impl_->levels) n += static_cast<size_t>(g->activeVoxelCount());
+  return n;
 }
+size_t VdbSizing::levels() const { return std::max<size_t>(1, impl_->levels.size()); }
 
 std::vector<Voxel> VdbSizing::voxels() const {
   std::vector<Voxel> out;

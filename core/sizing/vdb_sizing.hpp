@@ -6,7 +6,8 @@
 // keeps one grid accessor per thread (thread_local, keyed by the field's id), evaluate() makes
 // one accessor for the whole batch.
 //
-// Voxels whose value is below hmax are stored (active); the rest of the graded box is the
+// A single grid (from_dense, from_points, read, and from_surface without grading): voxels
+// whose value is below hmax are stored (active); the rest of the graded box is the
 // background value hmax. Outside the graded box (the data's bounding box plus 2 voxels) the
 // field grows from the box's boundary: h(p) = min(hmax, h(q) + (hgrad - 1)|p - q|), q the
 // nearest point of the box, so there is no jump to hmax (slope there <= sqrt(2)(hgrad - 1)).
@@ -36,14 +37,21 @@ struct Voxel {
 
 class VdbSizing final : public SizingField {
  public:
+  struct Impl;  // defined in vdb_sizing.cpp
+
   // From a dense box: values clamped to [hmin, hmax] (hmax = 0: the box's largest value)
   // and graded when params.grade. Throws Error(kInvalidArgument) naming the voxel when a
   // value is <= 0 or NaN.
   static std::shared_ptr<const VdbSizing> from_dense(DenseField field, SizingParams params);
 
-  // The default field of a closed surface: its local edge length at the surface (see
-  // rasterize_surface), graded away from it with hgrad; hmax defaults to
-  // max(bbox diagonal / 5, largest local edge length).
+  // The default field of a closed surface: its local edge length at the surface, graded
+  // away from it with hgrad; hmax defaults to max(bbox diagonal / 5, largest local edge
+  // length). Graded with hgrad > 1 (params.multi_level, no voxel_size given) it is a sparse
+  // multi-level grid of the exact graded field (cone_field.hpp): voxels of h/3 to h/1.5
+  // wherever h < hmax, so a domain far larger than its finest triangles (a farfield around
+  // a wing) costs voxels in proportion to the surface, not the box; max_voxels bounds each
+  // level; write() samples it on one grid. Else a single grid rasterized on a dense box
+  // (rasterize_surface).
   static std::shared_ptr<const VdbSizing> from_surface(const double* xyz, size_t nnodes,
                                                        const int32_t* tris, size_t ntris,
                                                        SizingParams params = {});
@@ -76,15 +84,15 @@ class VdbSizing final : public SizingField {
   double hmax() const override;
   double hgrad() const override;  // infinity for an ungraded field without hgrad metadata
 
-  double voxel_size() const;
-  size_t active_voxels() const;
-  std::vector<Voxel> voxels() const;  // the active voxels, sorted by (i, j, k)
+  double voxel_size() const;          // the finest level's for a multi-level field
+  size_t active_voxels() const;       // over all levels
+  size_t levels() const;              // 1 for a single grid
+  std::vector<Voxel> voxels() const;  // the active voxels (finest level), sorted by (i, j, k)
 
   // size_at() with a fresh accessor per call (no per-thread cache): for the benchmark.
   double size_at_uncached(const double p[3]) const;
 
  private:
-  struct Impl;
   explicit VdbSizing(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
