@@ -16,6 +16,7 @@
 
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
+#include "sizing/cone_field.hpp"
 #include "sizing/rasterize.hpp"
 
 #ifndef TETMESH_SOURCE_DIR
@@ -196,14 +197,15 @@ TEST_F(VdbSizingTest, DefaultSurfaceFieldIsTheLocalEdgeLengthAtTheSurfaceAndGrow
   std::vector<double> ratio(b.nn);
   for (size_t v = 0; v < b.nn; ++v) ratio[v] = h[v] / local[v];
   std::sort(ratio.begin(), ratio.end());
-  // Stated tolerance: at the surface nodes the field is the local edge length within
-  // [0.6, 1.05] for every node (it takes the minimum over about a voxel, half the smallest
-  // local length, and grading lowers it near smaller neighbours), and within [0.8, 1.0]
-  // for the median.
+  // Stated tolerance: the exact field is the local edge length at a node (a source), or
+  // less near smaller neighbours; the multi-level grid interpolates it on voxels of at most
+  // h / 1.5, whose corners lie within sqrt(3) voxels of the node, so it can exceed it by
+  // (g - 1) sqrt(3) / 1.5 = 35 % at most, and by 10 % at the median.
+  EXPECT_GT(field->levels(), 1u);
   EXPECT_GE(ratio.front(), 0.6);
-  EXPECT_LE(ratio.back(), 1.05);
+  EXPECT_LE(ratio.back(), 1.0 + 0.3 * std::sqrt(3.0) / 1.5);
   EXPECT_GE(ratio[b.nn / 2], 0.8);
-  EXPECT_LE(ratio[b.nn / 2], 1.0);
+  EXPECT_LE(ratio[b.nn / 2], 1.1);
 
   // Away from the surface, along the area-weighted node normals, in both directions.
   std::vector<double> normal(3 * b.nn, 0.0);
@@ -247,6 +249,54 @@ TEST_F(VdbSizingTest, DefaultSurfaceFieldIsTheLocalEdgeLengthAtTheSurfaceAndGrow
       hi[a] = std::max(hi[a], b.surface.xyz[3 * v + a]);
     }
   EXPECT_NEAR(field->hmax(), dist(lo, hi) / 5.0, 1e-6 * field->hmax());
+}
+
+// Two cube shells: a small one of side `small` at the origin inside one of side `big`.
+void two_cubes(double small, double big, std::vector<double>& xyz, std::vector<int32_t>& tris) {
+  const int32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                               {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (double side : {small, big}) {
+    const auto base = static_cast<int32_t>(xyz.size() / 3);
+    for (int c = 0; c < 8; ++c)
+      for (int a = 0; a < 3; ++a) xyz.push_back(((c >> a) & 1 ? 0.5 : -0.5) * side);
+    for (const auto& q : quads) {
+      for (int v : {q[0], q[1], q[2]}) tris.push_back(base + v);
+      for (int v : {q[0], q[2], q[3]}) tris.push_back(base + v);
+    }
+  }
+}
+
+TEST_F(VdbSizingTest, SmallBodyInAHugeFarfieldGetsItsOwnSizeWithFewVoxels) {
+  // The S09 defect: a body 10^6 times smaller than its farfield. A dense box of 2^23 voxels
+  // has voxels of ~1e3 / 200 here, so it cannot resolve the body; the multi-level grid
+  // interpolates the exact graded field within its stated error everywhere.
+  std::vector<double> xyz;
+  std::vector<int32_t> tris;
+  two_cubes(1e-3, 1e3, xyz, tris);
+  const double g = 1.3;
+  SizingParams params;
+  params.hgrad = g;
+  auto field =
+      VdbSizing::from_surface(xyz.data(), xyz.size() / 3, tris.data(), tris.size() / 3, params);
+  EXPECT_GT(field->levels(), 15u);
+  EXPECT_LT(field->active_voxels(), 2000000u);
+  const ConeField exact(
+      surface_sources(xyz.data(), xyz.size() / 3, tris.data(), tris.size() / 3, 0.0, field->hmax()),
+      g - 1.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int t = 0; t < 20000; ++t) {
+    // Log-uniform distance from the small cube, out to beyond the farfield.
+    const double r = 1e-4 * std::pow(10.0, 8.0 * (0.5 + 0.5 * unit(rng)));
+    const double p[3] = {r * unit(rng), r * unit(rng), r * unit(rng)};
+    const double want = std::min(field->hmax(), exact.value(p, HUGE_VAL));
+    const double h = field->size_at(p);
+    ASSERT_LE(std::fabs(h - want), (g - 1.0) * std::sqrt(3.0) / 1.5 * want * (1 + 1e-5))
+        << "at distance " << r;
+  }
+  // Near the small cube the size is its own (the cube's edges are 1e-3 to 1.4e-3).
+  const double near[3] = {0.0, 0.0, 0.6e-3};
+  EXPECT_LT(field->size_at(near), 2e-3);
 }
 
 TEST_F(VdbSizingTest, SurfaceFieldRespectsHminAndHmax) {
