@@ -3,8 +3,8 @@
 # default sizing) and `tetgen -pq1.414Y` on the same surfaces in the same run, each one
 # process under /usr/bin/time -v, so CPU time and peak RSS are per run. Prints a Markdown
 # table with time per generated tet (µs/tet) and peak bytes per tet; the generate report's
-# stage times go to OUT_DIR/<name>.report. Outputs are checked when VERIFY=1 with
-# /work/coord/verify_mesh.py-style scripts given as VERIFY_SCRIPT.
+# stage times go to OUT_DIR/<name>.report. REUSE=1 reprints the table from an OUT_DIR's
+# earlier runs (running only what is missing).
 #
 #   bash bench/generate_scale.sh [BUILD_DIR] [TIMEOUT_SECONDS] SURFACE...
 #   (default surfaces: S02 S03 S05 S09 S12 of ../shared/data/surfaces)
@@ -40,18 +40,23 @@ for surface in "${surfaces[@]}"; do
   tags=$(ls "$dir"/*.tags 2>/dev/null | head -n 1)
   tagopt=()
   [ -n "$tags" ] && tagopt=(--tags "$tags")
-  timeout "$limit" /usr/bin/time -v "$cli" generate "$surface" "${tagopt[@]}" -o "$out/$name.mesh" \
-    >"$out/$name.report" 2>"$out/$name.time"
-  rc=$?
+  rc=0
+  if [ "${REUSE:-0}" != 1 ] || [ ! -s "$out/$name.time" ]; then
+    timeout "$limit" /usr/bin/time -v "$cli" generate "$surface" "${tagopt[@]}" \
+      -o "$out/$name.mesh" >"$out/$name.report" 2>"$out/$name.time"
+    rc=$?
+  fi
   read -r cpu wall rss <<<"$(times_of "$out/$name.time")"
-  tris=$(awk '/surface triangles/ {print $3}' "$out/$name.report")
-  tets=$(awk '/^tets/ {print $2}' "$out/$name.report")
-  wcn=$(awk '/^  max WCN/ {print $3}' "$out/$name.report")
-  bound=$(awk '/^  max WCN/ {gsub(/\)/, "", $6); print $6}' "$out/$name.report")
+  tris=$(awk '/^  surface triangles/ {print $3; exit}' "$out/$name.report")
+  tets=$(awk '/^tets/ {print $2; exit}' "$out/$name.report")
+  wcn=$(awk '/^  max WCN/ {print $3; exit}' "$out/$name.report")
+  bound=$(awk '/^  max WCN/ {gsub(/\)/, "", $6); print $6; exit}' "$out/$name.report")
   # TetGen in the same run, on a copy (it writes its outputs next to its input).
-  cp "$surface" "$out/$name.tg.off"
-  timeout "$limit" /usr/bin/time -v tetgen -pq1.414Y -Q "$out/$name.tg.off" >/dev/null \
-    2>"$out/$name.tg.time"
+  if [ "${REUSE:-0}" != 1 ] || [ ! -s "$out/$name.tg.time" ]; then
+    cp "$surface" "$out/$name.tg.off"
+    timeout "$limit" /usr/bin/time -v tetgen -pq1.414Y -Q "$out/$name.tg.off" >/dev/null \
+      2>"$out/$name.tg.time"
+  fi
   read -r tcpu twall trss <<<"$(times_of "$out/$name.tg.time")"
   ttets=$(head -n 1 "$out/$name.tg.1.ele" 2>/dev/null | awk '{print $1}')
   if [ $rc -ne 0 ] || [ -z "$tets" ]; then
@@ -62,7 +67,7 @@ for surface in "${surfaces[@]}"; do
     -v r="$rss" -v tt="${ttets:-0}" -v tc="$tcpu" -v trs="$trss" 'BEGIN {
       printf "| %s | %s | %s | %s | %s | %.1f | %.1f | %.1f | %.0f | %.0f | %s | %.1f | %.0f |\n",
         n, tr, t, w, b, c, wa, 1e6 * c / t, r / 1024, 1024 * r / t, tt, tc,
-        tt > 0 ? 1024 * trs / tt : 0 }'
+        (tt > 0 ? 1024 * trs / tt : 0) }'
 done
 echo
 echo "outputs and stage times (the generate report) in $out"

@@ -213,6 +213,14 @@ void build_levels(VdbSizing::Impl& impl, const ConeField& cone, double hmax, dou
           }
         }
   }
+  // A voxel stores the least c can be within its dual cell (radius sqrt(3)/2 voxels), as
+  // the dense box's min-splat did, so interpolation does not overshoot the surface's sizes.
+  const double lowest = impl.hmin;
+  auto stored = [&](double c, int l) {
+    return static_cast<float>(
+        std::max(lowest, std::min(hmax, c) - 0.5 * k * std::sqrt(3.0) * dx_of(l)));
+  };
+  for (LatticePoint& q : current) q.h = stored(q.h, scan);
   impl.levels.assign(static_cast<size_t>(top) + 1, nullptr);
   for (int l = scan;; --l) {
     if (l <= top) {
@@ -232,7 +240,7 @@ void build_levels(VdbSizing::Impl& impl, const ConeField& cone, double hmax, dou
         const double p[3] = {x * d, y * d, z * d};
         int32_t which = -1;
         const double h = cone.value(p, bound, q.source, &which);
-        if (h < bound) next.push_back({x, y, z, which, static_cast<float>(std::min(hmax, h))});
+        if (h < bound) next.push_back({x, y, z, which, stored(h, l - 1)});
       }
     if (static_cast<int64_t>(next.size()) > max_voxels)
       fail(Status::kInvalidArgument,

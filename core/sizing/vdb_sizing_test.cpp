@@ -291,8 +291,11 @@ TEST_F(VdbSizingTest, SmallBodyInAHugeFarfieldGetsItsOwnSizeWithFewVoxels) {
     const double p[3] = {r * unit(rng), r * unit(rng), r * unit(rng)};
     const double want = std::min(field->hmax(), exact.value(p, HUGE_VAL));
     const double h = field->size_at(p);
-    ASSERT_LE(std::fabs(h - want), (g - 1.0) * std::sqrt(3.0) / 1.5 * want * (1 + 1e-5))
-        << "at distance " << r;
+    // Corners within sqrt(3) voxels of p, voxels <= h / 1.5, each lowered by half that
+    // (the least over its dual cell).
+    const double e = (g - 1.0) * std::sqrt(3.0) / 1.5;
+    ASSERT_LE(h, want * (1 + e + 1e-5)) << "at distance " << r;
+    ASSERT_GE(h, want * (1 - 1.5 * e - 1e-5)) << "at distance " << r;
   }
   // Near the small cube the size is its own (the cube's edges are 1e-3 to 1.4e-3).
   const double near[3] = {0.0, 0.0, 0.6e-3};
