@@ -41,7 +41,9 @@ using BoxFunction = std::function<bool(const double lo[3], const double hi[3])>;
 struct OctreeOptions {
   int max_depth = 20;                            // 1..Octree::kMaxDepth
   double leaf_size_factor = kBccLeafSizeFactor;  // split while side > factor * h(centre)
-  int64_t max_leaves = int64_t(1) << 27;         // refuse trees larger than this
+  // Refuse trees larger than this: 2^24 leaves are ~0.5 GB of nodes and ~30M points,
+  // beyond any mesh within 500 bytes a tet of this machine's memory (2^27 was 4 GB).
+  int64_t max_leaves = int64_t(1) << 24;
   // Leaves for which this returns true are not split by the sizing (only by the balance):
   // their points are dropped by the keep filter anyway, so refining them is wasted work.
   BoxFunction outside_domain;
