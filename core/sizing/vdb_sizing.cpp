@@ -58,12 +58,11 @@ struct VdbSizing::Impl {
   double box_lo[3] = {0, 0, 0}, box_hi[3] = {0, 0, 0};  // the graded box, index space
   double slope = 0.0;  // (hgrad - 1) * dx per index unit, 0 when ungraded
   uint64_t id = 0;
-  int64_t voxel_budget = 0;  // for write() of a multi-level field
+  int64_t voxel_budget = 0;
   // A multi-level field (from_surface): levels[l] has voxel size dx * 2^l on the lattice
   // through the world origin (level l's voxel i is level l - 1's voxel 2i) and holds the
   // corners of every cell that level interpolates. grid is levels[0]; empty for one grid.
   std::vector<openvdb::FloatGrid::Ptr> levels;
-  double surface_lo[3] = {0, 0, 0}, surface_hi[3] = {0, 0, 0}, smallest = 0.0;
 
   // World point to index space, or false when it is not finite or absurdly far away.
   bool to_index(const double p[3], openvdb::Vec3R& x) const {
@@ -366,12 +365,7 @@ std::shared_ptr<const VdbSizing> VdbSizing::from_surface(const double* xyz, size
   impl->id = g_next_id.fetch_add(1);
   try {
     const ConeField cone(std::move(sources), slope);
-    impl->smallest = std::min(cone.smallest(), params.hmax);
-    impl->hmin = std::max(params.hmin, impl->smallest);
-    for (int a = 0; a < 3; ++a) {
-      impl->surface_lo[a] = cone.lo()[a];
-      impl->surface_hi[a] = cone.hi()[a];
-    }
+    impl->hmin = std::max(params.hmin, std::min(cone.smallest(), params.hmax));
     build_levels(*impl, cone, params.hmax, kVoxelsPerSize, params.max_voxels);
   } catch (const std::bad_alloc&) {
     fail(Status::kOutOfMemory, "sizing: out of memory while building the grid");
@@ -421,6 +415,40 @@ std::shared_ptr<const VdbSizing> VdbSizing::read(const std::string& path, Sizing
     bad("grid 'size' has a " + map +
         " transform; only uniform scale and translation are supported");
   if (auto meta = grid->getMetadata<openvdb::DoubleMetadata>("hgrad")) file_hgrad = meta->value();
+  if (auto levels = grid->getMetadata<openvdb::Int32Metadata>("levels")) {
+    // A multi-level field written by write(): already graded, read back as it was.
+    auto impl = std::make_unique<Impl>();
+    impl->dx = xform.voxelSize()[0];
+    impl->hmax = grid->background();
+    impl->hgrad = file_hgrad;
+    impl->slope = std::isfinite(file_hgrad) ? file_hgrad - 1.0 : 0.0;
+    auto hmin_meta = grid->getMetadata<openvdb::DoubleMetadata>("hmin");
+    impl->hmin = hmin_meta ? hmin_meta->value() : 0.0;
+    impl->voxel_budget = params.max_voxels;
+    impl->id = g_next_id.fetch_add(1);
+    impl->levels.push_back(grid);
+    try {
+      openvdb::io::File file(path);
+      file.open(false);
+      for (int32_t l = 1; l < levels->value(); ++l) {
+        const std::string name = "size_level_" + std::to_string(l);
+        if (!file.hasGrid(name)) bad("multi-level field without grid '" + name + "'");
+        auto g = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid(name));
+        if (!g || std::fabs(g->transform().voxelSize()[0] - std::ldexp(impl->dx, l)) >
+                      1e-9 * std::ldexp(impl->dx, l))
+          bad("grid '" + name + "' is not a float grid of voxel size 2^" + std::to_string(l) +
+              " times level 0's");
+        impl->levels.push_back(g);
+      }
+      file.close();
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      bad(std::string("cannot read the levels (") + e.what() + ")");
+    }
+    impl->grid = impl->levels[0];
+    return std::shared_ptr<const VdbSizing>(new VdbSizing(std::move(impl)));
+  }
 
   const double background = grid->background();
   if (!valid_size(background))
@@ -496,30 +524,30 @@ std::shared_ptr<const VdbSizing> VdbSizing::read(const std::string& path, Sizing
 
 void VdbSizing::write(const std::string& path) const {
   if (!impl_->levels.empty()) {
-    // A multi-level field is sampled on a dense box over the surface (voxels of half the
-    // smallest size, coarser until max_voxels fit) and written as a single grid, whose
-    // reader grows it beyond the box at the same gradation.
-    SizingParams raw;
-    raw.grade = false;
-    raw.hmax = impl_->hmax;
-    raw.max_voxels = impl_->voxel_budget;
-    const double dx =
-        choose_voxel_size(impl_->surface_lo, impl_->surface_hi, impl_->smallest, 2, raw);
-    DenseField field = make_dense_box(impl_->surface_lo, impl_->surface_hi, dx, 2,
-                                      static_cast<float>(impl_->hmax), impl_->voxel_budget);
-    const Accessors acc = accessors_of(impl_->levels);
-    for (int64_t k = 0; k < field.dims[2]; ++k)
-      for (int64_t j = 0; j < field.dims[1]; ++j)
-        for (int64_t i = 0; i < field.dims[0]; ++i) {
-          const double p[3] = {dx * static_cast<double>(field.lo[0] + i),
-                               dx * static_cast<double>(field.lo[1] + j),
-                               dx * static_cast<double>(field.lo[2] + k)};
-          field.values[field.index(i, j, k)] = static_cast<float>(sample_levels(*impl_, acc, p));
+    // A multi-level field is written level by level ("size" is level 0, then
+    // "size_level_1", ...), so that read() gives back the same field.
+    initialize_openvdb();
+    try {
+      openvdb::GridPtrVec grids;
+      for (size_t l = 0; l < impl_->levels.size(); ++l) {
+        openvdb::FloatGrid::Ptr copy = impl_->levels[l]->deepCopy();
+        copy->setName(l == 0 ? "size" : "size_level_" + std::to_string(l));
+        if (l == 0) {
+          copy->insertMeta("levels",
+                           openvdb::Int32Metadata(static_cast<int32_t>(impl_->levels.size())));
+          copy->insertMeta("hmin", openvdb::DoubleMetadata(impl_->hmin));
+          copy->insertMeta("hgrad", openvdb::DoubleMetadata(impl_->hgrad));
         }
-    std::shared_ptr<const VdbSizing> single = from_dense(std::move(field), raw);
-    single->impl_->hgrad = impl_->hgrad;
-    single->impl_->slope = impl_->slope * dx;
-    single->write(path);
+        grids.push_back(copy);
+      }
+      openvdb::io::File file(path);
+      file.write(grids);
+      file.close();
+    } catch (const std::bad_alloc&) {
+      fail(Status::kOutOfMemory, path + ": out of memory while writing");
+    } catch (const std::exception& e) {
+      fail(Status::kIoError, path + ": cannot write the .vdb file (" + e.what() + ")");
+    }
     return;
   }
   initialize_openvdb();

@@ -50,8 +50,8 @@ class VdbSizing final : public SizingField {
   // multi-level grid of the exact graded field (cone_field.hpp): voxels of h/3 to h/1.5
   // wherever h < hmax, so a domain far larger than its finest triangles (a farfield around
   // a wing) costs voxels in proportion to the surface, not the box; max_voxels bounds each
-  // level; write() samples it on one grid. Else a single grid rasterized on a dense box
-  // (rasterize_surface).
+  // level; write() stores every level, read() gives it back. Else a single grid rasterized on a
+  // dense box (rasterize_surface).
   static std::shared_ptr<const VdbSizing> from_surface(const double* xyz, size_t nnodes,
                                                        const int32_t* tris, size_t ntris,
                                                        SizingParams params = {});
