@@ -22,3 +22,6 @@ add_executable(bench_generate bench_generate.cpp)
 target_link_libraries(bench_generate PRIVATE tetmesh_core)
 add_executable(locate_bench locate_bench.cpp)
 target_link_libraries(locate_bench PRIVATE tetmesh_core)
+# Issue 9's speed figures: the optimizer alone, one input a process (bench/optimize_speed.sh).
+add_executable(optimize_speed optimize_speed.cpp)
+target_link_libraries(optimize_speed PRIVATE tetmesh_core)

@@ -237,6 +237,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   double free_max = max_free_cost(mesh, costs);
   collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
   int stalled_cycles = 0;
+  // Seconds per stage, for the debug log: where a run's time goes.
+  double topology_seconds = 0, smoothing_seconds = 0, composite_seconds = 0;
+  double lap = seconds();
+  auto end_lap = [&](double& total) {
+    const double now = seconds();
+    total += now - lap;
+    lap = now;
+  };
   // Tets whose node moved are re-examined by the next topology pass only above half the
   // working threshold (the seed takes them all). Measured on the benchmark inputs: 0.5 keeps
   // the quality of taking all of them at about half the topology time.
@@ -248,15 +256,18 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       break;
     }
     touched_nodes.clear();
+    lap = seconds();
     if (!topology.run(candidates, touched_nodes, cancel_poll)) break;
     smoother.invalidate(touched_nodes);
     note_max(MoveKind::kFlip);
+    end_lap(topology_seconds);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
       break;
     note_max(MoveKind::kSmoothing);
+    end_lap(smoothing_seconds);
     // The worst tets no flip or node move improved: composite moves around them.
     composite_nodes.clear();
     if (composite) {
@@ -264,6 +275,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       topology.run_composite(stuck, kCompositeBudget, composite_nodes);
       smoother.invalidate(composite_nodes);
       note_max(MoveKind::kNodeMoveFlip);
+      end_lap(composite_seconds);
     }
     report.cycles_run = cycle;
     const double previous_max = current_max, previous_free_max = free_max;
@@ -285,7 +297,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
         "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
             ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
             std::to_string(topology.stats().total()) + " flips, " +
-            std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) + " s");
+            std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) +
+            " s (topology " + std::to_string(topology_seconds) + ", smoothing " +
+            std::to_string(smoothing_seconds) + ", composite " + std::to_string(composite_seconds) +
+            ")");
     if (report_progress("cycle", cycle)) break;
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;
@@ -297,11 +312,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   }
   if (!cancelled) {
     touched_nodes.clear();
+    lap = seconds();
     topology.run(candidates, touched_nodes,
                  [&] { return report_progress("final topology", options.cycles); });
     smoother.invalidate(touched_nodes);
     note_max(MoveKind::kFlip);
+    end_lap(topology_seconds);
   }
+  say(LogLevel::kDebug, "max stage: " + std::to_string(seconds()) + " s");
   // Lexicographic stage: the max held (no move below raises the mesh's max cost), flips that
   // lower the local max of tets above the median cost, and smoothing that lowers each star's
   // sum of cost^2.
@@ -332,6 +350,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       if (!smoother.run(all_nodes, touched_tets,
                         [&] { return report_progress("distribution", options.cycles); }))
         break;
+      say(LogLevel::kDebug, "distribution round " + std::to_string(round) + ": " +
+                                std::to_string(smoother.stats().distribution_moves - moves_before) +
+                                " moves, " + std::to_string(seconds()) + " s");
       if (smoother.stats().distribution_moves == moves_before) break;
     }
     report.distribution_flips = topology.stats().total() - flips_before;
