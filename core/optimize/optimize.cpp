@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <thread>
 
@@ -44,9 +45,11 @@ double max_free_cost(const TetMesh& mesh, const TetCosts& costs) {
 // Tets a cycle starts from. The seed uses the fixed threshold c; default mode also takes
 // every tet within a band below the worst improvable one, so a mesh already below c keeps
 // being improved worst-first instead of being left alone.
+double env_or(const char* k, double d) { const char* v = std::getenv(k); return v ? std::atof(v) : d; }
 double working_threshold(const OptimizeOptions& o, double free_max) {
   if (o.mode == static_cast<int>(OptimizeMode::kSeed)) return o.threshold;
-  return std::min(o.threshold, 0.8 * free_max);
+  static const double band = env_or("TM_BAND", 0.8);
+  return std::min(o.threshold, band * free_max);
 }
 
 void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
@@ -194,6 +197,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   topology_options.requeue_unflagged = !seed_mode;
   // Not one of the seed's moves.
   topology_options.multi_face_depth = seed_mode ? 0 : options.multi_face_depth;
+  // Every smoothing run below reports its moves (invalidate_moved).
+  topology_options.keep_verdicts = !seed_mode && env_or("TM_KEEP", 1) != 0;
   TopologyPass topology(mesh, costs, topology_options);
 
   SmoothingOptions smoothing_options;
@@ -248,7 +253,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // Tets whose node moved are re-examined by the next topology pass only above half the
   // working threshold (the seed takes them all). Measured on the benchmark inputs: 0.5 keeps
   // the quality of taking all of them at about half the topology time.
-  const double touched_floor = 0.5;
+  const double touched_floor = env_or("TM_TF", 0.5);
+  const double skip_factor = env_or("TM_SKIP", -1);
   report.stop_reason = StopReason::kCycleLimit;
   for (int cycle = 1; cycle <= options.cycles && !cancelled; ++cycle) {
     if (candidates.empty() && nodes.empty()) {
@@ -264,9 +270,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
+    if (skip_factor >= 0) smoother.set_skip_below(skip_factor * working_threshold(options, free_max));
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
       break;
     note_max(MoveKind::kSmoothing);
+    topology.invalidate_moved(touched_tets);
     end_lap(smoothing_seconds);
     // The worst tets no flip or node move improved: composite moves around them.
     composite_nodes.clear();
@@ -350,6 +358,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       if (!smoother.run(all_nodes, touched_tets,
                         [&] { return report_progress("distribution", options.cycles); }))
         break;
+      topology.invalidate_moved(touched_tets);
       say(LogLevel::kDebug, "distribution round " + std::to_string(round) + ": " +
                                 std::to_string(smoother.stats().distribution_moves - moves_before) +
                                 " moves, " + std::to_string(seconds()) + " s");

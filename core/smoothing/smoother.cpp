@@ -102,6 +102,16 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       for (int32_t k = class_offsets_[c]; k < class_offsets_[c + 1]; ++k) {
         const int32_t i = class_items_[k];
         if (marked_[marked[i]] != 1) continue;
+        if (!options_.distribution && options_.skip_below >= 0) {
+          const int32_t* star = star_tets_.data() + star_offsets_[i];
+          double worst = -1;
+          for (int32_t j = 0, n = star_offsets_[i + 1] - star_offsets_[i]; j < n; ++j)
+            worst = std::max(worst, costs_.cost[star[j]]);
+          if (worst <= options_.skip_below) {
+            marked_[marked[i]] = 3;  // not tried, so not settled either
+            continue;
+          }
+        }
         marked_[marked[i]] = 2;
         work_.push_back(i);
       }

@@ -37,6 +37,10 @@ struct SmoothingOptions {
   // result is the same, the work is not). The caller must then report every node whose star
   // it changes through invalidate().
   bool remember_settled = false;
+  // Default mode, max objective: a node whose star's worst cost is at or below this is not
+  // tried (its move cannot lower the mesh's max; the work goes where the bad tets are). It
+  // is tried again once a neighbour's move or a flip lifts its star above.
+  double skip_below = -1;
 };
 
 struct SmoothingStats {
@@ -49,6 +53,7 @@ class Smoother {
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
 
   // Switches between the max objective and the distribution objective (options above).
+  void set_skip_below(double floor) { options_.skip_below = floor; }
   void set_distribution(bool on, double cap = 0) {
     options_.distribution = on;
     options_.distribution_cap = cap;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "common/geometry.hpp"
@@ -40,6 +41,7 @@ void TopologyPass::grow_slot_arrays() {
   const size_t slots = mesh_.tet_slot_count();
   if (stamp_.size() < slots) stamp_.resize(slots, 0);
   if (checked_.size() < slots) checked_.resize(slots, 0);
+  if (composite_failed_.size() < slots) composite_failed_.resize(slots, 0);
   if (costs_.cost.size() < slots) costs_.cost.resize(slots, -1);
 }
 
@@ -52,8 +54,8 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
                        const std::function<bool()>& cancel) {
   grow_slot_arrays();
   // Smoothing since the last pass may have changed any cost, so earlier "nothing to do"
-  // verdicts are void.
-  std::fill(checked_.begin(), checked_.end(), 0);
+  // verdicts are void, unless the caller reports the moves (keep_verdicts).
+  if (!options_.keep_verdicts) std::fill(checked_.begin(), checked_.end(), 0);
   heap_.clear();
   for (int32_t t : candidates)
     if (t >= 0 && t < mesh_.tet_slot_count() && mesh_.tet_alive(t))
@@ -70,6 +72,40 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
     improve(e.tet);
   }
   return true;
+}
+
+void TopologyPass::invalidate_moved(const std::vector<int32_t>& moved_tets) {
+  grow_slot_arrays();
+  near_.assign(mesh_.node_count(), 0);
+  for (int32_t s : moved_tets)
+    if (s >= 0 && s < mesh_.tet_slot_count() && mesh_.tet_alive(s))
+      for (int k = 0; k < 4; ++k) near_[mesh_.tet(s)[k]] = 1;
+  // A tet sharing an edge with a moved tet has that edge's two nodes in it.
+  for (int32_t t = 0; t < mesh_.tet_slot_count(); ++t) {
+    if (!checked_[t] || !mesh_.tet_alive(t)) continue;
+    const int32_t* n = mesh_.tet(t);
+    if (near_[n[0]] + near_[n[1]] + near_[n[2]] + near_[n[3]] >= 2) checked_[t] = 0;
+  }
+}
+
+void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {
+  // The local form of invalidate_moved, for a few tets.
+  scratch_nodes_.clear();
+  for (int32_t s : tets) scratch_nodes_.insert(scratch_nodes_.end(), mesh_.tet(s), mesh_.tet(s) + 4);
+  std::sort(scratch_nodes_.begin(), scratch_nodes_.end());
+  scratch_nodes_.erase(std::unique(scratch_nodes_.begin(), scratch_nodes_.end()),
+                       scratch_nodes_.end());
+  auto is_near = [this](int32_t v) {
+    return std::binary_search(scratch_nodes_.begin(), scratch_nodes_.end(), v);
+  };
+  for (int32_t v : scratch_nodes_) {
+    mesh_.tets_around_node(v, star_, visited_);
+    for (int32_t u : star_) {
+      if (!checked_[u]) continue;
+      const int32_t* n = mesh_.tet(u);
+      if (is_near(n[0]) + is_near(n[1]) + is_near(n[2]) + is_near(n[3]) >= 2) checked_[u] = 0;
+    }
+  }
 }
 
 bool TopologyPass::find_flip(int32_t t, Candidate& best) {
@@ -118,9 +154,40 @@ int64_t TopologyPass::run_composite(const std::vector<int32_t>& stuck, int budge
   return stats_.node_move_flips - before;
 }
 
+uint64_t TopologyPass::neighbourhood_signature(int32_t t) {
+  // The tets around t's nodes, their nodes and those nodes' positions, and t's cost (FNV-1a
+  // over 64-bit words): what a composite search at t reads, but for the far side of the stars
+  // of the free nodes it moves, so a repeat is recognized nearly always.
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](uint64_t word) {
+    h ^= word;
+    h *= 1099511628211ull;
+  };
+  auto mix_double = [&mix](double x) {
+    uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    mix(bits);
+  };
+  mix_double(costs_.cost[t]);
+  for (int k = 0; k < 4; ++k) {
+    mesh_.tets_around_node(mesh_.tet(t)[k], star_, visited_);
+    for (int32_t u : star_) {
+      mix(static_cast<uint64_t>(u));
+      for (int j = 0; j < 4; ++j) {
+        const int32_t v = mesh_.tet(u)[j];
+        mix(static_cast<uint64_t>(v));
+        for (int c = 0; c < 3; ++c) mix_double(mesh_.node(v)[c]);
+      }
+    }
+  }
+  return h == 0 ? 1 : h;
+}
+
 bool TopologyPass::improve_with_node_move(int32_t t) {
   const double target = costs_.cost[t];
   if (!(target > options_.tolerance) || !(target < 1)) return false;
+  const uint64_t signature = neighbourhood_signature(t);
+  if (composite_failed_[t] == signature) return false;  // failed here before, nothing changed
   // Free nodes of the stars of t's nodes: the ones whose move reshapes t's neighbours.
   std::vector<int32_t> free_nodes;
   for (int k = 0; k < 4; ++k) {
@@ -187,6 +254,7 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
       const int32_t* n = mesh_.tet(u);
       touched_->insert(touched_->end(), n, n + 4);
     }
+    if (options_.keep_verdicts) drop_verdicts_near(node_star);
     if (find_flip(t, flip)) {
       apply(flip, *touched_);
       ++stats_.node_move_flips;
@@ -195,6 +263,7 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
     break;
   }
   options_.skip_checked = skip_checked;
+  if (!done && mesh_.tet_alive(t)) composite_failed_[t] = neighbourhood_signature(t);
   return done;
 }
 

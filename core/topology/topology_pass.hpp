@@ -28,6 +28,11 @@ struct TopologyOptions {
   // sandwiched triangles at most this many steps from that face; below 2 it is off (depth 1
   // is the 2-3 flip, tried anyway).
   int multi_face_depth = 3;
+  // Keep the "no useful flip" verdicts from one run to the next instead of clearing them at
+  // the start of each run: a tet's verdict depends only on the tets sharing an edge with it,
+  // so it stands until a node of one of those moves or a flip replaces one. The caller must
+  // report every node move made outside the pass through invalidate_moved().
+  bool keep_verdicts = false;
 };
 
 struct TopologyStats {
@@ -61,6 +66,12 @@ class TopologyPass {
 
   const TopologyStats& stats() const { return stats_; }
 
+  // With keep_verdicts: `moved_tets` are the tets a node of which moved since the last run
+  // (the smoother's touched tets). Every verdict that may depend on them is dropped: the
+  // tets with two nodes in one of them (all the tets sharing an edge with one, and a few
+  // more).
+  void invalidate_moved(const std::vector<int32_t>& moved_tets);
+
  private:
   struct Candidate {
     double max_cost;  // of the new tets
@@ -84,6 +95,8 @@ class TopologyPass {
   void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
   void push(int32_t t);
+  void drop_verdicts_near(const std::vector<int32_t>& tets);
+  uint64_t neighbourhood_signature(int32_t t);
   void grow_slot_arrays();
 
   TetMesh& mesh_;
@@ -93,6 +106,10 @@ class TopologyPass {
   std::vector<HeapEntry> heap_;
   std::vector<uint32_t> stamp_;
   std::vector<uint8_t> checked_;
+  // Per slot: the neighbourhood signature at which a composite move of the tet last failed
+  // (0: none). The search is a pure function of that neighbourhood, so it is not repeated.
+  std::vector<uint64_t> composite_failed_;
+  std::vector<uint8_t> near_;  // per node, scratch of invalidate_moved
   EdgeRing ring_;
   MultiFaceRemoval multi_face_;
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
