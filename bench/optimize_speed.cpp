@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
         "moves=%lld flips=%lld cycles=%d\n",
         static_cast<long long>(q0.tet_count), static_cast<long long>(q0.node_count),
         options.threads, wall1 - wall0, cpu1 - cpu0, u.ru_maxrss, q0.wcn.max, q0.wcn.median,
-        q0.wcn.p80, q0.min_dihedral_deg, q1.wcn.max, q1.wcn.median, q1.wcn.p80,
-        q1.min_dihedral_deg, static_cast<long long>(r.node_moves),
+        q0.wcn.p80, q0.min_dihedral_deg, q1.wcn.max, q1.wcn.median, q1.wcn.p80, q1.min_dihedral_deg,
+        static_cast<long long>(r.node_moves),
         static_cast<long long>(r.flips_2_3 + r.flips_3_2 + r.flips_4_4 + r.edge_removals +
                                r.boundary_flips + r.multi_face_removals),
         r.cycles_run);

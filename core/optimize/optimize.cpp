@@ -45,7 +45,10 @@ double max_free_cost(const TetMesh& mesh, const TetCosts& costs) {
 // Tets a cycle starts from. The seed uses the fixed threshold c; default mode also takes
 // every tet within a band below the worst improvable one, so a mesh already below c keeps
 // being improved worst-first instead of being left alone.
-double env_or(const char* k, double d) { const char* v = std::getenv(k); return v ? std::atof(v) : d; }
+double env_or(const char* k, double d) {
+  const char* v = std::getenv(k);
+  return v ? std::atof(v) : d;
+}
 double working_threshold(const OptimizeOptions& o, double free_max) {
   if (o.mode == static_cast<int>(OptimizeMode::kSeed)) return o.threshold;
   static const double band = env_or("TM_BAND", 0.8);
@@ -270,7 +273,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
-    if (skip_factor >= 0) smoother.set_skip_below(skip_factor * working_threshold(options, free_max));
+    if (skip_factor >= 0)
+      smoother.set_skip_below(skip_factor * working_threshold(options, free_max));
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
       break;
     note_max(MoveKind::kSmoothing);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <thread>
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
@@ -15,6 +14,9 @@ namespace {
 
 // Nodes of one colour per thread below which a colour runs on fewer threads.
 constexpr size_t kNodesPerThread = 64;
+
+// accepted_ of a node not tried because its star is good (skip_below).
+constexpr uint8_t kSkipped = 2;
 
 // The point of the convex hull of `g` nearest the origin (Gilbert's algorithm). For a
 // max of smooth functions its negative is the steepest common descent direction of all
@@ -46,7 +48,12 @@ Vec3 min_norm_point(const std::vector<Vec3>& g) {
 }  // namespace
 
 Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options)
-    : mesh_(mesh), costs_(costs), options_(options) {}
+    : mesh_(mesh), costs_(costs), options_(options) {
+  if (options_.threads > 1 && !options_.seed_mode)
+    pool_ = std::make_unique<WorkerPool>(options_.threads);
+}
+
+Smoother::~Smoother() = default;
 
 bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
                    const std::function<bool()>& cancel) {
@@ -102,44 +109,41 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       for (int32_t k = class_offsets_[c]; k < class_offsets_[c + 1]; ++k) {
         const int32_t i = class_items_[k];
         if (marked_[marked[i]] != 1) continue;
-        if (!options_.distribution && options_.skip_below >= 0) {
-          const int32_t* star = star_tets_.data() + star_offsets_[i];
-          double worst = -1;
-          for (int32_t j = 0, n = star_offsets_[i + 1] - star_offsets_[i]; j < n; ++j)
-            worst = std::max(worst, costs_.cost[star[j]]);
-          if (worst <= options_.skip_below) {
-            marked_[marked[i]] = 3;  // not tried, so not settled either
-            continue;
-          }
-        }
         marked_[marked[i]] = 2;
         work_.push_back(i);
       }
       accepted_.assign(work_.size(), 0);
-      auto move_range = [&](size_t begin, size_t end, Scratch& scratch) {
+      const bool skip_good = !options_.distribution && options_.skip_below >= 0;
+      auto move_range = [&](size_t begin, size_t end, int worker) {
+        Scratch& scratch = scratch_[static_cast<size_t>(worker)];
         for (size_t w = begin; w < end; ++w) {
           const int32_t i = work_[w];
           const int32_t* star = star_tets_.data() + star_offsets_[i];
           const int count = star_offsets_[i + 1] - star_offsets_[i];
+          if (skip_good) {
+            double worst = -1;
+            for (int j = 0; j < count; ++j) worst = std::max(worst, costs_.cost[star[j]]);
+            if (worst <= options_.skip_below) {
+              accepted_[w] = kSkipped;
+              continue;
+            }
+          }
           accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
                                                : move_guarded(marked[i], star, count, scratch);
         }
       };
       // Below some tens of nodes a thread costs more than it saves.
-      const size_t threads =
-          std::min(scratch_.size(), std::max<size_t>(1, work_.size() / kNodesPerThread));
-      if (threads <= 1) {
-        move_range(0, work_.size(), scratch_[0]);
-      } else {
-        std::vector<std::thread> pool;
-        const size_t chunk = (work_.size() + threads - 1) / threads;
-        for (size_t k = 1; k < threads; ++k)
-          pool.emplace_back(move_range, std::min(work_.size(), k * chunk),
-                            std::min(work_.size(), (k + 1) * chunk), std::ref(scratch_[k]));
-        move_range(0, std::min(work_.size(), chunk), scratch_[0]);
-        for (std::thread& th : pool) th.join();
-      }
+      const int threads = static_cast<int>(
+          std::min(scratch_.size(), std::max<size_t>(1, work_.size() / kNodesPerThread)));
+      if (threads <= 1 || !pool_)
+        move_range(0, work_.size(), 0);
+      else
+        pool_->run(work_.size(), threads, move_range);
       for (size_t w = 0; w < work_.size(); ++w) {
+        if (accepted_[w] == kSkipped) {
+          marked_[marked[work_[w]]] = 3;  // not tried, so not settled either
+          continue;
+        }
         if (!accepted_[w]) continue;
         const int32_t i = work_[w];
         const int32_t* star = star_tets_.data() + star_offsets_[i];

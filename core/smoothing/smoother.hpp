@@ -9,11 +9,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "common/geometry.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "quality/tet_costs.hpp"
+#include "smoothing/worker_pool.hpp"
 
 namespace tetmesh {
 
@@ -51,6 +53,7 @@ struct SmoothingStats {
 class Smoother {
  public:
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
+  ~Smoother();
 
   // Switches between the max objective and the distribution objective (options above).
   void set_skip_below(double floor) { options_.skip_below = floor; }
@@ -98,7 +101,8 @@ class Smoother {
   std::vector<int32_t> class_offsets_, class_items_;  // indices into the marked nodes, by colour
   std::vector<int32_t> work_;                         // the items of one class to try
   std::vector<uint8_t> accepted_;                     // per item of work_
-  std::vector<uint8_t> settled_;  // per node: rejected at its present star (remember_settled)
+  std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
+  std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
 };
 
 }  // namespace tetmesh

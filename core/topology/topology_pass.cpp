@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/geometry.hpp"
+#include "mesh/mesh_faces.hpp"
 
 namespace tetmesh {
 
@@ -91,7 +92,8 @@ void TopologyPass::invalidate_moved(const std::vector<int32_t>& moved_tets) {
 void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {
   // The local form of invalidate_moved, for a few tets.
   scratch_nodes_.clear();
-  for (int32_t s : tets) scratch_nodes_.insert(scratch_nodes_.end(), mesh_.tet(s), mesh_.tet(s) + 4);
+  for (int32_t s : tets)
+    scratch_nodes_.insert(scratch_nodes_.end(), mesh_.tet(s), mesh_.tet(s) + 4);
   std::sort(scratch_nodes_.begin(), scratch_nodes_.end());
   scratch_nodes_.erase(std::unique(scratch_nodes_.begin(), scratch_nodes_.end()),
                        scratch_nodes_.end());
@@ -188,13 +190,21 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
   if (!(target > options_.tolerance) || !(target < 1)) return false;
   const uint64_t signature = neighbourhood_signature(t);
   if (composite_failed_[t] == signature) return false;  // failed here before, nothing changed
-  // Free nodes of the stars of t's nodes: the ones whose move reshapes t's neighbours.
+  // Free nodes of the tets sharing an edge with t: the ones whose move reshapes the cavity of
+  // a flip of t (a face flip's or an edge removal's tets all share an edge with t). Moving a
+  // node further away changes none of those flips, and they were most of the search.
   std::vector<int32_t> free_nodes;
+  const int32_t* tn = mesh_.tet(t);
   for (int k = 0; k < 4; ++k) {
-    mesh_.tets_around_node(mesh_.tet(t)[k], star_, visited_);
-    for (int32_t u : star_)
+    mesh_.tets_around_node(tn[k], star_, visited_);
+    for (int32_t u : star_) {
+      const int32_t* un = mesh_.tet(u);
+      int shared = 0;
+      for (int j = 0; j < 4; ++j) shared += local_index(tn, un[j]) >= 0;
+      if (shared < 2) continue;
       for (int j = 0; j < 4; ++j)
-        if (mesh_.node_movable(mesh_.tet(u)[j])) free_nodes.push_back(mesh_.tet(u)[j]);
+        if (mesh_.node_movable(un[j])) free_nodes.push_back(un[j]);
+    }
   }
   std::sort(free_nodes.begin(), free_nodes.end());
   free_nodes.erase(std::unique(free_nodes.begin(), free_nodes.end()), free_nodes.end());

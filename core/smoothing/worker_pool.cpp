@@ -1,0 +1,98 @@
+#include "smoothing/worker_pool.hpp"
+
+#include <algorithm>
+
+namespace tetmesh {
+
+namespace {
+
+// Polls before sleeping: the loops are short (one colour of a sweep, often well under a
+// millisecond), and a futex wake-up costs about as much as a small loop.
+constexpr int kSpins = 2000;
+
+}  // namespace
+
+WorkerPool::WorkerPool(int threads) {
+  const int n = std::max(1, threads);
+  errors_.resize(static_cast<size_t>(n));
+  workers_.reserve(static_cast<size_t>(n - 1));
+  for (int k = 1; k < n; ++k) workers_.emplace_back([this, k] { work(k); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+void WorkerPool::run_chunk(int worker) {
+  if (worker >= threads_) return;
+  const size_t chunk = (count_ + static_cast<size_t>(threads_) - 1) / static_cast<size_t>(threads_);
+  const size_t begin = std::min(count_, static_cast<size_t>(worker) * chunk);
+  const size_t end = std::min(count_, begin + chunk);
+  if (begin >= end) return;
+  try {
+    (*body_)(begin, end, worker);
+  } catch (...) {
+    errors_[static_cast<size_t>(worker)] = std::current_exception();
+  }
+}
+
+void WorkerPool::work(int worker) {
+  uint64_t seen = 0;
+  for (;;) {
+    bool ready = false;
+    for (int spin = 0; spin < kSpins && !ready; ++spin) {
+      ready = generation_.load(std::memory_order_acquire) != seen;
+      if (!ready) std::this_thread::yield();
+    }
+    if (!ready) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock,
+                 [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
+      if (stop_) return;
+    }
+    seen = generation_.load(std::memory_order_acquire);
+    run_chunk(worker);
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      std::lock_guard<std::mutex> lock(mutex_);  // so the caller cannot miss the wake-up
+      done_.notify_one();
+    }
+  }
+}
+
+void WorkerPool::run(size_t count, int threads, const Body& body) {
+  const int n = std::max(1, std::min(threads, size()));
+  if (n == 1 || count < 2) {
+    if (count > 0) body(0, count, 0);
+    return;
+  }
+  body_ = &body;
+  count_ = count;
+  threads_ = n;
+  for (std::exception_ptr& e : errors_) e = nullptr;
+  pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    generation_.fetch_add(1, std::memory_order_release);
+  }
+  wake_.notify_all();
+  run_chunk(0);
+  bool finished = false;
+  for (int spin = 0; spin < kSpins && !finished; ++spin) {
+    finished = pending_.load(std::memory_order_acquire) == 0;
+    if (!finished) std::this_thread::yield();
+  }
+  if (!finished) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
+  }
+  body_ = nullptr;
+  for (std::exception_ptr& e : errors_)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace tetmesh

@@ -1,0 +1,81 @@
+#include "smoothing/worker_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <stdexcept>
+
+namespace tetmesh {
+namespace {
+
+TEST(WorkerPool, EveryItemRunsOnceInFixedChunksOverManyLoops) {
+  WorkerPool pool(3);
+  EXPECT_EQ(pool.size(), 3);
+  for (size_t count : {0, 1, 2, 5, 64, 1000}) {
+    for (int threads : {1, 2, 3, 8}) {
+      std::vector<int> hits(count, 0), worker_of(count, -1);
+      pool.run(count, threads, [&](size_t begin, size_t end, int worker) {
+        for (size_t i = begin; i < end; ++i) {
+          ++hits[i];
+          worker_of[i] = worker;
+        }
+      });
+      for (size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i], 1) << count << " " << threads;
+      // Contiguous chunks in worker order: the partition depends on the count alone.
+      for (size_t i = 1; i < count; ++i) EXPECT_LE(worker_of[i - 1], worker_of[i]);
+      if (count >= 2 && threads == 1) {
+        EXPECT_EQ(worker_of[count - 1], 0);
+      }
+    }
+  }
+}
+
+TEST(WorkerPool, ManyShortLoopsInARow) {
+  // The smoother runs one loop per colour per sweep: thousands of short ones.
+  WorkerPool pool(2);
+  std::vector<int64_t> sums(2000, 0);
+  for (size_t loop = 0; loop < sums.size(); ++loop) {
+    std::vector<int64_t> part(2, 0);
+    pool.run(100 + loop % 7, 2, [&](size_t begin, size_t end, int worker) {
+      for (size_t i = begin; i < end; ++i)
+        part[static_cast<size_t>(worker)] += static_cast<int64_t>(i);
+    });
+    sums[loop] = part[0] + part[1];
+  }
+  for (size_t loop = 0; loop < sums.size(); ++loop) {
+    const int64_t n = static_cast<int64_t>(100 + loop % 7);
+    EXPECT_EQ(sums[loop], n * (n - 1) / 2);
+  }
+}
+
+TEST(WorkerPool, ExceptionOfAChunkReachesTheCallerAndThePoolStaysUsable) {
+  WorkerPool pool(2);
+  EXPECT_THROW(pool.run(10, 2,
+                        [](size_t begin, size_t, int) {
+                          if (begin > 0) throw std::runtime_error("chunk failed");
+                        }),
+               std::runtime_error);
+  int total = 0;
+  std::vector<int> part(2, 0);
+  pool.run(10, 2, [&](size_t begin, size_t end, int worker) {
+    part[static_cast<size_t>(worker)] = static_cast<int>(end - begin);
+  });
+  total = part[0] + part[1];
+  EXPECT_EQ(total, 10);
+}
+
+TEST(WorkerPool, SingleThreadPoolRunsOnTheCaller) {
+  WorkerPool pool(1);
+  EXPECT_EQ(pool.size(), 1);
+  int calls = 0;
+  pool.run(5, 4, [&](size_t begin, size_t end, int worker) {
+    ++calls;
+    EXPECT_EQ(begin, 0u);
+    EXPECT_EQ(end, 5u);
+    EXPECT_EQ(worker, 0);
+  });
+  EXPECT_EQ(calls, 1);
+}
+
+}  // namespace
+}  // namespace tetmesh
