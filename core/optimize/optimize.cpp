@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <thread>
 
@@ -21,7 +20,15 @@ namespace {
 // Rounds of (flips above the median cost, distribution smoothing) after the max stage: at
 // least the first, more while the result is still worse than the input in the middle of the
 // distribution or the angles and the last round still moved nodes.
-constexpr int kMinDistributionRounds = 2, kMaxDistributionRounds = 10;
+// Rounds of fewer sweeps than the max stage's: three of 4 sweeps kept the benchmark inputs'
+// max, median and p80 at or below two rounds of 10 (its flips can still lower the max: the
+// three boxes' locked worst tet), with fewer moves.
+constexpr int kMinDistributionRounds = 3, kMaxDistributionRounds = 10;
+constexpr int kDistributionSweeps = 4;
+// Max stage: nodes whose star is below this fraction of the working threshold are not tried
+// (most of the max stage's moves went there, and they cannot lower the max). At 0.5 and up
+// the small sphere's and the boxes' max ended worse than trying every node.
+constexpr double kSmoothingFloor = 0.25;
 
 double wcn_of_cost(double c) {
   return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
@@ -45,14 +52,9 @@ double max_free_cost(const TetMesh& mesh, const TetCosts& costs) {
 // Tets a cycle starts from. The seed uses the fixed threshold c; default mode also takes
 // every tet within a band below the worst improvable one, so a mesh already below c keeps
 // being improved worst-first instead of being left alone.
-double env_or(const char* k, double d) {
-  const char* v = std::getenv(k);
-  return v ? std::atof(v) : d;
-}
 double working_threshold(const OptimizeOptions& o, double free_max) {
   if (o.mode == static_cast<int>(OptimizeMode::kSeed)) return o.threshold;
-  static const double band = env_or("TM_BAND", 0.8);
-  return std::min(o.threshold, band * free_max);
+  return std::min(o.threshold, 0.8 * free_max);
 }
 
 void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
@@ -201,7 +203,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // Not one of the seed's moves.
   topology_options.multi_face_depth = seed_mode ? 0 : options.multi_face_depth;
   // Every smoothing run below reports its moves (invalidate_moved).
-  topology_options.keep_verdicts = !seed_mode && env_or("TM_KEEP", 1) != 0;
+  topology_options.keep_verdicts = !seed_mode;
   TopologyPass topology(mesh, costs, topology_options);
 
   SmoothingOptions smoothing_options;
@@ -256,8 +258,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // Tets whose node moved are re-examined by the next topology pass only above half the
   // working threshold (the seed takes them all). Measured on the benchmark inputs: 0.5 keeps
   // the quality of taking all of them at about half the topology time.
-  const double touched_floor = env_or("TM_TF", 0.5);
-  const double skip_factor = env_or("TM_SKIP", -1);
+  const double touched_floor = 0.5;
   report.stop_reason = StopReason::kCycleLimit;
   for (int cycle = 1; cycle <= options.cycles && !cancelled; ++cycle) {
     if (candidates.empty() && nodes.empty()) {
@@ -273,8 +274,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
-    if (skip_factor >= 0)
-      smoother.set_skip_below(skip_factor * working_threshold(options, free_max));
+    if (!seed_mode) smoother.set_skip_below(kSmoothingFloor * working_threshold(options, free_max));
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
       break;
     note_max(MoveKind::kSmoothing);
@@ -342,6 +342,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     // star's own max left stars whose worst tets tie (the max stage makes many) unable to
     // move, and the median above the input's (V06 with fixed nodes: 1.2015 against 1.1760).
     smoother.set_distribution(true, max_free_cost(mesh, costs));
+    smoother.set_sweeps(std::min(options.sweeps, kDistributionSweeps));
     std::vector<double> scratch;
     std::vector<int32_t> all_nodes(mesh.node_count());
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;

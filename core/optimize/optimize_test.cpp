@@ -94,13 +94,13 @@ TEST(Optimize, LexicographicStageHoldsTheMaxAndImprovesTheMiddle) {
   EXPECT_EQ(rm.distribution_moves, 0);
 }
 
-// Smoothing runs colour by colour on `threads` threads: the result must not depend on the
-// count (nor on the run), bit for bit.
+// Smoothing runs colour by colour on `threads` threads of a worker pool: the result must not
+// depend on the count nor on the run (2 threads twice), bit for bit.
 TEST(Optimize, ResultIsBitIdenticalForAnyThreadCount) {
   std::vector<double> xyz;
   std::vector<int32_t> tets;
   OptimizeReport first;
-  for (int threads : {1, 2, 3, 4}) {
+  for (int threads : {1, 2, 3, 4, 2}) {
     TetMesh m = jittered_box(14, 0.24, 12);
     const MeshSnapshot before = snapshot(m, quality::cost);
     OptimizeOptions o;

@@ -151,7 +151,9 @@ int64_t TopologyPass::run_composite(const std::vector<int32_t>& stuck, int budge
     if (!mesh_.tet_alive(t)) continue;  // replaced by an earlier composite move
     ++tried;
     if (improve(t)) continue;  // a plain flip opened up since the tet was listed
-    improve_with_node_move(t);
+    // The worst tet also tries the farther nodes of its nodes' stars (rarely the one that
+    // works, but the max is decided there); the others only the nodes that reshape a flip.
+    improve_with_node_move(t, tried == 1);
   }
   return stats_.node_move_flips - before;
 }
@@ -185,10 +187,10 @@ uint64_t TopologyPass::neighbourhood_signature(int32_t t) {
   return h == 0 ? 1 : h;
 }
 
-bool TopologyPass::improve_with_node_move(int32_t t) {
+bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   const double target = costs_.cost[t];
   if (!(target > options_.tolerance) || !(target < 1)) return false;
-  const uint64_t signature = neighbourhood_signature(t);
+  const uint64_t signature = neighbourhood_signature(t) + (far_nodes ? 1 : 0);
   if (composite_failed_[t] == signature) return false;  // failed here before, nothing changed
   // Free nodes of the tets sharing an edge with t: the ones whose move reshapes the cavity of
   // a flip of t (a face flip's or an edge removal's tets all share an edge with t). Moving a
@@ -201,7 +203,7 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
       const int32_t* un = mesh_.tet(u);
       int shared = 0;
       for (int j = 0; j < 4; ++j) shared += local_index(tn, un[j]) >= 0;
-      if (shared < 2) continue;
+      if (shared < 2 && !far_nodes) continue;
       for (int j = 0; j < 4; ++j)
         if (mesh_.node_movable(un[j])) free_nodes.push_back(un[j]);
     }
@@ -273,7 +275,8 @@ bool TopologyPass::improve_with_node_move(int32_t t) {
     break;
   }
   options_.skip_checked = skip_checked;
-  if (!done && mesh_.tet_alive(t)) composite_failed_[t] = neighbourhood_signature(t);
+  if (!done && mesh_.tet_alive(t))
+    composite_failed_[t] = neighbourhood_signature(t) + (far_nodes ? 1 : 0);
   return done;
 }
 

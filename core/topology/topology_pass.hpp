@@ -89,7 +89,7 @@ class TopologyPass {
 
   bool improve(int32_t t);
   bool find_flip(int32_t t, Candidate& best);
-  bool improve_with_node_move(int32_t t);
+  bool improve_with_node_move(int32_t t, bool far_nodes);
   void try_face_flip(int32_t t, int f, Candidate& best);
   void try_multi_face_removal(int32_t t, int f, Candidate& best);
   void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
