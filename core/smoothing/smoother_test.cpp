@@ -36,6 +36,34 @@ TEST(Smoother, GuardedSweepsLowerMaxCostAndPinBoundaryAndFixedNodes) {
   EXPECT_FALSE(touched.empty());
 }
 
+// skip_below: a node whose star's worst tet is at or below the floor is not tried (the max
+// stage's work goes where the bad tets are): with the floor at the mesh's max nothing moves;
+// without a floor the same sweep moves nodes.
+TEST(Smoother, NodesWhoseStarIsBelowTheFloorStayPut) {
+  for (double fraction : {1.0, -1.0}) {
+    MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 21);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    const double floor = fraction * costs.max_cost(m);
+    const std::vector<double> xyz = m.coordinates();
+    SmoothingOptions options;
+    options.sweeps = 1;
+    options.skip_below = floor;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> nodes, touched;
+    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    ASSERT_TRUE(s.run(nodes, touched));
+    if (fraction == 1.0) {
+      EXPECT_EQ(s.stats().moves, 0);
+      EXPECT_EQ(m.coordinates(), xyz);
+    } else {
+      EXPECT_GT(s.stats().moves, 0);
+    }
+  }
+}
+
 // The lexicographic stage's smoothing: each star's max cost is held (so the mesh's max never
 // rises) while the sum of cost^2 falls; boundary and fixed nodes stay bit-identical.
 TEST(Smoother, DistributionSweepsLowerSumOfSquaresWithoutRaisingAnyStarMax) {

@@ -118,6 +118,46 @@ TEST(TopologyPass, JitteredBoxImprovesAndKeepsInvariants) {
   }
 }
 
+// keep_verdicts: without multi-face removal a tet's verdict depends only on the tets sharing an
+// edge with it, so keeping the verdicts across runs (with the moves reported) must give the
+// very mesh that examining every candidate again gives.
+TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
+  std::vector<std::vector<int32_t>> results;
+  for (bool keep : {false, true}) {
+    MeshArrays a = structured_box_mesh(7, 7, 7, 0.3, 5);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    TopologyOptions options;
+    options.multi_face_depth = 0;
+    options.keep_verdicts = keep;
+    TopologyPass pass(m, costs, options);
+    std::vector<int32_t> all, touched;
+    for (int round = 0; round < 3; ++round) {
+      all.clear();
+      for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+        if (m.tet_alive(t)) all.push_back(t);
+      pass.run(all, touched);
+      // Move a few interior nodes a little (never inverting: the step is tiny) and report it.
+      std::vector<int32_t> moved_tets, star;
+      for (int32_t v = 60 + round; v < m.node_count(); v += 37) {
+        if (!m.node_movable(v) || m.node_tet(v) < 0) continue;
+        m.node(v)[0] += 1e-5;
+        m.tets_around_node(v, star);
+        for (int32_t t : star) costs.refresh(m, t);
+        moved_tets.insert(moved_tets.end(), star.begin(), star.end());
+      }
+      pass.invalidate_moved(moved_tets);
+    }
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << keep;
+    EXPECT_GT(pass.stats().total(), 0);
+    results.push_back(m.live_tet_nodes());
+  }
+  EXPECT_EQ(results[0], results[1]);
+}
+
 TEST(TopologyPass, BoundaryFlipsKeepTheSurfaceAndItsArea) {
   MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, 3);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
