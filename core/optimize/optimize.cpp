@@ -21,7 +21,15 @@ namespace {
 // Rounds of (flips above the median cost, distribution smoothing) after the max stage: at
 // least the first, more while the result is still worse than the input in the middle of the
 // distribution or the angles and the last round still moved nodes.
-constexpr int kMinDistributionRounds = 2, kMaxDistributionRounds = 10;
+// Rounds of fewer sweeps than the max stage's: three of 4 sweeps kept the benchmark inputs'
+// max, median and p80 at or below two rounds of 10 (its flips can still lower the max: the
+// three boxes' locked worst tet), with fewer moves.
+constexpr int kMinDistributionRounds = 3, kMaxDistributionRounds = 10;
+constexpr int kDistributionSweeps = 4;
+// Max stage: nodes whose star is below this fraction of the working threshold are not tried
+// (most of the max stage's moves went there, and they cannot lower the max). At 0.5 and up
+// the small sphere's and the boxes' max ended worse than trying every node.
+constexpr double kSmoothingFloor = 0.25;
 
 double wcn_of_cost(double c) {
   return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
@@ -197,6 +205,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   topology_options.requeue_unflagged = !seed_mode;
   // Not one of the seed's moves.
   topology_options.multi_face_depth = seed_mode ? 0 : options.multi_face_depth;
+  // Every smoothing run below reports its moves (invalidate_moved).
+  topology_options.keep_verdicts = !seed_mode;
   TopologyPass topology(mesh, costs, topology_options);
 
   SmoothingOptions smoothing_options;
@@ -249,6 +259,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   double free_max = max_free_cost(mesh, costs);
   collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
   int stalled_cycles = 0;
+  // Seconds per stage, for the debug log: where a run's time goes.
+  double topology_seconds = 0, smoothing_seconds = 0, composite_seconds = 0;
+  double lap = seconds();
+  auto end_lap = [&](double& total) {
+    const double now = seconds();
+    total += now - lap;
+    lap = now;
+  };
   // Tets whose node moved are re-examined by the next topology pass only above half the
   // working threshold (the seed takes them all). Measured on the benchmark inputs: 0.5 keeps
   // the quality of taking all of them at about half the topology time.
@@ -260,15 +278,20 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       break;
     }
     touched_nodes.clear();
+    lap = seconds();
     if (!topology.run(candidates, touched_nodes, cancel_poll)) break;
     smoother.invalidate(touched_nodes);
     note_max(MoveKind::kFlip);
+    end_lap(topology_seconds);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     if (report_progress("smoothing", cycle)) break;
     touched_tets.clear();
+    if (!seed_mode) smoother.set_skip_below(kSmoothingFloor * working_threshold(options, free_max));
     if (!smoother.run(nodes, touched_tets, [&] { return report_progress("smoothing", cycle); }))
       break;
     note_max(MoveKind::kSmoothing);
+    topology.invalidate_moved(touched_tets);
+    end_lap(smoothing_seconds);
     // The worst tets no flip or node move improved: composite moves around them.
     composite_nodes.clear();
     if (composite) {
@@ -276,6 +299,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       topology.run_composite(stuck, kCompositeBudget, composite_nodes);
       smoother.invalidate(composite_nodes);
       note_max(MoveKind::kNodeMoveFlip);
+      end_lap(composite_seconds);
     }
     report.cycles_run = cycle;
     const double previous_max = current_max, previous_free_max = free_max;
@@ -297,7 +321,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
         "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
             ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
             std::to_string(topology.stats().total()) + " flips, " +
-            std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) + " s");
+            std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) +
+            " s (topology " + std::to_string(topology_seconds) + ", smoothing " +
+            std::to_string(smoothing_seconds) + ", composite " + std::to_string(composite_seconds) +
+            ")");
     if (report_progress("cycle", cycle)) break;
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;
@@ -329,11 +356,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   }
   if (!cancelled) {
     touched_nodes.clear();
+    lap = seconds();
     topology.run(candidates, touched_nodes,
                  [&] { return report_progress("final topology", options.cycles); });
     smoother.invalidate(touched_nodes);
     note_max(MoveKind::kFlip);
+    end_lap(topology_seconds);
   }
+  say(LogLevel::kDebug, "max stage: " + std::to_string(seconds()) + " s");
   // Lexicographic stage: the max held (no move below raises the mesh's max cost), flips that
   // lower the local max of tets above the median cost, and smoothing that lowers each star's
   // sum of cost^2.
@@ -344,6 +374,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     // star's own max left stars whose worst tets tie (the max stage makes many) unable to
     // move, and the median above the input's (V06 with fixed nodes: 1.2015 against 1.1760).
     smoother.set_distribution(true, max_free_cost(mesh, costs));
+    smoother.set_sweeps(std::min(options.sweeps, kDistributionSweeps));
     std::vector<double> scratch;
     std::vector<int32_t> all_nodes(mesh.node_count());
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
@@ -364,6 +395,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       if (!smoother.run(all_nodes, touched_tets,
                         [&] { return report_progress("distribution", options.cycles); }))
         break;
+      topology.invalidate_moved(touched_tets);
+      say(LogLevel::kDebug, "distribution round " + std::to_string(round) + ": " +
+                                std::to_string(smoother.stats().distribution_moves - moves_before) +
+                                " moves, " + std::to_string(seconds()) + " s");
       if (smoother.stats().distribution_moves == moves_before) break;
     }
     report.distribution_flips = topology.stats().total() - flips_before;

@@ -9,11 +9,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "common/geometry.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "quality/tet_costs.hpp"
+#include "smoothing/worker_pool.hpp"
 
 namespace tetmesh {
 
@@ -37,6 +39,10 @@ struct SmoothingOptions {
   // result is the same, the work is not). The caller must then report every node whose star
   // it changes through invalidate().
   bool remember_settled = false;
+  // Default mode, max objective: a node whose star's worst cost is at or below this is not
+  // tried (its move cannot lower the mesh's max; the work goes where the bad tets are). It
+  // is tried again once a neighbour's move or a flip lifts its star above.
+  double skip_below = -1;
 };
 
 struct SmoothingStats {
@@ -47,8 +53,11 @@ struct SmoothingStats {
 class Smoother {
  public:
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
+  ~Smoother();
 
   // Switches between the max objective and the distribution objective (options above).
+  void set_skip_below(double floor) { options_.skip_below = floor; }
+  void set_sweeps(int sweeps) { options_.sweeps = sweeps; }
   void set_distribution(bool on, double cap = 0) {
     options_.distribution = on;
     options_.distribution_cap = cap;
@@ -93,7 +102,8 @@ class Smoother {
   std::vector<int32_t> class_offsets_, class_items_;  // indices into the marked nodes, by colour
   std::vector<int32_t> work_;                         // the items of one class to try
   std::vector<uint8_t> accepted_;                     // per item of work_
-  std::vector<uint8_t> settled_;  // per node: rejected at its present star (remember_settled)
+  std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
+  std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
 };
 
 }  // namespace tetmesh
