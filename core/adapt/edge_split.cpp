@@ -4,6 +4,7 @@
 
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
 
@@ -53,6 +54,27 @@ bool split_keeps_validity(const TetMesh& mesh, const EdgeCavity& cavity, const d
     }
   }
   return true;
+}
+
+SplitShape split_shape(const TetMesh& mesh, const EdgeCavity& cavity, const double p[3]) {
+  SplitShape shape;
+  for (int32_t t : cavity.tets) {
+    const int32_t* n = mesh.tet(t);
+    const double* x[4] = {mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])};
+    shape.worst_parent = std::max(shape.worst_parent, quality::wcn(x[0], x[1], x[2], x[3]));
+    for (int32_t replaced : {cavity.a, cavity.b}) {
+      const int i = local_index(n, replaced);
+      const double* keep = x[i];
+      x[i] = p;
+      shape.worst_piece = std::max(shape.worst_piece, quality::wcn(x[0], x[1], x[2], x[3]));
+      x[i] = keep;
+    }
+  }
+  return shape;
+}
+
+bool split_shape_acceptable(const SplitShape& shape, double flat_limit) {
+  return shape.worst_piece <= flat_limit || shape.worst_piece <= shape.worst_parent;
 }
 
 void split_edge(TetMesh& mesh, const EdgeCavity& cavity, int32_t m, SplitScratch& s) {

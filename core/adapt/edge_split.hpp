@@ -31,6 +31,18 @@ bool gather_edge_cavity(const TetMesh& mesh, int32_t t, int32_t a, int32_t b, Ed
 // (exact orientation tests).
 bool split_keeps_validity(const TetMesh& mesh, const EdgeCavity& cavity, const double p[3]);
 
+// The worst WCN among the pieces of cutting the cavity at p, and among the cavity's tets
+// (the pieces' parents). The caller has checked split_keeps_validity.
+struct SplitShape {
+  double worst_piece = 0, worst_parent = 0;
+};
+SplitShape split_shape(const TetMesh& mesh, const EdgeCavity& cavity, const double p[3]);
+
+// Whether a valid split is worth making: its pieces are no worse than `flat_limit` (WCN), or
+// no worse than the tets they replace. A midpoint split of a flat tet halves its height, so
+// accepting it feeds a chain of ever flatter tets near the surface (issue 7, S00).
+bool split_shape_acceptable(const SplitShape& shape, double flat_limit);
+
 // Reusable buffers of split_edge.
 struct SplitScratch {
   std::vector<int32_t> new_nodes, regions, slots, tagged_faces, tags;

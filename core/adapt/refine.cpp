@@ -73,6 +73,11 @@ RefinePass plan_pass(const TetMesh& mesh, const sizing::SizingField& sizing,
       reject();
       continue;
     }
+    if (!split_shape_acceptable(split_shape(mesh, cavity, mid), options.flat_limit)) {
+      ++counts.flat;
+      reject();
+      continue;
+    }
     plan.cavities.push_back(cavity);
     plan.midpoints.insert(plan.midpoints.end(), mid, mid + 3);
   }
@@ -130,6 +135,9 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   if (!(options.max_ratio > 1.0) || !std::isfinite(options.max_ratio))
     fail(Status::kInvalidArgument, "refine: max_ratio must be a finite number above 1, not " +
                                        std::to_string(options.max_ratio));
+  if (!(options.flat_limit >= 1.0))
+    fail(Status::kInvalidArgument,
+         "refine: flat_limit must be >= 1 (a WCN), not " + std::to_string(options.flat_limit));
   if (options.max_passes < 0)
     fail(Status::kInvalidArgument,
          "refine: max_passes must be >= 0, not " + std::to_string(options.max_passes));
@@ -145,6 +153,7 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     const RefinePass counts = refine_pass(mesh, sizing, options);
     if (pass == 0) report.max_ratio_before = counts.max_ratio;
     report.invalid_skipped += counts.invalid;
+    report.flat_skipped += counts.flat;
     if (counts.long_edges == counts.protected_edges) {
       report.stop = RefineStop::kConverged;
       break;

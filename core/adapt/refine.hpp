@@ -23,6 +23,9 @@ struct RefineOptions {
   // the whole mesh (optimize with lsoi_default_options): same guarantees, work ~ the splits.
   bool local_cycle = true;
   LocalCycleOptions cycle;  // of the local cycle
+  // A split whose worst piece has a WCN above this, and above the worst tet it replaces, is
+  // refused (edge_split.hpp, split_shape_acceptable); infinity accepts every valid split.
+  double flat_limit = 20.0;
 };
 
 enum class RefineStop : int {
@@ -37,6 +40,7 @@ struct RefineReport {
   int passes = 0;
   int64_t boundary_splits = 0;  // splits of edges on tagged faces
   int64_t invalid_skipped = 0;  // planned splits dropped: a piece would not be positive
+  int64_t flat_skipped = 0;     // planned splits dropped: a piece would be flat (flat_limit)
   int64_t protected_left = 0;   // at the end: long edges left because they are protected
   int64_t long_left = 0;        // at the end: all edges with L above max_ratio
   double max_ratio_before = 0;  // max L over all edges before and after
@@ -51,6 +55,7 @@ struct RefinePass {
   int64_t long_edges = 0;       // edges above max_ratio at the start of the pass
   int64_t protected_edges = 0;  // of those, left because protected (or pinched)
   int64_t invalid = 0;          // of those, left because a piece would not be positive
+  int64_t flat = 0;             // of those, left because a piece would be flat
   double max_ratio = 0;         // max L at the start of the pass
   int32_t first_node = -1;      // the midpoints are nodes [first_node, first_node + splits)
 };

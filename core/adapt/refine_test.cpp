@@ -9,6 +9,7 @@
 #include "adapt/mesh_edges.hpp"
 #include "common/status.hpp"
 #include "mesh/mesh_test_util.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
 namespace {
@@ -175,6 +176,64 @@ TEST(RefineToSize, AlreadyFineMeshIsUntouched) {
   EXPECT_EQ(m.coordinates(), xyz);
 }
 
+// A tet (A, B, C, D) cut at P, an interior node 1e-7 above face ABC: the tet (A, B, C, P) is
+// flat, like those under S00's top face that a Steiner point left.
+TetMesh flat_tet_under_a_face() {
+  const std::vector<double> xyz = {0, 0, 0, 4, 0, 0, 0, 4, 0, 0, 0, 4, 1, 1, 1e-7};
+  const std::vector<int32_t> tets = {4, 1, 2, 3, 0, 4, 2, 3, 0, 1, 4, 3, 0, 1, 2, 4};
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {});
+  m.set_boundary_triangles({0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2}, {1, 2, 3, 4});
+  return m;
+}
+
+double worst_wcn(const TetMesh& m) {
+  double worst = 0;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const int32_t* n = m.tet(t);
+    worst = std::max(worst, quality::wcn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3])));
+  }
+  return worst;
+}
+
+// Nodes off face z = 0 but within 1e-6 of it.
+int nodes_a_hair_above_the_base(const TetMesh& m) {
+  int count = 0;
+  for (int32_t v = 0; v < m.node_count(); ++v) count += m.node(v)[2] > 0 && m.node(v)[2] < 1e-6;
+  return count;
+}
+
+// S00 (netgen part1) had 171 tets with WCN above 1e6 (max 4.8e12) under its top face: a
+// midpoint split of an edge from a node a hair under a face halves that node's height, and
+// refinement kept splitting the flat pieces, 40 nodes down to 2e-13 under the face.
+TEST(RefineToSize, SplitsNeverMakeAFlatTetFlatter_S00FlatTetsUnderTheTopFace) {
+  RefineOptions options;
+  options.lsoi_cycle = false;  // the splits alone
+  {
+    TetMesh m = flat_tet_under_a_face();
+    const double before = worst_wcn(m);
+    ASSERT_GT(before, 1e6);
+    const RefineReport r = refine_to_size(m, sizing::UniformSizing(1.0), options);
+    const MeshCheck c = m.check();
+    ASSERT_TRUE(c.ok) << c.message;
+    EXPECT_GT(r.splits, 0);
+    EXPECT_GT(r.flat_skipped, 0);
+    EXPECT_LE(worst_wcn(m), std::max(before, options.flat_limit));
+    EXPECT_EQ(nodes_a_hair_above_the_base(m), 1);  // P only
+    EXPECT_NEAR(m.total_volume(), 32.0 / 3.0, 1e-12);
+  }
+  {  // Without the guard, the old behaviour: ever flatter tets, new nodes under the face.
+    TetMesh m = flat_tet_under_a_face();
+    const double before = worst_wcn(m);
+    options.flat_limit = INFINITY;
+    const RefineReport r = refine_to_size(m, sizing::UniformSizing(1.0), options);
+    ASSERT_TRUE(m.check().ok);
+    EXPECT_EQ(r.flat_skipped, 0);
+    EXPECT_GT(worst_wcn(m), 1.5 * before);
+    EXPECT_GT(nodes_a_hair_above_the_base(m), 1);
+  }
+}
+
 TEST(RefineToSize, BadOptionsAreRejected) {
   TetMesh m = tagged_box(1, 0.0);
   RefineOptions options;
@@ -184,6 +243,12 @@ TEST(RefineToSize, BadOptionsAreRejected) {
   options.max_ratio = NAN;
   EXPECT_EQ(status_of([&] { refine_to_size(m, sizing::UniformSizing(1.0), options); }),
             Status::kInvalidArgument);
+  options = RefineOptions{};
+  options.flat_limit = NAN;
+  EXPECT_NE(message_of([&] {
+              refine_to_size(m, sizing::UniformSizing(1.0), options);
+            }).find("flat_limit"),
+            std::string::npos);
   options = RefineOptions{};
   options.max_passes = -1;
   EXPECT_NE(message_of([&] {

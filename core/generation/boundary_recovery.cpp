@@ -766,6 +766,7 @@ void recover_by_surface_splits(Recoverer& rec, TetMesh& mesh, const std::vector<
 RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
                                const RecoveryOptions& options) {
   Recoverer rec(mesh, options);
+  const int32_t first_steiner = mesh.node_count();
   const size_t count = tris.size() / 3;
   rec.stats.triangles = static_cast<int64_t>(count);
   for (size_t i = 0; i < count; ++i)
@@ -839,6 +840,13 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
   for (size_t i = 0; i < count; ++i) {
     const int32_t* t = &tris[3 * i];
     if (!mesh_has_face(mesh, t[0], t[1], t[2])) lost.push_back(static_cast<int32_t>(i));
+  }
+  // Every Steiner point is inside the volume now; open the flat tets they sit in.
+  if (lost.empty()) {
+    std::vector<int32_t> steiner;
+    for (int32_t v = first_steiner; v < mesh.node_count(); ++v)
+      if (mesh.node_tet(v) >= 0) steiner.push_back(v);
+    rec.stats.steiner_moves = spread_steiner_points(mesh, steiner);
   }
   rec.stats.unrecovered_triangles = lost;
   rec.stats.unrecovered = static_cast<int64_t>(lost.size());

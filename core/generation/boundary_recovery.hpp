@@ -45,6 +45,7 @@ struct RecoveryStats {
   int64_t surface_steiner_points = 0;     // edge midpoints put on the surface
   int64_t suppressed_steiner_points = 0;  // of those, moved off the surface at the end
   int64_t flips_2_3 = 0, edge_removals = 0;
+  int64_t steiner_moves = 0;  // moves that opened flat tets around Steiner points at the end
   std::vector<int32_t> unrecovered_triangles;  // indices into tris, ascending
 };
 

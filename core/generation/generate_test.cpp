@@ -12,6 +12,7 @@
 #include "generation/simply_partitioned.hpp"
 #include "io/mesh_io.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/surface_bound.hpp"
 #include "sizing/sizing_field.hpp"
 #include "surface/surface_check.hpp"
 #include "surface/surface_tags.hpp"
@@ -85,6 +86,20 @@ TEST_P(GenerateSeed, RecoversEveryTriangleAndFillsTheEnclosedVolume) {
   EXPECT_EQ(report.tets, static_cast<int64_t>(out.tets.size() / 4));
   EXPECT_GT(report.interior_points, 0);
   EXPECT_GE(report.stages.size(), 6u);
+}
+
+// S00 was recovered but had 171 flat tets (max WCN 4.8e12 against its bound of 50.46): Steiner
+// points a hair off the faces, and refinement splits that made their flat tets ever flatter.
+TEST(Generate, NetgenPart1ReachesItsSurfaceBound_S00FlatTetsUnderTheTopFace) {
+  const io::SurfaceData s = load("S00_netgen_part1/netgen_part1.off");
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, nullptr, GenerateOptions{}, &report);
+  expect_valid_output(s, out, domain_volume(s));
+  const quality::SurfaceBound bound =
+      quality::surface_wcn_bound(s.xyz.data(), s.tris.data(), s.tris.size() / 3);
+  EXPECT_GT(bound.bound, 50.0);
+  EXPECT_LT(report.max_wcn, 1.05 * bound.bound);
+  EXPECT_GT(report.min_dihedral_deg, 0.5);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedSurfaces, GenerateSeed,

@@ -9,6 +9,7 @@
 #include "common/geometry.hpp"
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::generation {
 
@@ -196,18 +197,28 @@ SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
         ++count;
       }
     for (int k = 0; k < 3; ++k) centroid[k] /= count;
+    // Of the valid candidates, the one whose worst new tet is best: the first valid one is
+    // often a hair off the surface, and the flat tets it leaves are never mended later.
     bool found = false;
-    for (int attempt = 0; attempt < 24 && !found; ++attempt) {
+    double best = INFINITY, point[3];
+    for (int attempt = 0; attempt < 24; ++attempt) {
       const double t = std::pow(0.5, attempt % 12 + 1);
       for (int k = 0; k < 3; ++k)
-        sector.point[k] =
+        point[k] =
             attempt < 12 ? pv[k] + t * scale * dir[k] / dlen : pv[k] + t * (centroid[k] - pv[k]);
-      found = true;
-      for (size_t i = 0; i < sector.new_nodes.size() && found; i += 4) {
+      double worst = 0;
+      for (size_t i = 0; i < sector.new_nodes.size() && worst < best; i += 4) {
         const double* q[4];
         for (int j = 0; j < 4; ++j)
-          q[j] = sector.new_nodes[i + j] < 0 ? sector.point : mesh.node(sector.new_nodes[i + j]);
-        found = positive(q[0], q[1], q[2], q[3]);
+          q[j] = sector.new_nodes[i + j] < 0 ? point : mesh.node(sector.new_nodes[i + j]);
+        worst = positive(q[0], q[1], q[2], q[3])
+                    ? std::max(worst, quality::wcn(q[0], q[1], q[2], q[3]))
+                    : INFINITY;
+      }
+      if (worst < best) {
+        best = worst;
+        found = true;
+        std::copy(point, point + 3, sector.point);
       }
     }
     if (!found) return result;
@@ -230,6 +241,65 @@ SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
   result.merged = std::move(merged);
   result.ok = true;
   return result;
+}
+
+namespace {
+
+// The worst WCN of v's star with v at p, or infinity if a tet would not be positive.
+double star_worst(const TetMesh& mesh, int32_t v, const std::vector<int32_t>& star,
+                  const double p[3], double stop_above) {
+  double worst = 0;
+  for (int32_t s : star) {
+    const int32_t* n = mesh.tet(s);
+    const double* q[4];
+    for (int i = 0; i < 4; ++i) q[i] = n[i] == v ? p : mesh.node(n[i]);
+    if (!positive(q[0], q[1], q[2], q[3])) return INFINITY;
+    worst = std::max(worst, quality::wcn(q[0], q[1], q[2], q[3]));
+    if (worst >= stop_above) return worst;
+  }
+  return worst;
+}
+
+}  // namespace
+
+int64_t spread_steiner_points(TetMesh& mesh, const std::vector<int32_t>& nodes, int rounds) {
+  int64_t moves = 0;
+  std::vector<int32_t> star;
+  for (int round = 0; round < rounds; ++round) {
+    int64_t moved = 0;
+    for (int32_t v : nodes) {
+      if (mesh.node_on_boundary(v) || mesh.node_fixed(v)) continue;
+      mesh.tets_around_node(v, star);
+      if (star.empty()) continue;
+      double centroid[3] = {0, 0, 0};
+      for (int32_t s : star)
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 3; ++k) centroid[k] += mesh.node(mesh.tet(s)[i])[k];
+      // The star's node centroid without v (v appears once in each tet).
+      const double* pv = mesh.node(v);
+      const double others = 3.0 * static_cast<double>(star.size());
+      for (int k = 0; k < 3; ++k) centroid[k] = (centroid[k] - star.size() * pv[k]) / others;
+      double best = star_worst(mesh, v, star, pv, INFINITY), best_point[3];
+      bool found = false;
+      for (int attempt = 0; attempt < 8; ++attempt) {
+        const double t = std::pow(0.5, attempt);
+        double p[3];
+        for (int k = 0; k < 3; ++k) p[k] = pv[k] + t * (centroid[k] - pv[k]);
+        const double worst = star_worst(mesh, v, star, p, best);
+        if (worst < best) {
+          best = worst;
+          std::copy(p, p + 3, best_point);
+          found = true;
+        }
+      }
+      if (!found) continue;
+      std::copy(best_point, best_point + 3, mesh.node(v));
+      ++moved;
+    }
+    moves += moved;
+    if (moved == 0) break;
+  }
+  return moves;
 }
 
 }  // namespace tetmesh::generation

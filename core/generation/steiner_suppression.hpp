@@ -36,4 +36,13 @@ struct SuppressionResult {
 SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
                                            const std::vector<SurfacePiece>& around);
 
+// Moves each of `nodes` (interior nodes: the recovery's Steiner points once suppressed) towards
+// the centroid of its link while that lowers the worst WCN of its star, for `rounds` rounds.
+// Suppression puts a point close to where it was on the surface, and an interior Steiner point
+// goes into a tet the missing triangle crosses, so both are often a hair off the surface (1e-7
+// on S00), in flat tets that the optimizer's smoothing steps, scaled by the inradius, cannot
+// open and that refinement would split ever flatter.
+// Every tet stays positive; returns how many moves were made.
+int64_t spread_steiner_points(TetMesh& mesh, const std::vector<int32_t>& nodes, int rounds = 40);
+
 }  // namespace tetmesh::generation

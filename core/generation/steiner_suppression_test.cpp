@@ -8,6 +8,7 @@
 #include "geometry/predicates.hpp"
 #include "insertion/bounding_box.hpp"
 #include "insertion/insertion.hpp"
+#include "quality/quality.hpp"
 
 namespace tetmesh::generation {
 namespace {
@@ -98,6 +99,36 @@ TEST(SteinerSuppression, IncompleteFanIsRefusedAndTheMeshUnchanged) {
   EXPECT_EQ(s.mesh.live_tet_count(), tets);
   EXPECT_TRUE(mesh_has_face(s.mesh, c, a, m));
   EXPECT_TRUE(s.mesh.check().ok);
+}
+
+// An interior Steiner point 1e-7 above a face (S00's came from recovery, 7e-8 to 2e-7 off its
+// faces): spreading moves it into the volume, and the mesh and its boundary stay as they are.
+TEST(SpreadSteinerPoints, PointAHairAboveAFaceMovesIntoTheVolume_S00FlatTets) {
+  const std::vector<double> xyz = {0, 0, 0, 4, 0, 0, 0, 4, 0, 0, 0, 4, 1, 1, 1e-7};
+  TetMesh m = TetMesh::from_arrays(xyz, {4, 1, 2, 3, 0, 4, 2, 3, 0, 1, 4, 3, 0, 1, 2, 4}, {});
+  m.set_boundary_triangles({0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2}, {1, 2, 3, 4});
+  auto worst = [&] {
+    double w = 0;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+      const int32_t* n = m.tet(t);
+      w = std::max(w, quality::wcn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3])));
+    }
+    return w;
+  };
+  ASSERT_GT(worst(), 1e6);
+  const std::vector<int32_t> tets = m.live_tet_nodes();
+  EXPECT_GT(spread_steiner_points(m, {4}), 0);
+  EXPECT_LT(worst(), 5.0);
+  EXPECT_GT(m.node(4)[2], 0.5);
+  EXPECT_EQ(m.live_tet_nodes(), tets);  // moves only
+  const MeshCheck c = m.check();
+  EXPECT_TRUE(c.ok) << c.message;
+  EXPECT_NEAR(m.total_volume(), 32.0 / 3.0, 1e-12);
+  for (int32_t v = 0; v < 4; ++v) EXPECT_TRUE(m.node_on_boundary(v));
+  // Boundary nodes never move.
+  const std::vector<double> before = m.coordinates();
+  EXPECT_EQ(spread_steiner_points(m, {0, 1, 2, 3}), 0);
+  EXPECT_EQ(m.coordinates(), before);
 }
 
 }  // namespace
