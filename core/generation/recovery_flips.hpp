@@ -1,0 +1,141 @@
+// Boundary recovery's first two means (seed §2.5.3): a missing edge or triangle is made a face
+// of the mesh by flips that strictly lower the count of mesh faces and edges crossing it,
+// else by a Steiner point inside a tet it crosses. Internal to boundary_recovery.cpp and
+// surface_splitting.cpp.
+#pragma once
+
+#include <cstdint>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "generation/boundary_recovery.hpp"
+#include "insertion/point_location.hpp"
+#include "mesh/mesh_faces.hpp"
+#include "mesh/tet_mesh.hpp"
+
+namespace tetmesh::generation::recovery {
+
+inline uint64_t edge_key(int32_t a, int32_t b) {
+  if (a > b) std::swap(a, b);
+  return static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32 | static_cast<uint32_t>(b);
+}
+
+// What must become a face (c >= 0) or an edge (c < 0) of the mesh.
+struct Target {
+  int32_t a, b, c;
+  bool face() const { return c >= 0; }
+};
+
+// A crossed element: a face (tet, local face) or an edge (tet, two nodes).
+struct Crossing {
+  int32_t tet;
+  int face;  // -1 for an edge
+  int32_t u, v;
+};
+
+class Recoverer {
+ public:
+  Recoverer(TetMesh& mesh, const RecoveryOptions& options) : m_(mesh), options_(options) {}
+
+  std::unordered_set<uint64_t> required;
+  bool ring_edge_moves = false;
+  std::unordered_set<FaceKey, FaceKeyHash> recovered;
+  RecoveryStats stats;
+
+  // Flips until the target exists or no flip lowers its crossing count.
+  bool recover_by_flips(const Target& t);
+
+  // A Steiner point near the target: its centre (midpoint of the edge, centroid of the
+  // triangle) pulled towards the centroid of the tet holding it (first attempt) or of a
+  // tet the target crosses (later ones). Only a point strictly inside a tet is used, so the
+  // 1-4 split never touches a recovered face.
+  bool add_steiner(const Target& t, int attempt);
+
+  // A mesh edge that crosses the missing edge t in its plane (tet, x, y); false if none.
+  bool coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y);
+
+  // Splits edge (x, y) of tet at the new node `node` (near the edge): every tet around it
+  // in two. False, with the mesh unchanged, if the ring is open or a new tet is not
+  // positive.
+  bool split_edge_at(int32_t tet, int32_t x, int32_t y, int32_t node);
+
+  bool exists(const Target& t);
+
+ private:
+  const double* p(int32_t v) const { return m_.node(v); }
+  int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
+  // A new tet must be positive exactly and in the floating-point sign TetMesh::check uses.
+  bool positive(int32_t a, int32_t b, int32_t c, int32_t d) const;
+
+  // The open segment (a, b) crosses the open triangle (u, v, w) at one point.
+  bool segment_crosses_triangle(int32_t a, int32_t b, int32_t u, int32_t v, int32_t w) const;
+
+  // The open segments (a, b) and (u, v) cross at one point (coplanar, not collinear).
+  bool segments_cross(int32_t a, int32_t b, int32_t u, int32_t v) const;
+
+  // Does this face / edge count against the target?
+  int face_cost(const Target& t, int32_t x, int32_t y, int32_t z) const;
+  int edge_cost(const Target& t, int32_t x, int32_t y) const;
+
+  // Crossed faces and edges, by a search over tets from the star of t.a that expands only
+  // tets holding a crossed element (that set is connected through faces).
+  void collect(const Target& t);
+
+  // A flip described by nodes, so it stays meaningful after other flips renumber slots:
+  // a 2-3 flip of face (x, y, z), or the removal of edge (x, y) by a ring triangulation.
+  struct Move {
+    int delta = 0;
+    bool edge_removal = false;
+    int32_t x = -1, y = -1, z = -1;
+    std::vector<int32_t> new_nodes;
+    std::vector<uint64_t> created;  // keys of the edges it creates
+  };
+
+  void face_flip_move(const Target& t, int32_t tet, int face, std::vector<Move>& moves);
+
+  // Fills ring_ for edge (u, v) of tet; false if the edge may not or cannot be removed.
+  bool removable_ring(int32_t tet, int32_t u, int32_t v);
+
+  void edge_removal_move(const Target& t, int32_t tet, int32_t u, int32_t v,
+                         std::vector<Move>& moves);
+
+  // Every flip of a crossed element; with `around`, also the 2-3 flips of the faces around
+  // crossed edges (they shrink the edge's ring, so that its removal may become possible).
+  void gather_moves(const Target& t, bool around, std::vector<Move>& moves);
+
+  // The tets a move replaces, found from its nodes in the current mesh; false if gone.
+  bool old_tets_of(const Move& m, std::vector<int32_t>& old);
+
+  // Faces that appear once among the tets (4 node ids each), sorted.
+  static std::vector<FaceKey> hull_faces(const std::vector<int32_t>& nodes);
+  // The move still fits the mesh: its new tets fill exactly the old tets' cavity.
+  bool same_hull(const std::vector<int32_t>& old, const std::vector<int32_t>& new_nodes) const;
+
+  // Applies the move; the replaced tets' nodes go to undo_nodes, the new slots to slots_.
+  bool apply(const Move& m, std::vector<int32_t>& undo_nodes);
+
+  // Puts back the tets a move replaced. Its new tets are found by their nodes: a nested
+  // move that was undone in between may have put them in other slots.
+  void undo(const Move& m, const std::vector<int32_t>& undo_nodes);
+
+  static const Move* best_of(const std::vector<Move>& moves);
+
+  // One step: the best flip that lowers the crossing count, else a sequence of up to
+  // `depth` flips that lowers it in sum (the first ones may raise it), else false. A failed
+  // sequence is undone.
+  bool flip_best(const Target& t, int depth, int raised);
+
+  TetMesh& m_;
+  RecoveryOptions options_;
+  std::vector<Crossing> crossings_;
+  std::vector<int32_t> hit_, queue_, slots_, star_, old_;
+  std::vector<uint8_t> visited_;
+  PointLocator locator_;
+  std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
+  int neutral_left_ = 0;
+  EdgeRing ring_;
+  std::vector<int> dp_cost_, dp_split_;  // the ring triangulation's interval tables
+};
+
+}  // namespace tetmesh::generation::recovery
