@@ -264,8 +264,8 @@ static void test_messages_use_handle_base(void) {
   tetmesh_destroy(h);
 }
 
-/* The max comes first: on this jittered grid the max-cost stage lowers the max WCN (2.45 ->
- * 1.40) while the median ends above the input's; the result is kept (fallback 2), valid, with
+/* The max comes first: on this jittered grid the max-cost stage lowers the max WCN (2.17 ->
+ * 1.37) while the median ends above the input's; the result is kept (fallback 2), valid, with
  * the nodes and tets it had. */
 static void test_lexicographic_keeps_a_lower_max_over_the_distribution(void) {
   grid_mesh g;
@@ -273,13 +273,15 @@ static void test_lexicographic_keeps_a_lower_max_over_the_distribution(void) {
   tetmesh_options_t* o = NULL;
   tetmesh_report r;
   int64_t nn = 0, nt = 0;
-  CHECK(grid_mesh_make(&g, 4, 0.45, 4242u) == 0);
+  CHECK(grid_mesh_make(&g, 4, 0.40, 4242u) == 0);
   CHECK_OK(tetmesh_create(&h, 0, g.nnodes, g.xyz, g.ntets, g.tets, NULL));
   CHECK_OK(tetmesh_options_create(&o));
   CHECK_OK(tetmesh_options_set_int(o, "cycles", 4));
-  /* Multi-face removal finds a result with the distribution no worse here (fallback 0): off,
-   * so that this case still takes the path it guards. */
+  /* The composite moves (and, since the smoother's distribution stage got longer, the old
+   * jitter 0.45) find results with the distribution no worse (fallback 0): off, and a grid
+   * that still takes the path this guards. */
   CHECK_OK(tetmesh_options_set_int(o, "multi_face_depth", 0));
+  CHECK_OK(tetmesh_options_set_int(o, "lookahead", 0));
   memset(&r, 0, sizeof r);
   r.struct_size = sizeof r;
   CHECK(tetmesh_optimize(h, o, &r, NULL, NULL) >= 0); /* TETMESH_STOPPED_EARLY counts too */
