@@ -84,23 +84,9 @@ bool Lookahead::face_flip(int32_t t, int f, double bound, Flip& out) const {
   if (mesh_.face_is_boundary(t, f)) return false;
   const int32_t nb = mesh_.neighbor(t, f);
   if (nb < 0) return false;
-  const int32_t* tn = mesh_.tet(t);
-  const int32_t p = tn[f], q = mesh_.tet(nb >> 2)[nb & 3];
-  const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]],
-                           tn[kLocalFaceNodes[f][2]]};
   double worst = 0;
   int32_t nodes[12];
-  for (int i = 0; i < 3; ++i) {
-    int32_t* n = nodes + 4 * i;
-    n[0] = face[i];
-    n[1] = face[(i + 1) % 3];
-    n[2] = p;
-    n[3] = q;
-    const double c =
-        costs_.cost_fn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]));
-    worst = std::max(worst, c);
-    if (!(worst < bound) || !(c < 1)) return false;
-  }
+  if (!face_flip_tets(mesh_, costs_.cost_fn, t, f, nb, bound, nodes, worst)) return false;
   out.max_cost = worst;
   out.old_tets.assign({t, nb >> 2});
   out.new_nodes.assign(nodes, nodes + 12);

@@ -523,12 +523,12 @@ std::shared_ptr<const VdbSizing> VdbSizing::read(const std::string& path, Sizing
 }
 
 void VdbSizing::write(const std::string& path) const {
-  if (!impl_->levels.empty()) {
-    // A multi-level field is written level by level ("size" is level 0, then
-    // "size_level_1", ...), so that read() gives back the same field.
-    initialize_openvdb();
-    try {
-      openvdb::GridPtrVec grids;
+  initialize_openvdb();
+  try {
+    openvdb::GridPtrVec grids;
+    if (!impl_->levels.empty()) {
+      // A multi-level field is written level by level ("size" is level 0, then
+      // "size_level_1", ...), so that read() gives back the same field.
       for (size_t l = 0; l < impl_->levels.size(); ++l) {
         openvdb::FloatGrid::Ptr copy = impl_->levels[l]->deepCopy();
         copy->setName(l == 0 ? "size" : "size_level_" + std::to_string(l));
@@ -540,31 +540,21 @@ void VdbSizing::write(const std::string& path) const {
         }
         grids.push_back(copy);
       }
-      openvdb::io::File file(path);
-      file.write(grids);
-      file.close();
-    } catch (const std::bad_alloc&) {
-      fail(Status::kOutOfMemory, path + ": out of memory while writing");
-    } catch (const std::exception& e) {
-      fail(Status::kIoError, path + ": cannot write the .vdb file (" + e.what() + ")");
+    } else {
+      openvdb::FloatGrid::Ptr copy = impl_->grid->deepCopy();
+      copy->insertMeta("hmin", openvdb::DoubleMetadata(impl_->hmin));
+      if (std::isfinite(impl_->hgrad))
+        copy->insertMeta("hgrad", openvdb::DoubleMetadata(impl_->hgrad));
+      // The graded box, so that a reader extends the field beyond it the same way.
+      openvdb::Vec3i lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = static_cast<int32_t>(impl_->box_lo[a]);
+        hi[a] = static_cast<int32_t>(impl_->box_hi[a]);
+      }
+      copy->insertMeta("graded_box_min", openvdb::Vec3IMetadata(lo));
+      copy->insertMeta("graded_box_max", openvdb::Vec3IMetadata(hi));
+      grids.push_back(copy);
     }
-    return;
-  }
-  initialize_openvdb();
-  try {
-    openvdb::FloatGrid::Ptr copy = impl_->grid->deepCopy();
-    copy->insertMeta("hmin", openvdb::DoubleMetadata(impl_->hmin));
-    if (std::isfinite(impl_->hgrad))
-      copy->insertMeta("hgrad", openvdb::DoubleMetadata(impl_->hgrad));
-    // The graded box, so that a reader extends the field beyond it the same way.
-    openvdb::Vec3i lo, hi;
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = static_cast<int32_t>(impl_->box_lo[a]);
-      hi[a] = static_cast<int32_t>(impl_->box_hi[a]);
-    }
-    copy->insertMeta("graded_box_min", openvdb::Vec3IMetadata(lo));
-    copy->insertMeta("graded_box_max", openvdb::Vec3IMetadata(hi));
-    openvdb::GridPtrVec grids{copy};
     openvdb::io::File file(path);
     file.write(grids);
     file.close();

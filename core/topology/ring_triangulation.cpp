@@ -143,4 +143,24 @@ void RingTriangulator::tets_of(const RingTriangulation& t, std::vector<int32_t>&
   }
 }
 
+bool face_flip_tets(const TetMesh& mesh, TetCostFn cost, int32_t t, int f, int32_t nb, double bound,
+                    int32_t nodes[12], double& worst) {
+  const int32_t* tn = mesh.tet(t);
+  const int32_t p = tn[f], q = mesh.tet(nb >> 2)[nb & 3];
+  const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]],
+                           tn[kLocalFaceNodes[f][2]]};
+  worst = 0;
+  for (int i = 0; i < 3; ++i) {
+    int32_t* n = nodes + 4 * i;
+    n[0] = face[i];
+    n[1] = face[(i + 1) % 3];
+    n[2] = p;
+    n[3] = q;
+    const double c = cost(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
+    worst = std::max(worst, c);
+    if (!(worst < bound) || !(c < 1)) return false;
+  }
+  return true;
+}
+
 }  // namespace tetmesh

@@ -51,4 +51,10 @@ class RingTriangulator {
   std::vector<double> tri_cache_;  // n^3 entries, NaN = not computed
 };
 
+// The 2-3 flip of interior face f of tet t, whose neighbour across f is tet `nb`: the three
+// new tets' nodes (4 a tet) into `nodes` and their worst cost into `worst`. False as soon as
+// one reaches `bound` or is not valid (cost >= 1).
+bool face_flip_tets(const TetMesh& mesh, TetCostFn cost, int32_t t, int f, int32_t nb, double bound,
+                    int32_t nodes[12], double& worst);
+
 }  // namespace tetmesh

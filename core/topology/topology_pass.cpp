@@ -289,23 +289,9 @@ void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) {
   const double old_max = std::max(costs_.cost[t], costs_.cost[u]);
   const double bound = std::min(old_max - options_.tolerance, best.max_cost);
   if (!(bound > 0)) return;
-  const int32_t* tn = mesh_.tet(t);
-  const int32_t p = tn[f], q = mesh_.tet(u)[nb & 3];
-  const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]],
-                           tn[kLocalFaceNodes[f][2]]};
   int32_t nodes[12];
   double worst = 0;
-  for (int i = 0; i < 3; ++i) {
-    int32_t* n = nodes + 4 * i;
-    n[0] = face[i];
-    n[1] = face[(i + 1) % 3];
-    n[2] = p;
-    n[3] = q;
-    const double c =
-        costs_.cost_fn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]));
-    worst = std::max(worst, c);
-    if (!(worst < bound) || !(c < 1)) return;
-  }
+  if (!face_flip_tets(mesh_, costs_.cost_fn, t, f, nb, bound, nodes, worst)) return;
   best.max_cost = worst;
   best.old_tets.assign({t, u});
   best.new_nodes.assign(nodes, nodes + 12);
