@@ -7,6 +7,7 @@
 #include <string>
 
 #include "adapt/collapse.hpp"
+#include "adapt/quality_split.hpp"
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
 #include "insertion/insertion.hpp"
@@ -91,8 +92,19 @@ void add_flips(const OptimizeReport& r, AdaptReport& report) {
   report.node_moves += r.node_moves;
 }
 
-// Collapses for quality at the tets above the bound, each round followed by the local cycle
-// around the survivors.
+void bad_tets(const TetMesh& mesh, double bound, std::vector<int32_t>& bad) {
+  bad.clear();
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+    if (!mesh.tet_alive(t)) continue;
+    const int32_t* n = mesh.tet(t);
+    if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) > bound)
+      bad.push_back(t);
+  }
+}
+
+// Rounds at the tets above the bound: collapses for quality, then splits of the long edges of
+// the obtuse boundary triangles left under them, then the local cycle (with its near-coplanar
+// boundary flips) around the survivors, the cut points and the bad tets' nodes.
 void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
                     const CollapseOptions& length_collapse, const AdaptOptions& options,
                     TetCosts& costs, AdaptReport& report) {
@@ -100,31 +112,39 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
   CollapseOptions collapse = length_collapse;
   collapse.max_ratio = options.quality_max_ratio;
   if (!options.local_pass_cycle) costs.refresh_all(mesh);  // not kept current by the passes
-  std::vector<int32_t> bad, star;
+  // The split surface's nodes are chord midpoints, off their planar facet by rounding: with
+  // exact flatness no flip could swap the long edge of V04's obtuse cylinder triangles (their
+  // neighbours across it are coplanar to 1e-15), whose tets stayed at max WCN 2.056. Only
+  // here, so that the passes' meshes stay as they were.
+  LocalCycleOptions cycle_options = options.pass_cycle;
+  cycle_options.boundary_flatness = std::max(cycle_options.boundary_flatness, 1e-12);
+  std::vector<int32_t> bad, star, seeds;
   for (int round = 0; round < options.quality_rounds; ++round) {
-    bad.clear();
-    for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
-      if (!mesh.tet_alive(t)) continue;
-      const int32_t* n = mesh.tet(t);
-      if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) >
-          options.collapse_max_wcn)
-        bad.push_back(t);
-    }
+    bad_tets(mesh, options.collapse_max_wcn, bad);
     if (bad.empty()) break;
     const CollapseReport q = collapse_for_quality(mesh, sizing, collapse, bad);
-    if (q.collapses == 0) break;
     report.collapses += q.collapses;
     report.quality_collapses += q.collapses;
     report.boundary_collapses += q.boundary_collapses;
     report.relocated_collapses += q.relocated;
-    for (int32_t v : q.survivors) {
+    seeds = q.survivors;
+    if (q.collapses > 0) bad_tets(mesh, options.collapse_max_wcn, bad);
+    const QualitySplitReport split = split_for_quality(mesh, bad);
+    report.splits += split.splits;
+    report.boundary_splits += split.splits;
+    report.quality_splits += split.splits;
+    seeds.insert(seeds.end(), split.new_nodes.begin(), split.new_nodes.end());
+    for (int32_t v : seeds) {
       if (mesh.node_tet(v) < 0) continue;
       mesh.tets_around_node(v, star);
       for (int32_t t : star) costs.refresh(mesh, t);
     }
-    const LocalCycleReport cycle = local_cycle(mesh, costs, q.survivors, options.pass_cycle);
+    for (int32_t t : bad)
+      if (mesh.tet_alive(t)) seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
+    const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, cycle_options);
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
+    if (q.collapses == 0 && split.splits == 0 && cycle.flips == 0 && cycle.node_moves == 0) break;
   }
 }
 

@@ -72,6 +72,7 @@ struct AdaptReport {
   int64_t splits = 0, boundary_splits = 0;
   int64_t collapses = 0, boundary_collapses = 0, relocated_collapses = 0;
   int64_t quality_collapses = 0;  // of collapses, those of the quality rounds
+  int64_t quality_splits = 0;     // of (boundary) splits, those of the quality rounds
   int64_t flips = 0, node_moves = 0;
   int passes = 0;
   AdaptStop stop = AdaptStop::kConverged;

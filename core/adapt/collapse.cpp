@@ -374,6 +374,17 @@ double tet_wcn(const TetMesh& mesh, int32_t t) {
   return quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
 }
 
+// Applies the collapse of a into b that the last evaluate() planned, and counts it.
+void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
+                     std::vector<uint8_t>& mark, CollapseReport& report) {
+  const bool on_boundary = mesh.node_on_boundary(a);
+  report.relocated += collapser.relocates();
+  collapser.apply(a, b, mark);
+  report.survivors.push_back(b);
+  ++report.collapses;
+  report.boundary_collapses += on_boundary;
+}
+
 }  // namespace
 
 CollapseReport collapse_for_quality(TetMesh& mesh, const sizing::SizingField& sizing,
@@ -415,12 +426,7 @@ CollapseReport collapse_for_quality(TetMesh& mesh, const sizing::SizingField& si
       continue;
     }
     collapser.evaluate(best_a, best_b, mark);  // the plan of the chosen one
-    const bool on_boundary = mesh.node_on_boundary(best_a);
-    report.relocated += collapser.relocates();
-    collapser.apply(best_a, best_b, mark);
-    report.survivors.push_back(best_b);
-    ++report.collapses;
-    report.boundary_collapses += on_boundary;
+    apply_and_count(collapser, mesh, best_a, best_b, mark, report);
   }
   return report;
 }
@@ -475,12 +481,7 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
     if (!use_backward) collapser.evaluate(a, b, mark);  // the plan of the chosen direction
     report.left.pop_back();
-    const bool on_boundary = mesh.node_on_boundary(removed);
-    report.relocated += collapser.relocates();
-    collapser.apply(removed, target, mark);
-    report.survivors.push_back(target);
-    ++report.collapses;
-    report.boundary_collapses += on_boundary;
+    apply_and_count(collapser, mesh, removed, target, mark, report);
   }
   return report;
 }

@@ -113,6 +113,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   topology_options.tolerance = options.tolerance;
   topology_options.max_ring = options.max_ring;
   topology_options.boundary_flips = options.boundary_flips;
+  topology_options.boundary_flatness = options.boundary_flatness;
   // Multi-face removal makes a new edge between two apexes, often longer than the sizing
   // allows: inside the refinement loop the next pass splits it again, so that the loop hits
   // its pass limit (RefineToSize.GradedSizeWithBoundarySplitsConvergesEverywhere).

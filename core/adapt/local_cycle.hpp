@@ -30,6 +30,7 @@ struct LocalCycleOptions {
   // Boundary 2-2 and boundary edge flips (they keep the surface geometry): adapt's splits and
   // collapses change the surface's triangulation, generation's refinement does not.
   bool boundary_flips = false;
+  double boundary_flatness = 0;  // TopologyOptions::boundary_flatness
   // Then rounds of the lexicographic objective's second stage over the region (optimize's):
   // the region's max held, flips of its tets above its median cost (with distribution_flips)
   // and smoothing of its free nodes that lowers each star's sum of cost^2. Adapt needs it: a

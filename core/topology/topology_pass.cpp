@@ -17,13 +17,17 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // The two boundary triangles (a, b, r0) and (a, b, rm) of a boundary edge flip must lie in
 // one plane, so that swapping their diagonal does not move the surface, and the quad
 // (a, r0, b, rm) must be convex so the new diagonal (r0, rm) lies inside it.
-bool flat_convex_quad(const double* a, const double* b, const double* r0, const double* rm) {
+bool flat_convex_quad(const double* a, const double* b, const double* r0, const double* rm,
+                      double flatness) {
   const Vec3 pa = load(a), pb = load(b), p0 = load(r0), pm = load(rm);
   const Vec3 ab = pb - pa, a0 = p0 - pa, am = pm - pa;
   const double scale = norm(ab) * norm(a0) * norm(am);
   if (!(scale > 0)) return false;
-  // Exactly flat as computed: any tolerance would let a flip add or remove a sliver of volume.
-  if (dot(ab, cross(a0, am)) != 0) return false;
+  // Exactly flat as computed unless told otherwise: a tolerance lets a flip add or remove a
+  // sliver of volume (at most flatness times the quad's size in height).
+  const double out_of_plane = dot(ab, cross(a0, am));
+  if (flatness > 0 ? !(std::fabs(out_of_plane) <= flatness * scale) : out_of_plane != 0)
+    return false;
   const Vec3 normal = cross(ab, a0);
   const Vec3 diagonal = pm - p0;
   const double side_a = dot(normal, cross(diagonal, pa - p0));
@@ -336,7 +340,7 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
     if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return;
     if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
     if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring_.ring.front()),
-                          mesh_.node(ring_.ring.back())))
+                          mesh_.node(ring_.ring.back()), options_.boundary_flatness))
       return;
     // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
     // removing it from one would leave it in the other.

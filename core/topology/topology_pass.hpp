@@ -20,6 +20,10 @@ struct TopologyOptions {
   double tolerance = 1e-6;
   int max_ring = 12;
   bool boundary_flips = false;
+  // A boundary flip needs its two triangles coplanar: exactly as computed (0), or with
+  // |det(b - a, r0 - a, rm - a)| at most this times |b - a| |r0 - a| |rm - a|. Adapt's surface
+  // nodes are midpoints of chords of planar facets, coplanar only up to rounding.
+  double boundary_flatness = 0;
   bool seed_ring_triangulation = false;  // ear clipping + 4-4 swaps instead of the optimal DP
   bool skip_checked = true;              // the seed's flags: skip flips already found useless
   bool requeue_unflagged = true;         // a tet un-flagged by a flip is examined again (the
