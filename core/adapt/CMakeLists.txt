@@ -6,5 +6,6 @@ target_sources(tetmesh_core PRIVATE mesh_edges.cpp edge_split.cpp refine.cpp loc
 if(TETMESH_BUILD_TESTS)
   target_sources(tetmesh_unit_tests PRIVATE edge_split_test.cpp refine_test.cpp local_cycle_test.cpp
                                             collapse_test.cpp conformity_test.cpp adapt_test.cpp
+                                            quality_split_test.cpp
                                             solver_sizing_test.cpp)
 endif()

@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
+#include "common/geometry.hpp"
+#include "geometry/predicates.hpp"
 #include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_invariants.hpp"
 #include "quality/quality.hpp"
@@ -290,6 +294,78 @@ TEST(TopologyPass, NodeMoveThenFlipFixesTetsNoSingleMoveImproves) {
     }
   }
   EXPECT_GE(boxes_fixed, 1);
+}
+
+}  // namespace
+}  // namespace tetmesh
+
+namespace tetmesh {
+namespace {
+
+// Two tets on the long edge (a, b) of a tilted planar quad whose corners r0 and rm are
+// computed (as adapt's chord midpoints are), so the quad is flat only up to rounding; both
+// quad triangles have an angle near 155 degrees at r0 and rm, which no interior move fixes.
+TetMesh rounded_flat_quad(double* out_of_plane) {
+  const double o[3] = {0.1, 0.2, 0.3}, u[3] = {0.7, 0.3, -0.2}, v[3] = {-0.2, 0.6, 0.5};
+  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                       u[0] * v[1] - u[1] * v[0]};
+  std::vector<double> xyz;
+  auto add = [&](double su, double sv, double sn) {
+    for (int k = 0; k < 3; ++k) xyz.push_back(o[k] + su * u[k] + sv * v[k] + sn * n[k]);
+  };
+  add(0, 0, 0);        // a
+  add(1, 0, 0);        // b
+  add(0.5, 0.11, 0);   // r0
+  add(0.5, -0.11, 0);  // rm
+  add(0.5, 0, 0.4);    // the apex above the quad
+  // As the flip's flatness test computes it (not exactly: orient3d is not zero either).
+  const Vec3 a = load(&xyz[0]);
+  *out_of_plane = dot(load(&xyz[3]) - a, cross(load(&xyz[6]) - a, load(&xyz[9]) - a));
+  std::vector<int32_t> tets = {0, 1, 2, 4, 1, 0, 3, 4};
+  for (int t = 0; t < 2; ++t)
+    if (geometry::orient3d(&xyz[3 * tets[4 * t]], &xyz[3 * tets[4 * t + 1]],
+                           &xyz[3 * tets[4 * t + 2]], &xyz[3 * tets[4 * t + 3]]) < 0)
+      std::swap(tets[4 * t], tets[4 * t + 1]);
+  TetMesh m = TetMesh::from_arrays(xyz, tets, {1, 1});
+  // The quad is tag 1, the four sides tag 2.
+  m.set_boundary_triangles({0, 1, 2, 0, 1, 3, 0, 2, 4, 1, 2, 4, 0, 3, 4, 1, 3, 4},
+                           {1, 1, 2, 2, 2, 2});
+  return m;
+}
+
+TEST(TopologyPass, BoundaryFlipOfARoundedFlatQuadNeedsTheFlatnessTolerance) {
+  double out_of_plane = 0;
+  TetMesh exact = rounded_flat_quad(&out_of_plane);
+  ASSERT_NE(out_of_plane, 0.0) << "the corners came out exactly coplanar: the test guards nothing";
+  TopologyOptions options;
+  options.boundary_flips = true;
+  EXPECT_EQ(run_pass(exact, options).stats.boundary_flips, 0);
+
+  TetMesh m = rounded_flat_quad(&out_of_plane);
+  const double volume = m.total_volume();
+  const std::vector<double> nodes = m.coordinates();
+  options.boundary_flatness = 1e-12;
+  const PassResult r = run_pass(m, options);
+  EXPECT_EQ(r.stats.boundary_flips, 1);
+  EXPECT_LT(r.after, r.before);
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t)) {
+      EXPECT_GT(m.tet_volume(t), 0);
+    }
+  EXPECT_NEAR(m.total_volume(), volume, 1e-14 * volume);
+  EXPECT_EQ(m.coordinates(), nodes);
+  // The quad is now split along (r0, rm), both halves still tag 1.
+  std::vector<int32_t> tris, tags;
+  m.boundary_faces(tris, tags);
+  int quad_halves = 0;
+  for (size_t i = 0; i < tags.size(); ++i) {
+    if (tags[i] != 1) continue;
+    ++quad_halves;
+    const int32_t* f = &tris[3 * i];
+    EXPECT_TRUE(std::count(f, f + 3, 2) && std::count(f, f + 3, 3));
+  }
+  EXPECT_EQ(quad_halves, 2);
 }
 
 }  // namespace
