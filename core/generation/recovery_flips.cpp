@@ -50,12 +50,24 @@ bool Recoverer::add_steiner(const Target& t, int attempt) {
   for (int k = 0; k < 3; ++k) q[k] = c[k] + w * (q[k] - c[k]);
   const PointLocation where = locator_.locate(m_, q, tet);
   if (where.where != Location::kInside) return false;
-  const int32_t node = m_.add_nodes(q, 1);
-  PointInserter inserter(m_);
-  inserter.set_hint(where.tet);
-  if (inserter.insert_split(node).status != InsertStatus::kInserted) return false;
+  // A 1-4 split checked in floating point too: insert_split checks exactly only, and a
+  // point this near a face gave a tet of negative floating-point volume on S12.
+  const int32_t node = new_node(q);
+  const int32_t* h = m_.tet(where.tet);
+  if (!split_at({where.tet}, {h[0], h[1], h[2], h[3]}, node)) {
+    unplaced.push_back(node);
+    return false;
+  }
   ++stats.steiner_points;
   return true;
+}
+
+int32_t Recoverer::new_node(const double q[3]) {
+  if (unplaced.empty()) return m_.add_nodes(q, 1);
+  const int32_t node = unplaced.back();
+  unplaced.pop_back();
+  std::copy(q, q + 3, m_.node(node));
+  return node;
 }
 
 bool Recoverer::coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y) {
@@ -70,24 +82,56 @@ bool Recoverer::coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int
   return false;
 }
 
-bool Recoverer::split_edge_at(int32_t tet, int32_t x, int32_t y, int32_t node) {
-  m_.edge_ring(tet, x, y, ring_, true);
-  if (!ring_.closed) return false;
+bool Recoverer::split_at(const std::vector<int32_t>& old, const std::vector<int32_t>& replaced,
+                         int32_t node) {
   std::vector<int32_t> nodes;
-  for (int32_t s : ring_.tets) {
+  for (int32_t s : old) {
     const int32_t* n = m_.tet(s);
-    for (int32_t replaced : {x, y}) {
+    for (int32_t r : replaced) {
+      if (local_index(n, r) < 0) continue;
       const size_t at = nodes.size();
       nodes.insert(nodes.end(), n, n + 4);
       for (int i = 0; i < 4; ++i)
-        if (nodes[at + i] == replaced) nodes[at + i] = node;
+        if (nodes[at + i] == r) nodes[at + i] = node;
       if (!positive(nodes[at], nodes[at + 1], nodes[at + 2], nodes[at + 3])) return false;
     }
   }
-  m_.replace_tets(ring_.tets.data(), static_cast<int>(ring_.tets.size()), nodes.data(),
-                  static_cast<int>(nodes.size() / 4), m_.region(ring_.tets[0]), kInteriorFace,
-                  slots_);
+  m_.replace_tets(old.data(), static_cast<int>(old.size()), nodes.data(),
+                  static_cast<int>(nodes.size() / 4), m_.region(old[0]), kInteriorFace, slots_);
   return true;
+}
+
+bool Recoverer::split_edge_at(int32_t tet, int32_t x, int32_t y, int32_t node) {
+  m_.edge_ring(tet, x, y, ring_, true);
+  if (!ring_.closed) return false;
+  const std::vector<int32_t> old = ring_.tets;
+  return split_at(old, {x, y}, node);
+}
+
+bool Recoverer::split_face_at(int32_t tet, int face, int32_t node) {
+  const int32_t nb = m_.neighbor(tet, face);
+  if (nb < 0) return false;
+  const int32_t* n = m_.tet(tet);
+  return split_at(
+      {tet, nb >> 2},
+      {n[kLocalFaceNodes[face][0]], n[kLocalFaceNodes[face][1]], n[kLocalFaceNodes[face][2]]},
+      node);
+}
+
+bool Recoverer::insert_checked(int32_t node, int32_t hint) {
+  const PointLocation loc = locator_.locate(m_, p(node), hint);
+  switch (loc.where) {
+    case Location::kInside: {
+      const int32_t* n = m_.tet(loc.tet);
+      return split_at({loc.tet}, {n[0], n[1], n[2], n[3]}, node);
+    }
+    case Location::kOnFace:
+      return split_face_at(loc.tet, loc.face, node);
+    case Location::kOnEdge:
+      return split_edge_at(loc.tet, loc.edge_a, loc.edge_b, node);
+    default:
+      return false;
+  }
 }
 
 bool Recoverer::exists(const Target& t) {

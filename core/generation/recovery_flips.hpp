@@ -42,6 +42,10 @@ class Recoverer {
   bool ring_edge_moves = false;
   std::unordered_set<FaceKey, FaceKeyHash> recovered;
   RecoveryStats stats;
+  // A node at q for a split: one a refused split left isolated, else a new one. A node
+  // whose split is refused goes back with `unplaced.push_back`.
+  int32_t new_node(const double q[3]);
+  std::vector<int32_t> unplaced;
 
   // Flips until the target exists or no flip lowers its crossing count.
   bool recover_by_flips(const Target& t);
@@ -60,11 +64,23 @@ class Recoverer {
   // positive.
   bool split_edge_at(int32_t tet, int32_t x, int32_t y, int32_t node);
 
+  // Splits face `face` of tet (and its twin) at the new node `node` (near the face): both
+  // tets in three. False, with the mesh unchanged, on the hull or if a new tet is not
+  // positive.
+  bool split_face_at(int32_t tet, int face, int32_t node);
+
+  // Puts the isolated node `node` into the tet, face or edge that holds it (split 1-4,
+  // 2-6 or n-2n); false, with the mesh unchanged, if a new tet would not be positive.
+  bool insert_checked(int32_t node, int32_t hint);
+
   bool exists(const Target& t);
 
  private:
   const double* p(int32_t v) const { return m_.node(v); }
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
+  // Replaces every old tet by copies with one of its `replaced` nodes set to `node`.
+  bool split_at(const std::vector<int32_t>& old, const std::vector<int32_t>& replaced,
+                int32_t node);
   // A new tet must be positive exactly and in the floating-point sign TetMesh::check uses.
   bool positive(int32_t a, int32_t b, int32_t c, int32_t d) const;
 

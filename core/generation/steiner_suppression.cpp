@@ -89,9 +89,12 @@ bool merge_fan(const TetMesh& mesh, int32_t v, const std::vector<SurfacePiece>& 
 
 struct Sector {
   std::vector<int32_t> tets;
-  std::map<int32_t, int32_t> wall_side;  // parent -> a node on this sector's side of it
-  std::map<int32_t, int> wall_count;     // parent -> pieces bounding the sector
-  std::vector<int32_t> new_nodes;        // 4 a tet; -1 stands for the new point
+  // parent -> the side of its plane the sector is on, +1 or -1 for the parent's orientation;
+  // decided on a piece (a face of the sector's tets), exactly: the merged triangles are in
+  // that plane up to rounding, and a node of the sector may be about as close to it (S12).
+  std::map<int32_t, int> wall_side;
+  std::map<int32_t, int> wall_count;  // parent -> pieces bounding the sector
+  std::vector<int32_t> new_nodes;     // 4 a tet; -1 stands for the new point
   double point[3];
 };
 
@@ -101,10 +104,10 @@ SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
                                            const std::vector<SurfacePiece>& around) {
   SuppressionResult result;
   if (around.empty()) return result;
-  std::map<FaceKey, int32_t> piece_of;
+  std::map<FaceKey, const SurfacePiece*> piece_of;
   std::map<int32_t, std::vector<SurfacePiece>> fans;
   for (const SurfacePiece& piece : around) {
-    piece_of[sorted_face(piece.nodes[0], piece.nodes[1], piece.nodes[2])] = piece.parent;
+    piece_of[sorted_face(piece.nodes[0], piece.nodes[1], piece.nodes[2])] = &piece;
     fans[piece.parent].push_back(piece);
   }
   std::vector<SurfacePiece> merged;
@@ -131,8 +134,12 @@ SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
         const FaceKey key = face_key(n, f);
         const auto wall = piece_of.find(key);
         if (wall != piece_of.end()) {
-          sector.wall_side[wall->second] = n[f];
-          ++sector.wall_count[wall->second];
+          const SurfacePiece& piece = *wall->second;
+          const int side = geometry::orient3d(mesh.node(piece.nodes[0]), mesh.node(piece.nodes[1]),
+                                              mesh.node(piece.nodes[2]), mesh.node(n[f]));
+          const auto known = sector.wall_side.emplace(piece.parent, side);
+          if (side == 0 || known.first->second != side) return result;
+          ++sector.wall_count[piece.parent];
           continue;
         }
         const int32_t nb = mesh.neighbor(s, f);
@@ -165,23 +172,19 @@ SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
     for (const SurfacePiece& m : merged) {
       const auto side = sector.wall_side.find(m.parent);
       if (side == sector.wall_side.end()) continue;
-      const double *a = mesh.node(m.nodes[0]), *b = mesh.node(m.nodes[1]),
-                   *c = mesh.node(m.nodes[2]), *z = mesh.node(side->second);
-      const int s = geometry::orient3d(a, b, c, z);
-      if (s == 0) return result;
-      if (s > 0)
+      if (side->second > 0)
         sector.new_nodes.insert(sector.new_nodes.end(), {m.nodes[0], m.nodes[1], m.nodes[2], -1});
       else
         sector.new_nodes.insert(sector.new_nodes.end(), {m.nodes[1], m.nodes[0], m.nodes[2], -1});
     }
-    for (const auto& [parent, z] : sector.wall_side) {
+    for (const auto& [parent, side] : sector.wall_side) {
       const SurfacePiece& piece = fans[parent][0];
       const Vec3 a = load(mesh.node(piece.nodes[0]));
       const Vec3 nrm =
           cross(load(mesh.node(piece.nodes[1])) - a, load(mesh.node(piece.nodes[2])) - a);
       const double len = std::sqrt(dot(nrm, nrm));
       if (len == 0) return result;
-      const double w = (dot(nrm, load(mesh.node(z)) - a) < 0 ? -1.0 : 1.0) / len;
+      const double w = side / len;
       dir[0] += w * nrm.x;
       dir[1] += w * nrm.y;
       dir[2] += w * nrm.z;
@@ -201,11 +204,18 @@ SuppressionResult suppress_surface_steiner(TetMesh& mesh, int32_t v,
     // often a hair off the surface, and the flat tets it leaves are never mended later.
     bool found = false;
     double best = INFINITY, point[3];
-    for (int attempt = 0; attempt < 24; ++attempt) {
-      const double t = std::pow(0.5, attempt % 12 + 1);
+    // Steps scaled by the distance to the nearest link plane, then by the shortest link
+    // edge down to 2^-40 of it: a flat tet at v makes the first tiny, below the rounding of
+    // v's own position off the merged triangles' planes (S12).
+    double reach = INFINITY;
+    for (int32_t x : sector.new_nodes)
+      if (x >= 0) reach = std::min(reach, norm(load(mesh.node(x)) - load(pv)));
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      const double t = std::pow(0.5, attempt < 24 ? attempt % 12 + 1 : attempt - 23);
       for (int k = 0; k < 3; ++k)
-        point[k] =
-            attempt < 12 ? pv[k] + t * scale * dir[k] / dlen : pv[k] + t * (centroid[k] - pv[k]);
+        point[k] = attempt < 12   ? pv[k] + t * scale * dir[k] / dlen
+                   : attempt < 24 ? pv[k] + t * (centroid[k] - pv[k])
+                                  : pv[k] + t * reach * dir[k] / dlen;
       double worst = 0;
       for (size_t i = 0; i < sector.new_nodes.size() && worst < best; i += 4) {
         const double* q[4];

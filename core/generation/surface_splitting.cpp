@@ -7,7 +7,6 @@
 
 #include "common/geometry.hpp"
 #include "generation/steiner_suppression.hpp"
-#include "insertion/insertion.hpp"
 #include "mesh/mesh_faces.hpp"
 
 namespace tetmesh::generation::recovery {
@@ -154,19 +153,20 @@ class SurfaceSplitter {
         if (s > 0.01 && s < 0.99) {
           const Vec3 q = a + s * d1;
           const double point[3] = {q.x, q.y, q.z};
-          const int32_t node = m_.add_nodes(point, 1);
+          const int32_t node = rec_.new_node(point);
           if (rec_.split_edge_at(tet, x, y, node)) return node;
-          isolated_.push_back(node);
+          rec_.unplaced.push_back(node);
         }
       }
     }
     double mid[3];
     for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (m_.node(u)[k] + m_.node(w)[k]);
-    const int32_t node = m_.add_nodes(mid, 1);
-    PointInserter inserter(m_);
-    inserter.set_hint(m_.node_tet(u));
-    if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) return -1;
-    return node;
+    // Split by hand, not by Bowyer-Watson: its cavities are checked exactly only, and near
+    // flat ones came out with a negative floating-point volume (S12).
+    const int32_t node = rec_.new_node(mid);
+    if (rec_.insert_checked(node, m_.node_tet(u))) return node;
+    rec_.unplaced.push_back(node);
+    return -1;
   }
 
   // Tags face (a, b, c) if it is a face of the mesh.
@@ -207,7 +207,7 @@ class SurfaceSplitter {
   std::vector<uint8_t> alive_;
   std::unordered_map<uint64_t, std::vector<int32_t>> pieces_of_edge_;
   std::unordered_map<int32_t, std::vector<int32_t>> pieces_of_node_;
-  std::vector<int32_t> steiner_, star_, isolated_;
+  std::vector<int32_t> steiner_, star_;
 };
 
 }  // namespace
