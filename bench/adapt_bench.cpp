@@ -1,14 +1,17 @@
 // The size-conformity protocol of issue 8 (bench, run by hand, not a test):
 //   adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh|-] [key=value ...]
-// keys: verbose (1: splits and collapses of every pass), collapse_max_wcn, collapse_rounds,
-// max_passes, hgrad (of the nodal sizing), local_cycle (0: the whole-mesh cycle after each pass),
-// cycle_rings, cycle_cycles, quality_rounds, quality_max_ratio, cycle_threshold, cycle_sweeps,
-// cycle_distribution (rounds), cycle_distribution_flips (of the local cycle), and svg=FILE.svg: the
-// histogram of L before and after every pass (adapt_bench_histogram.hpp). The analytic size
-// (coordinates normalized to [0,1] by the bounding box, h scaled by its largest extent D) is given
-// at the input's nodes, made into a nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the
-// mesh is adapted; for more passes the sizes are re-evaluated at the new nodes each time.
-// Conformity is measured against the analytic h.
+//   adapt_bench uniform IN.mesh|IN.1.ele [passes] [OUT.mesh|-] h=H [key=value ...]
+// (uniform: issue 8's speed case, a constant size H used directly, no nodal sizing; e.g.
+// TetGen's 150k-tet sphere with H half its mean edge length, about 8x the tets.)
+// keys: threads (of the optimizers), final_distribution (rounds), verbose (1: splits and collapses
+// of every pass), collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing),
+// local_cycle (0: the whole-mesh cycle after each pass), cycle_rings, cycle_cycles, quality_rounds,
+// quality_max_ratio, cycle_threshold, cycle_sweeps, cycle_distribution (rounds),
+// cycle_distribution_flips (of the local cycle), and svg=FILE.svg: the histogram of L before and
+// after every pass (adapt_bench_histogram.hpp). The analytic size (coordinates normalized to [0,1]
+// by the bounding box, h scaled by its largest extent D) is given at the input's nodes, made into a
+// nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the mesh is adapted; for more passes the
+// sizes are re-evaluated at the new nodes each time. Conformity is measured against the analytic h.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -74,10 +77,12 @@ double now() {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: adapt_bench v05|v04 IN.mesh [passes] [OUT.mesh]\n");
+    std::fprintf(stderr, "usage: adapt_bench v05|v04|uniform IN.mesh [passes] [OUT.mesh]\n");
     return 2;
   }
   const bool v04 = std::strcmp(argv[1], "v04") == 0;
+  const bool uniform = std::strcmp(argv[1], "uniform") == 0;
+  double uniform_h = 0;
   const int passes = argc > 3 ? std::atoi(argv[3]) : 1;
   adapt::AdaptOptions options;
   double hgrad = 1.3;
@@ -90,6 +95,12 @@ int main(int argc, char** argv) {
     const double value = eq == std::string::npos ? 0 : std::atof(kv.c_str() + eq + 1);
     if (key == "verbose")
       print_passes = value != 0;
+    else if (key == "h")
+      uniform_h = value;
+    else if (key == "final_distribution")
+      options.final_distribution_rounds = static_cast<int>(value);
+    else if (key == "threads")
+      options.final_optimize.threads = options.pass_optimize.threads = static_cast<int>(value);
     else if (key == "svg")
       svg_path = kv.substr(eq + 1);
     else if (key == "collapse_max_wcn")
@@ -137,13 +148,20 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (uniform && !(uniform_h > 0)) {
+    std::fprintf(stderr, "adapt_bench: the uniform case needs h=H > 0\n");
+    return 2;
+  }
   try {
     io::MeshData data = io::read_mesh(argv[2]);
     const Box box = box_of(data.xyz);
     TetMesh mesh = TetMesh::from_arrays(data.xyz, data.tets, data.tet_refs);
     if (!data.tris.empty()) mesh.set_boundary_triangles(data.tris, data.tri_tags);
     if (!data.fixed_nodes.empty()) mesh.set_fixed_nodes(data.fixed_nodes);
-    const CaseSizing exact(v04, box);
+    const CaseSizing analytic(v04, box);
+    const sizing::UniformSizing constant(uniform ? uniform_h : 1.0);
+    const sizing::SizingField& exact =
+        uniform ? static_cast<const sizing::SizingField&>(constant) : analytic;
     const adapt::RatioStats first = adapt::size_conformity(mesh, exact);
     static const char* const kColors[] = {"#808080", "#1f5fbf", "#d0402b", "#2b9d3c", "#8e44ad"};
     std::vector<bench::RatioSeries> histogram;
@@ -168,7 +186,8 @@ int main(int argc, char** argv) {
       exact.evaluate(h.size(), mesh.coordinates().data(), h.data());
       sizing::SizingParams params;
       params.hgrad = hgrad;
-      const auto nodal = adapt::nodal_sizing(mesh, h.data(), params);
+      const auto nodal_grid = uniform ? nullptr : adapt::nodal_sizing(mesh, h.data(), params);
+      const sizing::SizingField* nodal = uniform ? &exact : nodal_grid.get();
       if (std::getenv("ADAPT_BENCH_SIZE_CHECK")) {
         // How far the nodal sizing is from the analytic one, at points spread over the box.
         std::vector<double> q;

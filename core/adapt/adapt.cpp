@@ -33,6 +33,9 @@ AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
   // size: off here, so that the optimizer does not undo the size conformity adapt reaches.
   pass_optimize.multi_face_depth = 0;
   final_optimize.multi_face_depth = 0;
+  // The passes' local cycles already ran the distribution stage where the mesh changed; the
+  // whole-mesh rounds follow, cheaper, as final_distribution_rounds.
+  final_optimize.objective = static_cast<int>(OptimizeObjective::kMaxOnly);
 }
 
 const char* adapt_stop_name(AdaptStop stop) {
@@ -68,6 +71,7 @@ void validate(const AdaptOptions& o) {
   if (!(o.hausd >= 0) || !std::isfinite(o.hausd)) bad("hausd must be finite and >= 0");
   if (!(o.collapse_max_wcn >= 1)) bad("collapse_max_wcn must be >= 1");
   if (o.quality_rounds < 0) bad("quality_rounds must be >= 0");
+  if (o.final_distribution_rounds < 0) bad("final_distribution_rounds must be >= 0");
   if (!(o.quality_max_ratio >= o.max_ratio) || !std::isfinite(o.quality_max_ratio))
     bad("quality_max_ratio must be finite and >= max_ratio");
   if (!(o.ridge_angle_deg > 0 && o.ridge_angle_deg < 180))
@@ -245,6 +249,19 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   report.seconds_quality = seconds() - quality_start;
   const double final_start = seconds();
   add_flips(optimize(mesh, options.final_optimize), report);
+  if (options.final_distribution_rounds > 0) {
+    LocalCycleOptions distribution = options.pass_cycle;
+    distribution.cycles = 0;
+    distribution.rings = 0;
+    distribution.distribution_rounds = options.final_distribution_rounds;
+    costs.refresh_all(mesh);  // the optimizer does not keep them
+    seeds.clear();
+    for (int32_t v = 0; v < mesh.node_count(); ++v)
+      if (mesh.node_tet(v) >= 0) seeds.push_back(v);
+    const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, distribution);
+    report.flips += cycle.flips;
+    report.node_moves += cycle.node_moves;
+  }
   report.seconds_final_optimize = seconds() - final_start;
 
   const std::vector<int32_t> old_id = mesh.drop_isolated_nodes();

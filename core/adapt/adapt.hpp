@@ -54,6 +54,11 @@ struct AdaptOptions {
   // V04's needles and caps (short edge L 0.3-0.7 next to edges near sqrt2) could not collapse.
   double quality_max_ratio = 2.0;
   bool local_pass_cycle = true;
+  // After the final optimizer (max-only by default: its whole-mesh lexicographic stage was
+  // half of a uniform 8x refinement's time), this many rounds of the local cycle's
+  // distribution stage over the whole mesh (pass_cycle's sweeps; 0: none). They hold V05's
+  // one-pass conformity, which the max-only optimizer alone lowered from 0.930 to 0.925.
+  int final_distribution_rounds = 2;
   LocalCycleOptions pass_cycle;
   OptimizeOptions pass_optimize;
   OptimizeOptions final_optimize;
