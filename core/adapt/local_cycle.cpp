@@ -36,6 +36,17 @@ class Region {
     if (tet_mark_.size() < static_cast<size_t>(mesh_.tet_slot_count()))
       tet_mark_.resize(static_cast<size_t>(mesh_.tet_slot_count()), 0);
     tets_.clear();
+    // A region of many nodes (a refinement pass covers most of the mesh): one scan of the tet
+    // slots is cheaper than a walk around each node's star.
+    if (kScanFactor * nodes_.size() >= static_cast<size_t>(mesh_.tet_slot_count())) {
+      for (int32_t t = 0; t < mesh_.tet_slot_count(); ++t) {
+        if (!mesh_.tet_alive(t)) continue;
+        const int32_t* n = mesh_.tet(t);
+        if (node_mark_[n[0]] || node_mark_[n[1]] || node_mark_[n[2]] || node_mark_[n[3]])
+          tets_.push_back(t);
+      }
+      return tets_;
+    }
     for (int32_t v : nodes_) {
       star(v);
       for (int32_t t : star_)
@@ -48,6 +59,7 @@ class Region {
     return tets_;
   }
   size_t node_count() const { return nodes_.size(); }
+  static constexpr size_t kScanFactor = 32;
   const std::vector<int32_t>& nodes() const { return nodes_; }
 
  private:
