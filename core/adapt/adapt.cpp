@@ -249,7 +249,10 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   report.seconds_quality = seconds() - quality_start;
   const double final_start = seconds();
   add_flips(optimize(mesh, options.final_optimize), report);
-  if (options.final_distribution_rounds > 0) {
+  // A lexicographic final optimizer (e.g. the C API's, given the caller's optimizer options)
+  // has its own whole-mesh distribution stage.
+  if (options.final_distribution_rounds > 0 &&
+      options.final_optimize.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
     LocalCycleOptions distribution = options.pass_cycle;
     distribution.cycles = 0;
     distribution.rings = 0;

@@ -58,6 +58,7 @@ struct AdaptOptions {
   // half of a uniform 8x refinement's time), this many rounds of the local cycle's
   // distribution stage over the whole mesh (pass_cycle's sweeps; 0: none). They hold V05's
   // one-pass conformity, which the max-only optimizer alone lowered from 0.930 to 0.925.
+  // Only after a max-only final optimizer: a lexicographic one has its own stage.
   int final_distribution_rounds = 2;
   LocalCycleOptions pass_cycle;
   OptimizeOptions pass_optimize;

@@ -189,6 +189,12 @@ TEST(AdaptToSize, BadOptionsNameTheOption) {
   EXPECT_EQ(status_of([&] { adapt_to_size(in.mesh, sizing::UniformSizing(1), options); }),
             Status::kInvalidArgument);
   options = AdaptOptions{};
+  options.final_distribution_rounds = -1;
+  EXPECT_NE(message_of([&] {
+              adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
+            }).find("final_distribution_rounds"),
+            std::string::npos);
+  options = AdaptOptions{};
   options.max_passes = -2;
   EXPECT_EQ(status_of([&] { adapt_to_size(in.mesh, sizing::UniformSizing(1), options); }),
             Status::kInvalidArgument);

@@ -38,6 +38,7 @@ struct Before {
   std::map<int32_t, double> volumes;
   double max_cost = 0;
   int32_t nodes = 0;
+  int64_t tets = 0;
 };
 
 Before before_of(const TetMesh& m) {
@@ -46,16 +47,23 @@ Before before_of(const TetMesh& m) {
   b.volumes = volume_by_region(m);
   b.max_cost = costs_of(m).max_cost(m);
   b.nodes = m.node_count();
+  b.tets = m.live_tet_count();
   return b;
 }
 
-void expect_kept(const TetMesh& m, const TetCosts& costs, const Before& b) {
+// same_surface: the surface triangulation too (no boundary flips), not only its geometry.
+void expect_kept(const TetMesh& m, const TetCosts& costs, const Before& b,
+                 bool same_surface = true) {
   const MeshCheck c = m.check();  // positive volumes included
   ASSERT_TRUE(c.ok) << c.message;
   std::vector<int32_t> tris, tags;
   m.boundary_faces(tris, tags);
-  EXPECT_EQ(tris, b.tris);
-  EXPECT_EQ(tags, b.tags);
+  if (same_surface) {
+    EXPECT_EQ(tris, b.tris);
+    EXPECT_EQ(tags, b.tags);
+  } else {
+    EXPECT_EQ(tris.size(), b.tris.size());
+  }
   expect_maps_near(b.volumes, volume_by_region(m), 1e-11);
   EXPECT_EQ(m.node_count(), b.nodes);
   const TetCosts fresh = costs_of(m);
@@ -113,6 +121,26 @@ TEST(LocalCycle, LeavesTheMeshFarFromTheSeedsAlone) {
     }
   }
   EXPECT_GT(far, 0);
+}
+
+// Seeds on every node: the region gathers its tets by a scan of the slots (adapt's final
+// distribution rounds, refinement passes that cover the mesh), not by star walks.
+TEST(LocalCycle, ARegionOfTheWholeMeshHoldsEveryTetAndKeepsInvariants) {
+  TetMesh m = tagged_box(4, 0.25, true);
+  split_once(m, 0.5);
+  const Before b = before_of(m);
+  TetCosts costs = costs_of(m);
+  std::vector<int32_t> all(static_cast<size_t>(m.node_count()));
+  std::iota(all.begin(), all.end(), 0);
+  LocalCycleOptions options;
+  options.rings = 0;
+  options.boundary_flips = true;
+  options.distribution_rounds = 2;
+  const LocalCycleReport r = local_cycle(m, costs, all, options);
+  EXPECT_EQ(r.region_tets, b.tets);
+  expect_kept(m, costs, b, /*same_surface=*/false);
+  EXPECT_GT(r.distribution_moves, 0);
+  EXPECT_LE(r.final_max_cost, r.initial_max_cost);
 }
 
 TEST(LocalCycle, NoSeedsOrIsolatedSeedsChangeNothing) {
