@@ -229,9 +229,32 @@ io::MeshData generate_tetgen(const io::SurfaceData& surface, const GenerateOptio
 #endif
 }
 
-io::MeshData generate_seed(const io::SurfaceData& surface, const sizing::SizingField* sizing,
-                           const GenerateOptions& options, GenerateReport& report, Stages& stages,
-                           const LogFn& log) {
+// The triangles of the shells that face into their own interior (cavities such as S07's
+// sphere), as one triangle list over the surface's nodes.
+std::vector<int32_t> hole_shell_triangles(const io::SurfaceData& surface,
+                                          const surface::SurfaceInfo& info) {
+  std::vector<int32_t> tris;
+  for (size_t t = 0; t < info.shell_of_triangle.size(); ++t)
+    if (info.shell_volume[info.shell_of_triangle[t]] < 0)
+      tris.insert(tris.end(), &surface.tris[3 * t], &surface.tris[3 * t] + 3);
+  return tris;
+}
+
+void insert_points(TetMesh& mesh, const std::vector<double>& xyz, uint32_t seed,
+                   int64_t* inserted) {
+  const int32_t count = static_cast<int32_t>(xyz.size() / 3);
+  if (count == 0) return;
+  const int32_t first = mesh.add_nodes(xyz.data(), count);
+  std::vector<int32_t> nodes(count);
+  for (int32_t i = 0; i < count; ++i) nodes[i] = first + i;
+  PointInserter inserter(mesh);
+  for (int32_t v : brio_order(mesh, nodes, seed))
+    if (inserter.insert_bowyer_watson(v).status == InsertStatus::kInserted && inserted) ++*inserted;
+}
+
+io::MeshData generate_seed(const io::SurfaceData& surface, const surface::SurfaceInfo& info,
+                           const sizing::SizingField* sizing, const GenerateOptions& options,
+                           GenerateReport& report, Stages& stages, const LogFn& log) {
   const int32_t surface_nodes = static_cast<int32_t>(surface.xyz.size() / 3);
   const size_t ntris = surface.tris.size() / 3;
   std::shared_ptr<const sizing::VdbSizing> default_field;
@@ -245,7 +268,12 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const sizing::SizingF
   }
 
   stages.begin("box", 0.05);
-  TetMesh mesh = bounding_box_mesh(surface.xyz, 0.1);
+  // A box far from the surface (margin 1: three times its extent). With the old thin gap
+  // (0.1) the box corners saw a convex outer shell's large triangles from so close that
+  // edges from the corners to the nodes inside pierced them: a cube around a fine sphere
+  // (S07) lost all 12 of its triangles and needed Steiner points. Far corners leave such
+  // hull triangles Delaunay, so recovery only fixes their diagonals by flips.
+  TetMesh mesh = bounding_box_mesh(surface.xyz, 1.0);
   std::vector<uint8_t> used(surface_nodes, 0);
   for (int32_t v : surface.tris) used[v] = 1;
   std::vector<int32_t> boundary_nodes;
@@ -267,6 +295,52 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const sizing::SizingF
     }
   }
 
+  // The pseudo-tiling points away from the surface, on both sides of it. Those in a cavity
+  // go in before recovery: a cavity's Delaunay mesh of surface nodes alone is a heap of
+  // slivers across it when its nodes are nearly cospherical (S07's sphere), and a surface
+  // triangle that is not a hull face there crosses dozens of them. Points inside the cavity
+  // make that mesh local, so flips recover such triangles; the cavity is carved away later.
+  // The domain's points go in after recovery, as the seed's constrained insertion.
+  stages.begin("tiling", 0.15);
+  const locate::SurfaceBvh bvh(surface.xyz.data(), surface.xyz.size() / 3, surface.tris.data(),
+                               ntris);
+  const std::vector<int32_t> hole_tris = hole_shell_triangles(surface, info);
+  std::unique_ptr<locate::SurfaceBvh> hole_bvh;
+  if (!hole_tris.empty())
+    hole_bvh = std::make_unique<locate::SurfaceBvh>(surface.xyz.data(), surface.xyz.size() / 3,
+                                                    hole_tris.data(), hole_tris.size() / 3);
+  std::vector<double> domain_points, hole_points;
+  {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) lo[k] = hi[k] = surface.xyz[k];
+    for (size_t i = 0; i < surface.xyz.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], surface.xyz[i]);
+      hi[i % 3] = std::max(hi[i % 3], surface.xyz[i]);
+    }
+    const SizingFunction h = [sizing](const double p[3]) { return sizing->size_at(p); };
+    const KeepFunction keep_domain = keep_inside_away_from_surface(
+        [&bvh](const double p[3]) { return bvh.classify(p) == locate::Side::kInside; },
+        [&bvh](const double p[3]) { return bvh.closest(p).distance; }, h, 0.5);
+    const KeepFunction keep_hole =
+        hole_bvh ? keep_inside_away_from_surface(
+                       [&hole_bvh](const double p[3]) {
+                         return hole_bvh->classify(p) == locate::Side::kInside;
+                       },
+                       [&bvh](const double p[3]) { return bvh.closest(p).distance; }, h, 0.5)
+                 : KeepFunction();
+    const KeepFunction keep = [&](const double p[3]) {
+      if (keep_domain(p)) {
+        domain_points.insert(domain_points.end(), p, p + 3);
+      } else if (keep_hole && keep_hole(p)) {
+        hole_points.insert(hole_points.end(), p, p + 3);
+      }
+      return false;
+    };
+    PseudoTilingOptions tiling_options;
+    pseudo_tiling(lo, hi, h, keep, tiling_options);
+  }
+  insert_points(mesh, hole_points, options.seed, nullptr);
+
   stages.begin("recovery", 0.2);
   std::vector<int32_t> mesh_tris(surface.tris);
   for (int32_t& v : mesh_tris) v += kBoxCornerCount;
@@ -284,33 +358,8 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const sizing::SizingF
                              std::to_string(rec.recovered_with_steiner) + " with " +
                              std::to_string(rec.steiner_points) + " Steiner points");
 
-  stages.begin("tiling", 0.35);
-  const locate::SurfaceBvh bvh(surface.xyz.data(), surface.xyz.size() / 3, surface.tris.data(),
-                               ntris);
-  {
-    double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) lo[k] = hi[k] = surface.xyz[k];
-    for (size_t i = 0; i < surface.xyz.size(); ++i) {
-      lo[i % 3] = std::min(lo[i % 3], surface.xyz[i]);
-      hi[i % 3] = std::max(hi[i % 3], surface.xyz[i]);
-    }
-    const SizingFunction h = [sizing](const double p[3]) { return sizing->size_at(p); };
-    const KeepFunction keep = keep_inside_away_from_surface(
-        [&bvh](const double p[3]) { return bvh.classify(p) == locate::Side::kInside; },
-        [&bvh](const double p[3]) { return bvh.closest(p).distance; }, h, 0.5);
-    PseudoTilingOptions tiling_options;
-    const PseudoTiling tiling = pseudo_tiling(lo, hi, h, keep, tiling_options);
-    const int32_t count = static_cast<int32_t>(tiling.xyz.size() / 3);
-    if (count > 0) {
-      const int32_t first = mesh.add_nodes(tiling.xyz.data(), count);
-      std::vector<int32_t> nodes(count);
-      for (int32_t i = 0; i < count; ++i) nodes[i] = first + i;
-      PointInserter inserter(mesh);
-      for (int32_t v : brio_order(mesh, nodes, options.seed))
-        if (inserter.insert_bowyer_watson(v).status == InsertStatus::kInserted)
-          ++report.interior_points;
-    }
-  }
+  stages.begin("tiling", 0.35);  // its second part: the domain points
+  insert_points(mesh, domain_points, options.seed, &report.interior_points);
 
   stages.begin("outside", 0.5);
   mesh = carve(mesh, bvh, options, kBoxCornerCount, kBoxCornerCount, surface);
@@ -351,7 +400,7 @@ io::MeshData generate_mesh(const io::SurfaceData& surface, const sizing::SizingF
   stages.begin("check", 0.0);
   surface::CheckOptions check;
   check.feature_angle_deg = options.feature_angle_deg;
-  surface::check_surface(surface, check);
+  const surface::SurfaceInfo info = surface::check_surface(surface, check);
   r.surface_nodes = static_cast<int64_t>(surface.xyz.size() / 3);
   r.surface_triangles = static_cast<int64_t>(surface.tris.size() / 3);
   if (!surface.tri_tags.empty() && surface.tri_tags.size() != surface.tris.size() / 3)
@@ -360,7 +409,7 @@ io::MeshData generate_mesh(const io::SurfaceData& surface, const sizing::SizingF
                                        " triangles");
   io::MeshData out = options.mesher == Mesher::kTetGen
                          ? generate_tetgen(surface, options, r, stages, log)
-                         : generate_seed(surface, sizing, options, r, stages, log);
+                         : generate_seed(surface, info, sizing, options, r, stages, log);
   r.seconds = stages.total();
   stages.poll(1.0);
   return out;

@@ -1,5 +1,6 @@
 // TetMesh walks: the star of a node and the ring of tets around an edge.
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "mesh/mesh_faces.hpp"
@@ -40,9 +41,26 @@ void walk_star(const TetMesh& m, int32_t v, std::vector<int32_t>& out, Visit&& v
 }  // namespace
 
 void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out) const {
-  // Stars are small (tens of tets): a linear search beats any set here.
-  walk_star(*this, v, out,
-            [&out](int32_t u) { return std::find(out.begin(), out.end(), u) == out.end(); });
+  // Most stars are small (tens of tets) and a linear search beats any set there. A node
+  // seen by thousands of others (a coarse cube's corner facing a fine inner sphere during
+  // boundary recovery) would make that quadratic, so past kLinear tets the walk switches to
+  // marks in a per-thread scratch array, cleared again on return.
+  constexpr size_t kLinear = 48;
+  thread_local std::vector<uint8_t> marks;
+  bool marking = false;
+  walk_star(*this, v, out, [&](int32_t u) {
+    if (!marking && out.size() < kLinear) return std::find(out.begin(), out.end(), u) == out.end();
+    if (!marking) {
+      if (marks.size() < static_cast<size_t>(tet_slot_count())) marks.resize(tet_slot_count(), 0);
+      for (int32_t s : out) marks[s] = 1;
+      marking = true;
+    }
+    if (marks[u]) return false;
+    marks[u] = 1;
+    return true;
+  });
+  if (marking)
+    for (int32_t s : out) marks[s] = 0;
 }
 
 void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out,
