@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
@@ -165,6 +166,72 @@ void add_box(io::SurfaceData& s, double lo, double hi, bool inward) {
       s.tris.push_back(base + (inward ? t[k + 1] : t[k + 2]));
     }
   }
+}
+
+// A unit icosphere subdivided `levels` times, centred at the origin, normals inward (a
+// cavity), coordinates rounded to 8 digits like S07's.
+void add_inward_icosphere(io::SurfaceData& s, int levels) {
+  const int32_t base = static_cast<int32_t>(s.xyz.size() / 3);
+  const double g = (1 + std::sqrt(5.0)) / 2;
+  std::vector<double> v = {-1, g,  0,  1, g, 0,  -1, -g, 0,  1, -g, 0, 0,  -1, g,  0,  1, g,
+                           0,  -1, -g, 0, 1, -g, g,  0,  -1, g, 0,  1, -g, 0,  -1, -g, 0, 1};
+  std::vector<int32_t> t = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                            4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+                            6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
+  auto normalize = [&v](size_t i) {
+    const double n =
+        std::sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
+    for (int k = 0; k < 3; ++k) v[3 * i + k] /= n;
+  };
+  for (size_t i = 0; i < 12; ++i) normalize(i);
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int32_t, int32_t>, int32_t> mid;
+    auto midpoint = [&](int32_t a, int32_t b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      for (int k = 0; k < 3; ++k) v.push_back(0.5 * (v[3 * a + k] + v[3 * b + k]));
+      const int32_t id = static_cast<int32_t>(v.size() / 3 - 1);
+      normalize(id);
+      mid[key] = id;
+      return id;
+    };
+    std::vector<int32_t> next;
+    for (size_t i = 0; i < t.size(); i += 3) {
+      const int32_t a = t[i], b = t[i + 1], c = t[i + 2];
+      const int32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      next.insert(next.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+    }
+    t.swap(next);
+  }
+  for (double& x : v) x = std::round(x * 1e8) / 1e8;
+  s.xyz.insert(s.xyz.end(), v.begin(), v.end());
+  for (size_t i = 0; i < t.size(); i += 3)  // reversed: the normals point to the centre
+    s.tris.insert(s.tris.end(), {base + t[i], base + t[i + 2], base + t[i + 1]});
+}
+
+// S07 (a cube of 8 nodes around a cavity sphere of 8,990) stayed in boundary recovery for
+// more than 10 minutes. With the box corners a 10% gap away from the cube, edges from them
+// to the sphere's nodes pierced every cube triangle, which then took Steiner points (and a
+// corner's star grew to thousands of tets). The cube's faces are hull faces: with the box
+// far away, they need only flips of their diagonals, and no Steiner point at all.
+TEST(Generate, CubeAroundAFineSphereRecoversByFlips_S07CubeFacesPiercedFromTheBox) {
+  io::SurfaceData s;
+  add_box(s, -1.5, 1.5, false);
+  add_inward_icosphere(s, 2);
+  const surface::SurfaceInfo info = surface::check_surface(s);
+  ASSERT_EQ(info.shells, 2);
+  const double volume = 27.0 + std::min(info.shell_volume[0], info.shell_volume[1]);
+  GenerateOptions options;
+  options.optimize = false;
+  const sizing::UniformSizing h(0.4);
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, &h, options, &report);
+  expect_valid_output(s, out, volume);
+  EXPECT_EQ(report.steiner_points, 0);
+  EXPECT_EQ(report.recovered_with_steiner, 0);
+  EXPECT_EQ(report.recovered_by_flips, report.missing_after_insertion);
+  EXPECT_GT(report.interior_points, 0);
 }
 
 // A shell facing into its own interior bounds a hole; a hole point in the material removes
