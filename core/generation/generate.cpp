@@ -268,12 +268,14 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
   }
 
   stages.begin("box", 0.05);
-  // A box far from the surface (margin 1: three times its extent). With the old thin gap
-  // (0.1) the box corners saw a convex outer shell's large triangles from so close that
-  // edges from the corners to the nodes inside pierced them: a cube around a fine sphere
-  // (S07) lost all 12 of its triangles and needed Steiner points. Far corners leave such
-  // hull triangles Delaunay, so recovery only fixes their diagonals by flips.
-  TetMesh mesh = bounding_box_mesh(surface.xyz, 1.0);
+  // With a cavity, the box goes far from the surface (margin 1: three times its extent).
+  // With the thin gap (0.1) the box corners saw a convex outer shell's large triangles from
+  // so close that edges from the corners to the cavity's nodes pierced them: a cube around
+  // a fine sphere (S07) lost all 12 of its triangles and needed Steiner points. Far corners
+  // leave such hull triangles Delaunay, so recovery only flips their diagonals. Without a
+  // cavity the gap stays 0.1: margin 1 made S00 end with a flat tet (WCN 1.2e7).
+  const std::vector<int32_t> hole_tris = hole_shell_triangles(surface, info);
+  TetMesh mesh = bounding_box_mesh(surface.xyz, hole_tris.empty() ? 0.1 : 1.0);
   std::vector<uint8_t> used(surface_nodes, 0);
   for (int32_t v : surface.tris) used[v] = 1;
   std::vector<int32_t> boundary_nodes;
@@ -304,7 +306,6 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
   stages.begin("tiling", 0.15);
   const locate::SurfaceBvh bvh(surface.xyz.data(), surface.xyz.size() / 3, surface.tris.data(),
                                ntris);
-  const std::vector<int32_t> hole_tris = hole_shell_triangles(surface, info);
   std::unique_ptr<locate::SurfaceBvh> hole_bvh;
   if (!hole_tris.empty())
     hole_bvh = std::make_unique<locate::SurfaceBvh>(surface.xyz.data(), surface.xyz.size() / 3,

@@ -373,6 +373,31 @@ TEST(TetMeshValence, NodeInTwoThousandTetsBuildsWithItsHull) {
   EXPECT_NEAR(m.total_volume(), 1.0, 1e-12);
 }
 
+// S07's cube corners saw thousands of sphere nodes during recovery, and the star walk
+// without caller scratch was quadratic there (a linear search per tet). Past a few dozen
+// tets it now marks tets in a per-thread array: the star must be the same set as the
+// walk with caller scratch gives, with no repeats, and the marks cleared for the next walk.
+TEST(TetMeshValence, LargeStarWithoutScratchMatchesTheScratchWalk_S07CubeCornerStars) {
+  std::vector<int32_t> hull;
+  const int k = 12;
+  MeshArrays a = corner_fan(k, hull);
+  const TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  std::vector<uint8_t> visited(m.tet_slot_count(), 0);
+  for (int round = 0; round < 2; ++round)
+    for (int32_t v : {0, 1, m.node_count() - 1}) {
+      std::vector<int32_t> star, expected;
+      m.tets_around_node(v, star);
+      m.tets_around_node(v, expected, visited);
+      std::sort(star.begin(), star.end());
+      std::sort(expected.begin(), expected.end());
+      EXPECT_EQ(star, expected) << "node " << v;
+      EXPECT_TRUE(std::adjacent_find(star.begin(), star.end()) == star.end());
+    }
+  std::vector<int32_t> star;
+  m.tets_around_node(0, star);
+  EXPECT_EQ(star.size(), 6u * k * k);
+}
+
 TEST(TetMeshBoundary, TrianglesBehindAPinchedNodeAreFound) {
   // Two tets touching only at node 0: a star walk from node 0 sees one of them. Every hull
   // triangle of both must be found (what the writer writes, the reader reads back).
