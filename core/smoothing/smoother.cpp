@@ -255,12 +255,21 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
+  // The nearly-worst tets first: a rejected trial is usually rejected by one of them, so it
+  // ends after a tet or two instead of half the star. The verdict is the same in any order.
+  std::vector<int>& order = scratch.order;
+  order.clear();
+  for (int k = 0; k < count; ++k)
+    if (costs_.cost[star[k]] >= band) order.push_back(k);
+  for (int k = 0; k < count; ++k)
+    if (!(costs_.cost[star[k]] >= band)) order.push_back(k);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
     x[2] = old[2] - step * g.z;
     bool better = true;
-    for (int k = 0; k < count && better; ++k) {
+    for (int i = 0; i < count && better; ++i) {
+      const int k = order[i];
       scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
       better = scratch.trial_costs[k] < local_max;
     }

@@ -80,6 +80,7 @@ class Smoother {
   struct Scratch {
     std::vector<double> trial_costs;
     std::vector<Vec3> gradients;  // of the nearly-worst tets, or of the whole star
+    std::vector<int> order;       // star positions in the order a trial evaluates them
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.

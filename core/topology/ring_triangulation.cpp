@@ -11,14 +11,18 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }
 
 RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
-                                   const std::vector<int32_t>& ring, TetCostFn cost)
+                                   const std::vector<int32_t>& ring, TetCostFn cost,
+                                   RingWorkspace* workspace)
     : n_(static_cast<int>(ring.size())),
       xyz_(xyz),
       a_(a),
       b_(b),
       ring_(ring),
       cost_(cost),
-      tri_cache_(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN()) {}
+      ws_(workspace ? *workspace : own_),
+      tri_cache_(ws_.tri_cache) {
+  tri_cache_.assign(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN());
+}
 
 double RingTriangulator::triangle_cost(int i, int j, int k) {
   double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
@@ -36,8 +40,10 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
   // best[i][j]: min-max cost of triangulating the sub-polygon i..j (j - i >= 2) with the
   // chord (i, j); split[i][j] the apex k that achieves it.
   const int n = n_;
-  std::vector<double> best(static_cast<size_t>(n) * n, 0.0);
-  std::vector<int> split(static_cast<size_t>(n) * n, -1);
+  std::vector<double>& best = ws_.best;
+  std::vector<int>& split = ws_.split;
+  best.assign(static_cast<size_t>(n) * n, 0.0);
+  split.assign(static_cast<size_t>(n) * n, -1);
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;

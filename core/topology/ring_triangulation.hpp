@@ -20,11 +20,19 @@ struct RingTriangulation {
   std::vector<std::array<int, 3>> triangles;  // indices into the ring, i < j < k
 };
 
+// The triangulator's buffers, kept by a caller that triangulates many rings so that each one
+// does not allocate (the allocations were a few percent of an optimize run).
+struct RingWorkspace {
+  std::vector<double> tri_cache, best;
+  std::vector<int> split;
+};
+
 class RingTriangulator {
  public:
-  // xyz: mesh coordinates; ring: node ids.
+  // xyz: mesh coordinates; ring: node ids. With a workspace, its buffers are used (and must
+  // outlive the triangulator); without, the triangulator has its own.
   RingTriangulator(const double* xyz, int32_t a, int32_t b, const std::vector<int32_t>& ring,
-                   TetCostFn cost);
+                   TetCostFn cost, RingWorkspace* workspace = nullptr);
 
   // Cost of the two tets of triangle (i, j, k), i < j < k; >= 1 if either is not valid.
   double triangle_cost(int i, int j, int k);
@@ -48,7 +56,9 @@ class RingTriangulator {
   int32_t a_, b_;
   const std::vector<int32_t>& ring_;
   TetCostFn cost_;
-  std::vector<double> tri_cache_;  // n^3 entries, NaN = not computed
+  RingWorkspace own_;
+  RingWorkspace& ws_;
+  std::vector<double>& tri_cache_;  // n^3 entries, NaN = not computed
 };
 
 // The 2-3 flip of interior face f of tet t, whose neighbour across f is tet `nb`: the three

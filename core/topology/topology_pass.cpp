@@ -350,7 +350,8 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
   for (int32_t u : ring_.tets) old_max = std::max(old_max, costs_.cost[u]);
   const double bound = std::min(old_max - options_.tolerance, best.max_cost);
   if (!(bound > 0)) return;
-  RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring_.ring, costs_.cost_fn);
+  RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring_.ring, costs_.cost_fn,
+                                &ring_workspace_);
   RingTriangulation result;
   if (options_.seed_ring_triangulation && kind != 1) {
     if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound))

@@ -111,6 +111,7 @@ class TopologyPass {
   std::vector<uint64_t> composite_failed_;
   std::vector<uint8_t> near_;  // per node, scratch of invalidate_moved
   EdgeRing ring_;
+  RingWorkspace ring_workspace_;
   MultiFaceRemoval multi_face_;
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
   std::vector<uint8_t> visited_;  // scratch for star walks
