@@ -40,14 +40,8 @@ struct WcnTerms {
   int length_exponent;
 };
 
-// Always inlined: cost() needs only f, g and J, and an out-of-line call that stores the whole
-// struct was half the instructions of an optimize run. Same expressions, so same values.
-[[gnu::always_inline]] inline WcnTerms wcn_terms(const double* p0, const double* p1,
-                                                 const double* p2, const double* p3) {
-  WcnTerms t;
-  const Vec3 o = load(p0);
-  Vec3 a[3] = {load(p1) - o, load(p2) - o, load(p3) - o};
-  t.length_exponent = edges_to_safe(a);
+// f, g, J and the normals of the edges a (already scaled, length_exponent set by the caller).
+[[gnu::always_inline]] inline void fill_wcn_terms(const Vec3 a[3], WcnTerms& t) {
   t.a1 = a[0];
   t.a2 = a[1];
   t.a3 = a[2];
@@ -61,6 +55,33 @@ struct WcnTerms {
   t.f = 1.5 * (dot(t.a1, t.a1) + dot(t.a2, t.a2) + dot(t.a3, t.a3)) -
         (dot(t.a1, t.a2) + dot(t.a1, t.a3) + dot(t.a2, t.a3));
   t.g = dot(t.n1, t.n1) + dot(t.n2, t.n2) + dot(t.n3, t.n3) + dot(t.n4, t.n4);
+}
+
+// The terms with the edges scaled by edges_to_safe: out of line, it is the rare path.
+[[gnu::noinline]] inline WcnTerms wcn_terms_scaled(const double* p0, const double* p1,
+                                                   const double* p2, const double* p3) {
+  WcnTerms t;
+  const Vec3 o = load(p0);
+  Vec3 a[3] = {load(p1) - o, load(p2) - o, load(p3) - o};
+  t.length_exponent = edges_to_safe(a);
+  fill_wcn_terms(a, t);
+  return t;
+}
+
+// Always inlined: cost() needs only f, g and J, and an out-of-line call that stores the whole
+// struct was half the instructions of an optimize run. Same expressions, so same values.
+// The terms are first computed on the unscaled edges. P's eigenvalues are 2, 2 and 1/2, so
+// f lies in [m^2 / 2, 18 m^2] for the largest edge component m: f in (2^-290, 2^296) puts m
+// well inside [2^-151, 2^150), where edges_to_safe scales nothing, and the values are the
+// scaled path's bit for bit. Anything else (overflow, underflow, NaN) takes that path.
+[[gnu::always_inline]] inline WcnTerms wcn_terms(const double* p0, const double* p1,
+                                                 const double* p2, const double* p3) {
+  WcnTerms t;
+  const Vec3 o = load(p0);
+  const Vec3 a[3] = {load(p1) - o, load(p2) - o, load(p3) - o};
+  fill_wcn_terms(a, t);
+  if (!(t.f > 0x1p-290 && t.f < 0x1p296)) return wcn_terms_scaled(p0, p1, p2, p3);
+  t.length_exponent = 0;
   return t;
 }
 

@@ -53,9 +53,19 @@ double cost_seed(const double* p0, const double* p1, const double* p2, const dou
   return t.J > 0 ? 1.0 - detail::inverse_wcn(t) : 1.0 - std::ldexp(t.J, 3 * t.length_exponent);
 }
 
-double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
-                     double grad[12]) {
-  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+namespace {
+
+// inscribed_radius() of the terms: the same expressions, so the same value.
+double inscribed_radius_of(const detail::WcnTerms& t) {
+  const detail::FaceLengths l = detail::face_lengths(t);
+  // 3 V / sum(areas) = |J| / sum |n_f| (V = |J|/6, area = |n_f|/2): the size, not the sign.
+  const double area_sum = l.l1 + l.l2 + l.l3 + l.l4;
+  if (!(area_sum > 0)) return 0.0;
+  const double r = std::fabs(t.J) / area_sum;
+  return t.length_exponent == 0 ? r : std::ldexp(r, t.length_exponent);
+}
+
+double cost_gradient_of(const detail::WcnTerms& t, double grad[12]) {
   // Below, dJ/dp_i = n_i and df/dp_i = 4 p_i - sum_j p_j = 4 a_i - (a1 + a2 + a3), i = 1..3;
   // the gradient at p0 is minus the sum of the others (translation invariance).
   const Vec3 sum = t.a1 + t.a2 + t.a3;
@@ -95,6 +105,20 @@ double cost_gradient(const double* p0, const double* p1, const double* p2, const
   return 1.0 - h;
 }
 
+}  // namespace
+
+double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
+                     double grad[12]) {
+  return cost_gradient_of(detail::wcn_terms(p0, p1, p2, p3), grad);
+}
+
+double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
+                     double grad[12], double& inradius) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  inradius = inscribed_radius_of(t);
+  return cost_gradient_of(t, grad);
+}
+
 double aspect_ratio(const double* p0, const double* p1, const double* p2, const double* p3) {
   const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
   if (!(t.J > 0)) return kInf;
@@ -102,12 +126,7 @@ double aspect_ratio(const double* p0, const double* p1, const double* p2, const 
 }
 
 double inscribed_radius(const double* p0, const double* p1, const double* p2, const double* p3) {
-  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
-  const detail::FaceLengths l = detail::face_lengths(t);
-  // 3 V / sum(areas) = |J| / sum |n_f| (V = |J|/6, area = |n_f|/2): the size, not the sign.
-  const double area_sum = l.l1 + l.l2 + l.l3 + l.l4;
-  if (!(area_sum > 0)) return 0.0;
-  return std::ldexp(std::fabs(t.J) / area_sum, t.length_exponent);
+  return inscribed_radius_of(detail::wcn_terms(p0, p1, p2, p3));
 }
 
 void dihedral_angles(const double* p0, const double* p1, const double* p2, const double* p3,

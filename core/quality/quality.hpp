@@ -22,6 +22,9 @@ double cost_seed(const double* p0, const double* p1, const double* p2, const dou
 // Analytic (fast path).
 double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
                      double grad[12]);
+// The same, and the tet's inscribed_radius() (bit for bit) from the same terms.
+double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
+                     double grad[12], double& inradius);
 
 // Same value and gradient by forward-mode dual numbers (seed appendix A); test oracle.
 double cost_gradient_dual(const double* p0, const double* p1, const double* p2, const double* p3,

@@ -228,13 +228,12 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
     const int32_t t = star[j];
     if (costs_.cost[t] < band) continue;
     const int32_t* n = mesh_.tet(t);
-    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]),
-                           grad);
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
     // worst tets are the ones being moved for, and this is a tenth of the run time cheaper.
-    min_inradius =
-        std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
-                                                         mesh_.node(n[2]), mesh_.node(n[3])));
+    double inradius;
+    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]),
+                           grad, inradius);
+    min_inradius = std::min(min_inradius, inradius);
     const int i = local_index(n, v);
     gradients.push_back({grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]});
   }
@@ -303,11 +302,10 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   double grad[12];
   for (int j = 0; j < count; ++j) {
     const int32_t* n = mesh_.tet(star[j]);
+    double inradius;
     const double c = quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                            mesh_.node(n[3]), grad);
-    min_inradius =
-        std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
-                                                         mesh_.node(n[2]), mesh_.node(n[3])));
+                                            mesh_.node(n[3]), grad, inradius);
+    min_inradius = std::min(min_inradius, inradius);
     const int i = local_index(n, v);
     const double w = square ? 2 * std::max(c, 0.0)
                             : options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
