@@ -24,13 +24,35 @@ RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
   tri_cache_.assign(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN());
 }
 
+// A cache entry below -1 marks a triangle whose first tet alone reached some bound: it holds
+// -2 - that tet's cost (costs are > -1), a lower bound of the triangle's cost.
 double RingTriangulator::triangle_cost(int i, int j, int k) {
   double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
-  if (!std::isnan(cached)) return cached;
+  if (!std::isnan(cached) && cached >= -1) return cached;
   const double* pi = point(ring_[i]);
   const double* pj = point(ring_[j]);
   const double* pk = point(ring_[k]);
   const double below = cost_(pi, pj, pk, point(b_));
+  const double above = below >= 1 ? below : cost_(pi, pk, pj, point(a_));
+  cached = std::max(below, above);
+  return cached;
+}
+
+double RingTriangulator::bounded_triangle_cost(int i, int j, int k, double bound) {
+  double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
+  if (!std::isnan(cached)) {
+    if (cached >= -1) return cached;
+    if (-2 - cached >= bound) return -2 - cached;
+  }
+  const double* pi = point(ring_[i]);
+  const double* pj = point(ring_[j]);
+  const double* pk = point(ring_[k]);
+  const double below = cost_(pi, pj, pk, point(b_));
+  if (below >= bound && below < 1) {
+    // Out whatever the other tet costs: most triangles a failing search tries end here.
+    cached = -2 - below;
+    return below;
+  }
   const double above = below >= 1 ? below : cost_(pi, pk, pj, point(a_));
   cached = std::max(below, above);
   return cached;
@@ -52,7 +74,7 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
       for (int k = i + 1; k < j; ++k) {
         const double sub = std::max(best[i * n + k], best[k * n + j]);
         if (sub >= value || sub >= bound) continue;
-        const double c = std::max(sub, triangle_cost(i, k, j));
+        const double c = std::max(sub, bounded_triangle_cost(i, k, j, bound));
         if (c < value && c < bound && c < 1) {
           value = c;
           arg = k;

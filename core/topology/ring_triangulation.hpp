@@ -51,6 +51,9 @@ class RingTriangulator {
 
  private:
   const double* point(int32_t v) const { return xyz_ + 3 * v; }
+  // triangle_cost(), or only a lower bound of it, >= bound, when the first tet already
+  // reaches the bound: optimal() needs no more of those triangles.
+  double bounded_triangle_cost(int i, int j, int k, double bound);
   int n_;
   const double* xyz_;
   int32_t a_, b_;
