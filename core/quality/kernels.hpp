@@ -41,20 +41,42 @@ struct WcnTerms {
 };
 
 // f, g, J and the normals of the edges a (already scaled, length_exponent set by the caller).
+// Two of the four normals, and two of the six dot products, at a time in SSE2 lanes (part of
+// x86-64, so no build flag): every lane does the scalar formula's operations in its order
+// (a.x b.x + a.y b.y, then + a.z b.z; no fused multiply-add), so the values are the scalar
+// formula's bit for bit, at about half the instructions of the run's most called function.
 [[gnu::always_inline]] inline void fill_wcn_terms(const Vec3 a[3], WcnTerms& t) {
+  typedef double Pair __attribute__((vector_size(16)));
   t.a1 = a[0];
   t.a2 = a[1];
   t.a3 = a[2];
-  t.n1 = cross(t.a2, t.a3);
-  t.n2 = cross(t.a3, t.a1);
-  t.n3 = cross(t.a1, t.a2);
-  t.n4 = cross(t.a2 - t.a1, t.a3 - t.a1);
+  const Vec3 b = t.a2 - t.a1, c = t.a3 - t.a1;
+  // n1 = a2 x a3 and n2 = a3 x a1 in lanes (0, 1); n3 = a1 x a2 and n4 = b x c likewise.
+  const Pair ux = {t.a2.x, t.a3.x}, uy = {t.a2.y, t.a3.y}, uz = {t.a2.z, t.a3.z};
+  const Pair vx = {t.a3.x, t.a1.x}, vy = {t.a3.y, t.a1.y}, vz = {t.a3.z, t.a1.z};
+  const Pair n12x = uy * vz - uz * vy, n12y = uz * vx - ux * vz, n12z = ux * vy - uy * vx;
+  const Pair sx = {t.a1.x, b.x}, sy = {t.a1.y, b.y}, sz = {t.a1.z, b.z};
+  const Pair wx = {t.a2.x, c.x}, wy = {t.a2.y, c.y}, wz = {t.a2.z, c.z};
+  const Pair n34x = sy * wz - sz * wy, n34y = sz * wx - sx * wz, n34z = sx * wy - sy * wx;
+  t.n1 = {n12x[0], n12y[0], n12z[0]};
+  t.n2 = {n12x[1], n12y[1], n12z[1]};
+  t.n3 = {n34x[0], n34y[0], n34z[0]};
+  t.n4 = {n34x[1], n34y[1], n34z[1]};
   // Same expression as orient3d, so the inverted test agrees with the rest of tetmesh.
   t.J = dot(t.a1, t.n1);
-  // f = a^T P a with P = (W^T W)^-1 = 2 I - 1 1^T / 2.
-  t.f = 1.5 * (dot(t.a1, t.a1) + dot(t.a2, t.a2) + dot(t.a3, t.a3)) -
-        (dot(t.a1, t.a2) + dot(t.a1, t.a3) + dot(t.a2, t.a3));
-  t.g = dot(t.n1, t.n1) + dot(t.n2, t.n2) + dot(t.n3, t.n3) + dot(t.n4, t.n4);
+  // f = a^T P a with P = (W^T W)^-1 = 2 I - 1 1^T / 2; the dots a1.a1, a2.a2 | a3.a3, a1.a2 |
+  // a1.a3, a2.a3 in lanes.
+  const Pair px = {t.a1.x, t.a2.x}, py = {t.a1.y, t.a2.y}, pz = {t.a1.z, t.a2.z};
+  const Pair qx = {t.a3.x, t.a1.x}, qy = {t.a3.y, t.a1.y}, qz = {t.a3.z, t.a1.z};
+  const Pair rx = {t.a3.x, t.a2.x}, ry = {t.a3.y, t.a2.y}, rz = {t.a3.z, t.a2.z};
+  const Pair d11_22 = px * px + py * py + pz * pz;  // a1.a1, a2.a2
+  const Pair d33_12 = qx * rx + qy * ry + qz * rz;  // a3.a3, a1.a2
+  const Pair tx = {t.a3.x, t.a3.x}, ty = {t.a3.y, t.a3.y}, tz = {t.a3.z, t.a3.z};
+  const Pair d13_23 = px * tx + py * ty + pz * tz;  // a1.a3, a2.a3
+  t.f = 1.5 * (d11_22[0] + d11_22[1] + d33_12[0]) - (d33_12[1] + d13_23[0] + d13_23[1]);
+  const Pair g12 = n12x * n12x + n12y * n12y + n12z * n12z;
+  const Pair g34 = n34x * n34x + n34y * n34y + n34z * n34z;
+  t.g = g12[0] + g12[1] + g34[0] + g34[1];
 }
 
 // The terms with the edges scaled by edges_to_safe: out of line, it is the rare path.
