@@ -105,11 +105,67 @@ double cost_gradient_of(const detail::WcnTerms& t, double grad[12]) {
   return 1.0 - h;
 }
 
+// cost_gradient_of's gradient at point `node` alone: the same expressions for the parts that
+// point needs (all three for p0, which is minus their sum), so the same bits.
+double cost_gradient_at_node_of(const detail::WcnTerms& t, int node, double out[3]) {
+  const Vec3 sum = t.a1 + t.a2 + t.a3;
+  const Vec3* a[3] = {&t.a1, &t.a2, &t.a3};
+  const Vec3* n[3] = {&t.n1, &t.n2, &t.n3};
+  Vec3 g;
+  double value;
+  if (!(t.J > 0)) {
+    if (!(t.f > 0)) {
+      out[0] = out[1] = out[2] = 0;
+      return 1.0;
+    }
+    const double u = 3.0 / t.f;
+    const double q = u * std::sqrt(u);
+    const double kf = 1.5 * t.J * q / t.f;
+    auto part = [&](int k) { return scaled(*n[k], -q) + scaled(4.0 * *a[k] - sum, kf); };
+    g = node == 0 ? scaled(part(0) + part(1) + part(2), -1.0) : part(node - 1);
+    value = 1.0 - t.J * q;
+  } else {
+    const Vec3 b = t.a2 - t.a1, c = t.a3 - t.a1, d = t.a3 - t.a2;
+    auto dg = [&](int k) {
+      switch (k) {
+        case 0:
+          return cross(t.n2, t.a3) - cross(t.n3, t.a2) + cross(t.n4, d);
+        case 1:
+          return cross(t.n3, t.a1) - cross(t.n1, t.a3) - cross(t.n4, c);
+        default:
+          return cross(t.n1, t.a2) - cross(t.n2, t.a1) + cross(t.n4, b);
+      }
+    };
+    const double inv_fg = 1.0 / (t.f * t.g);
+    const double r = std::sqrt(inv_fg);
+    const double h = k3Sqrt2 * t.J * r;
+    const double kj = -k3Sqrt2 * r;
+    const double kf = 0.5 * h * t.g * inv_fg;
+    const double kg = h * t.f * inv_fg;
+    auto part = [&](int k) {
+      return scaled(*n[k], kj) + scaled(4.0 * *a[k] - sum, kf) + scaled(dg(k), kg);
+    };
+    g = node == 0 ? scaled(part(0) + part(1) + part(2), -1.0) : part(node - 1);
+    value = 1.0 - h;
+  }
+  store(out, g);
+  if (t.length_exponent != 0)
+    for (int k = 0; k < 3; ++k) out[k] = std::ldexp(out[k], -t.length_exponent);
+  return value;
+}
+
 }  // namespace
 
 double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
                      double grad[12]) {
   return cost_gradient_of(detail::wcn_terms(p0, p1, p2, p3), grad);
+}
+
+double cost_gradient_at(const double* p0, const double* p1, const double* p2, const double* p3,
+                        int node, double grad[3], double& inradius) {
+  const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
+  inradius = inscribed_radius_of(t);
+  return cost_gradient_at_node_of(t, node, grad);
 }
 
 double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,

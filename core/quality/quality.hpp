@@ -25,6 +25,10 @@ double cost_gradient(const double* p0, const double* p1, const double* p2, const
 // The same, and the tet's inscribed_radius() (bit for bit) from the same terms.
 double cost_gradient(const double* p0, const double* p1, const double* p2, const double* p3,
                      double grad[12], double& inradius);
+// The same cost and inradius, and of the gradient only d cost / d p_node (grad[0..2] equal to
+// cost_gradient's grad[3 * node .. 3 * node + 2] bit for bit), at about half the work.
+double cost_gradient_at(const double* p0, const double* p1, const double* p2, const double* p3,
+                        int node, double grad[3], double& inradius);
 
 // Same value and gradient by forward-mode dual numbers (seed appendix A); test oracle.
 double cost_gradient_dual(const double* p0, const double* p1, const double* p2, const double* p3,

@@ -305,6 +305,54 @@ TEST(QualityTest, CostIsScaleFreeAndSeedCostIsNot) {
   EXPECT_GT(CostSeed(t), cs);
 }
 
+// cost() takes the unscaled edges unless f is near overflow or underflow, where it scales
+// them by a power of two: both ways must give the same bits, including across the switch
+// (f near 2^-290 and 2^296, i.e. edges near 2^-145 and 2^148) and far beyond it.
+TEST(QualityTest, CostIsBitIdenticalAtEveryPowerOfTwoScale) {
+  const double base[4][3] = {{0.1, -0.2, 0.05}, {1.3, 0.1, -0.2}, {0.4, 1.1, 0.3}, {0.2, 0.3, 0.9}};
+  const double* b[4] = {base[0], base[1], base[2], base[3]};
+  const double c0 = quality::cost(b[0], b[1], b[2], b[3]);
+  double g0[12];
+  const double r0 = quality::inscribed_radius(b[0], b[1], b[2], b[3]);
+  quality::cost_gradient(b[0], b[1], b[2], b[3], g0);
+  for (int k = -200; k <= 200; ++k) {
+    double p[4][3];
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 3; ++j) p[i][j] = std::ldexp(base[i][j], k);
+    EXPECT_EQ(quality::cost(p[0], p[1], p[2], p[3]), c0) << "scale 2^" << k;
+    double g[12], radius = -1;
+    EXPECT_EQ(quality::cost_gradient(p[0], p[1], p[2], p[3], g, radius), c0) << "scale 2^" << k;
+    EXPECT_EQ(radius, quality::inscribed_radius(p[0], p[1], p[2], p[3])) << "scale 2^" << k;
+    EXPECT_EQ(radius, std::ldexp(r0, k)) << "scale 2^" << k;
+    for (int i = 0; i < 12; ++i) EXPECT_EQ(g[i], std::ldexp(g0[i], -k)) << "scale 2^" << k;
+  }
+}
+
+// The smoother takes one point's gradient: it must be cost_gradient's, bit for bit, on valid,
+// inverted and flat tets and at scales that take the scaled path.
+TEST(QualityTest, OnePointGradientIsTheFullGradientsPart) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 300; ++trial) {
+    double p[4][3];
+    for (auto& q : p)
+      for (double& x : q) x = u(rng);
+    if (trial % 50 == 0) p[3][0] = p[2][0], p[3][1] = p[2][1], p[3][2] = p[2][2];  // flat
+    const int k = trial % 3 == 0 ? 0 : trial % 3 == 1 ? 160 : -170;
+    for (auto& q : p)
+      for (double& x : q) x = std::ldexp(x, k);
+    double full[12], r_full = -1;
+    const double c = quality::cost_gradient(p[0], p[1], p[2], p[3], full, r_full);
+    for (int node = 0; node < 4; ++node) {
+      double part[3], r_part = -1;
+      EXPECT_EQ(quality::cost_gradient_at(p[0], p[1], p[2], p[3], node, part, r_part), c);
+      EXPECT_EQ(r_part, r_full);
+      for (int j = 0; j < 3; ++j)
+        EXPECT_EQ(part[j], full[3 * node + j]) << "trial " << trial << " node " << node;
+    }
+  }
+}
+
 void ExpectGradientsAgree(const Tet& t, double rel_tol) {
   double g[12], d[12];
   const double c = Grad(t, g);

@@ -231,11 +231,10 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
     // worst tets are the ones being moved for, and this is a tenth of the run time cheaper.
     double inradius;
-    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]),
-                           grad, inradius);
+    quality::cost_gradient_at(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
+                              mesh_.node(n[3]), local_index(n, v), grad, inradius);
     min_inradius = std::min(min_inradius, inradius);
-    const int i = local_index(n, v);
-    gradients.push_back({grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]});
+    gradients.push_back({grad[0], grad[1], grad[2]});
   }
   // Gradients scale as 1 / length: far from unit size (coordinates near 1e150 or 1e-120) their
   // squares would underflow or overflow, so bring them back by a power of two (exact).
@@ -303,13 +302,12 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   for (int j = 0; j < count; ++j) {
     const int32_t* n = mesh_.tet(star[j]);
     double inradius;
-    const double c = quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                            mesh_.node(n[3]), grad, inradius);
+    const double c = quality::cost_gradient_at(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
+                                               mesh_.node(n[3]), local_index(n, v), grad, inradius);
     min_inradius = std::min(min_inradius, inradius);
-    const int i = local_index(n, v);
     const double w = square ? 2 * std::max(c, 0.0)
                             : options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
-    gradients.push_back({w * grad[3 * i], w * grad[3 * i + 1], w * grad[3 * i + 2]});
+    gradients.push_back({w * grad[0], w * grad[1], w * grad[2]});
   }
   scale_to_safe(gradients.data(), static_cast<int>(gradients.size()));
   Vec3 g{0, 0, 0};

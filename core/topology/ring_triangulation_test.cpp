@@ -80,5 +80,34 @@ TEST(RingTriangulation, BoundPrunesTriangulations) {
   EXPECT_TRUE(t.optimal(result.max_cost + 1e-12, bounded));
 }
 
+// optimal() may leave triangles marked "out at this bound" (only their first tet evaluated):
+// a later call with a looser bound, a shared workspace and triangle_cost() must all still see
+// the exact costs.
+TEST(RingTriangulation, TightBoundThenLooseBoundMatchesAFreshSearch) {
+  RingWorkspace workspace;
+  for (int n = 4; n <= 9; ++n)
+    for (uint32_t seed = 1; seed <= 10; ++seed) {
+      const std::vector<double> xyz = ring_points(n, 0.8, seed * 17 + n);
+      std::vector<int32_t> ring(n);
+      for (int i = 0; i < n; ++i) ring[i] = 2 + i;
+      RingTriangulator fresh(xyz.data(), 0, 1, ring, quality::cost);
+      RingTriangulation expected;
+      const bool ok = fresh.optimal(std::numeric_limits<double>::infinity(), expected);
+      RingTriangulator reused(xyz.data(), 0, 1, ring, quality::cost, &workspace);
+      RingTriangulation tight, loose;
+      EXPECT_FALSE(reused.optimal(ok ? expected.max_cost * 0.5 : 0.05, tight));
+      ASSERT_EQ(reused.optimal(std::numeric_limits<double>::infinity(), loose), ok)
+          << "n=" << n << " seed=" << seed;
+      if (ok) {
+        EXPECT_EQ(loose.max_cost, expected.max_cost);
+        EXPECT_EQ(loose.triangles, expected.triangles);
+      }
+      for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+          for (int k = j + 1; k < n; ++k)
+            EXPECT_EQ(reused.triangle_cost(i, j, k), fresh.triangle_cost(i, j, k));
+    }
+}
+
 }  // namespace
 }  // namespace tetmesh
