@@ -228,15 +228,13 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
     const int32_t t = star[j];
     if (costs_.cost[t] < band) continue;
     const int32_t* n = mesh_.tet(t);
-    quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3]),
-                           grad);
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
     // worst tets are the ones being moved for, and this is a tenth of the run time cheaper.
-    min_inradius =
-        std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
-                                                         mesh_.node(n[2]), mesh_.node(n[3])));
-    const int i = local_index(n, v);
-    gradients.push_back({grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]});
+    double inradius;
+    quality::cost_gradient_at(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
+                              mesh_.node(n[3]), local_index(n, v), grad, inradius);
+    min_inradius = std::min(min_inradius, inradius);
+    gradients.push_back({grad[0], grad[1], grad[2]});
   }
   // Gradients scale as 1 / length: far from unit size (coordinates near 1e150 or 1e-120) their
   // squares would underflow or overflow, so bring them back by a power of two (exact).
@@ -255,12 +253,21 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
+  // The nearly-worst tets first: a rejected trial is usually rejected by one of them, so it
+  // ends after a tet or two instead of half the star. The verdict is the same in any order.
+  std::vector<int>& order = scratch.order;
+  order.clear();
+  for (int k = 0; k < count; ++k)
+    if (costs_.cost[star[k]] >= band) order.push_back(k);
+  for (int k = 0; k < count; ++k)
+    if (!(costs_.cost[star[k]] >= band)) order.push_back(k);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
     x[2] = old[2] - step * g.z;
     bool better = true;
-    for (int k = 0; k < count && better; ++k) {
+    for (int i = 0; i < count && better; ++i) {
+      const int k = order[i];
       scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
       better = scratch.trial_costs[k] < local_max;
     }
@@ -294,15 +301,13 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   double grad[12];
   for (int j = 0; j < count; ++j) {
     const int32_t* n = mesh_.tet(star[j]);
-    const double c = quality::cost_gradient(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                            mesh_.node(n[3]), grad);
-    min_inradius =
-        std::min(min_inradius, quality::inscribed_radius(mesh_.node(n[0]), mesh_.node(n[1]),
-                                                         mesh_.node(n[2]), mesh_.node(n[3])));
-    const int i = local_index(n, v);
+    double inradius;
+    const double c = quality::cost_gradient_at(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
+                                               mesh_.node(n[3]), local_index(n, v), grad, inradius);
+    min_inradius = std::min(min_inradius, inradius);
     const double w = square ? 2 * std::max(c, 0.0)
                             : options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
-    gradients.push_back({w * grad[3 * i], w * grad[3 * i + 1], w * grad[3 * i + 2]});
+    gradients.push_back({w * grad[0], w * grad[1], w * grad[2]});
   }
   scale_to_safe(gradients.data(), static_cast<int>(gradients.size()));
   Vec3 g{0, 0, 0};

@@ -11,18 +11,24 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }
 
 RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
-                                   const std::vector<int32_t>& ring, TetCostFn cost)
+                                   const std::vector<int32_t>& ring, TetCostFn cost,
+                                   RingWorkspace* workspace)
     : n_(static_cast<int>(ring.size())),
       xyz_(xyz),
       a_(a),
       b_(b),
       ring_(ring),
       cost_(cost),
-      tri_cache_(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN()) {}
+      ws_(workspace ? *workspace : own_),
+      tri_cache_(ws_.tri_cache) {
+  tri_cache_.assign(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN());
+}
 
+// A cache entry below -1 marks a triangle whose first tet alone reached some bound: it holds
+// -2 - that tet's cost (costs are > -1), a lower bound of the triangle's cost.
 double RingTriangulator::triangle_cost(int i, int j, int k) {
   double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
-  if (!std::isnan(cached)) return cached;
+  if (!std::isnan(cached) && cached >= -1) return cached;
   const double* pi = point(ring_[i]);
   const double* pj = point(ring_[j]);
   const double* pk = point(ring_[k]);
@@ -32,12 +38,34 @@ double RingTriangulator::triangle_cost(int i, int j, int k) {
   return cached;
 }
 
+double RingTriangulator::bounded_triangle_cost(int i, int j, int k, double bound) {
+  double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
+  if (!std::isnan(cached)) {
+    if (cached >= -1) return cached;
+    if (-2 - cached >= bound) return -2 - cached;
+  }
+  const double* pi = point(ring_[i]);
+  const double* pj = point(ring_[j]);
+  const double* pk = point(ring_[k]);
+  const double below = cost_(pi, pj, pk, point(b_));
+  if (below >= bound && below < 1) {
+    // Out whatever the other tet costs: most triangles a failing search tries end here.
+    cached = -2 - below;
+    return below;
+  }
+  const double above = below >= 1 ? below : cost_(pi, pk, pj, point(a_));
+  cached = std::max(below, above);
+  return cached;
+}
+
 bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
   // best[i][j]: min-max cost of triangulating the sub-polygon i..j (j - i >= 2) with the
   // chord (i, j); split[i][j] the apex k that achieves it.
   const int n = n_;
-  std::vector<double> best(static_cast<size_t>(n) * n, 0.0);
-  std::vector<int> split(static_cast<size_t>(n) * n, -1);
+  std::vector<double>& best = ws_.best;
+  std::vector<int>& split = ws_.split;
+  best.assign(static_cast<size_t>(n) * n, 0.0);
+  split.assign(static_cast<size_t>(n) * n, -1);
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
@@ -46,7 +74,7 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
       for (int k = i + 1; k < j; ++k) {
         const double sub = std::max(best[i * n + k], best[k * n + j]);
         if (sub >= value || sub >= bound) continue;
-        const double c = std::max(sub, triangle_cost(i, k, j));
+        const double c = std::max(sub, bounded_triangle_cost(i, k, j, bound));
         if (c < value && c < bound && c < 1) {
           value = c;
           arg = k;
