@@ -239,11 +239,70 @@ static void test_cancel(void) {
   tetmesh_destroy(in);
 }
 
+/* Two adapted handles with the same nodes and tets, bit for bit. */
+static int same_mesh(const tetmesh_t* a, const tetmesh_t* b) {
+  int64_t na, ta, nb, tb;
+  int same;
+  double *xa, *xb;
+  int32_t *ea, *eb;
+  CHECK_OK(tetmesh_get_sizes(a, &na, &ta));
+  CHECK_OK(tetmesh_get_sizes(b, &nb, &tb));
+  if (na != nb || ta != tb) return 0;
+  xa = malloc(sizeof(double) * 3 * (size_t)na);
+  xb = malloc(sizeof(double) * 3 * (size_t)nb);
+  ea = malloc(sizeof(int32_t) * 4 * (size_t)ta);
+  eb = malloc(sizeof(int32_t) * 4 * (size_t)tb);
+  CHECK_OK(tetmesh_get_nodes(a, na, xa));
+  CHECK_OK(tetmesh_get_nodes(b, nb, xb));
+  CHECK_OK(tetmesh_get_tets(a, ta, ea, NULL));
+  CHECK_OK(tetmesh_get_tets(b, tb, eb, NULL));
+  same = memcmp(xa, xb, sizeof(double) * 3 * (size_t)na) == 0 &&
+         memcmp(ea, eb, sizeof(int32_t) * 4 * (size_t)ta) == 0;
+  free(xa);
+  free(xb);
+  free(ea);
+  free(eb);
+  return same;
+}
+
+/* An options handle made only to pass hausd must not replace adapt's own final-optimizer
+ * defaults by the optimizer's (it did: a lexicographic run without boundary flips). */
+static void test_options_override_only_keys_set(void) {
+  tetmesh_t *in = make_grid(0), *by_null = NULL, *by_hausd = NULL, *by_objective = NULL;
+  tetmesh_sizing_t* s = NULL;
+  tetmesh_options_t* o = NULL;
+  tetmesh_status st;
+  CHECK_OK(tetmesh_sizing_create_uniform(0.5, NULL, &s));
+  st = tetmesh_adapt(in, s, NULL, NULL, NULL, NULL, &by_null);
+  CHECK(st == TETMESH_OK || st == TETMESH_STOPPED_EARLY);
+  CHECK_OK(tetmesh_options_create(&o));
+  CHECK_OK(tetmesh_options_set_real(o, "hausd", 0.0));
+  st = tetmesh_adapt(in, s, o, NULL, NULL, NULL, &by_hausd);
+  CHECK(st == TETMESH_OK || st == TETMESH_STOPPED_EARLY);
+  CHECK(by_null != NULL && by_hausd != NULL);
+  if (by_null && by_hausd) CHECK(same_mesh(by_null, by_hausd));
+  /* A key the caller sets does reach the final run, and the result stays valid. */
+  CHECK_OK(tetmesh_options_set_int(o, "objective", 0));
+  st = tetmesh_adapt(in, s, o, NULL, NULL, NULL, &by_objective);
+  CHECK(st == TETMESH_OK || st == TETMESH_STOPPED_EARLY);
+  CHECK(by_objective != NULL);
+  if (by_objective) CHECK_OK(tetmesh_check(by_objective, NULL));
+  /* A failed set leaves the handle as it was: the unknown key is not recorded. */
+  CHECK(tetmesh_options_set_int(o, "no_such_key", 1) == TETMESH_ERROR_INVALID_ARGUMENT);
+  tetmesh_destroy(by_objective);
+  tetmesh_destroy(by_hausd);
+  tetmesh_destroy(by_null);
+  tetmesh_options_destroy(o);
+  tetmesh_sizing_destroy(s);
+  tetmesh_destroy(in);
+}
+
 int main(void) {
   test_uniform_adapt(0);
   test_uniform_adapt(1);
   test_nodal_and_callback();
   test_cancel();
   test_nodal_sol();
+  test_options_override_only_keys_set();
   return check_summary("c_api_adapt_test");
 }

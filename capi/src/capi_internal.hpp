@@ -35,6 +35,9 @@ struct tetmesh_handle {
 
 struct tetmesh_options {
   tetmesh::OptimizeOptions options;
+  // The keys the caller set, in order: tetmesh_adapt takes these (and only these) over its
+  // own final-optimizer defaults, which differ from the optimizer's.
+  std::vector<std::string> keys_set;
   // Generation only (tetmesh_options_set_holes / _set_regions): 3 coordinates a point.
   std::vector<double> hole_points;
   std::vector<double> region_points;
@@ -127,6 +130,12 @@ inline void require_live(const tetmesh_options* options) {
   require(options, "options");
   if (!is_live(Kind::kOptions, options))
     invalid("options is not a live option set (destroyed, or not made by tetmesh_options_create)");
+}
+
+inline void note_key_set(tetmesh_options& options, const char* key) {
+  for (const std::string& k : options.keys_set)
+    if (k == key) return;
+  options.keys_set.emplace_back(key);
 }
 
 // A handle the registry knows, taking ownership; the pointer for the caller.

@@ -73,7 +73,11 @@ tetmesh::adapt::AdaptOptions adapt_options_from(const tetmesh_options_t* options
   tetmesh::capi::require_live(options);
   a.hausd = options->options.hausd;
   a.max_passes = options->options.adapt_passes;
-  a.final_optimize = options->options;
+  // Only the keys the caller set: adapt's final run has its own defaults (max-only with
+  // distribution rounds after it, boundary flips on, multi-face removal off), and a handle
+  // created only to pass hausd must not bring back the optimizer's.
+  for (const std::string& key : options->keys_set)
+    tetmesh::set_option(a.final_optimize, key, tetmesh::get_option(options->options, key));
   return a;
 }
 

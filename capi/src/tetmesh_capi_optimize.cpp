@@ -86,6 +86,7 @@ tetmesh_status tetmesh_options_set_int(tetmesh_options_t* options, const char* k
     require(key, "key");
     // int64 -> double is exact for every in-bounds value; huge ones fail the bounds check.
     tetmesh::set_option(options->options, key, static_cast<double>(value));
+    tetmesh::capi::note_key_set(*options, key);
     return TETMESH_OK;
   });
 }
@@ -95,6 +96,7 @@ tetmesh_status tetmesh_options_set_real(tetmesh_options_t* options, const char* 
     tetmesh::capi::require_live(options);
     require(key, "key");
     tetmesh::set_option(options->options, key, value);
+    tetmesh::capi::note_key_set(*options, key);
     return TETMESH_OK;
   });
 }
