@@ -364,6 +364,45 @@ static void test_wcn_bound(void) {
                    TETMESH_ERROR_INVALID_ARGUMENT, "triangle 1 node 1 = 0");
 }
 
+/* An options handle passes only the keys set on it: one made for generate_seed alone gives
+ * the same mesh as no options (it brought the optimizer's lexicographic final run back). */
+static void test_options_override_only_keys_set(void) {
+  tetmesh_t *by_null = NULL, *by_seed = NULL;
+  tetmesh_options_t* o = NULL;
+  tetmesh_sizing_t* h = NULL;
+  int64_t n1 = 0, t1 = 0, n2 = 0, t2 = 0;
+  CHECK_OK(tetmesh_sizing_create_uniform(0.5, NULL, &h));
+  CHECK_OK(tetmesh_generate(0, 8, kCubeXyz, 12, kCubeTri, kCubeTags, h, NULL, NULL, NULL, NULL,
+                            &by_null));
+  CHECK_OK(tetmesh_options_create(&o));
+  CHECK_OK(tetmesh_options_set_int(o, "generate_seed", 1));
+  CHECK_OK(
+      tetmesh_generate(0, 8, kCubeXyz, 12, kCubeTri, kCubeTags, h, o, NULL, NULL, NULL, &by_seed));
+  CHECK_OK(tetmesh_get_sizes(by_null, &n1, &t1));
+  CHECK_OK(tetmesh_get_sizes(by_seed, &n2, &t2));
+  CHECK(n1 == n2 && t1 == t2);
+  if (n1 == n2 && t1 == t2) {
+    double* x1 = (double*)malloc(sizeof(double) * 3 * (size_t)n1);
+    double* x2 = (double*)malloc(sizeof(double) * 3 * (size_t)n2);
+    int32_t* e1 = (int32_t*)malloc(sizeof(int32_t) * 4 * (size_t)t1);
+    int32_t* e2 = (int32_t*)malloc(sizeof(int32_t) * 4 * (size_t)t2);
+    CHECK_OK(tetmesh_get_nodes(by_null, n1, x1));
+    CHECK_OK(tetmesh_get_nodes(by_seed, n2, x2));
+    CHECK_OK(tetmesh_get_tets(by_null, t1, e1, NULL));
+    CHECK_OK(tetmesh_get_tets(by_seed, t2, e2, NULL));
+    CHECK(memcmp(x1, x2, sizeof(double) * 3 * (size_t)n1) == 0);
+    CHECK(memcmp(e1, e2, sizeof(int32_t) * 4 * (size_t)t1) == 0);
+    free(x1);
+    free(x2);
+    free(e1);
+    free(e2);
+  }
+  tetmesh_destroy(by_seed);
+  tetmesh_destroy(by_null);
+  tetmesh_options_destroy(o);
+  tetmesh_sizing_destroy(h);
+}
+
 int main(int argc, char** argv) {
   const char* out_dir = argc > 1 ? argv[1] : ".";
   const char* data_dir = argc > 2 ? argv[2] : "tests/data";
@@ -374,5 +413,6 @@ int main(int argc, char** argv) {
   test_region_ref();
   test_file(out_dir, data_dir);
   test_wcn_bound();
+  test_options_override_only_keys_set();
   return check_summary("c_api_generate_test");
 }

@@ -46,7 +46,8 @@ tetmesh::generation::GenerateOptions generate_options(const tetmesh_options_t* o
   g.mesher = static_cast<tetmesh::generation::Mesher>(o.mesher);  // in [0, 1] by its bounds
   g.feature_angle_deg = o.feature_angle;
   g.optimize = o.generate_optimize != 0;
-  g.optimize_options = o;
+  for (const std::string& key : options->keys_set)
+    tetmesh::set_option(g.optimize_options, key, tetmesh::get_option(o, key));
   g.seed = static_cast<uint32_t>(o.generate_seed);
   for (size_t i = 0; i + 2 < options->hole_points.size(); i += 3)
     g.holes.push_back(

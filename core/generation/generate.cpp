@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "adapt/local_cycle.hpp"
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
 #include "generation/boundary_recovery.hpp"
@@ -19,6 +20,7 @@
 #include "insertion/point_location.hpp"
 #include "locate/surface_bvh.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/quality.hpp"
 #include "quality/statistics.hpp"
 #include "sizing/vdb_sizing.hpp"
 #include "surface/surface_check.hpp"
@@ -74,6 +76,9 @@ void validate_options(const GenerateOptions& options) {
          "mesher " + std::to_string(static_cast<int>(options.mesher)) + " is not 0 or 1");
   if (!(options.feature_angle_deg >= 0 && options.feature_angle_deg <= 180))
     fail(Status::kInvalidArgument, "feature_angle_deg must be in [0, 180]");
+  if (options.final_distribution_rounds < 0)
+    fail(Status::kInvalidArgument, "final_distribution_rounds must be >= 0, not " +
+                                       std::to_string(options.final_distribution_rounds));
   for (size_t i = 0; i < options.holes.size(); ++i)
     for (double x : options.holes[i])
       if (!std::isfinite(x))
@@ -167,6 +172,24 @@ void run_optimizer(TetMesh& mesh, const GenerateOptions& options, GenerateReport
   report.optimize = tetmesh::optimize(mesh, options.optimize_options, progress, log);
   if (report.optimize.stop_reason == StopReason::kCancelled)
     fail(Status::kCancelled, "generation cancelled in stage 'optimize'");
+  if (options.final_distribution_rounds > 0 &&
+      options.optimize_options.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
+    adapt::LocalCycleOptions distribution;
+    distribution.cycles = 0;
+    distribution.rings = 0;
+    distribution.sweeps = 2;
+    distribution.distribution_rounds = options.final_distribution_rounds;
+    distribution.distribution_flips = false;
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(mesh);
+    std::vector<int32_t> seeds;
+    for (int32_t v = 0; v < mesh.node_count(); ++v)
+      if (mesh.node_tet(v) >= 0) seeds.push_back(v);
+    const adapt::LocalCycleReport cycle = adapt::local_cycle(mesh, costs, seeds, distribution);
+    report.optimize.node_moves += cycle.node_moves;
+    report.optimize.distribution_moves += cycle.distribution_moves;
+  }
 }
 
 io::MeshData output_of(const TetMesh& mesh, const io::SurfaceData& surface,

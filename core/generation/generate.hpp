@@ -36,7 +36,11 @@ struct GenerateOptions {
   double feature_angle_deg = 30.0;  // ridges: dihedral angle more than this off flat
   bool optimize = true;             // run the convergence cycle at the end
   OptimizeOptions optimize_options;
+  // After a max-only final optimizer (optimize_options.objective 1), this many rounds of the
+  // local cycle's distribution smoothing over the whole mesh (0: none), as adapt does.
+  int final_distribution_rounds = 4;
   uint32_t seed = 1;  // insertion order (BRIO); the result is deterministic for a seed
+  GenerateOptions() { optimize_options.objective = static_cast<int>(OptimizeObjective::kMaxOnly); }
 };
 
 struct GenerateStage {

@@ -13,6 +13,7 @@
 #include "generation/simply_partitioned.hpp"
 #include "io/mesh_io.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/statistics.hpp"
 #include "quality/surface_bound.hpp"
 #include "sizing/sizing_field.hpp"
 #include "surface/surface_check.hpp"
@@ -232,6 +233,38 @@ TEST(Generate, CubeAroundAFineSphereRecoversByFlips_S07CubeFacesPiercedFromTheBo
   EXPECT_EQ(report.recovered_with_steiner, 0);
   EXPECT_EQ(report.recovered_by_flips, report.missing_after_insertion);
   EXPECT_GT(report.interior_points, 0);
+}
+
+// Generation's final stage is the max-only optimizer and then whole-mesh distribution
+// rounds (the lexicographic optimizer cost 3-8x as much on S02, S03 and S05 for a median
+// lower by 0.003-0.01): the rounds must keep the max and lower the middle.
+TEST(Generate, FinalDistributionRoundsKeepTheMaxAndLowerTheMedian) {
+  io::SurfaceData s;
+  add_box(s, -1.5, 1.5, false);
+  add_inward_icosphere(s, 2);
+  const double volume = 27.0 + std::min(surface::check_surface(s).shell_volume[0],
+                                        surface::check_surface(s).shell_volume[1]);
+  const sizing::UniformSizing h(0.8);
+  GenerateOptions none;
+  none.final_distribution_rounds = 0;
+  GenerateReport report_none, report_rounds;
+  const io::MeshData a = generate_mesh(s, &h, none, &report_none);
+  const io::MeshData b = generate_mesh(s, &h, GenerateOptions{}, &report_rounds);
+  expect_valid_output(s, a, volume);
+  expect_valid_output(s, b, volume);
+  ASSERT_GT(GenerateOptions{}.final_distribution_rounds, 0);
+  EXPECT_EQ(GenerateOptions{}.optimize_options.objective,
+            static_cast<int>(OptimizeObjective::kMaxOnly));
+  const auto qa = quality::mesh_quality(a.xyz.data(), static_cast<int64_t>(a.xyz.size() / 3),
+                                        a.tets.data(), static_cast<int64_t>(a.tets.size() / 4));
+  const auto qb = quality::mesh_quality(b.xyz.data(), static_cast<int64_t>(b.xyz.size() / 3),
+                                        b.tets.data(), static_cast<int64_t>(b.tets.size() / 4));
+  EXPECT_LE(qb.wcn.max, qa.wcn.max);
+  EXPECT_LT(qb.wcn.median, qa.wcn.median);
+  EXPECT_GT(report_rounds.optimize.distribution_moves, report_none.optimize.distribution_moves);
+  GenerateOptions negative;
+  negative.final_distribution_rounds = -1;
+  EXPECT_THROW(generate_mesh(s, &h, negative), Error);
 }
 
 // A shell facing into its own interior bounds a hole; a hole point in the material removes
