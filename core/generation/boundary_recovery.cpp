@@ -15,20 +15,32 @@ using recovery::edge_key;
 using recovery::Recoverer;
 using recovery::Target;
 
-bool mesh_has_edge(const TetMesh& mesh, int32_t a, int32_t b) {
-  std::vector<int32_t> star;
-  mesh.tets_around_node(a, star);
+bool mesh_has_edge(const TetMesh& mesh, int32_t a, int32_t b, std::vector<int32_t>& star,
+                   std::vector<uint8_t>& visited) {
+  mesh.tets_around_node(a, star, visited);
   for (int32_t t : star)
     if (local_index(mesh.tet(t), b) >= 0) return true;
   return false;
 }
 
-bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c) {
-  std::vector<int32_t> star;
-  mesh.tets_around_node(a, star);
+bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c, std::vector<int32_t>& star,
+                   std::vector<uint8_t>& visited) {
+  mesh.tets_around_node(a, star, visited);
   for (int32_t t : star)
     if (local_index(mesh.tet(t), b) >= 0 && local_index(mesh.tet(t), c) >= 0) return true;
   return false;
+}
+
+bool mesh_has_edge(const TetMesh& mesh, int32_t a, int32_t b) {
+  std::vector<int32_t> star;
+  std::vector<uint8_t> visited;
+  return mesh_has_edge(mesh, a, b, star, visited);
+}
+
+bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c) {
+  std::vector<int32_t> star;
+  std::vector<uint8_t> visited;
+  return mesh_has_face(mesh, a, b, c, star, visited);
 }
 
 RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
@@ -43,7 +55,7 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
   std::vector<int32_t> missing;
   for (size_t i = 0; i < count; ++i) {
     const int32_t* t = &tris[3 * i];
-    if (mesh_has_face(mesh, t[0], t[1], t[2]))
+    if (rec.has_face(t[0], t[1], t[2]))
       rec.recovered.insert(sorted_face(t[0], t[1], t[2]));
     else
       missing.push_back(static_cast<int32_t>(i));
@@ -100,14 +112,14 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
     recover_by_surface_splits(rec, mesh, tris, pending, options);
     for (int32_t i : pending) {
       const int32_t* t = &tris[3 * static_cast<size_t>(i)];
-      if (mesh_has_face(mesh, t[0], t[1], t[2])) ++rec.stats.recovered_with_steiner;
+      if (rec.has_face(t[0], t[1], t[2])) ++rec.stats.recovered_with_steiner;
     }
   }
   // A later Steiner point or flip never removes a recovered face, but check the final state.
   std::vector<int32_t> lost;
   for (size_t i = 0; i < count; ++i) {
     const int32_t* t = &tris[3 * i];
-    if (!mesh_has_face(mesh, t[0], t[1], t[2])) lost.push_back(static_cast<int32_t>(i));
+    if (!rec.has_face(t[0], t[1], t[2])) lost.push_back(static_cast<int32_t>(i));
   }
   // Every Steiner point is inside the volume now; open the flat tets they sit in.
   if (lost.empty()) {

@@ -57,5 +57,10 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
 // True if (a, b, c) is a face of the mesh (a must have tets).
 bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c);
 bool mesh_has_edge(const TetMesh& mesh, int32_t a, int32_t b);
+// The same with caller scratch for the star walk (see TetMesh::tets_around_node).
+bool mesh_has_face(const TetMesh& mesh, int32_t a, int32_t b, int32_t c, std::vector<int32_t>& star,
+                   std::vector<uint8_t>& visited);
+bool mesh_has_edge(const TetMesh& mesh, int32_t a, int32_t b, std::vector<int32_t>& star,
+                   std::vector<uint8_t>& visited);
 
 }  // namespace tetmesh::generation

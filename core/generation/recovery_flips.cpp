@@ -135,7 +135,7 @@ bool Recoverer::insert_checked(int32_t node, int32_t hint) {
 }
 
 bool Recoverer::exists(const Target& t) {
-  return t.face() ? mesh_has_face(m_, t.a, t.b, t.c) : mesh_has_edge(m_, t.a, t.b);
+  return t.face() ? has_face(t.a, t.b, t.c) : has_edge(t.a, t.b);
 }
 
 int Recoverer::orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
@@ -194,7 +194,7 @@ void Recoverer::collect(const Target& t) {
   hit_.clear();
   if (visited_.size() < static_cast<size_t>(m_.tet_slot_count()))
     visited_.resize(m_.tet_slot_count(), 0);
-  m_.tets_around_node(t.a, queue_);
+  star_of(t.a, queue_);
   for (int32_t s : queue_) visited_[s] = 1;
   std::vector<uint64_t> seen_edges;
   std::vector<FaceKey> seen_faces;
@@ -370,7 +370,7 @@ void Recoverer::gather_moves(const Target& t, bool around, std::vector<Move>& mo
 
 bool Recoverer::old_tets_of(const Move& m, std::vector<int32_t>& old) {
   old.clear();
-  m_.tets_around_node(m.x, star_);
+  star_of(m.x, star_);
   for (int32_t s : star_) {
     const int32_t* n = m_.tet(s);
     if (local_index(n, m.y) < 0) continue;
@@ -431,7 +431,7 @@ bool Recoverer::apply(const Move& m, std::vector<int32_t>& undo_nodes) {
 void Recoverer::undo(const Move& m, const std::vector<int32_t>& undo_nodes) {
   std::vector<int32_t> made;
   for (size_t i = 0; i < m.new_nodes.size(); i += 4) {
-    m_.tets_around_node(m.new_nodes[i], star_);
+    star_of(m.new_nodes[i], star_);
     for (int32_t s : star_)
       if (same_nodes(m_.tet(s), &m.new_nodes[i])) {
         made.push_back(s);

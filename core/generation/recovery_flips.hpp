@@ -74,6 +74,14 @@ class Recoverer {
   bool insert_checked(int32_t node, int32_t hint);
 
   bool exists(const Target& t);
+  // Star walks with this recoverer's scratch (large stars stay linear).
+  bool has_face(int32_t a, int32_t b, int32_t c) {
+    return mesh_has_face(m_, a, b, c, probe_, visited_);
+  }
+  bool has_edge(int32_t a, int32_t b) { return mesh_has_edge(m_, a, b, probe_, visited_); }
+  void star_of(int32_t v, std::vector<int32_t>& out) const {
+    m_.tets_around_node(v, out, visited_);
+  }
 
  private:
   const double* p(int32_t v) const { return m_.node(v); }
@@ -145,8 +153,8 @@ class Recoverer {
   TetMesh& m_;
   RecoveryOptions options_;
   std::vector<Crossing> crossings_;
-  std::vector<int32_t> hit_, queue_, slots_, star_, old_;
-  std::vector<uint8_t> visited_;
+  std::vector<int32_t> hit_, queue_, slots_, star_, old_, probe_;
+  mutable std::vector<uint8_t> visited_;  // all zero between uses
   PointLocator locator_;
   std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
   int neutral_left_ = 0;

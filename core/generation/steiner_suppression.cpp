@@ -275,11 +275,12 @@ double star_worst(const TetMesh& mesh, int32_t v, const std::vector<int32_t>& st
 int64_t spread_steiner_points(TetMesh& mesh, const std::vector<int32_t>& nodes, int rounds) {
   int64_t moves = 0;
   std::vector<int32_t> star;
+  std::vector<uint8_t> visited;  // the star walk's scratch
   for (int round = 0; round < rounds; ++round) {
     int64_t moved = 0;
     for (int32_t v : nodes) {
       if (mesh.node_on_boundary(v) || mesh.node_fixed(v)) continue;
-      mesh.tets_around_node(v, star);
+      mesh.tets_around_node(v, star, visited);
       if (star.empty()) continue;
       double centroid[3] = {0, 0, 0};
       for (int32_t s : star)

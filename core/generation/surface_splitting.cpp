@@ -53,7 +53,7 @@ class SurfaceSplitter {
     for (int pass = 0; pass < 2 && best < 0; ++pass)
       for (int k = 0; k < 3; ++k) {
         const int32_t u = t[k], w = t[(k + 1) % 3];
-        if (pass == 0 && mesh_has_edge(m_, u, w)) continue;
+        if (pass == 0 && rec_.has_edge(u, w)) continue;
         const double length = distance2(u, w);
         if (length > best_length) {
           best_length = length;
@@ -84,7 +84,7 @@ class SurfaceSplitter {
       for (const std::array<int32_t, 3>& nodes :
            {std::array<int32_t, 3>{x, node, z}, std::array<int32_t, 3>{node, y, z}}) {
         const int32_t child = add_piece({nodes, old.parent});
-        if (mesh_has_face(m_, nodes[0], nodes[1], nodes[2])) {
+        if (rec_.has_face(nodes[0], nodes[1], nodes[2])) {
           rec_.recovered.insert(sorted_face(nodes[0], nodes[1], nodes[2]));
           set_tag(nodes, kProtected);
         } else
@@ -141,7 +141,7 @@ class SurfaceSplitter {
   // splitting), else its midpoint by Bowyer-Watson. The new node, or -1.
   int32_t insert_on_edge(int32_t u, int32_t w) {
     int32_t tet = -1, x = -1, y = -1;
-    if (!mesh_has_edge(m_, u, w) && rec_.coplanar_crossing({u, w, -1}, tet, x, y)) {
+    if (!rec_.has_edge(u, w) && rec_.coplanar_crossing({u, w, -1}, tet, x, y)) {
       const Vec3 a = load(m_.node(u)), d1 = load(m_.node(w)) - a;
       const Vec3 b = load(m_.node(x)), d2 = load(m_.node(y)) - b;
       // a + s d1 = b + t d2, least squares in 3D (the lines meet in exact arithmetic).
@@ -171,7 +171,7 @@ class SurfaceSplitter {
 
   // Tags face (a, b, c) if it is a face of the mesh.
   void set_tag(const std::array<int32_t, 3>& t, int32_t tag) {
-    m_.tets_around_node(t[0], star_);
+    rec_.star_of(t[0], star_);
     for (int32_t s : star_) {
       const int32_t* n = m_.tet(s);
       if (local_index(n, t[1]) < 0 || local_index(n, t[2]) < 0) continue;

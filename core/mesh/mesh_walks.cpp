@@ -41,26 +41,11 @@ void walk_star(const TetMesh& m, int32_t v, std::vector<int32_t>& out, Visit&& v
 }  // namespace
 
 void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out) const {
-  // Most stars are small (tens of tets) and a linear search beats any set there. A node
-  // seen by thousands of others (a coarse cube's corner facing a fine inner sphere during
-  // boundary recovery) would make that quadratic, so past kLinear tets the walk switches to
-  // marks in a per-thread scratch array, cleared again on return.
-  constexpr size_t kLinear = 48;
-  thread_local std::vector<uint8_t> marks;
-  bool marking = false;
-  walk_star(*this, v, out, [&](int32_t u) {
-    if (!marking && out.size() < kLinear) return std::find(out.begin(), out.end(), u) == out.end();
-    if (!marking) {
-      if (marks.size() < static_cast<size_t>(tet_slot_count())) marks.resize(tet_slot_count(), 0);
-      for (int32_t s : out) marks[s] = 1;
-      marking = true;
-    }
-    if (marks[u]) return false;
-    marks[u] = 1;
-    return true;
-  });
-  if (marking)
-    for (int32_t s : out) marks[s] = 0;
+  // A linear search: no state kept between calls. Callers that walk large stars (boundary
+  // recovery, a coarse corner facing a fine sphere) pass their own scratch (the overload
+  // below), which keeps the walk linear in the star's size.
+  walk_star(*this, v, out,
+            [&out](int32_t u) { return std::find(out.begin(), out.end(), u) == out.end(); });
 }
 
 void TetMesh::tets_around_node(int32_t v, std::vector<int32_t>& out,

@@ -373,10 +373,9 @@ TEST(TetMeshValence, NodeInTwoThousandTetsBuildsWithItsHull) {
   EXPECT_NEAR(m.total_volume(), 1.0, 1e-12);
 }
 
-// S07's cube corners saw thousands of sphere nodes during recovery, and the star walk
-// without caller scratch was quadratic there (a linear search per tet). Past a few dozen
-// tets it now marks tets in a per-thread array: the star must be the same set as the
-// walk with caller scratch gives, with no repeats, and the marks cleared for the next walk.
+// S07's cube corners saw thousands of sphere nodes during recovery; recovery walks such
+// stars with caller scratch. Both walks (the plain linear search and the scratch one) must
+// give the same set on a large star, with no repeats, and the scratch left clear.
 TEST(TetMeshValence, LargeStarWithoutScratchMatchesTheScratchWalk_S07CubeCornerStars) {
   std::vector<int32_t> hull;
   const int k = 12;
