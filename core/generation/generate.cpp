@@ -329,16 +329,20 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
                        },
                        [&bvh](const double p[3]) { return bvh.closest(p).distance; }, h, 0.5)
                  : KeepFunction();
+    // The keep filter stays a pure predicate; the kept points are sorted into the domain's
+    // and the cavities' afterwards (the two sets are disjoint: a cavity's inside is outside
+    // the whole surface).
     const KeepFunction keep = [&](const double p[3]) {
-      if (keep_domain(p)) {
-        domain_points.insert(domain_points.end(), p, p + 3);
-      } else if (keep_hole && keep_hole(p)) {
-        hole_points.insert(hole_points.end(), p, p + 3);
-      }
-      return false;
+      return keep_domain(p) || (keep_hole && keep_hole(p));
     };
     PseudoTilingOptions tiling_options;
-    pseudo_tiling(lo, hi, h, keep, tiling_options);
+    const PseudoTiling tiling = pseudo_tiling(lo, hi, h, keep, tiling_options);
+    for (size_t i = 0; i < tiling.xyz.size(); i += 3) {
+      const double* p = &tiling.xyz[i];
+      const bool in_hole = hole_bvh && hole_bvh->classify(p) == locate::Side::kInside;
+      std::vector<double>& to = in_hole ? hole_points : domain_points;
+      to.insert(to.end(), p, p + 3);
+    }
   }
   insert_points(mesh, hole_points, options.seed, nullptr);
 
