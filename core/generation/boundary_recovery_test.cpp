@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "geometry/predicates.hpp"
@@ -186,6 +189,36 @@ TEST(BoundaryRecovery, CadFansOfNetgenPart1AreRecoveredWithSuppressedSurfacePoin
   // region: every boundary face is an input triangle (checked above), so the Steiner
   // points are all off the surface.
   EXPECT_TRUE(std::equal(surface_xyz.begin(), surface_xyz.end(), c.mesh.coordinates().begin()));
+}
+
+// Two pairs of S12 (Igea) triangles, coordinates as read: each pair is a parallelogram
+// whose nodes are coplanar in decimal and bent by about 1e-17 after rounding. The mesh holds
+// the other diagonal and the missing one passes beside it, so only faces are crossed; their
+// 2-3 flip would make the flat tet of the four nodes, which is not positive in floating point.
+// Removing the other diagonal (the wider neighbourhood of the crossed face) puts the edge in
+// at once; that single move must be kept, not undone for want of a second one.
+TEST(BoundaryRecovery, BentParallelogramsComeBackByRemovingTheOtherDiagonal_S12BentParallelograms) {
+  const std::vector<double> pts = {0.031351,  0.017951, -0.000063, 0.031498,  0.017951, 0.000406,
+                                   0.031488,  0.018284, 0.00041,   0.031341,  0.018284, -0.000059,
+                                   -0.012811, 0.007329, -0.041189, -0.0128,   0.007662, -0.041177,
+                                   -0.012455, 0.007666, -0.041544, -0.012466, 0.007333, -0.041556};
+  const std::vector<int32_t> tris = {1, 0, 2, 2, 0, 3, 4, 5, 6, 6, 7, 4};
+  for (int q = 0; q < 2; ++q) {
+    const double* p = &pts[12 * q];
+    ASSERT_NE(geometry::orient3d(p, p + 3, p + 6, p + 9), 0) << "quad " << q << " is bent";
+  }
+  Case c = delaunay_case(pts, tris);
+  const double volume = c.mesh.total_volume();
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_EQ(stats.missing_after_insertion, 4);
+  EXPECT_EQ(stats.recovered_by_flips, 4);
+  EXPECT_EQ(stats.surface_steiner_points, 0);
+  EXPECT_EQ(stats.steiner_points, 0);
+  expect_recovered(c, stats, volume);
+  for (int32_t t = 0; t < c.mesh.tet_slot_count(); ++t)
+    if (c.mesh.tet_alive(t)) {
+      EXPECT_GT(c.mesh.tet_volume(t), 0) << "tet " << t;
+    }
 }
 
 }  // namespace

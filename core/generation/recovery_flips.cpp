@@ -482,6 +482,8 @@ bool Recoverer::flip_best(const Target& t, int depth, int raised) {
   for (size_t i = 0; i < tries; ++i) {
     const Move first = moves[i];
     if (raised + first.delta > 2 || !apply(first, undo_nodes)) continue;
+    // A move of the wider neighbourhood that lowers the count in sum is a step already.
+    if (raised + first.delta < 0) return true;
     collect(t);
     if (flip_best(t, depth - 1, raised + first.delta)) return true;
     undo(first, undo_nodes);
