@@ -240,6 +240,8 @@ std::vector<int32_t> hole_shell_triangles(const io::SurfaceData& surface,
   return tris;
 }
 
+// Tiling points: inserted into a mesh that no later step repairs, so a point that would make
+// a tet flat in floating point (S12: two zero-volume tets among domain points) stays out.
 void insert_points(TetMesh& mesh, const std::vector<double>& xyz, uint32_t seed,
                    int64_t* inserted) {
   const int32_t count = static_cast<int32_t>(xyz.size() / 3);
@@ -248,6 +250,7 @@ void insert_points(TetMesh& mesh, const std::vector<double>& xyz, uint32_t seed,
   std::vector<int32_t> nodes(count);
   for (int32_t i = 0; i < count; ++i) nodes[i] = first + i;
   PointInserter inserter(mesh);
+  inserter.require_float_positive = true;
   for (int32_t v : brio_order(mesh, nodes, seed))
     if (inserter.insert_bowyer_watson(v).status == InsertStatus::kInserted && inserted) ++*inserted;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "common/geometry.hpp"
 #include "common/morton.hpp"
 #include "common/status.hpp"
 #include "geometry/predicates.hpp"
@@ -16,6 +17,13 @@ bool in_circumsphere(const TetMesh& mesh, int32_t t, const double* p) {
   const int32_t* n = mesh.tet(t);
   return geometry::insphere(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]), p) >
          0;
+}
+
+// The floating-point sign of tet n with node f replaced by p (TetMesh::check's test).
+int float_side_of_face(const TetMesh& mesh, const int32_t* n, int f, const double* p) {
+  const double* q[4] = {mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])};
+  q[f] = p;
+  return orientation(q[0], q[1], q[2], q[3]);
 }
 
 }  // namespace
@@ -127,7 +135,8 @@ InsertResult PointInserter::insert_bowyer_watson(int32_t node) {
       for (int f = 0; f < 4; ++f) {
         const int32_t nb = mesh_.neighbor(t, f);
         if (nb >= 0 && mark_[nb >> 2] == 1) continue;
-        if (side_of_face(mesh_, n, f, p) <= 0) {
+        if (side_of_face(mesh_, n, f, p) <= 0 ||
+            (require_float_positive && float_side_of_face(mesh_, n, f, p) <= 0)) {
           mark_[t] = 2;
           ++result.dropped_tets;
           changed = true;
@@ -148,6 +157,11 @@ InsertResult PointInserter::insert_bowyer_watson(int32_t node) {
       const size_t at = new_tet_nodes_.size();
       new_tet_nodes_.insert(new_tet_nodes_.end(), n, n + 4);
       new_tet_nodes_[at + f] = node;
+      if (require_float_positive && float_side_of_face(mesh_, n, f, p) <= 0) {
+        clear_marks();  // only a seed tet gets here: p is a hair from one of its faces
+        result.status = InsertStatus::kFlat;
+        return result;
+      }
     }
   }
   const int32_t region = mesh_.region(cavity_[0]);
@@ -311,6 +325,9 @@ InsertReport insert_nodes(TetMesh& mesh, const std::vector<int32_t>& nodes, Inse
         break;
       case InsertStatus::kNotIsolated:
         ++report.not_isolated;
+        break;
+      case InsertStatus::kFlat:
+        ++report.flat;
         break;
     }
   }

@@ -25,6 +25,7 @@ enum class InsertStatus : int {
   kOutside = 2,          // in no tet of the mesh: not inserted
   kRegionInterface = 3,  // on a face or edge between two regions: not inserted
   kNotIsolated = 4,      // the node already has tets (or is out of range): not inserted
+  kFlat = 5,  // with require_float_positive: a new tet would not be positive in floating point
 };
 
 struct InsertResult {
@@ -58,6 +59,12 @@ class PointInserter {
   // Where the next walk starts (the last insertion's tets by default).
   void set_hint(int32_t tet) { hint_ = tet; }
 
+  // Bowyer-Watson also drops cavity tets whose new tet would not be positive in floating
+  // point (TetMesh::check's sign), and refuses the point (kFlat) if a tet holding it would
+  // make one. Off by default: an exactly positive but rounded-flat tet among the surface
+  // nodes is what boundary recovery flips away; points inserted after it must not make one.
+  bool require_float_positive = false;
+
  private:
   bool prepare(int32_t node, InsertResult& result, PointLocation& loc);
   // Tets whose closure holds the located point; false if a protected face or edge holds it.
@@ -76,7 +83,8 @@ class PointInserter {
 };
 
 struct InsertReport {
-  int64_t inserted = 0, duplicates = 0, outside = 0, region_interface = 0, not_isolated = 0;
+  int64_t inserted = 0, duplicates = 0, outside = 0, region_interface = 0, not_isolated = 0,
+          flat = 0;
   int64_t protected_splits = 0, scans = 0;
   int64_t cavity_tets = 0;  // summed
 };

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/geometry.hpp"
 #include "insertion/bounding_box.hpp"
 #include "insertion/insertion_test_util.hpp"
 #include "mesh/mesh_builders.hpp"
+#include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
 #include "quality/statistics.hpp"
 
@@ -99,6 +101,72 @@ TEST(BowyerWatson, DuplicateAndOutsidePointsAreRefused) {
   EXPECT_EQ(ins.insert_bowyer_watson(10).status, InsertStatus::kOutside);
   EXPECT_EQ(ins.insert_bowyer_watson(8).status, InsertStatus::kNotIsolated);
   EXPECT_TRUE(m.check().ok);
+}
+
+// A point a hair inside a tet, off a protected oblique face (a, b, c): exactly on the tet's
+// side, but the tet it makes with that face is not positive in floating point, the zero-volume
+// tets S12's tiling points made after recovery. With require_float_positive the point is
+// refused (kFlat) and the mesh is unchanged; without it, that tet is made.
+TEST(BowyerWatson, RequireFloatPositiveRefusesARoundedFlatTet_S12ZeroVolumeTilingTets) {
+  const double a[3] = {0.031351, 0.017951, -0.000063}, b[3] = {0.031498, 0.017951, 0.000406},
+               c[3] = {0.031341, 0.018284, -0.000059};
+  double n[3] = {(b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]),
+                 (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]),
+                 (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])};
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  std::vector<double> pts(a, a + 3);
+  pts.insert(pts.end(), b, b + 3);
+  pts.insert(pts.end(), c, c + 3);
+  for (int side : {1, -1})
+    for (int k = 0; k < 3; ++k) pts.push_back((a[k] + b[k] + c[k]) / 3 + side * 2e-3 * n[k] / len);
+  // A point of the triangle, rounded, that is exactly on the first apex's side of the plane
+  // and not on it in floating point.
+  const double* d = &pts[9];
+  const int apex_side = geometry::orient3d(a, b, c, d);
+  double p[3];
+  bool found = false;
+  for (int i = 1; i < 40 && !found; ++i)
+    for (int j = 1; i + j < 40 && !found; ++j) {
+      for (int k = 0; k < 3; ++k)
+        p[k] = a[k] + (i / 40.0) * (b[k] - a[k]) + (j / 40.0) * (c[k] - a[k]);
+      found = geometry::orient3d(a, b, c, p) == apex_side && orientation(a, b, c, p) != apex_side;
+    }
+  ASSERT_TRUE(found);
+  pts.insert(pts.end(), p, p + 3);
+  for (bool require : {true, false}) {
+    TetMesh m = bounding_box_mesh(pts, 0.1);
+    PointInserter ins(m);
+    for (int32_t v = kBoxCornerCount; v < kBoxCornerCount + 5; ++v)
+      ASSERT_EQ(ins.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+    const int32_t tri[3] = {kBoxCornerCount, kBoxCornerCount + 1, kBoxCornerCount + 2};
+    bool has_face = false;
+    std::vector<int32_t> star;
+    m.tets_around_node(tri[0], star);
+    for (int32_t t : star)
+      has_face =
+          has_face || (local_index(m.tet(t), tri[1]) >= 0 && local_index(m.tet(t), tri[2]) >= 0);
+    ASSERT_TRUE(has_face);
+    m.set_boundary_triangles(std::vector<int32_t>(tri, tri + 3), {5});
+    const int64_t tets_before = m.live_tet_count();
+    ins.require_float_positive = require;
+    const InsertStatus status = ins.insert_bowyer_watson(kBoxCornerCount + 5).status;
+    int flat = 0;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+      if (!m.tet_alive(t)) continue;
+      const int32_t* q = m.tet(t);
+      flat += orientation(m.node(q[0]), m.node(q[1]), m.node(q[2]), m.node(q[3])) <= 0;
+    }
+    if (require) {
+      EXPECT_EQ(status, InsertStatus::kFlat);
+      EXPECT_EQ(flat, 0);
+      EXPECT_EQ(m.live_tet_count(), tets_before);
+      EXPECT_EQ(m.node_tet(kBoxCornerCount + 5), -1);
+      EXPECT_TRUE(m.check().ok) << m.check().message;
+    } else {
+      EXPECT_EQ(status, InsertStatus::kInserted);
+      EXPECT_GT(flat, 0);  // what the option guards against
+    }
+  }
 }
 
 TEST(BowyerWatson, CavityStopsAtProtectedFaces) {
