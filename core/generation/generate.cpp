@@ -263,6 +263,8 @@ std::vector<int32_t> hole_shell_triangles(const io::SurfaceData& surface,
   return tris;
 }
 
+// Tiling points: inserted into a mesh that no later step repairs, so a point that would make
+// a tet flat in floating point (S12: two zero-volume tets among domain points) stays out.
 void insert_points(TetMesh& mesh, const std::vector<double>& xyz, uint32_t seed,
                    int64_t* inserted) {
   const int32_t count = static_cast<int32_t>(xyz.size() / 3);
@@ -271,6 +273,7 @@ void insert_points(TetMesh& mesh, const std::vector<double>& xyz, uint32_t seed,
   std::vector<int32_t> nodes(count);
   for (int32_t i = 0; i < count; ++i) nodes[i] = first + i;
   PointInserter inserter(mesh);
+  inserter.require_float_positive = true;
   for (int32_t v : brio_order(mesh, nodes, seed))
     if (inserter.insert_bowyer_watson(v).status == InsertStatus::kInserted && inserted) ++*inserted;
 }
@@ -352,16 +355,20 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
                        },
                        [&bvh](const double p[3]) { return bvh.closest(p).distance; }, h, 0.5)
                  : KeepFunction();
+    // The keep filter stays a pure predicate; the kept points are sorted into the domain's
+    // and the cavities' afterwards (the two sets are disjoint: a cavity's inside is outside
+    // the whole surface).
     const KeepFunction keep = [&](const double p[3]) {
-      if (keep_domain(p)) {
-        domain_points.insert(domain_points.end(), p, p + 3);
-      } else if (keep_hole && keep_hole(p)) {
-        hole_points.insert(hole_points.end(), p, p + 3);
-      }
-      return false;
+      return keep_domain(p) || (keep_hole && keep_hole(p));
     };
     PseudoTilingOptions tiling_options;
-    pseudo_tiling(lo, hi, h, keep, tiling_options);
+    const PseudoTiling tiling = pseudo_tiling(lo, hi, h, keep, tiling_options);
+    for (size_t i = 0; i < tiling.xyz.size(); i += 3) {
+      const double* p = &tiling.xyz[i];
+      const bool in_hole = hole_bvh && hole_bvh->classify(p) == locate::Side::kInside;
+      std::vector<double>& to = in_hole ? hole_points : domain_points;
+      to.insert(to.end(), p, p + 3);
+    }
   }
   insert_points(mesh, hole_points, options.seed, nullptr);
 
