@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "common/status.hpp"
 #include "io/mesh_io.hpp"
@@ -61,7 +62,9 @@ int main(int argc, char** argv) {
       set_option(options, key, std::stod(eq + 1));
     }
     io::MeshData data = io::read_mesh(argv[1]);
-    TetMesh mesh = TetMesh::from_arrays(data.xyz, data.tets, data.tet_refs);
+    // Moved in, so the peak memory is the optimizer's, not a second copy of the input's.
+    TetMesh mesh =
+        TetMesh::from_arrays(std::move(data.xyz), std::move(data.tets), std::move(data.tet_refs));
     if (!data.tris.empty()) mesh.set_boundary_triangles(data.tris, data.tri_tags);
     if (!data.fixed_nodes.empty()) mesh.set_fixed_nodes(data.fixed_nodes);
     const quality::MeshQuality q0 = quality_of(mesh);

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "capi_internal.hpp"
 
@@ -177,14 +178,19 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
         if (l <= max_level) fn(l, message.c_str(), log_user_data);
       };
     }
-    // Strong guarantee: the engine works in place, so keep the input to put back if it throws.
-    tetmesh::TetMesh backup = mesh->mesh;
+    // Strong guarantee: the engine works in place, so keep the input to put back if it throws,
+    // as a snapshot the engine's own fallbacks share (one kept input, not two copies).
+    mesh->mesh.compact();  // a handle's mesh is compact already: nothing moves
+    tetmesh::TetMeshSnapshot input = mesh->mesh.snapshot();
+    // tetmesh_get_tet_origin afterwards names the tets of this call's input; on an error the
+    // previous origins come back with the rest. (An empty snapshot origin list means origin t
+    // at slot t: what reset_tet_origins gives, and what the engine is passed.)
+    std::vector<int32_t> previous_origins = std::move(input.tet_origin);
+    input.tet_origin.clear();
+    mesh->mesh.reset_tet_origins();
     tetmesh::OptimizeReport r;
     try {
-      // tetmesh_get_tet_origin afterwards names the tets of this call's input.
-      mesh->mesh.compact();
-      mesh->mesh.reset_tet_origins();
-      r = tetmesh::optimize(mesh->mesh, opts, hook, log);
+      r = tetmesh::optimize(mesh->mesh, opts, hook, log, &input);
       // Tet i of the C arrays is slot i, also for tetmesh_check's bad_tet.
       mesh->mesh.compact();
       // Never report success with an invalid mesh: the full check, then the input back. Tets
@@ -194,7 +200,8 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
         tetmesh::fail(tetmesh::Status::kInternal,
                       "the optimized mesh fails the check, the input is restored: " + c.message);
     } catch (...) {
-      mesh->mesh = std::move(backup);
+      input.tet_origin = std::move(previous_origins);
+      mesh->mesh.restore(std::move(input));
       throw;
     }
     const tetmesh_report full = to_c_report(r);

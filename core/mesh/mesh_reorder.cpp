@@ -14,14 +14,34 @@ void TetMesh::reset_tet_origins() {
 }
 
 void TetMesh::compact_by_origin() {
-  std::vector<std::pair<int64_t, int32_t>> keyed;
-  keyed.reserve(live_tet_count());
-  const int64_t after_all = int64_t{1} << 32;
+  // Origins are distinct slot numbers of the earlier mesh, so a table indexed by origin sorts
+  // them in linear time and 4 bytes a tet (a sort of (origin, slot) pairs took 16). Should two
+  // tets carry the same origin, they keep their slot order.
+  int32_t max_origin = -1;
   for (int32_t t = 0; t < tet_slot_count(); ++t)
-    if (tet_alive(t)) keyed.push_back({tet_origin_[t] >= 0 ? tet_origin_[t] : after_all + t, t});
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<int32_t> order(keyed.size());
-  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+    if (tet_alive(t)) max_origin = std::max(max_origin, tet_origin_[t]);
+  std::vector<int32_t> order;
+  order.reserve(live_tet_count());
+  {
+    std::vector<int32_t> slot_of(static_cast<size_t>(max_origin) + 1, -1);
+    bool distinct = true;
+    for (int32_t t = 0; t < tet_slot_count() && distinct; ++t)
+      if (tet_alive(t) && tet_origin_[t] >= 0) {
+        distinct = slot_of[tet_origin_[t]] < 0;
+        slot_of[tet_origin_[t]] = t;
+      }
+    if (distinct) {
+      for (int32_t t : slot_of)
+        if (t >= 0) order.push_back(t);
+    } else {
+      for (int32_t t = 0; t < tet_slot_count(); ++t)
+        if (tet_alive(t) && tet_origin_[t] >= 0) order.push_back(t);
+      std::stable_sort(order.begin(), order.end(),
+                       [this](int32_t a, int32_t b) { return tet_origin_[a] < tet_origin_[b]; });
+    }
+  }
+  for (int32_t t = 0; t < tet_slot_count(); ++t)
+    if (tet_alive(t) && tet_origin_[t] < 0) order.push_back(t);
   compact_in_order(order);
 }
 

@@ -39,6 +39,20 @@ struct EdgeRing {
   int32_t first_face = -1, last_face = -1;
 };
 
+// A mesh's state in about half the memory of a copy: no face adjacency (rebuilt on restore)
+// and the tags of boundary faces only. What the optimizer's fallbacks and the C API's strong
+// guarantee put back (a full copy of a 1M-tet mesh is 60 MB; this is about 30).
+struct TetMeshSnapshot {
+  std::vector<double> xyz;
+  std::vector<int32_t> tet_nodes, free_slots, node_tet;
+  // Per slot, or one value for every slot (tet_region) and empty for origin t at slot t
+  // (tet_origin): the common cases take no memory.
+  std::vector<int32_t> tet_region, tet_origin;
+  std::vector<uint8_t> node_fixed, node_on_boundary, node_nonmanifold;
+  std::vector<int32_t> boundary_codes, boundary_tags;  // faces 4 t + f not kInteriorFace
+  bool reoriented = false;
+};
+
 struct MeshCheck {
   bool ok = true;
   int32_t tet = -1;     // first offending tet slot, -1 if none or not tet-specific
@@ -181,6 +195,13 @@ class TetMesh {
   // interfaces outward from the smaller region, declared faces inside one region with their
   // nodes in ascending order after the smallest. Sorted, so two meshes can be compared.
   void boundary_faces(std::vector<int32_t>& tris, std::vector<int32_t>& tags) const;
+
+  // The state of the mesh, and the mesh back from it: restore gives the same arrays (every
+  // live slot's nodes, neighbors, tags, region, origin; node flags, node_tet, free list).
+  // Strong guarantee: if restore throws (out of memory rebuilding the adjacency), *this and
+  // s are unchanged; otherwise s is left empty.
+  TetMeshSnapshot snapshot() const;
+  void restore(TetMeshSnapshot&& s);
 
   // Validity: live slots have distinct in-range nodes, positive volume (unless
   // !require_positive; the sign is computed scale-free), symmetric adjacency matching shared

@@ -418,6 +418,46 @@ TEST(TetMeshBoundary, TrianglesBehindAPinchedNodeAreFound) {
   EXPECT_EQ(tags2, tags);
 }
 
-// The unit-cube grid at a scale 2^e: exact, so every scale-free quantity is bit-identical.
+// compact_by_origin's order: kept tets by origin (ties by slot), then the new tets (origin -1)
+// in slot order. Origins set through a snapshot: distinct ones (the linear-time table) and
+// repeated ones (the sort).
+void expect_compact_by_origin_order(const std::vector<int32_t>& origins) {
+  TetMesh m = box(2, 0.1);
+  const TetMesh original = m;
+  TetMeshSnapshot s = m.snapshot();
+  s.tet_origin = origins;
+  m.restore(std::move(s));
+  std::vector<int32_t> expected;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (origins[t] >= 0) expected.push_back(t);
+  std::stable_sort(expected.begin(), expected.end(),
+                   [&](int32_t a, int32_t b) { return origins[a] < origins[b]; });
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (origins[t] < 0) expected.push_back(t);
+  m.compact_by_origin();
+  ASSERT_EQ(m.tet_slot_count(), static_cast<int32_t>(expected.size()));
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const int32_t u = static_cast<int32_t>(i);
+    EXPECT_EQ(m.tet_origin(u), origins[expected[i]]);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(m.tet(u)[k], original.tet(expected[i])[k]);
+  }
+  const MeshCheck c = m.check();
+  EXPECT_TRUE(c.ok) << c.message;
+}
+
+TEST(TetMeshReorder, CompactByOriginSortsDistinctOriginsAndPutsNewTetsLast) {
+  const int32_t n = box(2).tet_slot_count();
+  std::vector<int32_t> origins(n);
+  for (int32_t t = 0; t < n; ++t) origins[t] = t % 5 == 0 ? -1 : 3 * (n - t);
+  expect_compact_by_origin_order(origins);
+}
+
+TEST(TetMeshReorder, CompactByOriginKeepsSlotOrderAmongRepeatedOrigins) {
+  const int32_t n = box(2).tet_slot_count();
+  std::vector<int32_t> origins(n);
+  for (int32_t t = 0; t < n; ++t) origins[t] = t % 7 == 0 ? -1 : (n - t) / 3;
+  expect_compact_by_origin_order(origins);
+}
+
 }  // namespace
 }  // namespace tetmesh

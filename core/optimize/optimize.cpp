@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "common/status.hpp"
@@ -58,12 +59,13 @@ double working_threshold(const OptimizeOptions& o, double free_max) {
   return std::min(o.threshold, 0.8 * free_max);
 }
 
+// The tets above the threshold and, unless `nodes` is null, their nodes.
 void collect_bad(const TetMesh& mesh, const TetCosts& costs, double threshold,
-                 std::vector<int32_t>& tets, std::vector<int32_t>& nodes) {
+                 std::vector<int32_t>& tets, std::vector<int32_t>* nodes) {
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
     if (!mesh.tet_alive(t) || !(costs.cost[t] > threshold)) continue;
     tets.push_back(t);
-    nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
+    if (nodes) nodes->insert(nodes->end(), mesh.tet(t), mesh.tet(t) + 4);
   }
 }
 
@@ -73,17 +75,27 @@ constexpr int kCompositeBudget = 32;
 // Worst tets the lookahead tries when a cycle stalls.
 constexpr int kLookaheadBudget = 32;
 
-// The `count` worst live tets, worst first (ties by slot).
+// The `count` worst live tets, worst first (ties by slot). A heap of the `count` worst so
+// far, not a list of every tet: that list was 4 to 8 bytes a tet at every cycle.
 void worst_tets(const TetMesh& mesh, const TetCosts& costs, int count, std::vector<int32_t>& out) {
   out.clear();
-  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
-    if (mesh.tet_alive(t)) out.push_back(t);
+  if (count <= 0) return;
   auto worse = [&costs](int32_t a, int32_t b) {
     return costs.cost[a] != costs.cost[b] ? costs.cost[a] > costs.cost[b] : a < b;
   };
-  const size_t k = std::min(out.size(), static_cast<size_t>(count));
-  std::partial_sort(out.begin(), out.begin() + k, out.end(), worse);
-  out.resize(k);
+  // With `worse` as the order, the heap's top is the least bad of the tets kept.
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+    if (!mesh.tet_alive(t)) continue;
+    if (out.size() < static_cast<size_t>(count)) {
+      out.push_back(t);
+      std::push_heap(out.begin(), out.end(), worse);
+    } else if (worse(t, out.front())) {
+      std::pop_heap(out.begin(), out.end(), worse);
+      out.back() = t;
+      std::push_heap(out.begin(), out.end(), worse);
+    }
+  }
+  std::sort_heap(out.begin(), out.end(), worse);
 }
 
 // Appends the live tets of `extra` not yet in `tets`; `mark` is zeroed scratch.
@@ -111,10 +123,11 @@ bool distribution_no_worse(const quality::MeshQuality& input, const quality::Mes
          now.min_dihedral_deg >= input.min_dihedral_deg;
 }
 
-// The cost at the given fraction of the sorted live costs (nearest rank).
-double cost_quantile(const TetMesh& mesh, const TetCosts& costs, double fraction,
-                     std::vector<double>& scratch) {
-  scratch.clear();
+// The cost at the given fraction of the sorted live costs (nearest rank). The copy is freed
+// on return, before the passes that follow allocate.
+double cost_quantile(const TetMesh& mesh, const TetCosts& costs, double fraction) {
+  std::vector<double> scratch;
+  scratch.reserve(static_cast<size_t>(mesh.live_tet_count()));
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
     if (mesh.tet_alive(t)) scratch.push_back(costs.cost[t]);
   if (scratch.empty()) return 0;
@@ -126,7 +139,7 @@ double cost_quantile(const TetMesh& mesh, const TetCosts& costs, double fraction
 }  // namespace
 
 OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const ProgressFn& progress,
-                        const LogFn& log) {
+                        const LogFn& log, const TetMeshSnapshot* input) {
   for (int i = 0, n = 0; i < (option_specs(&n), n); ++i) {
     const OptionSpec& s = option_specs(nullptr)[i];
     const double v = get_option(options, s.key);
@@ -147,6 +160,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // README's benchmark notes). The caller's node numbering is restored at the end.
   // Measured in the caller's tet order, like the caller's own statistics of the input.
   const quality::MeshQuality input_quality = quality_of(mesh);
+  // The seed's smoothing has no guard, and the lexicographic objective promises a middle of
+  // the distribution no worse than the input's: keep the input to fall back on, as a
+  // snapshot (half the memory of a copy), the caller's if it has one.
+  const bool keep_input = seed_mode || lexicographic;
+  TetMeshSnapshot own_input;
+  if (keep_input && !input) own_input = mesh.snapshot();
+  // True once own_input holds the untangled mesh in the working order (a tangled input).
+  bool input_in_working_order = false;
   const std::vector<int32_t> spatial_id = mesh.spatial_node_order();
   mesh.renumber_nodes(spatial_id);
   // Puts the caller's numbering back on every way out, an exception included.
@@ -182,6 +203,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.initial_inverted = untangled.initial_inverted;
   if (untangled.initial_inverted > 0) {
     costs.refresh_all(mesh);
+    // The seed mode's fallback hands back the untangled mesh, not the tangled input.
+    if (keep_input) {
+      own_input = mesh.snapshot();
+      input_in_working_order = true;
+    }
     say(LogLevel::kInfo, "untangle: " + std::to_string(untangled.initial_inverted) +
                              " inverted tets, " + std::to_string(untangled.final_inverted) +
                              " left after " + std::to_string(untangled.sweeps) + " sweeps (" +
@@ -192,10 +218,17 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
                            std::to_string(mesh.node_count()) + " nodes, max WCN " +
                            std::to_string(report.initial_max_wcn) +
                            (seed_mode ? ", seed mode" : ""));
-  // The seed's smoothing has no guard, and the lexicographic objective promises a middle of
-  // the distribution no worse than the input's: keep the input to fall back on.
-  TetMesh backup;
-  if (seed_mode || lexicographic) backup = mesh;
+  // The kept input in the working order (the same node numbering and tet slots as the start
+  // of the run), for the fallbacks below.
+  auto restore_input = [&] {
+    if (input_in_working_order) {
+      mesh.restore(std::move(own_input));
+      return;
+    }
+    mesh.restore(input ? TetMeshSnapshot(*input) : std::move(own_input));
+    mesh.renumber_nodes(spatial_id);
+    mesh.compact_spatially();
+  };
 
   TopologyOptions topology_options;
   topology_options.tolerance = options.tolerance;
@@ -207,7 +240,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   topology_options.multi_face_depth = seed_mode ? 0 : options.multi_face_depth;
   // Every smoothing run below reports its moves (invalidate_moved).
   topology_options.keep_verdicts = !seed_mode;
-  TopologyPass topology(mesh, costs, topology_options);
+  // Held so that their memory goes before the final compaction (below).
+  std::optional<TopologyPass> topology_holder(std::in_place, mesh, costs, topology_options);
+  TopologyPass& topology = *topology_holder;
 
   SmoothingOptions smoothing_options;
   smoothing_options.sweeps = options.sweeps;
@@ -217,7 +252,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   smoothing_options.threads =
       options.threads > 0 ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  Smoother smoother(mesh, costs, smoothing_options);
+  std::optional<Smoother> smoother_holder(std::in_place, mesh, costs, smoothing_options);
+  Smoother& smoother = *smoother_holder;
 
   bool cancelled = false;
   double current_max = report.initial_max_cost;
@@ -251,13 +287,14 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // Moves below the worst tet changed the later stages' path for nothing (three boxes: 1.9442
   // without the lookahead, 1.9766 with moves at tets below its unfixable worst one).
   lookahead_options.stop_at_first_failure = true;
-  Lookahead lookahead(mesh, costs, lookahead_options);
+  std::optional<Lookahead> lookahead_holder(std::in_place, mesh, costs, lookahead_options);
+  Lookahead& lookahead = *lookahead_holder;
   const bool use_lookahead = !seed_mode && options.lookahead != 0;
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, stuck, composite_nodes,
       lookahead_nodes;
   std::vector<uint8_t> mark;
   double free_max = max_free_cost(mesh, costs);
-  collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
+  collect_bad(mesh, costs, working_threshold(options, free_max), candidates, &nodes);
   int stalled_cycles = 0;
   // Seconds per stage, for the debug log: where a run's time goes.
   double topology_seconds = 0, smoothing_seconds = 0, composite_seconds = 0;
@@ -307,7 +344,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     free_max = max_free_cost(mesh, costs);
     candidates.clear();
     nodes.clear();
-    collect_bad(mesh, costs, working_threshold(options, free_max), candidates, nodes);
+    collect_bad(mesh, costs, working_threshold(options, free_max), candidates, &nodes);
     nodes.insert(nodes.end(), composite_nodes.begin(), composite_nodes.end());
     if (!seed_mode) {
       const double floor = touched_floor * working_threshold(options, free_max);
@@ -344,7 +381,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
         current_max = costs.max_cost(mesh);
         free_max = max_free_cost(mesh, costs);
         std::vector<int32_t> bad;
-        collect_bad(mesh, costs, working_threshold(options, free_max), bad, nodes);
+        collect_bad(mesh, costs, working_threshold(options, free_max), bad, &nodes);
         merge_unique(mesh, candidates, bad, mark);
         stalled_cycles = 0;
       }
@@ -375,17 +412,16 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     // move, and the median above the input's (V06 with fixed nodes: 1.2015 against 1.1760).
     smoother.set_distribution(true, max_free_cost(mesh, costs));
     smoother.set_sweeps(std::min(options.sweeps, kDistributionSweeps));
-    std::vector<double> scratch;
+    std::vector<int32_t>().swap(nodes);  // the max stage's list; this stage smooths every node
     std::vector<int32_t> all_nodes(mesh.node_count());
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
     for (int round = 0; round < kMaxDistributionRounds && !cancelled; ++round) {
       const int64_t moves_before = smoother.stats().distribution_moves;
       if (round >= kMinDistributionRounds && distribution_no_worse(input_quality, quality_of(mesh)))
         break;
-      const double floor = cost_quantile(mesh, costs, 0.5, scratch);
+      const double floor = cost_quantile(mesh, costs, 0.5);
       candidates.clear();
-      nodes.clear();
-      collect_bad(mesh, costs, floor, candidates, nodes);
+      collect_bad(mesh, costs, floor, candidates, nullptr);
       touched_nodes.clear();
       if (!topology.run(candidates, touched_nodes,
                         [&] { return report_progress("distribution", options.cycles); }))
@@ -405,11 +441,33 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     report.distribution_moves = smoother.stats().distribution_moves;
   }
   if (cancelled) report.stop_reason = StopReason::kCancelled;
+  {
+    const TopologyStats& t = topology.stats();
+    report.node_move_flips = t.node_move_flips;
+    report.multi_face_removals = t.multi_face_removals;
+    report.flips_2_3 = t.flips_2_3;
+    report.flips_3_2 = t.flips_3_2;
+    report.flips_4_4 = t.flips_4_4;
+    report.edge_removals = t.edge_removals;
+    report.boundary_flips = t.boundary_flips;
+  }
+  report.lookahead_flip_flips = lookahead.stats().flip_flips;
+  report.lookahead_smooth_flips = lookahead.stats().smooth_flips;
+  report.node_moves = smoother.stats().moves;
+  // The passes' per-tet arrays and the work lists are done: free them before the fallbacks
+  // and the compaction allocate (the end of a run was its memory peak).
+  topology_holder.reset();
+  smoother_holder.reset();
+  lookahead_holder.reset();
+  for (std::vector<int32_t>* v : {&candidates, &nodes, &touched_nodes, &touched_tets, &stuck,
+                                  &composite_nodes, &lookahead_nodes})
+    std::vector<int32_t>().swap(*v);
+  std::vector<uint8_t>().swap(mark);
 
   current_max = costs.max_cost(mesh);
   if (seed_mode && (current_max > report.initial_max_cost || !mesh.check().ok)) {
     say(LogLevel::kWarning, "seed mode left the mesh worse or invalid; the input is restored");
-    mesh = std::move(backup);  // never hand back a worse mesh
+    restore_input();  // never hand back a worse mesh
     costs.refresh_all(mesh);
     current_max = costs.max_cost(mesh);
   }
@@ -436,7 +494,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       say(LogLevel::kWarning,
           "the result's median/p80 WCN or min dihedral is worse than the input's and its max "
           "cost is not lower; the input is restored");
-      mesh = std::move(backup);
+      restore_input();
       mesh.compact_by_origin();
       costs.refresh_all(mesh);
       current_max = costs.max_cost(mesh);
@@ -447,17 +505,6 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.final_median_wcn = final_quality.wcn.median;
   report.final_p80_wcn = final_quality.wcn.p80;
   report.final_min_dihedral_deg = final_quality.min_dihedral_deg;
-  const TopologyStats& t = topology.stats();
-  report.node_move_flips = t.node_move_flips;
-  report.multi_face_removals = t.multi_face_removals;
-  report.lookahead_flip_flips = lookahead.stats().flip_flips;
-  report.lookahead_smooth_flips = lookahead.stats().smooth_flips;
-  report.flips_2_3 = t.flips_2_3;
-  report.flips_3_2 = t.flips_3_2;
-  report.flips_4_4 = t.flips_4_4;
-  report.edge_removals = t.edge_removals;
-  report.boundary_flips = t.boundary_flips;
-  report.node_moves = smoother.stats().moves;
   report.final_max_cost = current_max;
   report.final_inverted = mesh.inverted_count();
   report.final_max_wcn = wcn_of_cost(current_max);

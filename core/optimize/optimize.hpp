@@ -83,7 +83,11 @@ using ProgressFn = std::function<bool(const ProgressInfo&)>;
 enum class LogLevel : int { kError = 0, kWarning = 1, kInfo = 2, kDebug = 3 };
 using LogFn = std::function<void(LogLevel level, const std::string& message)>;
 
+// input: optional, a snapshot of `mesh` exactly as passed, which the fallbacks (seed mode, the
+// lexicographic objective's) put back; without it optimize takes its own. A caller that keeps
+// one anyway (the C API, for its strong guarantee) saves the memory of a second.
 OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options,
-                        const ProgressFn& progress = {}, const LogFn& log = {});
+                        const ProgressFn& progress = {}, const LogFn& log = {},
+                        const TetMeshSnapshot* input = nullptr);
 
 }  // namespace tetmesh

@@ -77,6 +77,17 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
   // Smoothing never changes connectivity: walk each star once, not once per sweep.
   star_offsets_.assign(1, 0);
   star_tets_.clear();
+  if (!options_.seed_mode && marked.size() * 8 > static_cast<size_t>(mesh_.node_count())) {
+    // Stars of many nodes (the distribution stage takes every node): reserve their exact
+    // size, counted over the tets. Grown by doubling, the spare capacity of this array was
+    // up to 16 bytes a tet of the mesh.
+    size_t total = 0;
+    for (int32_t t = 0; t < mesh_.tet_slot_count(); ++t)
+      if (mesh_.tet_alive(t))
+        for (int k = 0; k < 4; ++k) total += marked_[mesh_.tet(t)[k]] != 0;
+    star_offsets_.reserve(marked.size() + 1);
+    star_tets_.reserve(total);
+  }
   if (!options_.seed_mode)
     for (int32_t v : marked) {
       mesh_.tets_around_node(v, star_, visited_);

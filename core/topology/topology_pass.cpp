@@ -46,7 +46,6 @@ void TopologyPass::grow_slot_arrays() {
   const size_t slots = mesh_.tet_slot_count();
   if (stamp_.size() < slots) stamp_.resize(slots, 0);
   if (checked_.size() < slots) checked_.resize(slots, 0);
-  if (composite_failed_.size() < slots) composite_failed_.resize(slots, 0);
   if (costs_.cost.size() < slots) costs_.cost.resize(slots, -1);
 }
 
@@ -76,6 +75,9 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
     if (cancel && (++pops & 255) == 0 && cancel()) return false;
     improve(e.tet);
   }
+  // The heap's capacity (16 bytes a candidate, up to half the tets) is not kept while the
+  // smoother runs.
+  std::vector<HeapEntry>().swap(heap_);
   return true;
 }
 
@@ -195,7 +197,9 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   const double target = costs_.cost[t];
   if (!(target > options_.tolerance) || !(target < 1)) return false;
   const uint64_t signature = neighbourhood_signature(t) + (far_nodes ? 1 : 0);
-  if (composite_failed_[t] == signature) return false;  // failed here before, nothing changed
+  const auto failed = composite_failed_.find(t);
+  if (failed != composite_failed_.end() && failed->second == signature)
+    return false;  // failed here before, nothing changed
   // Free nodes of the tets sharing an edge with t: the ones whose move reshapes the cavity of
   // a flip of t (a face flip's or an edge removal's tets all share an edge with t). Moving a
   // node further away changes none of those flips, and they were most of the search.

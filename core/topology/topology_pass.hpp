@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <unordered_map>
 #include <vector>
 
 #include "mesh/tet_mesh.hpp"
@@ -110,9 +111,10 @@ class TopologyPass {
   std::vector<HeapEntry> heap_;
   std::vector<uint32_t> stamp_;
   std::vector<uint8_t> checked_;
-  // Per slot: the neighbourhood signature at which a composite move of the tet last failed
-  // (0: none). The search is a pure function of that neighbourhood, so it is not repeated.
-  std::vector<uint64_t> composite_failed_;
+  // Slot -> the neighbourhood signature at which a composite move of the tet last failed.
+  // The search is a pure function of that neighbourhood, so it is not repeated. A map: the
+  // composite moves try a few dozen tets a cycle, a per-slot array took 8 bytes a tet.
+  std::unordered_map<int32_t, uint64_t> composite_failed_;
   std::vector<uint8_t> near_;  // per node, scratch of invalidate_moved
   EdgeRing ring_;
   RingWorkspace ring_workspace_;
