@@ -65,93 +65,91 @@ double inscribed_radius_of(const detail::WcnTerms& t) {
   return t.length_exponent == 0 ? r : std::ldexp(r, t.length_exponent);
 }
 
-double cost_gradient_of(const detail::WcnTerms& t, double grad[12]) {
-  // Below, dJ/dp_i = n_i and df/dp_i = 4 p_i - sum_j p_j = 4 a_i - (a1 + a2 + a3), i = 1..3;
-  // the gradient at p0 is minus the sum of the others (translation invariance).
-  const Vec3 sum = t.a1 + t.a2 + t.a3;
-  const Vec3 df1 = 4.0 * t.a1 - sum, df2 = 4.0 * t.a2 - sum, df3 = 4.0 * t.a3 - sum;
-  if (!(t.J > 0)) {
-    // c = 1 - J q, q = (3/f)^(3/2): dc = -q dJ + (3/2) (J q / f) df.
-    if (!(t.f > 0)) {
-      for (int i = 0; i < 12; ++i) grad[i] = 0;
-      return 1.0;
-    }
-    const double u = 3.0 / t.f;
-    const double q = u * std::sqrt(u);
-    const double kf = 1.5 * t.J * q / t.f;
-    store_point_gradient(scaled(t.n1, -q) + scaled(df1, kf), scaled(t.n2, -q) + scaled(df2, kf),
-                         scaled(t.n3, -q) + scaled(df3, kf), t.length_exponent, grad);
-    return 1.0 - t.J * q;
-  }
+// The cost gradient in parts: at p1..p3 (k = 0..2) it is kj n_k + kf df_k + kg dg_k, with
+// df_k = 4 a_k - (a1 + a2 + a3) and no dg term for an inverted tet; at p0 it is minus their
+// sum (translation invariance). The one home of these expressions, for the whole gradient
+// and for one point's, so the two agree bit for bit. All with respect to the scaled
+// coordinates (d/dp = 2^-length_exponent d/dq).
+struct GradientParts {
+  const detail::WcnTerms& t;
+  Vec3 sum;
+  bool zero = false;  // an inverted tet with f <= 0: gradient 0, cost 1
+  bool valid = false;
+  double kj = 0, kf = 0, kg = 0, value = 1;
 
-  // c = 1 - h, h = 3 sqrt(2) J r, r = 1 / sqrt(f g):
-  //   dc = -3 sqrt(2) r dJ + (h / 2) (df / f + dg / g).
-  // g = sum |n_f|^2; for a face (x, y, z) with n = (y - x) x (z - x), d|n|^2/dz = 2 n x (y - x)
-  // and cyclically, which summed over the faces gives dg/dp_i = 2 dg_i below.
-  const Vec3 b = t.a2 - t.a1, c = t.a3 - t.a1, d = t.a3 - t.a2;
-  const Vec3 dg1 = cross(t.n2, t.a3) - cross(t.n3, t.a2) + cross(t.n4, d);
-  const Vec3 dg2 = cross(t.n3, t.a1) - cross(t.n1, t.a3) - cross(t.n4, c);
-  const Vec3 dg3 = cross(t.n1, t.a2) - cross(t.n2, t.a1) + cross(t.n4, b);
-  const double inv_fg = 1.0 / (t.f * t.g);
-  const double r = std::sqrt(inv_fg);  // = detail::inverse_sqrt_fg(t)
-  const double h = k3Sqrt2 * t.J * r;  // = detail::inverse_wcn(t), bit for bit
-  const double kj = -k3Sqrt2 * r;
-  const double kf = 0.5 * h * t.g * inv_fg;  // h / (2 f)
-  const double kg = h * t.f * inv_fg;        // 2 h / (2 g)
-  store_point_gradient(scaled(t.n1, kj) + scaled(df1, kf) + scaled(dg1, kg),
-                       scaled(t.n2, kj) + scaled(df2, kf) + scaled(dg2, kg),
-                       scaled(t.n3, kj) + scaled(df3, kf) + scaled(dg3, kg), t.length_exponent,
-                       grad);
-  return 1.0 - h;
-}
-
-// cost_gradient_of's gradient at point `node` alone: the same expressions for the parts that
-// point needs (all three for p0, which is minus their sum), so the same bits.
-double cost_gradient_at_node_of(const detail::WcnTerms& t, int node, double out[3]) {
-  const Vec3 sum = t.a1 + t.a2 + t.a3;
-  const Vec3* a[3] = {&t.a1, &t.a2, &t.a3};
-  const Vec3* n[3] = {&t.n1, &t.n2, &t.n3};
-  Vec3 g;
-  double value;
-  if (!(t.J > 0)) {
-    if (!(t.f > 0)) {
-      out[0] = out[1] = out[2] = 0;
-      return 1.0;
-    }
-    const double u = 3.0 / t.f;
-    const double q = u * std::sqrt(u);
-    const double kf = 1.5 * t.J * q / t.f;
-    auto part = [&](int k) { return scaled(*n[k], -q) + scaled(4.0 * *a[k] - sum, kf); };
-    g = node == 0 ? scaled(part(0) + part(1) + part(2), -1.0) : part(node - 1);
-    value = 1.0 - t.J * q;
-  } else {
-    const Vec3 b = t.a2 - t.a1, c = t.a3 - t.a1, d = t.a3 - t.a2;
-    auto dg = [&](int k) {
-      switch (k) {
-        case 0:
-          return cross(t.n2, t.a3) - cross(t.n3, t.a2) + cross(t.n4, d);
-        case 1:
-          return cross(t.n3, t.a1) - cross(t.n1, t.a3) - cross(t.n4, c);
-        default:
-          return cross(t.n1, t.a2) - cross(t.n2, t.a1) + cross(t.n4, b);
+  explicit GradientParts(const detail::WcnTerms& terms)
+      : t(terms), sum(terms.a1 + terms.a2 + terms.a3) {
+    if (!(t.J > 0)) {
+      // c = 1 - J q, q = (3/f)^(3/2): dc = -q dJ + (3/2) (J q / f) df.
+      if (!(t.f > 0)) {
+        zero = true;
+        return;
       }
-    };
+      const double u = 3.0 / t.f;
+      const double q = u * std::sqrt(u);
+      kj = -q;
+      kf = 1.5 * t.J * q / t.f;
+      value = 1.0 - t.J * q;
+      return;
+    }
+    // c = 1 - h, h = 3 sqrt(2) J r, r = 1 / sqrt(f g):
+    //   dc = -3 sqrt(2) r dJ + (h / 2) (df / f + dg / g).
+    valid = true;
     const double inv_fg = 1.0 / (t.f * t.g);
-    const double r = std::sqrt(inv_fg);
-    const double h = k3Sqrt2 * t.J * r;
-    const double kj = -k3Sqrt2 * r;
-    const double kf = 0.5 * h * t.g * inv_fg;
-    const double kg = h * t.f * inv_fg;
-    auto part = [&](int k) {
-      return scaled(*n[k], kj) + scaled(4.0 * *a[k] - sum, kf) + scaled(dg(k), kg);
-    };
-    g = node == 0 ? scaled(part(0) + part(1) + part(2), -1.0) : part(node - 1);
+    const double r = std::sqrt(inv_fg);  // = detail::inverse_sqrt_fg(t)
+    const double h = k3Sqrt2 * t.J * r;  // = detail::inverse_wcn(t), bit for bit
+    kj = -k3Sqrt2 * r;
+    kf = 0.5 * h * t.g * inv_fg;  // h / (2 f)
+    kg = h * t.f * inv_fg;        // 2 h / (2 g)
     value = 1.0 - h;
   }
+
+  // g = sum |n_f|^2; for a face (x, y, z) with n = (y - x) x (z - x), d|n|^2/dz = 2 n x (y - x)
+  // and cyclically, which summed over the faces gives dg/dp_k = 2 dg_k.
+  Vec3 dg(int k) const {
+    switch (k) {
+      case 0:
+        return cross(t.n2, t.a3) - cross(t.n3, t.a2) + cross(t.n4, t.a3 - t.a2);
+      case 1:
+        return cross(t.n3, t.a1) - cross(t.n1, t.a3) - cross(t.n4, t.a3 - t.a1);
+      default:
+        return cross(t.n1, t.a2) - cross(t.n2, t.a1) + cross(t.n4, t.a2 - t.a1);
+    }
+  }
+
+  Vec3 at(int k) const {
+    const Vec3& a = k == 0 ? t.a1 : k == 1 ? t.a2 : t.a3;
+    const Vec3& n = k == 0 ? t.n1 : k == 1 ? t.n2 : t.n3;
+    const Vec3 df = 4.0 * a - sum;
+    if (!valid) return scaled(n, kj) + scaled(df, kf);
+    return scaled(n, kj) + scaled(df, kf) + scaled(dg(k), kg);
+  }
+};
+
+double cost_gradient_of(const detail::WcnTerms& t, double grad[12]) {
+  const GradientParts parts(t);
+  if (parts.zero) {
+    for (int i = 0; i < 12; ++i) grad[i] = 0;
+    return 1.0;
+  }
+  store_point_gradient(parts.at(0), parts.at(1), parts.at(2), t.length_exponent, grad);
+  return parts.value;
+}
+
+// cost_gradient_of's gradient at point `node` alone: only the parts that point needs (all
+// three for p0).
+double cost_gradient_at_node_of(const detail::WcnTerms& t, int node, double out[3]) {
+  const GradientParts parts(t);
+  if (parts.zero) {
+    out[0] = out[1] = out[2] = 0;
+    return 1.0;
+  }
+  const Vec3 g =
+      node == 0 ? scaled(parts.at(0) + parts.at(1) + parts.at(2), -1.0) : parts.at(node - 1);
   store(out, g);
   if (t.length_exponent != 0)
     for (int k = 0; k < 3; ++k) out[k] = std::ldexp(out[k], -t.length_exponent);
-  return value;
+  return parts.value;
 }
 
 }  // namespace
