@@ -179,6 +179,10 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
     marked_[v] = 0;
   }
   for (size_t k = touched_begin; k < touched_tets.size(); ++k) touched_mark_[touched_tets[k]] = 0;
+  // The stars (4 entries a tet when every node is smoothed) are not kept for the flips that
+  // run between smoothing runs: they were part of the optimizer's memory peak.
+  std::vector<int32_t>().swap(star_tets_);
+  std::vector<int32_t>().swap(star_offsets_);
   return completed;
 }
 
