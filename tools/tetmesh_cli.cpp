@@ -1,6 +1,10 @@
 // The `tetmesh` command-line tool. Built on the public C API only (tetmesh.h), so whatever a
 // CLI user can do a solver linking libtetmesh.so can do too. All formatting lives in the
 // tools/ files: one cli_<command>.cpp a command, shared helpers in cli_common.cpp.
+#if defined(__GLIBC__) || defined(__linux__)
+#include <malloc.h>
+#endif
+
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -11,6 +15,13 @@
 using namespace tetmesh_cli;
 
 int main(int argc, char** argv) {
+#ifdef M_MMAP_THRESHOLD
+  // Blocks of 1 MiB and more (the per-tet arrays) come from mmap and go back to the system
+  // when freed. glibc otherwise raises this threshold after the first such free (up to
+  // 32 MiB) and keeps later freed arrays in its heap: the optimizer on 1M tets peaked at
+  // 212 B/tet that way, 191 with the fixed threshold.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
   try {
     if (argc < 2) {
       std::fputs(kUsage, stderr);
