@@ -30,6 +30,9 @@ constexpr int kDistributionSweeps = 4;
 // (most of the max stage's moves went there, and they cannot lower the max). At 0.5 and up
 // the small sphere's and the boxes' max ended worse than trying every node.
 constexpr double kSmoothingFloor = 0.25;
+// Tets per parallel batch of the topology pass. Fixed, so the result does not depend on the
+// thread count.
+constexpr int kTopologyBatch = 512;
 
 double wcn_of_cost(double c) {
   return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
@@ -207,6 +210,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   topology_options.multi_face_depth = seed_mode ? 0 : options.multi_face_depth;
   // Every smoothing run below reports its moves (invalidate_moved).
   topology_options.keep_verdicts = !seed_mode;
+  // Flips searched in parallel batches (the seed's one-at-a-time order stays in seed mode).
+  topology_options.batch = seed_mode ? 0 : kTopologyBatch;
   TopologyPass topology(mesh, costs, topology_options);
 
   SmoothingOptions smoothing_options;
@@ -218,6 +223,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       options.threads > 0 ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   Smoother smoother(mesh, costs, smoothing_options);
+  topology.set_pool(smoother.pool());
 
   bool cancelled = false;
   double current_max = report.initial_max_cost;

@@ -58,6 +58,9 @@ class Smoother {
   // Switches between the max objective and the distribution objective (options above).
   void set_skip_below(double floor) { options_.skip_below = floor; }
   void set_sweeps(int sweeps) { options_.sweeps = sweeps; }
+  // The smoother's threads (null with one thread or in seed mode), lent to the topology pass
+  // between sweeps.
+  WorkerPool* pool() const { return pool_.get(); }
   void set_distribution(bool on, double cap = 0) {
     options_.distribution = on;
     options_.distribution_cap = cap;

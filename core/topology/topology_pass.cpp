@@ -7,6 +7,7 @@
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "smoothing/worker_pool.hpp"
 
 namespace tetmesh {
 
@@ -67,6 +68,7 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
       heap_.push_back({costs_.cost[t], t, stamp_[t]});
   std::make_heap(heap_.begin(), heap_.end());
   touched_ = &touched_nodes;
+  if (options_.batch > 0) return run_batched(cancel);
   int64_t pops = 0;
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end());
@@ -75,6 +77,70 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
     if (!mesh_.tet_alive(e.tet) || stamp_[e.tet] != e.stamp || checked_[e.tet]) continue;
     if (cancel && (++pops & 255) == 0 && cancel()) return false;
     improve(e.tet);
+  }
+  return true;
+}
+
+bool TopologyPass::neighbourhood_changed(int32_t t) const {
+  // Every tet a search at t reads holds a node of t or the apex of a neighbour of t across a
+  // face (a multi-face removal's tets hold one of the two apices of the removed face), and a
+  // replaced tet's nodes are all marked: unmarked nodes mean the search would find the same.
+  const int32_t* n = mesh_.tet(t);
+  for (int k = 0; k < 4; ++k) {
+    if (node_changed_in_[n[k]] == batch_id_) return true;
+    const int32_t nb = mesh_.neighbor(t, k);
+    if (nb >= 0 && node_changed_in_[mesh_.tet(nb >> 2)[nb & 3]] == batch_id_) return true;
+  }
+  return false;
+}
+
+bool TopologyPass::run_batched(const std::function<bool()>& cancel) {
+  const int threads = pool_ ? pool_->size() : 1;
+  if (scratch_.size() < static_cast<size_t>(threads)) scratch_.resize(threads);
+  node_changed_in_.assign(mesh_.node_count(), 0);
+  batch_id_ = 0;
+  const size_t batch = static_cast<size_t>(options_.batch);
+  while (!heap_.empty()) {
+    if (cancel && cancel()) return false;
+    if (tet_in_batch_.size() < costs_.cost.size()) tet_in_batch_.resize(costs_.cost.size(), 0);
+    ++batch_id_;
+    batch_tets_.clear();
+    batch_stamps_.clear();
+    while (!heap_.empty() && batch_tets_.size() < batch) {
+      std::pop_heap(heap_.begin(), heap_.end());
+      const HeapEntry e = heap_.back();
+      heap_.pop_back();
+      if (!mesh_.tet_alive(e.tet) || stamp_[e.tet] != e.stamp || checked_[e.tet]) continue;
+      if (tet_in_batch_[e.tet] == batch_id_) continue;  // pushed twice
+      tet_in_batch_[e.tet] = batch_id_;
+      batch_tets_.push_back(e.tet);
+      batch_stamps_.push_back(e.stamp);
+    }
+    const size_t count = batch_tets_.size();
+    if (batch_found_.size() < count) batch_found_.resize(count);
+    batch_has_flip_.assign(count, 0);
+    // Read-only: the mesh, the costs and the verdicts do not change until every search ends.
+    auto search = [this](size_t begin, size_t end, int worker) {
+      for (size_t i = begin; i < end; ++i)
+        batch_has_flip_[i] = find_flip(batch_tets_[i], batch_found_[i], scratch_[worker]);
+    };
+    constexpr size_t kSerialBelow = 16;  // a batch this small is not worth waking the pool
+    if (threads > 1 && count >= kSerialBelow)
+      pool_->run(count, threads, search);
+    else
+      search(0, count, 0);
+    for (size_t i = 0; i < count; ++i) {
+      const int32_t t = batch_tets_[i];
+      if (!mesh_.tet_alive(t) || stamp_[t] != batch_stamps_[i] || checked_[t]) continue;
+      if (neighbourhood_changed(t)) {
+        ++reexamined_;
+        improve(t);
+      } else if (batch_has_flip_[i]) {
+        apply(batch_found_[i], *touched_);
+      } else {
+        checked_[t] = 1;
+      }
+    }
   }
   return true;
 }
@@ -114,16 +180,17 @@ void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {
   }
 }
 
-bool TopologyPass::find_flip(int32_t t, Candidate& best) {
+bool TopologyPass::find_flip(int32_t t, Candidate& best, FlipScratch& scratch) const {
   best.max_cost = kInfinity;
   best.kind = -1;
   for (int f = 0; f < 4; ++f) try_face_flip(t, f, best);
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
-  for (const auto& e : kLocalEdgeNodes) try_edge_removal(t, nodes[e[0]], nodes[e[1]], best);
+  for (const auto& e : kLocalEdgeNodes)
+    try_edge_removal(t, nodes[e[0]], nodes[e[1]], best, scratch);
   // Multi-face removal only where no single flip helps: it changes larger cavities, and as a
   // first choice it steers the greedy pass elsewhere (rocker arm: max WCN 10.24 -> 10.41).
   if (best.kind < 0 && options_.multi_face_depth >= 2)
-    for (int f = 0; f < 4; ++f) try_multi_face_removal(t, f, best);
+    for (int f = 0; f < 4; ++f) try_multi_face_removal(t, f, best, scratch);
   return best.kind >= 0;
 }
 
@@ -284,7 +351,7 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   return done;
 }
 
-void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) {
+void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) const {
   if (mesh_.face_is_boundary(t, f)) return;
   const int32_t nb = mesh_.neighbor(t, f);
   if (nb < 0) return;
@@ -303,7 +370,8 @@ void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) {
   best.kind = 0;
 }
 
-void TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best) {
+void TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
+                                          FlipScratch& scratch) const {
   const int32_t nb = mesh_.neighbor(t, f);
   if (nb < 0 || mesh_.face_is_boundary(t, f)) return;
   const double old_max = std::max(costs_.cost[t], costs_.cost[nb >> 2]);
@@ -311,36 +379,39 @@ void TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best) {
   // bound below t's own cost (less the tolerance) keeps the move never worse for the max.
   const double bound = std::min(old_max - options_.tolerance, best.max_cost);
   if (!(bound > 0)) return;
-  if (!find_multi_face_removal(mesh_, costs_, t, f, bound, options_.multi_face_depth, multi_face_))
+  if (!find_multi_face_removal(mesh_, costs_, t, f, bound, options_.multi_face_depth,
+                               scratch.multi_face))
     return;
-  if (multi_face_.old_tets.size() < 6) return;  // the 2-3 and 4-4 flips already cover these
+  if (scratch.multi_face.old_tets.size() < 6) return;  // the 2-3 and 4-4 flips already cover these
   double removed_max = 0;
-  for (int32_t u : multi_face_.old_tets) removed_max = std::max(removed_max, costs_.cost[u]);
-  if (!(multi_face_.max_cost < removed_max - options_.tolerance)) return;
-  best.max_cost = multi_face_.max_cost;
-  best.old_tets = multi_face_.old_tets;
-  best.new_nodes = multi_face_.new_nodes;
+  for (int32_t u : scratch.multi_face.old_tets) removed_max = std::max(removed_max, costs_.cost[u]);
+  if (!(scratch.multi_face.max_cost < removed_max - options_.tolerance)) return;
+  best.max_cost = scratch.multi_face.max_cost;
+  best.old_tets = scratch.multi_face.old_tets;
+  best.new_nodes = scratch.multi_face.new_nodes;
   best.unmatched_tag = kInteriorFace;
   best.kind = 5;
 }
 
-void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best) {
-  mesh_.edge_ring(t, a, b, ring_, !options_.boundary_flips, options_.max_ring);
+void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
+                                    FlipScratch& scratch) const {
+  EdgeRing& ring = scratch.ring;
+  mesh_.edge_ring(t, a, b, ring, !options_.boundary_flips, options_.max_ring);
   int32_t unmatched_tag = kInteriorFace;
   int kind;
-  if (ring_.closed) {
-    const int n = static_cast<int>(ring_.ring.size());
+  if (ring.closed) {
+    const int n = static_cast<int>(ring.ring.size());
     if (n < 3 || n > options_.max_ring) return;
     kind = n == 3 ? 1 : n == 4 ? 2 : 3;
   } else {
     if (!options_.boundary_flips) return;
-    const int m = static_cast<int>(ring_.tets.size());
+    const int m = static_cast<int>(ring.tets.size());
     if (m < 2 || m + 1 > options_.max_ring) return;
-    const int32_t f0 = ring_.first_face, f1 = ring_.last_face;
+    const int32_t f0 = ring.first_face, f1 = ring.last_face;
     if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return;
     if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
-    if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring_.ring.front()),
-                          mesh_.node(ring_.ring.back()), options_.boundary_flatness))
+    if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring.ring.front()),
+                          mesh_.node(ring.ring.back()), options_.boundary_flatness))
       return;
     // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
     // removing it from one would leave it in the other.
@@ -348,14 +419,14 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
     unmatched_tag = mesh_.face_tag(f0 >> 2, f0 & 3);
     kind = 4;
   }
-  for (int32_t u : ring_.tets)
+  for (int32_t u : ring.tets)
     if (u != t && options_.skip_checked && checked_[u]) return;
   double old_max = 0;
-  for (int32_t u : ring_.tets) old_max = std::max(old_max, costs_.cost[u]);
+  for (int32_t u : ring.tets) old_max = std::max(old_max, costs_.cost[u]);
   const double bound = std::min(old_max - options_.tolerance, best.max_cost);
   if (!(bound > 0)) return;
-  RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring_.ring, costs_.cost_fn,
-                                &ring_workspace_);
+  RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring.ring, costs_.cost_fn,
+                                &scratch.ring_workspace);
   RingTriangulation result;
   if (options_.seed_ring_triangulation && kind != 1) {
     if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound))
@@ -364,7 +435,7 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
     return;
   }
   best.max_cost = result.max_cost;
-  best.old_tets = ring_.tets;
+  best.old_tets = ring.tets;
   triangulator.tets_of(result, best.new_nodes);
   best.unmatched_tag = unmatched_tag;
   best.kind = kind;
@@ -374,6 +445,8 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
   for (int32_t u : c.old_tets) {
     const int32_t* n = mesh_.tet(u);
     touched_nodes.insert(touched_nodes.end(), n, n + 4);
+    if (!node_changed_in_.empty())
+      for (int k = 0; k < 4; ++k) node_changed_in_[n[k]] = batch_id_;
     ++stamp_[u];
     costs_.cost[u] = -1;
   }

@@ -15,6 +15,10 @@
 #include "topology/ring_triangulation.hpp"
 
 namespace tetmesh {
+class WorkerPool;
+}
+
+namespace tetmesh {
 
 struct TopologyOptions {
   double tolerance = 1e-6;
@@ -37,6 +41,12 @@ struct TopologyOptions {
   // so it stands until a node of one of those moves or a flip replaces one. The caller must
   // report every node move made outside the pass through invalidate_moved().
   bool keep_verdicts = false;
+  // Tets popped per batch of run(): their flips are found in parallel against the mesh as it
+  // is at the start of the batch, then applied one by one in pop order, a tet whose
+  // neighbourhood an earlier flip of the batch changed being examined again first. The
+  // batches depend on this count only, so the result is the same for any thread count.
+  // 0: one tet at a time (the seed's order).
+  int batch = 0;
 };
 
 struct TopologyStats {
@@ -70,6 +80,13 @@ class TopologyPass {
 
   const TopologyStats& stats() const { return stats_; }
 
+  // Threads for the batches of run() (see TopologyOptions::batch); null or size 1: the
+  // calling thread does all. The pool must outlive the pass's runs.
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
+  // Tets of the batches examined again because an earlier flip of their batch changed their
+  // neighbourhood (batch > 0).
+  int64_t reexamined() const { return reexamined_; }
+
   // With keep_verdicts: `moved_tets` are the tets a node of which moved since the last run
   // (the smoother's touched tets). Every verdict that may depend on them is dropped: the
   // tets with two nodes in one of them (all the tets sharing an edge with one, and a few
@@ -91,12 +108,23 @@ class TopologyPass {
     bool operator<(const HeapEntry& o) const { return cost < o.cost; }
   };
 
+  // What one thread needs to look for a flip: find_flip only reads the pass and the mesh.
+  struct FlipScratch {
+    EdgeRing ring;
+    RingWorkspace ring_workspace;
+    MultiFaceRemoval multi_face;
+  };
+
+  bool run_batched(const std::function<bool()>& cancel);
+  bool neighbourhood_changed(int32_t t) const;
   bool improve(int32_t t);
-  bool find_flip(int32_t t, Candidate& best);
+  bool find_flip(int32_t t, Candidate& best) { return find_flip(t, best, scratch_[0]); }
+  bool find_flip(int32_t t, Candidate& best, FlipScratch& scratch) const;
   bool improve_with_node_move(int32_t t, bool far_nodes);
-  void try_face_flip(int32_t t, int f, Candidate& best);
-  void try_multi_face_removal(int32_t t, int f, Candidate& best);
-  void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best);
+  void try_face_flip(int32_t t, int f, Candidate& best) const;
+  void try_multi_face_removal(int32_t t, int f, Candidate& best, FlipScratch& scratch) const;
+  void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
+                        FlipScratch& scratch) const;
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
   void push(int32_t t);
   void drop_verdicts_near(const std::vector<int32_t>& tets);
@@ -113,10 +141,18 @@ class TopologyPass {
   // Per slot: the neighbourhood signature at which a composite move of the tet last failed
   // (0: none). The search is a pure function of that neighbourhood, so it is not repeated.
   std::vector<uint64_t> composite_failed_;
-  std::vector<uint8_t> near_;  // per node, scratch of invalidate_moved
-  EdgeRing ring_;
-  RingWorkspace ring_workspace_;
-  MultiFaceRemoval multi_face_;
+  std::vector<uint8_t> near_;            // per node, scratch of invalidate_moved
+  std::vector<FlipScratch> scratch_{1};  // one per thread; [0] for the serial searches
+  WorkerPool* pool_ = nullptr;
+  // run_batched: the batch's tets, their stamps, what was found for each, and per node the
+  // batch in which a flip of the batch changed a tet around it last (batch_id_ counts them).
+  std::vector<int32_t> batch_tets_;
+  std::vector<uint32_t> batch_stamps_;
+  std::vector<Candidate> batch_found_;
+  std::vector<uint8_t> batch_has_flip_;
+  std::vector<uint32_t> node_changed_in_, tet_in_batch_;
+  uint32_t batch_id_ = 0;
+  int64_t reexamined_ = 0;
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
   std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<int32_t>* touched_ = nullptr;
