@@ -13,7 +13,10 @@ namespace tetmesh {
 namespace {
 
 // Nodes of one colour per thread below which a colour runs on fewer threads.
-constexpr size_t kNodesPerThread = 64;
+constexpr size_t kNodesPerThread = 16;
+// Nodes handed to a thread at a time: most nodes of a colour are skipped at once, the rest
+// take a long search, and in fixed halves one thread often waited for the other.
+constexpr size_t kNodesPerGrain = 8;
 
 // accepted_ of a node not tried because its star is good (skip_below).
 constexpr uint8_t kSkipped = 2;
@@ -138,7 +141,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       if (threads <= 1 || !pool_)
         move_range(0, work_.size(), 0);
       else
-        pool_->run(work_.size(), threads, move_range);
+        pool_->run_shared(work_.size(), threads, kNodesPerGrain, move_range);
       for (size_t w = 0; w < work_.size(); ++w) {
         if (accepted_[w] == kSkipped) {
           marked_[marked[work_[w]]] = 3;  // not tried, so not settled either

@@ -30,6 +30,19 @@ WorkerPool::~WorkerPool() {
 
 void WorkerPool::run_chunk(int worker) {
   if (worker >= threads_) return;
+  if (grain_ > 0) {
+    try {
+      for (;;) {
+        const size_t begin = next_item_.fetch_add(grain_, std::memory_order_relaxed);
+        if (begin >= count_) break;
+        (*body_)(begin, std::min(count_, begin + grain_), worker);
+      }
+    } catch (...) {
+      errors_[static_cast<size_t>(worker)] = std::current_exception();
+      next_item_.store(count_, std::memory_order_relaxed);  // the others stop early
+    }
+    return;
+  }
   const size_t chunk = (count_ + static_cast<size_t>(threads_) - 1) / static_cast<size_t>(threads_);
   const size_t begin = std::min(count_, static_cast<size_t>(worker) * chunk);
   const size_t end = std::min(count_, begin + chunk);
@@ -65,6 +78,14 @@ void WorkerPool::work(int worker) {
 }
 
 void WorkerPool::run(size_t count, int threads, const Body& body) {
+  start(count, threads, 0, body);
+}
+
+void WorkerPool::run_shared(size_t count, int threads, size_t grain, const Body& body) {
+  start(count, threads, std::max<size_t>(1, grain), body);
+}
+
+void WorkerPool::start(size_t count, int threads, size_t grain, const Body& body) {
   const int n = std::max(1, std::min(threads, size()));
   if (n == 1 || count < 2) {
     if (count > 0) body(0, count, 0);
@@ -73,6 +94,8 @@ void WorkerPool::run(size_t count, int threads, const Body& body) {
   body_ = &body;
   count_ = count;
   threads_ = n;
+  grain_ = grain;
+  next_item_.store(0, std::memory_order_relaxed);
   for (std::exception_ptr& e : errors_) e = nullptr;
   pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   {

@@ -36,10 +36,16 @@ class WorkerPool {
   // done. An exception thrown by a chunk is rethrown here (the first one, by worker index).
   // Not reentrant: one loop at a time, from the thread that owns the pool.
   void run(size_t count, int threads, const Body& body);
+  // The same, but the items are handed out `grain` at a time to whichever thread is free, for
+  // loops whose items take very different times (most of a sweep's nodes are skipped in
+  // microseconds, a few take a long search). Which thread runs an item then varies from run
+  // to run: a body's result must depend on the item only, not on the thread or its order.
+  void run_shared(size_t count, int threads, size_t grain, const Body& body);
 
  private:
   void work(int worker);
   void run_chunk(int worker);
+  void start(size_t count, int threads, size_t grain, const Body& body);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -51,6 +57,8 @@ class WorkerPool {
   const Body* body_ = nullptr;
   size_t count_ = 0;
   int threads_ = 1;
+  size_t grain_ = 0;                        // 0: one fixed chunk per thread
+  std::atomic<size_t> next_item_{0};        // run_shared: the first item not yet handed out
   std::vector<std::exception_ptr> errors_;  // per worker
 };
 

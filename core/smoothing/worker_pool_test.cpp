@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 
@@ -62,6 +63,44 @@ TEST(WorkerPool, ExceptionOfAChunkReachesTheCallerAndThePoolStaysUsable) {
   });
   total = part[0] + part[1];
   EXPECT_EQ(total, 10);
+}
+
+TEST(WorkerPool, SharedLoopRunsEveryItemOnceWithinItsGrains) {
+  WorkerPool pool(3);
+  for (size_t count : {0, 1, 2, 7, 64, 1001}) {
+    for (int threads : {1, 2, 3}) {
+      for (size_t grain : {1, 4, 100}) {
+        std::vector<int> hits(count, 0);
+        std::vector<int> worker_of(count, -1);
+        pool.run_shared(count, threads, grain, [&](size_t begin, size_t end, int worker) {
+          // One thread runs the whole range at once; more take it a grain at a time.
+          if (threads > 1 && count >= 2) {
+            EXPECT_LE(end - begin, grain);
+          }
+          for (size_t i = begin; i < end; ++i) {
+            ++hits[i];
+            worker_of[i] = worker;
+          }
+        });
+        for (size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i], 1) << count << " " << threads;
+        for (size_t i = 0; i < count; ++i) EXPECT_LT(worker_of[i], threads);
+      }
+    }
+  }
+}
+
+TEST(WorkerPool, ExceptionOfASharedLoopReachesTheCaller) {
+  WorkerPool pool(2);
+  EXPECT_THROW(pool.run_shared(100, 2, 4,
+                               [](size_t begin, size_t, int) {
+                                 if (begin == 40) throw std::runtime_error("grain failed");
+                               }),
+               std::runtime_error);
+  std::vector<int> hits(50, 0);
+  pool.run_shared(50, 2, 3, [&](size_t begin, size_t end, int) {
+    for (size_t i = begin; i < end; ++i) ++hits[i];
+  });
+  for (int h : hits) EXPECT_EQ(h, 1);
 }
 
 TEST(WorkerPool, SingleThreadPoolRunsOnTheCaller) {

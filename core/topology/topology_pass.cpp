@@ -125,16 +125,19 @@ bool TopologyPass::run_batched(const std::function<bool()>& cancel) {
         batch_has_flip_[i] = find_flip(batch_tets_[i], batch_found_[i], scratch_[worker]);
     };
     constexpr size_t kSerialBelow = 16;  // a batch this small is not worth waking the pool
+    constexpr size_t kTetsPerGrain = 8;  // 96% find nothing quickly, a few search long
     if (threads > 1 && count >= kSerialBelow)
-      pool_->run(count, threads, search);
+      pool_->run_shared(count, threads, kTetsPerGrain, search);
     else
       search(0, count, 0);
     for (size_t i = 0; i < count; ++i) {
       const int32_t t = batch_tets_[i];
       if (!mesh_.tet_alive(t) || stamp_[t] != batch_stamps_[i] || checked_[t]) continue;
       if (neighbourhood_changed(t)) {
+        // Searched again in a later batch, in parallel like the rest (the first tet of a
+        // batch never lands here, so every batch makes progress).
         ++reexamined_;
-        improve(t);
+        push(t);
       } else if (batch_has_flip_[i]) {
         apply(batch_found_[i], *touched_);
       } else {
