@@ -12,6 +12,7 @@
 #include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_invariants.hpp"
 #include "quality/quality.hpp"
+#include "smoothing/worker_pool.hpp"
 
 namespace tetmesh {
 namespace {
@@ -125,6 +126,40 @@ TEST(TopologyPass, JitteredBoxImprovesAndKeepsInvariants) {
 // keep_verdicts: without multi-face removal a tet's verdict depends only on the tets sharing an
 // edge with it, so keeping the verdicts across runs (with the moves reported) must give the
 // very mesh that examining every candidate again gives.
+// The optimizer's parallel batches: flips searched against the mesh as it was at the start of
+// the batch, applied in pop order, so the mesh must not depend on how many threads searched.
+TEST(TopologyPass, BatchedSearchGivesTheSameMeshForAnyThreadCount) {
+  std::vector<int32_t> reference;
+  for (int threads : {1, 2, 3}) {
+    MeshArrays a = structured_box_mesh(8, 8, 8, 0.3, 11);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    TopologyOptions options;
+    options.batch = 32;
+    WorkerPool pool(threads);
+    TopologyPass pass(m, costs, options);
+    pass.set_pool(&pool);
+    std::vector<int32_t> all, touched;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) all.push_back(t);
+    ASSERT_TRUE(pass.run(all, touched));
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << threads;
+    EXPECT_GT(pass.stats().total(), 0);
+    // Flips early in a batch changed the neighbourhood of later tets of it.
+    EXPECT_GT(pass.reexamined(), 0);
+    EXPECT_LT(costs.max_cost(m), before.max_cost);
+    std::vector<int32_t> tets;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+      if (m.tet_alive(t)) tets.insert(tets.end(), m.tet(t), m.tet(t) + 4);
+    if (threads == 1)
+      reference = tets;
+    else
+      EXPECT_EQ(tets, reference) << threads << " threads";
+  }
+}
+
 TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
   std::vector<std::vector<int32_t>> results;
   for (bool keep : {false, true}) {
