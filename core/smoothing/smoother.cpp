@@ -13,7 +13,7 @@ namespace tetmesh {
 namespace {
 
 // Nodes of one colour per thread below which a colour runs on fewer threads.
-constexpr size_t kNodesPerThread = 16;
+constexpr size_t kNodesPerThread = 64;
 // Nodes handed to a thread at a time: most nodes of a colour are skipped at once, the rest
 // take a long search, and in fixed halves one thread often waited for the other.
 constexpr size_t kNodesPerGrain = 8;

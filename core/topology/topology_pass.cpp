@@ -134,10 +134,11 @@ bool TopologyPass::run_batched(const std::function<bool()>& cancel) {
       const int32_t t = batch_tets_[i];
       if (!mesh_.tet_alive(t) || stamp_[t] != batch_stamps_[i] || checked_[t]) continue;
       if (neighbourhood_changed(t)) {
-        // Searched again in a later batch, in parallel like the rest (the first tet of a
-        // batch never lands here, so every batch makes progress).
+        // Searched again at once, on this thread. Putting it back in the heap for a later
+        // (parallel) batch was 3% fewer serial instructions but changed the greedy order
+        // enough to end worse on two inputs (bunny max WCN 2.59 -> 2.89, rocker 9.56 -> 10.26).
         ++reexamined_;
-        push(t);
+        improve(t);
       } else if (batch_has_flip_[i]) {
         apply(batch_found_[i], *touched_);
       } else {

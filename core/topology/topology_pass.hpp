@@ -43,7 +43,7 @@ struct TopologyOptions {
   bool keep_verdicts = false;
   // Tets popped per batch of run(): their flips are found in parallel against the mesh as it
   // is at the start of the batch, then applied one by one in pop order, a tet whose
-  // neighbourhood an earlier flip of the batch changed going back to the heap. The
+  // neighbourhood an earlier flip of the batch changed being searched again first. The
   // batches depend on this count only, so the result is the same for any thread count.
   // 0: one tet at a time (the seed's order).
   int batch = 0;
@@ -83,8 +83,8 @@ class TopologyPass {
   // Threads for the batches of run() (see TopologyOptions::batch); null or size 1: the
   // calling thread does all. The pool must outlive the pass's runs.
   void set_pool(WorkerPool* pool) { pool_ = pool; }
-  // Tets of the batches put back for a later batch because an earlier flip of their batch
-  // changed their neighbourhood (batch > 0).
+  // Tets of the batches searched again because an earlier flip of their batch changed their
+  // neighbourhood (batch > 0).
   int64_t reexamined() const { return reexamined_; }
 
   // With keep_verdicts: `moved_tets` are the tets a node of which moved since the last run
