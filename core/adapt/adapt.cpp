@@ -100,9 +100,7 @@ void bad_tets(const TetMesh& mesh, double bound, std::vector<int32_t>& bad) {
   bad.clear();
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
     if (!mesh.tet_alive(t)) continue;
-    const int32_t* n = mesh.tet(t);
-    if (quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])) > bound)
-      bad.push_back(t);
+    if (quality::tet_wcn(mesh, t) > bound) bad.push_back(t);
   }
 }
 

@@ -369,11 +369,6 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
                        s_.tags[k]);
 }
 
-double tet_wcn(const TetMesh& mesh, int32_t t) {
-  const int32_t* n = mesh.tet(t);
-  return quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
-}
-
 // Applies the collapse of a into b that the last evaluate() planned, and counts it.
 void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
                      std::vector<uint8_t>& mark, CollapseReport& report) {
@@ -394,7 +389,7 @@ CollapseReport collapse_for_quality(TetMesh& mesh, const sizing::SizingField& si
   std::vector<std::pair<double, int32_t>> order;
   for (int32_t t : bad_tets)
     if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
-      order.push_back({tet_wcn(mesh, t), t});
+      order.push_back({quality::tet_wcn(mesh, t), t});
   std::sort(order.begin(), order.end(), std::greater<>());
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
   Collapser collapser(mesh, sizing, options);

@@ -73,6 +73,22 @@ SplitShape split_shape(const TetMesh& mesh, const EdgeCavity& cavity, const doub
   return shape;
 }
 
+double worst_split_piece(const TetMesh& mesh, const EdgeCavity& cavity, const double p[3]) {
+  double worst = 0;
+  for (int32_t t : cavity.tets) {
+    const int32_t* n = mesh.tet(t);
+    const double* x[4] = {mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3])};
+    for (int32_t replaced : {cavity.a, cavity.b}) {
+      const int i = local_index(n, replaced);
+      const double* keep = x[i];
+      x[i] = p;
+      worst = std::max(worst, quality::wcn(x[0], x[1], x[2], x[3]));
+      x[i] = keep;
+    }
+  }
+  return worst;
+}
+
 bool split_shape_acceptable(const SplitShape& shape, double flat_limit) {
   return shape.worst_piece <= flat_limit || shape.worst_piece <= shape.worst_parent;
 }

@@ -37,6 +37,8 @@ struct SplitShape {
   double worst_piece = 0, worst_parent = 0;
 };
 SplitShape split_shape(const TetMesh& mesh, const EdgeCavity& cavity, const double p[3]);
+// Only split_shape's worst_piece, for callers that know the parents' worst WCN already.
+double worst_split_piece(const TetMesh& mesh, const EdgeCavity& cavity, const double p[3]);
 
 // Whether a valid split is worth making: its pieces are no worse than `flat_limit` (WCN), or
 // no worse than the tets they replace. A midpoint split of a flat tet halves its height, so

@@ -14,11 +14,6 @@ namespace tetmesh::adapt {
 
 namespace {
 
-double tet_wcn(const TetMesh& mesh, int32_t t) {
-  const int32_t* n = mesh.tet(t);
-  return quality::wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
-}
-
 // The boundary triangle of t with the largest angle: its long edge (p, q) and the cosine of
 // the angle at the opposite corner r. False if t has no boundary face.
 bool most_obtuse_face(const TetMesh& mesh, int32_t t, int32_t& p, int32_t& q, int32_t& r,
@@ -56,7 +51,7 @@ QualitySplitReport split_for_quality(TetMesh& mesh, const std::vector<int32_t>& 
   std::vector<std::pair<double, int32_t>> order;
   for (int32_t t : bad_tets)
     if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
-      order.push_back({tet_wcn(mesh, t), t});
+      order.push_back({quality::tet_wcn(mesh, t), t});
   std::sort(order.begin(), order.end(), std::greater<>());
   const double cos_min = std::cos(min_angle_deg * 3.14159265358979323846 / 180.0);
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
@@ -91,15 +86,17 @@ QualitySplitReport split_for_quality(TetMesh& mesh, const std::vector<int32_t>& 
     const Vec3 a = load(mesh.node(p)), ab = load(mesh.node(q)) - a;
     const double foot = std::clamp(dot(load(mesh.node(r)) - a, ab) / dot(ab, ab), 0.2, 0.8);
     double best_point[3] = {0, 0, 0};
-    double best = INFINITY, parents = 0;
+    // The parents are the same for every cut point: their worst WCN is read once.
+    double parents = 0;
+    for (int32_t u : cavity.tets) parents = std::max(parents, quality::tet_wcn(mesh, u));
+    double best = INFINITY;
     for (const double s : {foot, 0.5 * (foot + 0.5), 0.5}) {
       const Vec3 x = a + s * ab;
       const double point[3] = {x.x, x.y, x.z};
       if (!split_keeps_validity(mesh, cavity, point)) continue;
-      const SplitShape shape = split_shape(mesh, cavity, point);
-      parents = shape.worst_parent;
-      if (shape.worst_piece < best) {
-        best = shape.worst_piece;
+      const double piece = worst_split_piece(mesh, cavity, point);
+      if (piece < best) {
+        best = piece;
         std::copy(point, point + 3, best_point);
       }
     }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/geometry.hpp"
+#include "mesh/tet_mesh.hpp"
 #include "quality/kernels.hpp"
 
 namespace tetmesh::quality {
@@ -41,6 +42,11 @@ double wcn(const double* p0, const double* p1, const double* p2, const double* p
   const detail::WcnTerms t = detail::wcn_terms(p0, p1, p2, p3);
   if (!(t.J > 0)) return kInf;
   return detail::wcn_from_terms(t);
+}
+
+double tet_wcn(const TetMesh& mesh, int32_t t) {
+  const int32_t* n = mesh.tet(t);
+  return wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
 }
 
 double cost(const double* p0, const double* p1, const double* p2, const double* p3) {
