@@ -7,7 +7,8 @@
 // of every pass), collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing),
 // local_cycle (0: the whole-mesh cycle after each pass), cycle_rings, cycle_cycles, quality_rounds,
 // quality_max_ratio, cycle_threshold, cycle_sweeps, cycle_distribution (rounds),
-// cycle_distribution_flips (of the local cycle), and svg=FILE.svg: the histogram of L before and
+// cycle_distribution_flips, cycle_distribution_gain, cycle_distribution_skip (of the local
+// cycle), and svg=FILE.svg: the histogram of L before and
 // after every pass (adapt_bench_histogram.hpp). The analytic size (coordinates normalized to [0,1]
 // by the bounding box, h scaled by its largest extent D) is given at the input's nodes, made into a
 // nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the mesh is adapted; for more passes the
@@ -131,6 +132,10 @@ int main(int argc, char** argv) {
       options.pass_cycle.distribution_rounds = static_cast<int>(value);
     else if (key == "cycle_distribution_flips")
       options.pass_cycle.distribution_flips = value != 0;
+    else if (key == "cycle_distribution_gain")
+      options.pass_cycle.distribution_gain = value;
+    else if (key == "cycle_distribution_skip")
+      options.pass_cycle.distribution_skip_below = value;
     else if (key == "quality_max_ratio")
       options.quality_max_ratio = value;
     else if (key == "split_rounds")

@@ -85,6 +85,18 @@ double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
 void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology, Smoother& smoother,
                         const LocalCycleOptions& options) {
   smoother.set_distribution(true, max_over(costs, region.tets()));
+  if (!options.distribution_flips) {
+    // Without flips the stars do not change between rounds, and a guarded move is a function
+    // of its star: a round would retry every node the last one rejected, to the same verdict.
+    // One run of all the rounds' sweeps moves the same nodes the same way, without that
+    // retry sweep or the star walks and colouring of each round.
+    smoother.set_sweeps(options.sweeps * options.distribution_rounds);
+    std::vector<int32_t> touched_tets;
+    smoother.run(region.nodes(), touched_tets);
+    smoother.set_sweeps(options.sweeps);
+    smoother.set_distribution(false);
+    return;
+  }
   std::vector<double> region_costs;
   std::vector<int32_t> candidates, touched_nodes, touched_tets;
   for (int round = 0; round < options.distribution_rounds; ++round) {
@@ -134,6 +146,8 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   SmoothingOptions smoothing_options;
   smoothing_options.sweeps = options.sweeps;
   smoothing_options.beta = options.beta;
+  smoothing_options.distribution_gain = options.distribution_gain;
+  smoothing_options.distribution_skip_below = options.distribution_skip_below;
   smoothing_options.threads = 1;  // a region is a few thousand tets: threads cost more
   Smoother smoother(mesh, costs, smoothing_options);
 

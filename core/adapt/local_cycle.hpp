@@ -37,6 +37,10 @@ struct LocalCycleOptions {
   // better middle of the distribution lets more collapses pass their quality bound.
   int distribution_rounds = 0;
   bool distribution_flips = true;
+  // The distribution smoothing's SmoothingOptions::distribution_gain and
+  // distribution_skip_below (the generation defaults: every node, any gain above rounding).
+  double distribution_gain = 1e-9;
+  double distribution_skip_below = -1;
 };
 
 struct LocalCycleReport {

@@ -113,7 +113,9 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
         work_.push_back(i);
       }
       accepted_.assign(work_.size(), 0);
-      const bool skip_good = !options_.distribution && options_.skip_below >= 0;
+      const double floor =
+          options_.distribution ? options_.distribution_skip_below : options_.skip_below;
+      const bool skip_good = floor >= 0;
       auto move_range = [&](size_t begin, size_t end, int worker) {
         Scratch& scratch = scratch_[static_cast<size_t>(worker)];
         for (size_t w = begin; w < end; ++w) {
@@ -123,7 +125,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           if (skip_good) {
             double worst = -1;
             for (int j = 0; j < count; ++j) worst = std::max(worst, costs_.cost[star[j]]);
-            if (worst <= options_.skip_below) {
+            if (worst <= floor) {
               accepted_[w] = kSkipped;
               continue;
             }
@@ -322,8 +324,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
     x[2] = old[2] - step * g.z;
-    // A relative margin, so rounding noise does not count as progress and sweeps end.
-    const double target = local_sum * (1 - 1e-9);
+    const double target = local_sum * (1 - options_.distribution_gain);
     bool within = true;
     double sum = 0;
     // The terms are >= 0, so a partial sum at the target already decides: stop there.

@@ -31,6 +31,13 @@ struct SmoothingOptions {
   // Distribution mode: a star's max may rise up to this cost (never above the mesh's max,
   // which the caller passes at most), so stars whose worst tets tie can still move.
   double distribution_cap = 0;
+  // Distribution mode: a move must lower the star's sum of cost^p by this fraction of it (a
+  // relative margin, so rounding noise does not count as progress and sweeps end).
+  double distribution_gain = 1e-9;
+  // Distribution mode: a node whose star's worst cost is at or below this is not tried (its
+  // star is already good; the work goes to the stars that hold the middle of the
+  // distribution back). Negative: every node is tried.
+  double distribution_skip_below = -1;
   // Default mode: nodes of one colour of the node graph (no two share a tet) move at once on
   // this many threads; the result does not depend on the count.
   int threads = 1;
