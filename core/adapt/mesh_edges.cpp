@@ -28,13 +28,21 @@ std::vector<MeshEdge> unique_edges(const TetMesh& mesh) {
       }
     }
   }
+  // A bucket holds each edge about five times, in increasing tet order: keep the first
+  // occurrence of each other node (its smallest tet) with a stamp, then sort the few left.
   std::vector<MeshEdge> edges;
   edges.reserve(other.size() / 4);
+  std::vector<int32_t> seen(static_cast<size_t>(nodes), -1);  // seen[b] == v: (v, b) kept
+  std::vector<std::pair<int32_t, int32_t>> firsts;
   for (int32_t v = 0; v < nodes; ++v) {
-    auto first = other.begin() + offsets[v], last = other.begin() + offsets[v + 1];
-    std::sort(first, last);
-    for (auto it = first; it != last; ++it)
-      if (it == first || it->first != (it - 1)->first) edges.push_back({v, it->first, it->second});
+    firsts.clear();
+    for (int32_t k = offsets[v]; k < offsets[v + 1]; ++k)
+      if (seen[other[k].first] != v) {
+        seen[other[k].first] = v;
+        firsts.push_back(other[k]);
+      }
+    std::sort(firsts.begin(), firsts.end());
+    for (const auto& f : firsts) edges.push_back({v, f.first, f.second});
   }
   return edges;
 }
