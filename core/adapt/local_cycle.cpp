@@ -21,6 +21,7 @@ class Region {
     if (v < 0 || v >= mesh_.node_count() || node_mark_[v] || mesh_.node_tet(v) < 0) return;
     node_mark_[v] = 1;
     nodes_.push_back(v);
+    fresh_ = false;
   }
   // Adds the nodes of the stars of the nodes [from, end).
   void add_ring(size_t from) {
@@ -31,8 +32,11 @@ class Region {
         for (int k = 0; k < 4; ++k) add_node(mesh_.tet(t)[k]);
     }
   }
-  // The live tets of the stars of the region's nodes, each once.
+  // The live tets of the stars of the region's nodes, each once. Kept until connectivity()
+  // reports a change (smoothing moves nodes only), since each call walks every star.
   const std::vector<int32_t>& tets() {
+    if (fresh_) return tets_;
+    fresh_ = true;
     if (tet_mark_.size() < static_cast<size_t>(mesh_.tet_slot_count()))
       tet_mark_.resize(static_cast<size_t>(mesh_.tet_slot_count()), 0);
     tets_.clear();
@@ -58,6 +62,8 @@ class Region {
     for (int32_t t : tets_) tet_mark_[t] = 0;
     return tets_;
   }
+  // Flips changed the region's tets (or add_ring its nodes).
+  void connectivity_changed() { fresh_ = false; }
   size_t node_count() const { return nodes_.size(); }
   static constexpr size_t kScanFactor = 32;
   const std::vector<int32_t>& nodes() const { return nodes_; }
@@ -72,7 +78,17 @@ class Region {
   const TetMesh& mesh_;
   std::vector<uint8_t> node_mark_, visited_, tet_mark_;
   std::vector<int32_t> nodes_, tets_, star_;
+  bool fresh_ = false;  // tets_ is current
 };
+
+// A flip pass over the candidates; the region's tets are stale if it changed any (every
+// applied flip reports the nodes of the tets it replaced).
+void flip(TopologyPass& topology, Region& region, const std::vector<int32_t>& candidates,
+          std::vector<int32_t>& touched_nodes) {
+  const size_t before = touched_nodes.size();
+  topology.run(candidates, touched_nodes);
+  if (touched_nodes.size() != before) region.connectivity_changed();
+}
 
 double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
   double worst = 0;
@@ -111,7 +127,7 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
       for (int32_t t : tets)
         if (costs.cost[t] > median) candidates.push_back(t);
       touched_nodes.clear();
-      topology.run(candidates, touched_nodes);
+      flip(topology, region, candidates, touched_nodes);
     }
     const int64_t moves_before = smoother.stats().distribution_moves;
     touched_tets.clear();
@@ -167,7 +183,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     nodes.clear();
     for (int32_t t : candidates) nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
     touched_nodes.clear();
-    topology.run(candidates, touched_nodes);
+    flip(topology, region, candidates, touched_nodes);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
@@ -176,7 +192,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   }
   collect();
   touched_nodes.clear();
-  if (!candidates.empty()) topology.run(candidates, touched_nodes);
+  if (!candidates.empty()) flip(topology, region, candidates, touched_nodes);
   if (options.distribution_rounds > 0)
     distribution_stage(costs, region, topology, smoother, options);
   report.final_max_cost = max_over(costs, region.tets());
