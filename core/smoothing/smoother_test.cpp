@@ -97,6 +97,43 @@ TEST(Smoother, DistributionSweepsLowerSumOfSquaresWithoutRaisingAnyStarMax) {
   EXPECT_EQ(std::memcmp(x80, m.node(80), sizeof x80), 0);
 }
 
+// distribution_skip_below: in the distribution stage too, a node whose star's worst tet is at
+// or below the floor is not tried; with the floor at the mesh's max nothing moves.
+// distribution_gain: a move must lower its star's sum of cost^2 by that fraction, so a gain
+// of 1 (a sum below 0) accepts none. The defaults move nodes on the same mesh.
+TEST(Smoother, DistributionFloorAndGainRefuseMovesTheyDoNotAllow) {
+  struct Case {
+    bool floor_at_max;
+    double gain;
+    bool moves;
+  };
+  for (const Case c : {Case{true, 1e-9, false}, Case{false, 1.0, false}, Case{false, 1e-9, true}}) {
+    MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 22);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    const std::vector<double> xyz = m.coordinates();
+    SmoothingOptions options;
+    options.sweeps = 3;
+    options.distribution = true;
+    options.distribution_gain = c.gain;
+    options.distribution_skip_below = c.floor_at_max ? costs.max_cost(m) : -1;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> nodes, touched;
+    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    ASSERT_TRUE(s.run(nodes, touched));
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+    if (c.moves) {
+      EXPECT_GT(s.stats().distribution_moves, 0);
+    } else {
+      EXPECT_EQ(s.stats().moves, 0);
+      EXPECT_EQ(m.coordinates(), xyz);
+    }
+  }
+}
+
 // remember_settled only skips tries whose verdict is known (a node rejected at its present
 // star): runs with it end bit-identical to runs that try every node, also across an outside
 // change reported by invalidate() and a switch of objective.
