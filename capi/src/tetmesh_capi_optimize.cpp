@@ -203,6 +203,9 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
                       "the optimized mesh fails the check, the input is restored: " + c.message);
     } catch (...) {
       input.tet_origin = std::move(previous_origins);
+      // The restore allocates the adjacency again (about 40 bytes a tet): release the failed
+      // state first, so that after an out-of-memory error it has that memory to reuse.
+      mesh->mesh = tetmesh::TetMesh();
       mesh->mesh.restore(std::move(input));
       throw;
     }
