@@ -123,19 +123,22 @@ TEST(TopologyPass, JitteredBoxImprovesAndKeepsInvariants) {
   }
 }
 
-// keep_verdicts: without multi-face removal a tet's verdict depends only on the tets sharing an
-// edge with it, so keeping the verdicts across runs (with the moves reported) must give the
-// very mesh that examining every candidate again gives.
+// A jittered structured box mesh with the cost of every tet.
+TetMesh box_mesh_with_costs(int n, uint32_t seed, TetCosts& costs) {
+  MeshArrays a = structured_box_mesh(n, n, n, 0.3, seed);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  return m;
+}
+
 // The optimizer's parallel batches: flips searched against the mesh as it was at the start of
 // the batch, applied in pop order, so the mesh must not depend on how many threads searched.
 TEST(TopologyPass, BatchedSearchGivesTheSameMeshForAnyThreadCount) {
   std::vector<int32_t> reference;
   for (int threads : {1, 2, 3}) {
-    MeshArrays a = structured_box_mesh(8, 8, 8, 0.3, 11);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
     TetCosts costs;
-    costs.cost_fn = quality::cost;
-    costs.refresh_all(m);
+    TetMesh m = box_mesh_with_costs(8, 11, costs);
     const MeshSnapshot before = snapshot(m, quality::cost);
     TopologyOptions options;
     options.batch = 32;
@@ -160,14 +163,14 @@ TEST(TopologyPass, BatchedSearchGivesTheSameMeshForAnyThreadCount) {
   }
 }
 
+// keep_verdicts: without multi-face removal a tet's verdict depends only on the tets sharing an
+// edge with it, so keeping the verdicts across runs (with the moves reported) must give the
+// very mesh that examining every candidate again gives.
 TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
   std::vector<std::vector<int32_t>> results;
   for (bool keep : {false, true}) {
-    MeshArrays a = structured_box_mesh(7, 7, 7, 0.3, 5);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
     TetCosts costs;
-    costs.cost_fn = quality::cost;
-    costs.refresh_all(m);
+    TetMesh m = box_mesh_with_costs(7, 5, costs);
     const MeshSnapshot before = snapshot(m, quality::cost);
     TopologyOptions options;
     options.multi_face_depth = 0;
