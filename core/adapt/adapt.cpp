@@ -271,15 +271,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   // has its own whole-mesh distribution stage.
   if (options.final_distribution_rounds > 0 &&
       options.final_optimize.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
-    LocalCycleOptions distribution = options.pass_cycle;
-    distribution.cycles = 0;
-    distribution.rings = 0;
-    distribution.distribution_rounds = options.final_distribution_rounds;
-    costs.refresh_all(mesh);  // the optimizer does not keep them
-    seeds.clear();
-    for (int32_t v = 0; v < mesh.node_count(); ++v)
-      if (mesh.node_tet(v) >= 0) seeds.push_back(v);
-    const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, distribution);
+    // The costs are refreshed there: the optimizer does not keep them.
+    const LocalCycleReport cycle =
+        whole_mesh_distribution(mesh, costs, options.final_distribution_rounds, options.pass_cycle);
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
   }

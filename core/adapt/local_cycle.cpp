@@ -202,4 +202,16 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   return report;
 }
 
+LocalCycleReport whole_mesh_distribution(TetMesh& mesh, TetCosts& costs, int rounds,
+                                         LocalCycleOptions options) {
+  options.cycles = 0;
+  options.rings = 0;
+  options.distribution_rounds = rounds;
+  costs.refresh_all(mesh);
+  std::vector<int32_t> seeds;
+  for (int32_t v = 0; v < mesh.node_count(); ++v)
+    if (mesh.node_tet(v) >= 0) seeds.push_back(v);
+  return local_cycle(mesh, costs, seeds, options);
+}
+
 }  // namespace tetmesh::adapt

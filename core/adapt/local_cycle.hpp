@@ -54,4 +54,10 @@ struct LocalCycleReport {
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
                              const LocalCycleOptions& options = {});
 
+// `rounds` rounds of the distribution stage over every node of the mesh (options' cycles,
+// rings and distribution_rounds are ignored): what adapt and generation run after a max-only
+// final optimizer. Refreshes `costs` first (costs.cost_fn must be set).
+LocalCycleReport whole_mesh_distribution(TetMesh& mesh, TetCosts& costs, int rounds,
+                                         LocalCycleOptions options = {});
+
 }  // namespace tetmesh::adapt

@@ -175,18 +175,12 @@ void run_optimizer(TetMesh& mesh, const GenerateOptions& options, GenerateReport
   if (options.final_distribution_rounds > 0 &&
       options.optimize_options.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
     adapt::LocalCycleOptions distribution;
-    distribution.cycles = 0;
-    distribution.rings = 0;
     distribution.sweeps = 2;
-    distribution.distribution_rounds = options.final_distribution_rounds;
     distribution.distribution_flips = false;
     TetCosts costs;
     costs.cost_fn = quality::cost;
-    costs.refresh_all(mesh);
-    std::vector<int32_t> seeds;
-    for (int32_t v = 0; v < mesh.node_count(); ++v)
-      if (mesh.node_tet(v) >= 0) seeds.push_back(v);
-    const adapt::LocalCycleReport cycle = adapt::local_cycle(mesh, costs, seeds, distribution);
+    const adapt::LocalCycleReport cycle = adapt::whole_mesh_distribution(
+        mesh, costs, options.final_distribution_rounds, distribution);
     report.optimize.node_moves += cycle.node_moves;
     report.optimize.distribution_moves += cycle.distribution_moves;
   }
