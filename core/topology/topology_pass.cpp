@@ -67,7 +67,14 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
       heap_.push_back({costs_.cost[t], t, stamp_[t]});
   std::make_heap(heap_.begin(), heap_.end());
   touched_ = &touched_nodes;
-  if (options_.batch > 0) return run_batched(cancel);
+  const bool finished = options_.batch > 0 ? run_batched(cancel) : run_serial(cancel);
+  // The heap's capacity (16 bytes a candidate, up to half the tets) is not kept while the
+  // smoother runs.
+  std::vector<HeapEntry>().swap(heap_);
+  return finished;
+}
+
+bool TopologyPass::run_serial(const std::function<bool()>& cancel) {
   int64_t pops = 0;
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end());
@@ -77,9 +84,6 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
     if (cancel && (++pops & 255) == 0 && cancel()) return false;
     improve(e.tet);
   }
-  // The heap's capacity (16 bytes a candidate, up to half the tets) is not kept while the
-  // smoother runs.
-  std::vector<HeapEntry>().swap(heap_);
   return true;
 }
 

@@ -116,6 +116,7 @@ class TopologyPass {
     MultiFaceRemoval multi_face;
   };
 
+  bool run_serial(const std::function<bool()>& cancel);  // batch 0: one tet at a time
   bool run_batched(const std::function<bool()>& cancel);
   bool neighbourhood_changed(int32_t t) const;
   bool improve(int32_t t);
