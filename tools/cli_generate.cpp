@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -105,7 +106,9 @@ double surface_bound(const tetmesh_t* mesh) {
   return bound;
 }
 
-std::string generate_report_text(const tetmesh_generate_report& r, double bound) {
+// sizing_seconds: the field built by the CLI before the call (not in the library's report).
+std::string generate_report_text(const tetmesh_generate_report& r, double bound,
+                                 double sizing_seconds) {
   char buf[160];
   std::string out = "generation report\n";
   const std::pair<const char*, int64_t> counts[] = {
@@ -131,11 +134,17 @@ std::string generate_report_text(const tetmesh_generate_report& r, double bound)
   std::snprintf(buf, sizeof buf, "  %-28s %.17g\n", "volume", r.volume);
   out += buf;
   const std::pair<const char*, double> stages[] = {
-      {"check", r.seconds_check},           {"box", r.seconds_box},
-      {"tiling", r.seconds_tiling},         {"boundary nodes", r.seconds_boundary_nodes},
-      {"recovery", r.seconds_recovery},     {"outside", r.seconds_outside},
-      {"refinement", r.seconds_refinement}, {"simply partitioned", r.seconds_simply_partitioned},
-      {"tetgen", r.seconds_tetgen},         {"optimize", r.seconds_optimize}};
+      {"sizing", sizing_seconds},
+      {"check", r.seconds_check},
+      {"box", r.seconds_box},
+      {"tiling", r.seconds_tiling},
+      {"boundary nodes", r.seconds_boundary_nodes},
+      {"recovery", r.seconds_recovery},
+      {"outside", r.seconds_outside},
+      {"refinement", r.seconds_refinement},
+      {"simply partitioned", r.seconds_simply_partitioned},
+      {"tetgen", r.seconds_tetgen},
+      {"optimize", r.seconds_optimize}};
   for (const auto& st : stages) {
     if (st.second <= 0) continue;
     std::snprintf(buf, sizeof buf, "  %-28s %.3f s\n", (std::string("time ") + st.first).c_str(),
@@ -244,6 +253,7 @@ int cmd_generate(int argc, char** argv) {
   // The field is built here (not left to the library's default) so that --vtu can sample
   // exactly the field the mesh was made with.
   tetmesh_sizing_t* raw_sizing = nullptr;
+  const auto sizing_start = std::chrono::steady_clock::now();
   if (a.has("--size"))
     check(tetmesh_sizing_create_uniform(parse_number("--size", a.get("--size")), options.get(),
                                         &raw_sizing));
@@ -252,6 +262,8 @@ int cmd_generate(int argc, char** argv) {
   else
     check(tetmesh_sizing_create_surface_file(surface.c_str(), options.get(), &raw_sizing));
   Sizing sizing(raw_sizing);
+  const double sizing_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sizing_start).count();
 
   const std::string tags = a.get("--tags");
   Generated g = generate_file(surface, a.has("--tags") ? tags.c_str() : nullptr, sizing.get(),
@@ -260,7 +272,8 @@ int cmd_generate(int argc, char** argv) {
   check(tetmesh_set_index_base(g.mesh.get(), 1));
   const tetmesh_quality_stats s = quality(g.mesh.get());
   std::printf("%s\n", tetmesh_cli::quality_table(s, "generated " + surface).c_str());
-  std::printf("%s", generate_report_text(g.report, surface_bound(g.mesh.get())).c_str());
+  std::printf("%s",
+              generate_report_text(g.report, surface_bound(g.mesh.get()), sizing_seconds).c_str());
   write_mesh(g.mesh.get(), out);
   if (a.has("--vtu")) write_generated_vtu(g.mesh.get(), sizing.get(), a.get("--vtu"));
   if (a.has("--histogram")) {

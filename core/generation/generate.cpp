@@ -266,6 +266,7 @@ void insert_points(TetMesh& mesh, const std::vector<double>& xyz, uint32_t seed,
   const int32_t first = mesh.add_nodes(xyz.data(), count);
   std::vector<int32_t> nodes(count);
   for (int32_t i = 0; i < count; ++i) nodes[i] = first + i;
+  mesh.reserve_tet_slots(int64_t{mesh.tet_slot_count()} + 7 * int64_t{count});  // ~6.5 a point
   PointInserter inserter(mesh);
   inserter.require_float_positive = true;
   for (int32_t v : brio_order(mesh, nodes, seed))
@@ -304,6 +305,8 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
 
   stages.begin("boundary nodes", 0.1);
   {
+    mesh.reserve_tet_slots(int64_t{mesh.tet_slot_count()} +
+                           7 * static_cast<int64_t>(boundary_nodes.size()));
     PointInserter inserter(mesh);
     for (int32_t v : brio_order(mesh, boundary_nodes, options.seed)) {
       const InsertResult r = inserter.insert_bowyer_watson(v);

@@ -5,6 +5,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace tetmesh::geometry {
 namespace {
@@ -15,7 +16,80 @@ using Point2 = Kernel::Point_2;
 
 Point3 point(const double* p) { return Point3(p[0], p[1], p[2]); }
 
+// Forward error bounds of the plain floating-point determinants below, relative to their
+// permanents (Shewchuk, "Adaptive precision floating-point arithmetic and fast robust
+// geometric predicates", 1997: the A bounds of orient3d and insphere). When |det| exceeds
+// the bound its sign is exact; otherwise (or on overflow: the comparisons fail on inf and
+// NaN) CGAL decides. Underflow adds at most a few 2^-1074 to the error, far under the bound
+// whenever the bound is above kTinyPermanent.
+constexpr double kEps = 1.0 / 9007199254740992.0;  // 2^-53
+constexpr double kOrientBound = (7.0 + 56.0 * kEps) * kEps;
+constexpr double kInsphereBound = (16.0 + 224.0 * kEps) * kEps;
+constexpr double kTinyPermanent = 1e-250;
+
 }  // namespace
+
+int orient3d_filtered(const double* a, const double* b, const double* c, const double* d) {
+  // det(a-d, b-d, c-d) = -det(b-a, c-a, d-a).
+  const double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  const double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  const double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+                           (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
+                           (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  const double bound = kOrientBound * permanent;
+  if (!(permanent > kTinyPermanent)) return 2;
+  if (det > bound) return -1;
+  if (-det > bound) return 1;
+  return 2;
+}
+
+
+int insphere_filtered(const double* a, const double* b, const double* c, const double* d,
+                      const double* e) {
+  const double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
+  const double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
+  const double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
+  const double aexbey = aex * bey, bexaey = bex * aey;
+  const double bexcey = bex * cey, cexbey = cex * bey;
+  const double cexdey = cex * dey, dexcey = dex * cey;
+  const double dexaey = dex * aey, aexdey = aex * dey;
+  const double aexcey = aex * cey, cexaey = cex * aey;
+  const double bexdey = bex * dey, dexbey = dex * bey;
+  const double ab = aexbey - bexaey, bc = bexcey - cexbey, cd = cexdey - dexcey;
+  const double da = dexaey - aexdey, ac = aexcey - cexaey, bd = bexdey - dexbey;
+  const double abc = aez * bc - bez * ac + cez * ab;
+  const double bcd = bez * cd - cez * bd + dez * bc;
+  const double cda = cez * da + dez * ac + aez * cd;
+  const double dab = dez * ab + aez * bd + bez * da;
+  const double alift = aex * aex + aey * aey + aez * aez;
+  const double blift = bex * bex + bey * bey + bez * bez;
+  const double clift = cex * cex + cey * cey + cez * cez;
+  const double dlift = dex * dex + dey * dey + dez * dez;
+  const double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  const double fab = std::fabs(aexbey) + std::fabs(bexaey);
+  const double fbc = std::fabs(bexcey) + std::fabs(cexbey);
+  const double fcd = std::fabs(cexdey) + std::fabs(dexcey);
+  const double fda = std::fabs(dexaey) + std::fabs(aexdey);
+  const double fac = std::fabs(aexcey) + std::fabs(cexaey);
+  const double fbd = std::fabs(bexdey) + std::fabs(dexbey);
+  const double faz = std::fabs(aez), fbz = std::fabs(bez), fcz = std::fabs(cez),
+               fdz = std::fabs(dez);
+  const double permanent =
+      (fcd * fbz + fbd * fcz + fbc * fdz) * alift + (fda * fcz + fac * fdz + fcd * faz) * blift +
+      (fab * fdz + fbd * faz + fda * fbz) * clift + (fbc * faz + fac * fbz + fab * fcz) * dlift;
+  if (!(permanent > kTinyPermanent)) return 2;
+  const double bound = kInsphereBound * permanent;
+  // Shewchuk's insphere is positive inside for his positive orientation, which is
+  // orient3d < 0 here: the opposite sign of insphere_exact.
+  if (det > bound) return -1;
+  if (-det > bound) return 1;
+  return 2;
+}
 
 int compare_xyz(const double* a, const double* b) {
   for (int k = 0; k < 3; ++k) {
@@ -26,6 +100,8 @@ int compare_xyz(const double* a, const double* b) {
 }
 
 int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  const int fast = orient3d_filtered(a, b, c, d);
+  if (fast != 2) return fast;
   static const Kernel::Orientation_3 orientation = Kernel().orientation_3_object();
   return static_cast<int>(orientation(point(a), point(b), point(c), point(d)));
 }
@@ -50,6 +126,8 @@ int insphere_exact(const double* a, const double* b, const double* c, const doub
 }
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  const int fast = insphere_filtered(a, b, c, d, e);
+  if (fast != 2) return fast;
   const int exact = insphere_exact(a, b, c, d, e);
   if (exact != 0) return exact;
   // Degenerate: the sign of the perturbed determinant is the sign of the first non-zero

@@ -31,6 +31,12 @@ int insphere_exact(const double* a, const double* b, const double* c, const doub
 // points, not to the argument positions).
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
 
+// The floating-point filters in front of orient3d and insphere_exact: the exact sign when
+// the plain determinant is farther from 0 than its forward error bound, else 2.
+int orient3d_filtered(const double* a, const double* b, const double* c, const double* d);
+int insphere_filtered(const double* a, const double* b, const double* c, const double* d,
+                      const double* e);
+
 // Lexicographic (x, then y, then z) comparison: -1, 0, +1.
 int compare_xyz(const double* a, const double* b);
 

@@ -235,5 +235,75 @@ TEST(Predicates, PerturbationMatchesAnExplicitlyLiftedDeterminant) {
   EXPECT_GE(degenerate, 3000);
 }
 
+// The floating-point filters give CGAL's exact sign whenever they answer: random points,
+// points a few ulps off a plane or sphere (where the filter must give up), and lattices.
+TEST(PredicateFilters, AgreeWithTheExactSignWheneverTheyDecide) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int decided_orient = 0, undecided_orient = 0, decided_sphere = 0, undecided_sphere = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::array<P, 5> p;
+    for (P& q : p)
+      for (double& c : q) c = u(rng);
+    const int kind = trial % 4;
+    if (kind == 1) {
+      // e (and d for orient3d) nearly on the plane of a, b, c: an affine combination.
+      const double s = u(rng), t = u(rng);
+      for (int k = 0; k < 3; ++k) {
+        p[3][k] = p[0][k] + s * (p[1][k] - p[0][k]) + t * (p[2][k] - p[0][k]);
+        p[4][k] = p[3][k];
+      }
+      p[4][0] = std::nextafter(p[4][0], 2.0);
+    } else if (kind == 2) {
+      // All five on the unit sphere up to rounding.
+      for (P& q : p) {
+        const double r = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        for (double& c : q) c /= r;
+      }
+    } else if (kind == 3) {
+      // A coarse lattice: many exact zeros.
+      for (P& q : p)
+        for (double& c : q) c = std::round(4 * c) * 0.25;
+    }
+    const int o = orient3d_filtered(p[0].data(), p[1].data(), p[2].data(), p[3].data());
+    if (o == 2) {
+      ++undecided_orient;
+    } else {
+      ++decided_orient;
+      ASSERT_EQ(o, orient3d(p[0].data(), p[1].data(), p[2].data(), p[3].data()))
+          << "trial " << trial;
+      ASSERT_NE(o, 0);
+    }
+    const int s =
+        insphere_filtered(p[0].data(), p[1].data(), p[2].data(), p[3].data(), p[4].data());
+    if (s == 2) {
+      ++undecided_sphere;
+    } else {
+      ++decided_sphere;
+      ASSERT_EQ(s, insphere_exact(p[0].data(), p[1].data(), p[2].data(), p[3].data(), p[4].data()))
+          << "trial " << trial;
+      ASSERT_NE(s, 0);
+    }
+  }
+  // Both outcomes happen: the filter answers the generic cases and refers the hard ones.
+  EXPECT_GT(decided_orient, 10000);
+  EXPECT_GT(undecided_orient, 1000);
+  EXPECT_GT(decided_sphere, 10000);
+  EXPECT_GT(undecided_sphere, 1000);
+}
+
+// Overflowing or tiny coordinates make the filter refer the decision, never guess.
+TEST(PredicateFilters, ReferHugeAndTinyCoordinates) {
+  const double big = 1e300, tiny = 1e-300;
+  const double a[3] = {0, 0, 0}, b[3] = {big, 0, 0}, c[3] = {0, big, 0}, d[3] = {0, 0, big},
+               e[3] = {big / 4, big / 4, big / 4};
+  EXPECT_EQ(orient3d_filtered(a, b, c, d), 2);
+  EXPECT_EQ(insphere_filtered(a, b, c, d, e), 2);
+  EXPECT_EQ(orient3d(a, b, c, d), 1);
+  const double bt[3] = {tiny, 0, 0}, ct[3] = {0, tiny, 0}, dt[3] = {0, 0, tiny};
+  EXPECT_EQ(orient3d_filtered(a, bt, ct, dt), 2);
+  EXPECT_EQ(orient3d(a, bt, ct, dt), 1);
+}
+
 }  // namespace
 }  // namespace tetmesh::geometry

@@ -304,6 +304,10 @@ std::vector<int32_t> brio_order(const TetMesh& mesh, const std::vector<int32_t>&
 InsertReport insert_nodes(TetMesh& mesh, const std::vector<int32_t>& nodes, InsertMethod method,
                           const OptimizeOptions& lsoi_options) {
   InsertReport report;
+  // A Delaunay mesh has about 6.5 tets a point: grow the tet arrays once, not by an eighth
+  // at a time (each growth copies them and touches fresh pages).
+  mesh.reserve_tet_slots(static_cast<int64_t>(mesh.tet_slot_count()) +
+                         7 * static_cast<int64_t>(nodes.size()));
   PointInserter inserter(mesh);
   for (int32_t v : brio_order(mesh, nodes)) {
     const InsertResult r = inserter.insert(v, method, lsoi_options);

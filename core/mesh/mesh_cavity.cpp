@@ -9,6 +9,16 @@
 
 namespace tetmesh {
 
+void TetMesh::reserve_tet_slots(int64_t slots) {
+  if (slots <= static_cast<int64_t>(tet_region_.capacity())) return;
+  const size_t n = static_cast<size_t>(std::min<int64_t>(slots, INT32_MAX));
+  tet_nodes_.reserve(4 * n);
+  tet_neighbors_.reserve(4 * n);
+  face_tags_.reserve(4 * n);
+  tet_region_.reserve(n);
+  tet_origin_.reserve(n);
+}
+
 int32_t TetMesh::allocate_slot() {
   if (!free_slots_.empty()) {
     const int32_t t = free_slots_.back();
@@ -57,59 +67,107 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
                  new_slots);
 }
 
+namespace {
+
+bool same_key(const FaceKey& a, const FaceKey& b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+}  // namespace
+
 void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
                              int new_count, int32_t region, const int32_t* regions,
                              int32_t unmatched_face_tag, std::vector<int32_t>& new_slots) {
   struct External {
     FaceKey key;
     int32_t neighbor, tag;
-    bool used;
   };
-  // Small cavities (<= ~64 tets): linear searches beat hashing here.
-  std::vector<External> external;
-  external.reserve(2 * static_cast<size_t>(old_count) + 4);
+  // Matching by a small open-addressing table of face keys. Per key: a chain of unused
+  // external faces in index order, and at most one new face still waiting for its twin.
+  // New faces taken in index order then get what greedy matching in index order gives (new
+  // face j takes the first unused external with its key, the rest pair up in order), in
+  // linear time.
+  struct Slot {
+    FaceKey key;
+    int32_t next_external;  // first unused external with this key, or -1
+    int32_t pending;        // a new face waiting for its twin, or -1
+    uint32_t stamp;         // live in this call when equal to the call's stamp
+  };
+  // Scratch reused across calls: flips and insertions call this millions of times.
+  thread_local std::vector<External> external;
+  thread_local std::vector<Slot> table;
+  thread_local uint32_t call_stamp = 0;
+  thread_local std::vector<int32_t> link, ext_used, ext_next;
+  thread_local std::vector<int32_t> old_nodes;
+  external.clear();
+  thread_local std::vector<int32_t> old_sorted;
+  old_sorted.assign(old_tets, old_tets + old_count);
+  std::sort(old_sorted.begin(), old_sorted.end());
   auto in_old = [&](int32_t u) {
-    return std::find(old_tets, old_tets + old_count, u) != old_tets + old_count;
+    return std::binary_search(old_sorted.begin(), old_sorted.end(), u);
   };
   for (int i = 0; i < old_count; ++i) {
     const int32_t t = old_tets[i];
     for (int f = 0; f < 4; ++f) {
       const int32_t nb = tet_neighbors_[4 * t + f];
       if (nb >= 0 && in_old(nb >> 2)) continue;
-      external.push_back({face_key(tet(t), f), nb, face_tags_[4 * t + f], false});
+      external.push_back({face_key(tet(t), f), nb, face_tags_[4 * t + f]});
     }
   }
   // Plan all links before touching the mesh, so an inconsistent request changes nothing.
   const int new_faces = 4 * new_count;
-  std::vector<int32_t> link(new_faces, -1);  // >= 0: external index; <= -2: -(2 + new face)
-  std::vector<FaceKey> keys(new_faces);
-  for (int j = 0; j < new_faces; ++j) keys[j] = face_key(new_tet_nodes + 4 * (j / 4), j % 4);
-  for (int j = 0; j < new_faces; ++j) {
-    for (size_t e = 0; e < external.size(); ++e)
-      if (!external[e].used && external[e].key == keys[j]) {
-        external[e].used = true;
-        link[j] = static_cast<int32_t>(e);
-        break;
-      }
+  link.assign(new_faces, -1);  // >= 0: external index; <= -2: -(2 + new face)
+  ext_used.assign(external.size(), 0);
+  size_t capacity = 64;
+  while (capacity < 2 * (external.size() + static_cast<size_t>(new_faces))) capacity *= 2;
+  // Stamps instead of clearing the table every call; cleared on growth and on wrap-around.
+  if (table.size() < capacity || ++call_stamp == 0) {
+    table.assign(std::max(capacity, table.size()), Slot{{0, 0, 0}, -1, -1, 0});
+    call_stamp = 1;
+  }
+  capacity = table.size();
+  const size_t mask = capacity - 1;
+  auto find_slot = [&](const FaceKey& k) -> Slot& {
+    size_t h = (static_cast<uint32_t>(k[0]) * 73856093u ^ static_cast<uint32_t>(k[1]) * 19349663u ^
+                static_cast<uint32_t>(k[2]) * 83492791u) &
+               mask;
+    while (table[h].stamp == call_stamp && !same_key(table[h].key, k)) h = (h + 1) & mask;
+    if (table[h].stamp != call_stamp) table[h] = Slot{k, -1, -1, call_stamp};
+    return table[h];
+  };
+  ext_next.assign(external.size(), -1);
+  for (size_t e = external.size(); e-- > 0;) {
+    Slot& s = find_slot(external[e].key);
+    ext_next[e] = s.next_external;
+    s.next_external = static_cast<int32_t>(e);
   }
   for (int j = 0; j < new_faces; ++j) {
-    if (link[j] != -1) continue;
-    for (int k = j + 1; k < new_faces; ++k)
-      if (link[k] == -1 && keys[k] == keys[j]) {
-        link[j] = -(2 + k);
-        link[k] = -(2 + j);
-        break;
-      }
-    if (link[j] == -1 && unmatched_face_tag == kInteriorFace)
-      fail(Status::kInternal,
-           "replace_tets: new face " + face_string(keys[j]) + " matches no face of the cavity");
+    Slot& s = find_slot(face_key(new_tet_nodes + 4 * (j / 4), j % 4));
+    if (s.next_external >= 0) {
+      const int32_t e = s.next_external;
+      link[j] = e;
+      ext_used[e] = 1;
+      s.next_external = ext_next[e];
+    } else if (s.pending >= 0) {
+      link[j] = -(2 + s.pending);
+      link[s.pending] = -(2 + j);
+      s.pending = -1;
+    } else {
+      s.pending = j;
+    }
   }
-  for (const External& e : external)
-    if (!e.used && (e.neighbor >= 0 || unmatched_face_tag == kInteriorFace))
-      fail(Status::kInternal,
-           "replace_tets: cavity face " + face_string(e.key) + " is not covered by the new tets");
+  if (unmatched_face_tag == kInteriorFace)
+    for (int j = 0; j < new_faces; ++j)
+      if (link[j] == -1)
+        fail(Status::kInternal, "replace_tets: new face " +
+                                    face_string(face_key(new_tet_nodes + 4 * (j / 4), j % 4)) +
+                                    " matches no face of the cavity");
+  for (size_t e = 0; e < external.size(); ++e)
+    if (!ext_used[e] && (external[e].neighbor >= 0 || unmatched_face_tag == kInteriorFace))
+      fail(Status::kInternal, "replace_tets: cavity face " + face_string(external[e].key) +
+                                  " is not covered by the new tets");
 
-  std::vector<int32_t> old_nodes(4 * static_cast<size_t>(old_count));
+  old_nodes.resize(4 * static_cast<size_t>(old_count));
   for (int i = 0; i < old_count; ++i) {
     const int32_t t = old_tets[i];
     std::copy(&tet_nodes_[4 * t], &tet_nodes_[4 * t] + 4, &old_nodes[4 * i]);

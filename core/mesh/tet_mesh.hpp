@@ -95,6 +95,10 @@ class TetMesh {
   // Throws Error(kInvalidArgument) for non-finite coordinates or a node count past INT32_MAX.
   int32_t add_nodes(const double* xyz, int32_t n);
 
+  // Makes room for `slots` tet slots in all, so a batch that adds many tets (point insertion)
+  // grows the arrays once instead of by an eighth at a time.
+  void reserve_tet_slots(int64_t slots);
+
   // Replaces every coordinate (3 * node_count() finite values, not checked here). Tets may
   // become inverted: the connectivity, tags and flags stay, check(false) still holds.
   void set_coordinates(const double* xyz);
