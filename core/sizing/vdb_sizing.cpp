@@ -14,10 +14,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "common/status.hpp"
 #include "sizing/cone_field.hpp"
@@ -101,11 +103,37 @@ Accessors accessors_of(const std::vector<openvdb::FloatGrid::Ptr>& levels) {
   return out;
 }
 
+// The 8 corner values of the cell with lower corner c on one level; false when one is not
+// stored. A cell inside one leaf node (most cells) is read from the leaf directly.
+bool cell_corners(const Accessor& acc, const openvdb::Coord& c, float v[8]) {
+  using Leaf = openvdb::FloatTree::LeafNodeType;
+  constexpr int32_t kLast = Leaf::DIM - 1;
+  if ((c[0] & kLast) != kLast && (c[1] & kLast) != kLast && (c[2] & kLast) != kLast) {
+    if (const Leaf* leaf = acc.probeConstLeaf(c)) {
+      for (int corner = 0; corner < 8; ++corner) {
+        const openvdb::Index at = Leaf::coordToOffset(
+            openvdb::Coord(c[0] + (corner & 1), c[1] + ((corner >> 1) & 1), c[2] + (corner >> 2)));
+        if (!leaf->isValueOn(at)) return false;
+        v[corner] = leaf->getValue(at);
+      }
+      return true;
+    }
+  }
+  for (int corner = 0; corner < 8; ++corner) {
+    const openvdb::Coord q(c[0] + (corner & 1), c[1] + ((corner >> 1) & 1), c[2] + (corner >> 2));
+    if (!acc.probeValue(q, v[corner])) return false;
+  }
+  return true;
+}
+
 // The finest level whose cell around p has all 8 corners stored, interpolated there; hmax
-// where no level has the cell (the field is capped there). The level comes from a binary
-// search on "the cell's lower corner is stored", which holds from some level up (the levels
-// are nested, see build_levels), then is confirmed on the 8 corners.
-double sample_levels(const VdbSizing::Impl& impl, const Accessors& acc, const double p[3]) {
+// where no level has the cell (the field is capped there). The level is the first one where
+// the cell's lower corner is stored, which holds from some level up (the levels are nested,
+// see build_levels), then confirmed on the 8 corners. `level_hint` (the level the caller's
+// previous point started from, updated here) is tried first: nearby points share it, so
+// most lookups probe two levels instead of a binary search's four or five.
+double sample_levels(const VdbSizing::Impl& impl, const Accessors& acc, const double p[3],
+                     int& level_hint) {
   double x0[3];
   for (int a = 0; a < 3; ++a) {
     x0[a] = p[a] / impl.dx;
@@ -119,28 +147,39 @@ double sample_levels(const VdbSizing::Impl& impl, const Accessors& acc, const do
       c[a] = static_cast<int32_t>(std::floor(x[a]));
     }
   };
-  int lo = 0, hi = nlevels;
-  while (lo < hi) {
-    const int mid = (lo + hi) / 2;
+  auto lower_corner_on = [&](int l) {
     double x[3];
     openvdb::Coord c;
-    index_at(mid, x, c);
-    if (acc[mid].isValueOn(c))
+    index_at(l, x, c);
+    return acc[l].isValueOn(c);
+  };
+  int lo = 0, hi = nlevels;
+  if (level_hint >= 0 && level_hint < nlevels) {
+    // Narrow [lo, hi) around the hint; the binary search below finishes the job.
+    if (lower_corner_on(level_hint)) {
+      hi = level_hint;
+      if (level_hint == 0 || !lower_corner_on(level_hint - 1))
+        lo = level_hint;
+      else
+        hi = level_hint - 1;
+    } else {
+      lo = level_hint + 1;
+    }
+  }
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (lower_corner_on(mid))
       hi = mid;
     else
       lo = mid + 1;
   }
+  level_hint = lo;
   for (int l = lo; l < nlevels; ++l) {
     double x[3];
     openvdb::Coord c;
     index_at(l, x, c);
     float v[8];
-    bool complete = true;
-    for (int corner = 0; corner < 8 && complete; ++corner) {
-      const openvdb::Coord q(c[0] + (corner & 1), c[1] + ((corner >> 1) & 1), c[2] + (corner >> 2));
-      complete = acc[l].probeValue(q, v[corner]);
-    }
-    if (!complete) continue;
+    if (!cell_corners(acc[l], c, v)) continue;
     const double u = x[0] - c[0], w = x[1] - c[1], t = x[2] - c[2];
     auto lerp = [](double a, double b, double f) { return a + (b - a) * f; };
     const double y0 = lerp(lerp(v[0], v[1], u), lerp(v[2], v[3], u), w);
@@ -148,6 +187,15 @@ double sample_levels(const VdbSizing::Impl& impl, const Accessors& acc, const do
     return lerp(y0, y1, t);
   }
   return impl.hmax;
+}
+
+// Levels with fewer parents than this are evaluated on the calling thread alone.
+constexpr size_t kParallelParents = 4096;
+
+// Threads for the level evaluation: the machine's cores, at most 8.
+size_t build_threads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return std::clamp<size_t>(n, 1, 8);
 }
 
 struct LatticePoint {
@@ -232,15 +280,48 @@ void build_levels(VdbSizing::Impl& impl, const ConeField& cone, double hmax, dou
     }
     if (l == 0) break;
     const double d = dx_of(l - 1), bound = threshold(l - 1);
-    std::vector<LatticePoint> next;
-    for (const LatticePoint& q : current)
-      for (int c = 0; c < 8; ++c) {
-        const int32_t x = 2 * q.i + (c & 1), y = 2 * q.j + ((c >> 1) & 1), z = 2 * q.k + (c >> 2);
-        const double p[3] = {x * d, y * d, z * d};
-        int32_t which = -1;
-        const double h = cone.value(p, bound, q.source, &which);
-        if (h < bound) next.push_back({x, y, z, which, stored(h, l - 1)});
+    // A child's value depends on its parent only (the parent's source is the hint), so the
+    // parents are cut into contiguous chunks, one a thread, and the chunks' children are
+    // concatenated in order: the same level for any thread count.
+    auto children = [&](size_t begin, size_t end, std::vector<LatticePoint>& out) {
+      for (size_t i = begin; i < end; ++i) {
+        const LatticePoint& q = current[i];
+        for (int c = 0; c < 8; ++c) {
+          const int32_t x = 2 * q.i + (c & 1), y = 2 * q.j + ((c >> 1) & 1), z = 2 * q.k + (c >> 2);
+          const double p[3] = {x * d, y * d, z * d};
+          int32_t which = -1;
+          const double h = cone.value(p, bound, q.source, &which);
+          if (h < bound) out.push_back({x, y, z, which, stored(h, l - 1)});
+        }
       }
+    };
+    const size_t threads = current.size() >= kParallelParents ? build_threads() : 1;
+    std::vector<std::vector<LatticePoint>> parts(threads);
+    {
+      // An exception (out of memory) in a worker is carried to this thread, never let out
+      // of the thread (that would terminate the process).
+      std::vector<std::exception_ptr> errors(threads);
+      auto chunk = [&](size_t w) {
+        try {
+          children(current.size() * w / threads, current.size() * (w + 1) / threads, parts[w]);
+        } catch (...) {
+          errors[w] = std::current_exception();
+        }
+      };
+      std::vector<std::thread> workers;
+      try {
+        for (size_t w = 1; w < threads; ++w) workers.emplace_back(chunk, w);
+      } catch (...) {
+        // No thread could be started: the chunks left run here.
+        for (size_t w = workers.size() + 1; w < threads; ++w) chunk(w);
+      }
+      chunk(0);
+      for (std::thread& t : workers) t.join();
+      for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+    }
+    std::vector<LatticePoint> next = std::move(parts[0]);
+    for (size_t w = 1; w < threads; ++w) next.insert(next.end(), parts[w].begin(), parts[w].end());
     if (static_cast<int64_t>(next.size()) > max_voxels)
       fail(Status::kInvalidArgument,
            "sizing: level " + std::to_string(l - 1) + " of the surface field (voxel size " +
@@ -570,19 +651,23 @@ double VdbSizing::size_at(const double p[3]) const {
     uint64_t id = 0;
     std::optional<Accessor> accessor;
     Accessors levels;
+    int level_hint = -1;
   };
   thread_local Cached cached;
   if (cached.id != impl_->id) {
     cached.accessor.emplace(impl_->grid->constTree());
     cached.levels = accessors_of(impl_->levels);
     cached.id = impl_->id;
+    cached.level_hint = -1;
   }
-  if (!impl_->levels.empty()) return sample_levels(*impl_, cached.levels, p);
+  if (!impl_->levels.empty()) return sample_levels(*impl_, cached.levels, p, cached.level_hint);
   return impl_->sample(*cached.accessor, p);
 }
 
 double VdbSizing::size_at_uncached(const double p[3]) const {
-  if (!impl_->levels.empty()) return sample_levels(*impl_, accessors_of(impl_->levels), p);
+  int level_hint = -1;
+  if (!impl_->levels.empty())
+    return sample_levels(*impl_, accessors_of(impl_->levels), p, level_hint);
   const Accessor accessor(impl_->grid->constTree());
   return impl_->sample(accessor, p);
 }
@@ -590,7 +675,8 @@ double VdbSizing::size_at_uncached(const double p[3]) const {
 void VdbSizing::evaluate(size_t n, const double* xyz, double* h) const {
   if (!impl_->levels.empty()) {
     const Accessors acc = accessors_of(impl_->levels);
-    for (size_t i = 0; i < n; ++i) h[i] = sample_levels(*impl_, acc, xyz + 3 * i);
+    int level_hint = -1;
+    for (size_t i = 0; i < n; ++i) h[i] = sample_levels(*impl_, acc, xyz + 3 * i, level_hint);
     return;
   }
   const Accessor accessor(impl_->grid->constTree());

@@ -302,6 +302,40 @@ TEST_F(VdbSizingTest, SmallBodyInAHugeFarfieldGetsItsOwnSizeWithFewVoxels) {
   EXPECT_LT(field->size_at(near), 2e-3);
 }
 
+// size_at and evaluate start each lookup at the level of the previous point; the answer
+// must be the one a fresh binary search over the levels gives (size_at_uncached), for
+// points in any order: near each other, jumping across the 18 levels, and outside the box.
+TEST_F(VdbSizingTest, LevelHintGivesTheSameSamplesAsAFreshSearch) {
+  std::vector<double> xyz;
+  std::vector<int32_t> tris;
+  two_cubes(1e-3, 1e3, xyz, tris);
+  SizingParams params;
+  params.hgrad = 1.3;
+  auto field =
+      VdbSizing::from_surface(xyz.data(), xyz.size() / 3, tris.data(), tris.size() / 3, params);
+  ASSERT_GT(field->levels(), 15u);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<double> points;
+  for (int t = 0; t < 20000; ++t) {
+    const double r = t % 2 ? 1e-4 * std::pow(10.0, 8.0 * (0.5 + 0.5 * unit(rng)))
+                           : 2e-3 * (0.5 + 0.5 * unit(rng));  // a walk near the small cube
+    const double p[3] = {r * unit(rng), r * unit(rng), r * unit(rng)};
+    points.insert(points.end(), p, p + 3);
+  }
+  std::vector<double> batch(points.size() / 3);
+  field->evaluate(batch.size(), points.data(), batch.data());
+  int finest = 0;
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const double* p = &points[3 * i];
+    const double fresh = field->size_at_uncached(p);
+    ASSERT_EQ(field->size_at(p), fresh) << "point " << i;
+    ASSERT_EQ(batch[i], fresh) << "point " << i;
+    finest += fresh < 2e-3;
+  }
+  EXPECT_GT(finest, 1000);  // the fine levels were visited, not only the top one
+}
+
 TEST_F(VdbSizingTest, SurfaceFieldRespectsHminAndHmax) {
   const Bunny b;
   SizingParams params;
