@@ -68,6 +68,56 @@ TEST(BowyerWatson, RandomPointsGiveAValidDelaunayMesh) {
   for (int32_t v = 0; v < m.node_count(); ++v) EXPECT_GE(m.node_tet(v), 0);
 }
 
+// insert_nodes reserves its tet slots up front; one PointInserter on an unreserved mesh, fed
+// the same BRIO order, must build the very same slots (the reservation changes no result).
+TEST(BowyerWatson, ReservedSlotsGiveTheSameMeshAsGrowingOnDemand) {
+  const std::vector<double> pts = random_points(3000, 21);
+  TetMesh reserved = bounding_box_mesh(pts);
+  TetMesh grown = bounding_box_mesh(pts);
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < reserved.node_count(); ++v) nodes.push_back(v);
+  const InsertReport r = insert_nodes(reserved, nodes, InsertMethod::kBowyerWatson);
+  EXPECT_EQ(r.inserted, 3000);
+  PointInserter inserter(grown);
+  for (int32_t v : brio_order(grown, nodes))
+    ASSERT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  ASSERT_EQ(reserved.tet_slot_count(), grown.tet_slot_count());
+  for (int32_t t = 0; t < grown.tet_slot_count(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      ASSERT_EQ(reserved.tet(t)[f], grown.tet(t)[f]) << "slot " << t;
+      ASSERT_EQ(reserved.neighbor(t, f), grown.neighbor(t, f)) << "slot " << t;
+    }
+}
+
+// A point at the centre of cospherical points has every tet in its cavity: one huge
+// replace_tets (a face table far above the scratch kept between calls), then small ones.
+TEST(BowyerWatson, WholeMeshCavityThenSmallCavitiesStayValidAndDelaunay) {
+  std::vector<double> pts;
+  const double golden = 3.883222077450933;  // pi (3 - sqrt 5): a Fibonacci sphere
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2 * i + 1.0) / n, r = std::sqrt(1 - z * z);
+    pts.insert(pts.end(), {r * std::cos(golden * i), r * std::sin(golden * i), z});
+  }
+  TetMesh m = bounding_box_mesh(pts, 0.5);
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < m.node_count(); ++v) nodes.push_back(v);
+  ASSERT_EQ(insert_nodes(m, nodes, InsertMethod::kBowyerWatson).inserted, n);
+  const std::vector<double> centre = {1e-3, -2e-3, 3e-3};
+  const int32_t c = m.add_nodes(centre.data(), 1);
+  PointInserter inserter(m);
+  const InsertResult big = inserter.insert_bowyer_watson(c);
+  ASSERT_EQ(big.status, InsertStatus::kInserted);
+  EXPECT_GT(big.cavity_tets, n);  // the tets inside the sphere
+  const std::vector<double> more = random_points(200, 5, -0.5, 0.5);
+  const int32_t first = m.add_nodes(more.data(), 200);
+  for (int32_t v = first; v < first + 200; ++v)
+    ASSERT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  const MeshCheck check = m.check();
+  ASSERT_TRUE(check.ok) << check.message;
+  EXPECT_EQ(first_non_delaunay_face(m), "");
+}
+
 TEST(BowyerWatson, CubicLatticeIsDelaunayThanksToThePerturbation) {
   std::vector<double> pts;
   for (int i = 0; i < 6; ++i)

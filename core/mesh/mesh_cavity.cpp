@@ -121,6 +121,9 @@ void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32
   size_t capacity = 64;
   while (capacity < 2 * (external.size() + static_cast<size_t>(new_faces))) capacity *= 2;
   // Stamps instead of clearing the table every call; cleared on growth and on wrap-around.
+  // A table grown for one huge cavity is given back at the next ordinary call.
+  constexpr size_t kKeptSlots = size_t(1) << 14;
+  if (table.size() > kKeptSlots && capacity <= kKeptSlots) std::vector<Slot>().swap(table);
   if (table.size() < capacity || ++call_stamp == 0) {
     table.assign(std::max(capacity, table.size()), Slot{{0, 0, 0}, -1, -1, 0});
     call_stamp = 1;
