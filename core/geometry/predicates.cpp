@@ -48,7 +48,6 @@ int orient3d_filtered(const double* a, const double* b, const double* c, const d
   return 2;
 }
 
-
 int insphere_filtered(const double* a, const double* b, const double* c, const double* d,
                       const double* e) {
   const double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
