@@ -84,10 +84,20 @@ class Region {
 // A flip pass over the candidates; the region's tets are stale if it changed any (every
 // applied flip reports the nodes of the tets it replaced).
 void flip(TopologyPass& topology, Region& region, const std::vector<int32_t>& candidates,
-          std::vector<int32_t>& touched_nodes) {
+          std::vector<int32_t>& touched_nodes, std::vector<int32_t>* changed) {
   const size_t before = touched_nodes.size();
   topology.run(candidates, touched_nodes);
   if (touched_nodes.size() != before) region.connectivity_changed();
+  if (changed) changed->insert(changed->end(), touched_nodes.begin() + before, touched_nodes.end());
+}
+
+// A smoothing run; the nodes of the tets it changed go to `changed`.
+void smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>& nodes,
+            std::vector<int32_t>& touched_tets, std::vector<int32_t>* changed) {
+  touched_tets.clear();
+  smoother.run(nodes, touched_tets);
+  if (changed)
+    for (int32_t t : touched_tets) changed->insert(changed->end(), mesh.tet(t), mesh.tet(t) + 4);
 }
 
 double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
@@ -98,8 +108,9 @@ double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
 
 // The region's lexicographic stage: its max held (a star may rise to the region's max, which is
 // at most the mesh's), flips above its median cost, then sum-of-squares smoothing of its nodes.
-void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology, Smoother& smoother,
-                        const LocalCycleOptions& options) {
+void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
+                        TopologyPass& topology, Smoother& smoother,
+                        const LocalCycleOptions& options, std::vector<int32_t>* changed) {
   smoother.set_distribution(true, max_over(costs, region.tets()));
   if (!options.distribution_flips) {
     // Without flips the stars do not change between rounds, and a guarded move is a function
@@ -108,7 +119,7 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
     // retry sweep or the star walks and colouring of each round.
     smoother.set_sweeps(options.sweeps * options.distribution_rounds);
     std::vector<int32_t> touched_tets;
-    smoother.run(region.nodes(), touched_tets);
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed);
     smoother.set_sweeps(options.sweeps);
     smoother.set_distribution(false);
     return;
@@ -127,11 +138,10 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
       for (int32_t t : tets)
         if (costs.cost[t] > median) candidates.push_back(t);
       touched_nodes.clear();
-      flip(topology, region, candidates, touched_nodes);
+      flip(topology, region, candidates, touched_nodes, changed);
     }
     const int64_t moves_before = smoother.stats().distribution_moves;
-    touched_tets.clear();
-    smoother.run(region.nodes(), touched_tets);
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed);
     if (smoother.stats().distribution_moves == moves_before) break;
   }
   smoother.set_distribution(false);
@@ -140,7 +150,8 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
 }  // namespace
 
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
-                             const LocalCycleOptions& options) {
+                             const LocalCycleOptions& options,
+                             std::vector<int32_t>* changed_nodes) {
   LocalCycleReport report;
   Region region(mesh);
   for (int32_t v : seeds) region.add_node(v);
@@ -183,18 +194,17 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     nodes.clear();
     for (int32_t t : candidates) nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
     touched_nodes.clear();
-    flip(topology, region, candidates, touched_nodes);
+    flip(topology, region, candidates, touched_nodes, changed_nodes);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
-    touched_tets.clear();
-    smoother.run(nodes, touched_tets);
+    smooth(mesh, smoother, nodes, touched_tets, changed_nodes);
   }
   collect();
   touched_nodes.clear();
-  if (!candidates.empty()) flip(topology, region, candidates, touched_nodes);
+  if (!candidates.empty()) flip(topology, region, candidates, touched_nodes, changed_nodes);
   if (options.distribution_rounds > 0)
-    distribution_stage(costs, region, topology, smoother, options);
+    distribution_stage(mesh, costs, region, topology, smoother, options, changed_nodes);
   report.final_max_cost = max_over(costs, region.tets());
   report.flips = topology.stats().total();
   report.node_moves = smoother.stats().moves;

@@ -51,8 +51,11 @@ struct LocalCycleReport {
 };
 
 // `costs` must hold the current cost (quality::cost) of every live tet, and is kept current.
+// With `changed_nodes`, appends (with repeats) the nodes of every tet a flip replaced or a node
+// move changed: every edge the cycle made, removed or moved has an endpoint among them.
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
-                             const LocalCycleOptions& options = {});
+                             const LocalCycleOptions& options = {},
+                             std::vector<int32_t>* changed_nodes = nullptr);
 
 // `rounds` rounds of the distribution stage over every node of the mesh (options' cycles,
 // rings and distribution_rounds are ignored): what adapt and generation run after a max-only

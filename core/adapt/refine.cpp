@@ -7,6 +7,7 @@
 
 #include "adapt/edge_split.hpp"
 #include "adapt/local_cycle.hpp"
+#include "adapt/long_edges.hpp"
 #include "adapt/mesh_edges.hpp"
 #include "common/status.hpp"
 #include "insertion/insertion.hpp"
@@ -35,31 +36,29 @@ struct SplitPlan {
   std::vector<double> midpoints;
 };
 
-// Plans the splits of one pass; counts the long edges by why they are left.
-RefinePass plan_pass(const TetMesh& mesh, const sizing::SizingField& sizing,
-                     const RefineOptions& options, SplitPlan& plan) {
-  RefinePass counts;
-  const std::vector<MeshEdge> edges = unique_edges(mesh);
-  const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
-  std::vector<size_t> order;
-  for (size_t i = 0; i < edges.size(); ++i) {
-    counts.max_ratio = std::max(counts.max_ratio, ratios[i]);
-    if (ratios[i] > options.max_ratio) order.push_back(i);
-  }
-  counts.long_edges = static_cast<int64_t>(order.size());
-  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-    return ratios[x] != ratios[y] ? ratios[x] > ratios[y] : x < y;
-  });
-  std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+// Reusable buffers of the passes: the planner's tet marks (all zero between passes).
+struct PlanScratch {
+  std::vector<uint8_t> mark;
   std::vector<int32_t> marked;
   EdgeCavity cavity;
-  for (size_t i : order) {
-    const MeshEdge& e = edges[i];
-    const size_t before = marked.size();
-    if (!gather_edge_cavity(mesh, e.tet, e.a, e.b, cavity, mark, marked)) continue;
+};
+
+// Plans the splits of one pass from the long edges, longest first; counts them by why they
+// are left.
+RefinePass plan_pass(const TetMesh& mesh, const std::vector<LongEdge>& long_edges,
+                     const RefineOptions& options, SplitPlan& plan, PlanScratch& s) {
+  RefinePass counts;
+  counts.long_edges = static_cast<int64_t>(long_edges.size());
+  if (s.mark.size() < static_cast<size_t>(mesh.tet_slot_count()))
+    s.mark.resize(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  s.marked.clear();
+  EdgeCavity& cavity = s.cavity;
+  for (const LongEdge& e : long_edges) {
+    const size_t before = s.marked.size();
+    if (!gather_edge_cavity(mesh, e.tet, e.a, e.b, cavity, s.mark, s.marked)) continue;
     auto reject = [&] {
-      for (size_t k = before; k < marked.size(); ++k) mark[marked[k]] = 0;
-      marked.resize(before);
+      for (size_t k = before; k < s.marked.size(); ++k) s.mark[s.marked[k]] = 0;
+      s.marked.resize(before);
     };
     if ((cavity.tagged && !options.split_boundary) || cavity.pinched) {
       ++counts.protected_edges;
@@ -81,30 +80,64 @@ RefinePass plan_pass(const TetMesh& mesh, const sizing::SizingField& sizing,
     plan.cavities.push_back(cavity);
     plan.midpoints.insert(plan.midpoints.end(), mid, mid + 3);
   }
+  for (int32_t t : s.marked) s.mark[t] = 0;
+  s.marked.clear();
   return counts;
 }
 
-// Max L over the unprotected edges, and the long edges left by kind.
+// Applies the plan. With `touched`, appends the nodes of every split cavity and the midpoints:
+// every edge the splits made or removed has one of them as an endpoint.
+void apply_plan(TetMesh& mesh, const SplitPlan& plan, RefinePass& counts,
+                std::vector<int32_t>* touched) {
+  const int32_t count = static_cast<int32_t>(plan.cavities.size());
+  if (count == 0) return;
+  const int32_t first = mesh.add_nodes(plan.midpoints.data(), count);
+  counts.first_node = first;
+  SplitScratch scratch;
+  for (int32_t i = 0; i < count; ++i) {
+    if (touched) {
+      for (int32_t t : plan.cavities[i].tets)
+        touched->insert(touched->end(), mesh.tet(t), mesh.tet(t) + 4);
+      touched->push_back(first + i);
+    }
+    split_edge(mesh, plan.cavities[i], first + i, scratch);
+    counts.boundary_splits += plan.cavities[i].tagged;
+  }
+  counts.splits = count;
+}
+
+// Max L over the unprotected edges, and the long edges left by kind. Only the edges down to
+// the longest unprotected one (and every long one) need their cavity, so they are visited
+// longest first.
 void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
                   const RefineOptions& options, RefineReport& report) {
   const std::vector<MeshEdge> edges = unique_edges(mesh);
   const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
+  std::vector<uint32_t> order(edges.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    return ratios[x] != ratios[y] ? ratios[x] > ratios[y] : x < y;
+  });
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
   std::vector<int32_t> marked;
   EdgeCavity cavity;
-  report.max_ratio_after = 0;
+  report.max_ratio_after = order.empty() ? 0 : ratios[order[0]];
   report.max_interior_ratio_after = 0;
   report.long_left = 0;
   report.protected_left = 0;
-  for (size_t i = 0; i < edges.size(); ++i) {
-    report.max_ratio_after = std::max(report.max_ratio_after, ratios[i]);
+  bool interior_found = false;
+  for (uint32_t i : order) {
+    const bool is_long = ratios[i] > options.max_ratio;
+    if (!is_long && interior_found) break;
     gather_edge_cavity(mesh, edges[i].tet, edges[i].a, edges[i].b, cavity, mark, marked);
     for (int32_t t : marked) mark[t] = 0;
     marked.clear();
     const bool is_protected = (cavity.tagged && !options.split_boundary) || cavity.pinched;
-    if (!is_protected)
-      report.max_interior_ratio_after = std::max(report.max_interior_ratio_after, ratios[i]);
-    if (ratios[i] > options.max_ratio) {
+    if (!is_protected && !interior_found) {
+      report.max_interior_ratio_after = ratios[i];
+      interior_found = true;
+    }
+    if (is_long) {
       ++report.long_left;
       report.protected_left += is_protected;
     }
@@ -115,18 +148,13 @@ void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
 
 RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                        const RefineOptions& options) {
+  LongEdgeSet long_edges(options.max_ratio);
+  const double max_ratio = long_edges.rebuild(mesh, sizing);
   SplitPlan plan;
-  RefinePass counts = plan_pass(mesh, sizing, options, plan);
-  const int32_t count = static_cast<int32_t>(plan.cavities.size());
-  if (count == 0) return counts;
-  const int32_t first = mesh.add_nodes(plan.midpoints.data(), count);
-  counts.first_node = first;
-  SplitScratch scratch;
-  for (int32_t i = 0; i < count; ++i) {
-    split_edge(mesh, plan.cavities[i], first + i, scratch);
-    counts.boundary_splits += plan.cavities[i].tagged;
-  }
-  counts.splits = count;
+  PlanScratch scratch;
+  RefinePass counts = plan_pass(mesh, long_edges.edges(), options, plan, scratch);
+  counts.max_ratio = max_ratio;
+  apply_plan(mesh, plan, counts, nullptr);
   return counts;
 }
 
@@ -148,10 +176,18 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   TetCosts costs;
   costs.cost_fn = quality::cost;
   if (options.lsoi_cycle && options.local_cycle) costs.refresh_all(mesh);
-  std::vector<int32_t> new_nodes, star;
+  std::vector<int32_t> new_nodes, star, touched;
+  // The long edges, measured in full once, then again only at the nodes each pass touched.
+  LongEdgeSet long_edges(options.max_ratio);
+  report.max_ratio_before = long_edges.rebuild(mesh, sizing);
+  PlanScratch plan_scratch;
+  SplitPlan plan;
   for (int pass = 0; pass < options.max_passes; ++pass) {
-    const RefinePass counts = refine_pass(mesh, sizing, options);
-    if (pass == 0) report.max_ratio_before = counts.max_ratio;
+    plan.cavities.clear();
+    plan.midpoints.clear();
+    RefinePass counts = plan_pass(mesh, long_edges.edges(), options, plan, plan_scratch);
+    touched.clear();
+    apply_plan(mesh, plan, counts, &touched);
     report.invalid_skipped += counts.invalid;
     report.flat_skipped += counts.flat;
     if (counts.long_edges == counts.protected_edges) {
@@ -165,18 +201,21 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     ++report.passes;
     report.splits += counts.splits;
     report.boundary_splits += counts.boundary_splits;
-    if (!options.lsoi_cycle) continue;
-    if (!options.local_cycle) {
-      optimize(mesh, lsoi_default_options());
+    if (options.lsoi_cycle && !options.local_cycle) {
+      optimize(mesh, lsoi_default_options());  // may change any node: measure all again
+      long_edges.rebuild(mesh, sizing);
       continue;
     }
-    new_nodes.resize(static_cast<size_t>(counts.splits));
-    std::iota(new_nodes.begin(), new_nodes.end(), counts.first_node);
-    for (int32_t v : new_nodes) {
-      mesh.tets_around_node(v, star);
-      for (int32_t t : star) costs.refresh(mesh, t);
+    if (options.lsoi_cycle) {
+      new_nodes.resize(static_cast<size_t>(counts.splits));
+      std::iota(new_nodes.begin(), new_nodes.end(), counts.first_node);
+      for (int32_t v : new_nodes) {
+        mesh.tets_around_node(v, star);
+        for (int32_t t : star) costs.refresh(mesh, t);
+      }
+      local_cycle(mesh, costs, new_nodes, options.cycle, &touched);
     }
-    local_cycle(mesh, costs, new_nodes, options.cycle);
+    long_edges.update(mesh, sizing, touched);
   }
   final_counts(mesh, sizing, options, report);
   if (options.max_passes == 0) report.max_ratio_before = report.max_ratio_after;

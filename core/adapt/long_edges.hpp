@@ -1,0 +1,52 @@
+// The long edges of a mesh (L = |e| / h(midpoint) above a bound), kept current across
+// refinement passes. A pass changes the mesh only around the nodes it touched (split cavities,
+// flipped tets, moved nodes), so after it only the edges at those nodes are measured again:
+// every other edge keeps its endpoints, its tets and so its L. The set is the one a full scan
+// (unique_edges + edge_ratios) gives, in the same order, with the same tet per edge.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/tet_mesh.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace tetmesh::adapt {
+
+struct LongEdge {
+  int32_t a = -1, b = -1;  // a < b
+  int32_t tet = -1;        // the smallest live tet slot that holds both (as unique_edges)
+  double ratio = 0;        // L
+};
+
+class LongEdgeSet {
+ public:
+  explicit LongEdgeSet(double max_ratio) : max_ratio_(max_ratio) {}
+
+  // Measures every edge of the mesh. Returns the max L over all of them.
+  double rebuild(const TetMesh& mesh, const sizing::SizingField& sizing);
+
+  // Measures again the edges at `touched` (nodes whose position or star changed since the last
+  // rebuild or update; repeats and dead nodes are allowed). Every edge that appeared, vanished,
+  // or had an endpoint move must have a touched endpoint. Falls back to rebuild() when a
+  // touched node is non-manifold (its star walk may not reach all its tets).
+  void update(const TetMesh& mesh, const sizing::SizingField& sizing,
+              const std::vector<int32_t>& touched);
+
+  // The edges above max_ratio, longest first, ties by (a, b): a full scan's order.
+  const std::vector<LongEdge>& edges() const { return edges_; }
+  int64_t rebuilds() const { return rebuilds_; }
+
+ private:
+  void sort_edges();
+
+  double max_ratio_;
+  std::vector<LongEdge> edges_, fresh_;
+  std::vector<uint8_t> dirty_, visited_;
+  std::vector<int32_t> dirty_nodes_, star_;
+  std::vector<std::pair<int32_t, int32_t>> others_;  // (other node, tet) around a node
+  std::vector<double> mid_, h_;
+  int64_t rebuilds_ = 0;
+};
+
+}  // namespace tetmesh::adapt
