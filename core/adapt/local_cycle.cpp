@@ -91,13 +91,27 @@ void flip(TopologyPass& topology, Region& region, const std::vector<int32_t>& ca
   if (changed) changed->insert(changed->end(), touched_nodes.begin() + before, touched_nodes.end());
 }
 
-// A smoothing run; the nodes of the tets it changed go to `changed`.
+// A smoothing run; the nodes it moved go to `changed`, found by comparing their coordinates
+// (the nodes of the touched tets would be a star's worth more per moved node).
 void smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>& nodes,
-            std::vector<int32_t>& touched_tets, std::vector<int32_t>* changed) {
+            std::vector<int32_t>& touched_tets, std::vector<int32_t>* changed,
+            std::vector<double>& before) {
+  if (changed) {
+    before.resize(3 * nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i] >= 0 && nodes[i] < mesh.node_count())
+        std::copy(mesh.node(nodes[i]), mesh.node(nodes[i]) + 3, &before[3 * i]);
+  }
   touched_tets.clear();
   smoother.run(nodes, touched_tets);
-  if (changed)
-    for (int32_t t : touched_tets) changed->insert(changed->end(), mesh.tet(t), mesh.tet(t) + 4);
+  if (!changed || touched_tets.empty()) return;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const int32_t v = nodes[i];
+    if (v < 0 || v >= mesh.node_count()) continue;
+    const double* p = mesh.node(v);
+    if (p[0] != before[3 * i] || p[1] != before[3 * i + 1] || p[2] != before[3 * i + 2])
+      changed->push_back(v);
+  }
 }
 
 double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
@@ -119,12 +133,13 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
     // retry sweep or the star walks and colouring of each round.
     smoother.set_sweeps(options.sweeps * options.distribution_rounds);
     std::vector<int32_t> touched_tets;
-    smooth(mesh, smoother, region.nodes(), touched_tets, changed);
+    std::vector<double> before;
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
     smoother.set_sweeps(options.sweeps);
     smoother.set_distribution(false);
     return;
   }
-  std::vector<double> region_costs;
+  std::vector<double> region_costs, before;
   std::vector<int32_t> candidates, touched_nodes, touched_tets;
   for (int round = 0; round < options.distribution_rounds; ++round) {
     const std::vector<int32_t>& tets = region.tets();
@@ -141,7 +156,7 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
       flip(topology, region, candidates, touched_nodes, changed);
     }
     const int64_t moves_before = smoother.stats().distribution_moves;
-    smooth(mesh, smoother, region.nodes(), touched_tets, changed);
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
     if (smoother.stats().distribution_moves == moves_before) break;
   }
   smoother.set_distribution(false);
@@ -179,6 +194,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   Smoother smoother(mesh, costs, smoothing_options);
 
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets;
+  std::vector<double> before;
   // The region's tets above the working threshold (a band below its worst tet, as optimize
   // does, so a region already below the threshold still improves worst-first).
   auto collect = [&] {
@@ -188,21 +204,31 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     for (int32_t t : tets)
       if (costs.cost[t] > threshold) candidates.push_back(t);
   };
+  // A cycle that changed nothing leaves the state its verdicts came from: the next cycles and
+  // the final flip pass would repeat them, so they are skipped (same mesh, less work).
+  bool still = false;
   for (int cycle = 0; cycle < options.cycles; ++cycle) {
     collect();
     if (candidates.empty()) break;
     nodes.clear();
     for (int32_t t : candidates) nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
     touched_nodes.clear();
+    const int64_t flips_before = topology.stats().total() + topology.stats().node_move_flips;
+    const int64_t moves_before = smoother.stats().moves;
     flip(topology, region, candidates, touched_nodes, changed_nodes);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
-    smooth(mesh, smoother, nodes, touched_tets, changed_nodes);
+    smooth(mesh, smoother, nodes, touched_tets, changed_nodes, before);
+    still = touched_nodes.empty() && smoother.stats().moves == moves_before &&
+            topology.stats().total() + topology.stats().node_move_flips == flips_before;
+    if (still) break;
   }
-  collect();
   touched_nodes.clear();
-  if (!candidates.empty()) flip(topology, region, candidates, touched_nodes, changed_nodes);
+  if (!still) {
+    collect();
+    if (!candidates.empty()) flip(topology, region, candidates, touched_nodes, changed_nodes);
+  }
   if (options.distribution_rounds > 0)
     distribution_stage(mesh, costs, region, topology, smoother, options, changed_nodes);
   report.final_max_cost = max_over(costs, region.tets());

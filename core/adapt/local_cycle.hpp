@@ -51,8 +51,8 @@ struct LocalCycleReport {
 };
 
 // `costs` must hold the current cost (quality::cost) of every live tet, and is kept current.
-// With `changed_nodes`, appends (with repeats) the nodes of every tet a flip replaced or a node
-// move changed: every edge the cycle made, removed or moved has an endpoint among them.
+// With `changed_nodes`, appends (with repeats) the nodes of every tet a flip replaced and every
+// node it moved: every edge the cycle made, removed or moved has an endpoint among them.
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
                              const LocalCycleOptions& options = {},
                              std::vector<int32_t>* changed_nodes = nullptr);

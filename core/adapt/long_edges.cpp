@@ -52,12 +52,13 @@ void LongEdgeSet::update(const TetMesh& mesh, const sizing::SizingField& sizing,
   auto clear_marks = [&] {
     for (int32_t v : dirty_nodes_) dirty_[v] = 0;
   };
-  for (int32_t v : dirty_nodes_)
-    if (mesh.node_tet(v) >= 0 && mesh.node_nonmanifold(v)) {
-      clear_marks();
-      rebuild(mesh, sizing);
-      return;
-    }
+  bool full = static_cast<double>(dirty_nodes_.size()) > rebuild_fraction_ * nodes;
+  for (int32_t v : dirty_nodes_) full = full || (mesh.node_tet(v) >= 0 && mesh.node_nonmanifold(v));
+  if (full) {
+    clear_marks();
+    rebuild(mesh, sizing);
+    return;
+  }
   // Entries at an untouched pair of nodes are still exact; the others are measured again.
   edges_.erase(std::remove_if(edges_.begin(), edges_.end(),
                               [&](const LongEdge& e) { return dirty_[e.a] || dirty_[e.b]; }),

@@ -21,7 +21,10 @@ struct LongEdge {
 
 class LongEdgeSet {
  public:
-  explicit LongEdgeSet(double max_ratio) : max_ratio_(max_ratio) {}
+  // rebuild_fraction: update() measures everything again when more than this fraction of the
+  // nodes are touched (one scan of the tets is cheaper than that many star walks).
+  explicit LongEdgeSet(double max_ratio, double rebuild_fraction = 0.25)
+      : max_ratio_(max_ratio), rebuild_fraction_(rebuild_fraction) {}
 
   // Measures every edge of the mesh. Returns the max L over all of them.
   double rebuild(const TetMesh& mesh, const sizing::SizingField& sizing);
@@ -29,7 +32,8 @@ class LongEdgeSet {
   // Measures again the edges at `touched` (nodes whose position or star changed since the last
   // rebuild or update; repeats and dead nodes are allowed). Every edge that appeared, vanished,
   // or had an endpoint move must have a touched endpoint. Falls back to rebuild() when a
-  // touched node is non-manifold (its star walk may not reach all its tets).
+  // touched node is non-manifold (its star walk may not reach all its tets), and when more
+  // than rebuild_fraction of the nodes are touched.
   void update(const TetMesh& mesh, const sizing::SizingField& sizing,
               const std::vector<int32_t>& touched);
 
@@ -40,7 +44,7 @@ class LongEdgeSet {
  private:
   void sort_edges();
 
-  double max_ratio_;
+  double max_ratio_, rebuild_fraction_;
   std::vector<LongEdge> edges_, fresh_;
   std::vector<uint8_t> dirty_, visited_;
   std::vector<int32_t> dirty_nodes_, star_;

@@ -59,7 +59,7 @@ TEST(LongEdgeSet, UpdateAtTouchedNodesMatchesAFullScanAfterSplitsAndCycles) {
   RefineOptions split_only;
   split_only.lsoi_cycle = false;
   split_only.split_boundary = true;
-  LongEdgeSet incremental(split_only.max_ratio);
+  LongEdgeSet incremental(split_only.max_ratio, /*rebuild_fraction=*/2.0);  // never by size
   incremental.rebuild(m, h);
   TetCosts costs;
   costs.cost_fn = quality::cost;
@@ -109,6 +109,22 @@ TEST(LongEdgeSet, AMovedNodeIsMeasuredAgainAndOthersKept) {
   for (int k = 0; k < 3; ++k) m.node(v)[k] += 0.1;
   ASSERT_TRUE(m.check().ok);
   set.update(m, h, {v, v, -5, m.node_count() + 3});  // repeats and bad ids are ignored
+  LongEdgeSet full(1.4142135623730951);
+  full.rebuild(m, h);
+  expect_same_edges(set.edges(), full.edges());
+}
+
+TEST(LongEdgeSet, TouchingMostNodesRebuilds) {
+  const TetMesh m = tagged_box(3, 0.2);
+  const sizing::UniformSizing h(0.9);
+  LongEdgeSet set(1.4142135623730951, 0.25);
+  set.rebuild(m, h);
+  std::vector<int32_t> half(static_cast<size_t>(m.node_count() / 2));
+  std::iota(half.begin(), half.end(), 0);
+  set.update(m, h, {0, 1});
+  EXPECT_EQ(set.rebuilds(), 1);
+  set.update(m, h, half);
+  EXPECT_EQ(set.rebuilds(), 2);
   LongEdgeSet full(1.4142135623730951);
   full.rebuild(m, h);
   expect_same_edges(set.edges(), full.edges());
