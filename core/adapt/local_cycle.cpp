@@ -83,12 +83,18 @@ class Region {
 
 // A flip pass over the candidates; the region's tets are stale if it changed any (every
 // applied flip reports the nodes of the tets it replaced).
-void flip(TopologyPass& topology, Region& region, const std::vector<int32_t>& candidates,
-          std::vector<int32_t>& touched_nodes, std::vector<int32_t>* changed) {
+// The smoother remembers its rejected nodes until their stars change: the flips' nodes are
+// reported to it.
+void flip(TopologyPass& topology, Region& region, Smoother& smoother,
+          const std::vector<int32_t>& candidates, std::vector<int32_t>& touched_nodes,
+          std::vector<int32_t>* changed, std::vector<int32_t>& flipped) {
   const size_t before = touched_nodes.size();
   topology.run(candidates, touched_nodes);
-  if (touched_nodes.size() != before) region.connectivity_changed();
-  if (changed) changed->insert(changed->end(), touched_nodes.begin() + before, touched_nodes.end());
+  if (touched_nodes.size() == before) return;
+  region.connectivity_changed();
+  flipped.assign(touched_nodes.begin() + before, touched_nodes.end());
+  smoother.invalidate(flipped);
+  if (changed) changed->insert(changed->end(), flipped.begin(), flipped.end());
 }
 
 // A smoothing run; the nodes it moved go to `changed`, found by comparing their coordinates
@@ -140,7 +146,7 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
     return;
   }
   std::vector<double> region_costs, before;
-  std::vector<int32_t> candidates, touched_nodes, touched_tets;
+  std::vector<int32_t> candidates, touched_nodes, touched_tets, flipped;
   for (int round = 0; round < options.distribution_rounds; ++round) {
     const std::vector<int32_t>& tets = region.tets();
     if (options.distribution_flips && !tets.empty()) {
@@ -153,7 +159,7 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
       for (int32_t t : tets)
         if (costs.cost[t] > median) candidates.push_back(t);
       touched_nodes.clear();
-      flip(topology, region, candidates, touched_nodes, changed);
+      flip(topology, region, smoother, candidates, touched_nodes, changed, flipped);
     }
     const int64_t moves_before = smoother.stats().distribution_moves;
     smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
@@ -191,9 +197,12 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   smoothing_options.distribution_gain = options.distribution_gain;
   smoothing_options.distribution_skip_below = options.distribution_skip_below;
   smoothing_options.threads = 1;  // a region is a few thousand tets: threads cost more
+  // A node rejected at its star is not tried again until a move or flip changes the star:
+  // the same verdicts, without the retries of every later cycle.
+  smoothing_options.remember_settled = true;
   Smoother smoother(mesh, costs, smoothing_options);
 
-  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets;
+  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, flipped;
   std::vector<double> before;
   // The region's tets above the working threshold (a band below its worst tet, as optimize
   // does, so a region already below the threshold still improves worst-first).
@@ -215,7 +224,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     touched_nodes.clear();
     const int64_t flips_before = topology.stats().total() + topology.stats().node_move_flips;
     const int64_t moves_before = smoother.stats().moves;
-    flip(topology, region, candidates, touched_nodes, changed_nodes);
+    flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
@@ -227,7 +236,8 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   touched_nodes.clear();
   if (!still) {
     collect();
-    if (!candidates.empty()) flip(topology, region, candidates, touched_nodes, changed_nodes);
+    if (!candidates.empty())
+      flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
   }
   if (options.distribution_rounds > 0)
     distribution_stage(mesh, costs, region, topology, smoother, options, changed_nodes);
