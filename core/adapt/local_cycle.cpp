@@ -83,11 +83,41 @@ class Region {
 
 // A flip pass over the candidates; the region's tets are stale if it changed any (every
 // applied flip reports the nodes of the tets it replaced).
-void flip(TopologyPass& topology, Region& region, const std::vector<int32_t>& candidates,
-          std::vector<int32_t>& touched_nodes) {
+// The smoother remembers its rejected nodes until their stars change: the flips' nodes are
+// reported to it.
+void flip(TopologyPass& topology, Region& region, Smoother& smoother,
+          const std::vector<int32_t>& candidates, std::vector<int32_t>& touched_nodes,
+          std::vector<int32_t>* changed, std::vector<int32_t>& flipped) {
   const size_t before = touched_nodes.size();
   topology.run(candidates, touched_nodes);
-  if (touched_nodes.size() != before) region.connectivity_changed();
+  if (touched_nodes.size() == before) return;
+  region.connectivity_changed();
+  flipped.assign(touched_nodes.begin() + before, touched_nodes.end());
+  smoother.invalidate(flipped);
+  if (changed) changed->insert(changed->end(), flipped.begin(), flipped.end());
+}
+
+// A smoothing run; the nodes it moved go to `changed`, found by comparing their coordinates
+// (the nodes of the touched tets would be a star's worth more per moved node).
+void smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>& nodes,
+            std::vector<int32_t>& touched_tets, std::vector<int32_t>* changed,
+            std::vector<double>& before) {
+  if (changed) {
+    before.resize(3 * nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i] >= 0 && nodes[i] < mesh.node_count())
+        std::copy(mesh.node(nodes[i]), mesh.node(nodes[i]) + 3, &before[3 * i]);
+  }
+  touched_tets.clear();
+  smoother.run(nodes, touched_tets);
+  if (!changed || touched_tets.empty()) return;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const int32_t v = nodes[i];
+    if (v < 0 || v >= mesh.node_count()) continue;
+    const double* p = mesh.node(v);
+    if (p[0] != before[3 * i] || p[1] != before[3 * i + 1] || p[2] != before[3 * i + 2])
+      changed->push_back(v);
+  }
 }
 
 double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
@@ -98,8 +128,9 @@ double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
 
 // The region's lexicographic stage: its max held (a star may rise to the region's max, which is
 // at most the mesh's), flips above its median cost, then sum-of-squares smoothing of its nodes.
-void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology, Smoother& smoother,
-                        const LocalCycleOptions& options) {
+void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
+                        TopologyPass& topology, Smoother& smoother,
+                        const LocalCycleOptions& options, std::vector<int32_t>* changed) {
   smoother.set_distribution(true, max_over(costs, region.tets()));
   if (!options.distribution_flips) {
     // Without flips the stars do not change between rounds, and a guarded move is a function
@@ -108,13 +139,14 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
     // retry sweep or the star walks and colouring of each round.
     smoother.set_sweeps(options.sweeps * options.distribution_rounds);
     std::vector<int32_t> touched_tets;
-    smoother.run(region.nodes(), touched_tets);
+    std::vector<double> before;
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
     smoother.set_sweeps(options.sweeps);
     smoother.set_distribution(false);
     return;
   }
-  std::vector<double> region_costs;
-  std::vector<int32_t> candidates, touched_nodes, touched_tets;
+  std::vector<double> region_costs, before;
+  std::vector<int32_t> candidates, touched_nodes, touched_tets, flipped;
   for (int round = 0; round < options.distribution_rounds; ++round) {
     const std::vector<int32_t>& tets = region.tets();
     if (options.distribution_flips && !tets.empty()) {
@@ -127,11 +159,10 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
       for (int32_t t : tets)
         if (costs.cost[t] > median) candidates.push_back(t);
       touched_nodes.clear();
-      flip(topology, region, candidates, touched_nodes);
+      flip(topology, region, smoother, candidates, touched_nodes, changed, flipped);
     }
     const int64_t moves_before = smoother.stats().distribution_moves;
-    touched_tets.clear();
-    smoother.run(region.nodes(), touched_tets);
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
     if (smoother.stats().distribution_moves == moves_before) break;
   }
   smoother.set_distribution(false);
@@ -140,7 +171,8 @@ void distribution_stage(TetCosts& costs, Region& region, TopologyPass& topology,
 }  // namespace
 
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
-                             const LocalCycleOptions& options) {
+                             const LocalCycleOptions& options,
+                             std::vector<int32_t>* changed_nodes) {
   LocalCycleReport report;
   Region region(mesh);
   for (int32_t v : seeds) region.add_node(v);
@@ -165,9 +197,13 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   smoothing_options.distribution_gain = options.distribution_gain;
   smoothing_options.distribution_skip_below = options.distribution_skip_below;
   smoothing_options.threads = 1;  // a region is a few thousand tets: threads cost more
+  // A node rejected at its star is not tried again until a move or flip changes the star:
+  // the same verdicts, without the retries of every later cycle.
+  smoothing_options.remember_settled = true;
   Smoother smoother(mesh, costs, smoothing_options);
 
-  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets;
+  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, flipped;
+  std::vector<double> before;
   // The region's tets above the working threshold (a band below its worst tet, as optimize
   // does, so a region already below the threshold still improves worst-first).
   auto collect = [&] {
@@ -177,24 +213,34 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     for (int32_t t : tets)
       if (costs.cost[t] > threshold) candidates.push_back(t);
   };
+  // A cycle that changed nothing leaves the state its verdicts came from: the next cycles and
+  // the final flip pass would repeat them, so they are skipped (same mesh, less work).
+  bool still = false;
   for (int cycle = 0; cycle < options.cycles; ++cycle) {
     collect();
     if (candidates.empty()) break;
     nodes.clear();
     for (int32_t t : candidates) nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
     touched_nodes.clear();
-    flip(topology, region, candidates, touched_nodes);
+    const int64_t flips_before = topology.stats().total() + topology.stats().node_move_flips;
+    const int64_t moves_before = smoother.stats().moves;
+    flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
-    touched_tets.clear();
-    smoother.run(nodes, touched_tets);
+    smooth(mesh, smoother, nodes, touched_tets, changed_nodes, before);
+    still = touched_nodes.empty() && smoother.stats().moves == moves_before &&
+            topology.stats().total() + topology.stats().node_move_flips == flips_before;
+    if (still) break;
   }
-  collect();
   touched_nodes.clear();
-  if (!candidates.empty()) flip(topology, region, candidates, touched_nodes);
+  if (!still) {
+    collect();
+    if (!candidates.empty())
+      flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
+  }
   if (options.distribution_rounds > 0)
-    distribution_stage(costs, region, topology, smoother, options);
+    distribution_stage(mesh, costs, region, topology, smoother, options, changed_nodes);
   report.final_max_cost = max_over(costs, region.tets());
   report.flips = topology.stats().total();
   report.node_moves = smoother.stats().moves;
