@@ -136,6 +136,7 @@ TEST(RefineToSize, IncrementalPlanMakesTheFullScanLoopsMesh) {
   const LinearSizing h(0.4, 0.3, 0, 4);
   RefineOptions options;
   options.split_boundary = false;
+  options.no_progress_passes = 0;  // the old loop had no such stop
   TetMesh incremental = tagged_box(4, 0.2, true);
   TetMesh full = incremental;
   const RefineReport report = refine_to_size(incremental, h, options);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -24,6 +25,8 @@ const char* refine_stop_name(RefineStop stop) {
       return "stalled";
     case RefineStop::kPassLimit:
       return "pass limit";
+    case RefineStop::kNoProgress:
+      return "no progress";
   }
   return "unknown";
 }
@@ -65,6 +68,7 @@ RefinePass plan_pass(const TetMesh& mesh, const std::vector<LongEdge>& long_edge
       reject();
       continue;
     }
+    counts.max_unprotected_ratio = std::max(counts.max_unprotected_ratio, e.ratio);
     double mid[3];
     edge_midpoint(mesh, e.a, e.b, mid);
     if (!split_keeps_validity(mesh, cavity, mid)) {
@@ -182,6 +186,9 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   report.max_ratio_before = long_edges.rebuild(mesh, sizing);
   PlanScratch plan_scratch;
   SplitPlan plan;
+  int64_t fewest_long = std::numeric_limits<int64_t>::max();
+  double lowest_max = HUGE_VAL;
+  int passes_without_progress = 0;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     plan.cavities.clear();
     plan.midpoints.clear();
@@ -198,12 +205,25 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       report.stop = RefineStop::kStalled;
       break;
     }
+    const int64_t unprotected = counts.long_edges - counts.protected_edges;
+    const bool progress =
+        unprotected < fewest_long || counts.max_unprotected_ratio < lowest_max * (1 - 1e-3);
+    fewest_long = std::min(fewest_long, unprotected);
+    lowest_max = std::min(lowest_max, counts.max_unprotected_ratio);
+    passes_without_progress = progress ? 0 : passes_without_progress + 1;
+    // This pass's splits still get their cycle.
+    const bool give_up =
+        options.no_progress_passes > 0 && passes_without_progress >= options.no_progress_passes;
     ++report.passes;
     report.splits += counts.splits;
     report.boundary_splits += counts.boundary_splits;
     if (options.lsoi_cycle && !options.local_cycle) {
       optimize(mesh, lsoi_default_options());  // may change any node: measure all again
       long_edges.rebuild(mesh, sizing);
+      if (give_up) {
+        report.stop = RefineStop::kNoProgress;
+        break;
+      }
       continue;
     }
     if (options.lsoi_cycle) {
@@ -216,6 +236,10 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       local_cycle(mesh, costs, new_nodes, options.cycle, &touched);
     }
     long_edges.update(mesh, sizing, touched);
+    if (give_up) {
+      report.stop = RefineStop::kNoProgress;
+      break;
+    }
   }
   final_counts(mesh, sizing, options, report);
   if (options.max_passes == 0) report.max_ratio_before = report.max_ratio_after;

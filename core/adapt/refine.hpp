@@ -26,12 +26,17 @@ struct RefineOptions {
   // A split whose worst piece has a WCN above this, and above the worst tet it replaces, is
   // refused (edge_split.hpp, split_shape_acceptable); infinity accepts every valid split.
   double flat_limit = 20.0;
+  // Stop after this many passes in a row that reached neither a new low of the unprotected
+  // long edges nor a new low of their longest L: on S08 the cycle's flips made as many long
+  // edges as the splits removed, for all 20 passes (800 s). 0: never.
+  int no_progress_passes = 3;
 };
 
 enum class RefineStop : int {
-  kConverged = 0,  // no splittable edge above max_ratio is left
-  kStalled = 1,    // a pass found long edges but could split none of them
-  kPassLimit = 2,  // ran max_passes
+  kConverged = 0,   // no splittable edge above max_ratio is left
+  kStalled = 1,     // a pass found long edges but could split none of them
+  kPassLimit = 2,   // ran max_passes
+  kNoProgress = 3,  // no_progress_passes passes in a row left as many long edges, as long
 };
 const char* refine_stop_name(RefineStop stop);
 
@@ -52,12 +57,13 @@ struct RefineReport {
 // One pass, without the LSOI cycle: an independent set of the long edges is split.
 struct RefinePass {
   int64_t splits = 0, boundary_splits = 0;
-  int64_t long_edges = 0;       // edges above max_ratio at the start of the pass
-  int64_t protected_edges = 0;  // of those, left because protected (or pinched)
-  int64_t invalid = 0;          // of those, left because a piece would not be positive
-  int64_t flat = 0;             // of those, left because a piece would be flat
-  double max_ratio = 0;         // max L at the start of the pass
-  int32_t first_node = -1;      // the midpoints are nodes [first_node, first_node + splits)
+  int64_t long_edges = 0;            // edges above max_ratio at the start of the pass
+  int64_t protected_edges = 0;       // of those, left because protected (or pinched)
+  int64_t invalid = 0;               // of those, left because a piece would not be positive
+  int64_t flat = 0;                  // of those, left because a piece would be flat
+  double max_ratio = 0;              // max L at the start of the pass
+  double max_unprotected_ratio = 0;  // max L of the long edges not protected (or pinched)
+  int32_t first_node = -1;           // the midpoints are nodes [first_node, first_node + splits)
 };
 RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                        const RefineOptions& options);

@@ -257,5 +257,47 @@ TEST(RefineToSize, BadOptionsAreRejected) {
             std::string::npos);
 }
 
+// The no-progress stop, for S08, where the cycle's flips made as many long edges as the splits
+// removed for all 20 passes. This graded box (the boundary protected) does the same: without
+// the stop it runs to the pass limit with as many long edges left.
+TEST(RefineToSize, NoProgressStopEndsASplitFlipPingPong_S08RefinementPingPong) {
+  const LinearSizing h(0.4, 0.3, 0, 4);
+  RefineOptions never;
+  never.no_progress_passes = 0;
+  TetMesh reference = tagged_box(4, 0.2, true);
+  const RefineReport without_rule = refine_to_size(reference, h, never);
+  ASSERT_EQ(without_rule.stop, RefineStop::kPassLimit);
+  TetMesh m = tagged_box(4, 0.2, true);
+  const Snapshot before = snapshot(m, {});
+  const RefineReport r = refine_to_size(m, h, RefineOptions{});
+  expect_invariants(m, before, {}, true);
+  EXPECT_EQ(r.stop, RefineStop::kNoProgress) << refine_stop_name(r.stop);
+  EXPECT_LT(r.passes, without_rule.passes);
+  EXPECT_LT(r.splits, without_rule.splits);
+  EXPECT_LE(r.long_left, without_rule.long_left);
+}
+
+// ... and it must not end a large refinement whose long-edge count grows for a while as the
+// longest edges are halved.
+TEST(RefineToSize, GrowingLongEdgeCountIsNotMistakenForNoProgress) {
+  const sizing::UniformSizing h(0.3);
+  RefineOptions never;
+  never.split_boundary = true;
+  never.no_progress_passes = 0;
+  TetMesh reference = tagged_box(2, 0.0);
+  const RefineReport without_rule = refine_to_size(reference, h, never);
+  ASSERT_EQ(without_rule.stop, RefineStop::kConverged);
+  RefineOptions options = never;
+  options.no_progress_passes = RefineOptions{}.no_progress_passes;
+  TetMesh m = tagged_box(2, 0.0);
+  const Snapshot before = snapshot(m, {});
+  const RefineReport r = refine_to_size(m, h, options);
+  expect_invariants(m, before, {}, false);
+  EXPECT_EQ(r.stop, RefineStop::kConverged) << refine_stop_name(r.stop);
+  EXPECT_EQ(r.passes, without_rule.passes);
+  EXPECT_EQ(m.live_tet_nodes(), reference.live_tet_nodes());
+  EXPECT_EQ(r.long_left, 0);
+}
+
 }  // namespace
 }  // namespace tetmesh::adapt
