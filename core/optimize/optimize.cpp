@@ -364,10 +364,13 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
         "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
             ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
             std::to_string(topology.stats().total()) + " flips, " +
-            std::to_string(smoother.stats().moves) + " moves, " + std::to_string(seconds()) +
-            " s (topology " + std::to_string(topology_seconds) + ", smoothing " +
-            std::to_string(smoothing_seconds) + ", composite " + std::to_string(composite_seconds) +
-            ")");
+            std::to_string(smoother.stats().moves) + " moves of " +
+            std::to_string(smoother.stats().attempts) + " tries (" +
+            std::to_string(smoother.stats().skipped_settled) + " settled and " +
+            std::to_string(smoother.stats().skipped_good) + " good stars skipped), " +
+            std::to_string(seconds()) + " s (topology " + std::to_string(topology_seconds) +
+            ", smoothing " + std::to_string(smoothing_seconds) + ", composite " +
+            std::to_string(composite_seconds) + ")");
     if (report_progress("cycle", cycle)) break;
     const bool improved = previous_max - current_max >= options.min_improvement ||
                           previous_free_max - free_max >= options.min_improvement;

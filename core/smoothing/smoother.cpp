@@ -74,6 +74,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       // A settled node stays in the colouring (so the order of the others does not change)
       // but is tried only once its star changes.
       marked_[v] = remember && settled_[v] ? 2 : 1;
+      stats_.skipped_settled += marked_[v] == 2;
       marked.push_back(v);
     }
   std::sort(marked.begin(), marked.end());  // a fixed visiting order: deterministic output
@@ -158,8 +159,10 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       for (size_t w = 0; w < work_.size(); ++w) {
         if (accepted_[w] == kSkipped) {
           marked_[marked[work_[w]]] = 3;  // not tried, so not settled either
+          ++stats_.skipped_good;
           continue;
         }
+        ++stats_.attempts;
         if (!accepted_[w]) continue;
         const int32_t i = work_[w];
         const int32_t* star = star_tets_.data() + star_offsets_[i];

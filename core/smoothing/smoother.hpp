@@ -55,6 +55,11 @@ struct SmoothingOptions {
 struct SmoothingStats {
   int64_t moves = 0;               // accepted node moves
   int64_t distribution_moves = 0;  // of them, moves for the distribution objective
+  int64_t attempts = 0;            // guarded moves tried (accepted or rejected)
+  int64_t skipped_good = 0;        // tries left out because the star was below the floor
+  // Nodes a run starts without trying, rejected at their present star before
+  // (remember_settled); a neighbour's move in the run makes them tried again.
+  int64_t skipped_settled = 0;
 };
 
 class Smoother {

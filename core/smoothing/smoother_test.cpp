@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "mesh/mesh_builders.hpp"
@@ -175,6 +176,63 @@ TEST(Smoother, RememberingSettledNodesGivesTheSameResultAsTryingEveryNode) {
   EXPECT_GT(moves[0], 0);
   EXPECT_EQ(moves[1], moves[0]);
   EXPECT_EQ(xyz[1], xyz[0]);
+}
+
+// A node rejected at its star is not tried again until that star changes: a second run over
+// the same nodes after a run that converged makes no try at all, and after one star changes
+// (reported by invalidate()) only the reported nodes are tried.
+TEST(Smoother, NodeWhoseStarDidNotChangeIsNotTriedAgain) {
+  MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 29);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  SmoothingOptions options;
+  options.sweeps = 1000;  // until no node moves
+  options.remember_settled = true;
+  Smoother s(m, costs, options);
+  std::vector<int32_t> nodes, touched, star, changed;
+  std::vector<uint8_t> visited;
+  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  ASSERT_TRUE(s.run(nodes, touched));
+  ASSERT_GT(s.stats().moves, 0);
+  const int64_t tries = s.stats().attempts;
+  const std::vector<double> settled_xyz = m.coordinates();
+
+  touched.clear();
+  ASSERT_TRUE(s.run(nodes, touched));
+  EXPECT_EQ(s.stats().attempts, tries);
+  EXPECT_GT(s.stats().skipped_settled, 0);
+  EXPECT_TRUE(touched.empty());
+  EXPECT_EQ(m.coordinates(), settled_xyz);
+
+  // One star changes outside the smoother (as a flip would change it).
+  const int32_t v = 3 * 49 + 3 * 7 + 3;
+  ASSERT_TRUE(m.node_movable(v));
+  m.node(v)[1] += 2e-3;
+  m.tets_around_node(v, star, visited);
+  changed.clear();
+  for (int32_t t : star) {
+    costs.refresh(m, t);
+    changed.insert(changed.end(), m.tet(t), m.tet(t) + 4);
+  }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  s.invalidate(changed);
+  const int64_t before = s.stats().attempts;
+  s.set_sweeps(1);
+  touched.clear();
+  ASSERT_TRUE(s.run(nodes, touched));
+  const int64_t retried = s.stats().attempts - before;
+  EXPECT_GT(retried, 0);
+  // The reported nodes, and in later colours of the sweep the neighbours of those that moved:
+  // a small part of the free nodes, all of which the first run tried.
+  int64_t free_nodes = 0;
+  for (int32_t u = 0; u < m.node_count(); ++u) free_nodes += m.node_movable(u);
+  EXPECT_LT(retried, free_nodes / 3);
+  EXPECT_GE(tries, free_nodes);
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+  EXPECT_TRUE(m.check().ok);
 }
 
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {

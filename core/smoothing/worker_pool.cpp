@@ -1,14 +1,41 @@
 #include "smoothing/worker_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace tetmesh {
 
 namespace {
 
 // Polls before sleeping: the loops are short (one colour of a sweep, often well under a
-// millisecond), and a futex wake-up costs about as much as a small loop.
-constexpr int kSpins = 2000;
+// millisecond), and a futex wake-up costs about as much as a small loop. The poll is bounded
+// in time, not in yields: 2000 yields kept a worker spinning through most of the serial work
+// between loops (2 threads burnt 1.69x the CPU of one), since a yield returns at once when
+// nothing else waits for the core.
+constexpr auto kSpinTime = std::chrono::microseconds(50);
+// Polls between clock reads.
+constexpr int kPollsPerClockRead = 64;
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+// Polls `ready` for up to kSpinTime; true once it holds.
+template <class Ready>
+bool spin_until(const Ready& ready) {
+  const auto deadline = std::chrono::steady_clock::now() + kSpinTime;
+  for (;;) {
+    for (int k = 0; k < kPollsPerClockRead; ++k) {
+      if (ready()) return true;
+      cpu_relax();
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return ready();
+  }
+}
 
 }  // namespace
 
@@ -57,11 +84,8 @@ void WorkerPool::run_chunk(int worker) {
 void WorkerPool::work(int worker) {
   uint64_t seen = 0;
   for (;;) {
-    bool ready = false;
-    for (int spin = 0; spin < kSpins && !ready; ++spin) {
-      ready = generation_.load(std::memory_order_acquire) != seen;
-      if (!ready) std::this_thread::yield();
-    }
+    const bool ready =
+        spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; });
     if (!ready) {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock,
@@ -104,11 +128,7 @@ void WorkerPool::start(size_t count, int threads, size_t grain, const Body& body
   }
   wake_.notify_all();
   run_chunk(0);
-  bool finished = false;
-  for (int spin = 0; spin < kSpins && !finished; ++spin) {
-    finished = pending_.load(std::memory_order_acquire) == 0;
-    if (!finished) std::this_thread::yield();
-  }
+  const bool finished = spin_until([&] { return pending_.load(std::memory_order_acquire) == 0; });
   if (!finished) {
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });

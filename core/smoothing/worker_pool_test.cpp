@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 namespace tetmesh {
 namespace {
@@ -46,6 +48,22 @@ TEST(WorkerPool, ManyShortLoopsInARow) {
   for (size_t loop = 0; loop < sums.size(); ++loop) {
     const int64_t n = static_cast<int64_t>(100 + loop % 7);
     EXPECT_EQ(sums[loop], n * (n - 1) / 2);
+  }
+}
+
+TEST(WorkerPool, WorkersAsleepAfterALongSerialGapStillRunTheirChunks) {
+  // The workers poll only briefly (tens of microseconds) before they block: a serial phase
+  // longer than that (a topology batch's flips) must find them asleep and wake them.
+  WorkerPool pool(2);
+  for (int loop = 0; loop < 20; ++loop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(loop % 3 == 0 ? 3 : 0));
+    std::vector<int> worker_of(64, -1);
+    pool.run(worker_of.size(), 2, [&](size_t begin, size_t end, int worker) {
+      for (size_t i = begin; i < end; ++i) worker_of[i] = worker;
+    });
+    // Fixed chunks: the second half is always the worker's, asleep or not.
+    EXPECT_EQ(worker_of.front(), 0);
+    EXPECT_EQ(worker_of.back(), 1) << loop;
   }
 }
 
