@@ -147,6 +147,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           }
           accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
                                                : move_guarded(marked[i], star, count, scratch);
+          if (accepted_[w]) mark_star_changed(star, count, remember);
         }
       };
       // Below some tens of nodes a thread costs more than it saves.
@@ -171,12 +172,6 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
         ++stats_.moves;
         if (options_.distribution) ++stats_.distribution_moves;
         add_touched(star, count, touched_tets);
-        for (int j = 0; j < count; ++j)
-          for (int k = 0; k < 4; ++k) {
-            const int32_t u = mesh_.tet(star[j])[k];
-            if (marked_[u]) marked_[u] = 1;
-            if (remember) settled_[u] = 0;
-          }
       }
     }
     if (moved == 0) break;
@@ -197,6 +192,20 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
 void Smoother::invalidate(const std::vector<int32_t>& nodes) {
   for (int32_t v : nodes)
     if (v >= 0 && static_cast<size_t>(v) < settled_.size()) settled_[v] = 0;
+}
+
+void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) {
+  // Runs inside a colour's parallel loop. Two nodes of a colour can share a neighbour, so
+  // two threads may store to one flag: the stores are atomic, and since they all store the
+  // same value (a marked node becomes "to retry", a settled flag is cleared) and nothing
+  // reads these flags until the colour ends, the outcome does not depend on the threads.
+  for (int j = 0; j < count; ++j)
+    for (int k = 0; k < 4; ++k) {
+      const int32_t u = mesh_.tet(star[j])[k];
+      uint8_t* mark = &marked_[u];
+      if (__atomic_load_n(mark, __ATOMIC_RELAXED)) __atomic_store_n(mark, 1, __ATOMIC_RELAXED);
+      if (remember) __atomic_store_n(&settled_[u], 0, __ATOMIC_RELAXED);
+    }
 }
 
 void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
