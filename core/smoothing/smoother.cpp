@@ -1,6 +1,7 @@
 #include "smoothing/smoother.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 
@@ -79,27 +80,9 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
     }
   std::sort(marked.begin(), marked.end());  // a fixed visiting order: deterministic output
   // Smoothing never changes connectivity: walk each star once, not once per sweep.
-  star_offsets_.assign(1, 0);
-  star_tets_.clear();
-  if (!options_.seed_mode && marked.size() * 8 > static_cast<size_t>(mesh_.node_count())) {
-    // Stars of many nodes (the distribution stage takes every node): reserve their exact
-    // size, counted over the tets. Grown by doubling, the spare capacity of this array was
-    // up to 16 bytes a tet of the mesh.
-    size_t total = 0;
-    for (int32_t t = 0; t < mesh_.tet_slot_count(); ++t)
-      if (mesh_.tet_alive(t))
-        for (int k = 0; k < 4; ++k) total += marked_[mesh_.tet(t)[k]] != 0;
-    star_offsets_.reserve(marked.size() + 1);
-    star_tets_.reserve(total);
-  }
-  if (!options_.seed_mode)
-    for (int32_t v : marked) {
-      mesh_.tets_around_node(v, star_, visited_);
-      star_tets_.insert(star_tets_.end(), star_.begin(), star_.end());
-      star_offsets_.push_back(static_cast<int32_t>(star_tets_.size()));
-    }
-  if (!options_.seed_mode) colour_nodes(marked);
   scratch_.resize(static_cast<size_t>(std::max(1, options_.threads)));
+  if (!options_.seed_mode) walk_stars(marked);
+  if (!options_.seed_mode) colour_nodes(marked);
   // Each tet is reported once per run: with ~25 tets a star and many moves, the list would
   // otherwise be the largest allocation of a run on a big mesh.
   touched_mark_.resize(mesh_.tet_slot_count(), 0);
@@ -192,6 +175,60 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
 void Smoother::invalidate(const std::vector<int32_t>& nodes) {
   for (int32_t v : nodes)
     if (v >= 0 && static_cast<size_t>(v) < settled_.size()) settled_[v] = 0;
+}
+
+void Smoother::walk_stars(const std::vector<int32_t>& marked) {
+  star_offsets_.assign(1, 0);
+  star_tets_.clear();
+  const size_t count = marked.size();
+  if (count * 8 > static_cast<size_t>(mesh_.node_count())) {
+    // Stars of many nodes (the distribution stage takes every node): their exact sizes,
+    // counted over the tets, give each star its place, so the walks can run in parallel
+    // and the array is allocated once (grown by doubling, its spare capacity was up to 16
+    // bytes a tet of the mesh).
+    star_size_.assign(mesh_.node_count(), 0);
+    for (int32_t t = 0; t < mesh_.tet_slot_count(); ++t)
+      if (mesh_.tet_alive(t))
+        for (int k = 0; k < 4; ++k) {
+          const int32_t u = mesh_.tet(t)[k];
+          if (marked_[u]) ++star_size_[u];
+        }
+    star_offsets_.resize(count + 1);
+    for (size_t i = 0; i < count; ++i)
+      star_offsets_[i + 1] = star_offsets_[i] + star_size_[marked[i]];
+    std::vector<int32_t>().swap(star_size_);
+    star_tets_.resize(static_cast<size_t>(star_offsets_[count]));
+    std::atomic<bool> mismatch{false};
+    auto walk = [&](size_t begin, size_t end, int worker) {
+      Scratch& scratch = scratch_[static_cast<size_t>(worker)];
+      // Worker 0 is the caller: the serial walks' scratch, kept between runs.
+      std::vector<uint8_t>& visited = worker == 0 ? visited_ : scratch.visited;
+      for (size_t i = begin; i < end; ++i) {
+        mesh_.tets_around_node(marked[i], scratch.star, visited);
+        if (static_cast<int32_t>(scratch.star.size()) != star_offsets_[i + 1] - star_offsets_[i]) {
+          mismatch.store(true, std::memory_order_relaxed);
+          return;
+        }
+        std::copy(scratch.star.begin(), scratch.star.end(), star_tets_.begin() + star_offsets_[i]);
+      }
+    };
+    const int threads =
+        static_cast<int>(std::min(scratch_.size(), std::max<size_t>(1, count / kNodesPerThread)));
+    if (threads <= 1 || !pool_)
+      walk(0, count, 0);
+    else
+      pool_->run(count, threads, walk);
+    for (size_t k = 1; k < scratch_.size(); ++k) std::vector<uint8_t>().swap(scratch_[k].visited);
+    if (!mismatch.load()) return;
+    // A star the face walk does not reach whole (not seen on a valid mesh): walk serially.
+    star_offsets_.assign(1, 0);
+    star_tets_.clear();
+  }
+  for (int32_t v : marked) {
+    mesh_.tets_around_node(v, star_, visited_);
+    star_tets_.insert(star_tets_.end(), star_.begin(), star_.end());
+    star_offsets_.push_back(static_cast<int32_t>(star_tets_.size()));
+  }
 }
 
 void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) {

@@ -94,14 +94,18 @@ class Smoother {
   // Per-thread scratch of a move.
   struct Scratch {
     std::vector<double> trial_costs;
-    std::vector<Vec3> gradients;  // of the nearly-worst tets, or of the whole star
-    std::vector<int> order;       // star positions in the order a trial evaluates them
+    std::vector<Vec3> gradients;   // of the nearly-worst tets, or of the whole star
+    std::vector<int> order;        // star positions in the order a trial evaluates them
+    std::vector<int32_t> star;     // a star walk's output
+    std::vector<uint8_t> visited;  // a star walk's scratch (one byte a tet slot)
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.
   bool move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch);
   bool move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch);
   void colour_nodes(const std::vector<int32_t>& marked);
+  // The stars of the marked nodes into star_offsets_ / star_tets_, in their order.
+  void walk_stars(const std::vector<int32_t>& marked);
   // After v's move: the marked nodes of v's star are to be tried again, none is settled.
   void mark_star_changed(const int32_t* star, int count, bool remember);
   void add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets);
@@ -113,6 +117,7 @@ class Smoother {
   SmoothingStats stats_;
   std::vector<int32_t> star_;
   std::vector<int32_t> star_offsets_, star_tets_;     // stars of the marked nodes (CSR)
+  std::vector<int32_t> star_size_;                    // per node, while the stars are walked
   std::vector<uint8_t> visited_;                      // scratch for star walks
   std::vector<uint8_t> marked_;                       // scratch for de-duplicating nodes
   std::vector<uint8_t> touched_mark_;                 // tets already in this run's touched list

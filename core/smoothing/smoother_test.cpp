@@ -235,6 +235,47 @@ TEST(Smoother, NodeWhoseStarDidNotChangeIsNotTriedAgain) {
   EXPECT_TRUE(m.check().ok);
 }
 
+// The stars are walked in parallel when a run takes many nodes, each moved node's star is
+// marked for retry by the thread that moved it, and the colours move on the pool: none of
+// it may change the result. Both objectives, every node (the parallel walk's case) and a
+// few nodes (the serial walk's).
+TEST(Smoother, SameResultForAnyThreadCount) {
+  std::vector<double> xyz[3];
+  int64_t moves[3] = {0, 0, 0}, tries[3] = {0, 0, 0};
+  for (int threads = 1; threads <= 3; ++threads) {
+    MeshArrays a = structured_box_mesh(7, 7, 7, 0.3, 31);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    SmoothingOptions options;
+    options.sweeps = 3;
+    options.remember_settled = true;
+    options.threads = threads;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> all, few, touched;
+    for (int32_t v = 0; v < m.node_count(); ++v) all.push_back(v);
+    for (int32_t v = 0; v < m.node_count(); v += 13) few.push_back(v);
+    ASSERT_TRUE(s.run(all, touched));
+    ASSERT_TRUE(s.run(few, touched));
+    s.set_distribution(true, costs.max_cost(m));
+    ASSERT_TRUE(s.run(all, touched));
+    ASSERT_TRUE(s.run(few, touched));
+    const int i = threads - 1;
+    xyz[i] = m.coordinates();
+    moves[i] = s.stats().moves;
+    tries[i] = s.stats().attempts;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+    EXPECT_TRUE(m.check().ok);
+  }
+  EXPECT_GT(moves[0], 0);
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_EQ(moves[i], moves[0]);
+    EXPECT_EQ(tries[i], tries[0]);
+    EXPECT_EQ(xyz[i], xyz[0]);
+  }
+}
+
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
   MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 2);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
