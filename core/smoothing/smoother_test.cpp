@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "mesh/mesh_builders.hpp"
@@ -175,6 +176,104 @@ TEST(Smoother, RememberingSettledNodesGivesTheSameResultAsTryingEveryNode) {
   EXPECT_GT(moves[0], 0);
   EXPECT_EQ(moves[1], moves[0]);
   EXPECT_EQ(xyz[1], xyz[0]);
+}
+
+// A node rejected at its star is not tried again until that star changes: a second run over
+// the same nodes after a run that converged makes no try at all, and after one star changes
+// (reported by invalidate()) only the reported nodes are tried.
+TEST(Smoother, NodeWhoseStarDidNotChangeIsNotTriedAgain) {
+  MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 29);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  SmoothingOptions options;
+  options.sweeps = 1000;  // until no node moves
+  options.remember_settled = true;
+  Smoother s(m, costs, options);
+  std::vector<int32_t> nodes, touched, star, changed;
+  std::vector<uint8_t> visited;
+  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  ASSERT_TRUE(s.run(nodes, touched));
+  ASSERT_GT(s.stats().moves, 0);
+  const int64_t tries = s.stats().attempts;
+  const std::vector<double> settled_xyz = m.coordinates();
+
+  touched.clear();
+  ASSERT_TRUE(s.run(nodes, touched));
+  EXPECT_EQ(s.stats().attempts, tries);
+  EXPECT_GT(s.stats().skipped_settled, 0);
+  EXPECT_TRUE(touched.empty());
+  EXPECT_EQ(m.coordinates(), settled_xyz);
+
+  // One star changes outside the smoother (as a flip would change it).
+  const int32_t v = 3 * 49 + 3 * 7 + 3;
+  ASSERT_TRUE(m.node_movable(v));
+  m.node(v)[1] += 2e-3;
+  m.tets_around_node(v, star, visited);
+  changed.clear();
+  for (int32_t t : star) {
+    costs.refresh(m, t);
+    changed.insert(changed.end(), m.tet(t), m.tet(t) + 4);
+  }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  s.invalidate(changed);
+  const int64_t before = s.stats().attempts;
+  s.set_sweeps(1);
+  touched.clear();
+  ASSERT_TRUE(s.run(nodes, touched));
+  const int64_t retried = s.stats().attempts - before;
+  EXPECT_GT(retried, 0);
+  // The reported nodes, and in later colours of the sweep the neighbours of those that moved:
+  // a small part of the free nodes, all of which the first run tried.
+  int64_t free_nodes = 0;
+  for (int32_t u = 0; u < m.node_count(); ++u) free_nodes += m.node_movable(u);
+  EXPECT_LT(retried, free_nodes / 3);
+  EXPECT_GE(tries, free_nodes);
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+  EXPECT_TRUE(m.check().ok);
+}
+
+// The stars are walked in parallel when a run takes many nodes, each moved node's star is
+// marked for retry by the thread that moved it, and the colours move on the pool: none of
+// it may change the result. Both objectives, every node (the parallel walk's case) and a
+// few nodes (the serial walk's).
+TEST(Smoother, SameResultForAnyThreadCount) {
+  std::vector<double> xyz[3];
+  int64_t moves[3] = {0, 0, 0}, tries[3] = {0, 0, 0};
+  for (int threads = 1; threads <= 3; ++threads) {
+    MeshArrays a = structured_box_mesh(7, 7, 7, 0.3, 31);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    costs.cost_fn = quality::cost;
+    costs.refresh_all(m);
+    SmoothingOptions options;
+    options.sweeps = 3;
+    options.remember_settled = true;
+    options.threads = threads;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> all, few, touched;
+    for (int32_t v = 0; v < m.node_count(); ++v) all.push_back(v);
+    for (int32_t v = 0; v < m.node_count(); v += 13) few.push_back(v);
+    ASSERT_TRUE(s.run(all, touched));
+    ASSERT_TRUE(s.run(few, touched));
+    s.set_distribution(true, costs.max_cost(m));
+    ASSERT_TRUE(s.run(all, touched));
+    ASSERT_TRUE(s.run(few, touched));
+    const int i = threads - 1;
+    xyz[i] = m.coordinates();
+    moves[i] = s.stats().moves;
+    tries[i] = s.stats().attempts;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+    EXPECT_TRUE(m.check().ok);
+  }
+  EXPECT_GT(moves[0], 0);
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_EQ(moves[i], moves[0]);
+    EXPECT_EQ(tries[i], tries[0]);
+    EXPECT_EQ(xyz[i], xyz[0]);
+  }
 }
 
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
