@@ -65,9 +65,15 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
   // A triangle is recovered when its three edges and then the face itself are.
   auto try_triangle = [&](int32_t i) {
     const int32_t* t = &tris[3 * static_cast<size_t>(i)];
-    for (int k = 0; k < 3; ++k)
-      if (!rec.recover_by_flips({t[k], t[(k + 1) % 3], -1})) return false;
-    if (!rec.recover_by_flips({t[0], t[1], t[2]})) return false;
+    // Flips first; where they stop, the crossed tets re-coned from a node of the target.
+    const auto recover = [&](const Target& target) {
+      return rec.recover_by_flips(target) || rec.recover_by_cavity(target);
+    };
+    bool edges = true;
+    for (int k = 0; k < 3 && edges; ++k) edges = recover({t[k], t[(k + 1) % 3], -1});
+    if (!(edges && recover({t[0], t[1], t[2]})) &&
+        !rec.recover_face_by_half_cavities({t[0], t[1], t[2]}))
+      return false;
     rec.recovered.insert(sorted_face(t[0], t[1], t[2]));
     return true;
   };

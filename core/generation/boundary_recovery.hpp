@@ -28,6 +28,7 @@ namespace tetmesh::generation {
 struct RecoveryOptions {
   int max_ring = 14;               // edge rings larger than this are not retriangulated
   int search_depth = 3;            // longest flip sequence tried when no single flip helps
+  int max_cavity_tets = 256;       // largest cavity re-coned from a node of the target
   int max_steiner_per_item = 6;    // Steiner points per missing triangle
   int64_t max_steiner_total = -1;  // -1: no global bound; 0: flips only
   // Splits of surface edges (ON the surface, suppressed into the volume at the end);
@@ -45,6 +46,7 @@ struct RecoveryStats {
   int64_t surface_steiner_points = 0;     // edge midpoints put on the surface
   int64_t suppressed_steiner_points = 0;  // of those, moved off the surface at the end
   int64_t flips_2_3 = 0, edge_removals = 0;
+  int64_t cavity_retetrahedralizations = 0;  // crossed tets re-coned from a target node
   int64_t steiner_moves = 0;  // moves that opened flat tets around Steiner points at the end
   std::vector<int32_t> unrecovered_triangles;  // indices into tris, ascending
 };

@@ -221,5 +221,83 @@ TEST(BoundaryRecovery, BentParallelogramsComeBackByRemovingTheOtherDiagonal_S12B
     }
 }
 
+// The Delaunay mesh of a surface's nodes in a box with the given margin (as generate makes
+// it before recovery, without the tiling points).
+Case surface_case(const char* path, double margin) {
+  const io::SurfaceData surface = io::read_surface(path);
+  Case c{bounding_box_mesh(surface.xyz, margin), surface.tris};
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < c.mesh.node_count(); ++v) nodes.push_back(v);
+  PointInserter inserter(c.mesh);
+  for (int32_t v : brio_order(c.mesh, nodes, 1))
+    EXPECT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  for (int32_t& v : c.tris) v += kBoxCornerCount;
+  return c;
+}
+
+// The recovery of `c` by flips alone against flips and cavity cones (no Steiner point, no
+// surface split in either); the second one is applied to c.
+struct ConeGain {
+  RecoveryStats flips, cones;
+};
+
+ConeGain recover_with_and_without_cones(Case& c) {
+  RecoveryOptions options;
+  options.max_cavity_tets = 0;
+  options.max_surface_splits = 0;
+  options.max_steiner_total = 0;
+  ConeGain gain;
+  {
+    Case without = c;
+    gain.flips = recover_boundary(without.mesh, without.tris, options);
+  }
+  options.max_cavity_tets = RecoveryOptions().max_cavity_tets;
+  gain.cones = recover_boundary(c.mesh, c.tris, options);
+  return gain;
+}
+
+void expect_valid(const Case& c, double volume) {
+  const MeshCheck check = c.mesh.check();
+  EXPECT_TRUE(check.ok) << check.message;
+  EXPECT_NEAR(c.mesh.total_volume(), volume, 1e-12 * volume);
+}
+
+// S07's cavity: 8,990 nodes on one sphere, so the Delaunay mesh is made of slivers and 1,542
+// surface edges are slightly reflex. A missing edge passes beside a fan of slivers that no
+// single flip shortens, and surface splits did not help either (70 triangles were left in
+// generate). Re-coning the crossed tets from a node of the missing edge recovers them with
+// no Steiner point: in generate (tiling points inside the cavity) all of them; here, on the
+// bare Delaunay mesh of the surface nodes, 799 left by flips become 114.
+TEST(BoundaryRecovery, NearCosphericalSphereComesBackByCavityCones_S07SphereSlivers) {
+  Case c = surface_case(
+      TETMESH_TEST_DATA_DIR "/surfaces/S07_queso_cube_with_cavity/queso_cube_with_cavity.off", 1.0);
+  const double volume = c.mesh.total_volume();
+  const ConeGain gain = recover_with_and_without_cones(c);
+  EXPECT_GT(gain.flips.unrecovered, 0);
+  EXPECT_GT(gain.cones.cavity_retetrahedralizations, 0);
+  EXPECT_LT(gain.cones.unrecovered, gain.flips.unrecovered / 5);
+  EXPECT_EQ(gain.cones.steiner_points + gain.cones.surface_steiner_points, 0);
+  for (size_t i = 0; i < c.tris.size() / 3; ++i) {
+    const bool lost = std::binary_search(gain.cones.unrecovered_triangles.begin(),
+                                         gain.cones.unrecovered_triangles.end(), int32_t(i));
+    EXPECT_EQ(mesh_has_face(c.mesh, c.tris[3 * i], c.tris[3 * i + 1], c.tris[3 * i + 2]), !lost)
+        << "triangle " << i;
+  }
+  expect_valid(c, volume);
+}
+
+// S01's cylinders (radius 5, strips 20 by 0.98, end circles cospherical): the same fans of
+// slivers. Cavity cones recover most of what flips leave (187 become 34 here), and the mesh
+// stays valid.
+TEST(BoundaryRecovery, CosphericalCylinderStripsComeBackByCavityCones_S01HingeStrips) {
+  Case c = surface_case(TETMESH_TEST_DATA_DIR "/surfaces/S01_netgen_hinge/hinge.stl", 0.1);
+  const double volume = c.mesh.total_volume();
+  const ConeGain gain = recover_with_and_without_cones(c);
+  EXPECT_GT(gain.cones.cavity_retetrahedralizations, 0);
+  EXPECT_LT(gain.cones.unrecovered, gain.flips.unrecovered / 2);
+  EXPECT_EQ(gain.cones.steiner_points + gain.cones.surface_steiner_points, 0);
+  expect_valid(c, volume);
+}
+
 }  // namespace
 }  // namespace tetmesh::generation

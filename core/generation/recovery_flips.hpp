@@ -56,6 +56,19 @@ class Recoverer {
   // 1-4 split never touches a recovered face.
   bool add_steiner(const Target& t, int attempt);
 
+  // The tets the target crosses (grown while needed) re-coned from one of its nodes, so the
+  // target appears without a Steiner point (cavity_retetrahedralization.cpp): for the
+  // crossings no sequence of single flips removes. False, with the mesh unchanged, if no
+  // node of the target sees the whole cavity, or the cavity would remove a recovered face
+  // or a required edge.
+  bool recover_by_cavity(const Target& t);
+
+  // The missing triangle t (its edges missing or not) by Si's face recovery without Steiner
+  // points: the tets it crosses are removed, and each of the two half-cavities, bounded by
+  // its side's faces and the triangle, is coned from one of its nodes that sees them all.
+  // False, with the mesh unchanged, if a half-cavity is not closed or no node sees it.
+  bool recover_face_by_half_cavities(const Target& t);
+
   // A mesh edge that crosses the missing edge t in its plane (tet, x, y); false if none.
   bool coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y);
 
@@ -150,8 +163,21 @@ class Recoverer {
   // sequence is undone.
   bool flip_best(const Target& t, int depth, int raised);
 
+  // Cones the cavity `cavity_` from `apex` (growing it across faces the apex does not see);
+  // false, with the mesh unchanged, if that fails or the target is still missing.
+  bool cone_cavity(const Target& t, int32_t apex);
+
+  // The tets whose interior the triangle t crosses, into cavity_ (a search from t.a's star).
+  void collect_face_cavity(const Target& t);
+  // Cones one half-cavity (boundary faces as 4 t + f, the triangle oriented away from the
+  // half's side `side`) from one of its nodes; appends the tets to `cone`.
+  bool cone_half(const Target& t, int side, const std::vector<int32_t>& faces,
+                 std::vector<int32_t>& cone);
+
   TetMesh& m_;
   RecoveryOptions options_;
+  std::vector<int32_t> cavity_;
+  std::vector<uint8_t> in_cavity_;  // all zero between uses
   std::vector<Crossing> crossings_;
   std::vector<int32_t> hit_, queue_, slots_, star_, old_, probe_;
   mutable std::vector<uint8_t> visited_;  // all zero between uses
