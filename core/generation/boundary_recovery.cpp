@@ -69,11 +69,9 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
     const auto recover = [&](const Target& target) {
       return rec.recover_by_flips(target) || rec.recover_by_cavity(target);
     };
-    bool edges = true;
-    for (int k = 0; k < 3 && edges; ++k) edges = recover({t[k], t[(k + 1) % 3], -1});
-    if (!(edges && recover({t[0], t[1], t[2]})) &&
-        !rec.recover_face_by_half_cavities({t[0], t[1], t[2]}))
-      return false;
+    for (int k = 0; k < 3; ++k)
+      if (!recover({t[k], t[(k + 1) % 3], -1})) return false;
+    if (!recover({t[0], t[1], t[2]})) return false;
     rec.recovered.insert(sorted_face(t[0], t[1], t[2]));
     return true;
   };

@@ -63,12 +63,6 @@ class Recoverer {
   // or a required edge.
   bool recover_by_cavity(const Target& t);
 
-  // The missing triangle t (its edges missing or not) by Si's face recovery without Steiner
-  // points: the tets it crosses are removed, and each of the two half-cavities, bounded by
-  // its side's faces and the triangle, is coned from one of its nodes that sees them all.
-  // False, with the mesh unchanged, if a half-cavity is not closed or no node sees it.
-  bool recover_face_by_half_cavities(const Target& t);
-
   // A mesh edge that crosses the missing edge t in its plane (tet, x, y); false if none.
   bool coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y);
 
@@ -166,13 +160,6 @@ class Recoverer {
   // Cones the cavity `cavity_` from `apex` (growing it across faces the apex does not see);
   // false, with the mesh unchanged, if that fails or the target is still missing.
   bool cone_cavity(const Target& t, int32_t apex);
-
-  // The tets whose interior the triangle t crosses, into cavity_ (a search from t.a's star).
-  void collect_face_cavity(const Target& t);
-  // Cones one half-cavity (boundary faces as 4 t + f, the triangle oriented away from the
-  // half's side `side`) from one of its nodes; appends the tets to `cone`.
-  bool cone_half(const Target& t, int side, const std::vector<int32_t>& faces,
-                 std::vector<int32_t>& cone);
 
   TetMesh& m_;
   RecoveryOptions options_;
