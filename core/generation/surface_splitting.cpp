@@ -36,9 +36,12 @@ class SurfaceSplitter {
   // Flips for the piece's edges and face; true if it is a face now.
   bool recover(int32_t id) {
     const std::array<int32_t, 3>& t = pieces_[id].nodes;
+    const auto recover = [&](const Target& target) {
+      return rec_.recover_by_flips(target) || rec_.recover_by_cavity(target);
+    };
     for (int k = 0; k < 3; ++k)
-      if (!rec_.recover_by_flips({t[k], t[(k + 1) % 3], -1})) return false;
-    if (!rec_.recover_by_flips({t[0], t[1], t[2]})) return false;
+      if (!recover({t[k], t[(k + 1) % 3], -1})) return false;
+    if (!recover({t[0], t[1], t[2]})) return false;
     rec_.recovered.insert(sorted_face(t[0], t[1], t[2]));
     set_tag(t, kProtected);
     return true;
