@@ -299,5 +299,21 @@ TEST(BoundaryRecovery, CosphericalCylinderStripsComeBackByCavityCones_S01HingeSt
   expect_valid(c, volume);
 }
 
+// The rest of S01 (16 triangles of the strips and of the planar fans at z = 5, whose long
+// edges neither flips nor cones from their nodes bring back): surface splits, whose pieces
+// now also come back by cavity cones, then the suppression of every split point. All 1,212
+// triangles are recovered and the surface nodes stay bit-identical.
+TEST(BoundaryRecovery, HingeComesBackWithConedPiecesOfSurfaceSplits_S01HingeStrips) {
+  Case c = surface_case(TETMESH_TEST_DATA_DIR "/surfaces/S01_netgen_hinge/hinge.stl", 0.1);
+  const double volume = c.mesh.total_volume();
+  const std::vector<double> surface_xyz(c.mesh.coordinates());
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_EQ(stats.triangles, 1212);
+  EXPECT_GT(stats.cavity_retetrahedralizations, 0);
+  EXPECT_EQ(stats.suppressed_steiner_points, stats.surface_steiner_points);
+  expect_recovered(c, stats, volume);
+  EXPECT_TRUE(std::equal(surface_xyz.begin(), surface_xyz.end(), c.mesh.coordinates().begin()));
+}
+
 }  // namespace
 }  // namespace tetmesh::generation
