@@ -65,9 +65,13 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
   // A triangle is recovered when its three edges and then the face itself are.
   auto try_triangle = [&](int32_t i) {
     const int32_t* t = &tris[3 * static_cast<size_t>(i)];
+    // Flips first; where they stop, the crossed tets re-coned from a node of the target.
+    const auto recover = [&](const Target& target) {
+      return rec.recover_by_flips(target) || rec.recover_by_cavity(target);
+    };
     for (int k = 0; k < 3; ++k)
-      if (!rec.recover_by_flips({t[k], t[(k + 1) % 3], -1})) return false;
-    if (!rec.recover_by_flips({t[0], t[1], t[2]})) return false;
+      if (!recover({t[k], t[(k + 1) % 3], -1})) return false;
+    if (!recover({t[0], t[1], t[2]})) return false;
     rec.recovered.insert(sorted_face(t[0], t[1], t[2]));
     return true;
   };

@@ -56,6 +56,13 @@ class Recoverer {
   // 1-4 split never touches a recovered face.
   bool add_steiner(const Target& t, int attempt);
 
+  // The tets the target crosses (grown while needed) re-coned from one of its nodes, so the
+  // target appears without a Steiner point (cavity_retetrahedralization.cpp): for the
+  // crossings no sequence of single flips removes. False, with the mesh unchanged, if no
+  // node of the target sees the whole cavity, or the cavity would remove a recovered face
+  // or a required edge.
+  bool recover_by_cavity(const Target& t);
+
   // A mesh edge that crosses the missing edge t in its plane (tet, x, y); false if none.
   bool coplanar_crossing(const Target& t, int32_t& tet, int32_t& x, int32_t& y);
 
@@ -150,8 +157,14 @@ class Recoverer {
   // sequence is undone.
   bool flip_best(const Target& t, int depth, int raised);
 
+  // Cones the cavity `cavity_` from `apex` (growing it across faces the apex does not see);
+  // false, with the mesh unchanged, if that fails or the target is still missing.
+  bool cone_cavity(const Target& t, int32_t apex);
+
   TetMesh& m_;
   RecoveryOptions options_;
+  std::vector<int32_t> cavity_;
+  std::vector<uint8_t> in_cavity_;  // all zero between uses
   std::vector<Crossing> crossings_;
   std::vector<int32_t> hit_, queue_, slots_, star_, old_, probe_;
   mutable std::vector<uint8_t> visited_;  // all zero between uses
