@@ -29,6 +29,7 @@ inline sizing::SizingParams params_from(const tetmesh_options_t* options) {
   p.hmin = options->options.hmin;
   p.hmax = options->options.hmax;
   p.hgrad = options->options.hgrad;
+  p.threads = options->options.threads;
   if (p.hmax > 0 && p.hmin > p.hmax)
     invalid("params: hmin = " + std::to_string(p.hmin) +
             " is larger than hmax = " + std::to_string(p.hmax));

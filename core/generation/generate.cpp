@@ -283,6 +283,7 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
     stages.begin("sizing", 0.02);
     sizing::SizingParams params;
     params.hgrad = 1.3;
+    params.threads = options.optimize_options.threads;
     default_field = sizing::VdbSizing::from_surface(surface.xyz.data(), surface.xyz.size() / 3,
                                                     surface.tris.data(), ntris, params);
     sizing = default_field.get();

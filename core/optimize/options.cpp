@@ -35,7 +35,8 @@ const OptionSpec kSpecs[] = {
      "1: when a cycle stalls, (flip, flip) pairs and 2-ring smoothing + flip at the worst tets "
      "(not in seed mode)"},
     {"threads", true, 0, 0, 256,
-     "threads of the smoothing (0: the hardware concurrency); the result is the same for any"},
+     "threads of the optimizer and of the sizing build (0: the hardware concurrency); the result "
+     "is the same for any"},
     {"hmin", false, 0, 0, 1e30, "sizing: smallest target edge length (0: no floor)"},
     {"hmax", false, 0, 0, 1e30,
      "sizing: largest target edge length, also the size far away (0: chosen from the data)"},

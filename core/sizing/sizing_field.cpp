@@ -37,6 +37,8 @@ void validate(const SizingParams& p) {
     bad("voxel_size", p.voxel_size, "must be finite and >= 0");
   if (p.max_voxels < 8 || p.max_voxels > (int64_t{1} << 30))
     bad("max_voxels", static_cast<double>(p.max_voxels), "must be in [8, 2^30]");
+  if (p.threads < 0 || p.threads > 256)
+    bad("threads", static_cast<double>(p.threads), "must be in [0, 256]");
 }
 
 }  // namespace tetmesh::sizing

@@ -51,6 +51,9 @@ struct SizingParams {
   // VdbSizing::from_surface: the sparse multi-level grid of the exact graded field (when
   // graded with hgrad > 1 and no voxel_size is given); false: the single dense-box grid.
   bool multi_level = true;
+  // Threads of the multi-level build (0: the hardware concurrency, at most 8). The grid is
+  // the same for any count.
+  int threads = 0;
 };
 
 // Throws Error(kInvalidArgument) naming the parameter when a value is out of range

@@ -192,8 +192,9 @@ double sample_levels(const VdbSizing::Impl& impl, const Accessors& acc, const do
 // Levels with fewer parents than this are evaluated on the calling thread alone.
 constexpr size_t kParallelParents = 4096;
 
-// Threads for the level evaluation: the machine's cores, at most 8.
-size_t build_threads() {
+// Threads for the level evaluation: the requested count, or the machine's cores, at most 8.
+size_t build_threads(int requested) {
+  if (requested > 0) return static_cast<size_t>(requested);
   const unsigned n = std::thread::hardware_concurrency();
   return std::clamp<size_t>(n, 1, 8);
 }
@@ -211,7 +212,7 @@ struct LatticePoint {
 // is then stored on level l + 1, so the levels are found top-down, evaluating only the 8
 // children of stored voxels, at a cost in proportion to the stored voxels, not the box.
 void build_levels(VdbSizing::Impl& impl, const ConeField& cone, double hmax, double r,
-                  int64_t max_voxels) {
+                  int64_t max_voxels, int requested_threads) {
   const double k = cone.slope();
   double dx0 = cone.smallest() / r;
   double extent = 0.0;
@@ -295,7 +296,8 @@ void build_levels(VdbSizing::Impl& impl, const ConeField& cone, double hmax, dou
         }
       }
     };
-    const size_t threads = current.size() >= kParallelParents ? build_threads() : 1;
+    const size_t threads =
+        current.size() >= kParallelParents ? build_threads(requested_threads) : 1;
     std::vector<std::vector<LatticePoint>> parts(threads);
     {
       // An exception (out of memory) in a worker is carried to this thread, never let out
@@ -447,7 +449,7 @@ std::shared_ptr<const VdbSizing> VdbSizing::from_surface(const double* xyz, size
   try {
     const ConeField cone(std::move(sources), slope);
     impl->hmin = std::max(params.hmin, std::min(cone.smallest(), params.hmax));
-    build_levels(*impl, cone, params.hmax, kVoxelsPerSize, params.max_voxels);
+    build_levels(*impl, cone, params.hmax, kVoxelsPerSize, params.max_voxels, params.threads);
   } catch (const std::bad_alloc&) {
     fail(Status::kOutOfMemory, "sizing: out of memory while building the grid");
   } catch (const openvdb::Exception& e) {

@@ -336,6 +336,37 @@ TEST_F(VdbSizingTest, LevelHintGivesTheSameSamplesAsAFreshSearch) {
   EXPECT_GT(finest, 1000);  // the fine levels were visited, not only the top one
 }
 
+// params.threads sets the build's threads (0: the machine's, at most 8); the levels are
+// merged in a fixed order, so the grid is the same for any count.
+TEST_F(VdbSizingTest, MultiLevelGridIsTheSameForAnyThreadCount) {
+  std::vector<double> xyz;
+  std::vector<int32_t> tris;
+  two_cubes(1e-3, 1e3, xyz, tris);
+  SizingParams params;
+  params.hgrad = 1.3;
+  params.threads = 1;
+  auto one =
+      VdbSizing::from_surface(xyz.data(), xyz.size() / 3, tris.data(), tris.size() / 3, params);
+  params.threads = 3;
+  auto three =
+      VdbSizing::from_surface(xyz.data(), xyz.size() / 3, tris.data(), tris.size() / 3, params);
+  // Large enough that some level is built in parallel (4,096 parents and up).
+  ASSERT_GT(one->active_voxels(), 8u * 4096u);
+  EXPECT_EQ(one->levels(), three->levels());
+  EXPECT_EQ(one->active_voxels(), three->active_voxels());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int t = 0; t < 20000; ++t) {
+    const double r = 1e-4 * std::pow(10.0, 8.0 * (0.5 + 0.5 * unit(rng)));
+    const double p[3] = {r * unit(rng), r * unit(rng), r * unit(rng)};
+    ASSERT_EQ(one->size_at_uncached(p), three->size_at_uncached(p)) << "at distance " << r;
+  }
+  params.threads = -1;
+  EXPECT_THROW(
+      VdbSizing::from_surface(xyz.data(), xyz.size() / 3, tris.data(), tris.size() / 3, params),
+      tetmesh::Error);
+}
+
 TEST_F(VdbSizingTest, SurfaceFieldRespectsHminAndHmax) {
   const Bunny b;
   SizingParams params;
