@@ -363,26 +363,26 @@ def test_closed_mesh():
 
 def test_well_formed_arrays_are_passed_as_is(grid, monkeypatch):
     xyz, tets, _ = grid
-    assert tetmesh._as_c_array(xyz, np.float64, 3, "xyz") is xyz
-    assert tetmesh._as_c_array(tets, np.int32, 4, "tets") is tets
+    assert tetmesh._common._as_c_array(xyz, np.float64, 3, "xyz") is xyz
+    assert tetmesh._common._as_c_array(tets, np.int32, 4, "tets") is tets
     # And the whole constructor never calls ascontiguousarray for them.
     def no_copy(*args, **kwargs):
         raise AssertionError("np.ascontiguousarray called on a well-formed array")
-    monkeypatch.setattr(tetmesh.np, "ascontiguousarray", no_copy)
+    monkeypatch.setattr(tetmesh._common.np, "ascontiguousarray", no_copy)
     tetmesh.Mesh(xyz, tets).close()
 
 
 def test_other_arrays_are_converted(grid):
     xyz, tets, _ = grid
     f_order = np.asfortranarray(xyz)
-    conv = tetmesh._as_c_array(f_order, np.float64, 3, "xyz")
+    conv = tetmesh._common._as_c_array(f_order, np.float64, 3, "xyz")
     assert conv is not f_order and conv.flags.c_contiguous and np.array_equal(conv, xyz)
     with tetmesh.Mesh(xyz.astype(np.float32).tolist(), tets.astype(np.int64)) as m:
         assert m.sizes == (125, 384)
     with pytest.raises(TypeError):
-        tetmesh._as_c_array(tets.astype(float), np.int32, 4, "tets")  # no silent truncation
+        tetmesh._common._as_c_array(tets.astype(float), np.int32, 4, "tets")  # no silent truncation
     with pytest.raises(ValueError):
-        tetmesh._as_c_array(xyz[:, :2], np.float64, 3, "xyz")
+        tetmesh._common._as_c_array(xyz[:, :2], np.float64, 3, "xyz")
 
 
 # ---- errors ----
