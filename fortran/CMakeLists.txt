@@ -24,7 +24,10 @@ set(TETMESH_FORTRAN_OPTIONS -std=f2018)
 configure_file(tetmesh_version.inc.in ${CMAKE_CURRENT_BINARY_DIR}/tetmesh_version.inc @ONLY)
 
 set(TETMESH_FORTRAN_MODULE_DIR ${PROJECT_BINARY_DIR}/fortran/mod)
-add_library(tetmesh_fortran STATIC tetmesh_c.f90 tetmesh.f90)
+set(TETMESH_FORTRAN_MODULES tetmesh_c tetmesh_base tetmesh_mesh_calls tetmesh_sizing_calls
+                            tetmesh_motion_calls tetmesh)
+list(TRANSFORM TETMESH_FORTRAN_MODULES APPEND .f90 OUTPUT_VARIABLE _fortran_sources)
+add_library(tetmesh_fortran STATIC ${_fortran_sources})
 target_compile_options(tetmesh_fortran PRIVATE ${TETMESH_FORTRAN_OPTIONS})
 target_include_directories(tetmesh_fortran PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_target_properties(tetmesh_fortran PROPERTIES Fortran_MODULE_DIRECTORY ${TETMESH_FORTRAN_MODULE_DIR}
@@ -36,13 +39,14 @@ target_include_directories(tetmesh_fortran PUBLIC $<BUILD_INTERFACE:${TETMESH_FO
 target_link_libraries(tetmesh_fortran PUBLIC tetmesh)
 add_library(tetmesh::fortran ALIAS tetmesh_fortran)
 
-# ---- install: libtetmesh_fortran.a, tetmesh.mod + tetmesh_c.mod, the CMake target
+# ---- install: libtetmesh_fortran.a, the .mod files of every module, the CMake target
 # tetmesh::fortran (find_package(tetmesh COMPONENTS fortran)) and tetmesh-fortran.pc.
 # The .mod files are specific to the compiler (and its version) that built them.
 install(TARGETS tetmesh_fortran EXPORT tetmeshFortranTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES ${TETMESH_FORTRAN_MODULE_DIR}/tetmesh.mod ${TETMESH_FORTRAN_MODULE_DIR}/tetmesh_c.mod
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+list(TRANSFORM TETMESH_FORTRAN_MODULES PREPEND ${TETMESH_FORTRAN_MODULE_DIR}/ OUTPUT_VARIABLE _fortran_mods)
+list(TRANSFORM _fortran_mods APPEND .mod)
+install(FILES ${_fortran_mods} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT tetmeshFortranTargets NAMESPACE tetmesh::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tetmesh)
 include(${PROJECT_SOURCE_DIR}/cmake/TetmeshPkgConfig.cmake)

@@ -84,6 +84,8 @@ minor_version=$(echo "$version" | cut -d. -f1,2)
 echo "version $version, SOVERSION $soversion"
 if [[ -n "$fc" ]]; then
   for f in "$libdir/libtetmesh_fortran.a" "$prefix/include/tetmesh.mod" "$prefix/include/tetmesh_c.mod" \
+           "$prefix/include/tetmesh_base.mod" "$prefix/include/tetmesh_mesh_calls.mod" \
+           "$prefix/include/tetmesh_sizing_calls.mod" "$prefix/include/tetmesh_motion_calls.mod" \
            "$libdir/cmake/tetmesh/tetmeshFortranTargets.cmake" "$libdir/pkgconfig/tetmesh-fortran.pc"; do
     [[ -f "$f" ]] || fail "$f not installed"
   done

@@ -12,6 +12,10 @@ add_test(NAME binding_coverage
          COMMAND ${TETMESH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/binding_coverage_test.py
                  --include-dirs "${_header_dirs}"
                  --fortran ${PROJECT_SOURCE_DIR}/fortran/tetmesh_c.f90 ${PROJECT_SOURCE_DIR}/fortran/tetmesh.f90
+                           ${PROJECT_SOURCE_DIR}/fortran/tetmesh_base.f90
+                           ${PROJECT_SOURCE_DIR}/fortran/tetmesh_mesh_calls.f90
+                           ${PROJECT_SOURCE_DIR}/fortran/tetmesh_sizing_calls.f90
+                           ${PROJECT_SOURCE_DIR}/fortran/tetmesh_motion_calls.f90
                  --python ${PROJECT_SOURCE_DIR}/bindings/python/tetmesh/_lib.py)
 # The parsers themselves: each kind of mismatch is reported.
 add_test(NAME binding_abi_parse COMMAND ${TETMESH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/abi_parse_test.py)
