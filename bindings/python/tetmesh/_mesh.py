@@ -269,18 +269,8 @@ class Mesh(_Handle):
         "no_improvement", "cycle_limit", "cancelled") and status ("ok", "stopped early",
         "cancelled").
         """
-        opts = _lib.handle_p()
-        _check(lib.tetmesh_options_create(ctypes.byref(opts)))
+        opts = _options_handle(options)
         try:
-            for key, value in options.items():
-                k = key.encode()
-                if isinstance(value, numbers.Integral):
-                    _check(lib.tetmesh_options_set_int(opts, k, int(value)))
-                elif isinstance(value, numbers.Real):
-                    _check(lib.tetmesh_options_set_real(opts, k, float(value)))
-                else:
-                    raise TypeError("option %r must be an int or a float, got %r" % (key, value))
-
             report = _lib.tetmesh_report()
             report.struct_size = ctypes.sizeof(report)
             raised = []
