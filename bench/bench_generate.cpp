@@ -121,7 +121,11 @@ int main(int argc, char** argv) {
       tetmesh::generation::GenerateOptions options;
       if (method != "seed") options.mesher = tetmesh::generation::Mesher::kTetGen;
       tetmesh::generation::GenerateReport report;
-      mesh = tetmesh::generation::generate_mesh(surface, nullptr, options, &report);
+      // The pipeline's info messages (recovery, apex points) on stderr too.
+      const tetmesh::LogFn log = [](tetmesh::LogLevel level, const std::string& message) {
+        if (level <= tetmesh::LogLevel::kInfo) std::fprintf(stderr, "%s\n", message.c_str());
+      };
+      mesh = tetmesh::generation::generate_mesh(surface, nullptr, options, &report, {}, log);
       // The stages on stderr (the table row stays alone on stdout): wall and CPU seconds.
       for (const auto& st : report.stages)
         std::fprintf(stderr, "stage %-20s %9.3f s wall %9.3f s cpu\n", st.name.c_str(), st.seconds,

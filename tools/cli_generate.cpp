@@ -120,6 +120,7 @@ std::string generate_report_text(const tetmesh_generate_report& r, double bound,
       {"interior points", r.interior_points},
       {"refinement points", r.refinement_points},
       {"simply partitioned removed", r.simply_partitioned_removed},
+      {"apex points", r.apex_points},
       {"optimizer flips", r.optimize_flips},
       {"optimizer node moves", r.optimize_node_moves}};
   for (const auto& c : counts) {
@@ -144,7 +145,8 @@ std::string generate_report_text(const tetmesh_generate_report& r, double bound,
       {"refinement", r.seconds_refinement},
       {"simply partitioned", r.seconds_simply_partitioned},
       {"tetgen", r.seconds_tetgen},
-      {"optimize", r.seconds_optimize}};
+      {"optimize", r.seconds_optimize},
+      {"apex points", r.seconds_apex_points}};
   for (const auto& st : stages) {
     if (st.second <= 0) continue;
     std::snprintf(buf, sizeof buf, "  %-28s %.3f s\n", (std::string("time ") + st.first).c_str(),

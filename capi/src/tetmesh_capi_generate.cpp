@@ -82,6 +82,7 @@ tetmesh_generate_report to_c_report(const tetmesh::generation::GenerateReport& r
   c.interior_points = r.interior_points;
   c.refinement_points = r.refinement_points;
   c.simply_partitioned_removed = r.simply_partitioned_removed;
+  c.apex_points = r.apex_points;
   c.nodes = r.nodes;
   c.tets = r.tets;
   c.max_wcn = r.max_wcn;
@@ -95,11 +96,17 @@ tetmesh_generate_report to_c_report(const tetmesh::generation::GenerateReport& r
   c.optimize_cycles_run = o.cycles_run;
   c.optimize_stop_reason = static_cast<int32_t>(o.stop_reason);
   const std::pair<const char*, double*> stages[] = {
-      {"check", &c.seconds_check},           {"box", &c.seconds_box},
-      {"tiling", &c.seconds_tiling},         {"boundary nodes", &c.seconds_boundary_nodes},
-      {"recovery", &c.seconds_recovery},     {"outside", &c.seconds_outside},
-      {"refinement", &c.seconds_refinement}, {"simply partitioned", &c.seconds_simply_partitioned},
-      {"optimize", &c.seconds_optimize},     {"tetgen", &c.seconds_tetgen}};
+      {"check", &c.seconds_check},
+      {"box", &c.seconds_box},
+      {"tiling", &c.seconds_tiling},
+      {"boundary nodes", &c.seconds_boundary_nodes},
+      {"recovery", &c.seconds_recovery},
+      {"outside", &c.seconds_outside},
+      {"refinement", &c.seconds_refinement},
+      {"simply partitioned", &c.seconds_simply_partitioned},
+      {"optimize", &c.seconds_optimize},
+      {"tetgen", &c.seconds_tetgen},
+      {"apex points", &c.seconds_apex_points}};
   for (const tetmesh::generation::GenerateStage& s : r.stages)
     for (const auto& named : stages)
       if (s.name == named.first) *named.second += s.seconds;

@@ -11,6 +11,7 @@
 #include "adapt/local_cycle.hpp"
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
+#include "generation/apex_insertion.hpp"
 #include "generation/boundary_recovery.hpp"
 #include "generation/domain_parts.hpp"
 #include "generation/pseudo_tiling.hpp"
@@ -411,6 +412,16 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
   if (options.optimize) {
     stages.begin("optimize", 0.65);
     run_optimizer(mesh, options, report, stages, 0.65, 1.0, log);
+    stages.begin("apex points", 0.95);
+    const ApexInsertionReport apex = insert_boundary_apexes(mesh);
+    report.apex_points = apex.kept;
+    if (log)
+      log(LogLevel::kInfo,
+          "apex points: " + std::to_string(apex.kept) + " kept of " + std::to_string(apex.tried) +
+              " tried (" + std::to_string(apex.candidates) +
+              " candidates), tets above WCN 2: " + std::to_string(apex.above_before) + " -> " +
+              std::to_string(apex.above_after) + ", max WCN " +
+              std::to_string(apex.max_wcn_before) + " -> " + std::to_string(apex.max_wcn_after));
   }
   stages.end();
   return output_of(mesh, surface, report);

@@ -311,6 +311,20 @@ TEST(Generate, RegionPointLabelsItsPart) {
   expect_valid_output(s, out, domain_volume(s));
 }
 
+// S04's bullet is strips of 3:1 right triangles: one interior node serves several faces, and
+// the optimizer left 104 tets at the same compromise, WCN 2.1385 (each face's own bound is
+// 1.6094). Points at the faces' best apexes, then the local cycle, bring it under 2.
+TEST(Generate, BulletFarfieldEndsBelowWcn2_S04PlateauOverTheStrips) {
+  io::SurfaceData s = load("S04_cape_bullet_farfield/cape_bullet_farfield.off");
+  s.tri_tags = surface::read_tags(kData + "S04_cape_bullet_farfield/cape_bullet_farfield.tags",
+                                  s.tris.size() / 3);
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, nullptr, GenerateOptions{}, &report);
+  expect_valid_output(s, out, domain_volume(s));
+  EXPECT_GT(report.apex_points, 0);
+  EXPECT_LE(report.max_wcn, 2.0);
+}
+
 TEST(Generate, CancelFromProgressStopsWithKCancelled) {
   const io::SurfaceData s = load("S02_npm_bunny/npm_bunny.off");
   std::vector<std::string> seen;

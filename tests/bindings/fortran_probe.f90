@@ -139,6 +139,10 @@ program fortran_probe
              c_sizeof(g%seconds_tetgen))
   call field("tetmesh_generate_report", "seconds", c_loc(g%seconds), &
              c_sizeof(g%seconds))
+  call field("tetmesh_generate_report", "apex_points", c_loc(g%apex_points), &
+             c_sizeof(g%apex_points))
+  call field("tetmesh_generate_report", "seconds_apex_points", c_loc(g%seconds_apex_points), &
+             c_sizeof(g%seconds_apex_points))
   print '(a,1x,i0)', "sizeof tetmesh_generate_report", c_sizeof(g)
 
   print '(a,2(1x,i0),1x,a)', "version", TETMESH_VERSION_NUMBER, tetmesh_version(), &

@@ -197,6 +197,8 @@ class tetmesh_generate_report(ctypes.Structure):
         ("seconds_optimize", c_double),
         ("seconds_tetgen", c_double),
         ("seconds", c_double),
+        ("apex_points", c_int64),
+        ("seconds_apex_points", c_double),
     ]
 
 

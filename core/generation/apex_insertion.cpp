@@ -1,0 +1,176 @@
+#include "generation/apex_insertion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "common/status.hpp"
+#include "insertion/insertion.hpp"
+#include "quality/quality.hpp"
+#include "quality/surface_bound.hpp"
+#include "quality/tet_costs.hpp"
+
+namespace tetmesh::generation {
+namespace {
+
+double wcn_of_cost(double c) { return c < 1 ? 1 / (1 - c) : HUGE_VAL; }
+
+struct Tally {
+  double max_cost = 0;
+  int64_t above = 0;
+};
+
+Tally tally(const TetMesh& mesh, const TetCosts& costs, double target_cost) {
+  Tally out;
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+    if (!mesh.tet_alive(t)) continue;
+    out.max_cost = std::max(out.max_cost, costs.cost[t]);
+    out.above += costs.cost[t] > target_cost;
+  }
+  return out;
+}
+
+// The best apex over tet t's boundary faces: the lowest face bound, and where it is. The
+// face's nodes are ordered so that the apex side (best_apex_wcn's positive side) is the tet's.
+bool best_boundary_apex(const TetMesh& mesh, int32_t t, double& bound, double apex[3]) {
+  bound = HUGE_VAL;
+  const int32_t* n = mesh.tet(t);
+  for (int f = 0; f < 4; ++f) {
+    if (!mesh.face_is_boundary(t, f)) continue;
+    int32_t face[3], k = 0;
+    for (int c = 0; c < 4; ++c)
+      if (c != f) face[k++] = n[c];
+    const double *a = mesh.node(face[0]), *b = mesh.node(face[1]), *c = mesh.node(face[2]);
+    const double* d = mesh.node(n[f]);
+    const double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double ad[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    const double side = ad[0] * (ab[1] * ac[2] - ab[2] * ac[1]) -
+                        ad[1] * (ab[0] * ac[2] - ab[2] * ac[0]) +
+                        ad[2] * (ab[0] * ac[1] - ab[1] * ac[0]);
+    if (side < 0) std::swap(b, c);
+    double p[3];
+    const double w = quality::best_apex_wcn(a, b, c, p);
+    if (w < bound) {
+      bound = w;
+      std::copy(p, p + 3, apex);
+    }
+  }
+  return std::isfinite(bound);
+}
+
+// The live tet with these four nodes, or -1.
+int32_t tet_with_nodes(const TetMesh& mesh, const int32_t nodes[4], std::vector<int32_t>& star) {
+  if (mesh.node_tet(nodes[0]) < 0) return -1;
+  mesh.tets_around_node(nodes[0], star);
+  for (int32_t s : star)
+    if (std::is_permutation(mesh.tet(s), mesh.tet(s) + 4, nodes)) return s;
+  return -1;
+}
+
+}  // namespace
+
+ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOptions& options) {
+  if (!(options.target_wcn >= 1.0) || !(options.bound_fraction > 0.0) || options.max_tries < 0 ||
+      options.max_failures_in_a_row < 1)
+    fail(Status::kInvalidArgument,
+         "apex insertion: target_wcn must be >= 1, bound_fraction > 0, max_tries >= 0 and "
+         "max_failures_in_a_row >= 1");
+  ApexInsertionReport report;
+  const double target_cost = 1.0 - 1.0 / options.target_wcn;
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(mesh);
+  Tally now = tally(mesh, costs, target_cost);
+  report.max_wcn_before = wcn_of_cost(now.max_cost);
+  report.above_before = now.above;
+
+  // The tets above the target with a boundary face, worst first, by their nodes: a kept
+  // try renumbers slots, so a candidate is found again by its nodes.
+  struct Candidate {
+    double cost;
+    int32_t nodes[4];
+  };
+  std::vector<Candidate> candidates;
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+    if (!mesh.tet_alive(t) || !(costs.cost[t] > target_cost)) continue;
+    bool boundary = false;
+    for (int f = 0; f < 4; ++f) boundary = boundary || mesh.face_is_boundary(t, f);
+    if (!boundary) continue;
+    Candidate c{costs.cost[t], {}};
+    std::copy(mesh.tet(t), mesh.tet(t) + 4, c.nodes);
+    candidates.push_back(c);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.cost > b.cost; });
+  report.candidates = static_cast<int64_t>(candidates.size());
+
+  std::vector<int32_t> star;
+  int failures_in_a_row = 0;
+  for (const Candidate& c : candidates) {
+    if (report.tried >= options.max_tries || failures_in_a_row >= options.max_failures_in_a_row)
+      break;
+    // Still there, and still above the target?
+    const int32_t t = tet_with_nodes(mesh, c.nodes, star);
+    if (t < 0 || !(costs.cost[t] > target_cost)) continue;
+    double bound, apex[3];
+    if (!best_boundary_apex(mesh, t, bound, apex)) continue;
+    if (!(bound < options.bound_fraction * wcn_of_cost(costs.cost[t]))) continue;
+
+    TetMesh saved = mesh;
+    TetCosts saved_costs = costs;
+    const int32_t node = mesh.add_nodes(apex, 1);
+    bool keep = false;
+    {
+      PointInserter inserter(mesh);
+      inserter.require_float_positive = true;
+      inserter.set_hint(t);
+      if (inserter.insert_bowyer_watson(node).status == InsertStatus::kInserted) {
+        ++report.tried;
+        mesh.tets_around_node(node, star);
+        for (int32_t s : star) costs.refresh(mesh, s);
+        adapt::local_cycle(mesh, costs, {node}, options.cycle);
+        const Tally after = tally(mesh, costs, target_cost);
+        keep = after.max_cost <= now.max_cost && after.above < now.above;
+        if (keep) now = after;
+      }
+    }
+    failures_in_a_row = keep ? 0 : failures_in_a_row + 1;
+    if (keep) {
+      ++report.kept;
+    } else {
+      mesh = std::move(saved);
+      costs = std::move(saved_costs);
+    }
+  }
+  // Then the local cycle at every tet still above the target, boundary or not: the optimizer
+  // before this stopped when the plateau held its max, so tets below it were left (S04: 33
+  // interior tets between WCN 2.0 and 2.138).
+  std::vector<int32_t> seeds;
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+    if (mesh.tet_alive(t) && costs.cost[t] > target_cost)
+      seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  // Kept only if it leaves no more tets above the target (its flips and moves only promise
+  // not to raise the max: on S00 it left 2,303 above WCN 2 where there were 1,895).
+  if (!seeds.empty()) {
+    TetMesh saved = mesh;
+    TetCosts saved_costs = costs;
+    adapt::local_cycle(mesh, costs, seeds, options.cycle);
+    const Tally after = tally(mesh, costs, target_cost);
+    if (after.max_cost <= now.max_cost && after.above <= now.above) {
+      now = after;
+      report.cleanup_kept = true;
+    } else {
+      mesh = std::move(saved);
+      costs = std::move(saved_costs);
+    }
+  }
+  report.max_wcn_after = wcn_of_cost(now.max_cost);
+  report.above_after = now.above;
+  return report;
+}
+
+}  // namespace tetmesh::generation

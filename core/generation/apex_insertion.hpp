@@ -1,0 +1,43 @@
+// Interior points at the best apexes of boundary faces whose tet is far above that face's own
+// bound (quality::best_apex_wcn). A structured strip of boundary triangles (S04's bullet: 3:1
+// right triangles) shares one interior node between several faces, which the optimizer can
+// only place at a compromise: every tet over the strip ends at the same WCN (2.1385 against
+// the face bound 1.6094). A new node at the face's best apex gives that face a tet of its own.
+//
+// Each point is inserted by Bowyer-Watson (boundary faces stay: they are protected), followed
+// by the local convergence cycle around it; the try is kept only if the mesh's max cost does
+// not rise and fewer tets are left above the target, else the mesh goes back to what it was.
+// Last, the local cycle runs at every tet still above the target. So the surface, the fixed
+// and boundary nodes are unchanged, the max cost does not rise, and no tet is inverted.
+#pragma once
+
+#include <cstdint>
+
+#include "adapt/local_cycle.hpp"
+#include "mesh/tet_mesh.hpp"
+
+namespace tetmesh::generation {
+
+struct ApexInsertionOptions {
+  double target_wcn = 2.0;  // tets with a boundary face above this WCN are tried
+  // Only where the face's best apex is below this fraction of the tet's WCN: the rest are
+  // near their bound already.
+  double bound_fraction = 0.9;
+  int max_tries = 400;  // worst first
+  // Stop after this many tries in a row that were undone (S00: 169 tries, none kept).
+  int max_failures_in_a_row = 24;
+  adapt::LocalCycleOptions cycle;
+};
+
+struct ApexInsertionReport {
+  int64_t candidates = 0;     // tets above the target with a face that can do better
+  int64_t tried = 0;          // points inserted and cycled
+  int64_t kept = 0;           // tries that left fewer tets above the target
+  bool cleanup_kept = false;  // the final local cycle at the tets left above the target
+  int64_t above_before = 0, above_after = 0;  // tets above target_wcn
+  double max_wcn_before = 0, max_wcn_after = 0;
+};
+
+ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOptions& options = {});
+
+}  // namespace tetmesh::generation
