@@ -108,6 +108,10 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
 
   std::vector<int32_t> star;
   int failures_in_a_row = 0;
+  // The state before a try, to go back to: copied by assignment, so after the first try the
+  // copies reuse the buffers (a 300k-tet mesh is about 20 MB).
+  TetMesh saved;
+  TetCosts saved_costs;
   for (const Candidate& c : candidates) {
     if (report.tried >= options.max_tries || failures_in_a_row >= options.max_failures_in_a_row)
       break;
@@ -118,8 +122,8 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     if (!best_boundary_apex(mesh, t, bound, apex)) continue;
     if (!(bound < options.bound_fraction * wcn_of_cost(costs.cost[t]))) continue;
 
-    TetMesh saved = mesh;
-    TetCosts saved_costs = costs;
+    saved = mesh;
+    saved_costs = costs;
     const int32_t node = mesh.add_nodes(apex, 1);
     bool keep = false;
     {
@@ -140,8 +144,8 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     if (keep) {
       ++report.kept;
     } else {
-      mesh = std::move(saved);
-      costs = std::move(saved_costs);
+      std::swap(mesh, saved);
+      std::swap(costs, saved_costs);
     }
   }
   // Then the local cycle at every tet still above the target, boundary or not: the optimizer
@@ -156,16 +160,16 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   // Kept only if it leaves no more tets above the target (its flips and moves only promise
   // not to raise the max: on S00 it left 2,303 above WCN 2 where there were 1,895).
   if (!seeds.empty()) {
-    TetMesh saved = mesh;
-    TetCosts saved_costs = costs;
+    saved = mesh;
+    saved_costs = costs;
     adapt::local_cycle(mesh, costs, seeds, options.cycle);
     const Tally after = tally(mesh, costs, target_cost);
     if (after.max_cost <= now.max_cost && after.above <= now.above) {
       now = after;
       report.cleanup_kept = true;
     } else {
-      mesh = std::move(saved);
-      costs = std::move(saved_costs);
+      std::swap(mesh, saved);
+      std::swap(costs, saved_costs);
     }
   }
   report.max_wcn_after = wcn_of_cost(now.max_cost);
