@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -16,19 +17,19 @@ namespace {
 
 double wcn_of_cost(double c) { return c < 1 ? 1 / (1 - c) : HUGE_VAL; }
 
-struct Tally {
-  double max_cost = 0;
-  int64_t above = 0;
-};
-
-Tally tally(const TetMesh& mesh, const TetCosts& costs, double target_cost) {
-  Tally out;
-  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
-    if (!mesh.tet_alive(t)) continue;
-    out.max_cost = std::max(out.max_cost, costs.cost[t]);
-    out.above += costs.cost[t] > target_cost;
-  }
+// The costs above the target, worst first. A mesh is better than another when this list is
+// lexicographically smaller: a lower worst tet, or as bad a worst tet and a lower second, and
+// so on; a list that is a prefix of the other (fewer tets above) is smaller too.
+std::vector<double> worst_costs(const TetMesh& mesh, const TetCosts& costs, double target_cost) {
+  std::vector<double> out;
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+    if (mesh.tet_alive(t) && costs.cost[t] > target_cost) out.push_back(costs.cost[t]);
+  std::sort(out.begin(), out.end(), std::greater<double>());
   return out;
+}
+
+bool better(const std::vector<double>& a, const std::vector<double>& b) {
+  return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end());
 }
 
 // The best apex over tet t's boundary faces: the lowest face bound, and where it is. The
@@ -82,9 +83,9 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   TetCosts costs;
   costs.cost_fn = quality::cost;
   costs.refresh_all(mesh);
-  Tally now = tally(mesh, costs, target_cost);
-  report.max_wcn_before = wcn_of_cost(now.max_cost);
-  report.above_before = now.above;
+  report.max_wcn_before = wcn_of_cost(costs.max_cost(mesh));
+  std::vector<double> now = worst_costs(mesh, costs, target_cost);
+  report.above_before = static_cast<int64_t>(now.size());
 
   // The tets above the target with a boundary face, worst first, by their nodes: a kept
   // try renumbers slots, so a candidate is found again by its nodes.
@@ -130,14 +131,16 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
       PointInserter inserter(mesh);
       inserter.require_float_positive = true;
       inserter.set_hint(t);
-      if (inserter.insert_bowyer_watson(node).status == InsertStatus::kInserted) {
+      if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) {
+        ++report.not_inserted;
+      } else {
         ++report.tried;
         mesh.tets_around_node(node, star);
         for (int32_t s : star) costs.refresh(mesh, s);
         adapt::local_cycle(mesh, costs, {node}, options.cycle);
-        const Tally after = tally(mesh, costs, target_cost);
-        keep = after.max_cost <= now.max_cost && after.above < now.above;
-        if (keep) now = after;
+        std::vector<double> after = worst_costs(mesh, costs, target_cost);
+        keep = after.size() <= now.size() && better(after, now);
+        if (keep) now = std::move(after);
       }
     }
     failures_in_a_row = keep ? 0 : failures_in_a_row + 1;
@@ -157,23 +160,23 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
       seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
-  // Kept only if it leaves no more tets above the target (its flips and moves only promise
-  // not to raise the max: on S00 it left 2,303 above WCN 2 where there were 1,895).
+  // Kept only if better by the same rule (its flips and moves only promise not to raise the
+  // max: on S00 it left 2,303 tets above WCN 2 where there were 1,895).
   if (!seeds.empty()) {
     saved = mesh;
     saved_costs = costs;
     adapt::local_cycle(mesh, costs, seeds, options.cycle);
-    const Tally after = tally(mesh, costs, target_cost);
-    if (after.max_cost <= now.max_cost && after.above <= now.above) {
-      now = after;
+    std::vector<double> after = worst_costs(mesh, costs, target_cost);
+    if (after.size() <= now.size() && better(after, now)) {
+      now = std::move(after);
       report.cleanup_kept = true;
     } else {
       std::swap(mesh, saved);
       std::swap(costs, saved_costs);
     }
   }
-  report.max_wcn_after = wcn_of_cost(now.max_cost);
-  report.above_after = now.above;
+  report.max_wcn_after = wcn_of_cost(costs.max_cost(mesh));
+  report.above_after = static_cast<int64_t>(now.size());
   return report;
 }
 

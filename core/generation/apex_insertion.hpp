@@ -5,8 +5,11 @@
 // the face bound 1.6094). A new node at the face's best apex gives that face a tet of its own.
 //
 // Each point is inserted by Bowyer-Watson (boundary faces stay: they are protected), followed
-// by the local convergence cycle around it; the try is kept only if the mesh's max cost does
-// not rise and fewer tets are left above the target, else the mesh goes back to what it was.
+// by the local convergence cycle around it; the try is kept only if no more tets are above
+// the target and the list of their costs, worst first, gets lexicographically smaller (a lower
+// max, or the same max and a lower second worst, ...; fewer tets above is smaller too), else
+// the mesh goes back to what it was. (Without the count rule S06 kept 87 points that lowered
+// its max by 3e-4 and left 4,426 tets above WCN 2 where there were 4,061.)
 // Last, the local cycle runs at every tet still above the target. So the surface, the fixed
 // and boundary nodes are unchanged, the max cost does not rise, and no tet is inverted.
 #pragma once
@@ -31,9 +34,10 @@ struct ApexInsertionOptions {
 
 struct ApexInsertionReport {
   int64_t candidates = 0;     // tets above the target with a face that can do better
+  int64_t not_inserted = 0;   // apexes Bowyer-Watson refused (outside, flat, duplicate)
   int64_t tried = 0;          // points inserted and cycled
-  int64_t kept = 0;           // tries that left fewer tets above the target
-  bool cleanup_kept = false;  // the final local cycle at the tets left above the target
+  int64_t kept = 0;           // tries kept (a lexicographically better list of bad tets)
+  bool cleanup_kept = false;  // the final local cycle at the tets left above the target, kept
   int64_t above_before = 0, above_after = 0;  // tets above target_wcn
   double max_wcn_before = 0, max_wcn_after = 0;
 };
