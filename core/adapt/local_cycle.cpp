@@ -82,42 +82,37 @@ class Region {
 };
 
 // A flip pass over the candidates; the region's tets are stale if it changed any (every
-// applied flip reports the nodes of the tets it replaced).
+// applied flip reports the nodes of the tets it replaced). Returns whether it flipped.
 // The smoother remembers its rejected nodes until their stars change: the flips' nodes are
 // reported to it.
-void flip(TopologyPass& topology, Region& region, Smoother& smoother,
+bool flip(TopologyPass& topology, Region& region, Smoother& smoother,
           const std::vector<int32_t>& candidates, std::vector<int32_t>& touched_nodes,
           std::vector<int32_t>* changed, std::vector<int32_t>& flipped) {
   const size_t before = touched_nodes.size();
   topology.run(candidates, touched_nodes);
-  if (touched_nodes.size() == before) return;
+  if (touched_nodes.size() == before) return false;
   region.connectivity_changed();
   flipped.assign(touched_nodes.begin() + before, touched_nodes.end());
   smoother.invalidate(flipped);
   if (changed) changed->insert(changed->end(), flipped.begin(), flipped.end());
+  return true;
 }
 
-// A smoothing run; the nodes it moved go to `changed`, found by comparing their coordinates
-// (the nodes of the touched tets would be a star's worth more per moved node).
-void smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>& nodes,
+// A smoothing run; returns whether it moved a node. The nodes it moved go to `changed`, in
+// the order (and with the repeats) of `nodes`, from the smoother's list of accepted moves.
+bool smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>& nodes,
             std::vector<int32_t>& touched_tets, std::vector<int32_t>* changed,
-            std::vector<double>& before) {
-  if (changed) {
-    before.resize(3 * nodes.size());
-    for (size_t i = 0; i < nodes.size(); ++i)
-      if (nodes[i] >= 0 && nodes[i] < mesh.node_count())
-        std::copy(mesh.node(nodes[i]), mesh.node(nodes[i]) + 3, &before[3 * i]);
-  }
+            std::vector<uint8_t>& moved_mark) {
   touched_tets.clear();
   smoother.run(nodes, touched_tets);
-  if (!changed || touched_tets.empty()) return;
-  for (size_t i = 0; i < nodes.size(); ++i) {
-    const int32_t v = nodes[i];
-    if (v < 0 || v >= mesh.node_count()) continue;
-    const double* p = mesh.node(v);
-    if (p[0] != before[3 * i] || p[1] != before[3 * i + 1] || p[2] != before[3 * i + 2])
-      changed->push_back(v);
-  }
+  const std::vector<int32_t>& moved = smoother.moved_nodes();
+  if (!changed || moved.empty()) return !moved.empty();
+  moved_mark.resize(static_cast<size_t>(mesh.node_count()), 0);
+  for (int32_t v : moved) moved_mark[v] = 1;
+  for (int32_t v : nodes)
+    if (v >= 0 && v < mesh.node_count() && moved_mark[v]) changed->push_back(v);
+  for (int32_t v : moved) moved_mark[v] = 0;
+  return true;
 }
 
 double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
@@ -139,14 +134,15 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
     // retry sweep or the star walks and colouring of each round.
     smoother.set_sweeps(options.sweeps * options.distribution_rounds);
     std::vector<int32_t> touched_tets;
-    std::vector<double> before;
-    smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
+    std::vector<uint8_t> moved_mark;
+    smooth(mesh, smoother, region.nodes(), touched_tets, changed, moved_mark);
     smoother.set_sweeps(options.sweeps);
     smoother.set_distribution(false);
     return;
   }
-  std::vector<double> region_costs, before;
+  std::vector<double> region_costs;
   std::vector<int32_t> candidates, touched_nodes, touched_tets, flipped;
+  std::vector<uint8_t> moved_mark;
   for (int round = 0; round < options.distribution_rounds; ++round) {
     const std::vector<int32_t>& tets = region.tets();
     if (options.distribution_flips && !tets.empty()) {
@@ -161,9 +157,7 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
       touched_nodes.clear();
       flip(topology, region, smoother, candidates, touched_nodes, changed, flipped);
     }
-    const int64_t moves_before = smoother.stats().distribution_moves;
-    smooth(mesh, smoother, region.nodes(), touched_tets, changed, before);
-    if (smoother.stats().distribution_moves == moves_before) break;
+    if (!smooth(mesh, smoother, region.nodes(), touched_tets, changed, moved_mark)) break;
   }
   smoother.set_distribution(false);
 }
@@ -203,7 +197,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   Smoother smoother(mesh, costs, smoothing_options);
 
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, flipped;
-  std::vector<double> before;
+  std::vector<uint8_t> moved_mark;
   // The region's tets above the working threshold (a band below its worst tet, as optimize
   // does, so a region already below the threshold still improves worst-first).
   auto collect = [&] {
@@ -222,15 +216,13 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     nodes.clear();
     for (int32_t t : candidates) nodes.insert(nodes.end(), mesh.tet(t), mesh.tet(t) + 4);
     touched_nodes.clear();
-    const int64_t flips_before = topology.stats().total() + topology.stats().node_move_flips;
-    const int64_t moves_before = smoother.stats().moves;
-    flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
+    const bool flipped_any =
+        flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
-    smooth(mesh, smoother, nodes, touched_tets, changed_nodes, before);
-    still = touched_nodes.empty() && smoother.stats().moves == moves_before &&
-            topology.stats().total() + topology.stats().node_move_flips == flips_before;
+    const bool moved_any = smooth(mesh, smoother, nodes, touched_tets, changed_nodes, moved_mark);
+    still = !flipped_any && !moved_any;
     if (still) break;
   }
   touched_nodes.clear();

@@ -65,6 +65,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
   // visible share of the run time. marked_ stays set during the sweeps: 1 = marked and its
   // star changed since it was last tried, 2 = marked and nothing to retry.
   marked_.resize(mesh_.node_count(), 0);
+  moved_.clear();
   const bool remember = options_.remember_settled && !options_.seed_mode;
   if (remember) settled_.resize(mesh_.node_count(), 0);
   std::vector<int32_t> marked;
@@ -153,6 +154,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
         const int count = star_offsets_[i + 1] - star_offsets_[i];
         ++moved;
         ++stats_.moves;
+        moved_.push_back(marked[i]);
         if (options_.distribution) ++stats_.distribution_moves;
         add_touched(star, count, touched_tets);
       }
@@ -447,6 +449,7 @@ void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t
     x[1] += p.y;
     x[2] += p.z;
     ++stats_.moves;
+    moved_.push_back(nodes[k]);
   }
   for (int32_t v : nodes) {
     mesh_.tets_around_node(v, star_, visited_);

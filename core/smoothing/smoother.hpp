@@ -86,6 +86,9 @@ class Smoother {
            const std::function<bool()>& cancel = {});
 
   const SmoothingStats& stats() const { return stats_; }
+  // The nodes the last run moved, once per accepted move (a node moved in two sweeps is
+  // listed twice), so callers need not compare coordinates.
+  const std::vector<int32_t>& moved_nodes() const { return moved_; }
   // With remember_settled: the nodes whose star changed outside the smoother (flips, moves
   // by others) since the last run; they are tried again.
   void invalidate(const std::vector<int32_t>& nodes);
@@ -127,6 +130,7 @@ class Smoother {
   std::vector<uint8_t> accepted_;                     // per item of work_
   std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
   std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
+  std::vector<int32_t> moved_;        // the last run's accepted moves, by node
 };
 
 }  // namespace tetmesh
