@@ -150,19 +150,31 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
       if ((n[i] == a || n[i] == b) && mesh_.face_is_boundary(t, i)) return Verdict::kRejected;
     }
   }
-  // New tets: positive, and no worse than the bound.
-  double old_max = 0;
+  // New tets: positive, and no worse than the bound: max(max_wcn, the old stars' max WCN).
   const bool movable = options_.relocate && !mesh_.node_fixed(b) && !mesh_.node_on_boundary(a) &&
                        !mesh_.node_on_boundary(b);
-  for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b}) {
-    if (star == &s_.star_b && !movable) break;
-    for (int32_t t : *star) {
-      const int32_t* n = mesh_.tet(t);
-      old_max = std::max(old_max, quality::wcn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                               mesh_.node(n[3])));
+  // The old stars' max is needed only when a new tet exceeds max_wcn (rare: most stars are
+  // below it), so a check first runs at max_wcn and, if that fails, again at the full bound.
+  // star_quality at a lower bound gives the same value whenever it passes, so the verdicts
+  // are the ones the full bound gives.
+  double bound = bound_override_ > 0 ? bound_override_ : options_.max_wcn;
+  bool bound_final = bound_override_ > 0;
+  auto full_bound = [&] {
+    if (bound_final) return false;
+    bound_final = true;
+    double old_max = 0;
+    for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b}) {
+      if (star == &s_.star_b && !movable) break;
+      for (int32_t t : *star) {
+        const int32_t* n = mesh_.tet(t);
+        old_max = std::max(old_max, quality::wcn(mesh_.node(n[0]), mesh_.node(n[1]),
+                                                 mesh_.node(n[2]), mesh_.node(n[3])));
+      }
     }
-  }
-  const double bound = bound_override_ > 0 ? bound_override_ : std::max(options_.max_wcn, old_max);
+    if (!(old_max > bound)) return false;
+    bound = old_max;
+    return true;  // the bound rose: a failed check may pass now
+  };
   // New edges (b, x): the nodes of a's kept tets.
   s_.adjacent_a.clear();
   for (int32_t t : s_.kept)
@@ -173,11 +185,15 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
   relocate_ = false;
   const double* pb = mesh_.node(b);
   new_max_wcn_ = star_quality(a, b, pb, false, bound);
+  if (!std::isfinite(new_max_wcn_) && full_bound())
+    new_max_wcn_ = star_quality(a, b, pb, false, bound);
   const bool stays_fits = std::isfinite(new_max_wcn_) && lengths_fit(a, b, pb, false);
   if (movable) {
     double mid[3];
     for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (mesh_.node(a)[k] + pb[k]);
-    const double moved = star_quality(a, b, mid, true, stays_fits ? new_max_wcn_ : bound);
+    double moved = star_quality(a, b, mid, true, stays_fits ? new_max_wcn_ : bound);
+    if (!stays_fits && !std::isfinite(moved) && full_bound())
+      moved = star_quality(a, b, mid, true, bound);
     if (std::isfinite(moved) && (!stays_fits || moved < new_max_wcn_) &&
         lengths_fit(a, b, mid, true)) {
       relocate_ = true;
@@ -456,11 +472,12 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
       continue;
     }
     report.left.push_back(edges[i]);  // taken back below if it collapses
-    // The better of the two directions that pass.
-    const Verdict forward = collapser.evaluate(a, b, mark);
-    const double forward_wcn = collapser.new_max_wcn();
-    const int forward_why = collapser.why();
+    // The better of the two directions that pass. The forward one, which ties go to, is
+    // evaluated last, so that its plan is the one held when it is chosen.
     const Verdict backward = collapser.evaluate(b, a, mark);
+    const double backward_wcn = collapser.new_max_wcn();
+    const int backward_why = collapser.why();
+    const Verdict forward = collapser.evaluate(a, b, mark);
     if (forward == Verdict::kConflict || backward == Verdict::kConflict) {
       ++report.conflicts;
       continue;
@@ -468,13 +485,13 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     if (forward != Verdict::kOk && backward != Verdict::kOk) {
       ++report.rejected;
       // The reason of the direction that got further.
-      ++report.rejected_by[std::max(forward_why, collapser.why())];
+      ++report.rejected_by[std::max(collapser.why(), backward_why)];
       continue;
     }
     const bool use_backward = backward == Verdict::kOk &&
-                              (forward != Verdict::kOk || collapser.new_max_wcn() < forward_wcn);
+                              (forward != Verdict::kOk || backward_wcn < collapser.new_max_wcn());
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
-    if (!use_backward) collapser.evaluate(a, b, mark);  // the plan of the chosen direction
+    if (use_backward) collapser.evaluate(b, a, mark);  // the plan of the chosen direction
     report.left.pop_back();
     apply_and_count(collapser, mesh, removed, target, mark, report);
   }
