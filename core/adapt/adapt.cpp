@@ -222,7 +222,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       report.boundary_collapses += merged.boundary_collapses;
       report.relocated_collapses += merged.relocated;
       if (merged.collapses == 0 || round + 1 >= std::max(1, options.collapse_rounds)) break;
-      merged = collapse_candidates(mesh, sizing, collapse, merged.left);
+      merged = collapse_candidates(mesh, sizing, collapse, merged.left, &merged.left_settled);
     }
     report.collapses += collapses;
     report.seconds_collapse += seconds() - t;

@@ -8,6 +8,7 @@
 
 #include "adapt/mesh_edges.hpp"
 #include "common/geometry.hpp"
+#include "common/status.hpp"
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
@@ -92,7 +93,9 @@ class Collapser {
 
   // Checks the collapse of a into b; on kOk, s_ holds the plan and new_max_wcn_ its quality.
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
-  void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark);
+  // With touched_nodes (one flag a node): flags the nodes whose stars the collapse changes.
+  void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
+             std::vector<uint8_t>* touched_nodes = nullptr);
   // > 0: every new tet must have a WCN at most this (instead of max(max_wcn, old stars)).
   void set_bound(double bound) { bound_override_ = bound; }
   double new_max_wcn() const { return new_max_wcn_; }
@@ -350,7 +353,14 @@ bool Collapser::surface_allows(int32_t a, int32_t b) {
   return distance <= options_.hausd;
 }
 
-void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
+void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
+                      std::vector<uint8_t>* touched_nodes) {
+  // A tet of a node's star is marked (now or as a new slot) exactly when the node is in one
+  // of the marked stars: the nodes of those stars are the ones whose checks may change.
+  if (touched_nodes)
+    for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b})
+      for (int32_t t : *star)
+        for (int i = 0; i < 4; ++i) (*touched_nodes)[mesh_.tet(t)[i]] = 1;
   s_.new_nodes.clear();
   s_.regions.clear();
   s_.tagged_faces.clear();
@@ -387,10 +397,11 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
 
 // Applies the collapse of a into b that the last evaluate() planned, and counts it.
 void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
-                     std::vector<uint8_t>& mark, CollapseReport& report) {
+                     std::vector<uint8_t>& mark, CollapseReport& report,
+                     std::vector<uint8_t>* touched_nodes = nullptr) {
   const bool on_boundary = mesh.node_on_boundary(a);
   report.relocated += collapser.relocates();
-  collapser.apply(a, b, mark);
+  collapser.apply(a, b, mark, touched_nodes);
   report.survivors.push_back(b);
   ++report.collapses;
   report.boundary_collapses += on_boundary;
@@ -449,12 +460,20 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
 
 CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& sizing,
                                    const CollapseOptions& options,
-                                   const std::vector<MeshEdge>& candidates) {
+                                   const std::vector<MeshEdge>& candidates,
+                                   const std::vector<int8_t>* settled) {
+  if (settled && settled->size() != candidates.size())
+    fail(Status::kInvalidArgument, "collapse: settled must have one entry per candidate edge");
   CollapseReport report;
   std::vector<MeshEdge> edges;
+  std::vector<int8_t> settled_why;  // per entry of edges
   edges.reserve(candidates.size());
-  for (const MeshEdge& e : candidates)
-    if (mesh.node_tet(e.a) >= 0 && mesh.node_tet(e.b) >= 0) edges.push_back(e);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const MeshEdge& e = candidates[i];
+    if (mesh.node_tet(e.a) < 0 || mesh.node_tet(e.b) < 0) continue;
+    edges.push_back(e);
+    settled_why.push_back(settled ? (*settled)[i] : -1);
+  }
   const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
   std::vector<size_t> order;
   for (size_t i = 0; i < edges.size(); ++i)
@@ -464,6 +483,8 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     return ratios[x] != ratios[y] ? ratios[x] < ratios[y] : x < y;
   });
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  // Nodes whose stars this round's collapses changed (collapses only remove nodes).
+  std::vector<uint8_t> touched(static_cast<size_t>(mesh.node_count()), 0);
   Collapser collapser(mesh, sizing, options);
   for (size_t i : order) {
     const int32_t a = edges[i].a, b = edges[i].b;
@@ -472,6 +493,14 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
       continue;
     }
     report.left.push_back(edges[i]);  // taken back below if it collapses
+    // A collapse's checks read only the stars of a and b: untouched since the rejection
+    // (and unmarked, so no conflict either), they reject again.
+    if (settled_why[i] >= 0 && !touched[a] && !touched[b]) {
+      ++report.rejected;
+      ++report.rejected_by[settled_why[i]];
+      report.left_settled.push_back(settled_why[i]);
+      continue;
+    }
     // The better of the two directions that pass. The forward one, which ties go to, is
     // evaluated last, so that its plan is the one held when it is chosen.
     const Verdict backward = collapser.evaluate(b, a, mark);
@@ -480,12 +509,15 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     const Verdict forward = collapser.evaluate(a, b, mark);
     if (forward == Verdict::kConflict || backward == Verdict::kConflict) {
       ++report.conflicts;
+      report.left_settled.push_back(-1);
       continue;
     }
     if (forward != Verdict::kOk && backward != Verdict::kOk) {
       ++report.rejected;
       // The reason of the direction that got further.
-      ++report.rejected_by[std::max(collapser.why(), backward_why)];
+      const int why = std::max(collapser.why(), backward_why);
+      ++report.rejected_by[why];
+      report.left_settled.push_back(static_cast<int8_t>(why));
       continue;
     }
     const bool use_backward = backward == Verdict::kOk &&
@@ -493,8 +525,11 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
     if (use_backward) collapser.evaluate(b, a, mark);  // the plan of the chosen direction
     report.left.pop_back();
-    apply_and_count(collapser, mesh, removed, target, mark, report);
+    apply_and_count(collapser, mesh, removed, target, mark, report, &touched);
   }
+  // A rejection stands only if no later collapse of the round touched the edge's stars.
+  for (size_t k = 0; k < report.left.size(); ++k)
+    if (touched[report.left[k].a] || touched[report.left[k].b]) report.left_settled[k] = -1;
   return report;
 }
 

@@ -49,6 +49,10 @@ struct CollapseReport {
   // The short edges left (conflicts and rejections, both nodes alive): a later round retries
   // them without rebuilding the whole edge list.
   std::vector<MeshEdge> left;
+  // Per edge of `left`: the reason (a rejected_by index) it was rejected with, if no collapse
+  // touched the stars of its nodes since it was checked (the checks would give the same
+  // verdict), else -1 (a conflict, or its stars changed: check it again).
+  std::vector<int8_t> left_settled;
   // The surviving node of each collapse, in order (a later collapse of the same pass may
   // remove one): the new tets are in their stars, where a local cycle should look.
   std::vector<int32_t> survivors;
@@ -59,10 +63,14 @@ struct CollapseReport {
 CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
                              const CollapseOptions& options);
 // The same over the given candidate edges only (their ratios are re-evaluated; edges with a
-// removed node are skipped), e.g. a previous round's CollapseReport::left.
+// removed node are skipped), e.g. a previous round's CollapseReport::left. With `settled`
+// (that round's left_settled, one per candidate), a settled edge whose nodes' stars no
+// collapse of this round has touched yet is counted as rejected again without its checks:
+// the same result, without the repeated checks of the edges that no round can collapse.
 CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& sizing,
                                    const CollapseOptions& options,
-                                   const std::vector<MeshEdge>& candidates);
+                                   const std::vector<MeshEdge>& candidates,
+                                   const std::vector<int8_t>* settled = nullptr);
 // Collapses for quality, not length: for each given tet (worst first, an independent set),
 // the collapse of one of its edges, of any length, in the direction whose new tets are best,
 // taken only if every new tet's WCN is at most the tet's minus margin (the tet is removed: it

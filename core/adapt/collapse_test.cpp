@@ -7,6 +7,7 @@
 #include "adapt/adapt_test_util.hpp"
 #include "adapt/conformity.hpp"
 #include "adapt/refine.hpp"
+#include "common/status.hpp"
 #include "quality/quality.hpp"
 
 namespace tetmesh::adapt {
@@ -221,6 +222,43 @@ TEST(CollapsePass, WithoutRelocationNoSurvivorMoves) {
     if (m.node_tet(v) < 0) continue;
     for (int k = 0; k < 3; ++k) ASSERT_EQ(m.node(v)[k], before[3 * v + k]);
   }
+}
+
+// Rounds that skip the rejections no collapse has touched since (left_settled) end with the
+// same mesh and the same counts as rounds that check every left edge again.
+TEST(CollapseCandidates, SettledRejectionsGiveTheSameRoundsAsFullChecks) {
+  const sizing::UniformSizing h(1.2);
+  CollapseOptions options;
+  options.hausd = 1e-9;
+  TetMesh full = fine_box(2), carried = fine_box(2);
+  CollapseReport a = collapse_pass(full, h, options), b = collapse_pass(carried, h, options);
+  ASSERT_EQ(b.left_settled.size(), b.left.size());
+  int64_t settled = 0;
+  for (int round = 0; round < 5 && !a.left.empty(); ++round) {
+    for (int8_t why : b.left_settled) settled += why >= 0;
+    a = collapse_candidates(full, h, options, a.left);
+    b = collapse_candidates(carried, h, options, b.left, &b.left_settled);
+    ASSERT_EQ(b.left_settled.size(), b.left.size());
+    EXPECT_EQ(a.collapses, b.collapses);
+    EXPECT_EQ(a.conflicts, b.conflicts);
+    EXPECT_EQ(a.rejected, b.rejected);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(a.rejected_by[k], b.rejected_by[k]);
+    ASSERT_EQ(a.left.size(), b.left.size());
+    const MeshCheck c = carried.check();
+    ASSERT_TRUE(c.ok) << c.message;
+  }
+  EXPECT_GT(settled, 0);  // the case exercises the skip
+  ASSERT_EQ(full.tet_slot_count(), carried.tet_slot_count());
+  for (int32_t t = 0; t < full.tet_slot_count(); ++t) {
+    ASSERT_EQ(full.tet_alive(t), carried.tet_alive(t));
+    if (!full.tet_alive(t)) continue;
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(full.tet(t)[k], carried.tet(t)[k]);
+  }
+  for (int32_t v = 0; v < full.node_count(); ++v)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(full.node(v)[k], carried.node(v)[k]);
+  // One entry per candidate, or the call refuses.
+  const std::vector<int8_t> wrong(b.left.size() + 1, -1);
+  EXPECT_THROW(collapse_candidates(carried, h, options, b.left, &wrong), Error);
 }
 
 TEST(CollapseCandidates, RetryingTheLeftEdgesCollapsesMoreAndStaysValid) {
