@@ -123,6 +123,35 @@ TEST(LocalCycle, LeavesTheMeshFarFromTheSeedsAlone) {
   EXPECT_GT(far, 0);
 }
 
+// changed_nodes (from the smoother's accepted moves and the flips) holds every node that
+// moved, with the distribution stage on, so a caller re-measuring edges there misses none.
+TEST(LocalCycle, ChangedNodesHoldEveryMovedNode) {
+  TetMesh m = tagged_box(4, 0.25, true);
+  const std::vector<int32_t> seeds = split_once(m, 0.5);
+  const std::vector<double> xyz = m.coordinates();
+  TetCosts costs = costs_of(m);
+  LocalCycleOptions options;
+  options.distribution_rounds = 2;
+  std::vector<int32_t> changed;
+  const LocalCycleReport r = local_cycle(m, costs, seeds, options, &changed);
+  ASSERT_GT(r.node_moves, 0);
+  ASSERT_GT(r.distribution_moves, 0);
+  std::vector<uint8_t> listed(static_cast<size_t>(m.node_count()), 0);
+  for (int32_t v : changed) {
+    ASSERT_GE(v, 0);
+    ASSERT_LT(v, m.node_count());
+    listed[v] = 1;
+  }
+  int moved = 0;
+  for (int32_t v = 0; v < m.node_count(); ++v) {
+    const double* p = &xyz[3 * static_cast<size_t>(v)];
+    if (m.node(v)[0] == p[0] && m.node(v)[1] == p[1] && m.node(v)[2] == p[2]) continue;
+    ++moved;
+    EXPECT_TRUE(listed[v]) << "node " << v << " moved but is not listed";
+  }
+  EXPECT_GT(moved, 0);
+}
+
 // Seeds on every node: the region gathers its tets by a scan of the slots (adapt's final
 // distribution rounds, refinement passes that cover the mesh), not by star walks.
 TEST(LocalCycle, ARegionOfTheWholeMeshHoldsEveryTetAndKeepsInvariants) {
