@@ -8,6 +8,7 @@
 
 #include "adapt/mesh_edges.hpp"
 #include "common/geometry.hpp"
+#include "common/status.hpp"
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
@@ -92,7 +93,9 @@ class Collapser {
 
   // Checks the collapse of a into b; on kOk, s_ holds the plan and new_max_wcn_ its quality.
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
-  void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark);
+  // With touched_nodes (one flag a node): flags the nodes whose stars the collapse changes.
+  void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
+             std::vector<uint8_t>* touched_nodes = nullptr);
   // > 0: every new tet must have a WCN at most this (instead of max(max_wcn, old stars)).
   void set_bound(double bound) { bound_override_ = bound; }
   double new_max_wcn() const { return new_max_wcn_; }
@@ -150,19 +153,31 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
       if ((n[i] == a || n[i] == b) && mesh_.face_is_boundary(t, i)) return Verdict::kRejected;
     }
   }
-  // New tets: positive, and no worse than the bound.
-  double old_max = 0;
+  // New tets: positive, and no worse than the bound: max(max_wcn, the old stars' max WCN).
   const bool movable = options_.relocate && !mesh_.node_fixed(b) && !mesh_.node_on_boundary(a) &&
                        !mesh_.node_on_boundary(b);
-  for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b}) {
-    if (star == &s_.star_b && !movable) break;
-    for (int32_t t : *star) {
-      const int32_t* n = mesh_.tet(t);
-      old_max = std::max(old_max, quality::wcn(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                               mesh_.node(n[3])));
+  // The old stars' max is needed only when a new tet exceeds max_wcn (rare: most stars are
+  // below it), so a check first runs at max_wcn and, if that fails, again at the full bound.
+  // star_quality at a lower bound gives the same value whenever it passes, so the verdicts
+  // are the ones the full bound gives.
+  double bound = bound_override_ > 0 ? bound_override_ : options_.max_wcn;
+  bool bound_final = bound_override_ > 0;
+  auto full_bound = [&] {
+    if (bound_final) return false;
+    bound_final = true;
+    double old_max = 0;
+    for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b}) {
+      if (star == &s_.star_b && !movable) break;
+      for (int32_t t : *star) {
+        const int32_t* n = mesh_.tet(t);
+        old_max = std::max(old_max, quality::wcn(mesh_.node(n[0]), mesh_.node(n[1]),
+                                                 mesh_.node(n[2]), mesh_.node(n[3])));
+      }
     }
-  }
-  const double bound = bound_override_ > 0 ? bound_override_ : std::max(options_.max_wcn, old_max);
+    if (!(old_max > bound)) return false;
+    bound = old_max;
+    return true;  // the bound rose: a failed check may pass now
+  };
   // New edges (b, x): the nodes of a's kept tets.
   s_.adjacent_a.clear();
   for (int32_t t : s_.kept)
@@ -173,11 +188,15 @@ Verdict Collapser::evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& ma
   relocate_ = false;
   const double* pb = mesh_.node(b);
   new_max_wcn_ = star_quality(a, b, pb, false, bound);
+  if (!std::isfinite(new_max_wcn_) && full_bound())
+    new_max_wcn_ = star_quality(a, b, pb, false, bound);
   const bool stays_fits = std::isfinite(new_max_wcn_) && lengths_fit(a, b, pb, false);
   if (movable) {
     double mid[3];
     for (int k = 0; k < 3; ++k) mid[k] = 0.5 * (mesh_.node(a)[k] + pb[k]);
-    const double moved = star_quality(a, b, mid, true, stays_fits ? new_max_wcn_ : bound);
+    double moved = star_quality(a, b, mid, true, stays_fits ? new_max_wcn_ : bound);
+    if (!stays_fits && !std::isfinite(moved) && full_bound())
+      moved = star_quality(a, b, mid, true, bound);
     if (std::isfinite(moved) && (!stays_fits || moved < new_max_wcn_) &&
         lengths_fit(a, b, mid, true)) {
       relocate_ = true;
@@ -334,7 +353,14 @@ bool Collapser::surface_allows(int32_t a, int32_t b) {
   return distance <= options_.hausd;
 }
 
-void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
+void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
+                      std::vector<uint8_t>* touched_nodes) {
+  // A tet of a node's star is marked (now or as a new slot) exactly when the node is in one
+  // of the marked stars: the nodes of those stars are the ones whose checks may change.
+  if (touched_nodes)
+    for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b})
+      for (int32_t t : *star)
+        for (int i = 0; i < 4; ++i) (*touched_nodes)[mesh_.tet(t)[i]] = 1;
   s_.new_nodes.clear();
   s_.regions.clear();
   s_.tagged_faces.clear();
@@ -371,10 +397,11 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark) {
 
 // Applies the collapse of a into b that the last evaluate() planned, and counts it.
 void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
-                     std::vector<uint8_t>& mark, CollapseReport& report) {
+                     std::vector<uint8_t>& mark, CollapseReport& report,
+                     std::vector<uint8_t>* touched_nodes = nullptr) {
   const bool on_boundary = mesh.node_on_boundary(a);
   report.relocated += collapser.relocates();
-  collapser.apply(a, b, mark);
+  collapser.apply(a, b, mark, touched_nodes);
   report.survivors.push_back(b);
   ++report.collapses;
   report.boundary_collapses += on_boundary;
@@ -433,12 +460,20 @@ CollapseReport collapse_pass(TetMesh& mesh, const sizing::SizingField& sizing,
 
 CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& sizing,
                                    const CollapseOptions& options,
-                                   const std::vector<MeshEdge>& candidates) {
+                                   const std::vector<MeshEdge>& candidates,
+                                   const std::vector<int8_t>* settled) {
+  if (settled && settled->size() != candidates.size())
+    fail(Status::kInvalidArgument, "collapse: settled must have one entry per candidate edge");
   CollapseReport report;
   std::vector<MeshEdge> edges;
+  std::vector<int8_t> settled_why;  // per entry of edges
   edges.reserve(candidates.size());
-  for (const MeshEdge& e : candidates)
-    if (mesh.node_tet(e.a) >= 0 && mesh.node_tet(e.b) >= 0) edges.push_back(e);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const MeshEdge& e = candidates[i];
+    if (mesh.node_tet(e.a) < 0 || mesh.node_tet(e.b) < 0) continue;
+    edges.push_back(e);
+    settled_why.push_back(settled ? (*settled)[i] : -1);
+  }
   const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
   std::vector<size_t> order;
   for (size_t i = 0; i < edges.size(); ++i)
@@ -448,6 +483,8 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     return ratios[x] != ratios[y] ? ratios[x] < ratios[y] : x < y;
   });
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  // Nodes whose stars this round's collapses changed (collapses only remove nodes).
+  std::vector<uint8_t> touched(static_cast<size_t>(mesh.node_count()), 0);
   Collapser collapser(mesh, sizing, options);
   for (size_t i : order) {
     const int32_t a = edges[i].a, b = edges[i].b;
@@ -456,28 +493,43 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
       continue;
     }
     report.left.push_back(edges[i]);  // taken back below if it collapses
-    // The better of the two directions that pass.
-    const Verdict forward = collapser.evaluate(a, b, mark);
-    const double forward_wcn = collapser.new_max_wcn();
-    const int forward_why = collapser.why();
+    // A collapse's checks read only the stars of a and b: untouched since the rejection
+    // (and unmarked, so no conflict either), they reject again.
+    if (settled_why[i] >= 0 && !touched[a] && !touched[b]) {
+      ++report.rejected;
+      ++report.rejected_by[settled_why[i]];
+      report.left_settled.push_back(settled_why[i]);
+      continue;
+    }
+    // The better of the two directions that pass. The forward one, which ties go to, is
+    // evaluated last, so that its plan is the one held when it is chosen.
     const Verdict backward = collapser.evaluate(b, a, mark);
+    const double backward_wcn = collapser.new_max_wcn();
+    const int backward_why = collapser.why();
+    const Verdict forward = collapser.evaluate(a, b, mark);
     if (forward == Verdict::kConflict || backward == Verdict::kConflict) {
       ++report.conflicts;
+      report.left_settled.push_back(-1);
       continue;
     }
     if (forward != Verdict::kOk && backward != Verdict::kOk) {
       ++report.rejected;
       // The reason of the direction that got further.
-      ++report.rejected_by[std::max(forward_why, collapser.why())];
+      const int why = std::max(collapser.why(), backward_why);
+      ++report.rejected_by[why];
+      report.left_settled.push_back(static_cast<int8_t>(why));
       continue;
     }
     const bool use_backward = backward == Verdict::kOk &&
-                              (forward != Verdict::kOk || collapser.new_max_wcn() < forward_wcn);
+                              (forward != Verdict::kOk || backward_wcn < collapser.new_max_wcn());
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
-    if (!use_backward) collapser.evaluate(a, b, mark);  // the plan of the chosen direction
+    if (use_backward) collapser.evaluate(b, a, mark);  // the plan of the chosen direction
     report.left.pop_back();
-    apply_and_count(collapser, mesh, removed, target, mark, report);
+    apply_and_count(collapser, mesh, removed, target, mark, report, &touched);
   }
+  // A rejection stands only if no later collapse of the round touched the edge's stars.
+  for (size_t k = 0; k < report.left.size(); ++k)
+    if (touched[report.left[k].a] || touched[report.left[k].b]) report.left_settled[k] = -1;
   return report;
 }
 
