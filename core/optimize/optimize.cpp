@@ -22,15 +22,21 @@ namespace {
 // Rounds of (flips above the median cost, distribution smoothing) after the max stage: at
 // least the first, more while the result is still worse than the input in the middle of the
 // distribution or the angles and the last round still moved nodes.
-// Rounds of fewer sweeps than the max stage's: three of 4 sweeps kept the benchmark inputs'
-// max, median and p80 at or below two rounds of 10 (its flips can still lower the max: the
-// three boxes' locked worst tet), with fewer moves.
-constexpr int kMinDistributionRounds = 3, kMaxDistributionRounds = 10;
+// Rounds of fewer sweeps than the max stage's (its flips can still lower the max: the three
+// boxes' locked worst tet). One round is enough on every benchmark input for a median, p80
+// and min dihedral better than the input's (150k sphere median 1.1265 after one, 1.1130
+// after three); the second and third cost a quarter of the run for the middle only.
+constexpr int kMinDistributionRounds = 1, kMaxDistributionRounds = 10;
 constexpr int kDistributionSweeps = 4;
 // Max stage: nodes whose star is below this fraction of the working threshold are not tried
-// (most of the max stage's moves went there, and they cannot lower the max). At 0.5 and up
-// the small sphere's and the boxes' max ended worse than trying every node.
-constexpr double kSmoothingFloor = 0.25;
+// (most of the max stage's moves went there, and they cannot lower the max). With the
+// working band at 0.9 (below), 0.4 kept every benchmark input's max (the rocker arm's fell,
+// 9.557 -> 9.515); 0.5 raised the rocker arm's and the 150k sphere's.
+constexpr double kSmoothingFloor = 0.4;
+// The working band: tets within this fraction of the worst improvable tet's cost start a
+// cycle. 0.8 spent most of the late cycles on tets that could not become the max; at 0.9
+// the seven benchmark inputs kept their max within the targets with 40% fewer node moves.
+constexpr double kWorkingBand = 0.9;
 // Tets per parallel batch of the topology pass. Fixed, so the result does not depend on the
 // thread count.
 constexpr int kTopologyBatch = 512;
@@ -59,7 +65,7 @@ double max_free_cost(const TetMesh& mesh, const TetCosts& costs) {
 // being improved worst-first instead of being left alone.
 double working_threshold(const OptimizeOptions& o, double free_max) {
   if (o.mode == static_cast<int>(OptimizeMode::kSeed)) return o.threshold;
-  return std::min(o.threshold, 0.8 * free_max);
+  return std::min(o.threshold, kWorkingBand * free_max);
 }
 
 // The tets above the threshold and, unless `nodes` is null, their nodes.
