@@ -181,6 +181,8 @@ void Smoother::walk_stars(const std::vector<int32_t>& marked) {
   star_offsets_.assign(1, 0);
   star_tets_.clear();
   const size_t count = marked.size();
+  const int threads =
+      static_cast<int>(std::min(scratch_.size(), std::max<size_t>(1, count / kNodesPerThread)));
   if (count * 8 > static_cast<size_t>(mesh_.node_count())) {
     // Stars of many nodes (the distribution stage takes every node): their exact sizes,
     // counted over the tets, give each star its place, so the walks can run in parallel
@@ -197,32 +199,33 @@ void Smoother::walk_stars(const std::vector<int32_t>& marked) {
     for (size_t i = 0; i < count; ++i)
       star_offsets_[i + 1] = star_offsets_[i] + star_size_[marked[i]];
     std::vector<int32_t>().swap(star_size_);
-    star_tets_.resize(static_cast<size_t>(star_offsets_[count]));
-    std::atomic<bool> mismatch{false};
-    auto walk = [&](size_t begin, size_t end, int worker) {
-      Scratch& scratch = scratch_[static_cast<size_t>(worker)];
-      // Worker 0 is the caller: the serial walks' scratch, kept between runs.
-      std::vector<uint8_t>& visited = worker == 0 ? visited_ : scratch.visited;
-      for (size_t i = begin; i < end; ++i) {
-        mesh_.tets_around_node(marked[i], scratch.star, visited);
-        if (static_cast<int32_t>(scratch.star.size()) != star_offsets_[i + 1] - star_offsets_[i]) {
-          mismatch.store(true, std::memory_order_relaxed);
-          return;
+    const size_t total = static_cast<size_t>(star_offsets_[count]);
+    if (threads > 1 && pool_) {
+      star_tets_.resize(total);
+      std::atomic<bool> mismatch{false};
+      pool_->run(count, threads, [&](size_t begin, size_t end, int worker) {
+        Scratch& scratch = scratch_[static_cast<size_t>(worker)];
+        // Worker 0 is the caller: the serial walks' scratch, kept between runs.
+        std::vector<uint8_t>& visited = worker == 0 ? visited_ : scratch.visited;
+        for (size_t i = begin; i < end; ++i) {
+          mesh_.tets_around_node(marked[i], scratch.star, visited);
+          if (static_cast<int32_t>(scratch.star.size()) !=
+              star_offsets_[i + 1] - star_offsets_[i]) {
+            mismatch.store(true, std::memory_order_relaxed);
+            return;
+          }
+          std::copy(scratch.star.begin(), scratch.star.end(),
+                    star_tets_.begin() + star_offsets_[i]);
         }
-        std::copy(scratch.star.begin(), scratch.star.end(), star_tets_.begin() + star_offsets_[i]);
-      }
-    };
-    const int threads =
-        static_cast<int>(std::min(scratch_.size(), std::max<size_t>(1, count / kNodesPerThread)));
-    if (threads <= 1 || !pool_)
-      walk(0, count, 0);
-    else
-      pool_->run(count, threads, walk);
-    for (size_t k = 1; k < scratch_.size(); ++k) std::vector<uint8_t>().swap(scratch_[k].visited);
-    if (!mismatch.load()) return;
-    // A star the face walk does not reach whole (not seen on a valid mesh): walk serially.
+      });
+      for (size_t k = 1; k < scratch_.size(); ++k) std::vector<uint8_t>().swap(scratch_[k].visited);
+      if (!mismatch.load()) return;
+      // A star the face walk does not reach whole (not seen on a valid mesh): walk serially.
+      star_tets_.clear();
+    } else {
+      star_tets_.reserve(total);  // one thread: the serial walk below, allocated once
+    }
     star_offsets_.assign(1, 0);
-    star_tets_.clear();
   }
   for (int32_t v : marked) {
     mesh_.tets_around_node(v, star_, visited_);
