@@ -50,6 +50,11 @@ void TopologyPass::grow_slot_arrays() {
   if (costs_.cost.size() < slots) costs_.cost.resize(slots, -1);
 }
 
+void TopologyPass::mark_checked(int32_t t) {
+  checked_[t] = 1;
+  if (!options_.keep_verdicts) checked_list_.push_back(t);
+}
+
 void TopologyPass::push(int32_t t) {
   heap_.push_back({costs_.cost[t], t, stamp_[t]});
   std::push_heap(heap_.begin(), heap_.end());
@@ -60,7 +65,11 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
   grow_slot_arrays();
   // Smoothing since the last pass may have changed any cost, so earlier "nothing to do"
   // verdicts are void, unless the caller reports the moves (keep_verdicts).
-  if (!options_.keep_verdicts) std::fill(checked_.begin(), checked_.end(), 0);
+  if (!options_.keep_verdicts) {
+    for (int32_t t : checked_list_)
+      if (static_cast<size_t>(t) < checked_.size()) checked_[t] = 0;
+    checked_list_.clear();
+  }
   heap_.clear();
   for (int32_t t : candidates)
     if (t >= 0 && t < mesh_.tet_slot_count() && mesh_.tet_alive(t))
@@ -148,7 +157,7 @@ bool TopologyPass::run_batched(const std::function<bool()>& cancel) {
       } else if (batch_has_flip_[i]) {
         apply(batch_found_[i], *touched_);
       } else {
-        checked_[t] = 1;
+        mark_checked(t);
       }
     }
   }
@@ -207,7 +216,7 @@ bool TopologyPass::find_flip(int32_t t, Candidate& best, FlipScratch& scratch) c
 bool TopologyPass::improve(int32_t t) {
   Candidate best;
   if (!find_flip(t, best)) {
-    checked_[t] = 1;
+    mark_checked(t);
     return false;
   }
   apply(best, *touched_);

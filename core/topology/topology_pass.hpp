@@ -132,6 +132,8 @@ class TopologyPass {
   void drop_verdicts_near(const std::vector<int32_t>& tets);
   uint64_t neighbourhood_signature(int32_t t);
   void grow_slot_arrays();
+  // checked_[t] = 1, listed for the next run's reset unless the verdicts are kept.
+  void mark_checked(int32_t t);
 
   TetMesh& mesh_;
   TetCosts& costs_;
@@ -140,6 +142,9 @@ class TopologyPass {
   std::vector<HeapEntry> heap_;
   std::vector<uint32_t> stamp_;
   std::vector<uint8_t> checked_;
+  // Without keep_verdicts: the tets set in checked_ this run, cleared at the next run's start
+  // (a fill of the whole array cost a pass over every slot per run).
+  std::vector<int32_t> checked_list_;
   // Slot -> the neighbourhood signature at which a composite move of the tet last failed.
   // The search is a pure function of that neighbourhood, so it is not repeated. A map: the
   // composite moves try a few dozen tets a cycle, a per-slot array took 8 bytes a tet.
