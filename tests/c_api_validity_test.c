@@ -264,16 +264,17 @@ static void test_messages_use_handle_base(void) {
   tetmesh_destroy(h);
 }
 
-/* The max comes first: on this jittered grid the max-cost stage lowers the max WCN (2.17 ->
- * 1.37) while the median ends above the input's; the result is kept (fallback 2), valid, with
- * the nodes and tets it had. */
+/* The max comes first: on this jittered grid the max-cost stage lowers the max WCN (2.28 ->
+ * 1.39) while the median ends above the input's; the result is kept (fallback 2), valid, with
+ * the nodes and tets it had. (Jitter 0.40 ends with the distribution no worse since the
+ * optimizer's narrower working band: fallback 0, so the grid changed to keep this path.) */
 static void test_lexicographic_keeps_a_lower_max_over_the_distribution(void) {
   grid_mesh g;
   tetmesh_t* h = NULL;
   tetmesh_options_t* o = NULL;
   tetmesh_report r;
   int64_t nn = 0, nt = 0;
-  CHECK(grid_mesh_make(&g, 4, 0.40, 4242u) == 0);
+  CHECK(grid_mesh_make(&g, 4, 0.42, 4242u) == 0);
   CHECK_OK(tetmesh_create(&h, 0, g.nnodes, g.xyz, g.ntets, g.tets, NULL));
   CHECK_OK(tetmesh_options_create(&o));
   CHECK_OK(tetmesh_options_set_int(o, "cycles", 4));
