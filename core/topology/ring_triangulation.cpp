@@ -21,13 +21,29 @@ RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
       cost_(cost),
       ws_(workspace ? *workspace : own_),
       tri_cache_(ws_.tri_cache) {
-  tri_cache_.assign(static_cast<size_t>(n_) * n_ * n_, std::numeric_limits<double>::quiet_NaN());
+  const size_t entries = static_cast<size_t>(n_) * n_ * n_;
+  if (tri_cache_.size() < entries) tri_cache_.resize(entries);
+  if (ws_.tri_stamp.size() < entries) ws_.tri_stamp.resize(entries, 0);
+  if (++ws_.generation == 0) {  // wrapped: every stamp could look current
+    std::fill(ws_.tri_stamp.begin(), ws_.tri_stamp.end(), 0);
+    ws_.generation = 1;
+  }
+}
+
+double& RingTriangulator::cache_entry(int i, int j, int k) {
+  const size_t index = (static_cast<size_t>(i) * n_ + j) * n_ + k;
+  double& cached = tri_cache_[index];
+  if (ws_.tri_stamp[index] != ws_.generation) {
+    ws_.tri_stamp[index] = ws_.generation;
+    cached = std::numeric_limits<double>::quiet_NaN();
+  }
+  return cached;
 }
 
 // A cache entry below -1 marks a triangle whose first tet alone reached some bound: it holds
 // -2 - that tet's cost (costs are > -1), a lower bound of the triangle's cost.
 double RingTriangulator::triangle_cost(int i, int j, int k) {
-  double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
+  double& cached = cache_entry(i, j, k);
   if (!std::isnan(cached) && cached >= -1) return cached;
   const double* pi = point(ring_[i]);
   const double* pj = point(ring_[j]);
@@ -39,7 +55,7 @@ double RingTriangulator::triangle_cost(int i, int j, int k) {
 }
 
 double RingTriangulator::bounded_triangle_cost(int i, int j, int k, double bound) {
-  double& cached = tri_cache_[(static_cast<size_t>(i) * n_ + j) * n_ + k];
+  double& cached = cache_entry(i, j, k);
   if (!std::isnan(cached)) {
     if (cached >= -1) return cached;
     if (-2 - cached >= bound) return -2 - cached;

@@ -25,6 +25,10 @@ struct RingTriangulation {
 struct RingWorkspace {
   std::vector<double> tri_cache, best;
   std::vector<int> split;
+  // tri_cache entry valid only where its stamp is the current triangulator's generation: a
+  // new ring starts empty without refilling n^3 entries (that fill was 4% of an optimize run).
+  std::vector<uint32_t> tri_stamp;
+  uint32_t generation = 0;
 };
 
 class RingTriangulator {
@@ -54,6 +58,8 @@ class RingTriangulator {
   // triangle_cost(), or only a lower bound of it, >= bound, when the first tet already
   // reaches the bound: optimal() needs no more of those triangles.
   double bounded_triangle_cost(int i, int j, int k, double bound);
+  // The cache entry of triangle (i, j, k), NaN when not computed for this ring.
+  double& cache_entry(int i, int j, int k);
   int n_;
   const double* xyz_;
   int32_t a_, b_;
@@ -61,7 +67,7 @@ class RingTriangulator {
   TetCostFn cost_;
   RingWorkspace own_;
   RingWorkspace& ws_;
-  std::vector<double>& tri_cache_;  // n^3 entries, NaN = not computed
+  std::vector<double>& tri_cache_;  // n^3 entries, see cache_entry()
 };
 
 // The 2-3 flip of interior face f of tet t, whose neighbour across f is tet `nb`: the three
