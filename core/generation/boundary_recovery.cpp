@@ -98,7 +98,7 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
               stuck = {t[k], t[(k + 1) % 3], -1};
               break;
             }
-          if (!rec.add_steiner(stuck, attempt)) continue;
+          if (!rec.add_steiner(stuck, attempt, t)) continue;
           used_steiner = true;
           done = try_triangle(i);
         }

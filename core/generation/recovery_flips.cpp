@@ -17,6 +17,29 @@ namespace {
 
 constexpr int kInfinity = 1 << 28;
 
+// Moves q, a point pulled from c (on the triangle) towards a crossed tet's centroid, so that
+// its height over the triangle's plane is at least 1/20 of its distance from c. The
+// crossed tets of a flat part of the surface are flat along it, and so is their centroid:
+// each Steiner point went nearer the plane than the last (S01: 6e-4, 1e-4, 7e-6, 5e-7 under
+// z = 5), and the surface Steiner points suppressed among them could only be moved 2e-7 off
+// it, leaving tets of WCN 2e7 that no later move or flip mends. A quarter was too far from
+// the crossings: S01 then kept 20 triangles unrecovered.
+void keep_off_plane(const TetMesh& mesh, const int32_t* triangle, const double c[3], double q[3]) {
+  const Vec3 a = load(mesh.node(triangle[0]));
+  const Vec3 normal = cross(load(mesh.node(triangle[1])) - a, load(mesh.node(triangle[2])) - a);
+  const double length = norm(normal);
+  const Vec3 offset = load(q) - load(c);
+  const double reach = norm(offset);
+  if (!(length > 0) || !(reach > 0)) return;
+  const Vec3 n = (1 / length) * normal;
+  const double height = dot(offset, n), least = 0.05 * reach;
+  if (std::fabs(height) >= least) return;
+  const Vec3 moved = load(c) + offset + ((height < 0 ? -least : least) - height) * n;
+  q[0] = moved.x;
+  q[1] = moved.y;
+  q[2] = moved.z;
+}
+
 }  // namespace
 
 bool Recoverer::recover_by_flips(const Target& t) {
@@ -31,7 +54,7 @@ bool Recoverer::recover_by_flips(const Target& t) {
   return false;
 }
 
-bool Recoverer::add_steiner(const Target& t, int attempt) {
+bool Recoverer::add_steiner(const Target& t, int attempt, const int32_t* triangle) {
   collect(t);
   if (hit_.empty()) return false;
   double c[3];
@@ -48,6 +71,7 @@ bool Recoverer::add_steiner(const Target& t, int attempt) {
     for (int k = 0; k < 3; ++k) q[k] += 0.25 * m_.node(n[i])[k];
   const double w = attempt == 0 ? 0.3 : 0.6;
   for (int k = 0; k < 3; ++k) q[k] = c[k] + w * (q[k] - c[k]);
+  if (triangle) keep_off_plane(m_, triangle, c, q);
   const PointLocation where = locator_.locate(m_, q, tet);
   if (where.where != Location::kInside) return false;
   // A 1-4 split checked in floating point too: insert_split checks exactly only, and a

@@ -53,8 +53,9 @@ class Recoverer {
   // A Steiner point near the target: its centre (midpoint of the edge, centroid of the
   // triangle) pulled towards the centroid of the tet holding it (first attempt) or of a
   // tet the target crosses (later ones). Only a point strictly inside a tet is used, so the
-  // 1-4 split never touches a recovered face.
-  bool add_steiner(const Target& t, int attempt);
+  // 1-4 split never touches a recovered face. With `triangle` (3 nodes: the input triangle
+  // being recovered), the point keeps a height over its plane (see keep_off_plane).
+  bool add_steiner(const Target& t, int attempt, const int32_t* triangle = nullptr);
 
   // The tets the target crosses (grown while needed) re-coned from one of its nodes, so the
   // target appears without a Steiner point (cavity_retetrahedralization.cpp): for the
