@@ -104,6 +104,27 @@ TEST(Generate, NetgenPart1ReachesItsSurfaceBound_S00FlatTetsUnderTheTopFace) {
   EXPECT_GT(report.min_dihedral_deg, 0.5);
 }
 
+// S01 from its .off (the .stl's node order recovered otherwise): the interior Steiner points
+// of recovery went nearer the z = 5 face with each one (down to 5e-7), and the surface
+// Steiner points suppressed among them stayed 2e-7 under it: tets of WCN 1.8e7 at the end.
+TEST(Generate, NetgenHingeReachesItsSurfaceBound_S01FlatTetsUnderThePlane) {
+  const io::SurfaceData s = load("S01_netgen_hinge/netgen_hinge.off");
+  GenerateReport report;
+  const io::MeshData out = generate_mesh(s, nullptr, GenerateOptions{}, &report);
+  expect_valid_output(s, out, domain_volume(s));
+  const quality::SurfaceBound bound =
+      quality::surface_wcn_bound(s.xyz.data(), s.tris.data(), s.tris.size() / 3);
+  EXPECT_GT(bound.bound, 60.0);
+  EXPECT_LT(report.max_wcn, 1.05 * bound.bound);
+  EXPECT_GT(report.min_dihedral_deg, 0.5);
+  // No node but the surface's within 1e-4 of the z = 5 plane, under the face.
+  const size_t surface_nodes = s.xyz.size() / 3;
+  for (size_t v = surface_nodes; v < out.xyz.size() / 3; ++v) {
+    const double x = out.xyz[3 * v], y = out.xyz[3 * v + 1], z = out.xyz[3 * v + 2];
+    if (x > 25 && x < 40 && y > 15 && y < 19) EXPECT_GT(std::fabs(z - 5), 1e-4) << "node " << v;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedSurfaces, GenerateSeed,
                          ::testing::Values(SurfaceCase{"S02_npm_bunny/npm_bunny.off", ""},
                                            SurfaceCase{"S03_spot/spot.off", ""}),
