@@ -315,5 +315,25 @@ TEST(BoundaryRecovery, HingeComesBackWithConedPiecesOfSurfaceSplits_S01HingeStri
   EXPECT_TRUE(std::equal(surface_xyz.begin(), surface_xyz.end(), c.mesh.coordinates().begin()));
 }
 
+// S01 from its .off: the flat top face z = 5 is made of long sliver triangles, and the tets
+// crossing its missing edges are flat along it. Interior Steiner points pulled towards their
+// centroids went nearer the plane each time (6e-4, 1e-4, 7e-6, 5e-7 under it), the surface
+// split points suppressed among them could only move 2e-7 off it, and generate ended with
+// tets of WCN 1.8e7. Now the nearest recovery point is 1.2e-5 off the plane, and the final
+// spreading and the optimizer take them further.
+TEST(BoundaryRecovery, SteinerPointsKeepOffAFlatFace_S01FlatTetsUnderThePlane) {
+  Case c = surface_case(TETMESH_TEST_DATA_DIR "/surfaces/S01_netgen_hinge/netgen_hinge.off", 0.1);
+  const double volume = c.mesh.total_volume();
+  const int32_t first_steiner = c.mesh.node_count();
+  const RecoveryStats stats = recover_boundary(c.mesh, c.tris);
+  EXPECT_GT(stats.steiner_points, 0);
+  EXPECT_GT(stats.surface_steiner_points, 0);
+  expect_recovered(c, stats, volume);
+  int near = 0;
+  for (int32_t v = first_steiner; v < c.mesh.node_count(); ++v)
+    if (c.mesh.node_tet(v) >= 0 && std::fabs(c.mesh.node(v)[2] - 5) < 1e-6) ++near;
+  EXPECT_EQ(near, 0);
+}
+
 }  // namespace
 }  // namespace tetmesh::generation

@@ -121,7 +121,9 @@ TEST(Generate, NetgenHingeReachesItsSurfaceBound_S01FlatTetsUnderThePlane) {
   const size_t surface_nodes = s.xyz.size() / 3;
   for (size_t v = surface_nodes; v < out.xyz.size() / 3; ++v) {
     const double x = out.xyz[3 * v], y = out.xyz[3 * v + 1], z = out.xyz[3 * v + 2];
-    if (x > 25 && x < 40 && y > 15 && y < 19) EXPECT_GT(std::fabs(z - 5), 1e-4) << "node " << v;
+    if (x > 25 && x < 40 && y > 15 && y < 19) {
+      EXPECT_GT(std::fabs(z - 5), 1e-4) << "node " << v;
+    }
   }
 }
 
