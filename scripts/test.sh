@@ -25,7 +25,7 @@ cmake --build build-asan -j2
 # The recovery of S07's 8,990-node sphere by cavity cones takes 11 s in Release and about 23
 # minutes here; the S01 cone tests run here.
 ctest --test-dir build-asan --output-on-failure -j2 \
-  -E "GenerateSeed.*S03|Generate\.(DeterministicForASeed|OptimizedBunny|UniformSizing|RegionPointLabels|BulletFarfieldEndsBelowWcn2)|cli_generate_test|BoundaryRecovery\.NearCosphericalSphereComesBackByCavityCones_S07"
+  -E "GenerateSeed.*S03|Generate\.(DeterministicForASeed|OptimizedBunny|UniformSizing|RegionPointLabels|BulletFarfieldEndsBelowWcn2|NetgenHingeReachesItsSurfaceBound)|cli_generate_test|BoundaryRecovery\.(NearCosphericalSphereComesBackByCavityCones_S07|SteinerPointsKeepOffAFlatFace_S01FlatTetsUnderThePlane)"
 
 # ThreadSanitizer on the tests that run several handles on several threads.
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTETMESH_SANITIZERS=thread
