@@ -23,7 +23,9 @@ cmake --build build-asan -j2
 # Release stage above runs them. Under the sanitizers the pipeline is covered by the S02 case,
 # the cavity/hole, cancel, tetrahedron and bad-surface tests, and the C/Fortran/Python ones.
 # The recovery of S07's 8,990-node sphere by cavity cones takes 11 s in Release and about 23
-# minutes here; the S01 cone tests run here.
+# minutes here; the S01 cone tests run here. S04's whole generation (about 20 s in Release),
+# S01's (about 5 min here) and S01's recovery with its Steiner points (4 min here) also run
+# in the Release stage only.
 ctest --test-dir build-asan --output-on-failure -j2 \
   -E "GenerateSeed.*S03|Generate\.(DeterministicForASeed|OptimizedBunny|UniformSizing|RegionPointLabels|BulletFarfieldEndsBelowWcn2|NetgenHingeReachesItsSurfaceBound)|cli_generate_test|BoundaryRecovery\.(NearCosphericalSphereComesBackByCavityCones_S07|SteinerPointsKeepOffAFlatFace_S01FlatTetsUnderThePlane)"
 
