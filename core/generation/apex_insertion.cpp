@@ -151,11 +151,12 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
       std::swap(costs, saved_costs);
     }
   }
-  // Then the local cycle at every tet still above the target, boundary or not: the optimizer
-  // before this stopped when the plateau held its max, so tets below it were left (S04: 33
-  // interior tets between WCN 2.0 and 2.138).
+  // Then, if points were kept, the local cycle at every tet still above the target, boundary
+  // or not: the optimizer before this stopped when the plateau held its max, so tets below it
+  // were left (S04: 33 interior tets between WCN 2.0 and 2.138). Without a kept point there
+  // is no new plateau to get past (and on S07's 26,106 tets above 2 it cost 17 s for nothing).
   std::vector<int32_t> seeds;
-  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+  for (int32_t t = 0; t < mesh.tet_slot_count() && report.kept > 0; ++t)
     if (mesh.tet_alive(t) && costs.cost[t] > target_cost)
       seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
   std::sort(seeds.begin(), seeds.end());

@@ -10,8 +10,9 @@
 // max, or the same max and a lower second worst, ...; fewer tets above is smaller too), else
 // the mesh goes back to what it was. (Without the count rule S06 kept 87 points that lowered
 // its max by 3e-4 and left 4,426 tets above WCN 2 where there were 4,061.)
-// Last, the local cycle runs at every tet still above the target. So the surface, the fixed
-// and boundary nodes are unchanged, the max cost does not rise, and no tet is inverted.
+// Last, when points were kept, the local cycle runs at every tet still above the target,
+// kept by the same rule. So the surface, the fixed and boundary nodes are unchanged, the max
+// cost does not rise, and no tet is inverted.
 #pragma once
 
 #include <cstdint>
@@ -27,8 +28,9 @@ struct ApexInsertionOptions {
   // near their bound already.
   double bound_fraction = 0.9;
   int max_tries = 400;  // worst first
-  // Stop after this many tries in a row that were undone (S00: 169 tries, none kept).
-  int max_failures_in_a_row = 24;
+  // Stop after this many tries in a row that were undone (S00: 169 tries, none kept; S07's
+  // 550k tets: 24 undone tries took 18 s).
+  int max_failures_in_a_row = 12;
   adapt::LocalCycleOptions cycle;
 };
 
