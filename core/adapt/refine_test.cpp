@@ -186,16 +186,6 @@ TetMesh flat_tet_under_a_face() {
   return m;
 }
 
-double worst_wcn(const TetMesh& m) {
-  double worst = 0;
-  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
-    if (!m.tet_alive(t)) continue;
-    const int32_t* n = m.tet(t);
-    worst = std::max(worst, quality::wcn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3])));
-  }
-  return worst;
-}
-
 // Nodes off face z = 0 but within 1e-6 of it.
 int nodes_a_hair_above_the_base(const TetMesh& m) {
   int count = 0;
@@ -211,25 +201,25 @@ TEST(RefineToSize, SplitsNeverMakeAFlatTetFlatter_S00FlatTetsUnderTheTopFace) {
   options.lsoi_cycle = false;  // the splits alone
   {
     TetMesh m = flat_tet_under_a_face();
-    const double before = worst_wcn(m);
+    const double before = quality::max_tet_wcn(m);
     ASSERT_GT(before, 1e6);
     const RefineReport r = refine_to_size(m, sizing::UniformSizing(1.0), options);
     const MeshCheck c = m.check();
     ASSERT_TRUE(c.ok) << c.message;
     EXPECT_GT(r.splits, 0);
     EXPECT_GT(r.flat_skipped, 0);
-    EXPECT_LE(worst_wcn(m), std::max(before, options.flat_limit));
+    EXPECT_LE(quality::max_tet_wcn(m), std::max(before, options.flat_limit));
     EXPECT_EQ(nodes_a_hair_above_the_base(m), 1);  // P only
     EXPECT_NEAR(m.total_volume(), 32.0 / 3.0, 1e-12);
   }
   {  // Without the guard, the old behaviour: ever flatter tets, new nodes under the face.
     TetMesh m = flat_tet_under_a_face();
-    const double before = worst_wcn(m);
+    const double before = quality::max_tet_wcn(m);
     options.flat_limit = INFINITY;
     const RefineReport r = refine_to_size(m, sizing::UniformSizing(1.0), options);
     ASSERT_TRUE(m.check().ok);
     EXPECT_EQ(r.flat_skipped, 0);
-    EXPECT_GT(worst_wcn(m), 1.5 * before);
+    EXPECT_GT(quality::max_tet_wcn(m), 1.5 * before);
     EXPECT_GT(nodes_a_hair_above_the_base(m), 1);
   }
 }

@@ -68,22 +68,12 @@ std::set<Tri> boundary_of(const TetMesh& m) {
   return out;
 }
 
-double max_wcn(const TetMesh& m) {
-  double worst = 0;
-  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
-    if (!m.tet_alive(t)) continue;
-    const int32_t* n = m.tet(t);
-    worst = std::max(worst, quality::wcn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3])));
-  }
-  return worst;
-}
-
 TEST(ApexInsertion, PointAtTheBestApexOfAFlatBoundaryTetIsKeptAndTheBoundaryStays) {
   TetMesh m = cube_with_a_low_apex();
   const std::vector<double> surface_xyz = m.coordinates();
   const std::set<Tri> boundary = boundary_of(m);
   const double volume = m.total_volume();
-  const double before = max_wcn(m);
+  const double before = quality::max_tet_wcn(m);
   const ApexInsertionReport r = insert_boundary_apexes(m);
   EXPECT_EQ(r.candidates, 2);  // the two flat bottom tets
   EXPECT_GE(r.tried, 1);
@@ -92,7 +82,7 @@ TEST(ApexInsertion, PointAtTheBestApexOfAFlatBoundaryTetIsKeptAndTheBoundaryStay
   EXPECT_EQ(r.above_after, 0);
   EXPECT_LT(r.max_wcn_after, 2.0);
   EXPECT_NEAR(r.max_wcn_before, before, 1e-9 * before);
-  EXPECT_NEAR(r.max_wcn_after, max_wcn(m), 1e-9 * before);
+  EXPECT_NEAR(r.max_wcn_after, quality::max_tet_wcn(m), 1e-9 * before);
   const MeshCheck check = m.check();
   EXPECT_TRUE(check.ok) << check.message;
   EXPECT_EQ(m.node_count(), 9 + r.kept);

@@ -1,6 +1,7 @@
 // Tetrahedron quality measures; see quality.hpp and seed chapter 2.1.
 #include "quality/quality.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -47,6 +48,13 @@ double wcn(const double* p0, const double* p1, const double* p2, const double* p
 double tet_wcn(const TetMesh& mesh, int32_t t) {
   const int32_t* n = mesh.tet(t);
   return wcn(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
+}
+
+double max_tet_wcn(const TetMesh& mesh) {
+  double worst = 0;
+  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+    if (mesh.tet_alive(t)) worst = std::max(worst, tet_wcn(mesh, t));
+  return worst;
 }
 
 double cost(const double* p0, const double* p1, const double* p2, const double* p3) {

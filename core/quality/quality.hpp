@@ -15,6 +15,8 @@ namespace tetmesh::quality {
 double wcn(const double* p0, const double* p1, const double* p2, const double* p3);
 // wcn() of tet t of the mesh, in its node order.
 double tet_wcn(const TetMesh& mesh, int32_t t);
+// The largest tet_wcn over the live tets (0 for none).
+double max_tet_wcn(const TetMesh& mesh);
 
 // c_W = 1 - 1/WCN for J > 0. For J <= 0 the seed uses 1 - J, which depends on the size of
 // the tet; we use the scale-free 1 - J / l_rms^3 (l_rms: root mean square edge length),
