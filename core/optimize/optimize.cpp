@@ -41,10 +41,6 @@ constexpr double kWorkingBand = 0.9;
 // thread count.
 constexpr int kTopologyBatch = 512;
 
-double wcn_of_cost(double c) {
-  return c < 1 ? 1 / (1 - c) : std::numeric_limits<double>::infinity();
-}
-
 // The worst cost among tets with at least one movable node. A tet whose four nodes are all
 // on the boundary or fixed can only change by a flip, and when none helps it must not
 // stall the rest of the mesh.
@@ -203,7 +199,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.initial_p80_wcn = input_quality.wcn.p80;
   report.initial_min_dihedral_deg = input_quality.min_dihedral_deg;
   report.initial_max_cost = costs.max_cost(mesh);
-  report.initial_max_wcn = wcn_of_cost(report.initial_max_cost);
+  report.initial_max_wcn = quality::wcn_of_cost(report.initial_max_cost);
   auto say = [&log](LogLevel level, const std::string& message) {
     if (log) log(level, message);
   };
@@ -367,8 +363,9 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     }
     merge_unique(mesh, candidates, touched_tets, mark);
     say(LogLevel::kDebug,
-        "cycle " + std::to_string(cycle) + ": max WCN " + std::to_string(wcn_of_cost(current_max)) +
-            ", worst improvable " + std::to_string(wcn_of_cost(free_max)) + ", " +
+        "cycle " + std::to_string(cycle) + ": max WCN " +
+            std::to_string(quality::wcn_of_cost(current_max)) + ", worst improvable " +
+            std::to_string(quality::wcn_of_cost(free_max)) + ", " +
             std::to_string(topology.stats().total()) + " flips, " +
             std::to_string(smoother.stats().moves) + " moves of " +
             std::to_string(smoother.stats().attempts) + " tries (" +
@@ -522,7 +519,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   report.final_min_dihedral_deg = final_quality.min_dihedral_deg;
   report.final_max_cost = current_max;
   report.final_inverted = mesh.inverted_count();
-  report.final_max_wcn = wcn_of_cost(current_max);
+  report.final_max_wcn = quality::wcn_of_cost(current_max);
   report.seconds = seconds();
   say(LogLevel::kInfo, std::string("stopped (") + stop_reason_name(report.stop_reason) +
                            ") after " + std::to_string(report.cycles_run) + " cycles: max WCN " +

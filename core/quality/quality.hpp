@@ -3,6 +3,7 @@
 // of one tet. Points are 3 doubles each. Whole-mesh statistics: quality/statistics.hpp.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace tetmesh {
@@ -22,6 +23,9 @@ double max_tet_wcn(const TetMesh& mesh);
 // the tet; we use the scale-free 1 - J / l_rms^3 (l_rms: root mean square edge length),
 // which is >= 1 exactly when J <= 0, like the seed's.
 double cost(const double* p0, const double* p1, const double* p2, const double* p3);
+
+// The WCN of a positive tet's cost c (c < 1), +infinity for an inverted one (c >= 1).
+inline double wcn_of_cost(double c) { return c < 1 ? 1 / (1 - c) : HUGE_VAL; }
 
 // The seed's cost exactly as eq. 2.18 (1 - J for J <= 0), for --mode seed and tests.
 double cost_seed(const double* p0, const double* p1, const double* p2, const double* p3);
