@@ -15,11 +15,9 @@
 namespace tetmesh::generation {
 namespace {
 
-double wcn_of_cost(double c) { return c < 1 ? 1 / (1 - c) : HUGE_VAL; }
-
 // The costs above the target, worst first. A mesh is better than another when this list is
-// lexicographically smaller: a lower worst tet, or as bad a worst tet and a lower second, and
-// so on; a list that is a prefix of the other (fewer tets above) is smaller too.
+// no longer and lexicographically smaller: a lower worst tet, or as bad a worst tet and a
+// lower second, and so on; a list that is a prefix of the other (fewer tets above) too.
 std::vector<double> worst_costs(const TetMesh& mesh, const TetCosts& costs, double target_cost) {
   std::vector<double> out;
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
@@ -29,7 +27,8 @@ std::vector<double> worst_costs(const TetMesh& mesh, const TetCosts& costs, doub
 }
 
 bool better(const std::vector<double>& a, const std::vector<double>& b) {
-  return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end());
+  return a.size() <= b.size() &&
+         std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end());
 }
 
 // The best apex over tet t's boundary faces: the lowest face bound, and where it is. The
@@ -83,7 +82,7 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   TetCosts costs;
   costs.cost_fn = quality::cost;
   costs.refresh_all(mesh);
-  report.max_wcn_before = wcn_of_cost(costs.max_cost(mesh));
+  report.max_wcn_before = quality::wcn_of_cost(costs.max_cost(mesh));
   std::vector<double> now = worst_costs(mesh, costs, target_cost);
   report.above_before = static_cast<int64_t>(now.size());
 
@@ -107,12 +106,29 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
                    [](const Candidate& a, const Candidate& b) { return a.cost > b.cost; });
   report.candidates = static_cast<int64_t>(candidates.size());
 
-  std::vector<int32_t> star;
-  int failures_in_a_row = 0;
-  // The state before a try, to go back to: copied by assignment, so after the first try the
-  // copies reuse the buffers (a 300k-tet mesh is about 20 MB).
+  // Runs change() (false: it did nothing) and keeps its result if better, else puts the mesh
+  // back. The state is copied by assignment, so after the first try the copies reuse their
+  // buffers (a 300k-tet mesh is about 20 MB).
   TetMesh saved;
   TetCosts saved_costs;
+  auto attempt = [&](auto&& change) {
+    saved = mesh;
+    saved_costs = costs;
+    bool keep = false;
+    if (change()) {
+      std::vector<double> after = worst_costs(mesh, costs, target_cost);
+      keep = better(after, now);
+      if (keep) now = std::move(after);
+    }
+    if (!keep) {
+      std::swap(mesh, saved);
+      std::swap(costs, saved_costs);
+    }
+    return keep;
+  };
+
+  std::vector<int32_t> star;
+  int failures_in_a_row = 0;
   for (const Candidate& c : candidates) {
     if (report.tried >= options.max_tries || failures_in_a_row >= options.max_failures_in_a_row)
       break;
@@ -121,62 +137,46 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     if (t < 0 || !(costs.cost[t] > target_cost)) continue;
     double bound, apex[3];
     if (!best_boundary_apex(mesh, t, bound, apex)) continue;
-    if (!(bound < options.bound_fraction * wcn_of_cost(costs.cost[t]))) continue;
+    if (!(bound < options.bound_fraction * quality::wcn_of_cost(costs.cost[t]))) continue;
 
-    saved = mesh;
-    saved_costs = costs;
-    const int32_t node = mesh.add_nodes(apex, 1);
-    bool keep = false;
-    {
+    const bool keep = attempt([&] {
+      const int32_t node = mesh.add_nodes(apex, 1);
       PointInserter inserter(mesh);
       inserter.require_float_positive = true;
       inserter.set_hint(t);
       if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) {
         ++report.not_inserted;
-      } else {
-        ++report.tried;
-        mesh.tets_around_node(node, star);
-        for (int32_t s : star) costs.refresh(mesh, s);
-        adapt::local_cycle(mesh, costs, {node}, options.cycle);
-        std::vector<double> after = worst_costs(mesh, costs, target_cost);
-        keep = after.size() <= now.size() && better(after, now);
-        if (keep) now = std::move(after);
+        return false;
       }
-    }
+      ++report.tried;
+      mesh.tets_around_node(node, star);
+      for (int32_t s : star) costs.refresh(mesh, s);
+      adapt::local_cycle(mesh, costs, {node}, options.cycle);
+      return true;
+    });
+    report.kept += keep;
     failures_in_a_row = keep ? 0 : failures_in_a_row + 1;
-    if (keep) {
-      ++report.kept;
-    } else {
-      std::swap(mesh, saved);
-      std::swap(costs, saved_costs);
-    }
   }
   // Then, if points were kept, the local cycle at every tet still above the target, boundary
   // or not: the optimizer before this stopped when the plateau held its max, so tets below it
   // were left (S04: 33 interior tets between WCN 2.0 and 2.138). Without a kept point there
   // is no new plateau to get past (and on S07's 26,106 tets above 2 it cost 17 s for nothing).
-  std::vector<int32_t> seeds;
-  for (int32_t t = 0; t < mesh.tet_slot_count() && report.kept > 0; ++t)
-    if (mesh.tet_alive(t) && costs.cost[t] > target_cost)
-      seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
-  std::sort(seeds.begin(), seeds.end());
-  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
   // Kept only if better by the same rule (its flips and moves only promise not to raise the
   // max: on S00 it left 2,303 tets above WCN 2 where there were 1,895).
-  if (!seeds.empty()) {
-    saved = mesh;
-    saved_costs = costs;
-    adapt::local_cycle(mesh, costs, seeds, options.cycle);
-    std::vector<double> after = worst_costs(mesh, costs, target_cost);
-    if (after.size() <= now.size() && better(after, now)) {
-      now = std::move(after);
-      report.cleanup_kept = true;
-    } else {
-      std::swap(mesh, saved);
-      std::swap(costs, saved_costs);
-    }
+  if (report.kept > 0) {
+    std::vector<int32_t> seeds;
+    for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
+      if (mesh.tet_alive(t) && costs.cost[t] > target_cost)
+        seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
+    std::sort(seeds.begin(), seeds.end());
+    seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+    if (!seeds.empty())
+      report.cleanup_kept = attempt([&] {
+        adapt::local_cycle(mesh, costs, seeds, options.cycle);
+        return true;
+      });
   }
-  report.max_wcn_after = wcn_of_cost(costs.max_cost(mesh));
+  report.max_wcn_after = quality::wcn_of_cost(costs.max_cost(mesh));
   report.above_after = static_cast<int64_t>(now.size());
   return report;
 }
