@@ -272,8 +272,10 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   if (options.final_distribution_rounds > 0 &&
       options.final_optimize.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
     // The costs are refreshed there: the optimizer does not keep them.
+    LocalCycleOptions whole_mesh = options.pass_cycle;
+    whole_mesh.threads = options.final_optimize.threads;
     const LocalCycleReport cycle =
-        whole_mesh_distribution(mesh, costs, options.final_distribution_rounds, options.pass_cycle);
+        whole_mesh_distribution(mesh, costs, options.final_distribution_rounds, whole_mesh);
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
   }

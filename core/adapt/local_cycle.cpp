@@ -1,6 +1,7 @@
 #include "adapt/local_cycle.hpp"
 
 #include <algorithm>
+#include <thread>
 
 #include "smoothing/smoother.hpp"
 #include "topology/topology_pass.hpp"
@@ -190,11 +191,14 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   smoothing_options.beta = options.beta;
   smoothing_options.distribution_gain = options.distribution_gain;
   smoothing_options.distribution_skip_below = options.distribution_skip_below;
-  smoothing_options.threads = 1;  // a region is a few thousand tets: threads cost more
+  smoothing_options.threads =
+      options.threads > 0 ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   // A node rejected at its star is not tried again until a move or flip changes the star:
   // the same verdicts, without the retries of every later cycle.
   smoothing_options.remember_settled = true;
   Smoother smoother(mesh, costs, smoothing_options);
+  topology.set_pool(smoother.pool());
 
   std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, flipped;
   std::vector<uint8_t> moved_mark;

@@ -172,6 +172,35 @@ TEST(LocalCycle, ARegionOfTheWholeMeshHoldsEveryTetAndKeepsInvariants) {
   EXPECT_LE(r.final_max_cost, r.initial_max_cost);
 }
 
+// Generation and adapt run their whole-mesh distribution rounds on the caller's threads: the
+// mesh must not depend on the count, with the rounds' flips and without them.
+TEST(LocalCycle, WholeMeshDistributionIsTheSameForAnyThreadCount) {
+  for (const bool flips : {false, true}) {
+    std::vector<double> xyz_one;
+    std::vector<int32_t> tets_one;
+    for (const int threads : {1, 2, 3}) {
+      TetMesh m = tagged_box(7, 0.3, true);
+      split_once(m, 0.3);
+      const Before b = before_of(m);
+      TetCosts costs;
+      costs.cost_fn = quality::cost;
+      LocalCycleOptions options;
+      options.distribution_flips = flips;
+      options.threads = threads;
+      const LocalCycleReport r = whole_mesh_distribution(m, costs, 2, options);
+      expect_kept(m, costs, b);
+      EXPECT_GT(r.distribution_moves, 0);
+      if (threads == 1) {
+        xyz_one = m.coordinates();
+        tets_one = m.live_tet_nodes();
+        continue;
+      }
+      EXPECT_EQ(m.coordinates(), xyz_one) << threads << " threads, flips " << flips;
+      EXPECT_EQ(m.live_tet_nodes(), tets_one) << threads << " threads, flips " << flips;
+    }
+  }
+}
+
 TEST(LocalCycle, NoSeedsOrIsolatedSeedsChangeNothing) {
   TetMesh m = tagged_box(3, 0.2);
   const std::vector<double> xyz = m.coordinates();

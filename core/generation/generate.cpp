@@ -178,6 +178,7 @@ void run_optimizer(TetMesh& mesh, const GenerateOptions& options, GenerateReport
     adapt::LocalCycleOptions distribution;
     distribution.sweeps = 2;
     distribution.distribution_flips = false;
+    distribution.threads = options.optimize_options.threads;
     TetCosts costs;
     costs.cost_fn = quality::cost;
     const adapt::LocalCycleReport cycle = adapt::whole_mesh_distribution(
