@@ -243,7 +243,9 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
           mesh.tets_around_node(v, star);
           for (int32_t t : star) costs.refresh(mesh, t);
         }
-        const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, options.pass_cycle);
+        LocalCycleOptions pass_cycle = options.pass_cycle;
+        pass_cycle.threads = options.final_optimize.threads;
+        const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, pass_cycle);
         report.flips += cycle.flips;
         report.node_moves += cycle.node_moves;
       } else {

@@ -10,6 +10,9 @@ namespace tetmesh::adapt {
 
 namespace {
 
+// Region nodes from which the cycle runs on the caller's threads.
+constexpr size_t kThreadedRegionNodes = 4096;
+
 // The region's scratch: its nodes and tets, with marks so each enters once.
 class Region {
  public:
@@ -191,9 +194,12 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   smoothing_options.beta = options.beta;
   smoothing_options.distribution_gain = options.distribution_gain;
   smoothing_options.distribution_skip_below = options.distribution_skip_below;
-  smoothing_options.threads =
-      options.threads > 0 ? options.threads
+  // Threads pay off on a large region only (a refinement pass over most of the mesh, the
+  // whole-mesh rounds); the mesh is the same for any count.
+  const int threads = options.threads > 0
+                          ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  smoothing_options.threads = region.node_count() >= kThreadedRegionNodes ? threads : 1;
   // A node rejected at its star is not tried again until a move or flip changes the star:
   // the same verdicts, without the retries of every later cycle.
   smoothing_options.remember_settled = true;

@@ -41,10 +41,9 @@ struct LocalCycleOptions {
   // distribution_skip_below (the generation defaults: every node, any gain above rounding).
   double distribution_gain = 1e-9;
   double distribution_skip_below = -1;
-  // The smoother's threads, lent to the flips' batched search too. The result is the same for
-  // any count. A pass's region is a few thousand tets, where threads cost more than they save:
-  // the whole-mesh runs (whole_mesh_distribution) are the ones that take the caller's count.
-  // 0: the hardware concurrency.
+  // The smoother's threads, lent to the flips' batched search too; 0: the hardware
+  // concurrency. Used only on a region of a few thousand nodes or more (below that a thread
+  // costs more than it saves). The result is the same for any count.
   int threads = 1;
 };
 

@@ -178,9 +178,9 @@ TEST(LocalCycle, WholeMeshDistributionIsTheSameForAnyThreadCount) {
   for (const bool flips : {false, true}) {
     std::vector<double> xyz_one;
     std::vector<int32_t> tets_one;
-    for (const int threads : {1, 2, 3}) {
-      TetMesh m = tagged_box(7, 0.3, true);
-      split_once(m, 0.3);
+    for (const int threads : {1, 3}) {
+      // 17^3 nodes: above the region size from which the cycle uses threads.
+      TetMesh m = tagged_box(16, 0.2, true);
       const Before b = before_of(m);
       TetCosts costs;
       costs.cost_fn = quality::cost;

@@ -402,6 +402,7 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
     const int32_t before = mesh.node_count();
     adapt::RefineOptions refine;
     refine.split_boundary = false;
+    refine.cycle.threads = options.optimize_options.threads;
     adapt::refine_to_size(mesh, *sizing, refine);
     report.refinement_points = mesh.node_count() - before;
   }
