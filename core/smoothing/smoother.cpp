@@ -131,7 +131,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           }
           accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
                                                : move_guarded(marked[i], star, count, scratch);
-          if (accepted_[w]) mark_star_changed(star, count, remember);
+          if (accepted_[w]) mark_star_changed(marked[i], star, count, remember);
         }
       };
       // Below some tens of nodes a thread costs more than it saves.
@@ -236,18 +236,27 @@ void Smoother::walk_stars(const std::vector<int32_t>& marked) {
   }
 }
 
-void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) {
+void Smoother::mark_star_changed(int32_t v, const int32_t* star, int count, bool remember) {
   // Runs inside a colour's parallel loop. Two nodes of a colour can share a neighbour, so
   // two threads may store to one flag: the stores are atomic, and since they all store the
   // same value (a marked node becomes "to retry", a settled flag is cleared) and nothing
   // reads these flags until the colour ends, the outcome does not depend on the threads.
-  for (int j = 0; j < count; ++j)
+  // v is a node of every tet of its star: its own flag is set once, the tets give the others.
+  // A marked node's settled flag is not cleared here: run() sets it from marked_ at the end.
+  __atomic_store_n(&marked_[v], 1, __ATOMIC_RELAXED);
+  for (int j = 0; j < count; ++j) {
+    const int32_t* n = mesh_.tet(star[j]);
     for (int k = 0; k < 4; ++k) {
-      const int32_t u = mesh_.tet(star[j])[k];
+      const int32_t u = n[k];
+      if (u == v) continue;
       uint8_t* mark = &marked_[u];
-      if (__atomic_load_n(mark, __ATOMIC_RELAXED)) __atomic_store_n(mark, 1, __ATOMIC_RELAXED);
-      if (remember) __atomic_store_n(&settled_[u], 0, __ATOMIC_RELAXED);
+      const uint8_t m = __atomic_load_n(mark, __ATOMIC_RELAXED);
+      if (m > 1)
+        __atomic_store_n(mark, 1, __ATOMIC_RELAXED);
+      else if (m == 0 && remember)
+        __atomic_store_n(&settled_[u], 0, __ATOMIC_RELAXED);
     }
+  }
 }
 
 void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
