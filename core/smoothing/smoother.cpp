@@ -299,7 +299,12 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
 
 bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   double local_max = -1;
-  for (int j = 0; j < count; ++j) local_max = std::max(local_max, costs_.cost[star[j]]);
+  // The trials below read every star tet's nodes, one tet at a time behind a cost call: most
+  // of the smoother's own time was waiting for those rows. Asked for here, they load together.
+  for (int j = 0; j < count; ++j) {
+    __builtin_prefetch(mesh_.tet(star[j]));
+    local_max = std::max(local_max, costs_.cost[star[j]]);
+  }
   if (!(local_max > 0)) return false;
   double min_inradius = INFINITY;
   // Gradients (with respect to v) of the tets within a small band of the worst cost.
@@ -372,6 +377,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   auto power_of = [&](double c) { return square ? c * c : std::pow(c, options_.power); };
   double local_max = -1, local_sum = 0;
   for (int j = 0; j < count; ++j) {
+    __builtin_prefetch(mesh_.tet(star[j]));  // read by the gradients below (as in move_guarded)
     const double c = costs_.cost[star[j]];
     local_max = std::max(local_max, c);
     local_sum += power_of(c);
