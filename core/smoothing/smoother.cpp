@@ -131,7 +131,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           }
           accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
                                                : move_guarded(marked[i], star, count, scratch);
-          if (accepted_[w]) mark_star_changed(marked[i], star, count, remember);
+          if (accepted_[w]) mark_star_changed(star, count, remember);
         }
       };
       // Below some tens of nodes a thread costs more than it saves.
@@ -236,25 +236,26 @@ void Smoother::walk_stars(const std::vector<int32_t>& marked) {
   }
 }
 
-void Smoother::mark_star_changed(int32_t v, const int32_t* star, int count, bool remember) {
+void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) {
   // Runs inside a colour's parallel loop. Two nodes of a colour can share a neighbour, so
   // two threads may store to one flag: the stores are atomic, and since they all store the
   // same value (a marked node becomes "to retry", a settled flag is cleared) and nothing
   // reads these flags until the colour ends, the outcome does not depend on the threads.
-  // v is a node of every tet of its star: its own flag is set once, the tets give the others.
-  // A marked node's settled flag is not cleared here: run() sets it from marked_ at the end.
-  __atomic_store_n(&marked_[v], 1, __ATOMIC_RELAXED);
+  // Without branches (whether a star node is marked follows no pattern): a marked node's
+  // flag becomes 1 (the moved node's too, it is marked), an unmarked one's stays 0 and its
+  // settled flag is cleared. A marked node's settled flag keeps its value: no thread writes
+  // it, run() sets it from marked_ at the end.
   for (int j = 0; j < count; ++j) {
     const int32_t* n = mesh_.tet(star[j]);
     for (int k = 0; k < 4; ++k) {
-      const int32_t u = n[k];
-      if (u == v) continue;
-      uint8_t* mark = &marked_[u];
-      const uint8_t m = __atomic_load_n(mark, __ATOMIC_RELAXED);
-      if (m > 1)
-        __atomic_store_n(mark, 1, __ATOMIC_RELAXED);
-      else if (m == 0 && remember)
-        __atomic_store_n(&settled_[u], 0, __ATOMIC_RELAXED);
+      uint8_t* mark = &marked_[n[k]];
+      const uint8_t marked = __atomic_load_n(mark, __ATOMIC_RELAXED) != 0;
+      __atomic_store_n(mark, marked, __ATOMIC_RELAXED);
+      if (remember) {
+        uint8_t* settled = &settled_[n[k]];
+        const uint8_t keep = __atomic_load_n(settled, __ATOMIC_RELAXED) & (0 - marked);
+        __atomic_store_n(settled, keep, __ATOMIC_RELAXED);
+      }
     }
   }
 }

@@ -109,9 +109,9 @@ class Smoother {
   void colour_nodes(const std::vector<int32_t>& marked);
   // The stars of the marked nodes into star_offsets_ / star_tets_, in their order.
   void walk_stars(const std::vector<int32_t>& marked);
-  // After v's move: the marked nodes of v's star (v too) are to be tried again, none is
-  // settled.
-  void mark_star_changed(int32_t v, const int32_t* star, int count, bool remember);
+  // After a move: the marked nodes of the star (the moved one too) are to be tried again,
+  // none is settled.
+  void mark_star_changed(const int32_t* star, int count, bool remember);
   void add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets);
   void seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets);
 
