@@ -235,6 +235,52 @@ TEST(Smoother, NodeWhoseStarDidNotChangeIsNotTriedAgain) {
   EXPECT_TRUE(m.check().ok);
 }
 
+// A node's settled verdict goes when a neighbour moves, even in a run that leaves the node
+// out: the next run, over every node but the one that moved, tries all its neighbours.
+TEST(Smoother, NeighbourOfANodeMovedInAnotherRunIsTriedAgain) {
+  MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 29);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  SmoothingOptions options;
+  options.sweeps = 1000;  // until no node moves: every node settled
+  options.remember_settled = true;
+  Smoother s(m, costs, options);
+  std::vector<int32_t> nodes, touched, star;
+  std::vector<uint8_t> visited;
+  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  ASSERT_TRUE(s.run(nodes, touched));
+
+  // One node pushed off its place and smoothed alone; only it is reported, so its
+  // neighbours' verdicts go only through its move.
+  const int32_t v = 3 * 49 + 3 * 7 + 3;
+  ASSERT_TRUE(m.node_movable(v));
+  m.node(v)[1] += 2e-2;
+  m.tets_around_node(v, star, visited);
+  for (int32_t t : star) costs.refresh(m, t);
+  s.invalidate({v});
+  s.set_sweeps(1);
+  touched.clear();
+  ASSERT_TRUE(s.run({v}, touched));
+  ASSERT_EQ(s.moved_nodes(), std::vector<int32_t>{v});
+
+  std::vector<int32_t> neighbours;
+  for (int32_t t : star)
+    for (int k = 0; k < 4; ++k)
+      if (m.tet(t)[k] != v && m.node_movable(m.tet(t)[k])) neighbours.push_back(m.tet(t)[k]);
+  std::sort(neighbours.begin(), neighbours.end());
+  neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+  ASSERT_FALSE(neighbours.empty());
+  nodes.erase(std::find(nodes.begin(), nodes.end(), v));
+  const int64_t before = s.stats().attempts;
+  touched.clear();
+  ASSERT_TRUE(s.run(nodes, touched));
+  EXPECT_GE(s.stats().attempts - before, static_cast<int64_t>(neighbours.size()));
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+  EXPECT_TRUE(m.check().ok);
+}
+
 // The stars are walked in parallel when a run takes many nodes, each moved node's star is
 // marked for retry by the thread that moved it, and the colours move on the pool: none of
 // it may change the result. Both objectives, every node (the parallel walk's case) and a
