@@ -241,13 +241,23 @@ void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) 
   // two threads may store to one flag: the stores are atomic, and since they all store the
   // same value (a marked node becomes "to retry", a settled flag is cleared) and nothing
   // reads these flags until the colour ends, the outcome does not depend on the threads.
-  for (int j = 0; j < count; ++j)
+  // Without branches (whether a star node is marked follows no pattern): a marked node's
+  // flag becomes 1 (the moved node's too, it is marked), an unmarked one's stays 0 and its
+  // settled flag is cleared. A marked node's settled flag keeps its value: no thread writes
+  // it, run() sets it from marked_ at the end.
+  for (int j = 0; j < count; ++j) {
+    const int32_t* n = mesh_.tet(star[j]);
     for (int k = 0; k < 4; ++k) {
-      const int32_t u = mesh_.tet(star[j])[k];
-      uint8_t* mark = &marked_[u];
-      if (__atomic_load_n(mark, __ATOMIC_RELAXED)) __atomic_store_n(mark, 1, __ATOMIC_RELAXED);
-      if (remember) __atomic_store_n(&settled_[u], 0, __ATOMIC_RELAXED);
+      uint8_t* mark = &marked_[n[k]];
+      const uint8_t marked = __atomic_load_n(mark, __ATOMIC_RELAXED) != 0;
+      __atomic_store_n(mark, marked, __ATOMIC_RELAXED);
+      if (remember) {
+        uint8_t* settled = &settled_[n[k]];
+        const uint8_t keep = __atomic_load_n(settled, __ATOMIC_RELAXED) & (0 - marked);
+        __atomic_store_n(settled, keep, __ATOMIC_RELAXED);
+      }
     }
+  }
 }
 
 void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
@@ -290,7 +300,12 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
 
 bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   double local_max = -1;
-  for (int j = 0; j < count; ++j) local_max = std::max(local_max, costs_.cost[star[j]]);
+  // The trials below read every star tet's nodes, one tet at a time behind a cost call: most
+  // of the smoother's own time was waiting for those rows. Asked for here, they load together.
+  for (int j = 0; j < count; ++j) {
+    __builtin_prefetch(mesh_.tet(star[j]));
+    local_max = std::max(local_max, costs_.cost[star[j]]);
+  }
   if (!(local_max > 0)) return false;
   double min_inradius = INFINITY;
   // Gradients (with respect to v) of the tets within a small band of the worst cost.
@@ -363,6 +378,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   auto power_of = [&](double c) { return square ? c * c : std::pow(c, options_.power); };
   double local_max = -1, local_sum = 0;
   for (int j = 0; j < count; ++j) {
+    __builtin_prefetch(mesh_.tet(star[j]));  // read by the gradients below (as in move_guarded)
     const double c = costs_.cost[star[j]];
     local_max = std::max(local_max, c);
     local_sum += power_of(c);
