@@ -403,8 +403,15 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
     adapt::RefineOptions refine;
     refine.split_boundary = false;
     refine.cycle.threads = options.optimize_options.threads;
-    adapt::refine_to_size(mesh, *sizing, refine);
+    const adapt::RefineReport r = adapt::refine_to_size(mesh, *sizing, refine);
     report.refinement_points = mesh.node_count() - before;
+    if (log)
+      log(LogLevel::kInfo,
+          "refinement: " + std::to_string(r.splits) + " splits in " + std::to_string(r.passes) +
+              " passes (" + adapt::refine_stop_name(r.stop) + "), long edges left " +
+              std::to_string(r.long_left) + " (" + std::to_string(r.protected_left) +
+              " protected), max L " + std::to_string(r.max_ratio_before) + " -> " +
+              std::to_string(r.max_ratio_after));
   }
 
   stages.begin("simply partitioned", 0.6);
