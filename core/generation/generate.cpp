@@ -12,6 +12,7 @@
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
 #include "generation/apex_insertion.hpp"
+#include "generation/apex_moves.hpp"
 #include "generation/boundary_recovery.hpp"
 #include "generation/domain_parts.hpp"
 #include "generation/pseudo_tiling.hpp"
@@ -412,6 +413,20 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
   if (options.optimize) {
     stages.begin("optimize", 0.65);
     run_optimizer(mesh, options, report, stages, 0.65, 1.0, log);
+    stages.begin("apex moves", 0.94);
+    {
+      TetCosts costs;
+      costs.cost_fn = quality::cost;
+      costs.refresh_all(mesh);
+      const ApexMoveReport moves = move_apexes_to_best(mesh, costs);
+      report.apex_moves = moves.moves;
+      if (log)
+        log(LogLevel::kInfo, "apex moves: " + std::to_string(moves.moves) + " in " +
+                                 std::to_string(moves.rounds) + " rounds (" +
+                                 std::to_string(moves.candidates) + " candidates), max WCN " +
+                                 std::to_string(moves.max_wcn_before) + " -> " +
+                                 std::to_string(moves.max_wcn_after));
+    }
     stages.begin("apex points", 0.95);
     const ApexInsertionReport apex = insert_boundary_apexes(mesh);
     report.apex_points = apex.kept;
