@@ -22,14 +22,34 @@ namespace tetmesh::generation {
 
 struct ApexMoveOptions {
   double target_wcn = 2.0;  // tets above this WCN with one boundary face are tried
-  int rounds = 8;           // passes over those tets, worst first; a pass without a move stops
-  int halvings = 10;        // line search steps: 1, 1/2, ..., 2^-halvings of the way
+  // Only tets within this fraction of the mesh's max WCN: a move lets the other tets of the
+  // star rise to the star's max, so moves far below the max cost the distribution (S00
+  // without the band: median 1.429 -> 1.459, p80 2.48 -> 2.73) and give the max nothing.
+  double band = 0.01;
+  // A move is kept when it lowers its star's max WCN by at least this fraction: at a tet
+  // already at its face's bound (S02's 2.592518) Nelder-Mead finds gains of rounding size,
+  // and moves for those only change the rest of the mesh.
+  double min_gain = 1e-6;
+  int rounds = 8;     // passes over those tets, worst first; a pass without a move stops
+  int halvings = 10;  // line search steps: 1, 1/2, ..., 2^-halvings of the way
+  // Then up to this many passes over the worst tet's plateau: its movable nodes and those of
+  // the tets sharing a node with it whose cost is within plateau_tie (relative, in WCN) of
+  // its own, moved by Nelder-Mead on their stars' max cost one by one, then together when
+  // they are at most max_joint_nodes. A pass that moves nothing stops.
+  int joint_moves = 8;
+  // Refuse a move that makes a dihedral angle smaller than the mesh's smallest. Off: on S00
+  // the move that takes the max to the bound (50.4843 -> 50.4592) turns a neighbour of the
+  // needle tet from 1.530 to 1.381 degrees, and with this on that move is not made.
+  bool keep_min_dihedral = false;
+  double plateau_tie = 1e-4;
+  int max_joint_nodes = 4;
 };
 
 struct ApexMoveReport {
-  int64_t candidates = 0;  // tets tried in the first round
-  int64_t moves = 0;       // kept moves over all rounds
-  int rounds = 0;          // rounds run
+  int64_t candidates = 0;   // tets tried in the first round
+  int64_t moves = 0;        // kept moves over all rounds
+  int64_t joint_moves = 0;  // kept joint moves of the worst tet's plateau
+  int rounds = 0;           // rounds run
   double max_wcn_before = 0, max_wcn_after = 0;
 };
 

@@ -91,6 +91,34 @@ TEST(ApexMoves, AnOffCentreApexMovesTowardsTheWorstFacesBestApexAndTheMaxFalls) 
   for (int32_t t = 0; t < m.tet_slot_count(); ++t) EXPECT_EQ(costs.cost[t], costs.compute(m, t));
 }
 
+double mesh_min_dihedral(const TetMesh& m) {
+  double lowest = 180;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    const int32_t* n = m.tet(t);
+    double a[6];
+    quality::dihedral_angles(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3]), a);
+    lowest = std::min(lowest, *std::min_element(a, a + 6));
+  }
+  return lowest;
+}
+
+// With keep_min_dihedral the smallest angle does not fall (on this box the free moves raise
+// it too; S00 is the case where they lower it, 1.530 -> 1.381 degrees).
+TEST(ApexMoves, KeepMinDihedralKeepsTheSmallestAngle) {
+  const double inner[3] = {0.6, 0.3, 0.35};
+  TetMesh kept_mesh = coned_box(4.0, inner);
+  const double before = mesh_min_dihedral(kept_mesh);
+  TetCosts kept_costs = costs_of(kept_mesh);
+  ApexMoveOptions o;
+  o.target_wcn = 1.0;
+  o.keep_min_dihedral = true;
+  const ApexMoveReport r = move_apexes_to_best(kept_mesh, kept_costs, o);
+  EXPECT_GE(mesh_min_dihedral(kept_mesh), before);
+  EXPECT_LE(r.max_wcn_after, r.max_wcn_before);
+  EXPECT_GE(r.moves, 1);
+  EXPECT_TRUE(kept_mesh.check().ok);
+}
+
 // At the unit cube's centre every move raises some tet of the one star: nothing moves, and
 // the mesh is the one given, bit for bit.
 TEST(ApexMoves, AMoveThatRaisesTheStarsMaxIsNotMade) {

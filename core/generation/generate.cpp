@@ -161,8 +161,26 @@ TetMesh compacted(const TetMesh& mesh, const io::SurfaceData& surface) {
   return mesh_from(std::move(xyz), std::move(tets), std::move(refs), surface);
 }
 
+// The apex moves (seed path): after the optimizer, whose max they lower, and before the
+// distribution rounds, which then mend the rest without raising that max; and once more
+// after those rounds.
+void run_apex_moves(TetMesh& mesh, GenerateReport& report, const LogFn& log) {
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(mesh);
+  const ApexMoveReport moves = move_apexes_to_best(mesh, costs);
+  report.apex_moves += moves.moves + moves.joint_moves;
+  if (log)
+    log(LogLevel::kInfo,
+        "apex moves: " + std::to_string(moves.moves) + " in " + std::to_string(moves.rounds) +
+            " rounds (" + std::to_string(moves.candidates) + " candidates), " +
+            std::to_string(moves.joint_moves) + " plateau moves, max WCN " +
+            std::to_string(moves.max_wcn_before) + " -> " + std::to_string(moves.max_wcn_after));
+}
+
 void run_optimizer(TetMesh& mesh, const GenerateOptions& options, GenerateReport& report,
-                   Stages& stages, double from, double to, const LogFn& log) {
+                   Stages& stages, double from, double to, const LogFn& log,
+                   bool apex_moves = false) {
   const ProgressFn progress = [&](const ProgressInfo& info) {
     try {
       stages.poll(from + (to - from) * info.fraction);
@@ -174,6 +192,11 @@ void run_optimizer(TetMesh& mesh, const GenerateOptions& options, GenerateReport
   report.optimize = tetmesh::optimize(mesh, options.optimize_options, progress, log);
   if (report.optimize.stop_reason == StopReason::kCancelled)
     fail(Status::kCancelled, "generation cancelled in stage 'optimize'");
+  if (apex_moves) {
+    stages.begin("apex moves", to);
+    run_apex_moves(mesh, report, log);
+    stages.begin("optimize", to);  // its distribution rounds: timed as the optimizer's again
+  }
   if (options.final_distribution_rounds > 0 &&
       options.optimize_options.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
     adapt::LocalCycleOptions distribution;
@@ -185,6 +208,12 @@ void run_optimizer(TetMesh& mesh, const GenerateOptions& options, GenerateReport
         mesh, costs, options.final_distribution_rounds, distribution);
     report.optimize.node_moves += cycle.node_moves;
     report.optimize.distribution_moves += cycle.distribution_moves;
+    // Their moves can lower the max and leave a new plateau (S01 from hinge.stl: 67.025 ->
+    // 67.017, then 67.009 after these moves).
+    if (apex_moves) {
+      stages.begin("apex moves", to);
+      run_apex_moves(mesh, report, log);
+    }
   }
 }
 
@@ -412,21 +441,7 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
 
   if (options.optimize) {
     stages.begin("optimize", 0.65);
-    run_optimizer(mesh, options, report, stages, 0.65, 1.0, log);
-    stages.begin("apex moves", 0.94);
-    {
-      TetCosts costs;
-      costs.cost_fn = quality::cost;
-      costs.refresh_all(mesh);
-      const ApexMoveReport moves = move_apexes_to_best(mesh, costs);
-      report.apex_moves = moves.moves;
-      if (log)
-        log(LogLevel::kInfo, "apex moves: " + std::to_string(moves.moves) + " in " +
-                                 std::to_string(moves.rounds) + " rounds (" +
-                                 std::to_string(moves.candidates) + " candidates), max WCN " +
-                                 std::to_string(moves.max_wcn_before) + " -> " +
-                                 std::to_string(moves.max_wcn_after));
-    }
+    run_optimizer(mesh, options, report, stages, 0.65, 0.94, log, true);
     stages.begin("apex points", 0.95);
     const ApexInsertionReport apex = insert_boundary_apexes(mesh);
     report.apex_points = apex.kept;

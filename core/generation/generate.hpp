@@ -59,7 +59,7 @@ struct GenerateReport {
   int64_t interior_points = 0;          // pseudo-tiling points kept
   int64_t refinement_points = 0;        // points added by the sizing-driven refinement
   int64_t apex_points = 0;              // kept best-apex points of bad boundary tets
-  int64_t apex_moves = 0;               // interior apexes moved towards their face's best apex
+  int64_t apex_moves = 0;               // kept apex moves (line searches and plateau moves)
   int64_t simply_partitioned_removed = 0;
   int64_t nodes = 0, tets = 0;
   double max_wcn = 0, min_dihedral_deg = 0;

@@ -100,7 +100,9 @@ TEST(Generate, NetgenPart1ReachesItsSurfaceBound_S00FlatTetsUnderTheTopFace) {
   const quality::SurfaceBound bound =
       quality::surface_wcn_bound(s.xyz.data(), s.tris.data(), s.tris.size() / 3);
   EXPECT_GT(bound.bound, 50.0);
-  EXPECT_LT(report.max_wcn, 1.05 * bound.bound);
+  // At the bound (to the apex moves' 1e-6 least gain): the two needle tets' interior apexes
+  // are moved to their faces' best apexes (50.4843 before the apex moves).
+  EXPECT_LT(report.max_wcn, (1 + 2e-6) * bound.bound);
   EXPECT_GT(report.min_dihedral_deg, 0.5);
 }
 
@@ -115,7 +117,10 @@ TEST(Generate, NetgenHingeReachesItsSurfaceBound_S01FlatTetsUnderThePlane) {
   const quality::SurfaceBound bound =
       quality::surface_wcn_bound(s.xyz.data(), s.tris.data(), s.tris.size() / 3);
   EXPECT_GT(bound.bound, 60.0);
-  EXPECT_LT(report.max_wcn, 1.05 * bound.bound);
+  // Within 2e-4 of the bound: the apex moves take the needle tets' apexes to their faces'
+  // best apexes (67.4175 before them). Not to the bound itself: triangles 968 and 969 share
+  // their 0.44 edge, and the best fan of tets around it found (3 tets) is at 67.009.
+  EXPECT_LT(report.max_wcn, 1.0002 * bound.bound);
   EXPECT_GT(report.min_dihedral_deg, 0.5);
   // No node but the surface's within 1e-4 of the z = 5 plane, under the face.
   const size_t surface_nodes = s.xyz.size() / 3;
