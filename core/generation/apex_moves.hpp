@@ -9,8 +9,12 @@
 //
 // Each move is a line search from the node to the best apex (the whole way, then halves);
 // the first position whose star's max cost is lower than the star's max now is kept, with
-// every star tet positive in exact arithmetic. So the mesh's max cost never rises, the
-// boundary, fixed and boundary nodes are unchanged, and the connectivity is the same.
+// every star tet positive in exact arithmetic. Where the worst tet shares the max with its
+// neighbours (a plateau: S01's needle tets on triangles 968 and 969 and the tet between
+// their two apexes, or interior tets the optimizer raised to the max), the tied tets'
+// movable nodes are moved by Nelder-Mead on their stars' max cost, one by one, then
+// together. So the mesh's max cost never rises, the boundary, fixed and boundary nodes are
+// unchanged, and the connectivity is the same.
 #pragma once
 
 #include <cstdint>
@@ -37,18 +41,18 @@ struct ApexMoveOptions {
   // its own, moved by Nelder-Mead on their stars' max cost one by one, then together when
   // they are at most max_joint_nodes. A pass that moves nothing stops.
   int joint_moves = 8;
-  // Refuse a move that makes a dihedral angle smaller than the mesh's smallest. Off: on S00
-  // the move that takes the max to the bound (50.4843 -> 50.4592) turns a neighbour of the
-  // needle tet from 1.530 to 1.381 degrees, and with this on that move is not made.
-  bool keep_min_dihedral = false;
   double plateau_tie = 1e-4;
   int max_joint_nodes = 4;
+  // Refuse a move that makes a dihedral angle smaller than the mesh's smallest. Off: on S00
+  // the move that takes the max to the bound (50.4843 -> 50.4592) turns a neighbour of the
+  // needle tet from 1.530 to 1.370 degrees, and with this on that move is not made.
+  bool keep_min_dihedral = false;
 };
 
 struct ApexMoveReport {
   int64_t candidates = 0;   // tets tried in the first round
   int64_t moves = 0;        // kept moves over all rounds
-  int64_t joint_moves = 0;  // kept joint moves of the worst tet's plateau
+  int64_t joint_moves = 0;  // kept Nelder-Mead moves of the worst tet's plateau
   int rounds = 0;           // rounds run
   double max_wcn_before = 0, max_wcn_after = 0;
 };

@@ -91,6 +91,30 @@ TEST(ApexMoves, AnOffCentreApexMovesTowardsTheWorstFacesBestApexAndTheMaxFalls) 
   for (int32_t t = 0; t < m.tet_slot_count(); ++t) EXPECT_EQ(costs.cost[t], costs.compute(m, t));
 }
 
+// Without the line search, the plateau's Nelder-Mead moves alone lower the max: the worst
+// tet's one movable node is moved on its star's max cost.
+TEST(ApexMoves, PlateauMovesLowerTheMaxWhereNoLineSearchRuns) {
+  const double inner[3] = {0.6, 0.3, 0.35};
+  TetMesh m = coned_box(4.0, inner);
+  const std::vector<double> before_xyz = m.coordinates();
+  const double volume = m.total_volume();
+  TetCosts costs = costs_of(m);
+  ApexMoveOptions o;
+  o.target_wcn = 1.0;
+  o.rounds = 0;
+  const ApexMoveReport r = move_apexes_to_best(m, costs, o);
+  EXPECT_EQ(r.moves, 0);
+  EXPECT_GE(r.joint_moves, 1);
+  EXPECT_LT(r.max_wcn_after, 0.9 * r.max_wcn_before);
+  EXPECT_NEAR(r.max_wcn_after, quality::max_tet_wcn(m), 1e-12 * r.max_wcn_before);
+  EXPECT_TRUE(m.check().ok);
+  EXPECT_TRUE(std::equal(before_xyz.begin(), before_xyz.begin() + 24, m.coordinates().begin()));
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    ASSERT_GT(m.tet_volume(t), 0) << "tet " << t;
+  }
+  EXPECT_NEAR(m.total_volume(), volume, 1e-12 * volume);
+}
+
 double mesh_min_dihedral(const TetMesh& m) {
   double lowest = 180;
   for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
