@@ -210,7 +210,7 @@ bool joint_move(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& node
     place(at);
     return star_max(mesh, costs, star);
   };
-  x = nelder_mead(f, x, shortest, 4, 400 * static_cast<int>(x.size()));
+  x = nelder_mead(f, x, shortest, 3, 150 * static_cast<int>(x.size()));
   if (f(x) < now - min_gain_cost(now, min_gain) && star_acceptable(mesh, star, floor_deg)) {
     for (int32_t s : star) costs.refresh(mesh, s);
     return true;
