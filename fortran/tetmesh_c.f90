@@ -85,6 +85,8 @@ module tetmesh_c
     real(c_double) :: seconds = 0
     integer(c_int64_t) :: apex_points = 0
     real(c_double) :: seconds_apex_points = 0
+    integer(c_int64_t) :: apex_moves = 0
+    real(c_double) :: seconds_apex_moves = 0
   end type tetmesh_generate_report
 
   ! tetmesh_progress_fn: called on the calling thread; return non-zero to cancel.

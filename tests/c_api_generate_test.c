@@ -403,6 +403,22 @@ static void test_options_override_only_keys_set(void) {
   tetmesh_sizing_destroy(h);
 }
 
+/* S00's needle tets end at the surface's bound through apex moves (seed mesher): the C report
+ * carries their count and stage time (appended fields). */
+static void test_apex_moves_reported(const char* data_dir) {
+  char part1[1024];
+  tetmesh_t* m = NULL;
+  tetmesh_generate_report r;
+  snprintf(part1, sizeof part1, "%s/surfaces/S00_netgen_part1/netgen_part1.off", data_dir);
+  memset(&r, 0, sizeof r);
+  r.struct_size = sizeof r;
+  CHECK_OK(tetmesh_generate_file(part1, NULL, NULL, NULL, &r, NULL, NULL, &m));
+  CHECK(r.apex_moves > 0);
+  CHECK(r.seconds_apex_moves > 0 && r.seconds_apex_moves <= r.seconds);
+  CHECK(r.max_wcn > 50.0 && r.max_wcn < 50.46); /* the bound is 50.45917 */
+  tetmesh_destroy(m);
+}
+
 int main(int argc, char** argv) {
   const char* out_dir = argc > 1 ? argv[1] : ".";
   const char* data_dir = argc > 2 ? argv[2] : "tests/data";
@@ -412,6 +428,7 @@ int main(int argc, char** argv) {
   test_cancel_and_errors();
   test_region_ref();
   test_file(out_dir, data_dir);
+  test_apex_moves_reported(data_dir);
   test_wcn_bound();
   test_options_override_only_keys_set();
   return check_summary("c_api_generate_test");

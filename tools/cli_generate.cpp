@@ -121,6 +121,7 @@ std::string generate_report_text(const tetmesh_generate_report& r, double bound,
       {"refinement points", r.refinement_points},
       {"simply partitioned removed", r.simply_partitioned_removed},
       {"apex points", r.apex_points},
+      {"apex moves", r.apex_moves},
       {"optimizer flips", r.optimize_flips},
       {"optimizer node moves", r.optimize_node_moves}};
   for (const auto& c : counts) {
@@ -146,7 +147,8 @@ std::string generate_report_text(const tetmesh_generate_report& r, double bound,
       {"simply partitioned", r.seconds_simply_partitioned},
       {"tetgen", r.seconds_tetgen},
       {"optimize", r.seconds_optimize},
-      {"apex points", r.seconds_apex_points}};
+      {"apex points", r.seconds_apex_points},
+      {"apex moves", r.seconds_apex_moves}};
   for (const auto& st : stages) {
     if (st.second <= 0) continue;
     std::snprintf(buf, sizeof buf, "  %-28s %.3f s\n", (std::string("time ") + st.first).c_str(),

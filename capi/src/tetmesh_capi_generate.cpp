@@ -83,6 +83,7 @@ tetmesh_generate_report to_c_report(const tetmesh::generation::GenerateReport& r
   c.refinement_points = r.refinement_points;
   c.simply_partitioned_removed = r.simply_partitioned_removed;
   c.apex_points = r.apex_points;
+  c.apex_moves = r.apex_moves;
   c.nodes = r.nodes;
   c.tets = r.tets;
   c.max_wcn = r.max_wcn;
@@ -106,7 +107,8 @@ tetmesh_generate_report to_c_report(const tetmesh::generation::GenerateReport& r
       {"simply partitioned", &c.seconds_simply_partitioned},
       {"optimize", &c.seconds_optimize},
       {"tetgen", &c.seconds_tetgen},
-      {"apex points", &c.seconds_apex_points}};
+      {"apex points", &c.seconds_apex_points},
+      {"apex moves", &c.seconds_apex_moves}};
   for (const tetmesh::generation::GenerateStage& s : r.stages)
     for (const auto& named : stages)
       if (s.name == named.first) *named.second += s.seconds;

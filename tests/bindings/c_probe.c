@@ -103,6 +103,8 @@ int main(void) {
   FIELD(tetmesh_generate_report, seconds);
   FIELD(tetmesh_generate_report, apex_points);
   FIELD(tetmesh_generate_report, seconds_apex_points);
+  FIELD(tetmesh_generate_report, apex_moves);
+  FIELD(tetmesh_generate_report, seconds_apex_moves);
   SIZE(tetmesh_generate_report);
 
   printf("version %d %d %d.%d.%d\n", TETMESH_VERSION_NUMBER, tetmesh_version(),

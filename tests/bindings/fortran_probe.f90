@@ -143,6 +143,10 @@ program fortran_probe
              c_sizeof(g%apex_points))
   call field("tetmesh_generate_report", "seconds_apex_points", c_loc(g%seconds_apex_points), &
              c_sizeof(g%seconds_apex_points))
+  call field("tetmesh_generate_report", "apex_moves", c_loc(g%apex_moves), &
+             c_sizeof(g%apex_moves))
+  call field("tetmesh_generate_report", "seconds_apex_moves", c_loc(g%seconds_apex_moves), &
+             c_sizeof(g%seconds_apex_moves))
   print '(a,1x,i0)', "sizeof tetmesh_generate_report", c_sizeof(g)
 
   print '(a,2(1x,i0),1x,a)', "version", TETMESH_VERSION_NUMBER, tetmesh_version(), &

@@ -199,6 +199,8 @@ class tetmesh_generate_report(ctypes.Structure):
         ("seconds", c_double),
         ("apex_points", c_int64),
         ("seconds_apex_points", c_double),
+        ("apex_moves", c_int64),
+        ("seconds_apex_moves", c_double),
     ]
 
 
