@@ -113,7 +113,13 @@ bool TopologyPass::run_batched(const std::function<bool()>& cancel) {
   const int threads = pool_ ? pool_->size() : 1;
   if (scratch_.size() < static_cast<size_t>(threads)) scratch_.resize(threads);
   node_changed_in_.assign(mesh_.node_count(), 0);
-  batch_id_ = 0;
+  // batch_id_ keeps counting across runs: tet_in_batch_ keeps the ids of earlier runs, and
+  // restarting at 0 made a tet marked in an earlier run's batch k look "pushed twice" in this
+  // run's batch k, so it was dropped from the heap unsearched.
+  if (batch_id_ > UINT32_MAX - (1u << 20)) {
+    batch_id_ = 0;
+    std::fill(tet_in_batch_.begin(), tet_in_batch_.end(), 0);
+  }
   const size_t batch = static_cast<size_t>(options_.batch);
   while (!heap_.empty()) {
     if (cancel && cancel()) return false;

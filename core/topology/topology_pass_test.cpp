@@ -66,6 +66,30 @@ TEST(TopologyPass, ThreeTwoFlipRemovesLongEdge) {
   EXPECT_LT(r.after, r.before);
 }
 
+// A pass object runs many times (once a cycle). Its batch ids restarted at 0 each run while
+// the tets' "in this batch" marks were kept, so a tet of an earlier run's first batch looked
+// pushed twice in the next run's first batch and was dropped unsearched.
+TEST(TopologyPass, SecondRunSearchesATetOfTheFirstRunsFirstBatch) {
+  TetMesh m = edge_with_ring(3, 0.3);  // short axis: the three tets beat the 3-2 flip's two
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  TopologyOptions options;
+  options.batch = 512;  // the optimizer's
+  TopologyPass pass(m, costs, options);
+  std::vector<int32_t> touched;
+  pass.run({0}, touched);
+  ASSERT_EQ(pass.stats().total(), 0);
+  // A long axis now: the 3-2 flip improves tet 0.
+  m.node(0)[2] = 1.0;
+  m.node(1)[2] = -1.0;
+  costs.refresh_all(m);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  pass.run({0}, touched);
+  EXPECT_EQ(pass.stats().flips_3_2, 1);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+}
+
 TEST(TopologyPass, TwoThreeFlipReplacesFlatPair) {
   // Two flat tets over an equilateral triangle: three tets around the short axis are better.
   std::vector<double> xyz = {1,   0, 0, -0.5, std::sqrt(3) / 2, 0, -0.5, -std::sqrt(3) / 2, 0, 0, 0,
