@@ -287,7 +287,11 @@ TEST(Generate, FinalDistributionRoundsKeepTheMaxAndLowerTheMedian) {
                                         a.tets.data(), static_cast<int64_t>(a.tets.size() / 4));
   const auto qb = quality::mesh_quality(b.xyz.data(), static_cast<int64_t>(b.xyz.size() / 3),
                                         b.tets.data(), static_cast<int64_t>(b.tets.size() / 4));
-  EXPECT_LE(qb.wcn.max, qa.wcn.max);
+  // The rounds hold the max the optimizer left (and the apex stages after them only lower
+  // it). The two runs' final maxima are not compared: the apex points' tries start from
+  // different meshes, so either run may end lower.
+  EXPECT_LE(qb.wcn.max, report_rounds.optimize.final_max_wcn * (1 + 1e-12));
+  EXPECT_DOUBLE_EQ(report_rounds.optimize.final_max_wcn, report_none.optimize.final_max_wcn);
   EXPECT_LT(qb.wcn.median, qa.wcn.median);
   EXPECT_GT(report_rounds.optimize.distribution_moves, report_none.optimize.distribution_moves);
   GenerateOptions negative;
