@@ -10,34 +10,15 @@
 
 #include "common/geometry.hpp"
 #include "common/status.hpp"
+#include "generation/coned_box_test_util.hpp"
 #include "quality/quality.hpp"
 
 namespace tetmesh::generation {
 namespace {
 
-// The boundary triangles of a box with corners c = i + 2j + 4k at (length i, j, k).
-const std::vector<int32_t> kBoxTriangles = {0, 1, 3, 0, 3, 2, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
-                                            2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 3, 7, 1, 7, 5};
-
-// A box (length, 1, 1) coned from one interior node at `inner`: 12 tets, one boundary face
-// each, all sharing the one movable node.
-TetMesh coned_box(double length, const double inner[3]) {
-  std::vector<double> xyz;
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) xyz.insert(xyz.end(), {length * i, 1.0 * j, 1.0 * k});
-  xyz.insert(xyz.end(), inner, inner + 3);
-  std::vector<int32_t> tets;
-  for (size_t f = 0; f < 12; ++f) {
-    int32_t n[4] = {kBoxTriangles[3 * f], kBoxTriangles[3 * f + 1], kBoxTriangles[3 * f + 2], 8};
-    if (tet_volume(&xyz[3 * n[0]], &xyz[3 * n[1]], &xyz[3 * n[2]], &xyz[3 * n[3]]) < 0)
-      std::swap(n[1], n[2]);
-    tets.insert(tets.end(), n, n + 4);
-  }
-  TetMesh m = TetMesh::from_arrays(std::move(xyz), std::move(tets), {});
-  m.set_boundary_triangles(kBoxTriangles, std::vector<int32_t>(12, 3));
-  return m;
-}
+using test_util::coned_box;
+using test_util::tagged_boundary;
+using Tri = test_util::TaggedTriangle;
 
 TetCosts costs_of(const TetMesh& m) {
   TetCosts costs;
@@ -46,27 +27,13 @@ TetCosts costs_of(const TetMesh& m) {
   return costs;
 }
 
-using Tri = std::tuple<int32_t, int32_t, int32_t, int32_t>;
-
-std::set<Tri> boundary_of(const TetMesh& m) {
-  std::vector<int32_t> tris, tags;
-  m.boundary_faces(tris, tags);
-  std::set<Tri> out;
-  for (size_t i = 0; i < tags.size(); ++i) {
-    int32_t n[3] = {tris[3 * i], tris[3 * i + 1], tris[3 * i + 2]};
-    std::sort(n, n + 3);
-    out.insert({n[0], n[1], n[2], tags[i]});
-  }
-  return out;
-}
-
 // An inner node far off the centre of a 4:1 box: the tets on the far end's faces are the
 // worst, and moving the node towards their faces' best apexes lowers the max.
 TEST(ApexMoves, AnOffCentreApexMovesTowardsTheWorstFacesBestApexAndTheMaxFalls) {
   const double inner[3] = {0.6, 0.3, 0.35};
   TetMesh m = coned_box(4.0, inner);
   const std::vector<double> before_xyz = m.coordinates();
-  const std::set<Tri> boundary = boundary_of(m);
+  const std::set<Tri> boundary = tagged_boundary(m);
   const std::vector<int32_t> tets = m.live_tet_nodes();
   const double volume = m.total_volume();
   const double before = quality::max_tet_wcn(m);
@@ -82,7 +49,7 @@ TEST(ApexMoves, AnOffCentreApexMovesTowardsTheWorstFacesBestApexAndTheMaxFalls) 
   EXPECT_TRUE(std::equal(before_xyz.begin(), before_xyz.begin() + 24, m.coordinates().begin()))
       << "a corner moved";
   EXPECT_EQ(m.live_tet_nodes(), tets);
-  EXPECT_EQ(boundary_of(m), boundary);
+  EXPECT_EQ(tagged_boundary(m), boundary);
   for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
     ASSERT_GT(m.tet_volume(t), 0) << "tet " << t;
   }
