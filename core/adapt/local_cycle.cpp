@@ -1,8 +1,8 @@
 #include "adapt/local_cycle.hpp"
 
 #include <algorithm>
-#include <thread>
 
+#include "common/thread_count.hpp"
 #include "smoothing/smoother.hpp"
 #include "topology/topology_pass.hpp"
 
@@ -196,9 +196,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   smoothing_options.distribution_skip_below = options.distribution_skip_below;
   // Threads pay off on a large region only (a refinement pass over most of the mesh, the
   // whole-mesh rounds); the mesh is the same for any count.
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = resolve_thread_count(options.threads);
   smoothing_options.threads = region.node_count() >= kThreadedRegionNodes ? threads : 1;
   // A node rejected at its star is not tried again until a move or flip changes the star:
   // the same verdicts, without the retries of every later cycle.

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <thread>
 
 #include "common/status.hpp"
+#include "common/thread_count.hpp"
 #include "optimize/lookahead.hpp"
 #include "quality/quality.hpp"
 #include "quality/statistics.hpp"
@@ -256,9 +256,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   smoothing_options.beta = options.beta;
   smoothing_options.seed_mode = seed_mode;
   smoothing_options.remember_settled = true;  // every flip below reports its nodes
-  smoothing_options.threads =
-      options.threads > 0 ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  smoothing_options.threads = resolve_thread_count(options.threads);
   std::optional<Smoother> smoother_holder(std::in_place, mesh, costs, smoothing_options);
   Smoother& smoother = *smoother_holder;
   topology.set_pool(smoother.pool());

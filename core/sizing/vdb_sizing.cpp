@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "common/status.hpp"
+#include "common/thread_count.hpp"
 #include "sizing/cone_field.hpp"
 #include "sizing/rasterize.hpp"
 
@@ -195,8 +196,7 @@ constexpr size_t kParallelParents = 4096;
 // Threads for the level evaluation: the requested count, or the machine's cores, at most 8.
 size_t build_threads(int requested) {
   if (requested > 0) return static_cast<size_t>(requested);
-  const unsigned n = std::thread::hardware_concurrency();
-  return std::clamp<size_t>(n, 1, 8);
+  return static_cast<size_t>(std::min(resolve_thread_count(0), 8));
 }
 
 struct LatticePoint {
