@@ -54,7 +54,7 @@ class MshOut {
     if (binary_) w_.put('\n');
   }
   void reserve(size_t n) { w_.reserve(n); }
-  const std::string& str() const { return w_.str(); }
+  std::string_view str() const { return w_.str(); }
 
  private:
   template <typename T>

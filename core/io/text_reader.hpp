@@ -2,10 +2,12 @@
 // string builder for fast text output. Not part of the public API.
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -145,6 +147,21 @@ class TextReader {
   }
 
   int64_t read_int(const char* what) {
+    // Fast path for the common case, a plain run of at most 18 digits (always fits in 64
+    // bits) ending at a delimiter; anything else (signs, long or malformed tokens) takes the
+    // general path below, which gives the same value or the same message.
+    if (skip_blank()) {
+      const char* p = p_;
+      const char* const limit = end_ - p_ > 18 ? p_ + 18 : end_;
+      uint64_t v = 0;
+      while (p < limit && static_cast<unsigned char>(*p - '0') < 10)
+        v = 10 * v + static_cast<unsigned>(*p++ - '0');
+      if (p > p_ && (p == end_ || is_delimiter(*p))) {
+        token_line_ = line_;
+        p_ = p;
+        return static_cast<int64_t>(v);
+      }
+    }
     const std::string_view t = token();
     if (t.empty()) fail_eof(what);
     return parse_int(t, what);
@@ -248,34 +265,44 @@ class TextReader {
   bool comments_;
 };
 
-// Appends numbers as text; doubles in the shortest form that reads back bit-exactly.
+// Appends numbers as text; doubles in the shortest form that reads back bit-exactly. Writes
+// into a buffer it grows itself, so an append is a bounds check and a copy (std::string's
+// append re-checked capacity and length through a generic replace on every call).
 class TextWriter {
  public:
-  void reserve(size_t n) { out_.reserve(n); }
+  void reserve(size_t n) {
+    if (n > buffer_.size()) buffer_.resize(n);
+  }
   TextWriter& put(std::string_view s) {
-    out_.append(s);
+    std::memcpy(room(s.size()), s.data(), s.size());
+    used_ += s.size();
     return *this;
   }
   TextWriter& put(char c) {
-    out_.push_back(c);
+    *room(1) = c;
+    ++used_;
     return *this;
   }
   TextWriter& put_int(int64_t v) {
-    char buf[24];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    out_.append(buf, r.ptr);
+    char* p = room(24);
+    used_ = static_cast<size_t>(std::to_chars(p, p + 24, v).ptr - buffer_.data());
     return *this;
   }
   TextWriter& put_double(double v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    out_.append(buf, r.ptr);
+    char* p = room(32);  // the shortest round-trip form of a double takes at most 24
+    used_ = static_cast<size_t>(std::to_chars(p, p + 32, v).ptr - buffer_.data());
     return *this;
   }
-  const std::string& str() const { return out_; }
+  std::string_view str() const { return {buffer_.data(), used_}; }
 
  private:
-  std::string out_;
+  // At least n writable bytes at the end of the text.
+  char* room(size_t n) {
+    if (buffer_.size() - used_ < n) buffer_.resize(std::max(2 * buffer_.size(), used_ + n));
+    return buffer_.data() + used_;
+  }
+  std::string buffer_;
+  size_t used_ = 0;
 };
 
 }  // namespace tetmesh::io::detail
