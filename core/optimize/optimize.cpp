@@ -115,10 +115,10 @@ void merge_unique(const TetMesh& mesh, std::vector<int32_t>& tets,
     }
 }
 
-quality::MeshQuality quality_of(const TetMesh& mesh) {
+quality::MeshQuality quality_of(const TetMesh& mesh, int threads) {
   if (mesh.tet_slot_count() == 0) return {};
   return quality::mesh_quality(mesh.coordinates().data(), mesh.node_count(), mesh.tet(0),
-                               mesh.tet_slot_count());
+                               mesh.tet_slot_count(), threads);
 }
 
 // The lexicographic objective's promise: the middle of the distribution and the smallest
@@ -164,7 +164,10 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // rotations and cost evaluations touch nearby memory (measured on a 1M-tet mesh, see the
   // README's benchmark notes). The caller's node numbering is restored at the end.
   // Measured in the caller's tet order, like the caller's own statistics of the input.
-  const quality::MeshQuality input_quality = quality_of(mesh);
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const quality::MeshQuality input_quality = quality_of(mesh, threads);
   // The seed's smoothing has no guard, and the lexicographic objective promises a middle of
   // the distribution no worse than the input's: keep the input to fall back on, as a
   // snapshot (half the memory of a copy), the caller's if it has one.
@@ -256,9 +259,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   smoothing_options.beta = options.beta;
   smoothing_options.seed_mode = seed_mode;
   smoothing_options.remember_settled = true;  // every flip below reports its nodes
-  smoothing_options.threads =
-      options.threads > 0 ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  smoothing_options.threads = threads;
   std::optional<Smoother> smoother_holder(std::in_place, mesh, costs, smoothing_options);
   Smoother& smoother = *smoother_holder;
   topology.set_pool(smoother.pool());
@@ -429,7 +430,8 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
     for (int round = 0; round < kMaxDistributionRounds && !cancelled; ++round) {
       const int64_t moves_before = smoother.stats().distribution_moves;
-      if (round >= kMinDistributionRounds && distribution_no_worse(input_quality, quality_of(mesh)))
+      if (round >= kMinDistributionRounds &&
+          distribution_no_worse(input_quality, quality_of(mesh, threads)))
         break;
       const double floor = cost_quantile(mesh, costs, 0.5);
       candidates.clear();
@@ -488,7 +490,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // (of the backup too) on return.
   mesh.compact_by_origin();
   // Measured on the compacted mesh, in the tet order the caller gets.
-  quality::MeshQuality final_quality = quality_of(mesh);
+  quality::MeshQuality final_quality = quality_of(mesh, threads);
   // With inverted input tets the WCN percentiles are over a different set of tets after
   // untangling, so the promise is only about valid inputs.
   // The max cost comes first: a result with a lower max is kept even when the rest of its
@@ -510,7 +512,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       mesh.compact_by_origin();
       costs.refresh_all(mesh);
       current_max = costs.max_cost(mesh);
-      final_quality = quality_of(mesh);
+      final_quality = quality_of(mesh, threads);
       report.distribution_fallback = 1;
     }
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -69,56 +70,114 @@ inline void dihedral_cosines(const detail::WcnTerms& ft, const detail::FaceLengt
 
 }  // namespace
 
-MeshQuality mesh_quality(const double* xyz, int64_t node_count, const int32_t* tets,
-                         int64_t tet_slots) {
-  MeshQuality q;
-  q.node_count = node_count;
-  std::vector<double> wcns, ars;
-  wcns.reserve(static_cast<size_t>(std::max<int64_t>(tet_slots, 0)));
-  ars.reserve(wcns.capacity());
+namespace {
+
+// What one range of tet slots contributes; the WCNs and aspect ratios of its valid tets are
+// written to out_wcn / out_ar from their first element (room for the whole range).
+struct RangeScan {
+  int64_t tet_count = 0, inverted = 0, wcn_at_least_2 = 0, valid = 0;
   // The extreme angles are picked by their cosines (cheap) and measured exactly at the end.
   double max_cos = -2, min_cos = 2;
   int64_t max_cos_tet = -1, min_cos_tet = -1;
   // Valid tets: cost = 1 - 1/WCN is largest where WCN is, so cost() runs once at the end.
   double max_inverted_cost = -kInf, max_wcn = -kInf;
   int64_t max_wcn_tet = -1;
-  for (int64_t t = 0; t < tet_slots; ++t) {
+};
+
+void scan_range(const double* xyz, const int32_t* tets, int64_t begin, int64_t end, double* out_wcn,
+                double* out_ar, RangeScan& r) {
+  for (int64_t t = begin; t < end; ++t) {
     if (tets[4 * t] < 0) continue;
-    ++q.tet_count;
+    ++r.tet_count;
     const TetPoints p = points_of(xyz, tets, t);
     const detail::WcnTerms w = detail::wcn_terms(p.p0, p.p1, p.p2, p.p3);
     if (!(w.J > 0)) {
-      ++q.inverted;
-      ++q.wcn_at_least_2;
-      max_inverted_cost = std::max(max_inverted_cost, detail::inverted_cost(w));
+      ++r.inverted;
+      ++r.wcn_at_least_2;
+      r.max_inverted_cost = std::max(r.max_inverted_cost, detail::inverted_cost(w));
       continue;
     }
     const double wcn = detail::wcn_from_terms(w);
-    if (wcn >= 2) ++q.wcn_at_least_2;
-    if (wcn > max_wcn) {
-      max_wcn = wcn;
-      max_wcn_tet = t;
+    if (wcn >= 2) ++r.wcn_at_least_2;
+    if (wcn > r.max_wcn) {
+      r.max_wcn = wcn;
+      r.max_wcn_tet = t;
     }
-    wcns.push_back(wcn);
     const detail::FaceLengths l = detail::face_lengths(w);
-    ars.push_back(detail::aspect_ratio_from(w, l));
+    out_wcn[r.valid] = wcn;
+    out_ar[r.valid] = detail::aspect_ratio_from(w, l);
+    ++r.valid;
     double cs[6];
     dihedral_cosines(w, l, cs);
     for (double x : cs) {
-      if (x > max_cos) {
-        max_cos = x;
-        max_cos_tet = t;
+      if (x > r.max_cos) {
+        r.max_cos = x;
+        r.max_cos_tet = t;
       }
-      if (x < min_cos) {
-        min_cos = x;
-        min_cos_tet = t;
+      if (x < r.min_cos) {
+        r.min_cos = x;
+        r.min_cos_tet = t;
       }
     }
   }
+}
+
+// Folds the scan of a later range into `a`: strict comparisons keep the earliest tet of a
+// tie, so the result is the one scan of the whole range's, whatever the split.
+void merge_later(RangeScan& a, const RangeScan& b) {
+  a.tet_count += b.tet_count;
+  a.inverted += b.inverted;
+  a.wcn_at_least_2 += b.wcn_at_least_2;
+  a.valid += b.valid;
+  a.max_inverted_cost = std::max(a.max_inverted_cost, b.max_inverted_cost);
+  if (b.max_wcn > a.max_wcn) {
+    a.max_wcn = b.max_wcn;
+    a.max_wcn_tet = b.max_wcn_tet;
+  }
+  if (b.max_cos > a.max_cos) {
+    a.max_cos = b.max_cos;
+    a.max_cos_tet = b.max_cos_tet;
+  }
+  if (b.min_cos < a.min_cos) {
+    a.min_cos = b.min_cos;
+    a.min_cos_tet = b.min_cos_tet;
+  }
+}
+
+}  // namespace
+
+MeshQuality mesh_quality(const double* xyz, int64_t node_count, const int32_t* tets,
+                         int64_t tet_slots, int threads) {
+  MeshQuality q;
+  q.node_count = node_count;
+  const int64_t slots = std::max<int64_t>(tet_slots, 0);
+  std::vector<double> wcns(static_cast<size_t>(slots)), ars(static_cast<size_t>(slots));
+  // A second thread only where it pays for its start (about 0.1 ms against ~0.6 us a tet).
+  constexpr int64_t kMinSlotsForTwoThreads = 20000;
+  RangeScan r;
+  if (threads >= 2 && slots >= kMinSlotsForTwoThreads) {
+    const int64_t half = slots / 2;
+    RangeScan second;
+    // scan_range allocates nothing and throws nothing, so the thread needs no error path.
+    std::thread helper(
+        [&] { scan_range(xyz, tets, half, slots, &wcns[half], &ars[half], second); });
+    scan_range(xyz, tets, 0, half, wcns.data(), ars.data(), r);
+    helper.join();
+    std::copy(wcns.begin() + half, wcns.begin() + half + second.valid, wcns.begin() + r.valid);
+    std::copy(ars.begin() + half, ars.begin() + half + second.valid, ars.begin() + r.valid);
+    merge_later(r, second);
+  } else {
+    scan_range(xyz, tets, 0, slots, wcns.data(), ars.data(), r);
+  }
+  wcns.resize(static_cast<size_t>(r.valid));
+  ars.resize(static_cast<size_t>(r.valid));
+  q.tet_count = r.tet_count;
+  q.inverted = r.inverted;
+  q.wcn_at_least_2 = r.wcn_at_least_2;
   if (q.tet_count > 0) {
-    q.max_cost = max_inverted_cost;
-    if (max_wcn_tet >= 0) {
-      const TetPoints p = points_of(xyz, tets, max_wcn_tet);
+    q.max_cost = r.max_inverted_cost;
+    if (r.max_wcn_tet >= 0) {
+      const TetPoints p = points_of(xyz, tets, r.max_wcn_tet);
       q.max_cost = std::max(q.max_cost, cost(p.p0, p.p1, p.p2, p.p3));
     }
   }
@@ -129,12 +188,12 @@ MeshQuality mesh_quality(const double* xyz, int64_t node_count, const int32_t* t
     dihedral_angles(p.p0, p.p1, p.p2, p.p3, a);
   };
   double a[6];
-  if (max_cos_tet >= 0) {
-    angles_of(max_cos_tet, a);
+  if (r.max_cos_tet >= 0) {
+    angles_of(r.max_cos_tet, a);
     q.min_dihedral_deg = *std::min_element(a, a + 6);
   }
-  if (min_cos_tet >= 0) {
-    angles_of(min_cos_tet, a);
+  if (r.min_cos_tet >= 0) {
+    angles_of(r.min_cos_tet, a);
     q.max_dihedral_deg = *std::max_element(a, a + 6);
   }
   return q;

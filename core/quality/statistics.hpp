@@ -25,8 +25,9 @@ struct MeshQuality {
 };
 
 // tets: 4 node ids per tet (0-based); a tet whose first id is negative is skipped (dead slot).
+// threads >= 2 scans a large mesh's two halves at once; the result is the same for any value.
 MeshQuality mesh_quality(const double* xyz, int64_t node_count, const int32_t* tets,
-                         int64_t tet_slots);
+                         int64_t tet_slots, int threads = 1);
 
 // Per-tet values for output (dead slots get NaN).
 void per_tet_wcn(const double* xyz, const int32_t* tets, int64_t tet_slots,

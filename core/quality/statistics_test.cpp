@@ -207,5 +207,46 @@ TEST(QualityStatisticsTest, SharedNodesAndNodeCount) {
   EXPECT_NEAR(q.max_cost, 0.0, 1e-14);
 }
 
+// Two threads scan the two halves of a large mesh; every figure must be the one scan's, bit
+// for bit, including which tet's angles are reported when cosines tie across the halves.
+TEST(QualityStatisticsTest, TwoThreadsGiveTheOneThreadTableBitForBit) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Soup s;
+  for (int i = 0; i < 30000; ++i) {
+    if (i == 20000) {
+      s.add_apex(0.5, kS3 / 6, kS2 / kS3);  // a regular tet in each half: tied extremes
+    } else if (i == 5000) {
+      s.add_apex(0.5, kS3 / 6, kS2 / kS3);
+    } else {
+      double p[4][3];
+      for (auto& q : p)
+        for (double& x : q) x = u(rng);
+      s.add(p);
+    }
+    if (i % 11 == 4) s.add_dead();
+  }
+  const MeshQuality one = s.quality();
+  const MeshQuality two = mesh_quality(s.xyz.data(), s.nodes(), s.tets.data(), s.slots(), 2);
+  ASSERT_GT(one.inverted, 0);
+  EXPECT_EQ(two.tet_count, one.tet_count);
+  EXPECT_EQ(two.inverted, one.inverted);
+  EXPECT_EQ(two.wcn_at_least_2, one.wcn_at_least_2);
+  EXPECT_EQ(two.max_cost, one.max_cost);
+  EXPECT_EQ(two.min_dihedral_deg, one.min_dihedral_deg);
+  EXPECT_EQ(two.max_dihedral_deg, one.max_dihedral_deg);
+  const Distribution* a[2] = {&one.wcn, &one.aspect_ratio};
+  const Distribution* b[2] = {&two.wcn, &two.aspect_ratio};
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(b[i]->min, a[i]->min);
+    EXPECT_EQ(b[i]->p20, a[i]->p20);
+    EXPECT_EQ(b[i]->p40, a[i]->p40);
+    EXPECT_EQ(b[i]->median, a[i]->median);
+    EXPECT_EQ(b[i]->p60, a[i]->p60);
+    EXPECT_EQ(b[i]->p80, a[i]->p80);
+    EXPECT_EQ(b[i]->max, a[i]->max);
+  }
+}
+
 }  // namespace
 }  // namespace tetmesh::quality
