@@ -39,7 +39,7 @@ if(TETMESH_BUILD_TESTS)
   target_sources(tetmesh_unit_tests PRIVATE mesh_io_test.cpp medit_io_test.cpp tetgen_vtu_test.cpp
                                             surface_io_test.cpp gmsh_io_test.cpp su2_test.cpp
                                             ugrid_test.cpp medit_sol_test.cpp cgns_adapter_test.cpp
-                                            vtu_read_test.cpp)
+                                            vtu_read_test.cpp text_reader_test.cpp)
   if(TETMESH_WITH_CGNS)
     set_source_files_properties(cgns_adapter_test.cpp TARGET_DIRECTORY tetmesh_unit_tests
                                 PROPERTIES COMPILE_DEFINITIONS TETMESH_HAVE_CGNS=1)
