@@ -28,6 +28,7 @@ AdaptOptions::AdaptOptions() : pass_optimize(lsoi_default_options()) {
   pass_cycle.cycles = 2;
   pass_cycle.sweeps = 2;
   pass_cycle.rings = 1;
+  pass_cycle.threads = kFinalOptimizeThreads;
   pass_optimize.boundary_flips = 1;
   final_optimize.boundary_flips = 1;
   // Multi-face removal makes new edges between two apexes, often longer than the target
@@ -53,6 +54,12 @@ const char* adapt_stop_name(AdaptStop stop) {
   return "unknown";
 }
 
+int pass_cycle_threads(const AdaptOptions& options) {
+  return options.pass_cycle.threads == AdaptOptions::kFinalOptimizeThreads
+             ? options.final_optimize.threads
+             : options.pass_cycle.threads;
+}
+
 namespace {
 
 void validate(const AdaptOptions& o) {
@@ -64,6 +71,10 @@ void validate(const AdaptOptions& o) {
   if (!(2 * o.min_ratio <= o.max_ratio))
     bad("min_ratio must be at most max_ratio / 2 (" + std::to_string(o.max_ratio / 2) + ")");
   if (o.max_passes < 0) bad("max_passes must be >= 0");
+  if (o.pass_cycle.threads < AdaptOptions::kFinalOptimizeThreads)
+    bad("pass_cycle.threads must be >= 0, or kFinalOptimizeThreads (-1)");
+  if (o.light_cycles < 0 || o.light_distribution_rounds < 0)
+    bad("light_cycles and light_distribution_rounds must be >= 0");
   if (o.split_rounds < 1) bad("split_rounds must be >= 1");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
@@ -120,6 +131,7 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
   // here, so that the passes' meshes stay as they were.
   LocalCycleOptions cycle_options = options.pass_cycle;
   cycle_options.boundary_flatness = std::max(cycle_options.boundary_flatness, 1e-12);
+  cycle_options.threads = pass_cycle_threads(options);
   std::vector<int32_t> bad, star, seeds;
   for (int round = 0; round < options.quality_rounds; ++round) {
     bad_tets(mesh, options.collapse_max_wcn, bad);
@@ -235,6 +247,12 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     }
     ++report.passes;
     t = seconds();
+    LocalCycleReport pass_cycle_report;
+    const int64_t long_left = split.long_edges - split.splits - split.protected_edges;
+    const bool light =
+        options.light_cycle_long_fraction >= 0 &&
+        static_cast<double>(long_left) >
+            options.light_cycle_long_fraction * static_cast<double>(mesh.live_tet_count());
     if (static_cast<double>(changes) >=
         options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count())) {
       if (options.local_pass_cycle) {
@@ -244,17 +262,24 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
           for (int32_t t : star) costs.refresh(mesh, t);
         }
         LocalCycleOptions pass_cycle = options.pass_cycle;
-        pass_cycle.threads = options.final_optimize.threads;
-        const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, pass_cycle);
-        report.flips += cycle.flips;
-        report.node_moves += cycle.node_moves;
+        pass_cycle.threads = pass_cycle_threads(options);
+        if (light) {
+          pass_cycle.cycles = options.light_cycles;
+          pass_cycle.distribution_rounds = options.light_distribution_rounds;
+        }
+        pass_cycle_report = local_cycle(mesh, costs, seeds, pass_cycle);
+        report.flips += pass_cycle_report.flips;
+        report.node_moves += pass_cycle_report.node_moves;
       } else {
         add_flips(optimize(mesh, options.pass_optimize), report);
       }
     }
-    report.seconds_pass_optimize += seconds() - t;
+    const double cycle_seconds = seconds() - t;
+    report.seconds_pass_optimize += cycle_seconds;
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
-                              mesh.live_tet_count(), seconds()})) {
+                              mesh.live_tet_count(), seconds(), pass_cycle_report.region_tets,
+                              pass_cycle_report.flips, pass_cycle_report.node_moves, cycle_seconds,
+                              long_left, light})) {
       report.stop = AdaptStop::kCancelled;
       break;
     }
@@ -275,7 +300,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       options.final_optimize.objective == static_cast<int>(OptimizeObjective::kMaxOnly)) {
     // The costs are refreshed there: the optimizer does not keep them.
     LocalCycleOptions whole_mesh = options.pass_cycle;
-    whole_mesh.threads = options.final_optimize.threads;
+    whole_mesh.threads = pass_cycle_threads(options);
     const LocalCycleReport cycle =
         whole_mesh_distribution(mesh, costs, options.final_distribution_rounds, whole_mesh);
     report.flips += cycle.flips;

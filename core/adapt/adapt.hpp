@@ -60,11 +60,26 @@ struct AdaptOptions {
   // one-pass conformity, which the max-only optimizer alone lowered from 0.930 to 0.925.
   // Only after a max-only final optimizer: a lexicographic one has its own stage.
   int final_distribution_rounds = 2;
+  // Its threads: kFinalOptimizeThreads (the default) takes final_optimize.threads; any other
+  // value is the caller's (0: the hardware concurrency, as LocalCycleOptions::threads). Also
+  // the threads of the whole-mesh distribution rounds.
   LocalCycleOptions pass_cycle;
+  static constexpr int kFinalOptimizeThreads = -1;
+  // A pass that leaves more long edges than this fraction of the tets (unsplit, unprotected:
+  // the next pass splits most of this pass's region again) runs the light cycle instead:
+  // light_cycles flip + smoothing cycles and light_distribution_rounds distribution rounds.
+  // Negative: every pass runs the full pass_cycle.
+  double light_cycle_long_fraction = -1;
+  int light_cycles = 1;
+  int light_distribution_rounds = 0;
   OptimizeOptions pass_optimize;
   OptimizeOptions final_optimize;
   AdaptOptions();
 };
+
+// The threads the pass cycles and the whole-mesh distribution rounds run on (the rule at
+// AdaptOptions::pass_cycle).
+int pass_cycle_threads(const AdaptOptions& options);
 
 enum class AdaptStop : int {
   kConverged = 0,  // no (or fewer than converged_fraction) edges left that an operation changes
@@ -101,6 +116,11 @@ struct AdaptProgress {
   int64_t splits, collapses;
   int64_t tets;
   double seconds;
+  // This pass's local cycle (zero when it ran none): its region and what it changed.
+  int64_t cycle_region_tets = 0, cycle_flips = 0, cycle_moves = 0;
+  double cycle_seconds = 0;
+  int64_t long_edges_left = 0;  // long edges this pass's splits left (unprotected)
+  bool light_cycle = false;     // the pass ran the light cycle
 };
 // Return true to cancel: the loop stops after the current pass (the mesh stays valid).
 using AdaptProgressFn = std::function<bool(const AdaptProgress&)>;

@@ -177,6 +177,40 @@ TEST(AdaptToSize, PassLimitBoundsTheLoop) {
   EXPECT_TRUE(in.mesh.check().ok);
 }
 
+// The pass cycle takes final_optimize's threads unless the caller set its own, and the mesh
+// is the same for any count (a 12^3 box refined 2x: regions above the threaded size).
+TEST(AdaptToSize, PassCycleThreadsAreTheCallersWhenSetAndTheResultIsTheSame) {
+  AdaptOptions options;
+  options.final_optimize.threads = 2;
+  EXPECT_EQ(pass_cycle_threads(options), 2);
+  options.pass_cycle.threads = 3;
+  EXPECT_EQ(pass_cycle_threads(options), 3);
+  options.pass_cycle.threads = 0;
+  EXPECT_EQ(pass_cycle_threads(options), 0);
+  std::vector<double> xyz_one;
+  std::vector<int32_t> tets_one;
+  for (const int threads : {1, 3}) {
+    Input in = input_box(12, 0.1);
+    const auto volumes = volume_by_region(in.mesh);
+    AdaptOptions o;
+    o.final_optimize.threads = 1;
+    o.pass_cycle.threads = threads;
+    o.max_passes = 2;
+    const AdaptReport r = adapt_to_size(in.mesh, sizing::UniformSizing(0.5), o);
+    const MeshCheck c = in.mesh.check();
+    ASSERT_TRUE(c.ok) << c.message;
+    EXPECT_EQ(r.inverted_after, 0);
+    expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+    if (threads == 1) {
+      xyz_one = in.mesh.coordinates();
+      tets_one = in.mesh.live_tet_nodes();
+      continue;
+    }
+    EXPECT_EQ(in.mesh.coordinates(), xyz_one);
+    EXPECT_EQ(in.mesh.live_tet_nodes(), tets_one);
+  }
+}
+
 TEST(AdaptToSize, BadOptionsNameTheOption) {
   Input in = input_box(1, 0.0);
   AdaptOptions options;
@@ -193,6 +227,12 @@ TEST(AdaptToSize, BadOptionsNameTheOption) {
   EXPECT_NE(message_of([&] {
               adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
             }).find("final_distribution_rounds"),
+            std::string::npos);
+  options = AdaptOptions{};
+  options.pass_cycle.threads = -2;
+  EXPECT_NE(message_of([&] {
+              adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
+            }).find("pass_cycle.threads"),
             std::string::npos);
   options = AdaptOptions{};
   options.max_passes = -2;
