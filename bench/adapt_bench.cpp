@@ -142,12 +142,6 @@ int main(int argc, char** argv) {
       options.split_rounds = static_cast<int>(value);
     else if (key == "quality_rounds")
       options.quality_rounds = static_cast<int>(value);
-    else if (key == "light_fraction")
-      options.light_cycle_long_fraction = value;
-    else if (key == "light_cycles")
-      options.light_cycles = static_cast<int>(value);
-    else if (key == "light_distribution")
-      options.light_distribution_rounds = static_cast<int>(value);
     else if (key == "cycle_sweeps")
       options.pass_cycle.sweeps = static_cast<int>(value);
     else if (key == "cycle_threshold")
@@ -217,13 +211,12 @@ int main(int argc, char** argv) {
       auto verbose = [&](const adapt::AdaptProgress& p) {
         std::printf(
             "  pass %d: %lld splits, %lld collapses, %lld tets, %.2f s; cycle: %lld region tets, "
-            "%lld flips, %lld moves, %.2f s; %lld long left%s\n",
+            "%lld flips, %lld moves, %.2f s; %lld long left\n",
             p.pass, static_cast<long long>(p.splits - last_splits),
             static_cast<long long>(p.collapses - last_collapses), static_cast<long long>(p.tets),
             p.seconds, static_cast<long long>(p.cycle_region_tets),
             static_cast<long long>(p.cycle_flips), static_cast<long long>(p.cycle_moves),
-            p.cycle_seconds, static_cast<long long>(p.long_edges_left),
-            p.light_cycle ? ", light cycle" : "");
+            p.cycle_seconds, static_cast<long long>(p.long_edges_left));
         last_splits = p.splits;
         last_collapses = p.collapses;
         return false;

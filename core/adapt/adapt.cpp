@@ -73,8 +73,6 @@ void validate(const AdaptOptions& o) {
   if (o.max_passes < 0) bad("max_passes must be >= 0");
   if (o.pass_cycle.threads < AdaptOptions::kFinalOptimizeThreads)
     bad("pass_cycle.threads must be >= 0, or kFinalOptimizeThreads (-1)");
-  if (o.light_cycles < 0 || o.light_distribution_rounds < 0)
-    bad("light_cycles and light_distribution_rounds must be >= 0");
   if (o.split_rounds < 1) bad("split_rounds must be >= 1");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
@@ -249,10 +247,6 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     t = seconds();
     LocalCycleReport pass_cycle_report;
     const int64_t long_left = split.long_edges - split.splits - split.protected_edges;
-    const bool light =
-        options.light_cycle_long_fraction >= 0 &&
-        static_cast<double>(long_left) >
-            options.light_cycle_long_fraction * static_cast<double>(mesh.live_tet_count());
     if (static_cast<double>(changes) >=
         options.pass_optimize_fraction * static_cast<double>(mesh.live_tet_count())) {
       if (options.local_pass_cycle) {
@@ -263,10 +257,6 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
         }
         LocalCycleOptions pass_cycle = options.pass_cycle;
         pass_cycle.threads = pass_cycle_threads(options);
-        if (light) {
-          pass_cycle.cycles = options.light_cycles;
-          pass_cycle.distribution_rounds = options.light_distribution_rounds;
-        }
         pass_cycle_report = local_cycle(mesh, costs, seeds, pass_cycle);
         report.flips += pass_cycle_report.flips;
         report.node_moves += pass_cycle_report.node_moves;
@@ -279,7 +269,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds(), pass_cycle_report.region_tets,
                               pass_cycle_report.flips, pass_cycle_report.node_moves, cycle_seconds,
-                              long_left, light})) {
+                              long_left})) {
       report.stop = AdaptStop::kCancelled;
       break;
     }

@@ -65,13 +65,6 @@ struct AdaptOptions {
   // the threads of the whole-mesh distribution rounds.
   LocalCycleOptions pass_cycle;
   static constexpr int kFinalOptimizeThreads = -1;
-  // A pass that leaves more long edges than this fraction of the tets (unsplit, unprotected:
-  // the next pass splits most of this pass's region again) runs the light cycle instead:
-  // light_cycles flip + smoothing cycles and light_distribution_rounds distribution rounds.
-  // Negative: every pass runs the full pass_cycle.
-  double light_cycle_long_fraction = -1;
-  int light_cycles = 1;
-  int light_distribution_rounds = 0;
   OptimizeOptions pass_optimize;
   OptimizeOptions final_optimize;
   AdaptOptions();
@@ -120,7 +113,6 @@ struct AdaptProgress {
   int64_t cycle_region_tets = 0, cycle_flips = 0, cycle_moves = 0;
   double cycle_seconds = 0;
   int64_t long_edges_left = 0;  // long edges this pass's splits left (unprotected)
-  bool light_cycle = false;     // the pass ran the light cycle
 };
 // Return true to cancel: the loop stops after the current pass (the mesh stays valid).
 using AdaptProgressFn = std::function<bool(const AdaptProgress&)>;
