@@ -3,12 +3,12 @@
 //   adapt_bench uniform IN.mesh|IN.1.ele [passes] [OUT.mesh|-] h=H [key=value ...]
 // (uniform: issue 8's speed case, a constant size H used directly, no nodal sizing; e.g.
 // TetGen's 150k-tet sphere with H half its mean edge length, about 8x the tets.)
-// keys: threads (of the optimizers), final_distribution (rounds), verbose (1: splits and collapses
-// of every pass), collapse_max_wcn, collapse_rounds, max_passes, hgrad (of the nodal sizing),
-// local_cycle (0: the whole-mesh cycle after each pass), cycle_rings, cycle_cycles, quality_rounds,
-// quality_max_ratio, cycle_threshold, cycle_sweeps, cycle_distribution (rounds),
-// cycle_distribution_flips, cycle_distribution_gain, cycle_distribution_skip (of the local
-// cycle), and svg=FILE.svg: the histogram of L before and
+// keys: threads (of the optimizers; the pass cycles' too unless cycle_threads), final_distribution
+// (rounds), verbose (1: splits and collapses of every pass), collapse_max_wcn, collapse_rounds,
+// max_passes, hgrad (of the nodal sizing), local_cycle (0: the whole-mesh cycle after each pass),
+// cycle_rings, cycle_cycles, quality_rounds, quality_max_ratio, cycle_threshold, cycle_sweeps,
+// cycle_distribution (rounds), cycle_distribution_flips, cycle_distribution_gain,
+// cycle_distribution_skip (of the local cycle), and svg=FILE.svg: the histogram of L before and
 // after every pass (adapt_bench_histogram.hpp). The analytic size (coordinates normalized to [0,1]
 // by the bounding box, h scaled by its largest extent D) is given at the input's nodes, made into a
 // nodal sizing (OpenVDB grid, graded with hgrad 1.3), and the mesh is adapted; for more passes the
@@ -102,6 +102,8 @@ int main(int argc, char** argv) {
       options.final_distribution_rounds = static_cast<int>(value);
     else if (key == "threads")
       options.final_optimize.threads = options.pass_optimize.threads = static_cast<int>(value);
+    else if (key == "cycle_threads")
+      options.pass_cycle.threads = static_cast<int>(value);
     else if (key == "svg")
       svg_path = kv.substr(eq + 1);
     else if (key == "collapse_max_wcn")
