@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,139 @@ bool better(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() <= b.size() &&
          std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end());
 }
+
+// The same verdict from what a try changed: the list after it is the list before it without
+// `removed` and with `added` (both worst first, no value in both). The lists agree above the
+// worst value of either; if that value is a removed one, the list after is smaller there (or
+// ends there), if an added one, larger.
+bool better_by_change(const std::vector<double>& removed, const std::vector<double>& added) {
+  return !removed.empty() && (added.empty() || removed.front() > added.front()) &&
+         added.size() <= removed.size();
+}
+
+// Drops the values the two lists (worst first) have in common, each as often as both hold it.
+void cancel_common(std::vector<double>& a, std::vector<double>& b) {
+  size_t i = 0, j = 0, ka = 0, kb = 0;
+  while (i < a.size() && j < b.size()) {
+    if (a[i] == b[j]) {
+      ++i;
+      ++j;
+    } else if (a[i] > b[j]) {
+      a[ka++] = a[i++];
+    } else {
+      b[kb++] = b[j++];
+    }
+  }
+  while (i < a.size()) a[ka++] = a[i++];
+  while (j < b.size()) b[kb++] = b[j++];
+  a.resize(ka);
+  b.resize(kb);
+}
+
+// `list` without `removed` (values it holds) and with `added`, all worst first.
+std::vector<double> changed_list(const std::vector<double>& list,
+                                 const std::vector<double>& removed,
+                                 const std::vector<double>& added) {
+  std::vector<double> out;
+  out.reserve(list.size() + added.size() - std::min(list.size(), removed.size()));
+  size_t r = 0, a = 0;
+  for (double c : list) {
+    if (r < removed.size() && removed[r] == c) {
+      ++r;
+      continue;
+    }
+    while (a < added.size() && added[a] > c) out.push_back(added[a++]);
+    out.push_back(c);
+  }
+  out.insert(out.end(), added.begin() + a, added.end());
+  return out;
+}
+
+// Keeps or takes back a try at the cost of what it changed. Holds, as of the last kept state,
+// the costs and whether each slot was alive, and the list of costs above the target. A try
+// runs with the mesh's undo log on; its written slots, its appended slots and the stars of the
+// nodes it wrote are all the tets whose cost or life it can have changed (a tet's cost is a
+// function of its four nodes), so the list and the costs are brought up to date, or back,
+// over those alone.
+class TryLedger {
+ public:
+  // worst: the costs above the target now, worst first (worst_costs).
+  TryLedger(const TetMesh& mesh, const TetCosts& costs, double target_cost,
+            std::vector<double> worst)
+      : target_cost_(target_cost), saved_cost_(costs.cost), now_(std::move(worst)) {
+    saved_alive_.resize(static_cast<size_t>(mesh.tet_slot_count()));
+    for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) saved_alive_[t] = mesh.tet_alive(t);
+  }
+  const std::vector<double>& worst() const { return now_; }
+
+  // After a try logged in `log` (still logging): keeps it if `changed` and the list got
+  // better, else rolls the mesh back and puts the costs back. Returns whether it kept it.
+  bool settle(TetMesh& mesh, TetCosts& costs, const TetMeshUndoLog& log, bool changed) {
+    collect_touched(mesh, log);
+    bool keep = false;
+    if (changed) {
+      removed_.clear();
+      added_.clear();
+      for (int32_t t : touched_) {
+        if (t < static_cast<int32_t>(saved_alive_.size()) && saved_alive_[t] &&
+            saved_cost_[t] > target_cost_)
+          removed_.push_back(saved_cost_[t]);
+        if (mesh.tet_alive(t) && costs.cost[t] > target_cost_) added_.push_back(costs.cost[t]);
+      }
+      std::sort(removed_.begin(), removed_.end(), std::greater<double>());
+      std::sort(added_.begin(), added_.end(), std::greater<double>());
+      cancel_common(removed_, added_);
+      keep = better_by_change(removed_, added_);
+    }
+    if (keep) {
+      mesh.stop_undo_log();
+      now_ = changed_list(now_, removed_, added_);
+      saved_cost_.resize(costs.cost.size(), -1);
+      saved_alive_.resize(static_cast<size_t>(mesh.tet_slot_count()), 0);
+      for (int32_t t : touched_) {
+        if (t < static_cast<int32_t>(costs.cost.size())) saved_cost_[t] = costs.cost[t];
+        saved_alive_[t] = mesh.tet_alive(t);
+      }
+    } else {
+      mesh.rollback_undo_log();
+      // Entries past the saved size go with the slots the try appended.
+      costs.cost.resize(saved_cost_.size());
+      for (int32_t t : touched_)
+        if (t < static_cast<int32_t>(saved_cost_.size())) costs.cost[t] = saved_cost_[t];
+    }
+    return keep;
+  }
+
+ private:
+  void collect_touched(const TetMesh& mesh, const TetMeshUndoLog& log) {
+    touched_.clear();
+    if (mark_.size() < static_cast<size_t>(mesh.tet_slot_count()))
+      mark_.resize(static_cast<size_t>(mesh.tet_slot_count()), 0);
+    auto add = [&](int32_t t) {
+      if (!mark_[t]) {
+        mark_[t] = 1;
+        touched_.push_back(t);
+      }
+    };
+    for (int32_t t : log.written_tet_slots()) add(t);
+    for (int32_t t = log.start_tet_slot_count(); t < mesh.tet_slot_count(); ++t) add(t);
+    auto add_star = [&](int32_t v) {
+      if (mesh.node_tet(v) < 0) return;
+      mesh.tets_around_node(v, star_, visited_);
+      for (int32_t t : star_) add(t);
+    };
+    for (int32_t v : log.written_nodes()) add_star(v);
+    for (int32_t v = log.start_node_count(); v < mesh.node_count(); ++v) add_star(v);
+    for (int32_t t : touched_) mark_[t] = 0;
+  }
+
+  double target_cost_;
+  std::vector<double> saved_cost_;
+  std::vector<uint8_t> saved_alive_;
+  std::vector<double> now_, removed_, added_;
+  std::vector<int32_t> touched_, star_;
+  std::vector<uint8_t> mark_, visited_;
+};
 
 // The best apex over tet t's boundary faces: the lowest face bound, and where it is. The
 // face's nodes are ordered so that the apex side (best_apex_wcn's positive side) is the tet's.
@@ -107,11 +241,27 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   report.candidates = static_cast<int64_t>(candidates.size());
 
   // Runs change() (false: it did nothing) and keeps its result if better, else puts the mesh
-  // back. The state is copied by assignment, so after the first try the copies reuse their
-  // buffers (a 300k-tet mesh is about 20 MB).
+  // back: by the undo log, or (undo_by_copy) from copies of the mesh and the costs.
   TetMesh saved;
   TetCosts saved_costs;
+  TetMeshUndoLog log;
+  std::optional<TryLedger> ledger;
+  if (!options.undo_by_copy) ledger.emplace(mesh, costs, target_cost, now);
+  // A logging mesh is written by one thread; the cycle's result is the same for any count.
+  adapt::LocalCycleOptions cycle = options.cycle;
+  if (!options.undo_by_copy) cycle.threads = 1;
   auto attempt = [&](auto&& change) {
+    if (ledger) {
+      mesh.start_undo_log(log);
+      bool changed;
+      try {
+        changed = change();
+      } catch (...) {
+        mesh.rollback_undo_log();
+        throw;
+      }
+      return ledger->settle(mesh, costs, log, changed);
+    }
     saved = mesh;
     saved_costs = costs;
     bool keep = false;
@@ -151,7 +301,7 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
       ++report.tried;
       mesh.tets_around_node(node, star);
       for (int32_t s : star) costs.refresh(mesh, s);
-      adapt::local_cycle(mesh, costs, {node}, options.cycle);
+      adapt::local_cycle(mesh, costs, {node}, cycle);
       return true;
     });
     report.kept += keep;
@@ -172,12 +322,12 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
     if (!seeds.empty())
       report.cleanup_kept = attempt([&] {
-        adapt::local_cycle(mesh, costs, seeds, options.cycle);
+        adapt::local_cycle(mesh, costs, seeds, cycle);
         return true;
       });
   }
   report.max_wcn_after = quality::wcn_of_cost(costs.max_cost(mesh));
-  report.above_after = static_cast<int64_t>(now.size());
+  report.above_after = static_cast<int64_t>(ledger ? ledger->worst().size() : now.size());
   return report;
 }
 

@@ -32,6 +32,10 @@ struct ApexInsertionOptions {
   // 550k tets: 24 undone tries took 18 s).
   int max_failures_in_a_row = 12;
   adapt::LocalCycleOptions cycle;
+  // Take back a try by copies of the whole mesh and costs and rescan every tet (O(mesh) a
+  // try), instead of by the mesh's undo log and the tets the try touched: the same decisions,
+  // kept as the reference the tests compare with. The log's tries run the cycle on one thread.
+  bool undo_by_copy = false;
 };
 
 struct ApexInsertionReport {

@@ -10,6 +10,7 @@
 #include "common/geometry.hpp"
 #include "common/status.hpp"
 #include "generation/coned_box_test_util.hpp"
+#include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
 
@@ -90,6 +91,38 @@ TEST(ApexInsertion, TriesThatDoNotHelpAreUndoneExactly) {
   EXPECT_EQ(m.coordinates(), xyz);
   EXPECT_EQ(m.live_tet_nodes(), tets);
   EXPECT_TRUE(m.check().ok);
+}
+
+// A jittered grid whose boundary tets are all above the target: many tries, some kept and some
+// undone, then the cleanup cycle. The undo log and the ledger of touched tets must take the
+// decisions the whole-mesh copies and rescans take, to the last array element.
+TEST(ApexInsertion, UndoLogTakesTheDecisionsOfWholeMeshCopies) {
+  const MeshArrays a = structured_box_mesh(5, 4, 3, 0.3, 7);
+  const TetMesh start = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  ApexInsertionOptions o;
+  o.target_wcn = 1.3;
+  o.bound_fraction = 1.0;
+  o.max_failures_in_a_row = 40;
+  TetMesh by_log = start, by_copy = start;
+  const ApexInsertionReport r = insert_boundary_apexes(by_log, o);
+  o.undo_by_copy = true;
+  const ApexInsertionReport c = insert_boundary_apexes(by_copy, o);
+  EXPECT_GE(r.kept, 2);
+  EXPECT_GE(r.tried - r.kept, 2);
+  EXPECT_EQ(r.candidates, c.candidates);
+  EXPECT_EQ(r.not_inserted, c.not_inserted);
+  EXPECT_EQ(r.tried, c.tried);
+  EXPECT_EQ(r.kept, c.kept);
+  EXPECT_EQ(r.cleanup_kept, c.cleanup_kept);
+  EXPECT_EQ(r.above_before, c.above_before);
+  EXPECT_EQ(r.above_after, c.above_after);
+  EXPECT_EQ(r.max_wcn_after, c.max_wcn_after);
+  EXPECT_TRUE(by_log.same_arrays(by_copy));
+  EXPECT_FALSE(by_log.logging_undo());
+  const MeshCheck check = by_log.check();
+  EXPECT_TRUE(check.ok) << check.message;
+  EXPECT_NEAR(by_log.total_volume(), start.total_volume(), 1e-12 * start.total_volume());
+  EXPECT_EQ(tagged_boundary(by_log), tagged_boundary(start));
 }
 
 TEST(ApexInsertion, BadOptionsAreRefusedNamingThem) {

@@ -22,7 +22,13 @@ void TetMesh::reserve_tet_slots(int64_t slots) {
 int32_t TetMesh::allocate_slot() {
   if (!free_slots_.empty()) {
     const int32_t t = free_slots_.back();
+    // Logging: an entry from under the free list's low mark is one rollback puts back.
+    if (undo_.log != nullptr && free_slots_.size() == undo_.log->free_low_) {
+      undo_.log->popped_free_.push_back(t);
+      --undo_.log->free_low_;
+    }
     free_slots_.pop_back();
+    save_slot_if_wanted(t);  // a dead slot's stale contents are part of the state too
     return t;
   }
   const int32_t t = tet_slot_count();
@@ -52,12 +58,20 @@ void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t
 }
 
 void TetMesh::set_face_tag(int32_t code, int32_t tag) {
+  save_slot_if_wanted(code >> 2);
   face_tags_[code] = tag;
   const int32_t twin = tet_neighbors_[code];
-  if (twin >= 0) face_tags_[twin] = tag;
+  if (twin >= 0) {
+    save_slot_if_wanted(twin >> 2);
+    face_tags_[twin] = tag;
+  }
   if (tag == kInteriorFace) return;
   const int32_t* n = tet(code >> 2);
-  for (int i = 0; i < 3; ++i) node_on_boundary_[n[kLocalFaceNodes[code & 3][i]]] = 1;
+  for (int i = 0; i < 3; ++i) {
+    const int32_t v = n[kLocalFaceNodes[code & 3][i]];
+    save_node_if_wanted(v);
+    node_on_boundary_[v] = 1;
+  }
 }
 
 void TetMesh::replace_tets(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
@@ -173,6 +187,7 @@ void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32
   old_nodes.resize(4 * static_cast<size_t>(old_count));
   for (int i = 0; i < old_count; ++i) {
     const int32_t t = old_tets[i];
+    save_slot_if_wanted(t);
     std::copy(&tet_nodes_[4 * t], &tet_nodes_[4 * t] + 4, &old_nodes[4 * i]);
     tet_nodes_[4 * t] = -1;
     free_slots_.push_back(t);
@@ -184,14 +199,20 @@ void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32
     std::copy(new_tet_nodes + 4 * i, new_tet_nodes + 4 * i + 4, &tet_nodes_[4 * t]);
     tet_region_[t] = regions ? regions[i] : region;
     tet_origin_[t] = -1;
-    for (int k = 0; k < 4; ++k) node_tet_[new_tet_nodes[4 * i + k]] = t;
+    for (int k = 0; k < 4; ++k) {
+      save_node_if_wanted(new_tet_nodes[4 * i + k]);
+      node_tet_[new_tet_nodes[4 * i + k]] = t;
+    }
   }
   // A node of the cavity that no new tet holds (an edge collapse removed it) is isolated now.
   for (int i = 0; i < old_count; ++i)
     for (int k = 0; k < 4; ++k) {
       const int32_t v = old_nodes[4 * i + k];
       const int32_t t = node_tet_[v];
-      if (t >= 0 && (!tet_alive(t) || local_index(tet(t), v) < 0)) node_tet_[v] = -1;
+      if (t >= 0 && (!tet_alive(t) || local_index(tet(t), v) < 0)) {
+        save_node_if_wanted(v);
+        node_tet_[v] = -1;
+      }
     }
   for (int j = 0; j < new_faces; ++j) {
     const int32_t code = 4 * new_slots[j / 4] + j % 4;
@@ -199,7 +220,10 @@ void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32
       const External& e = external[link[j]];
       tet_neighbors_[code] = e.neighbor;
       face_tags_[code] = e.tag;
-      if (e.neighbor >= 0) tet_neighbors_[e.neighbor] = code;
+      if (e.neighbor >= 0) {
+        save_slot_if_wanted(e.neighbor >> 2);
+        tet_neighbors_[e.neighbor] = code;
+      }
     } else if (link[j] <= -2) {
       const int k = -(link[j] + 2);
       tet_neighbors_[code] = 4 * new_slots[k / 4] + k % 4;

@@ -10,10 +10,12 @@
 namespace tetmesh {
 
 void TetMesh::reset_tet_origins() {
+  require_no_undo_log("reset_tet_origins");
   for (int32_t t = 0; t < tet_slot_count(); ++t) tet_origin_[t] = t;
 }
 
 void TetMesh::compact_by_origin() {
+  require_no_undo_log("compact_by_origin");
   // Origins are distinct slot numbers of the earlier mesh, so a table indexed by origin sorts
   // them in linear time and 4 bytes a tet (a sort of (origin, slot) pairs took 16). Should two
   // tets carry the same origin, they keep their slot order.
@@ -46,6 +48,7 @@ void TetMesh::compact_by_origin() {
 }
 
 std::vector<int32_t> TetMesh::drop_isolated_nodes() {
+  require_no_undo_log("drop_isolated_nodes");
   const int32_t n = node_count();
   std::vector<uint8_t> used(n, 0);
   for (int32_t t = 0; t < tet_slot_count(); ++t)
@@ -78,6 +81,7 @@ std::vector<int32_t> TetMesh::drop_isolated_nodes() {
 }
 
 void TetMesh::compact() {
+  require_no_undo_log("compact");
   // In place: live slots only move down, so no second copy of the arrays is needed (this
   // runs at the end of optimize, when the optimizer's own arrays are still allocated).
   const int32_t slots = tet_slot_count();
@@ -138,6 +142,7 @@ struct MortonKey {
 }  // namespace
 
 void TetMesh::compact_spatially() {
+  require_no_undo_log("compact_spatially");
   const MortonKey key(xyz_);
   std::vector<std::pair<uint64_t, int32_t>> keyed;
   keyed.reserve(live_tet_count());
@@ -168,6 +173,7 @@ std::vector<int32_t> TetMesh::spatial_node_order() const {
 }
 
 void TetMesh::renumber_nodes(const std::vector<int32_t>& new_id) {
+  require_no_undo_log("renumber_nodes");
   const int32_t n = node_count();
   std::vector<double> xyz(xyz_.size());
   std::vector<int32_t> node_tet(n);

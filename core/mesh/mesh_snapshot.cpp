@@ -37,6 +37,7 @@ TetMeshSnapshot TetMesh::snapshot() const {
 }
 
 void TetMesh::restore(TetMeshSnapshot&& s) {
+  require_no_undo_log("restore");
   // The arrays change hands by swaps (no copy, no throw), so on an exception they go back.
   TetMesh m;
   auto exchange = [&] {

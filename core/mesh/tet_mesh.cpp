@@ -169,6 +169,8 @@ TetMesh TetMesh::from_arrays(std::vector<double> xyz, std::vector<int32_t> tets,
 // valence; a search among the tets of a node per face was quadratic in it). Pairs are
 // linked; a face in three or more tets is a non-conforming mesh.
 void TetMesh::set_coordinates(const double* xyz) {
+  if (undo_.log != nullptr)
+    for (int32_t v = 0; v < node_count(); ++v) save_node_if_wanted(v);
   std::copy(xyz, xyz + xyz_.size(), xyz_.begin());
 }
 
@@ -261,6 +263,7 @@ void TetMesh::update_boundary_nodes() {
 
 void TetMesh::set_boundary_triangles(const std::vector<int32_t>& tris,
                                      const std::vector<int32_t>& tags, int base) {
+  require_no_undo_log("set_boundary_triangles");
   if (tris.size() % 3 != 0)
     fail(Status::kInvalidArgument, "triangle array length is not a multiple of 3");
   const size_t count = tris.size() / 3;
@@ -345,6 +348,7 @@ int32_t TetMesh::add_nodes(const double* xyz, int32_t n) {
 }
 
 void TetMesh::set_fixed_nodes(const std::vector<int32_t>& nodes) {
+  require_no_undo_log("set_fixed_nodes");
   for (size_t i = 0; i < nodes.size(); ++i)
     if (nodes[i] < 0 || nodes[i] >= node_count())
       fail(Status::kInvalidArgument, "fixed node entry " + std::to_string(i) + " = " +

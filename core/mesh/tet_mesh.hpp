@@ -60,6 +60,50 @@ struct MeshCheck {
   std::string message;  // the count and the first few failures
 };
 
+// The undo log of a TetMesh (TetMesh::start_undo_log): the value each tet slot and node had
+// at the start, saved the first time the mesh writes it, so that a try (an insertion and the
+// flips and smoothing after it) is taken back in time proportional to what it changed. A copy
+// of the whole mesh per try cost O(mesh): about 400 MB for 6M tets. The caller owns the log,
+// so its buffers serve every try.
+class TetMeshUndoLog {
+ public:
+  // Slots below start_tet_slot_count() written since the start (killed, reused, a neighbour
+  // link or a tag changed), each once, in the order first written. Slots from
+  // start_tet_slot_count() on were appended since.
+  const std::vector<int32_t>& written_tet_slots() const { return slots_; }
+  // Nodes below start_node_count() written since the start, or handed out for writing by the
+  // non-const TetMesh::node(v) (so a superset of the moved nodes), each once. Nodes from
+  // start_node_count() on were added since.
+  const std::vector<int32_t>& written_nodes() const { return nodes_; }
+  int32_t start_tet_slot_count() const { return slot_count_; }
+  int32_t start_node_count() const { return node_count_; }
+
+ private:
+  friend class TetMesh;
+  struct SlotRecord {
+    int32_t nodes[4], neighbors[4], tags[4], region, origin;
+  };
+  struct NodeRecord {
+    double xyz[3];
+    int32_t tet;
+    uint8_t fixed, on_boundary, nonmanifold;
+  };
+  bool wants_slot(int32_t t) const { return t < slot_count_ && slot_stamp_[t] != stamp_; }
+  bool wants_node(int32_t v) const { return v < node_count_ && node_stamp_[v] != stamp_; }
+
+  // A slot or node is saved once per start: its stamp is then the start's.
+  uint32_t stamp_ = 0;
+  std::vector<uint32_t> slot_stamp_, node_stamp_;
+  std::vector<int32_t> slots_, nodes_;
+  std::vector<SlotRecord> slot_records_;
+  std::vector<NodeRecord> node_records_;
+  // The free list below free_low_ is untouched; the entries popped from under it, in the order
+  // popped, are what rollback puts back above it.
+  size_t free_low_ = 0;
+  std::vector<int32_t> popped_free_;
+  int32_t slot_count_ = 0, node_count_ = 0;
+};
+
 class TetMesh {
  public:
   TetMesh() = default;
@@ -121,7 +165,10 @@ class TetMesh {
   bool face_is_boundary(int32_t t, int f) const { return face_tags_[4 * t + f] != kInteriorFace; }
 
   const double* node(int32_t v) const { return &xyz_[3 * v]; }
-  double* node(int32_t v) { return &xyz_[3 * v]; }
+  double* node(int32_t v) {
+    if (undo_.log != nullptr && undo_.log->wants_node(v)) save_node(v);
+    return &xyz_[3 * v];
+  }
   const std::vector<double>& coordinates() const { return xyz_; }
   bool node_fixed(int32_t v) const { return node_fixed_[v] != 0; }
   bool node_on_boundary(int32_t v) const { return node_on_boundary_[v] != 0; }
@@ -215,6 +262,25 @@ class TetMesh {
   // list consistent. The message counts the failing elements, ids in index base `base`.
   MeshCheck check(bool require_positive = true, int base = 0) const;
 
+  // Undo log. From start_undo_log(log) on, the mesh saves in `log` the state of every slot and
+  // node before it first writes it (replace_tets, set_face_tag, add_nodes, set_coordinates,
+  // the non-const node(v)). rollback_undo_log() then puts back every array as it was at the
+  // start: dead slots' contents, the free list in its order, the slot and node counts, the
+  // coordinates bit for bit; stop_undo_log() keeps the changes. Either ends the logging, in
+  // time proportional to what changed. While logging, the mutators that rewrite whole arrays
+  // (compact*, renumber_nodes, drop_isolated_nodes, reset_tet_origins, set_boundary_triangles,
+  // set_fixed_nodes, restore) fail with kInternal. Single-threaded: a logging mesh is written by
+  // one thread. A pointer from node(v) taken before the start is not watched. A copy of the
+  // mesh does not log, and a mesh assigned to stops logging (without rollback). Off, the cost
+  // is a null test in node(v) and in a cavity replacement.
+  void start_undo_log(TetMeshUndoLog& log);
+  void rollback_undo_log();
+  void stop_undo_log();
+  bool logging_undo() const { return undo_.log != nullptr; }
+  // Every array equal to other's element by element, dead slots and the free list's order
+  // included, coordinates bit for bit: the two meshes answer every operation the same way.
+  bool same_arrays(const TetMesh& other) const;
+
  private:
   void rebuild_adjacency(int base);      // throws on faces in three tets (ids in base)
   void check_embedding(int base) const;  // throws on folded or identical tet pairs
@@ -222,6 +288,17 @@ class TetMesh {
   void mark_default_boundary();
   void update_boundary_nodes();
   int32_t allocate_slot();
+  // Undo log: save a slot or node's state (the caller checked wants_slot / wants_node), and
+  // fail when a whole-array mutator runs while logging.
+  void save_slot(int32_t t);
+  void save_node(int32_t v);
+  void save_slot_if_wanted(int32_t t) {
+    if (undo_.log != nullptr && undo_.log->wants_slot(t)) save_slot(t);
+  }
+  void save_node_if_wanted(int32_t v) {
+    if (undo_.log != nullptr && undo_.log->wants_node(v)) save_node(v);
+  }
+  void require_no_undo_log(const char* operation) const;
   // replace_tets with one region, or one per new tet when `regions` is not null.
   void replace_cavity(const int32_t* old_tets, int old_count, const int32_t* new_tet_nodes,
                       int new_count, int32_t region, const int32_t* regions,
@@ -239,6 +316,17 @@ class TetMesh {
   std::vector<uint8_t> node_on_boundary_;
   std::vector<uint8_t> node_nonmanifold_;
   bool reoriented_ = false;
+  // The log being written, or null. Not copied: a copy of a logging mesh does not log, and
+  // an assignment ends the target's logging.
+  struct UndoLink {
+    TetMeshUndoLog* log = nullptr;
+    UndoLink() = default;
+    UndoLink(const UndoLink&) noexcept {}
+    UndoLink& operator=(const UndoLink&) noexcept {
+      log = nullptr;
+      return *this;
+    }
+  } undo_;
 };
 
 }  // namespace tetmesh
