@@ -35,6 +35,8 @@ struct ApexInsertionOptions {
   // Take back a try by copies of the whole mesh and costs and rescan every tet (O(mesh) a
   // try), instead of by the mesh's undo log and the tets the try touched: the same decisions,
   // kept as the reference the tests compare with. The log's tries run the cycle on one thread.
+  // (The log: S09's 364 tries on 2.3M tets 16.6 -> 4.2 s CPU, S08's 400 on 0.7M 16.6 -> 12.8,
+  // the same output meshes byte for byte.)
   bool undo_by_copy = false;
 };
 
