@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
@@ -320,8 +321,9 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
     // worst tets are the ones being moved for, and this is a tenth of the run time cheaper.
     double inradius;
-    quality::cost_gradient_at(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                              mesh_.node(n[3]), local_index(n, v), grad, inradius);
+    quality::cost_gradient_at(std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
+                              std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3]),
+                              local_index(n, v), grad, inradius);
     min_inradius = std::min(min_inradius, inradius);
     gradients.push_back({grad[0], grad[1], grad[2]});
   }
@@ -392,8 +394,10 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   for (int j = 0; j < count; ++j) {
     const int32_t* n = mesh_.tet(star[j]);
     double inradius;
-    const double c = quality::cost_gradient_at(mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]),
-                                               mesh_.node(n[3]), local_index(n, v), grad, inradius);
+    const double c =
+        quality::cost_gradient_at(std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
+                                  std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3]),
+                                  local_index(n, v), grad, inradius);
     min_inradius = std::min(min_inradius, inradius);
     const double w = square ? 2 * std::max(c, 0.0)
                             : options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
@@ -443,7 +447,8 @@ void Smoother::seed_sweep(const std::vector<int32_t>& nodes, std::vector<int32_t
     mesh_.tets_around_node(v, star_, visited_);
     for (int32_t t : star_) {
       const int32_t* n = mesh_.tet(t);
-      const double* p[4] = {mesh_.node(n[0]), mesh_.node(n[1]), mesh_.node(n[2]), mesh_.node(n[3])};
+      const double* p[4] = {std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
+                            std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3])};
       min_inradius[k] =
           std::min(min_inradius[k], quality::inscribed_radius(p[0], p[1], p[2], p[3]));
       if (costs_.cost[t] <= worst[k]) continue;

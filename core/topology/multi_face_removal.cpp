@@ -71,7 +71,8 @@ class Search {
 
  private:
   double closing_cost(int32_t u, int32_t v) const {
-    const double c = costs_.cost_fn(mesh_.node(u), mesh_.node(v), mesh_.node(p_), mesh_.node(q_));
+    const double c = costs_.cost_fn(std::as_const(mesh_).node(u), std::as_const(mesh_).node(v),
+                                    std::as_const(mesh_).node(p_), std::as_const(mesh_).node(q_));
     return c < 1 ? c : kInfinity;
   }
 
@@ -159,7 +160,8 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   double extent = 0;
   for (int32_t u : found.old_tets)
     for (int k = 0; k < 4; ++k) {
-      const Vec3 d = load(mesh.node(mesh.tet(u)[k])) - load(mesh.node(p));
+      const Vec3 d =
+          load(std::as_const(mesh).node(mesh.tet(u)[k])) - load(std::as_const(mesh).node(p));
       extent =
           std::fmax(extent, std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z))));
     }
@@ -167,7 +169,8 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   const auto volume = [&](const int32_t* n) {
     Vec3 e[3];
     for (int k = 0; k < 3; ++k) {
-      const Vec3 d = load(mesh.node(n[k + 1])) - load(mesh.node(n[0]));
+      const Vec3 d =
+          load(std::as_const(mesh).node(n[k + 1])) - load(std::as_const(mesh).node(n[0]));
       e[k] = {std::ldexp(d.x, -exponent), std::ldexp(d.y, -exponent), std::ldexp(d.z, -exponent)};
     }
     return dot(e[0], cross(e[1], e[2]));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace tetmesh {
 
@@ -200,7 +201,8 @@ bool face_flip_tets(const TetMesh& mesh, TetCostFn cost, int32_t t, int f, int32
     n[1] = face[(i + 1) % 3];
     n[2] = p;
     n[3] = q;
-    const double c = cost(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
+    const double c = cost(std::as_const(mesh).node(n[0]), std::as_const(mesh).node(n[1]),
+                          std::as_const(mesh).node(n[2]), std::as_const(mesh).node(n[3]));
     worst = std::max(worst, c);
     if (!(worst < bound) || !(c < 1)) return false;
   }

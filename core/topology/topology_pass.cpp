@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
@@ -276,7 +277,7 @@ uint64_t TopologyPass::neighbourhood_signature(int32_t t) {
       for (int j = 0; j < 4; ++j) {
         const int32_t v = mesh_.tet(u)[j];
         mix(static_cast<uint64_t>(v));
-        for (int c = 0; c < 3; ++c) mix_double(mesh_.node(v)[c]);
+        for (int c = 0; c < 3; ++c) mix_double(std::as_const(mesh_).node(v)[c]);
       }
     }
   }
@@ -325,7 +326,8 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
     for (int32_t u : node_star) {
       const int32_t* n = mesh_.tet(u);
       for (const auto& e : kLocalEdgeNodes)
-        mean_edge += norm(load(mesh_.node(n[e[1]])) - load(mesh_.node(n[e[0]])));
+        mean_edge += norm(load(std::as_const(mesh_).node(n[e[1]])) -
+                          load(std::as_const(mesh_).node(n[e[0]])));
     }
     mean_edge /= 6.0 * static_cast<double>(node_star.size());
     saved_costs.resize(node_star.size());
@@ -437,8 +439,9 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
     const int32_t f0 = ring.first_face, f1 = ring.last_face;
     if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return;
     if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
-    if (!flat_convex_quad(mesh_.node(a), mesh_.node(b), mesh_.node(ring.ring.front()),
-                          mesh_.node(ring.ring.back()), options_.boundary_flatness))
+    if (!flat_convex_quad(std::as_const(mesh_).node(a), std::as_const(mesh_).node(b),
+                          std::as_const(mesh_).node(ring.ring.front()),
+                          std::as_const(mesh_).node(ring.ring.back()), options_.boundary_flatness))
       return;
     // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
     // removing it from one would leave it in the other.
