@@ -20,20 +20,7 @@ namespace {
 TetMesh grid_with_dead_slots() {
   const MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 3);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
-  for (int32_t t : {50, 120}) {
-    const int32_t* n = m.tet(t);
-    const int32_t a0 = n[0], b0 = n[1], c0 = n[2], d0 = n[3];
-    double centroid[3];
-    for (int k = 0; k < 3; ++k)
-      centroid[k] = (m.node(a0)[k] + m.node(b0)[k] + m.node(c0)[k] + m.node(d0)[k]) / 4;
-    const int32_t p = m.add_nodes(centroid, 1);
-    const int32_t split[16] = {p, b0, c0, d0, a0, p, c0, d0, a0, b0, p, d0, a0, b0, c0, p};
-    std::vector<int32_t> slots;
-    m.replace_tets(&t, 1, split, 4, m.region(t), kInteriorFace, slots);
-    const std::vector<int32_t> pieces = slots;
-    const int32_t merged[4] = {a0, b0, c0, d0};
-    m.replace_tets(pieces.data(), 4, merged, 1, m.region(pieces[0]), kInteriorFace, slots);
-  }
+  for (int32_t t : {50, 120}) split_and_merge_back(m, t);
   return m;
 }
 
