@@ -32,6 +32,19 @@ bool better(const std::vector<double>& a, const std::vector<double>& b) {
          std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end());
 }
 
+// The rule for a try that leaves more tets above the target: what it changed (`removed` and
+// `added`, worst first, no value in both) must include a worst tet of the mesh (`worst`), and
+// its worst new tet must be below that one's WCN by `min_drop` of it (0: never). Ties count:
+// of two mirror-image worst tets (S07's poles) each try fixes one, and the max falls with
+// the second.
+bool much_lower_worst(const std::vector<double>& removed, const std::vector<double>& added,
+                      double worst, double min_drop) {
+  if (!(min_drop > 0) || removed.empty() || removed.front() < worst) return false;
+  const double worst_added = added.empty() ? 0.0 : added.front();
+  return quality::wcn_of_cost(worst_added) <=
+         (1.0 - min_drop) * quality::wcn_of_cost(removed.front());
+}
+
 // The same verdict from what a try changed: the list after it is the list before it without
 // `removed` and with `added` (both worst first, no value in both). The lists agree above the
 // worst value of either; if that value is a removed one, the list after is smaller there (or
@@ -89,8 +102,11 @@ class TryLedger {
  public:
   // worst: the costs above the target now, worst first (worst_costs).
   TryLedger(const TetMesh& mesh, const TetCosts& costs, double target_cost,
-            std::vector<double> worst)
-      : target_cost_(target_cost), saved_cost_(costs.cost), now_(std::move(worst)) {
+            std::vector<double> worst, double min_drop)
+      : target_cost_(target_cost),
+        min_drop_(min_drop),
+        saved_cost_(costs.cost),
+        now_(std::move(worst)) {
     saved_alive_.resize(static_cast<size_t>(mesh.tet_slot_count()));
     for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) saved_alive_[t] = mesh.tet_alive(t);
   }
@@ -114,10 +130,15 @@ class TryLedger {
       std::sort(added_.begin(), added_.end(), std::greater<double>());
       cancel_common(removed_, added_);
       keep = better_by_change(removed_, added_);
+      if (keep) {
+        now_ = changed_list(now_, removed_, added_);
+      } else if (!now_.empty() && much_lower_worst(removed_, added_, now_.front(), min_drop_)) {
+        keep = true;
+        now_ = changed_list(now_, removed_, added_);
+      }
     }
     if (keep) {
       mesh.stop_undo_log();
-      now_ = changed_list(now_, removed_, added_);
       saved_cost_.resize(costs.cost.size(), -1);
       saved_alive_.resize(static_cast<size_t>(mesh.tet_slot_count()), 0);
       for (int32_t t : touched_) {
@@ -158,6 +179,7 @@ class TryLedger {
   }
 
   double target_cost_;
+  double min_drop_;
   std::vector<double> saved_cost_;
   std::vector<uint8_t> saved_alive_;
   std::vector<double> now_, removed_, added_;
@@ -207,10 +229,11 @@ int32_t tet_with_nodes(const TetMesh& mesh, const int32_t nodes[4], std::vector<
 
 ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOptions& options) {
   if (!(options.target_wcn >= 1.0) || !(options.bound_fraction > 0.0) || options.max_tries < 0 ||
-      options.max_failures_in_a_row < 1)
+      options.max_failures_in_a_row < 1 ||
+      !(options.count_rise_min_drop >= 0 && options.count_rise_min_drop < 1))
     fail(Status::kInvalidArgument,
-         "apex insertion: target_wcn must be >= 1, bound_fraction > 0, max_tries >= 0 and "
-         "max_failures_in_a_row >= 1");
+         "apex insertion: target_wcn must be >= 1, bound_fraction > 0, max_tries >= 0, "
+         "max_failures_in_a_row >= 1 and count_rise_min_drop in [0, 1)");
   ApexInsertionReport report;
   const double target_cost = 1.0 - 1.0 / options.target_wcn;
   TetCosts costs;
@@ -246,7 +269,8 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   TetCosts saved_costs;
   TetMeshUndoLog log;
   std::optional<TryLedger> ledger;
-  if (!options.undo_by_copy) ledger.emplace(mesh, costs, target_cost, now);
+  if (!options.undo_by_copy)
+    ledger.emplace(mesh, costs, target_cost, now, options.count_rise_min_drop);
   // A logging mesh is written by one thread; the cycle's result is the same for any count.
   adapt::LocalCycleOptions cycle = options.cycle;
   if (!options.undo_by_copy) cycle.threads = 1;
@@ -268,6 +292,11 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     if (change()) {
       std::vector<double> after = worst_costs(mesh, costs, target_cost);
       keep = better(after, now);
+      if (!keep && !now.empty()) {
+        std::vector<double> removed = now, added = after;
+        cancel_common(removed, added);
+        keep = much_lower_worst(removed, added, now.front(), options.count_rise_min_drop);
+      }
       if (keep) now = std::move(after);
     }
     if (!keep) {

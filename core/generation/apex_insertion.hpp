@@ -7,12 +7,12 @@
 // Each point is inserted by Bowyer-Watson (boundary faces stay: they are protected), followed
 // by the local convergence cycle around it; the try is kept only if no more tets are above
 // the target and the list of their costs, worst first, gets lexicographically smaller (a lower
-// max, or the same max and a lower second worst, ...; fewer tets above is smaller too), else
-// the mesh goes back to what it was. (Without the count rule S06 kept 87 points that lowered
-// its max by 3e-4 and left 4,426 tets above WCN 2 where there were 4,061.)
-// Last, when points were kept, the local cycle runs at every tet still above the target,
-// kept by the same rule. So the surface, the fixed and boundary nodes are unchanged, the max
-// cost does not rise, and no tet is inverted.
+// max, or the same max and a lower second worst, ...; fewer tets above is smaller too), or
+// a worst tet of the mesh gives way to tets all lower by count_rise_min_drop of its WCN, else
+// the mesh goes back to what it was. (Without the count rule S06 kept 87 points that lowered its
+// max by 3e-4 and left 4,426 tets above WCN 2 where there were 4,061.) Last, when points were kept,
+// the local cycle runs at every tet still above the target, kept by the same rule. So the surface,
+// the fixed and boundary nodes are unchanged, the max cost does not rise, and no tet is inverted.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +31,12 @@ struct ApexInsertionOptions {
   // Stop after this many tries in a row that were undone (S00: 169 tries, none kept; S07's
   // 550k tets: 24 undone tries took 18 s).
   int max_failures_in_a_row = 12;
+  // A try that leaves more tets above the target is kept too when it replaces a worst tet of
+  // the mesh and every tet it makes is below that one by at least this fraction of its WCN. Over a
+  // fan of needle triangles (S07's poles: 0.026 x 0.0007) every interior point adds tets above WCN
+  // 2, so the count rule alone keeps no point there; the fraction keeps out the tries that buy a
+  // sliver of the max with hundreds of bad tets (S06, below). 0: the count rule only.
+  double count_rise_min_drop = 0.05;
   adapt::LocalCycleOptions cycle;
   // Take back a try by copies of the whole mesh and costs and rescan every tet (O(mesh) a
   // try), instead of by the mesh's undo log and the tets the try touched: the same decisions,

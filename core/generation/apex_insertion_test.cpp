@@ -62,6 +62,47 @@ TEST(ApexInsertion, PointAtTheBestApexOfAFlatBoundaryTetIsKeptAndTheBoundaryStay
   EXPECT_NEAR(m.total_volume(), volume, 1e-12 * volume);
 }
 
+// With a target below what the cube's tets can reach, the point at the flat tet's best apex
+// leaves more tets above the target than there were: the count rule alone undoes it, and
+// count_rise_min_drop keeps it because the mesh's worst tet falls far. Both ways the log
+// takes the decisions of whole-mesh copies.
+TEST(ApexInsertion, TryThatRaisesTheCountIsKeptOnlyForAMuchLowerWorstTet) {
+  const TetMesh start = cube_with_a_low_apex();
+  ApexInsertionOptions o;
+  o.target_wcn = 1.02;
+  o.count_rise_min_drop = 0;
+  TetMesh strict = start;
+  const ApexInsertionReport s = insert_boundary_apexes(strict, o);
+  EXPECT_GE(s.tried, 1);
+  EXPECT_EQ(s.kept, 0);
+  EXPECT_TRUE(strict.same_arrays(start));
+
+  o.count_rise_min_drop = 0.05;
+  TetMesh relaxed = start, by_copy = start;
+  const ApexInsertionReport r = insert_boundary_apexes(relaxed, o);
+  EXPECT_GE(r.kept, 1);
+  EXPECT_GT(r.above_after, r.above_before);
+  EXPECT_LE(r.max_wcn_after, 0.95 * r.max_wcn_before);
+  EXPECT_NEAR(r.max_wcn_after, quality::max_tet_wcn(relaxed), 1e-9 * r.max_wcn_after);
+  const MeshCheck check = relaxed.check();
+  EXPECT_TRUE(check.ok) << check.message;
+  for (int32_t t = 0; t < relaxed.tet_slot_count(); ++t)
+    if (relaxed.tet_alive(t)) {
+      ASSERT_GT(relaxed.tet_volume(t), 0) << "tet " << t;
+    }
+  EXPECT_EQ(tagged_boundary(relaxed), tagged_boundary(start));
+  EXPECT_NEAR(relaxed.total_volume(), start.total_volume(), 1e-12 * start.total_volume());
+  EXPECT_TRUE(std::equal(start.coordinates().begin(), start.coordinates().begin() + 24,
+                         relaxed.coordinates().begin()))
+      << "the cube's corners moved";
+
+  o.undo_by_copy = true;
+  const ApexInsertionReport c = insert_boundary_apexes(by_copy, o);
+  EXPECT_EQ(r.kept, c.kept);
+  EXPECT_EQ(r.above_after, c.above_after);
+  EXPECT_TRUE(relaxed.same_arrays(by_copy));
+}
+
 TEST(ApexInsertion, NothingAboveTheTargetLeavesTheMeshAsItWas) {
   TetMesh m = long_box();
   const std::vector<double> xyz = m.coordinates();
@@ -135,6 +176,15 @@ TEST(ApexInsertion, BadOptionsAreRefusedNamingThem) {
   } catch (const Error& e) {
     EXPECT_EQ(e.status(), Status::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("target_wcn"), std::string::npos);
+  }
+  o = ApexInsertionOptions();
+  o.count_rise_min_drop = 1.0;
+  try {
+    insert_boundary_apexes(m, o);
+    FAIL() << "count_rise_min_drop 1 accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("count_rise_min_drop"), std::string::npos);
   }
 }
 
