@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "adapt/adapt_test_util.hpp"
@@ -211,6 +212,50 @@ TEST(AdaptToSize, PassCycleThreadsAreTheCallersWhenSetAndTheResultIsTheSame) {
   }
 }
 
+// The churn stop ends the loop after stall_passes passes without a new low of the edges out
+// of range (a gain of 99.99% is never met: it stops after the second pass), as converged,
+// with every invariant kept; without it the same mesh runs more passes.
+TEST(AdaptToSize, ChurnStopEndsTheLoopAfterPassesWithoutGainAndKeepsTheInvariants) {
+  int passes_without_stop = 0;
+  for (const int stall_passes : {0, 1}) {
+    // One region: a jittered grid's interface would not be planar.
+    Input in = input_box(6, 0.1);
+    const auto volumes = volume_by_region(in.mesh);
+    const auto areas = area_by_tag(in.mesh);
+    AdaptOptions options;
+    options.stall_passes = stall_passes;
+    options.stall_gain = 0.9999;
+    // No pass counts as refining (whose progress the rule takes for granted).
+    options.refining_long_fraction = 1e9;
+    std::vector<int32_t> origin;
+    std::vector<int64_t> out_of_range;
+    const AdaptReport r = adapt_to_size(in.mesh, LinearSizing(0.4, 0.2, 0, 6.0), options, &origin,
+                                        [&](const AdaptProgress& p) {
+                                          out_of_range.push_back(p.out_of_range);
+                                          return false;
+                                        });
+    const MeshCheck c = in.mesh.check();
+    ASSERT_TRUE(c.ok) << c.message;
+    expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+    expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+    expect_origins(in.mesh, in, origin);
+    EXPECT_EQ(r.inverted_after, 0);
+    EXPECT_LE(r.max_wcn_after, std::max(2.0, r.max_wcn_before));
+    ASSERT_FALSE(out_of_range.empty());
+    EXPECT_GT(out_of_range[0], 0) << "the input is far from the size";
+    if (stall_passes == 0) {
+      EXPECT_FALSE(r.churn_stop);
+      passes_without_stop = r.passes;
+      continue;
+    }
+    EXPECT_TRUE(r.churn_stop);
+    EXPECT_EQ(r.stop, AdaptStop::kConverged);
+    EXPECT_EQ(r.passes, 2);
+    EXPECT_GT(passes_without_stop, r.passes);
+    EXPECT_GT(r.after.within, r.before.within);
+  }
+}
+
 TEST(AdaptToSize, BadOptionsNameTheOption) {
   Input in = input_box(1, 0.0);
   AdaptOptions options;
@@ -233,6 +278,18 @@ TEST(AdaptToSize, BadOptionsNameTheOption) {
   EXPECT_NE(message_of([&] {
               adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
             }).find("pass_cycle.threads"),
+            std::string::npos);
+  options = AdaptOptions{};
+  options.stall_gain = 1;
+  EXPECT_NE(message_of([&] {
+              adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
+            }).find("stall_gain"),
+            std::string::npos);
+  options = AdaptOptions{};
+  options.collapse_length_margin = 0;
+  EXPECT_NE(message_of([&] {
+              adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
+            }).find("collapse_length_margin"),
             std::string::npos);
   options = AdaptOptions{};
   options.max_passes = -2;
