@@ -148,14 +148,6 @@ int main(int argc, char** argv) {
       options.pass_cycle.sweeps = static_cast<int>(value);
     else if (key == "cycle_threshold")
       options.pass_cycle.threshold = value;
-    else if (key == "stall_passes")
-      options.stall_passes = static_cast<int>(value);
-    else if (key == "stall_gain")
-      options.stall_gain = value;
-    else if (key == "collapse_length_margin")
-      options.collapse_length_margin = value;
-    else if (key == "refining_long_fraction")
-      options.refining_long_fraction = value;
     else if (key == "collapse_relocate")
       options.collapse_relocate = value != 0;
     else {
@@ -241,11 +233,11 @@ int main(int argc, char** argv) {
       const MeshCheck c = mesh.check();
       std::printf(
           "| %s | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %lld | %lld | %lld | "
-          "%d | %s%s%s | %.2f |\n",
+          "%d | %s%s | %.2f |\n",
           argv[1], pass, mesh.live_tet_count(), s.within, s.min, s.q10, s.median, s.q90, s.max,
           r.max_wcn_after, static_cast<long long>(r.splits), static_cast<long long>(r.collapses),
           static_cast<long long>(r.flips), r.passes, adapt::adapt_stop_name(r.stop),
-          r.churn_stop ? " (churn)" : "", c.ok ? "" : " INVALID", seconds);
+          c.ok ? "" : " INVALID", seconds);
       std::printf(
           "collapse rejections in the last pass: topology %lld, quality %lld, length %lld, "
           "surface %lld\n",

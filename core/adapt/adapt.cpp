@@ -74,11 +74,6 @@ void validate(const AdaptOptions& o) {
   if (o.pass_cycle.threads < AdaptOptions::kFinalOptimizeThreads)
     bad("pass_cycle.threads must be >= 0, or kFinalOptimizeThreads (-1)");
   if (o.split_rounds < 1) bad("split_rounds must be >= 1");
-  if (o.stall_passes < 0) bad("stall_passes must be >= 0");
-  if (!(o.stall_gain >= 0 && o.stall_gain < 1)) bad("stall_gain must be in [0, 1)");
-  if (!(o.collapse_length_margin > 0 && o.collapse_length_margin <= 1))
-    bad("collapse_length_margin must be in (0, 1]");
-  if (!(o.refining_long_fraction >= 0)) bad("refining_long_fraction must be >= 0");
   if (!(o.converged_fraction >= 0 && o.converged_fraction < 1))
     bad("converged_fraction must be in [0, 1)");
   if (!(o.pass_optimize_fraction >= 0 && o.pass_optimize_fraction <= 1))
@@ -200,10 +195,6 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   collapse.hausd = report.hausd;
   collapse.ridge_angle_deg = options.ridge_angle_deg;
 
-  CollapseOptions refining_collapse = collapse;
-  if (options.collapse_length_margin < 1)
-    refining_collapse.interior_max_ratio = options.max_ratio * options.collapse_length_margin;
-
   // The cost of every tet, kept current for the local cycle: splits and collapses make new
   // tets only in the stars of their midpoints and survivors, which are refreshed.
   TetCosts costs;
@@ -212,11 +203,8 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   std::vector<int32_t> seeds, star;
 
   report.stop = AdaptStop::kPassLimit;
-  int64_t fewest_out_of_range = INT64_MAX;
-  int passes_without_gain = 0;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     double t = seconds();
-    const int64_t tets_at_start = mesh.live_tet_count();
     RefinePass split = refine_pass(mesh, sizing, refine);
     seeds.resize(static_cast<size_t>(split.splits));
     std::iota(seeds.begin(), seeds.end(), split.first_node);
@@ -237,10 +225,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     report.splits += split.splits;
     report.boundary_splits += split.boundary_splits;
     int64_t collapses = 0;
-    const bool refining = static_cast<double>(split.long_edges) >
-                          options.refining_long_fraction * static_cast<double>(tets_at_start);
-    const CollapseOptions& pass_collapse = refining ? refining_collapse : collapse;
-    CollapseReport merged = collapse_pass(mesh, sizing, pass_collapse);
+    CollapseReport merged = collapse_pass(mesh, sizing, collapse);
     const int64_t out_of_range = split.long_edges + merged.short_edges;
     for (int round = 0;; ++round) {
       seeds.insert(seeds.end(), merged.survivors.begin(), merged.survivors.end());
@@ -248,7 +233,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       report.boundary_collapses += merged.boundary_collapses;
       report.relocated_collapses += merged.relocated;
       if (merged.collapses == 0 || round + 1 >= std::max(1, options.collapse_rounds)) break;
-      merged = collapse_candidates(mesh, sizing, pass_collapse, merged.left, &merged.left_settled);
+      merged = collapse_candidates(mesh, sizing, collapse, merged.left, &merged.left_settled);
     }
     report.collapses += collapses;
     report.seconds_collapse += seconds() - t;
@@ -292,19 +277,6 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     if (static_cast<double>(changes) <
         options.converged_fraction * static_cast<double>(mesh.live_tet_count())) {
       report.stop = AdaptStop::kConverged;
-      break;
-    }
-    // No real progress for stall_passes passes: what is left is churn (converged, as above).
-    // A refining pass's splits make more long edges than they remove: progress, and the
-    // count to beat from here on.
-    const bool gain =
-        refining || static_cast<double>(out_of_range) <
-                        (1 - options.stall_gain) * static_cast<double>(fewest_out_of_range);
-    fewest_out_of_range = refining ? out_of_range : std::min(fewest_out_of_range, out_of_range);
-    passes_without_gain = gain ? 0 : passes_without_gain + 1;
-    if (options.stall_passes > 0 && passes_without_gain >= options.stall_passes) {
-      report.stop = AdaptStop::kConverged;
-      report.churn_stop = true;
       break;
     }
   }

@@ -32,20 +32,6 @@ struct AdaptOptions {
   // Converged when a pass changes (splits + collapses) fewer than this fraction of the tets:
   // a split can make an edge a later pass collapses, so exact stillness may never come.
   double converged_fraction = 0.002;
-  // Churn stop: the loop ends when stall_passes passes in a row have not brought the edges
-  // out of range (long at the pass's start + short at its collapses' start) below
-  // (1 - stall_gain) times their lowest count so far. Late passes split and collapse back the
-  // same few spots (uniform s150k: passes 8-12 with splits ~ collapses); 0 passes: never.
-  int stall_passes = 0;
-  double stall_gain = 0.1;
-  // In a refining pass (one that starts with more long edges than refining_long_fraction
-  // times the tets), the new edges of a length collapse of an interior node may be at most
-  // collapse_length_margin times max_ratio long (boundary collapses keep max_ratio: V04's
-  // surface needles were left above WCN 2 without them). The short edges such a pass's splits make
-  // sit next to long edges that later splits of the pass's neighbours shorten: collapsed now, their
-  // new edges near max_ratio are stretched by the cycle and split back (churn).
-  double collapse_length_margin = 1.0;
-  double refining_long_fraction = 0.25;
   // The per-pass cycle runs only after a pass that changed (split + collapsed) at least this
   // fraction of the tets; the final optimizer runs anyway. 0: after every pass.
   double pass_optimize_fraction = 0.0;
@@ -103,7 +89,6 @@ struct AdaptReport {
   int64_t quality_splits = 0;     // of (boundary) splits, those of the quality rounds
   int64_t flips = 0, node_moves = 0;
   int passes = 0;
-  bool churn_stop = false;  // stopped (as converged) by the stall_passes rule
   AdaptStop stop = AdaptStop::kConverged;
   // Short edges the last pass could not collapse, by reason (CollapseReport::rejected_by).
   int64_t collapse_rejected_by[4] = {0, 0, 0, 0};
@@ -128,7 +113,10 @@ struct AdaptProgress {
   int64_t cycle_region_tets = 0, cycle_flips = 0, cycle_moves = 0;
   double cycle_seconds = 0;
   int64_t long_edges_left = 0;  // long edges this pass's splits left (unprotected)
-  int64_t out_of_range = 0;     // long edges at the pass's start + short at its collapses'
+  // Edges out of range: long at the pass's start + short at its collapses' start (after its
+  // splits). Late passes that split and collapse about as much still lower it (s150k to 2x
+  // finer: -41%, -27%, -19%, -11% in passes 9-12).
+  int64_t out_of_range = 0;
 };
 // Return true to cancel: the loop stops after the current pass (the mesh stays valid).
 using AdaptProgressFn = std::function<bool(const AdaptProgress&)>;

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "adapt/adapt_test_util.hpp"
@@ -168,6 +167,34 @@ TEST(AdaptToSize, ProgressCanCancelAfterAPass) {
   EXPECT_TRUE(in.mesh.check().ok);
 }
 
+// Each pass reports the edges out of range it started from: at least the long edges it
+// left, and on a graded refinement of a coarse grid, fewer at the last pass than at the first.
+TEST(AdaptToSize, ProgressReportsTheEdgesOutOfRangeOfEachPass) {
+  Input in = input_box(6, 0.1);
+  const auto volumes = volume_by_region(in.mesh);
+  const auto areas = area_by_tag(in.mesh);
+  std::vector<AdaptProgress> passes;
+  std::vector<int32_t> origin;
+  const AdaptReport r = adapt_to_size(in.mesh, LinearSizing(0.4, 0.2, 0, 6.0), AdaptOptions{},
+                                      &origin, [&](const AdaptProgress& p) {
+                                        passes.push_back(p);
+                                        return false;
+                                      });
+  const MeshCheck c = in.mesh.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+  expect_origins(in.mesh, in, origin);
+  EXPECT_EQ(r.inverted_after, 0);
+  ASSERT_EQ(passes.size(), static_cast<size_t>(r.passes));
+  ASSERT_GE(passes.size(), 2u);
+  for (const AdaptProgress& p : passes) {
+    EXPECT_GE(p.out_of_range, p.long_edges_left) << "pass " << p.pass;
+    EXPECT_GT(p.out_of_range, 0) << "a pass that changed the mesh had edges out of range";
+  }
+  EXPECT_LT(passes.back().out_of_range, passes.front().out_of_range);
+}
+
 TEST(AdaptToSize, PassLimitBoundsTheLoop) {
   Input in = input_box(2, 0.0);
   AdaptOptions options;
@@ -212,50 +239,6 @@ TEST(AdaptToSize, PassCycleThreadsAreTheCallersWhenSetAndTheResultIsTheSame) {
   }
 }
 
-// The churn stop ends the loop after stall_passes passes without a new low of the edges out
-// of range (a gain of 99.99% is never met: it stops after the second pass), as converged,
-// with every invariant kept; without it the same mesh runs more passes.
-TEST(AdaptToSize, ChurnStopEndsTheLoopAfterPassesWithoutGainAndKeepsTheInvariants) {
-  int passes_without_stop = 0;
-  for (const int stall_passes : {0, 1}) {
-    // One region: a jittered grid's interface would not be planar.
-    Input in = input_box(6, 0.1);
-    const auto volumes = volume_by_region(in.mesh);
-    const auto areas = area_by_tag(in.mesh);
-    AdaptOptions options;
-    options.stall_passes = stall_passes;
-    options.stall_gain = 0.9999;
-    // No pass counts as refining (whose progress the rule takes for granted).
-    options.refining_long_fraction = 1e9;
-    std::vector<int32_t> origin;
-    std::vector<int64_t> out_of_range;
-    const AdaptReport r = adapt_to_size(in.mesh, LinearSizing(0.4, 0.2, 0, 6.0), options, &origin,
-                                        [&](const AdaptProgress& p) {
-                                          out_of_range.push_back(p.out_of_range);
-                                          return false;
-                                        });
-    const MeshCheck c = in.mesh.check();
-    ASSERT_TRUE(c.ok) << c.message;
-    expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
-    expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
-    expect_origins(in.mesh, in, origin);
-    EXPECT_EQ(r.inverted_after, 0);
-    EXPECT_LE(r.max_wcn_after, std::max(2.0, r.max_wcn_before));
-    ASSERT_FALSE(out_of_range.empty());
-    EXPECT_GT(out_of_range[0], 0) << "the input is far from the size";
-    if (stall_passes == 0) {
-      EXPECT_FALSE(r.churn_stop);
-      passes_without_stop = r.passes;
-      continue;
-    }
-    EXPECT_TRUE(r.churn_stop);
-    EXPECT_EQ(r.stop, AdaptStop::kConverged);
-    EXPECT_EQ(r.passes, 2);
-    EXPECT_GT(passes_without_stop, r.passes);
-    EXPECT_GT(r.after.within, r.before.within);
-  }
-}
-
 TEST(AdaptToSize, BadOptionsNameTheOption) {
   Input in = input_box(1, 0.0);
   AdaptOptions options;
@@ -278,18 +261,6 @@ TEST(AdaptToSize, BadOptionsNameTheOption) {
   EXPECT_NE(message_of([&] {
               adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
             }).find("pass_cycle.threads"),
-            std::string::npos);
-  options = AdaptOptions{};
-  options.stall_gain = 1;
-  EXPECT_NE(message_of([&] {
-              adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
-            }).find("stall_gain"),
-            std::string::npos);
-  options = AdaptOptions{};
-  options.collapse_length_margin = 0;
-  EXPECT_NE(message_of([&] {
-              adapt_to_size(in.mesh, sizing::UniformSizing(1), options);
-            }).find("collapse_length_margin"),
             std::string::npos);
   options = AdaptOptions{};
   options.max_passes = -2;

@@ -229,13 +229,10 @@ double Collapser::star_quality(int32_t a, int32_t b, const double* p, bool moved
 }
 
 bool Collapser::lengths_fit(int32_t a, int32_t b, const double* p, bool moved_b) {
-  const double max_ratio = options_.interior_max_ratio > 0 && !mesh_.node_on_boundary(a)
-                               ? options_.interior_max_ratio
-                               : options_.max_ratio;
   auto fits = [&](int32_t x) {
     double m[3];
     for (int k = 0; k < 3; ++k) m[k] = 0.5 * (p[k] + mesh_.node(x)[k]);
-    return norm(load(p) - load(mesh_.node(x))) <= max_ratio * sizing_.size_at(m);
+    return norm(load(p) - load(mesh_.node(x))) <= options_.max_ratio * sizing_.size_at(m);
   };
   for (int32_t x : s_.adjacent_a)
     if (x != b && !fits(x)) return false;

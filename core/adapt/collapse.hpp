@@ -27,13 +27,10 @@ namespace tetmesh::adapt {
 struct CollapseOptions {
   double min_ratio = 0.7071067811865476;  // collapse edges with L below this
   double max_ratio = 1.4142135623730951;  // no new edge may be longer than this
-  // > 0: the bound of the new edges of a collapse of an interior node instead (boundary
-  // collapses keep max_ratio): adapt's refining passes leave room for the smoothing there.
-  double interior_max_ratio = 0;
-  double max_wcn = 2.0;           // quality bound of the new tets
-  bool collapse_boundary = true;  // allow collapses on the surface
-  double hausd = 0.0;             // Hausdorff tolerance (absolute); 0: planar only
-  double ridge_angle_deg = 45.0;  // dihedral angle above which a surface edge is a ridge
+  double max_wcn = 2.0;                   // quality bound of the new tets
+  bool collapse_boundary = true;          // allow collapses on the surface
+  double hausd = 0.0;                     // Hausdorff tolerance (absolute); 0: planar only
+  double ridge_angle_deg = 45.0;          // dihedral angle above which a surface edge is a ridge
   // Interior collapses may also put the surviving node at the edge's midpoint (when it is
   // free): taken when that makes the new star better than keeping it where it is.
   bool relocate = true;

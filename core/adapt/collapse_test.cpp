@@ -109,38 +109,6 @@ TEST(CollapsePass, NoNewEdgeIsLongerThanMaxRatio) {
   EXPECT_LE(size_conformity(m, h).max, std::max(before_max, options.max_ratio) + 1e-12);
 }
 
-// Interior collapses only (no boundary ones): with interior_max_ratio no edge ends above it
-// (every input edge is below it), without it some do, up to max_ratio; both keep the box.
-TEST(CollapsePass, InteriorMaxRatioBoundsTheNewEdgesOfInteriorCollapses) {
-  double max_after[2] = {0, 0};
-  int64_t collapses[2] = {0, 0};
-  for (const int bounded : {0, 1}) {
-    TetMesh m = fine_box(3);
-    const auto volumes = volume_by_region(m);
-    const auto areas = area_by_tag(m);
-    const sizing::UniformSizing h(0.9);
-    ASSERT_LT(size_conformity(m, h).max, 0.75);
-    CollapseOptions options;
-    options.collapse_boundary = false;
-    options.interior_max_ratio = bounded ? 0.75 : 0;
-    for (int pass = 0; pass < 3; ++pass) {
-      collapses[bounded] += collapse_pass(m, h, options).collapses;
-      const MeshCheck c = m.check();
-      ASSERT_TRUE(c.ok) << c.message;
-      int64_t inverted = -1;
-      max_wcn(m, &inverted);
-      ASSERT_EQ(inverted, 0);
-    }
-    expect_maps_near(volumes, volume_by_region(m), 1e-11);
-    expect_maps_near(areas, area_by_tag(m), 1e-11);
-    max_after[bounded] = size_conformity(m, h).max;
-  }
-  EXPECT_GT(collapses[1], 0);
-  EXPECT_LE(max_after[1], 0.75 + 1e-12);
-  EXPECT_GT(max_after[0], 0.75) << "the bound must bite";
-  EXPECT_LE(max_after[0], CollapseOptions{}.max_ratio + 1e-12);
-}
-
 TEST(CollapsePass, FixedNodesAndTheirTetsStay) {
   TetMesh m = fine_box(2);
   std::vector<int32_t> fixed;
