@@ -213,12 +213,13 @@ int main(int argc, char** argv) {
       auto verbose = [&](const adapt::AdaptProgress& p) {
         std::printf(
             "  pass %d: %lld splits, %lld collapses, %lld tets, %.2f s; cycle: %lld region tets, "
-            "%lld flips, %lld moves, %.2f s; %lld long left\n",
+            "%lld flips, %lld moves, %.2f s; %lld long left, %lld out of range\n",
             p.pass, static_cast<long long>(p.splits - last_splits),
             static_cast<long long>(p.collapses - last_collapses), static_cast<long long>(p.tets),
             p.seconds, static_cast<long long>(p.cycle_region_tets),
             static_cast<long long>(p.cycle_flips), static_cast<long long>(p.cycle_moves),
-            p.cycle_seconds, static_cast<long long>(p.long_edges_left));
+            p.cycle_seconds, static_cast<long long>(p.long_edges_left),
+            static_cast<long long>(p.out_of_range));
         last_splits = p.splits;
         last_collapses = p.collapses;
         return false;

@@ -226,6 +226,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     report.boundary_splits += split.boundary_splits;
     int64_t collapses = 0;
     CollapseReport merged = collapse_pass(mesh, sizing, collapse);
+    const int64_t out_of_range = split.long_edges + merged.short_edges;
     for (int round = 0;; ++round) {
       seeds.insert(seeds.end(), merged.survivors.begin(), merged.survivors.end());
       collapses += merged.collapses;
@@ -269,7 +270,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     if (progress && progress({pass + 1, options.max_passes, report.splits, report.collapses,
                               mesh.live_tet_count(), seconds(), pass_cycle_report.region_tets,
                               pass_cycle_report.flips, pass_cycle_report.node_moves, cycle_seconds,
-                              long_left})) {
+                              long_left, out_of_range})) {
       report.stop = AdaptStop::kCancelled;
       break;
     }

@@ -113,6 +113,10 @@ struct AdaptProgress {
   int64_t cycle_region_tets = 0, cycle_flips = 0, cycle_moves = 0;
   double cycle_seconds = 0;
   int64_t long_edges_left = 0;  // long edges this pass's splits left (unprotected)
+  // Edges out of range: long at the pass's start + short at its collapses' start (after its
+  // splits). Late passes that split and collapse about as much still lower it (s150k to 2x
+  // finer: -41%, -27%, -19%, -11% in passes 9-12).
+  int64_t out_of_range = 0;
 };
 // Return true to cancel: the loop stops after the current pass (the mesh stays valid).
 using AdaptProgressFn = std::function<bool(const AdaptProgress&)>;

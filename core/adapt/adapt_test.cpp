@@ -167,6 +167,34 @@ TEST(AdaptToSize, ProgressCanCancelAfterAPass) {
   EXPECT_TRUE(in.mesh.check().ok);
 }
 
+// Each pass reports the edges out of range it started from: at least the long edges it
+// left, and on a graded refinement of a coarse grid, fewer at the last pass than at the first.
+TEST(AdaptToSize, ProgressReportsTheEdgesOutOfRangeOfEachPass) {
+  Input in = input_box(6, 0.1);
+  const auto volumes = volume_by_region(in.mesh);
+  const auto areas = area_by_tag(in.mesh);
+  std::vector<AdaptProgress> passes;
+  std::vector<int32_t> origin;
+  const AdaptReport r = adapt_to_size(in.mesh, LinearSizing(0.4, 0.2, 0, 6.0), AdaptOptions{},
+                                      &origin, [&](const AdaptProgress& p) {
+                                        passes.push_back(p);
+                                        return false;
+                                      });
+  const MeshCheck c = in.mesh.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+  expect_origins(in.mesh, in, origin);
+  EXPECT_EQ(r.inverted_after, 0);
+  ASSERT_EQ(passes.size(), static_cast<size_t>(r.passes));
+  ASSERT_GE(passes.size(), 2u);
+  for (const AdaptProgress& p : passes) {
+    EXPECT_GE(p.out_of_range, p.long_edges_left) << "pass " << p.pass;
+    EXPECT_GT(p.out_of_range, 0) << "a pass that changed the mesh had edges out of range";
+  }
+  EXPECT_LT(passes.back().out_of_range, passes.front().out_of_range);
+}
+
 TEST(AdaptToSize, PassLimitBoundsTheLoop) {
   Input in = input_box(2, 0.0);
   AdaptOptions options;
