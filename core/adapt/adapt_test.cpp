@@ -61,6 +61,18 @@ void expect_origins(const TetMesh& m, const Input& in, const std::vector<int32_t
   }
 }
 
+// What every adapted mesh keeps: valid, region volumes and tag areas as before, origins
+// consistent with the input.
+void expect_adapt_invariants(const Input& in, const std::map<int32_t, double>& volumes,
+                             const std::map<int32_t, double>& areas,
+                             const std::vector<int32_t>& origin) {
+  const MeshCheck c = in.mesh.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
+  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
+  expect_origins(in.mesh, in, origin);
+}
+
 TEST(AdaptToSize, GradedSizeFromACoarseGridConverges) {
   Input in = input_box(4, 0.1);
   const auto volumes = volume_by_region(in.mesh);
@@ -68,11 +80,7 @@ TEST(AdaptToSize, GradedSizeFromACoarseGridConverges) {
   const LinearSizing h(0.35, 0.2, 2, 4.0);
   std::vector<int32_t> origin;
   const AdaptReport r = adapt_to_size(in.mesh, h, AdaptOptions{}, &origin);
-  const MeshCheck c = in.mesh.check();
-  ASSERT_TRUE(c.ok) << c.message;
-  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
-  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
-  expect_origins(in.mesh, in, origin);
+  expect_adapt_invariants(in, volumes, areas, origin);
   EXPECT_LE(r.passes, AdaptOptions{}.max_passes);
   EXPECT_GT(r.splits, 0);
   EXPECT_EQ(r.inverted_after, 0);
@@ -96,11 +104,7 @@ TEST(AdaptToSize, LocalAndWholeMeshPassCyclesBothKeepTheInvariants) {
     options.local_pass_cycle = local;
     std::vector<int32_t> origin;
     const AdaptReport r = adapt_to_size(in.mesh, LinearSizing(0.3, 0.3, 0, 4.0), options, &origin);
-    const MeshCheck c = in.mesh.check();
-    ASSERT_TRUE(c.ok) << c.message;
-    expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
-    expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
-    expect_origins(in.mesh, in, origin);
+    expect_adapt_invariants(in, volumes, areas, origin);
     EXPECT_EQ(r.inverted_after, 0);
     EXPECT_GT(r.splits, 0);
     EXPECT_GT(r.flips, 0) << "local " << local;
@@ -180,11 +184,7 @@ TEST(AdaptToSize, ProgressReportsTheEdgesOutOfRangeOfEachPass) {
                                         passes.push_back(p);
                                         return false;
                                       });
-  const MeshCheck c = in.mesh.check();
-  ASSERT_TRUE(c.ok) << c.message;
-  expect_maps_near(volumes, volume_by_region(in.mesh), 1e-11);
-  expect_maps_near(areas, area_by_tag(in.mesh), 1e-11);
-  expect_origins(in.mesh, in, origin);
+  expect_adapt_invariants(in, volumes, areas, origin);
   EXPECT_EQ(r.inverted_after, 0);
   ASSERT_EQ(passes.size(), static_cast<size_t>(r.passes));
   ASSERT_GE(passes.size(), 2u);
