@@ -388,6 +388,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       });
       if (taken > 0) {
         smoother.invalidate(lookahead_nodes);
+        topology.note_changed_nodes(lookahead_nodes);
         nodes.insert(nodes.end(), lookahead_nodes.begin(), lookahead_nodes.end());
         current_max = costs.max_cost(mesh);
         free_max = max_free_cost(mesh, costs);

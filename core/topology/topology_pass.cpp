@@ -49,6 +49,52 @@ void TopologyPass::grow_slot_arrays() {
   if (stamp_.size() < slots) stamp_.resize(slots, 0);
   if (checked_.size() < slots) checked_.resize(slots, 0);
   if (costs_.cost.size() < slots) costs_.cost.resize(slots, -1);
+  if (failed_at_.size() < slots) {
+    failed_at_.resize(slots, 0);
+    failed_.resize(slots, 0);
+  }
+  const size_t nodes = static_cast<size_t>(mesh_.node_count());
+  if (node_changed_at_.size() < nodes) node_changed_at_.resize(nodes, 0);
+}
+
+void TopologyPass::begin_change() {
+  if (change_clock_ == UINT32_MAX) {  // wrapped: forget every cached failure
+    std::fill(failed_at_.begin(), failed_at_.end(), 0);
+    std::fill(node_changed_at_.begin(), node_changed_at_.end(), 0);
+    change_clock_ = cache_floor_ = 1;
+  }
+  ++change_clock_;
+}
+
+void TopologyPass::mark_changed(const int32_t* nodes, size_t count) {
+  for (size_t i = 0; i < count; ++i) node_changed_at_[nodes[i]] = change_clock_;
+}
+
+uint32_t TopologyPass::known_failures(int32_t t) const {
+  const uint32_t at = failed_at_[t];
+  if (failed_[t] == 0 || at < cache_floor_) return 0;
+  // Every change marks the nodes of each tet it touches. A face flip reads the two tets
+  // holding the face, an edge removal the ring of tets holding the edge (their nodes, costs,
+  // adjacency and tags): unchanged while one of those nodes is unmarked since the failure.
+  // A multi-face removal reads tets holding t's apex p or the far apex q: unchanged only
+  // while neither is marked. The bounds (the old tets' max cost less the tolerance) and the
+  // options are functions of the same.
+  const int32_t* n = mesh_.tet(t);
+  bool same[4];
+  for (int k = 0; k < 4; ++k) same[k] = node_changed_at_[n[k]] <= at;
+  uint32_t valid = 0;
+  for (int f = 0; f < 4; ++f)
+    if (same[kLocalFaceNodes[f][0]] || same[kLocalFaceNodes[f][1]] || same[kLocalFaceNodes[f][2]])
+      valid |= 1u << f;
+  for (int e = 0; e < 6; ++e)
+    if (same[kLocalEdgeNodes[e][0]] || same[kLocalEdgeNodes[e][1]]) valid |= 1u << (4 + e);
+  for (int f = 0; f < 4; ++f) {
+    if (!(failed_[t] >> (10 + f) & 1) || !same[f]) continue;
+    // A neighbour made since the failure has its nodes marked, q included.
+    const int32_t nb = mesh_.neighbor(t, f);
+    if (nb < 0 || node_changed_at_[mesh_.tet(nb >> 2)[nb & 3]] <= at) valid |= 1u << (10 + f);
+  }
+  return failed_[t] & valid;
 }
 
 void TopologyPass::mark_checked(int32_t t) {
@@ -70,6 +116,8 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
     for (int32_t t : checked_list_)
       if (static_cast<size_t>(t) < checked_.size()) checked_[t] = 0;
     checked_list_.clear();
+    begin_change();
+    cache_floor_ = change_clock_;
   }
   heap_.clear();
   for (int32_t t : candidates)
@@ -183,6 +231,15 @@ void TopologyPass::invalidate_moved(const std::vector<int32_t>& moved_tets) {
     const int32_t* n = mesh_.tet(t);
     if (near_[n[0]] + near_[n[1]] + near_[n[2]] + near_[n[3]] >= 2) checked_[t] = 0;
   }
+  begin_change();
+  for (int32_t s : moved_tets)
+    if (s >= 0 && s < mesh_.tet_slot_count() && mesh_.tet_alive(s)) mark_changed(mesh_.tet(s), 4);
+}
+
+void TopologyPass::note_changed_nodes(const std::vector<int32_t>& nodes) {
+  grow_slot_arrays();
+  begin_change();
+  mark_changed(nodes.data(), nodes.size());
 }
 
 void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {
@@ -209,14 +266,28 @@ void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {
 bool TopologyPass::find_flip(int32_t t, Candidate& best, FlipScratch& scratch) const {
   best.max_cost = kInfinity;
   best.kind = -1;
-  for (int f = 0; f < 4; ++f) try_face_flip(t, f, best);
+  // A search known to fail finds nothing and leaves `best` as it is: skipping it changes
+  // nothing else.
+  const bool caching = options_.cache_failed_searches && !cache_paused_;
+  const uint32_t known = caching ? known_failures(t) : 0;
+  uint32_t failed = known;
+  for (int f = 0; f < 4; ++f)
+    if (!(known >> f & 1) && try_face_flip(t, f, best)) failed |= 1u << f;
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
-  for (const auto& e : kLocalEdgeNodes)
-    try_edge_removal(t, nodes[e[0]], nodes[e[1]], best, scratch);
+  for (int e = 0; e < 6; ++e)
+    if (!(known >> (4 + e) & 1) && try_edge_removal(t, nodes[kLocalEdgeNodes[e][0]],
+                                                    nodes[kLocalEdgeNodes[e][1]], best, scratch))
+      failed |= 1u << (4 + e);
   // Multi-face removal only where no single flip helps: it changes larger cavities, and as a
   // first choice it steers the greedy pass elsewhere (rocker arm: max WCN 10.24 -> 10.41).
   if (best.kind < 0 && options_.multi_face_depth >= 2)
-    for (int f = 0; f < 4; ++f) try_multi_face_removal(t, f, best, scratch);
+    for (int f = 0; f < 4; ++f)
+      if (!(known >> (10 + f) & 1) && try_multi_face_removal(t, f, best, scratch))
+        failed |= 1u << (10 + f);
+  if (caching) {
+    failed_at_[t] = change_clock_;
+    failed_[t] = static_cast<uint16_t>(failed);
+  }
   return best.kind >= 0;
 }
 
@@ -310,9 +381,11 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   std::sort(free_nodes.begin(), free_nodes.end());
   free_nodes.erase(std::unique(free_nodes.begin(), free_nodes.end()), free_nodes.end());
   if (free_nodes.empty()) return false;
-  // The flips' "already useless" flags are about the current geometry, not the trial one.
+  // The flips' "already useless" flags and the cached failures are about the current
+  // geometry, not the trial one.
   const bool skip_checked = options_.skip_checked;
   options_.skip_checked = false;
+  cache_paused_ = true;
   static const double kDirections[14][3] = {
       {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
       {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
@@ -360,11 +433,13 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
     }
     for (int k = 0; k < 3; ++k) x[k] = found ? best_x[k] : old[k];
     if (!found) continue;
+    begin_change();
     for (int32_t u : node_star) {
       costs_.refresh(mesh_, u);
       ++stamp_[u];
       const int32_t* n = mesh_.tet(u);
       touched_->insert(touched_->end(), n, n + 4);
+      mark_changed(n, 4);
     }
     if (options_.keep_verdicts) drop_verdicts_near(node_star);
     if (find_flip(t, flip)) {
@@ -375,54 +450,64 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
     break;
   }
   options_.skip_checked = skip_checked;
+  cache_paused_ = false;
   if (!done && mesh_.tet_alive(t))
     composite_failed_[t] = neighbourhood_signature(t) + (far_nodes ? 1 : 0);
   return done;
 }
 
-void TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) const {
-  if (mesh_.face_is_boundary(t, f)) return;
+bool TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) const {
+  if (mesh_.face_is_boundary(t, f)) return true;
   const int32_t nb = mesh_.neighbor(t, f);
-  if (nb < 0) return;
+  if (nb < 0) return true;
   const int32_t u = nb >> 2;
-  if (options_.skip_checked && checked_[u]) return;
+  if (options_.skip_checked && checked_[u]) return false;
   const double old_max = std::max(costs_.cost[t], costs_.cost[u]);
-  const double bound = std::min(old_max - options_.tolerance, best.max_cost);
-  if (!(bound > 0)) return;
+  // The flip's own bound, unless an earlier candidate of t set a lower one (a failure
+  // against that is no failure against the flip's own).
+  const double own_bound = old_max - options_.tolerance;
+  const bool settled = !(best.max_cost < own_bound);
+  const double bound = std::min(own_bound, best.max_cost);
+  if (!(bound > 0)) return settled;
   int32_t nodes[12];
   double worst = 0;
-  if (!face_flip_tets(mesh_, costs_.cost_fn, t, f, nb, bound, nodes, worst)) return;
+  if (!face_flip_tets(mesh_, costs_.cost_fn, t, f, nb, bound, nodes, worst)) return settled;
   best.max_cost = worst;
   best.old_tets.assign({t, u});
   best.new_nodes.assign(nodes, nodes + 12);
   best.unmatched_tag = kInteriorFace;
   best.kind = 0;
+  return false;
 }
 
-void TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
+bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
                                           FlipScratch& scratch) const {
   const int32_t nb = mesh_.neighbor(t, f);
-  if (nb < 0 || mesh_.face_is_boundary(t, f)) return;
+  if (nb < 0 || mesh_.face_is_boundary(t, f)) return true;
   const double old_max = std::max(costs_.cost[t], costs_.cost[nb >> 2]);
   // Only a removal of 3 and more triangles is new here; its old tets include t's, so the
   // bound below t's own cost (less the tolerance) keeps the move never worse for the max.
-  const double bound = std::min(old_max - options_.tolerance, best.max_cost);
-  if (!(bound > 0)) return;
+  const double own_bound = old_max - options_.tolerance;
+  const bool settled = !(best.max_cost < own_bound);
+  const double bound = std::min(own_bound, best.max_cost);
+  if (!(bound > 0)) return settled;
   if (!find_multi_face_removal(mesh_, costs_, t, f, bound, options_.multi_face_depth,
                                scratch.multi_face))
-    return;
-  if (scratch.multi_face.old_tets.size() < 6) return;  // the 2-3 and 4-4 flips already cover these
+    return settled;
+  // The 2-3 and 4-4 flips already cover these.
+  if (scratch.multi_face.old_tets.size() < 6) return settled;
   double removed_max = 0;
   for (int32_t u : scratch.multi_face.old_tets) removed_max = std::max(removed_max, costs_.cost[u]);
-  if (!(scratch.multi_face.max_cost < removed_max - options_.tolerance)) return;
+  if (!(scratch.multi_face.max_cost < removed_max - options_.tolerance)) return settled;
   best.max_cost = scratch.multi_face.max_cost;
   best.old_tets = scratch.multi_face.old_tets;
   best.new_nodes = scratch.multi_face.new_nodes;
   best.unmatched_tag = kInteriorFace;
   best.kind = 5;
+  return false;
 }
 
-void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
+bool TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
                                     FlipScratch& scratch) const {
   EdgeRing& ring = scratch.ring;
   mesh_.edge_ring(t, a, b, ring, !options_.boundary_flips, options_.max_ring);
@@ -430,51 +515,58 @@ void TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
   int kind;
   if (ring.closed) {
     const int n = static_cast<int>(ring.ring.size());
-    if (n < 3 || n > options_.max_ring) return;
+    if (n < 3 || n > options_.max_ring) return true;
     kind = n == 3 ? 1 : n == 4 ? 2 : 3;
   } else {
-    if (!options_.boundary_flips) return;
+    if (!options_.boundary_flips) return true;
     const int m = static_cast<int>(ring.tets.size());
-    if (m < 2 || m + 1 > options_.max_ring) return;
+    if (m < 2 || m + 1 > options_.max_ring) return true;
     const int32_t f0 = ring.first_face, f1 = ring.last_face;
-    if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return;
-    if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return;
+    if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return true;
+    if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return true;
     if (!flat_convex_quad(std::as_const(mesh_).node(a), std::as_const(mesh_).node(b),
                           std::as_const(mesh_).node(ring.ring.front()),
                           std::as_const(mesh_).node(ring.ring.back()), options_.boundary_flatness))
-      return;
+      return true;
     // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
     // removing it from one would leave it in the other.
-    if (mesh_.node_nonmanifold(a) || mesh_.node_nonmanifold(b)) return;
+    if (mesh_.node_nonmanifold(a) || mesh_.node_nonmanifold(b)) return true;
     unmatched_tag = mesh_.face_tag(f0 >> 2, f0 & 3);
     kind = 4;
   }
   for (int32_t u : ring.tets)
-    if (u != t && options_.skip_checked && checked_[u]) return;
+    if (u != t && options_.skip_checked && checked_[u]) return false;
   double old_max = 0;
   for (int32_t u : ring.tets) old_max = std::max(old_max, costs_.cost[u]);
-  const double bound = std::min(old_max - options_.tolerance, best.max_cost);
-  if (!(bound > 0)) return;
+  // As in try_face_flip: a failure is the ring's own only against the ring's own bound (the
+  // triangulation's min-max cost does not depend on the bound, only whether it is found).
+  const double own_bound = old_max - options_.tolerance;
+  const bool settled = !(best.max_cost < own_bound);
+  const double bound = std::min(own_bound, best.max_cost);
+  if (!(bound > 0)) return settled;
   RingTriangulator triangulator(mesh_.coordinates().data(), a, b, ring.ring, costs_.cost_fn,
                                 &scratch.ring_workspace);
   RingTriangulation result;
   if (options_.seed_ring_triangulation && kind != 1) {
     if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound))
-      return;
+      return settled;
   } else if (!triangulator.optimal(bound, result)) {
-    return;
+    return settled;
   }
   best.max_cost = result.max_cost;
   best.old_tets = ring.tets;
   triangulator.tets_of(result, best.new_nodes);
   best.unmatched_tag = unmatched_tag;
   best.kind = kind;
+  return false;
 }
 
 void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes) {
+  begin_change();
   for (int32_t u : c.old_tets) {
     const int32_t* n = mesh_.tet(u);
     touched_nodes.insert(touched_nodes.end(), n, n + 4);
+    mark_changed(n, 4);
     if (!node_changed_in_.empty())
       for (int k = 0; k < 4; ++k) node_changed_in_[n[k]] = batch_id_;
     ++stamp_[u];
@@ -484,6 +576,7 @@ void TopologyPass::apply(const Candidate& c, std::vector<int32_t>& touched_nodes
   mesh_.replace_tets(c.old_tets.data(), static_cast<int>(c.old_tets.size()), c.new_nodes.data(),
                      new_count, mesh_.region(c.old_tets[0]), c.unmatched_tag, scratch_slots_);
   grow_slot_arrays();
+  mark_changed(c.new_nodes.data(), c.new_nodes.size());
   for (int32_t u : scratch_slots_) {
     ++stamp_[u];
     costs_.refresh(mesh_, u);

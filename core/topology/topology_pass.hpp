@@ -48,6 +48,10 @@ struct TopologyOptions {
   // batches depend on this count only, so the result is the same for any thread count.
   // 0: one tet at a time (the seed's order).
   int batch = 0;
+  // Remember the face flips, edge removals and multi-face removals of each tet that failed,
+  // and skip them while what they read is unchanged (see TopologyPass::known_failures). The
+  // result is the same either way; off only to test that.
+  bool cache_failed_searches = true;
 };
 
 struct TopologyStats {
@@ -93,6 +97,13 @@ class TopologyPass {
   // tets with two nodes in one of them (all the tets sharing an edge with one, and a few
   // more).
   void invalidate_moved(const std::vector<int32_t>& moved_tets);
+  // With keep_verdicts: `nodes` hold the nodes of every tet changed outside the pass
+  // otherwise than by the reported node moves (the lookahead's flips and moves). Only the
+  // cached failed searches around them are dropped; the per-tet verdicts are kept, as the
+  // optimizer has always kept them across the lookahead.
+  void note_changed_nodes(const std::vector<int32_t>& nodes);
+  // The searches of t known to fail, skipped at its next search (bits as in known_failures).
+  uint32_t cached_failures(int32_t t) const { return known_failures(t); }
 
  private:
   struct Candidate {
@@ -123,10 +134,20 @@ class TopologyPass {
   bool find_flip(int32_t t, Candidate& best) { return find_flip(t, best, scratch_[0]); }
   bool find_flip(int32_t t, Candidate& best, FlipScratch& scratch) const;
   bool improve_with_node_move(int32_t t, bool far_nodes);
-  void try_face_flip(int32_t t, int f, Candidate& best) const;
-  void try_multi_face_removal(int32_t t, int f, Candidate& best, FlipScratch& scratch) const;
-  void try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
+  // Each returns true when it failed for a reason a repeat on the same tets would repeat
+  // (not a skipped checked neighbour, not a bound lowered by an earlier candidate of t).
+  bool try_face_flip(int32_t t, int f, Candidate& best) const;
+  bool try_multi_face_removal(int32_t t, int f, Candidate& best, FlipScratch& scratch) const;
+  bool try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
                         FlipScratch& scratch) const;
+  // The searches of t (bits: 1 << f face flip f, 1 << (4 + e) removal of local edge e,
+  // 1 << (10 + f) multi-face removal from face f) that failed when last run and read nothing
+  // changed since.
+  uint32_t known_failures(int32_t t) const;
+  // A change of the mesh: begin_change() counts it, mark_changed() then lists the nodes of
+  // every tet it replaced, made or reshaped (a node of it moved).
+  void begin_change();
+  void mark_changed(const int32_t* nodes, size_t count);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
   void push(int32_t t);
   void drop_verdicts_near(const std::vector<int32_t>& tets);
@@ -164,6 +185,16 @@ class TopologyPass {
   std::vector<int32_t> scratch_nodes_, scratch_slots_, star_;
   std::vector<uint8_t> visited_;  // scratch for star walks
   std::vector<int32_t>* touched_ = nullptr;
+  // The failed-search cache. change_clock_ counts changes of the mesh (a flip, a node move,
+  // a batch of reported moves); node_changed_at_[v] is the count at the last change of a tet
+  // holding v. failed_at_[t] is the count at which failed_[t] (known_failures' bits) held,
+  // valid from cache_floor_ on (raised at each run without keep_verdicts). find_flip writes
+  // only its own tet's entry: the parallel searches of a batch write disjoint slots.
+  std::vector<uint32_t> node_changed_at_;
+  mutable std::vector<uint32_t> failed_at_;
+  mutable std::vector<uint16_t> failed_;
+  uint32_t change_clock_ = 1, cache_floor_ = 1;
+  bool cache_paused_ = false;  // trial positions of a composite move: nothing is cached
 };
 
 }  // namespace tetmesh

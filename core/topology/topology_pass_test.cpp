@@ -224,6 +224,171 @@ TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
   EXPECT_EQ(results[0], results[1]);
 }
 
+// The cached failed searches are only a shortcut: with them the pass must make the very mesh
+// it makes searching everything again, through runs, reported node moves, composite moves and
+// parallel batches, with multi-face removal and with boundary flips.
+TEST(TopologyPass, CachedFailuresGiveTheMeshACachelessPassGives) {
+  struct Setup {
+    int batch, threads;
+    bool boundary_flips;
+  };
+  for (const Setup& setup : {Setup{0, 1, false}, Setup{32, 2, false}, Setup{0, 1, true}}) {
+    std::vector<std::vector<int32_t>> results;
+    for (bool cache : {true, false}) {
+      TetCosts costs;
+      TetMesh m = box_mesh_with_costs(7, 9, costs);
+      const MeshSnapshot before = snapshot(m, quality::cost);
+      const double volume = m.total_volume();
+      TopologyOptions options;
+      options.keep_verdicts = true;
+      options.batch = setup.batch;
+      options.boundary_flips = setup.boundary_flips;
+      options.cache_failed_searches = cache;
+      WorkerPool pool(setup.threads);
+      TopologyPass pass(m, costs, options);
+      pass.set_pool(&pool);
+      std::vector<int32_t> all, touched, stuck;
+      int64_t cached = 0;
+      for (int round = 0; round < 3; ++round) {
+        all.clear();
+        for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+          if (m.tet_alive(t)) all.push_back(t);
+        ASSERT_TRUE(pass.run(all, touched));
+        for (int32_t t : all)
+          if (m.tet_alive(t)) cached += pass.cached_failures(t) != 0;
+        std::vector<int32_t> moved_tets, star;
+        for (int32_t v = 50 + round; v < m.node_count(); v += 29) {
+          if (!m.node_movable(v) || m.node_tet(v) < 0) continue;
+          m.node(v)[1] += 1e-5;
+          m.tets_around_node(v, star);
+          for (int32_t t : star) costs.refresh(m, t);
+          moved_tets.insert(moved_tets.end(), star.begin(), star.end());
+        }
+        pass.invalidate_moved(moved_tets);
+        stuck.clear();
+        for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+          if (m.tet_alive(t)) stuck.push_back(t);
+        std::sort(stuck.begin(), stuck.end(), [&](int32_t x, int32_t y) {
+          return costs.cost[x] != costs.cost[y] ? costs.cost[x] > costs.cost[y] : x < y;
+        });
+        stuck.resize(4);
+        pass.run_composite(stuck, 4, touched);
+      }
+      EXPECT_GT(pass.stats().total(), 0);
+      EXPECT_EQ(cached > 0, cache) << "batch " << setup.batch;
+      if (!setup.boundary_flips) {
+        EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << "batch " << setup.batch;
+      } else {
+        EXPECT_TRUE(m.check().ok) << m.check().message;
+        EXPECT_NEAR(m.total_volume(), volume, 1e-12 * volume);
+      }
+      for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+        if (m.tet_alive(t)) {
+          EXPECT_GT(m.tet_volume(t), 0);
+          EXPECT_EQ(costs.cost[t], costs.compute(m, t));
+        }
+      results.push_back(m.live_tet_nodes());
+    }
+    EXPECT_EQ(results[0], results[1])
+        << "batch " << setup.batch << " boundary flips " << setup.boundary_flips;
+  }
+}
+
+// A failure stays known while the tets it read stay as they are: a node moved and the flips
+// around it elsewhere in the mesh leave it, and every search reading a tet that holds the
+// moved node is forgotten.
+TEST(TopologyPass, CachedFailuresOutsideAChangeStandAndInsideAreForgotten) {
+  TetCosts costs;
+  TetMesh m = box_mesh_with_costs(9, 4, costs);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  TopologyOptions options;
+  options.keep_verdicts = true;
+  TopologyPass pass(m, costs, options);
+  std::vector<int32_t> all, touched, star;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) all.push_back(t);
+  ASSERT_TRUE(pass.run(all, touched));
+  std::vector<uint32_t> cached(m.tet_slot_count());
+  std::vector<std::vector<int32_t>> nodes(m.tet_slot_count());
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t)) {
+      cached[t] = pass.cached_failures(t);
+      nodes[t].assign(m.tet(t), m.tet(t) + 4);
+    }
+  // The movable node nearest the box's centre, moved by a quarter of the spacing or less, so
+  // that its star stays valid but gets worse: the next run flips around it.
+  const TetMesh& view = m;
+  const Vec3 centre{4.5, 4.5, 4.5};  // the grid has unit cells
+  int32_t q = -1;
+  for (int32_t v = 0; v < m.node_count(); ++v)
+    if (m.node_movable(v) &&
+        (q < 0 || norm(load(view.node(v)) - centre) < norm(load(view.node(q)) - centre)))
+      q = v;
+  ASSERT_GE(q, 0);
+  const double spacing = 1.0;
+  const Vec3 old = load(view.node(q));
+  m.tets_around_node(q, star);
+  for (double step = 0.25 * spacing; step > 1e-4; step *= 0.5) {
+    m.node(q)[0] = old.x + step;
+    bool valid = true;
+    for (int32_t t : star) valid &= m.tet_volume(t) > 0;
+    if (valid) break;
+    m.node(q)[0] = old.x;
+  }
+  for (int32_t t : star) costs.refresh(m, t);
+  pass.invalidate_moved(star);
+  for (int32_t t : star) EXPECT_EQ(pass.cached_failures(t), 0u) << t;
+  ASSERT_TRUE(pass.run(star, touched));
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  // Tets farther than three spacings from q are untouched: their known failures stand.
+  int far_kept = 0;
+  for (int32_t t = 0; t < static_cast<int32_t>(cached.size()); ++t) {
+    if (nodes[t].empty() || !m.tet_alive(t)) continue;
+    // Its nodes and the apexes across its faces (a multi-face removal reads tets at those).
+    std::vector<int32_t> read = nodes[t];
+    for (int f = 0; f < 4; ++f)
+      if (m.neighbor(t, f) >= 0) read.push_back(m.tet(m.neighbor(t, f) >> 2)[m.neighbor(t, f) & 3]);
+    bool far = true;
+    for (int32_t v : read) far &= norm(load(view.node(v)) - old) > 3 * spacing;
+    if (!far || !std::equal(nodes[t].begin(), nodes[t].end(), m.tet(t))) continue;
+    EXPECT_EQ(pass.cached_failures(t), cached[t]) << t;
+    far_kept += cached[t] != 0;
+  }
+  EXPECT_GT(far_kept, 0);
+}
+
+// The three tets around a short axis: its removal (the 3-2 flip) fails and is cached; once the
+// axis is long the removal helps, and every way of reporting the change forgets the failure.
+TEST(TopologyPass, AChangedRingIsSearchedAgain) {
+  TetMesh m = edge_with_ring(3, 0.3);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  TopologyOptions options;
+  options.keep_verdicts = true;
+  TopologyPass pass(m, costs, options);
+  std::vector<int32_t> touched;
+  ASSERT_TRUE(pass.run({0}, touched));
+  ASSERT_EQ(pass.stats().total(), 0);
+  const int32_t* n = m.tet(0);
+  int axis = -1;
+  for (int e = 0; e < 6; ++e)
+    if (n[kLocalEdgeNodes[e][0]] + n[kLocalEdgeNodes[e][1]] == 1) axis = e;
+  ASSERT_GE(axis, 0);
+  const uint32_t axis_bit = 1u << (4 + axis);
+  EXPECT_NE(pass.cached_failures(0) & axis_bit, 0u);
+  m.node(0)[2] = 1.0;
+  m.node(1)[2] = -1.0;
+  costs.refresh_all(m);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  pass.note_changed_nodes({0, 1, 2, 3, 4});
+  EXPECT_EQ(pass.cached_failures(0), 0u);
+  // Reported as a move too (the per-tet verdicts drop only so): the removal is found.
+  pass.invalidate_moved({0, 1, 2});
+  ASSERT_TRUE(pass.run({0}, touched));
+  EXPECT_EQ(pass.stats().flips_3_2, 1);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+}
+
 TEST(TopologyPass, BoundaryFlipsKeepTheSurfaceAndItsArea) {
   MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, 3);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
