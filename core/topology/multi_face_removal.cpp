@@ -27,20 +27,29 @@ int local_index(const TetMesh& mesh, int32_t t, int32_t v) {
 // (u, v, p, q), positively oriented when valid.
 class Search {
  public:
-  Search(const TetMesh& mesh, const TetCosts& costs, int32_t p, int32_t q, int max_depth)
-      : mesh_(mesh), costs_(costs), p_(p), q_(q), max_depth_(max_depth) {}
+  Search(const TetMesh& mesh, const TetCosts& costs, int32_t p, int32_t q, int max_depth,
+         double bound)
+      : mesh_(mesh), costs_(costs), p_(p), q_(q), max_depth_(max_depth), bound_(bound) {}
 
   // The best cost of what lies across edge (u, v) of the triangle (u, v, w) held by tp, tq:
   // the closing tet, or G grown by the triangle beyond. `depth` bounds the recursion (and so
-  // the size of G, with the final count check).
+  // the size of G, with the final count check). Exact where it is below the bound; at or
+  // above it, only some value at or above it: such a branch is in no removal below the
+  // bound, and neither the result nor the replay's choices along the taken branches change.
   double best_across(int32_t u, int32_t v, int32_t w, int32_t tp, int32_t tq, int depth) {
     const double close = closing_cost(u, v);
     int32_t next_p, next_q, x;
     if (depth >= max_depth_ || !grow(w, tp, tq, next_p, next_q, x)) return close;
     if (seen(next_p)) return close;  // the sandwiched triangles close a cycle: stop here
     path_.push_back(next_p);
-    const double grown = std::max(best_across(u, x, v, next_p, next_q, depth + 1),
-                                  best_across(x, v, u, next_p, next_q, depth + 1));
+    const double first = best_across(u, x, v, next_p, next_q, depth + 1);
+    // Growing costs at least `first`: no better than closing, or out anyway (the second
+    // half of the branch was most of a failing search).
+    if (first >= std::min(close, bound_)) {
+      path_.pop_back();
+      return close;
+    }
+    const double grown = std::max(first, best_across(x, v, u, next_p, next_q, depth + 1));
     path_.pop_back();
     return std::min(close, grown);
   }
@@ -102,6 +111,7 @@ class Search {
   const TetCosts& costs_;
   int32_t p_, q_;
   int max_depth_;
+  double bound_;
   std::vector<int32_t> path_;  // G's p-side tets on the way from the start: a cycle guard
 };
 
@@ -119,7 +129,7 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   // Face f's nodes with its normal out of t, that is towards q.
   const int32_t a = tn[kLocalFaceNodes[f][0]], b = tn[kLocalFaceNodes[f][1]],
                 c = tn[kLocalFaceNodes[f][2]];
-  Search search(mesh, costs, p, q, max_depth);
+  Search search(mesh, costs, p, q, max_depth, bound);
   search.start(t);
   double worst = 0;
   const std::array<std::array<int32_t, 3>, 3> edges = {{{a, b, c}, {b, c, a}, {c, a, b}}};

@@ -81,8 +81,14 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
   const int n = n_;
   std::vector<double>& best = ws_.best;
   std::vector<int>& split = ws_.split;
-  best.assign(static_cast<size_t>(n) * n, 0.0);
-  split.assign(static_cast<size_t>(n) * n, -1);
+  // Only the sides (i, i + 1) need a value first: every longer chord is written before it is
+  // read (shorter chords first), and split is read only for chords the loop wrote. Filling
+  // both n^2 arrays was 6% of this function on a 150k-tet optimize.
+  const size_t entries = static_cast<size_t>(n) * n;
+  if (best.size() < entries) best.resize(entries);
+  if (split.size() < entries) split.resize(entries);
+  for (int i = 0; i + 1 < n; ++i) best[i * n + i + 1] = 0.0;
+  if (n == 1) best[0] = 0.0;
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;

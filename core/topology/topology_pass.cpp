@@ -509,6 +509,17 @@ bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
 
 bool TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
                                     FlipScratch& scratch) const {
+  if (options_.skip_checked) {
+    // The tets across t's two faces at the edge are in its ring when the walk crosses those
+    // faces (untagged, not on the hull): one of them checked fails the removal below
+    // whatever the rest of the ring is, so it is not walked.
+    const int32_t* n = mesh_.tet(t);
+    for (int k = 0; k < 4; ++k) {
+      if (n[k] == a || n[k] == b || mesh_.face_is_boundary(t, k)) continue;
+      const int32_t nb = mesh_.neighbor(t, k);
+      if (nb >= 0 && checked_[nb >> 2]) return false;
+    }
+  }
   EdgeRing& ring = scratch.ring;
   mesh_.edge_ring(t, a, b, ring, !options_.boundary_flips, options_.max_ring);
   int32_t unmatched_tag = kInteriorFace;
