@@ -28,8 +28,14 @@ int local_index(const TetMesh& mesh, int32_t t, int32_t v) {
 class Search {
  public:
   Search(const TetMesh& mesh, const TetCosts& costs, int32_t p, int32_t q, int max_depth,
-         double bound)
-      : mesh_(mesh), costs_(costs), p_(p), q_(q), max_depth_(max_depth), bound_(bound) {}
+         double bound, std::vector<int32_t>& path)
+      : mesh_(mesh),
+        costs_(costs),
+        p_(p),
+        q_(q),
+        max_depth_(max_depth),
+        bound_(bound),
+        path_(path) {}
 
   // The best cost of what lies across edge (u, v) of the triangle (u, v, w) held by tp, tq:
   // the closing tet, or G grown by the triangle beyond. `depth` bounds the recursion (and so
@@ -112,7 +118,7 @@ class Search {
   int32_t p_, q_;
   int max_depth_;
   double bound_;
-  std::vector<int32_t> path_;  // G's p-side tets on the way from the start: a cycle guard
+  std::vector<int32_t>& path_;  // G's p-side tets on the way from the start: a cycle guard
 };
 
 }  // namespace
@@ -129,7 +135,7 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   // Face f's nodes with its normal out of t, that is towards q.
   const int32_t a = tn[kLocalFaceNodes[f][0]], b = tn[kLocalFaceNodes[f][1]],
                 c = tn[kLocalFaceNodes[f][2]];
-  Search search(mesh, costs, p, q, max_depth, bound);
+  Search search(mesh, costs, p, q, max_depth, bound, out.search_path);
   search.start(t);
   double worst = 0;
   const std::array<std::array<int32_t, 3>, 3> edges = {{{a, b, c}, {b, c, a}, {c, a, b}}};
@@ -189,7 +195,9 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   for (int32_t u : found.old_tets) old_volume += volume(mesh.tet(u));
   for (size_t i = 0; i < new_tets; ++i) new_volume += volume(&found.new_nodes[4 * i]);
   if (!(std::abs(new_volume - old_volume) <= 1e-9 * old_volume)) return false;
-  out = std::move(found);
+  out.max_cost = found.max_cost;
+  out.old_tets = std::move(found.old_tets);
+  out.new_nodes = std::move(found.new_nodes);
   return true;
 }
 

@@ -24,6 +24,9 @@ struct MultiFaceRemoval {
   double max_cost = 0;             // the largest cost of the new tets
   std::vector<int32_t> old_tets;   // 2 |G| live tets
   std::vector<int32_t> new_nodes;  // 4 per new tet, positively oriented
+  // The search's scratch, kept with the result so that a caller searching many faces does
+  // not allocate it each time (1.7M allocations on a 150k-tet optimize).
+  std::vector<int32_t> search_path;
 };
 
 // Finds the best multi-face removal that removes local face f of tet t (a face sandwiched
