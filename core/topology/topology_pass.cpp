@@ -1,6 +1,7 @@
 #include "topology/topology_pass.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -264,13 +265,23 @@ void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {
 }
 
 bool TopologyPass::find_flip(int32_t t, Candidate& best, FlipScratch& scratch) const {
+  const bool caching = options_.cache_failed_searches && !cache_paused_;
+  const uint32_t known = caching ? known_failures(t) : 0;
+  uint32_t failed = known;
+  const bool found = search_flips(t, best, scratch, known, failed);
+  if (caching) {
+    failed_at_[t] = change_clock_;
+    failed_[t] = static_cast<uint16_t>(failed);
+  }
+  return found;
+}
+
+bool TopologyPass::search_flips(int32_t t, Candidate& best, FlipScratch& scratch, uint32_t known,
+                                uint32_t& failed) const {
   best.max_cost = kInfinity;
   best.kind = -1;
   // A search known to fail finds nothing and leaves `best` as it is: skipping it changes
   // nothing else.
-  const bool caching = options_.cache_failed_searches && !cache_paused_;
-  const uint32_t known = caching ? known_failures(t) : 0;
-  uint32_t failed = known;
   for (int f = 0; f < 4; ++f)
     if (!(known >> f & 1) && try_face_flip(t, f, best)) failed |= 1u << f;
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
@@ -284,10 +295,6 @@ bool TopologyPass::find_flip(int32_t t, Candidate& best, FlipScratch& scratch) c
     for (int f = 0; f < 4; ++f)
       if (!(known >> (10 + f) & 1) && try_multi_face_removal(t, f, best, scratch))
         failed |= 1u << (10 + f);
-  if (caching) {
-    failed_at_[t] = change_clock_;
-    failed_[t] = static_cast<uint16_t>(failed);
-  }
   return best.kind >= 0;
 }
 
@@ -386,6 +393,46 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   const bool skip_checked = options_.skip_checked;
   options_.skip_checked = false;
   cache_paused_ = true;
+  // A trial moves one node q: a search of t that fails at the current positions and reads no
+  // tet holding q fails at every trial position too, and is not repeated. Which searches
+  // read such a tet: a face flip t and the tet across the face; an edge removal the tets
+  // holding both ends (q near both); a multi-face removal tets holding t's apex or the apex
+  // across the face (q near either). `around`: the nodes sharing a tet with each of t's
+  // nodes (0-3) and with each apex across t's faces (4-7), the node included.
+  uint32_t settled = 0;
+  std::array<std::vector<int32_t>, 8> around;
+  int32_t apex[4] = {-1, -1, -1, -1};
+  if (options_.cache_failed_searches) {
+    Candidate unmoved;
+    search_flips(t, unmoved, scratch_[0], 0, settled);
+    auto nodes_around = [this](int32_t v, std::vector<int32_t>& out) {
+      mesh_.tets_around_node(v, star_, visited_);
+      out.clear();
+      for (int32_t u : star_) out.insert(out.end(), mesh_.tet(u), mesh_.tet(u) + 4);
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    };
+    for (int k = 0; k < 4; ++k) {
+      nodes_around(tn[k], around[k]);
+      const int32_t nb = mesh_.neighbor(t, k);
+      if (nb >= 0) {
+        apex[k] = mesh_.tet(nb >> 2)[nb & 3];
+        nodes_around(apex[k], around[4 + k]);
+      }
+    }
+  }
+  auto unread_by_trials_of = [&](int32_t q) {
+    auto near = [&](int i) { return std::binary_search(around[i].begin(), around[i].end(), q); };
+    const bool in_t = local_index(tn, q) >= 0;
+    uint32_t reading = 0;
+    for (int f = 0; f < 4; ++f) {
+      if (in_t || apex[f] == q) reading |= 1u << f;
+      if (near(f) || (apex[f] >= 0 && near(4 + f))) reading |= 1u << (10 + f);
+    }
+    for (int e = 0; e < 6; ++e)
+      if (near(kLocalEdgeNodes[e][0]) && near(kLocalEdgeNodes[e][1])) reading |= 1u << (4 + e);
+    return settled & ~reading;
+  };
   static const double kDirections[14][3] = {
       {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
       {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
@@ -410,6 +457,8 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
     const double old[3] = {x[0], x[1], x[2]};
     double best_cost = target - options_.tolerance, best_x[3] = {0, 0, 0};
     bool found = false;
+    const uint32_t unchanged_failures = unread_by_trials_of(q);
+    uint32_t ignored = 0;
     for (double scale : {0.3, 0.15, 0.07, 0.03}) {
       for (const auto& d : kDirections) {
         const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -422,7 +471,8 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
         }
         if (!within) continue;
         for (size_t i = 0; i < node_star.size(); ++i) costs_.cost[node_star[i]] = trial_costs[i];
-        if (find_flip(t, flip) && flip.max_cost < best_cost) {
+        if (search_flips(t, flip, scratch_[0], unchanged_failures, ignored) &&
+            flip.max_cost < best_cost) {
           best_cost = flip.max_cost;
           for (int k = 0; k < 3; ++k) best_x[k] = x[k];
           found = true;

@@ -133,6 +133,10 @@ class TopologyPass {
   bool improve(int32_t t);
   bool find_flip(int32_t t, Candidate& best) { return find_flip(t, best, scratch_[0]); }
   bool find_flip(int32_t t, Candidate& best, FlipScratch& scratch) const;
+  // find_flip's searches but those in `known` (known_failures' bits), without the cache; the
+  // searches that failed for a reason a repeat would repeat are added to `failed`.
+  bool search_flips(int32_t t, Candidate& best, FlipScratch& scratch, uint32_t known,
+                    uint32_t& failed) const;
   bool improve_with_node_move(int32_t t, bool far_nodes);
   // Each returns true when it failed for a reason a repeat on the same tets would repeat
   // (not a skipped checked neighbour, not a bound lowered by an earlier candidate of t).

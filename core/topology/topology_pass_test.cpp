@@ -523,6 +523,51 @@ TEST(TopologyPass, NodeMoveThenFlipFixesTetsNoSingleMoveImproves) {
   EXPECT_GE(boxes_fixed, 1);
 }
 
+// The composite moves' trials skip the searches of the stuck tet that fail where they are and
+// read no tet around the moved node: the moves taken and the mesh must be those of trials
+// that search everything.
+TEST(TopologyPass, CompositeTrialsSkippingUnchangedSearchesTakeTheSameMoves) {
+  int64_t composites = 0;
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    std::vector<std::vector<int32_t>> results;
+    std::vector<std::vector<double>> positions;
+    std::vector<int64_t> moves;
+    for (bool cache : {true, false}) {
+      MeshArrays a = structured_box_mesh(4, 4, 4, 0.3, seed);
+      TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+      std::vector<int32_t> fixed;
+      for (int32_t v = 0; v < m.node_count(); v += 2) fixed.push_back(v);
+      m.set_fixed_nodes(fixed);
+      TetCosts costs;
+      costs.cost_fn = quality::cost;
+      costs.refresh_all(m);
+      const MeshSnapshot before = snapshot(m, quality::cost);
+      TopologyOptions options;
+      options.cache_failed_searches = cache;
+      TopologyPass pass(m, costs, options);
+      std::vector<int32_t> all, touched;
+      for (int32_t t = 0; t < m.tet_slot_count(); ++t) all.push_back(t);
+      pass.run(all, touched);
+      std::vector<int32_t> stuck;
+      for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+        if (m.tet_alive(t)) stuck.push_back(t);
+      std::sort(stuck.begin(), stuck.end(), [&](int32_t x, int32_t y) {
+        return costs.cost[x] != costs.cost[y] ? costs.cost[x] > costs.cost[y] : x < y;
+      });
+      stuck.resize(std::min<size_t>(stuck.size(), 8));
+      moves.push_back(pass.run_composite(stuck, 8, touched));
+      EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << "seed " << seed;
+      results.push_back(m.live_tet_nodes());
+      positions.push_back(m.coordinates());
+    }
+    EXPECT_EQ(moves[0], moves[1]) << "seed " << seed;
+    EXPECT_EQ(results[0], results[1]) << "seed " << seed;
+    EXPECT_EQ(positions[0], positions[1]) << "seed " << seed;
+    composites += moves[0];
+  }
+  EXPECT_GE(composites, 1);
+}
+
 }  // namespace
 }  // namespace tetmesh
 
