@@ -137,6 +137,7 @@ TEST(RefineToSize, IncrementalPlanMakesTheFullScanLoopsMesh) {
   RefineOptions options;
   options.split_boundary = false;
   options.no_progress_passes = 0;  // the old loop had no such stop
+  options.stall_fraction = 0;
   TetMesh incremental = tagged_box(4, 0.2, true);
   TetMesh full = incremental;
   const RefineReport report = refine_to_size(incremental, h, options);

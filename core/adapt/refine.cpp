@@ -148,6 +148,24 @@ void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
   }
 }
 
+// The stall stop: the last pass made at least 1 / stall_fraction splits, yet the unprotected
+// long edges changed by less than stall_fraction of them (either way), and their max L reached
+// no new low. Near a graded surface the splits and the cycle then re-make about as many long
+// edges as they remove: on S09 every pass from the fifth split ~1,250 edges and moved the
+// count by a few dozen, with new lows often enough that the no-progress rule took 15 passes
+// (21,154 splits, 62 s). A count that grows fast is the halving of a coarse mesh's longest
+// edges, not a stall (RefineToSize.GrowingLongEdgeCountIsNotMistakenForNoProgress).
+bool stalled(const RefineOptions& options, int64_t last_splits, int64_t last_unprotected,
+             const RefinePass& counts, double lowest_max) {
+  if (!(options.stall_fraction > 0) || last_unprotected < 0) return false;
+  const double splits = static_cast<double>(last_splits);
+  if (splits * options.stall_fraction < 1) return false;  // too few splits to judge
+  const int64_t unprotected = counts.long_edges - counts.protected_edges;
+  const double change = std::abs(static_cast<double>(unprotected - last_unprotected));
+  return change < options.stall_fraction * splits &&
+         !(counts.max_unprotected_ratio < lowest_max * (1 - 1e-3));
+}
+
 }  // namespace
 
 RefinePass refine_pass(TetMesh& mesh, const sizing::SizingField& sizing,
@@ -189,10 +207,17 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   int64_t fewest_long = std::numeric_limits<int64_t>::max();
   double lowest_max = HUGE_VAL;
   int passes_without_progress = 0;
+  int64_t last_unprotected = -1, last_splits = 0;
   for (int pass = 0; pass < options.max_passes; ++pass) {
     plan.cavities.clear();
     plan.midpoints.clear();
     RefinePass counts = plan_pass(mesh, long_edges.edges(), options, plan, plan_scratch);
+    if (counts.long_edges > counts.protected_edges && !plan.cavities.empty() &&
+        stalled(options, last_splits, last_unprotected, counts, lowest_max)) {
+      report.stop = RefineStop::kNoProgress;  // before this pass's splits: it costs nothing
+      break;
+    }
+    last_unprotected = counts.long_edges - counts.protected_edges;
     touched.clear();
     apply_plan(mesh, plan, counts, &touched);
     report.invalid_skipped += counts.invalid;
@@ -214,6 +239,7 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     // This pass's splits still get their cycle.
     const bool give_up =
         options.no_progress_passes > 0 && passes_without_progress >= options.no_progress_passes;
+    last_splits = counts.splits;
     ++report.passes;
     report.splits += counts.splits;
     report.boundary_splits += counts.boundary_splits;

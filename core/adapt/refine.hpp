@@ -30,6 +30,10 @@ struct RefineOptions {
   // long edges nor a new low of their longest L: on S08 the cycle's flips made as many long
   // edges as the splits removed, for all 20 passes (800 s). 0: never.
   int no_progress_passes = 3;
+  // Stop, before a pass, when the last pass made at least 1 / stall_fraction splits and the
+  // unprotected long edges changed by less than this fraction of them (up or down) with no new
+  // low of their max L (refine.cpp, stalled()). 0: never.
+  double stall_fraction = 0.1;
 };
 
 enum class RefineStop : int {

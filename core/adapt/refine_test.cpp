@@ -254,17 +254,40 @@ TEST(RefineToSize, NoProgressStopEndsASplitFlipPingPong_S08RefinementPingPong) {
   const LinearSizing h(0.4, 0.3, 0, 4);
   RefineOptions never;
   never.no_progress_passes = 0;
+  never.stall_fraction = 0;
   TetMesh reference = tagged_box(4, 0.2, true);
   const RefineReport without_rule = refine_to_size(reference, h, never);
   ASSERT_EQ(without_rule.stop, RefineStop::kPassLimit);
   TetMesh m = tagged_box(4, 0.2, true);
   const Snapshot before = snapshot(m, {});
-  const RefineReport r = refine_to_size(m, h, RefineOptions{});
+  RefineOptions no_progress_rule_only;
+  no_progress_rule_only.stall_fraction = 0;
+  const RefineReport r = refine_to_size(m, h, no_progress_rule_only);
   expect_invariants(m, before, {}, true);
   EXPECT_EQ(r.stop, RefineStop::kNoProgress) << refine_stop_name(r.stop);
   EXPECT_LT(r.passes, without_rule.passes);
   EXPECT_LT(r.splits, without_rule.splits);
   EXPECT_LE(r.long_left, without_rule.long_left);
+}
+
+// The stall stop ends the same ping-pong sooner, before a pass whose splits would again leave
+// about as many long edges (S09: 4 passes instead of 15, the stage's CPU time 60 s -> 21 s).
+TEST(RefineToSize, StallStopEndsThePingPongBeforeTheNoProgressRule_S09RefinementPasses) {
+  const LinearSizing h(0.4, 0.3, 0, 4);
+  RefineOptions no_progress_rule_only;
+  no_progress_rule_only.stall_fraction = 0;
+  TetMesh reference = tagged_box(4, 0.2, true);
+  const RefineReport old_rule = refine_to_size(reference, h, no_progress_rule_only);
+  TetMesh m = tagged_box(4, 0.2, true);
+  const Snapshot before = snapshot(m, {});
+  const RefineReport r = refine_to_size(m, h, RefineOptions{});
+  expect_invariants(m, before, {}, true);
+  EXPECT_EQ(r.stop, RefineStop::kNoProgress) << refine_stop_name(r.stop);
+  EXPECT_GE(r.passes, 2);
+  EXPECT_LT(r.passes, old_rule.passes);
+  EXPECT_LT(r.splits, old_rule.splits);
+  // The passes it leaves out gained no more than a tenth of their splits each.
+  EXPECT_LE(r.long_left, old_rule.long_left + (old_rule.splits - r.splits) / 10 + 1);
 }
 
 // ... and it must not end a large refinement whose long-edge count grows for a while as the
@@ -274,11 +297,13 @@ TEST(RefineToSize, GrowingLongEdgeCountIsNotMistakenForNoProgress) {
   RefineOptions never;
   never.split_boundary = true;
   never.no_progress_passes = 0;
+  never.stall_fraction = 0;
   TetMesh reference = tagged_box(2, 0.0);
   const RefineReport without_rule = refine_to_size(reference, h, never);
   ASSERT_EQ(without_rule.stop, RefineStop::kConverged);
   RefineOptions options = never;
   options.no_progress_passes = RefineOptions{}.no_progress_passes;
+  options.stall_fraction = RefineOptions{}.stall_fraction;
   TetMesh m = tagged_box(2, 0.0);
   const Snapshot before = snapshot(m, {});
   const RefineReport r = refine_to_size(m, h, options);
