@@ -280,7 +280,9 @@ TEST(RefineToSize, StallStopEndsThePingPongBeforeTheNoProgressRule_S09Refinement
   const RefineReport old_rule = refine_to_size(reference, h, no_progress_rule_only);
   TetMesh m = tagged_box(4, 0.2, true);
   const Snapshot before = snapshot(m, {});
-  const RefineReport r = refine_to_size(m, h, RefineOptions{});
+  RefineOptions with_stall_stop;
+  with_stall_stop.stall_fraction = 0.1;
+  const RefineReport r = refine_to_size(m, h, with_stall_stop);
   expect_invariants(m, before, {}, true);
   EXPECT_EQ(r.stop, RefineStop::kNoProgress) << refine_stop_name(r.stop);
   EXPECT_GE(r.passes, 2);
@@ -303,7 +305,7 @@ TEST(RefineToSize, GrowingLongEdgeCountIsNotMistakenForNoProgress) {
   ASSERT_EQ(without_rule.stop, RefineStop::kConverged);
   RefineOptions options = never;
   options.no_progress_passes = RefineOptions{}.no_progress_passes;
-  options.stall_fraction = RefineOptions{}.stall_fraction;
+  options.stall_fraction = 0.1;
   TetMesh m = tagged_box(2, 0.0);
   const Snapshot before = snapshot(m, {});
   const RefineReport r = refine_to_size(m, h, options);
