@@ -246,14 +246,20 @@ void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) 
   // flag becomes 1 (the moved node's too, it is marked), an unmarked one's stays 0 and its
   // settled flag is cleared. A marked node's settled flag keeps its value: no thread writes
   // it, run() sets it from marked_ at the end.
+  // The flag arrays' bases and each tet's four nodes are read once into locals: a byte store
+  // may alias anything, so the compiler otherwise reloaded them after every flag written.
+  uint8_t* const marked_flags = marked_.data();
+  uint8_t* const settled_flags = settled_.data();
   for (int j = 0; j < count; ++j) {
-    const int32_t* n = mesh_.tet(star[j]);
+    const int32_t* row = mesh_.tet(star[j]);
+    const int32_t n[4] = {row[0], row[1], row[2], row[3]};
+#pragma GCC unroll 4
     for (int k = 0; k < 4; ++k) {
-      uint8_t* mark = &marked_[n[k]];
+      uint8_t* mark = marked_flags + n[k];
       const uint8_t marked = __atomic_load_n(mark, __ATOMIC_RELAXED) != 0;
       __atomic_store_n(mark, marked, __ATOMIC_RELAXED);
       if (remember) {
-        uint8_t* settled = &settled_[n[k]];
+        uint8_t* settled = settled_flags + n[k];
         const uint8_t keep = __atomic_load_n(settled, __ATOMIC_RELAXED) & (0 - marked);
         __atomic_store_n(settled, keep, __ATOMIC_RELAXED);
       }
