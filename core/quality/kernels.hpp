@@ -125,6 +125,13 @@ inline double cost_from_terms(const WcnTerms& t) {
   return t.J > 0 ? 1.0 - inverse_wcn(t) : inverted_cost(t);
 }
 
+// quality::cost() inline, for loops that evaluate it per tet and trial position (the
+// smoother's): the same expressions, so the same value bit for bit, without a call.
+[[gnu::always_inline]] inline double cost_inline(const double* p0, const double* p1,
+                                                 const double* p2, const double* p3) {
+  return cost_from_terms(wcn_terms(p0, p1, p2, p3));
+}
+
 // The lengths of the face normals n1..n4 of WcnTerms.
 struct FaceLengths {
   double l1, l2, l3, l4;

@@ -58,7 +58,7 @@ double max_tet_wcn(const TetMesh& mesh) {
 }
 
 double cost(const double* p0, const double* p1, const double* p2, const double* p3) {
-  return detail::cost_from_terms(detail::wcn_terms(p0, p1, p2, p3));
+  return detail::cost_inline(p0, p1, p2, p3);
 }
 
 double cost_seed(const double* p0, const double* p1, const double* p2, const double* p3) {

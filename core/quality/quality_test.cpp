@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
 #include "common/geometry.hpp"
 #include "quality/dual.hpp"
+#include "quality/kernels.hpp"
 
 namespace tetmesh::quality {
 namespace {
@@ -326,6 +328,28 @@ TEST(QualityTest, CostIsBitIdenticalAtEveryPowerOfTwoScale) {
     EXPECT_EQ(radius, std::ldexp(r0, k)) << "scale 2^" << k;
     for (int i = 0; i < 12; ++i) EXPECT_EQ(g[i], std::ldexp(g0[i], -k)) << "scale 2^" << k;
   }
+}
+
+// The smoother's trials evaluate cost_inline in place of a call to cost(): it must give cost's
+// bits on valid, inverted, flat and coincident tets and at scales that take the scaled path.
+TEST(QualityTest, InlineCostIsCostBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int inverted = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    double p[4][3];
+    const int scale = trial % 5 == 0 ? (trial % 2 ? 170 : -160) : 0;
+    for (auto& q : p)
+      for (double& x : q) x = std::ldexp(u(rng), scale);
+    if (trial % 97 == 0) std::copy(p[1], p[1] + 3, p[2]);  // a repeated point: flat
+    if (trial % 89 == 0)
+      for (auto& q : p) std::fill(q, q + 3, 0.25);  // all coincident
+    const double c = quality::cost(p[0], p[1], p[2], p[3]);
+    const double inlined = detail::cost_inline(p[0], p[1], p[2], p[3]);
+    EXPECT_EQ(std::memcmp(&c, &inlined, sizeof c), 0) << "trial " << trial;
+    inverted += c >= 1;
+  }
+  EXPECT_GT(inverted, 100);  // random points: about half the tets are inverted
 }
 
 // The smoother takes one point's gradient: it must be cost_gradient's, bit for bit, on valid,

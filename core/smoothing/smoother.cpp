@@ -8,6 +8,7 @@
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/kernels.hpp"  // cost_inline: the trials' cost without a call
 #include "quality/quality.hpp"
 
 namespace tetmesh {
@@ -116,6 +117,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       const double floor =
           options_.distribution ? options_.distribution_skip_below : options_.skip_below;
       const bool skip_good = floor >= 0;
+      const bool inline_cost = costs_.cost_fn == &quality::cost;
       auto move_range = [&](size_t begin, size_t end, int worker) {
         Scratch& scratch = scratch_[static_cast<size_t>(worker)];
         for (size_t w = begin; w < end; ++w) {
@@ -130,8 +132,13 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
               continue;
             }
           }
-          accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
-                                               : move_guarded(marked[i], star, count, scratch);
+          const int32_t v = marked[i];
+          if (options_.distribution)
+            accepted_[w] = inline_cost ? move_distribution<true>(v, star, count, scratch)
+                                       : move_distribution<false>(v, star, count, scratch);
+          else
+            accepted_[w] = inline_cost ? move_guarded<true>(v, star, count, scratch)
+                                       : move_guarded<false>(v, star, count, scratch);
           if (accepted_[w]) mark_star_changed(star, count, remember);
         }
       };
@@ -305,6 +312,19 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
     }
 }
 
+template <bool kInlineCost>
+double Smoother::trial_cost(int32_t t) const {
+  if constexpr (kInlineCost) {
+    const TetMesh& mesh = mesh_;
+    const int32_t* n = mesh.tet(t);
+    return quality::detail::cost_inline(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]),
+                                        mesh.node(n[3]));
+  } else {
+    return costs_.compute(mesh_, t);
+  }
+}
+
+template <bool kInlineCost>
 bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   double local_max = -1;
   // The trials below read every star tet's nodes, one tet at a time behind a cost call: most
@@ -365,7 +385,7 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
     bool better = true;
     for (int i = 0; i < count && better; ++i) {
       const int k = order[i];
-      scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
+      scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
       better = scratch.trial_costs[k] < local_max;
     }
     if (!better) continue;
@@ -378,6 +398,7 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   return false;
 }
 
+template <bool kInlineCost>
 bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   // Descent on the star's sum of cost^p: the steepest direction of the whole star, not of
   // its worst tets, so the middle of the distribution improves once the max is settled.
@@ -427,7 +448,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     double sum = 0;
     // The terms are >= 0, so a partial sum at the target already decides: stop there.
     for (int k = 0; k < count && within; ++k) {
-      scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
+      scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
       within = scratch.trial_costs[k] <= ceiling;
       sum += power_of(std::max(scratch.trial_costs[k], 0.0));
       within = within && sum < target;

@@ -104,8 +104,14 @@ class Smoother {
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.
+  // kInlineCost: the cost function is quality::cost, evaluated inline in the trials (the
+  // same values bit for bit, without an indirect call per tet and trial position).
+  template <bool kInlineCost>
   bool move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch);
+  template <bool kInlineCost>
   bool move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch);
+  template <bool kInlineCost>
+  double trial_cost(int32_t t) const;
   void colour_nodes(const std::vector<int32_t>& marked);
   // The stars of the marked nodes into star_offsets_ / star_tets_, in their order.
   void walk_stars(const std::vector<int32_t>& marked);

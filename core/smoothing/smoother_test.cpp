@@ -322,6 +322,49 @@ TEST(Smoother, SameResultForAnyThreadCount) {
   }
 }
 
+// quality::cost itself, behind another address: the smoother then evaluates its trials through
+// the pointer, not inline.
+double cost_behind_pointer(const double* p0, const double* p1, const double* p2, const double* p3) {
+  return quality::cost(p0, p1, p2, p3);
+}
+
+// With quality::cost the trials' costs are computed inline: the same values, so the same
+// moves, positions and cached costs as through the pointer, for both objectives.
+TEST(Smoother, InlineTrialCostsGiveTheSameMeshAsTheCostPointer) {
+  std::vector<double> xyz[2];
+  std::vector<double> cached[2];
+  int64_t moves[2] = {0, 0};
+  for (int variant = 0; variant < 2; ++variant) {
+    MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 41);
+    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    m.set_fixed_nodes({57, 58});
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    TetCosts costs;
+    costs.cost_fn = variant == 0 ? quality::cost : cost_behind_pointer;
+    costs.refresh_all(m);
+    SmoothingOptions options;
+    options.sweeps = 4;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> nodes, touched;
+    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    ASSERT_TRUE(s.run(nodes, touched));
+    s.set_distribution(true, costs.max_cost(m));
+    ASSERT_TRUE(s.run(nodes, touched));
+    EXPECT_GT(s.stats().distribution_moves, 0);
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "");  // volumes, boundary, fixed
+    EXPECT_LE(costs.max_cost(m), before.max_cost);
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+    xyz[variant] = m.coordinates();
+    cached[variant] = costs.cost;
+    moves[variant] = s.stats().moves;
+  }
+  EXPECT_GT(moves[0], 0);
+  EXPECT_EQ(moves[1], moves[0]);
+  ASSERT_EQ(xyz[1].size(), xyz[0].size());
+  EXPECT_EQ(std::memcmp(xyz[1].data(), xyz[0].data(), xyz[0].size() * sizeof(double)), 0);
+  EXPECT_EQ(cached[1], cached[0]);
+}
+
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
   MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 2);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
