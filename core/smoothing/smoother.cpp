@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <utility>
 
@@ -46,7 +47,11 @@ Vec3 min_norm_point(const std::vector<Vec3>& g) {
     // makes the same decisions (an absolute 1e-30 stopped at once near 1e150).
     if (dd <= 1e-30 * dot(g[0], g[0]) || dot(x, x) - lowest <= 1e-12 * dot(x, x)) break;
     const double lambda = std::clamp(dot(x, diff) / dd, 0.0, 1.0);
-    x = x - lambda * diff;
+    const Vec3 next = x - lambda * diff;
+    // An iteration is a function of x alone: once it returns x bit for bit, every later one
+    // would too, so the remaining iterations cannot change the result.
+    if (std::memcmp(&next, &x, sizeof x) == 0) break;
+    x = next;
   }
   return x;
 }
@@ -313,7 +318,7 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
 }
 
 template <bool kInlineCost>
-double Smoother::trial_cost(int32_t t) const {
+[[gnu::always_inline]] inline double Smoother::trial_cost(int32_t t) const {
   if constexpr (kInlineCost) {
     const TetMesh& mesh = mesh_;
     const int32_t* n = mesh.tet(t);
@@ -340,8 +345,15 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   std::vector<Vec3>& gradients = scratch.gradients;
   gradients.clear();
   double grad[12];
+  // The nearly-worst tets first in the trials below: a rejected trial is usually rejected by
+  // one of them, so it ends after a tet or two instead of half the star. The verdict is the
+  // same in any order. Their positions are written by the gradient loop, which visits them.
+  std::vector<int>& order = scratch.order;
+  order.resize(static_cast<size_t>(count));
+  int ordered = 0;
   for (int j = 0; j < count; ++j) {
     const int32_t t = star[j];
+    if (costs_.cost[t] >= band) order[ordered++] = j;
     if (costs_.cost[t] < band) continue;
     const int32_t* n = mesh_.tet(t);
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
@@ -370,14 +382,8 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
-  // The nearly-worst tets first: a rejected trial is usually rejected by one of them, so it
-  // ends after a tet or two instead of half the star. The verdict is the same in any order.
-  std::vector<int>& order = scratch.order;
-  order.clear();
   for (int k = 0; k < count; ++k)
-    if (costs_.cost[star[k]] >= band) order.push_back(k);
-  for (int k = 0; k < count; ++k)
-    if (!(costs_.cost[star[k]] >= band)) order.push_back(k);
+    if (!(costs_.cost[star[k]] >= band)) order[ordered++] = k;
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
