@@ -129,21 +129,21 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           const int32_t i = work_[w];
           const int32_t* star = star_tets_.data() + star_offsets_[i];
           const int count = star_offsets_[i + 1] - star_offsets_[i];
-          if (skip_good) {
-            double worst = -1;
+          // The star's worst cost, for the floor and for move_guarded (which needs it too).
+          double worst = -1;
+          if (skip_good || !options_.distribution)
             for (int j = 0; j < count; ++j) worst = std::max(worst, costs_.cost[star[j]]);
-            if (worst <= floor) {
-              accepted_[w] = kSkipped;
-              continue;
-            }
+          if (skip_good && worst <= floor) {
+            accepted_[w] = kSkipped;
+            continue;
           }
           const int32_t v = marked[i];
           if (options_.distribution)
             accepted_[w] = inline_cost ? move_distribution<true>(v, star, count, scratch)
                                        : move_distribution<false>(v, star, count, scratch);
           else
-            accepted_[w] = inline_cost ? move_guarded<true>(v, star, count, scratch)
-                                       : move_guarded<false>(v, star, count, scratch);
+            accepted_[w] = inline_cost ? move_guarded<true>(v, star, count, worst, scratch)
+                                       : move_guarded<false>(v, star, count, worst, scratch);
           if (accepted_[w]) mark_star_changed(star, count, remember);
         }
       };
@@ -330,15 +330,12 @@ template <bool kInlineCost>
 }
 
 template <bool kInlineCost>
-bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch) {
-  double local_max = -1;
+bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, double local_max,
+                            Scratch& scratch) {
+  if (!(local_max > 0)) return false;
   // The trials below read every star tet's nodes, one tet at a time behind a cost call: most
   // of the smoother's own time was waiting for those rows. Asked for here, they load together.
-  for (int j = 0; j < count; ++j) {
-    __builtin_prefetch(mesh_.tet(star[j]));
-    local_max = std::max(local_max, costs_.cost[star[j]]);
-  }
-  if (!(local_max > 0)) return false;
+  for (int j = 0; j < count; ++j) __builtin_prefetch(mesh_.tet(star[j]));
   double min_inradius = INFINITY;
   // Gradients (with respect to v) of the tets within a small band of the worst cost.
   const double band = local_max - 0.02 * local_max;

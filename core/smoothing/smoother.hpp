@@ -106,8 +106,9 @@ class Smoother {
   // share no tet can run at once.
   // kInlineCost: the cost function is quality::cost, evaluated inline in the trials (the
   // same values bit for bit, without an indirect call per tet and trial position).
+  // local_max: the star's worst cached cost (the caller has it from the floor test).
   template <bool kInlineCost>
-  bool move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch);
+  bool move_guarded(int32_t v, const int32_t* star, int count, double local_max, Scratch& scratch);
   template <bool kInlineCost>
   bool move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch);
   template <bool kInlineCost>
