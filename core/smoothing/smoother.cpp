@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <utility>
 
 #include "common/geometry.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/kernels.hpp"  // cost_inline: the trials' cost without a call
 #include "quality/quality.hpp"
 
 namespace tetmesh {
@@ -45,7 +47,11 @@ Vec3 min_norm_point(const std::vector<Vec3>& g) {
     // makes the same decisions (an absolute 1e-30 stopped at once near 1e150).
     if (dd <= 1e-30 * dot(g[0], g[0]) || dot(x, x) - lowest <= 1e-12 * dot(x, x)) break;
     const double lambda = std::clamp(dot(x, diff) / dd, 0.0, 1.0);
-    x = x - lambda * diff;
+    const Vec3 next = x - lambda * diff;
+    // An iteration is a function of x alone: once it returns x bit for bit, every later one
+    // would too, so the remaining iterations cannot change the result.
+    if (std::memcmp(&next, &x, sizeof x) == 0) break;
+    x = next;
   }
   return x;
 }
@@ -116,22 +122,28 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
       const double floor =
           options_.distribution ? options_.distribution_skip_below : options_.skip_below;
       const bool skip_good = floor >= 0;
+      const bool inline_cost = costs_.cost_fn == &quality::cost;
       auto move_range = [&](size_t begin, size_t end, int worker) {
         Scratch& scratch = scratch_[static_cast<size_t>(worker)];
         for (size_t w = begin; w < end; ++w) {
           const int32_t i = work_[w];
           const int32_t* star = star_tets_.data() + star_offsets_[i];
           const int count = star_offsets_[i + 1] - star_offsets_[i];
-          if (skip_good) {
-            double worst = -1;
+          // The star's worst cost, for the floor and for move_guarded (which needs it too).
+          double worst = -1;
+          if (skip_good || !options_.distribution)
             for (int j = 0; j < count; ++j) worst = std::max(worst, costs_.cost[star[j]]);
-            if (worst <= floor) {
-              accepted_[w] = kSkipped;
-              continue;
-            }
+          if (skip_good && worst <= floor) {
+            accepted_[w] = kSkipped;
+            continue;
           }
-          accepted_[w] = options_.distribution ? move_distribution(marked[i], star, count, scratch)
-                                               : move_guarded(marked[i], star, count, scratch);
+          const int32_t v = marked[i];
+          if (options_.distribution)
+            accepted_[w] = inline_cost ? move_distribution<true>(v, star, count, scratch)
+                                       : move_distribution<false>(v, star, count, scratch);
+          else
+            accepted_[w] = inline_cost ? move_guarded<true>(v, star, count, worst, scratch)
+                                       : move_guarded<false>(v, star, count, worst, scratch);
           if (accepted_[w]) mark_star_changed(star, count, remember);
         }
       };
@@ -246,14 +258,20 @@ void Smoother::mark_star_changed(const int32_t* star, int count, bool remember) 
   // flag becomes 1 (the moved node's too, it is marked), an unmarked one's stays 0 and its
   // settled flag is cleared. A marked node's settled flag keeps its value: no thread writes
   // it, run() sets it from marked_ at the end.
+  // The flag arrays' bases and each tet's four nodes are read once into locals: a byte store
+  // may alias anything, so the compiler otherwise reloaded them after every flag written.
+  uint8_t* const marked_flags = marked_.data();
+  uint8_t* const settled_flags = settled_.data();
   for (int j = 0; j < count; ++j) {
-    const int32_t* n = mesh_.tet(star[j]);
+    const int32_t* row = mesh_.tet(star[j]);
+    const int32_t n[4] = {row[0], row[1], row[2], row[3]};
+#pragma GCC unroll 4
     for (int k = 0; k < 4; ++k) {
-      uint8_t* mark = &marked_[n[k]];
+      uint8_t* mark = marked_flags + n[k];
       const uint8_t marked = __atomic_load_n(mark, __ATOMIC_RELAXED) != 0;
       __atomic_store_n(mark, marked, __ATOMIC_RELAXED);
       if (remember) {
-        uint8_t* settled = &settled_[n[k]];
+        uint8_t* settled = settled_flags + n[k];
         const uint8_t keep = __atomic_load_n(settled, __ATOMIC_RELAXED) & (0 - marked);
         __atomic_store_n(settled, keep, __ATOMIC_RELAXED);
       }
@@ -299,23 +317,40 @@ void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>&
     }
 }
 
-bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& scratch) {
-  double local_max = -1;
+template <bool kInlineCost>
+[[gnu::always_inline]] inline double Smoother::trial_cost(int32_t t) const {
+  if constexpr (kInlineCost) {
+    const TetMesh& mesh = mesh_;
+    const int32_t* n = mesh.tet(t);
+    return quality::detail::cost_inline(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]),
+                                        mesh.node(n[3]));
+  } else {
+    return costs_.compute(mesh_, t);
+  }
+}
+
+template <bool kInlineCost>
+bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, double local_max,
+                            Scratch& scratch) {
+  if (!(local_max > 0)) return false;
   // The trials below read every star tet's nodes, one tet at a time behind a cost call: most
   // of the smoother's own time was waiting for those rows. Asked for here, they load together.
-  for (int j = 0; j < count; ++j) {
-    __builtin_prefetch(mesh_.tet(star[j]));
-    local_max = std::max(local_max, costs_.cost[star[j]]);
-  }
-  if (!(local_max > 0)) return false;
+  for (int j = 0; j < count; ++j) __builtin_prefetch(mesh_.tet(star[j]));
   double min_inradius = INFINITY;
   // Gradients (with respect to v) of the tets within a small band of the worst cost.
   const double band = local_max - 0.02 * local_max;
   std::vector<Vec3>& gradients = scratch.gradients;
   gradients.clear();
   double grad[12];
+  // The nearly-worst tets first in the trials below: a rejected trial is usually rejected by
+  // one of them, so it ends after a tet or two instead of half the star. The verdict is the
+  // same in any order. Their positions are written by the gradient loop, which visits them.
+  std::vector<int>& order = scratch.order;
+  order.resize(static_cast<size_t>(count));
+  int ordered = 0;
   for (int j = 0; j < count; ++j) {
     const int32_t t = star[j];
+    if (costs_.cost[t] >= band) order[ordered++] = j;
     if (costs_.cost[t] < band) continue;
     const int32_t* n = mesh_.tet(t);
     // The step scale: the seed takes the smallest inradius of the whole star; the nearly
@@ -344,14 +379,8 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
-  // The nearly-worst tets first: a rejected trial is usually rejected by one of them, so it
-  // ends after a tet or two instead of half the star. The verdict is the same in any order.
-  std::vector<int>& order = scratch.order;
-  order.clear();
   for (int k = 0; k < count; ++k)
-    if (costs_.cost[star[k]] >= band) order.push_back(k);
-  for (int k = 0; k < count; ++k)
-    if (!(costs_.cost[star[k]] >= band)) order.push_back(k);
+    if (!(costs_.cost[star[k]] >= band)) order[ordered++] = k;
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
@@ -359,7 +388,7 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
     bool better = true;
     for (int i = 0; i < count && better; ++i) {
       const int k = order[i];
-      scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
+      scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
       better = scratch.trial_costs[k] < local_max;
     }
     if (!better) continue;
@@ -372,6 +401,7 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, Scratch& 
   return false;
 }
 
+template <bool kInlineCost>
 bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch) {
   // Descent on the star's sum of cost^p: the steepest direction of the whole star, not of
   // its worst tets, so the middle of the distribution improves once the max is settled.
@@ -421,7 +451,7 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     double sum = 0;
     // The terms are >= 0, so a partial sum at the target already decides: stop there.
     for (int k = 0; k < count && within; ++k) {
-      scratch.trial_costs[k] = costs_.compute(mesh_, star[k]);
+      scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
       within = scratch.trial_costs[k] <= ceiling;
       sum += power_of(std::max(scratch.trial_costs[k], 0.0));
       within = within && sum < target;
