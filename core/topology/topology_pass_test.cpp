@@ -148,6 +148,22 @@ TEST(TopologyPass, JitteredBoxImprovesAndKeepsInvariants) {
 }
 
 // A jittered structured box mesh with the cost of every tet.
+// Moves every stride-th movable node from `first` on by 1e-5 along `axis` (never inverting:
+// the step is tiny), refreshes the costs of their stars and returns those tets, for
+// invalidate_moved.
+std::vector<int32_t> nudge_nodes(TetMesh& m, TetCosts& costs, int32_t first, int32_t stride,
+                                 int axis) {
+  std::vector<int32_t> moved_tets, star;
+  for (int32_t v = first; v < m.node_count(); v += stride) {
+    if (!m.node_movable(v) || m.node_tet(v) < 0) continue;
+    m.node(v)[axis] += 1e-5;
+    m.tets_around_node(v, star);
+    for (int32_t t : star) costs.refresh(m, t);
+    moved_tets.insert(moved_tets.end(), star.begin(), star.end());
+  }
+  return moved_tets;
+}
+
 TetMesh box_mesh_with_costs(int n, uint32_t seed, TetCosts& costs) {
   MeshArrays a = structured_box_mesh(n, n, n, 0.3, seed);
   TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
@@ -206,16 +222,8 @@ TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
       for (int32_t t = 0; t < m.tet_slot_count(); ++t)
         if (m.tet_alive(t)) all.push_back(t);
       pass.run(all, touched);
-      // Move a few interior nodes a little (never inverting: the step is tiny) and report it.
-      std::vector<int32_t> moved_tets, star;
-      for (int32_t v = 60 + round; v < m.node_count(); v += 37) {
-        if (!m.node_movable(v) || m.node_tet(v) < 0) continue;
-        m.node(v)[0] += 1e-5;
-        m.tets_around_node(v, star);
-        for (int32_t t : star) costs.refresh(m, t);
-        moved_tets.insert(moved_tets.end(), star.begin(), star.end());
-      }
-      pass.invalidate_moved(moved_tets);
+      // Move a few interior nodes a little and report it.
+      pass.invalidate_moved(nudge_nodes(m, costs, 60 + round, 37, 0));
     }
     EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << keep;
     EXPECT_GT(pass.stats().total(), 0);
@@ -256,15 +264,7 @@ TEST(TopologyPass, CachedFailuresGiveTheMeshACachelessPassGives) {
         ASSERT_TRUE(pass.run(all, touched));
         for (int32_t t : all)
           if (m.tet_alive(t)) cached += pass.cached_failures(t) != 0;
-        std::vector<int32_t> moved_tets, star;
-        for (int32_t v = 50 + round; v < m.node_count(); v += 29) {
-          if (!m.node_movable(v) || m.node_tet(v) < 0) continue;
-          m.node(v)[1] += 1e-5;
-          m.tets_around_node(v, star);
-          for (int32_t t : star) costs.refresh(m, t);
-          moved_tets.insert(moved_tets.end(), star.begin(), star.end());
-        }
-        pass.invalidate_moved(moved_tets);
+        pass.invalidate_moved(nudge_nodes(m, costs, 50 + round, 29, 1));
         stuck.clear();
         for (int32_t t = 0; t < m.tet_slot_count(); ++t)
           if (m.tet_alive(t)) stuck.push_back(t);
