@@ -238,9 +238,15 @@ void TopologyPass::invalidate_moved(const std::vector<int32_t>& moved_tets) {
 }
 
 void TopologyPass::note_changed_nodes(const std::vector<int32_t>& nodes) {
-  grow_slot_arrays();
-  begin_change();
-  mark_changed(nodes.data(), nodes.size());
+  // A tet holding one of the nodes was moved or made (in a slot whose old verdict would
+  // otherwise stand): the same as reporting their stars as moved.
+  std::vector<int32_t> changed;
+  for (int32_t v : nodes) {
+    if (v < 0 || v >= mesh_.node_count()) continue;
+    mesh_.tets_around_node(v, star_, visited_);
+    changed.insert(changed.end(), star_.begin(), star_.end());
+  }
+  invalidate_moved(changed);
 }
 
 void TopologyPass::drop_verdicts_near(const std::vector<int32_t>& tets) {

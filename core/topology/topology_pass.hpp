@@ -98,9 +98,9 @@ class TopologyPass {
   // more).
   void invalidate_moved(const std::vector<int32_t>& moved_tets);
   // With keep_verdicts: `nodes` hold the nodes of every tet changed outside the pass
-  // otherwise than by the reported node moves (the lookahead's flips and moves). Only the
-  // cached failed searches around them are dropped; the per-tet verdicts are kept, as the
-  // optimizer has always kept them across the lookahead.
+  // otherwise than by the reported node moves (the lookahead's flips and moves). Their stars
+  // are taken as moved (invalidate_moved): the verdicts and the cached failed searches that
+  // may depend on them are dropped, including those of slots the outside flips reused.
   void note_changed_nodes(const std::vector<int32_t>& nodes);
   // The searches of t known to fail, skipped at its next search (bits as in known_failures).
   uint32_t cached_failures(int32_t t) const { return known_failures(t); }

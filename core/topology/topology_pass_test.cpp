@@ -357,7 +357,8 @@ TEST(TopologyPass, CachedFailuresOutsideAChangeStandAndInsideAreForgotten) {
 }
 
 // The three tets around a short axis: its removal (the 3-2 flip) fails and is cached; once the
-// axis is long the removal helps, and every way of reporting the change forgets the failure.
+// axis is long the removal helps, and reporting the changed nodes forgets the failure and the
+// tet's "nothing to flip" verdict.
 TEST(TopologyPass, AChangedRingIsSearchedAgain) {
   TetMesh m = edge_with_ring(3, 0.3);
   TetCosts costs;
@@ -382,8 +383,8 @@ TEST(TopologyPass, AChangedRingIsSearchedAgain) {
   const MeshSnapshot before = snapshot(m, quality::cost);
   pass.note_changed_nodes({0, 1, 2, 3, 4});
   EXPECT_EQ(pass.cached_failures(0), 0u);
-  // Reported as a move too (the per-tet verdicts drop only so): the removal is found.
-  pass.invalidate_moved({0, 1, 2});
+  // The per-tet verdict goes with it (the lookahead reports its changes only so; a tet kept
+  // as "checked" would never be searched again): the removal is found.
   ASSERT_TRUE(pass.run({0}, touched));
   EXPECT_EQ(pass.stats().flips_3_2, 1);
   EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
