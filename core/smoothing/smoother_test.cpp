@@ -7,24 +7,22 @@
 
 #include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_invariants.hpp"
+#include "quality/costed_box_test_util.hpp"
 #include "quality/quality.hpp"
 
 namespace tetmesh {
 namespace {
 
 TEST(Smoother, GuardedSweepsLowerMaxCostAndPinBoundaryAndFixedNodes) {
-  MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 21);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  TetMesh m = box_mesh_with_costs(5, 21, costs);
   m.set_fixed_nodes({43, 44, 80});  // interior nodes of the 6x6x6 lattice
   const MeshSnapshot before = snapshot(m, quality::cost);
-  TetCosts costs;
-  costs.cost_fn = quality::cost;
-  costs.refresh_all(m);
   SmoothingOptions options;
   options.sweeps = 10;
   Smoother s(m, costs, options);
   std::vector<int32_t> nodes, touched;
-  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  nodes = every_node(m);
   const double x43[3] = {m.node(43)[0], m.node(43)[1], m.node(43)[2]};
   ASSERT_TRUE(s.run(nodes, touched));
   EXPECT_GT(s.stats().moves, 0);
@@ -42,11 +40,8 @@ TEST(Smoother, GuardedSweepsLowerMaxCostAndPinBoundaryAndFixedNodes) {
 // without a floor the same sweep moves nodes.
 TEST(Smoother, NodesWhoseStarIsBelowTheFloorStayPut) {
   for (double fraction : {1.0, -1.0}) {
-    MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 21);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
     TetCosts costs;
-    costs.cost_fn = quality::cost;
-    costs.refresh_all(m);
+    TetMesh m = box_mesh_with_costs(5, 21, costs);
     const double floor = fraction * costs.max_cost(m);
     const std::vector<double> xyz = m.coordinates();
     SmoothingOptions options;
@@ -54,7 +49,7 @@ TEST(Smoother, NodesWhoseStarIsBelowTheFloorStayPut) {
     options.skip_below = floor;
     Smoother s(m, costs, options);
     std::vector<int32_t> nodes, touched;
-    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    nodes = every_node(m);
     ASSERT_TRUE(s.run(nodes, touched));
     if (fraction == 1.0) {
       EXPECT_EQ(s.stats().moves, 0);
@@ -68,13 +63,10 @@ TEST(Smoother, NodesWhoseStarIsBelowTheFloorStayPut) {
 // The lexicographic stage's smoothing: each star's max cost is held (so the mesh's max never
 // rises) while the sum of cost^2 falls; boundary and fixed nodes stay bit-identical.
 TEST(Smoother, DistributionSweepsLowerSumOfSquaresWithoutRaisingAnyStarMax) {
-  MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 22);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  TetMesh m = box_mesh_with_costs(5, 22, costs);
   m.set_fixed_nodes({43, 80});
   const MeshSnapshot before = snapshot(m, quality::cost);
-  TetCosts costs;
-  costs.cost_fn = quality::cost;
-  costs.refresh_all(m);
   double sum_before = 0;
   for (int32_t t = 0; t < m.tet_slot_count(); ++t) sum_before += costs.cost[t] * costs.cost[t];
   SmoothingOptions options;
@@ -82,7 +74,7 @@ TEST(Smoother, DistributionSweepsLowerSumOfSquaresWithoutRaisingAnyStarMax) {
   options.distribution = true;
   Smoother s(m, costs, options);
   std::vector<int32_t> nodes, touched;
-  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  nodes = every_node(m);
   const double x80[3] = {m.node(80)[0], m.node(80)[1], m.node(80)[2]};
   ASSERT_TRUE(s.run(nodes, touched));
   EXPECT_GT(s.stats().distribution_moves, 0);
@@ -109,12 +101,9 @@ TEST(Smoother, DistributionFloorAndGainRefuseMovesTheyDoNotAllow) {
     bool moves;
   };
   for (const Case c : {Case{true, 1e-9, false}, Case{false, 1.0, false}, Case{false, 1e-9, true}}) {
-    MeshArrays a = structured_box_mesh(5, 5, 5, 0.3, 22);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
-    const MeshSnapshot before = snapshot(m, quality::cost);
     TetCosts costs;
-    costs.cost_fn = quality::cost;
-    costs.refresh_all(m);
+    TetMesh m = box_mesh_with_costs(5, 22, costs);
+    const MeshSnapshot before = snapshot(m, quality::cost);
     const std::vector<double> xyz = m.coordinates();
     SmoothingOptions options;
     options.sweeps = 3;
@@ -123,7 +112,7 @@ TEST(Smoother, DistributionFloorAndGainRefuseMovesTheyDoNotAllow) {
     options.distribution_skip_below = c.floor_at_max ? costs.max_cost(m) : -1;
     Smoother s(m, costs, options);
     std::vector<int32_t> nodes, touched;
-    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    nodes = every_node(m);
     ASSERT_TRUE(s.run(nodes, touched));
     EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
     if (c.moves) {
@@ -142,18 +131,15 @@ TEST(Smoother, RememberingSettledNodesGivesTheSameResultAsTryingEveryNode) {
   std::vector<double> xyz[2];
   int64_t moves[2] = {0, 0};
   for (int remember = 0; remember < 2; ++remember) {
-    MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 23);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
     TetCosts costs;
-    costs.cost_fn = quality::cost;
-    costs.refresh_all(m);
+    TetMesh m = box_mesh_with_costs(6, 23, costs);
     SmoothingOptions options;
     options.sweeps = 2;  // leaves nodes unsettled between runs
     options.remember_settled = remember != 0;
     Smoother s(m, costs, options);
     std::vector<int32_t> nodes, touched, star, changed;
     std::vector<uint8_t> visited;
-    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    nodes = every_node(m);
     for (int run = 0; run < 6; ++run) {
       if (run == 3) s.set_distribution(true, costs.max_cost(m));
       ASSERT_TRUE(s.run(nodes, touched));
@@ -182,18 +168,15 @@ TEST(Smoother, RememberingSettledNodesGivesTheSameResultAsTryingEveryNode) {
 // the same nodes after a run that converged makes no try at all, and after one star changes
 // (reported by invalidate()) only the reported nodes are tried.
 TEST(Smoother, NodeWhoseStarDidNotChangeIsNotTriedAgain) {
-  MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 29);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
   TetCosts costs;
-  costs.cost_fn = quality::cost;
-  costs.refresh_all(m);
+  TetMesh m = box_mesh_with_costs(6, 29, costs);
   SmoothingOptions options;
   options.sweeps = 1000;  // until no node moves
   options.remember_settled = true;
   Smoother s(m, costs, options);
   std::vector<int32_t> nodes, touched, star, changed;
   std::vector<uint8_t> visited;
-  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  nodes = every_node(m);
   ASSERT_TRUE(s.run(nodes, touched));
   ASSERT_GT(s.stats().moves, 0);
   const int64_t tries = s.stats().attempts;
@@ -238,18 +221,15 @@ TEST(Smoother, NodeWhoseStarDidNotChangeIsNotTriedAgain) {
 // A node's settled verdict goes when a neighbour moves, even in a run that leaves the node
 // out: the next run, over every node but the one that moved, tries all its neighbours.
 TEST(Smoother, NeighbourOfANodeMovedInAnotherRunIsTriedAgain) {
-  MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 29);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
   TetCosts costs;
-  costs.cost_fn = quality::cost;
-  costs.refresh_all(m);
+  TetMesh m = box_mesh_with_costs(6, 29, costs);
   SmoothingOptions options;
   options.sweeps = 1000;  // until no node moves: every node settled
   options.remember_settled = true;
   Smoother s(m, costs, options);
   std::vector<int32_t> nodes, touched, star;
   std::vector<uint8_t> visited;
-  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  nodes = every_node(m);
   ASSERT_TRUE(s.run(nodes, touched));
 
   // One node pushed off its place and smoothed alone; only it is reported, so its
@@ -289,11 +269,8 @@ TEST(Smoother, SameResultForAnyThreadCount) {
   std::vector<double> xyz[3];
   int64_t moves[3] = {0, 0, 0}, tries[3] = {0, 0, 0};
   for (int threads = 1; threads <= 3; ++threads) {
-    MeshArrays a = structured_box_mesh(7, 7, 7, 0.3, 31);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
     TetCosts costs;
-    costs.cost_fn = quality::cost;
-    costs.refresh_all(m);
+    TetMesh m = box_mesh_with_costs(7, 31, costs);
     SmoothingOptions options;
     options.sweeps = 3;
     options.remember_settled = true;
@@ -335,18 +312,16 @@ TEST(Smoother, InlineTrialCostsGiveTheSameMeshAsTheCostPointer) {
   std::vector<double> cached[2];
   int64_t moves[2] = {0, 0};
   for (int variant = 0; variant < 2; ++variant) {
-    MeshArrays a = structured_box_mesh(6, 6, 6, 0.3, 41);
-    TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+    TetCosts costs;
+    TetMesh m =
+        box_mesh_with_costs(6, 41, costs, 0.3, variant == 0 ? quality::cost : cost_behind_pointer);
     m.set_fixed_nodes({57, 58});
     const MeshSnapshot before = snapshot(m, quality::cost);
-    TetCosts costs;
-    costs.cost_fn = variant == 0 ? quality::cost : cost_behind_pointer;
-    costs.refresh_all(m);
     SmoothingOptions options;
     options.sweeps = 4;
     Smoother s(m, costs, options);
     std::vector<int32_t> nodes, touched;
-    for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+    nodes = every_node(m);
     ASSERT_TRUE(s.run(nodes, touched));
     s.set_distribution(true, costs.max_cost(m));
     ASSERT_TRUE(s.run(nodes, touched));
@@ -366,19 +341,17 @@ TEST(Smoother, InlineTrialCostsGiveTheSameMeshAsTheCostPointer) {
 }
 
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
-  MeshArrays a = structured_box_mesh(4, 4, 4, 0.2, 2);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  TetCosts costs;
+  TetMesh m = box_mesh_with_costs(4, 2, costs, 0.2, quality::cost_seed);
+  const std::vector<double> xyz = m.coordinates();
   std::vector<int32_t> tris, tags;
   m.boundary_faces(tris, tags);
-  TetCosts costs;
-  costs.cost_fn = quality::cost_seed;
-  costs.refresh_all(m);
   SmoothingOptions options;
   options.seed_mode = true;
   options.sweeps = 3;
   Smoother s(m, costs, options);
   std::vector<int32_t> nodes, touched;
-  for (int32_t v = 0; v < m.node_count(); ++v) nodes.push_back(v);
+  nodes = every_node(m);
   s.run(nodes, touched);
   EXPECT_GT(s.stats().moves, 0);
   std::vector<int32_t> tris_after, tags_after;
@@ -386,16 +359,13 @@ TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
   EXPECT_EQ(tris, tris_after);
   for (int32_t v = 0; v < m.node_count(); ++v)
     if (m.node_on_boundary(v)) {
-      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.node(v)[k], a.xyz[3 * v + k]);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.node(v)[k], xyz[3 * v + k]);
     }
 }
 
 TEST(Smoother, CancelStopsBetweenSweeps) {
-  MeshArrays a = structured_box_mesh(3, 3, 3, 0.2, 2);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
   TetCosts costs;
-  costs.cost_fn = quality::cost;
-  costs.refresh_all(m);
+  TetMesh m = box_mesh_with_costs(3, 2, costs, 0.2);
   Smoother s(m, costs, SmoothingOptions{});
   std::vector<int32_t> nodes = {21, 22}, touched;
   EXPECT_FALSE(s.run(nodes, touched, [] { return true; }));

@@ -11,6 +11,7 @@
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_invariants.hpp"
+#include "quality/costed_box_test_util.hpp"
 #include "quality/quality.hpp"
 #include "smoothing/worker_pool.hpp"
 
@@ -162,14 +163,6 @@ std::vector<int32_t> nudge_nodes(TetMesh& m, TetCosts& costs, int32_t first, int
     moved_tets.insert(moved_tets.end(), star.begin(), star.end());
   }
   return moved_tets;
-}
-
-TetMesh box_mesh_with_costs(int n, uint32_t seed, TetCosts& costs) {
-  MeshArrays a = structured_box_mesh(n, n, n, 0.3, seed);
-  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
-  costs.cost_fn = quality::cost;
-  costs.refresh_all(m);
-  return m;
 }
 
 // The optimizer's parallel batches: flips searched against the mesh as it was at the start of
