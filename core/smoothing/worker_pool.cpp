@@ -42,6 +42,7 @@ bool spin_until(const Ready& ready) {
 WorkerPool::WorkerPool(int threads) {
   const int n = std::max(1, threads);
   errors_.resize(static_cast<size_t>(n));
+  ranges_ = std::make_unique<GrainRange[]>(static_cast<size_t>(n));
   workers_.reserve(static_cast<size_t>(n - 1));
   for (int k = 1; k < n; ++k) workers_.emplace_back([this, k] { work(k); });
 }
@@ -55,18 +56,38 @@ WorkerPool::~WorkerPool() {
   for (std::thread& t : workers_) t.join();
 }
 
+bool WorkerPool::claim(GrainRange& range, bool from_back, uint64_t& grain_index) {
+  uint64_t span = range.span.load(std::memory_order_relaxed);
+  for (;;) {
+    const uint64_t front = span & 0xffffffffu, back = span >> 32;
+    if (front >= back) return false;
+    const uint64_t next = from_back ? front | (back - 1) << 32 : (front + 1) | back << 32;
+    if (range.span.compare_exchange_weak(span, next, std::memory_order_relaxed)) {
+      grain_index = from_back ? back - 1 : front;
+      return true;
+    }
+  }
+}
+
 void WorkerPool::run_chunk(int worker) {
   if (worker >= threads_) return;
   if (grain_ > 0) {
     try {
-      for (;;) {
-        const size_t begin = next_item_.fetch_add(grain_, std::memory_order_relaxed);
-        if (begin >= count_) break;
-        (*body_)(begin, std::min(count_, begin + grain_), worker);
+      // Its own part first, then the other parts' far ends, the next thread's first.
+      for (int k = 0; k < threads_; ++k) {
+        const int owner = (worker + k) % threads_;
+        GrainRange& range = ranges_[static_cast<size_t>(owner)];
+        uint64_t g = 0;
+        while (claim(range, owner != worker, g)) {
+          const size_t begin = static_cast<size_t>(g) * grain_;
+          (*body_)(begin, std::min(count_, begin + grain_), worker);
+        }
       }
     } catch (...) {
       errors_[static_cast<size_t>(worker)] = std::current_exception();
-      next_item_.store(count_, std::memory_order_relaxed);  // the others stop early
+      // The others stop early: every part is emptied.
+      for (int k = 0; k < threads_; ++k)
+        ranges_[static_cast<size_t>(k)].span.store(0, std::memory_order_relaxed);
     }
     return;
   }
@@ -119,7 +140,17 @@ void WorkerPool::start(size_t count, int threads, size_t grain, const Body& body
   count_ = count;
   threads_ = n;
   grain_ = grain;
-  next_item_.store(0, std::memory_order_relaxed);
+  if (grain > 0) {
+    // The grains of each part, as 32-bit indices (a grain large enough for that).
+    grain_ = std::max(grain, count / 0xffffffffu + 1);
+    const uint64_t grains = (count + grain_ - 1) / grain_;
+    const uint64_t per_thread = (grains + static_cast<uint64_t>(n) - 1) / static_cast<uint64_t>(n);
+    for (int k = 0; k < n; ++k) {
+      const uint64_t front = std::min(grains, static_cast<uint64_t>(k) * per_thread);
+      const uint64_t back = std::min(grains, front + per_thread);
+      ranges_[static_cast<size_t>(k)].span.store(front | back << 32, std::memory_order_relaxed);
+    }
+  }
   for (std::exception_ptr& e : errors_) e = nullptr;
   pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -40,6 +41,10 @@ class WorkerPool {
   // loops whose items take very different times (most of a sweep's nodes are skipped in
   // microseconds, a few take a long search). Which thread runs an item then varies from run
   // to run: a body's result must depend on the item only, not on the thread or its order.
+  // Each thread starts on its own contiguous part and, once that is done, takes grains from
+  // the far end of another's: items near in the range are near in the mesh, and threads
+  // taking turns at one counter worked on the same cache lines (2 threads spent 25-40% more
+  // CPU on a smoothing sweep than one).
   void run_shared(size_t count, int threads, size_t grain, const Body& body);
 
  private:
@@ -57,8 +62,15 @@ class WorkerPool {
   const Body* body_ = nullptr;
   size_t count_ = 0;
   int threads_ = 1;
-  size_t grain_ = 0;                        // 0: one fixed chunk per thread
-  std::atomic<size_t> next_item_{0};        // run_shared: the first item not yet handed out
+  size_t grain_ = 0;  // 0: one fixed chunk per thread
+  // run_shared: per thread, the grains of its part not yet handed out, [front, back) packed
+  // as front | back << 32 so that the owner (from the front) and a thief (from the back)
+  // claim with one compare-and-swap. On a cache line of its own.
+  struct alignas(64) GrainRange {
+    std::atomic<uint64_t> span{0};
+  };
+  bool claim(GrainRange& range, bool from_back, uint64_t& grain_index);
+  std::unique_ptr<GrainRange[]> ranges_;
   std::vector<std::exception_ptr> errors_;  // per worker
 };
 
