@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
@@ -105,6 +106,36 @@ TEST(WorkerPool, SharedLoopRunsEveryItemOnceWithinItsGrains) {
       }
     }
   }
+}
+
+TEST(WorkerPool, SharedLoopStartsEachThreadOnItsOwnPartAndStealsFromTheFarEnd) {
+  // Items 0-31 are the caller's part, 32-63 the worker's. The caller holds its first item
+  // until the worker, done with its own part, has taken every other item of the caller's
+  // (a bound on the wait, so a broken pool fails instead of hanging). Should the worker
+  // be first to item 0 too (the caller slow to start), the order is the same.
+  WorkerPool pool(2);
+  constexpr size_t kCount = 64;
+  std::vector<size_t> worker_order;  // written by worker 1 only
+  std::atomic<int> stolen{0};
+  pool.run_shared(kCount, 2, 1, [&](size_t begin, size_t end, int worker) {
+    ASSERT_EQ(end, begin + 1);
+    if (worker == 1) {
+      worker_order.push_back(begin);
+      if (begin < kCount / 2) stolen.fetch_add(1);
+    }
+    if (begin == 0 && worker == 0) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (stolen.load() < static_cast<int>(kCount / 2 - 1) &&
+             std::chrono::steady_clock::now() < deadline)
+        std::this_thread::yield();
+    }
+  });
+  std::vector<size_t> expected;
+  for (size_t i = kCount / 2; i < kCount; ++i) expected.push_back(i);  // its own, front first
+  for (size_t i = kCount / 2 - 1; i >= 1; --i)
+    expected.push_back(i);  // the caller's, from the back
+  if (worker_order.size() == kCount) expected.push_back(0);
+  EXPECT_EQ(worker_order, expected);
 }
 
 TEST(WorkerPool, ExceptionOfASharedLoopReachesTheCaller) {
