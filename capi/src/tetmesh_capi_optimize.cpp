@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "capi_internal.hpp"
+#include "common/thread_count.hpp"
 
 using tetmesh::capi::guarded;
 using tetmesh::capi::invalid;
@@ -197,7 +198,8 @@ tetmesh_status tetmesh_optimize(tetmesh_t* mesh, const tetmesh_options_t* option
       mesh->mesh.compact();
       // Never report success with an invalid mesh: the full check, then the input back. Tets
       // left inverted by the untangling are reported by TETMESH_INVERTED_LEFT, the rest holds.
-      const tetmesh::MeshCheck c = mesh->mesh.check(r.final_inverted == 0, mesh->base);
+      const tetmesh::MeshCheck c = mesh->mesh.check(r.final_inverted == 0, mesh->base,
+                                                    tetmesh::resolve_thread_count(opts.threads));
       if (!c.ok)
         tetmesh::fail(tetmesh::Status::kInternal,
                       "the optimized mesh fails the check, the input is restored: " + c.message);

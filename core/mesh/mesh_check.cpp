@@ -1,6 +1,7 @@
 // TetMesh::check: the full validity test of a mesh (after building, after every optimize,
 // and in the tests), counting every failing element.
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -53,7 +54,7 @@ std::string tet_problem(const TetMesh& m, int32_t t, bool require_positive, int 
 
 }  // namespace
 
-MeshCheck TetMesh::check(bool require_positive, int base) const {
+MeshCheck TetMesh::check(bool require_positive, int base, int threads) const {
   auto bad = [](int32_t t, const std::string& msg) { return MeshCheck{false, t, 1, msg}; };
   const int32_t slots = tet_slot_count();
   if (tet_nodes_.size() != 4 * static_cast<size_t>(slots) ||
@@ -69,11 +70,41 @@ MeshCheck TetMesh::check(bool require_positive, int base) const {
 
   FailureList failing;
   bool ids_in_range = true;
-  for (int32_t t = 0; t < slots; ++t) {
-    if (!tet_alive(t)) continue;
-    for (int i = 0; i < 4; ++i) ids_in_range &= tet(t)[i] >= 0 && tet(t)[i] < node_count();
-    const std::string problem = tet_problem(*this, t, require_positive, base);
-    if (!problem.empty()) failing.add(t, problem);
+  auto check_tets = [&](int32_t begin, int32_t end, FailureList& out, bool& ids_ok) {
+    for (int32_t t = begin; t < end; ++t) {
+      if (!tet_alive(t)) continue;
+      for (int i = 0; i < 4; ++i) ids_ok &= tet(t)[i] >= 0 && tet(t)[i] < node_count();
+      const std::string problem = tet_problem(*this, t, require_positive, base);
+      if (!problem.empty()) out.add(t, problem);
+    }
+  };
+  // The per-tet tests were a tenth of an optimize call's serial tail at 1M tets. A second
+  // thread only where it pays for its start; it only tells whether its half holds a problem,
+  // which the calling thread then lists itself, in slot order.
+  constexpr int32_t kMinSlotsForTwoThreads = 20000;
+  if (threads >= 2 && slots >= kMinSlotsForTwoThreads) {
+    const int32_t half = slots / 2;
+    bool second_ok = true, second_ids_ok = true;
+    std::thread helper([&] {
+      try {
+        FailureList second;
+        check_tets(half, slots, second, second_ids_ok);
+        second_ok = second.empty();
+      } catch (...) {
+        second_ok = false;  // listed again below, where an error can reach the caller
+      }
+    });
+    try {
+      check_tets(0, half, failing, ids_in_range);
+    } catch (...) {
+      helper.join();
+      throw;
+    }
+    helper.join();
+    ids_in_range &= second_ids_ok;
+    if (!second_ok) check_tets(half, slots, failing, ids_in_range);
+  } else {
+    check_tets(0, slots, failing, ids_in_range);
   }
   // Faces in three tets, and shared faces whose tets are not linked (face keys index by node,
   // so only when every node id is in range).

@@ -63,6 +63,38 @@ TEST(TetMeshEmbedding, CheckCountsEveryFailingTet) {
   EXPECT_EQ(c.message.find("0.000000"), std::string::npos) << c.message;  // %g, not %f
 }
 
+TEST(TetMeshCheck, TwoThreadsGiveTheOneThreadResult) {
+  // 16^3 cells of 6 tets: above the size where the second half of the slots is checked on a
+  // second thread.
+  MeshArrays a = structured_box_mesh(16, 16, 16);
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  ASSERT_GE(m.tet_slot_count(), 20000);
+  auto expect_same = [&m](const char* what) {
+    const MeshCheck one = m.check(true, 1, 1), two = m.check(true, 1, 2);
+    EXPECT_EQ(two.ok, one.ok) << what;
+    EXPECT_EQ(two.tet, one.tet) << what;
+    EXPECT_EQ(two.count, one.count) << what;
+    EXPECT_EQ(two.message, one.message) << what;
+    return one;
+  };
+  EXPECT_TRUE(expect_same("valid").ok);
+  // An inner node pushed far out inverts tets around it; the last such node's tets lie in
+  // the second half of the slots, the first one's in the first half.
+  const int32_t last_inner = m.tet(m.tet_slot_count() - 1)[0];
+  const double kept = m.node(last_inner)[0];
+  m.node(last_inner)[0] = 100;
+  const MeshCheck second_half = expect_same("second half");
+  EXPECT_FALSE(second_half.ok);
+  EXPECT_GE(second_half.tet, m.tet_slot_count() / 2);
+  m.node(last_inner)[0] = kept;
+  const int32_t first_inner = m.tet(0)[3];
+  m.node(first_inner)[0] = 100;
+  m.node(last_inner)[0] = 100;
+  const MeshCheck both = expect_same("both halves");
+  EXPECT_GT(both.count, second_half.count);
+  EXPECT_LT(both.tet, m.tet_slot_count() / 2);
+}
+
 TEST(TetMeshOrientation, AllNegativeMeshIsReoriented) {
   MeshArrays a = structured_box_mesh(2, 2, 2, 0.1);
   const TetMesh positive = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);

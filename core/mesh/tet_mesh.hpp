@@ -260,7 +260,9 @@ class TetMesh {
   // its two tets, i.e. they lie on opposite sides; no two tets on the same four nodes), equal
   // tags on both sides, region changes only across boundary faces, node_tet incident, free
   // list consistent. The message counts the failing elements, ids in index base `base`.
-  MeshCheck check(bool require_positive = true, int base = 0) const;
+  // `threads` >= 2: the per-tet tests of the second half of the slots run on a second thread
+  // (the result is the same).
+  MeshCheck check(bool require_positive = true, int base = 0, int threads = 1) const;
 
   // Undo log. From start_undo_log(log) on, the mesh saves in `log` the state of every slot and
   // node before it first writes it (replace_tets, set_face_tag, add_nodes, set_coordinates,
