@@ -1,6 +1,7 @@
 #include "adapt/local_cycle.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "common/thread_count.hpp"
 #include "smoothing/smoother.hpp"
@@ -13,13 +14,63 @@ namespace {
 // Region nodes from which the cycle runs on the caller's threads.
 constexpr size_t kThreadedRegionNodes = 4096;
 
-// The region's scratch: its nodes and tets, with marks so each enters once.
+}  // namespace
+
+// What a call leaves for the next: scratch whose marks are all clear between calls (the
+// region's node marks are cleared by the region that set them), the passes, and the nodes
+// given to the smoother (their settled flags are cleared at the next call's start).
+struct LocalCycleWorkspace::Parts {
+  std::vector<uint8_t> node_mark, visited, tet_mark, moved_mark;
+  std::vector<int32_t> nodes, tets, star;
+  std::vector<int32_t> candidates, smooth_nodes, touched_nodes, touched_tets, flipped;
+  const TetMesh* mesh = nullptr;  // the mesh and costs the passes were made for
+  const TetCosts* costs = nullptr;
+  std::optional<TopologyPass> topology;
+  std::optional<Smoother> smoother;
+  std::vector<int32_t> smoothed;  // every node given to a smoother run since its reset
+  bool in_use = false;            // a call did not return (an exception left marks set): start over
+
+  void start_over() {
+    topology.reset();
+    smoother.reset();
+    for (std::vector<uint8_t>* v : {&node_mark, &visited, &tet_mark, &moved_mark})
+      std::vector<uint8_t>().swap(*v);
+    nodes.clear();
+    smoothed.clear();
+    mesh = nullptr;
+    costs = nullptr;
+  }
+};
+
+LocalCycleWorkspace::LocalCycleWorkspace() : parts_(std::make_unique<Parts>()) {}
+LocalCycleWorkspace::~LocalCycleWorkspace() = default;
+
+namespace {
+
+using Parts = LocalCycleWorkspace::Parts;
+
+// The region's nodes and tets, with marks so each enters once (the workspace's arrays).
 class Region {
  public:
-  explicit Region(const TetMesh& mesh)
+  Region(const TetMesh& mesh, Parts& parts)
       : mesh_(mesh),
-        node_mark_(static_cast<size_t>(mesh.node_count()), 0),
-        visited_(static_cast<size_t>(mesh.tet_slot_count()), 0) {}
+        node_mark_(parts.node_mark),
+        visited_(parts.visited),
+        tet_mark_(parts.tet_mark),
+        nodes_(parts.nodes),
+        tets_(parts.tets),
+        star_(parts.star) {
+    if (node_mark_.size() < static_cast<size_t>(mesh.node_count()))
+      node_mark_.resize(static_cast<size_t>(mesh.node_count()), 0);
+    nodes_.clear();
+    tets_.clear();
+  }
+  ~Region() {
+    for (int32_t v : nodes_) node_mark_[v] = 0;
+    nodes_.clear();
+  }
+  Region(const Region&) = delete;
+  Region& operator=(const Region&) = delete;
 
   void add_node(int32_t v) {
     if (v < 0 || v >= mesh_.node_count() || node_mark_[v] || mesh_.node_tet(v) < 0) return;
@@ -80,8 +131,8 @@ class Region {
   }
 
   const TetMesh& mesh_;
-  std::vector<uint8_t> node_mark_, visited_, tet_mark_;
-  std::vector<int32_t> nodes_, tets_, star_;
+  std::vector<uint8_t>&node_mark_, &visited_, &tet_mark_;
+  std::vector<int32_t>&nodes_, &tets_, &star_;
   bool fresh_ = false;  // tets_ is current
 };
 
@@ -104,9 +155,12 @@ bool flip(TopologyPass& topology, Region& region, Smoother& smoother,
 
 // A smoothing run; returns whether it moved a node. The nodes it moved go to `changed`, in
 // the order (and with the repeats) of `nodes`, from the smoother's list of accepted moves.
+// `nodes` go to parts.smoothed too (the next call clears their settled flags).
 bool smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>& nodes,
-            std::vector<int32_t>& touched_tets, std::vector<int32_t>* changed,
-            std::vector<uint8_t>& moved_mark) {
+            Parts& parts, std::vector<int32_t>* changed) {
+  std::vector<int32_t>& touched_tets = parts.touched_tets;
+  std::vector<uint8_t>& moved_mark = parts.moved_mark;
+  parts.smoothed.insert(parts.smoothed.end(), nodes.begin(), nodes.end());
   touched_tets.clear();
   smoother.run(nodes, touched_tets);
   const std::vector<int32_t>& moved = smoother.moved_nodes();
@@ -128,7 +182,7 @@ double max_over(const TetCosts& costs, const std::vector<int32_t>& tets) {
 // The region's lexicographic stage: its max held (a star may rise to the region's max, which is
 // at most the mesh's), flips above its median cost, then sum-of-squares smoothing of its nodes.
 void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
-                        TopologyPass& topology, Smoother& smoother,
+                        TopologyPass& topology, Smoother& smoother, Parts& parts,
                         const LocalCycleOptions& options, std::vector<int32_t>* changed) {
   smoother.set_distribution(true, max_over(costs, region.tets()));
   if (!options.distribution_flips) {
@@ -137,16 +191,14 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
     // One run of all the rounds' sweeps moves the same nodes the same way, without that
     // retry sweep or the star walks and colouring of each round.
     smoother.set_sweeps(options.sweeps * options.distribution_rounds);
-    std::vector<int32_t> touched_tets;
-    std::vector<uint8_t> moved_mark;
-    smooth(mesh, smoother, region.nodes(), touched_tets, changed, moved_mark);
+    smooth(mesh, smoother, region.nodes(), parts, changed);
     smoother.set_sweeps(options.sweeps);
     smoother.set_distribution(false);
     return;
   }
   std::vector<double> region_costs;
-  std::vector<int32_t> candidates, touched_nodes, touched_tets, flipped;
-  std::vector<uint8_t> moved_mark;
+  std::vector<int32_t>& candidates = parts.candidates;
+  std::vector<int32_t>& touched_nodes = parts.touched_nodes;
   for (int round = 0; round < options.distribution_rounds; ++round) {
     const std::vector<int32_t>& tets = region.tets();
     if (options.distribution_flips && !tets.empty()) {
@@ -159,9 +211,9 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
       for (int32_t t : tets)
         if (costs.cost[t] > median) candidates.push_back(t);
       touched_nodes.clear();
-      flip(topology, region, smoother, candidates, touched_nodes, changed, flipped);
+      flip(topology, region, smoother, candidates, touched_nodes, changed, parts.flipped);
     }
-    if (!smooth(mesh, smoother, region.nodes(), touched_tets, changed, moved_mark)) break;
+    if (!smooth(mesh, smoother, region.nodes(), parts, changed)) break;
   }
   smoother.set_distribution(false);
 }
@@ -169,12 +221,22 @@ void distribution_stage(const TetMesh& mesh, TetCosts& costs, Region& region,
 }  // namespace
 
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
-                             const LocalCycleOptions& options,
-                             std::vector<int32_t>* changed_nodes) {
+                             const LocalCycleOptions& options, std::vector<int32_t>* changed_nodes,
+                             LocalCycleWorkspace* workspace) {
+  std::optional<LocalCycleWorkspace> own;
+  if (!workspace) workspace = &own.emplace();
+  Parts& parts = workspace->parts();
+  if (parts.in_use || parts.mesh != &mesh || parts.costs != &costs) parts.start_over();
+  parts.mesh = &mesh;
+  parts.costs = &costs;
+  parts.in_use = true;
   LocalCycleReport report;
-  Region region(mesh);
+  Region region(mesh, parts);
   for (int32_t v : seeds) region.add_node(v);
-  if (region.node_count() == 0) return report;
+  if (region.node_count() == 0) {
+    parts.in_use = false;
+    return report;
+  }
   for (int r = 0; r < options.rings; ++r) region.add_ring(0);
   report.region_tets = static_cast<int64_t>(region.tets().size());
   report.initial_max_cost = max_over(costs, region.tets());
@@ -188,7 +250,11 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   // allows: inside the refinement loop the next pass splits it again, so that the loop hits
   // its pass limit (RefineToSize.GradedSizeWithBoundarySplitsConvergesEverywhere).
   topology_options.multi_face_depth = 0;
-  TopologyPass topology(mesh, costs, topology_options);
+  if (parts.topology)
+    parts.topology->reset(topology_options);
+  else
+    parts.topology.emplace(mesh, costs, topology_options);
+  TopologyPass& topology = *parts.topology;
   SmoothingOptions smoothing_options;
   smoothing_options.sweeps = options.sweeps;
   smoothing_options.beta = options.beta;
@@ -201,11 +267,21 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   // A node rejected at its star is not tried again until a move or flip changes the star:
   // the same verdicts, without the retries of every later cycle.
   smoothing_options.remember_settled = true;
-  Smoother smoother(mesh, costs, smoothing_options);
+  if (parts.smoother) {
+    // The last call's settled verdicts are of its stars: a new smoother has none.
+    parts.smoother->invalidate(parts.smoothed);
+    parts.smoother->reset(smoothing_options);
+  } else {
+    parts.smoother.emplace(mesh, costs, smoothing_options);
+  }
+  parts.smoothed.clear();
+  Smoother& smoother = *parts.smoother;
   topology.set_pool(smoother.pool());
 
-  std::vector<int32_t> candidates, nodes, touched_nodes, touched_tets, flipped;
-  std::vector<uint8_t> moved_mark;
+  std::vector<int32_t>& candidates = parts.candidates;
+  std::vector<int32_t>& nodes = parts.smooth_nodes;
+  std::vector<int32_t>& touched_nodes = parts.touched_nodes;
+  std::vector<int32_t>& flipped = parts.flipped;
   // The region's tets above the working threshold (a band below its worst tet, as optimize
   // does, so a region already below the threshold still improves worst-first).
   auto collect = [&] {
@@ -229,7 +305,7 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
     nodes.insert(nodes.end(), touched_nodes.begin(), touched_nodes.end());
     // Nodes of flipped-away candidates may be gone from the bad set; the smoother ignores
     // boundary, fixed and isolated nodes itself.
-    const bool moved_any = smooth(mesh, smoother, nodes, touched_tets, changed_nodes, moved_mark);
+    const bool moved_any = smooth(mesh, smoother, nodes, parts, changed_nodes);
     still = !flipped_any && !moved_any;
     if (still) break;
   }
@@ -240,11 +316,12 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
       flip(topology, region, smoother, candidates, touched_nodes, changed_nodes, flipped);
   }
   if (options.distribution_rounds > 0)
-    distribution_stage(mesh, costs, region, topology, smoother, options, changed_nodes);
+    distribution_stage(mesh, costs, region, topology, smoother, parts, options, changed_nodes);
   report.final_max_cost = max_over(costs, region.tets());
   report.flips = topology.stats().total();
   report.node_moves = smoother.stats().moves;
   report.distribution_moves = smoother.stats().distribution_moves;
+  parts.in_use = false;
   return report;
 }
 

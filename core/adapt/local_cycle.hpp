@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "mesh/tet_mesh.hpp"
@@ -54,12 +55,34 @@ struct LocalCycleReport {
   double initial_max_cost = 0, final_max_cost = 0;  // over the region's tets
 };
 
+// What local_cycle keeps from one call to the next: its passes' per-slot and per-node arrays
+// (a flip pass's are about 11 bytes a tet slot, zero-filled when made) and the smoother's
+// threads. Without one, each call makes and fills them for the whole mesh, whatever its region
+// (on a 2.3M-tet mesh, tens of MB a call for a region of a few hundred tets). The results are
+// the same with or without it, for any mesh changes between calls (a workspace used with
+// another mesh or costs object starts over). Not for two calls at once.
+class LocalCycleWorkspace {
+ public:
+  LocalCycleWorkspace();
+  ~LocalCycleWorkspace();
+  LocalCycleWorkspace(const LocalCycleWorkspace&) = delete;
+  LocalCycleWorkspace& operator=(const LocalCycleWorkspace&) = delete;
+
+  struct Parts;  // local_cycle.cpp's
+  Parts& parts() { return *parts_; }
+
+ private:
+  std::unique_ptr<Parts> parts_;
+};
+
 // `costs` must hold the current cost (quality::cost) of every live tet, and is kept current.
 // With `changed_nodes`, appends (with repeats) the nodes of every tet a flip replaced and every
 // node it moved: every edge the cycle made, removed or moved has an endpoint among them.
+// `workspace`: kept by a caller that runs many cycles (see LocalCycleWorkspace).
 LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<int32_t>& seeds,
                              const LocalCycleOptions& options = {},
-                             std::vector<int32_t>* changed_nodes = nullptr);
+                             std::vector<int32_t>* changed_nodes = nullptr,
+                             LocalCycleWorkspace* workspace = nullptr);
 
 // `rounds` rounds of the distribution stage over every node of the mesh (options' cycles,
 // rings and distribution_rounds are ignored): what adapt and generation run after a max-only

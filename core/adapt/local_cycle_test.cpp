@@ -201,6 +201,87 @@ TEST(LocalCycle, WholeMeshDistributionIsTheSameForAnyThreadCount) {
   }
 }
 
+// Refinement, apex insertion and adapt keep one workspace for all their cycles: it must give
+// the mesh that new passes give, on calls over different regions, after the mesh grew (new
+// nodes and slots), after it was put back to an earlier copy (a rejected apex try), on a
+// region large enough for threads and then on small ones again, with and without the
+// distribution stage and boundary flips.
+TEST(LocalCycle, AWorkspaceKeptAcrossCallsGivesTheMeshOfNewPasses) {
+  TetMesh fresh_mesh = tagged_box(16, 0.2, true);  // 4,913 nodes: above the threaded size
+  TetMesh kept_mesh = fresh_mesh;
+  TetCosts fresh_costs = costs_of(fresh_mesh), kept_costs = costs_of(kept_mesh);
+  LocalCycleWorkspace workspace;
+  int step = 0;
+  // The same cycle on both meshes, with the invariants on each; then the meshes, the
+  // reports and the changed nodes must be the same.
+  auto cycle_both = [&](const std::vector<int32_t>& seeds, const LocalCycleOptions& options) {
+    ++step;
+    LocalCycleReport reports[2];
+    std::vector<int32_t> changed[2];
+    for (int k = 0; k < 2; ++k) {
+      TetMesh& m = k == 0 ? fresh_mesh : kept_mesh;
+      TetCosts& costs = k == 0 ? fresh_costs : kept_costs;
+      const Before b = before_of(m);
+      reports[k] =
+          local_cycle(m, costs, seeds, options, &changed[k], k == 0 ? nullptr : &workspace);
+      expect_kept(m, costs, b, /*same_surface=*/!options.boundary_flips);
+    }
+    EXPECT_GT(reports[0].flips + reports[0].node_moves, 0) << "step " << step;
+    EXPECT_EQ(reports[1].region_tets, reports[0].region_tets) << "step " << step;
+    EXPECT_EQ(reports[1].flips, reports[0].flips) << "step " << step;
+    EXPECT_EQ(reports[1].node_moves, reports[0].node_moves) << "step " << step;
+    EXPECT_EQ(reports[1].distribution_moves, reports[0].distribution_moves) << "step " << step;
+    EXPECT_EQ(changed[1], changed[0]) << "step " << step;
+    ASSERT_EQ(kept_mesh.coordinates(), fresh_mesh.coordinates()) << "step " << step;
+    ASSERT_EQ(kept_mesh.live_tet_nodes(), fresh_mesh.live_tet_nodes()) << "step " << step;
+  };
+  auto split_both = [&](double h) {
+    const std::vector<int32_t> seeds = split_once(fresh_mesh, h);
+    EXPECT_EQ(split_once(kept_mesh, h), seeds);
+    fresh_costs = costs_of(fresh_mesh);
+    kept_costs = costs_of(kept_mesh);
+    return seeds;
+  };
+  auto nodes_near = [&](double x, double y, double z, double radius) {
+    std::vector<int32_t> seeds;
+    for (int32_t v = 0; v < fresh_mesh.node_count(); ++v) {
+      const double* p = fresh_mesh.node(v);
+      if (std::hypot(p[0] - x, p[1] - y, p[2] - z) < radius) seeds.push_back(v);
+    }
+    return seeds;
+  };
+
+  LocalCycleOptions plain;
+  cycle_both(split_both(1.2), plain);  // the mesh grew
+  LocalCycleOptions distribution;
+  distribution.threshold = 0;
+  distribution.distribution_rounds = 2;
+  cycle_both(nodes_near(3, 3, 3, 2.5), distribution);  // another region
+  cycle_both(nodes_near(3, 3, 3, 2.5), plain);         // the same region again
+  // Every node (threaded, a slot scan for the region's tets), then a small region again.
+  std::vector<int32_t> all(static_cast<size_t>(fresh_mesh.node_count()));
+  std::iota(all.begin(), all.end(), 0);
+  LocalCycleOptions whole = distribution;
+  whole.rings = 0;
+  whole.threads = 2;
+  whole.boundary_flips = true;
+  cycle_both(all, whole);
+  cycle_both(nodes_near(12, 4, 8, 2.5), distribution);
+  // A cycle whose mesh is then put back, as apex insertion does with a rejected try: the
+  // workspace's arrays hold what the undone cycle left.
+  {
+    TetMesh saved = kept_mesh;
+    TetCosts saved_costs = kept_costs;
+    LocalCycleOptions options = distribution;
+    options.boundary_flips = true;
+    local_cycle(kept_mesh, kept_costs, nodes_near(8, 8, 8, 3.5), options, nullptr, &workspace);
+    std::swap(kept_mesh, saved);
+    std::swap(kept_costs, saved_costs);
+  }
+  cycle_both(nodes_near(8, 8, 8, 3.5), plain);
+  cycle_both(split_both(0.9), distribution);  // grew again, more than the arrays hold
+}
+
 TEST(LocalCycle, NoSeedsOrIsolatedSeedsChangeNothing) {
   TetMesh m = tagged_box(3, 0.2);
   const std::vector<double> xyz = m.coordinates();

@@ -307,6 +307,8 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   };
 
   std::vector<int32_t> star;
+  // One workspace for every try's cycle: each would otherwise fill arrays of the whole mesh.
+  adapt::LocalCycleWorkspace cycle_workspace;
   int failures_in_a_row = 0;
   for (const Candidate& c : candidates) {
     if (report.tried >= options.max_tries || failures_in_a_row >= options.max_failures_in_a_row)
@@ -330,7 +332,7 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
       ++report.tried;
       mesh.tets_around_node(node, star);
       for (int32_t s : star) costs.refresh(mesh, s);
-      adapt::local_cycle(mesh, costs, {node}, cycle);
+      adapt::local_cycle(mesh, costs, {node}, cycle, nullptr, &cycle_workspace);
       return true;
     });
     report.kept += keep;
@@ -351,7 +353,7 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
     if (!seeds.empty())
       report.cleanup_kept = attempt([&] {
-        adapt::local_cycle(mesh, costs, seeds, cycle);
+        adapt::local_cycle(mesh, costs, seeds, cycle, nullptr, &cycle_workspace);
         return true;
       });
   }

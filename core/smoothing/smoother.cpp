@@ -66,6 +66,16 @@ Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& optio
 
 Smoother::~Smoother() = default;
 
+void Smoother::reset(const SmoothingOptions& options) {
+  options_ = options;
+  stats_ = {};
+  moved_.clear();
+  // A pool of another size is remade; one not needed now is kept for a later reset (pool()
+  // does not lend it meanwhile, and the runs use options_.threads threads at most).
+  if (options_.threads > 1 && !options_.seed_mode && (!pool_ || pool_->size() != options_.threads))
+    pool_ = std::make_unique<WorkerPool>(options_.threads);
+}
+
 bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,
                    const std::function<bool()>& cancel) {
   // De-duplicate with a mark array: `nodes` can be long and repetitive, sorting it was a
@@ -283,8 +293,10 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
   // Greedy colouring in the (sorted) marked order: the smallest colour no marked node of the
   // star has. Deterministic, and about as many colours as the largest star.
   std::vector<int32_t> colour(marked.size(), -1), used;
-  std::vector<int32_t>& index_of = work_;  // marked node -> its index, for this function only
-  index_of.assign(mesh_.node_count(), -1);
+  // Marked node -> its index; -1 between runs, so a run sets and clears only its own nodes.
+  std::vector<int32_t>& index_of = node_index_;
+  if (index_of.size() < static_cast<size_t>(mesh_.node_count()))
+    index_of.resize(static_cast<size_t>(mesh_.node_count()), -1);
   for (size_t i = 0; i < marked.size(); ++i) index_of[marked[i]] = static_cast<int32_t>(i);
   int32_t colours = 0;
   for (size_t i = 0; i < marked.size(); ++i) {
@@ -306,7 +318,7 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
   std::vector<int32_t> fill(class_offsets_.begin(), class_offsets_.end() - 1);
   for (size_t i = 0; i < marked.size(); ++i)
     class_items_[fill[colour[i]]++] = static_cast<int32_t>(i);
-  index_of.clear();
+  for (int32_t v : marked) index_of[v] = -1;
 }
 
 void Smoother::add_touched(const int32_t* tets, int count, std::vector<int32_t>& touched_tets) {

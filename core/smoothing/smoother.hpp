@@ -67,12 +67,21 @@ class Smoother {
   Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options);
   ~Smoother();
 
+  // Makes the smoother behave as a new one on the same mesh and costs with `options` (the
+  // same results), keeping its per-node and per-slot arrays and its threads (remade only if
+  // the count changes): for callers running many short smoothings (local_cycle). The caller
+  // must first invalidate() every node given to a run since the smoother was made or last
+  // reset (with remember_settled), so none is left settled.
+  void reset(const SmoothingOptions& options);
+
   // Switches between the max objective and the distribution objective (options above).
   void set_skip_below(double floor) { options_.skip_below = floor; }
   void set_sweeps(int sweeps) { options_.sweeps = sweeps; }
   // The smoother's threads (null with one thread or in seed mode), lent to the topology pass
   // between sweeps.
-  WorkerPool* pool() const { return pool_.get(); }
+  WorkerPool* pool() const {
+    return options_.threads > 1 && !options_.seed_mode ? pool_.get() : nullptr;
+  }
   void set_distribution(bool on, double cap = 0) {
     options_.distribution = on;
     options_.distribution_cap = cap;
@@ -135,6 +144,7 @@ class Smoother {
   std::vector<Scratch> scratch_;                      // one per thread
   std::vector<int32_t> class_offsets_, class_items_;  // indices into the marked nodes, by colour
   std::vector<int32_t> work_;                         // the items of one class to try
+  std::vector<int32_t> node_index_;                   // colour_nodes' scratch, per node
   std::vector<uint8_t> accepted_;                     // per item of work_
   std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
   std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)

@@ -45,6 +45,29 @@ bool flat_convex_quad(const double* a, const double* b, const double* r0, const 
 TopologyPass::TopologyPass(TetMesh& mesh, TetCosts& costs, const TopologyOptions& options)
     : mesh_(mesh), costs_(costs), options_(options) {}
 
+void TopologyPass::reset(const TopologyOptions& options) {
+  // A new pass has no verdict set: the listed ones are cleared, kept ones (never listed) by
+  // a fill.
+  if (options_.keep_verdicts) std::fill(checked_.begin(), checked_.end(), 0);
+  for (int32_t t : checked_list_)
+    if (static_cast<size_t>(t) < checked_.size()) checked_[t] = 0;
+  checked_list_.clear();
+  options_ = options;
+  stats_ = {};
+  composite_failed_.clear();
+  pool_ = nullptr;
+  reexamined_ = 0;
+  touched_ = nullptr;
+  cache_paused_ = false;
+  // Only run_batched sizes it (apply writes it when it is not empty).
+  node_changed_in_.clear();
+  // Every cached failure is void once the floor passes its count, and every node's change
+  // count is then below any later failure's, as the zeros of a new pass are. The stamps need
+  // no reset: a run compares them only with the heap entries it made itself.
+  begin_change();
+  cache_floor_ = change_clock_;
+}
+
 void TopologyPass::grow_slot_arrays() {
   const size_t slots = mesh_.tet_slot_count();
   if (stamp_.size() < slots) stamp_.resize(slots, 0);

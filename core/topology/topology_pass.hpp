@@ -69,6 +69,12 @@ class TopologyPass {
  public:
   TopologyPass(TetMesh& mesh, TetCosts& costs, const TopologyOptions& options);
 
+  // Makes the pass behave as a new one on the same mesh and costs with `options` (the same
+  // results), keeping its per-slot and per-node arrays: a caller running many short passes
+  // (local_cycle) then pays for what they touch, not for a fill of every slot each time.
+  // The mesh may have changed in any way since the last run.
+  void reset(const TopologyOptions& options);
+
   // Runs until no candidate is left. Nodes of every flipped cavity are appended to
   // touched_nodes (may repeat). `cancel` is polled every few hundred pops; returns false if
   // cancelled (the mesh is valid either way).
