@@ -272,9 +272,9 @@ TEST(LocalCycle, AWorkspaceKeptAcrossCallsGivesTheMeshOfNewPasses) {
   {
     TetMesh saved = kept_mesh;
     TetCosts saved_costs = kept_costs;
-    LocalCycleOptions options = distribution;
-    options.boundary_flips = true;
-    local_cycle(kept_mesh, kept_costs, nodes_near(8, 8, 8, 3.5), options, nullptr, &workspace);
+    // Without the distribution stage, whose objective switch clears the smoother's settled
+    // flags: they are left for the next call, and are wrong for the put-back mesh.
+    local_cycle(kept_mesh, kept_costs, nodes_near(8, 8, 8, 3.5), plain, nullptr, &workspace);
     std::swap(kept_mesh, saved);
     std::swap(kept_costs, saved_costs);
   }
