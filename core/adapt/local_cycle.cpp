@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "common/reserve_headroom.hpp"
 #include "common/thread_count.hpp"
 #include "smoothing/smoother.hpp"
 #include "topology/topology_pass.hpp"
@@ -20,20 +21,20 @@ constexpr size_t kThreadedRegionNodes = 4096;
 // region's node marks are cleared by the region that set them), the passes, and the nodes
 // given to the smoother (their settled flags are cleared at the next call's start).
 struct LocalCycleWorkspace::Parts {
-  std::vector<uint8_t> node_mark, visited, tet_mark, moved_mark;
+  std::vector<uint8_t> node_mark, visited, tet_mark, moved_mark, smoothed_mark;
   std::vector<int32_t> nodes, tets, star;
   std::vector<int32_t> candidates, smooth_nodes, touched_nodes, touched_tets, flipped;
   const TetMesh* mesh = nullptr;  // the mesh and costs the passes were made for
   const TetCosts* costs = nullptr;
   std::optional<TopologyPass> topology;
   std::optional<Smoother> smoother;
-  std::vector<int32_t> smoothed;  // every node given to a smoother run since its reset
+  std::vector<int32_t> smoothed;  // every node given to a smoother run since its reset, once
   bool in_use = false;            // a call did not return (an exception left marks set): start over
 
   void start_over() {
     topology.reset();
     smoother.reset();
-    for (std::vector<uint8_t>* v : {&node_mark, &visited, &tet_mark, &moved_mark})
+    for (std::vector<uint8_t>* v : {&node_mark, &visited, &tet_mark, &moved_mark, &smoothed_mark})
       std::vector<uint8_t>().swap(*v);
     nodes.clear();
     smoothed.clear();
@@ -60,8 +61,10 @@ class Region {
         nodes_(parts.nodes),
         tets_(parts.tets),
         star_(parts.star) {
-    if (node_mark_.size() < static_cast<size_t>(mesh.node_count()))
+    if (node_mark_.size() < static_cast<size_t>(mesh.node_count())) {
+      reserve_with_headroom(node_mark_, static_cast<size_t>(mesh.node_count()));
       node_mark_.resize(static_cast<size_t>(mesh.node_count()), 0);
+    }
     nodes_.clear();
     tets_.clear();
   }
@@ -92,8 +95,10 @@ class Region {
   const std::vector<int32_t>& tets() {
     if (fresh_) return tets_;
     fresh_ = true;
-    if (tet_mark_.size() < static_cast<size_t>(mesh_.tet_slot_count()))
+    if (tet_mark_.size() < static_cast<size_t>(mesh_.tet_slot_count())) {
+      reserve_with_headroom(tet_mark_, static_cast<size_t>(mesh_.tet_slot_count()));
       tet_mark_.resize(static_cast<size_t>(mesh_.tet_slot_count()), 0);
+    }
     tets_.clear();
     // A region of many nodes (a refinement pass covers most of the mesh): one scan of the tet
     // slots is cheaper than a walk around each node's star.
@@ -125,8 +130,10 @@ class Region {
 
  private:
   void star(int32_t v) {
-    if (visited_.size() < static_cast<size_t>(mesh_.tet_slot_count()))
+    if (visited_.size() < static_cast<size_t>(mesh_.tet_slot_count())) {
+      reserve_with_headroom(visited_, static_cast<size_t>(mesh_.tet_slot_count()));
       visited_.resize(static_cast<size_t>(mesh_.tet_slot_count()), 0);
+    }
     mesh_.tets_around_node(v, star_, visited_);
   }
 
@@ -160,11 +167,22 @@ bool smooth(const TetMesh& mesh, Smoother& smoother, const std::vector<int32_t>&
             Parts& parts, std::vector<int32_t>* changed) {
   std::vector<int32_t>& touched_tets = parts.touched_tets;
   std::vector<uint8_t>& moved_mark = parts.moved_mark;
-  parts.smoothed.insert(parts.smoothed.end(), nodes.begin(), nodes.end());
+  // Once each (the lists repeat nodes, and a call's runs repeat them again).
+  std::vector<uint8_t>& listed = parts.smoothed_mark;
+  if (listed.size() < static_cast<size_t>(mesh.node_count())) {
+    reserve_with_headroom(listed, static_cast<size_t>(mesh.node_count()));
+    listed.resize(static_cast<size_t>(mesh.node_count()), 0);
+  }
+  for (int32_t v : nodes)
+    if (v >= 0 && v < mesh.node_count() && !listed[v]) {
+      listed[v] = 1;
+      parts.smoothed.push_back(v);
+    }
   touched_tets.clear();
   smoother.run(nodes, touched_tets);
   const std::vector<int32_t>& moved = smoother.moved_nodes();
   if (!changed || moved.empty()) return !moved.empty();
+  reserve_with_headroom(moved_mark, static_cast<size_t>(mesh.node_count()));
   moved_mark.resize(static_cast<size_t>(mesh.node_count()), 0);
   for (int32_t v : moved) moved_mark[v] = 1;
   for (int32_t v : nodes)
@@ -250,10 +268,8 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   // allows: inside the refinement loop the next pass splits it again, so that the loop hits
   // its pass limit (RefineToSize.GradedSizeWithBoundarySplitsConvergesEverywhere).
   topology_options.multi_face_depth = 0;
-  if (parts.topology)
-    parts.topology->reset(topology_options);
-  else
-    parts.topology.emplace(mesh, costs, topology_options);
+  if (!parts.topology) parts.topology.emplace(mesh, costs, topology_options);
+  parts.topology->reset(topology_options);  // sizes the arrays on a new one too
   TopologyPass& topology = *parts.topology;
   SmoothingOptions smoothing_options;
   smoothing_options.sweeps = options.sweeps;
@@ -267,13 +283,11 @@ LocalCycleReport local_cycle(TetMesh& mesh, TetCosts& costs, const std::vector<i
   // A node rejected at its star is not tried again until a move or flip changes the star:
   // the same verdicts, without the retries of every later cycle.
   smoothing_options.remember_settled = true;
-  if (parts.smoother) {
-    // The last call's settled verdicts are of its stars: a new smoother has none.
-    parts.smoother->invalidate(parts.smoothed);
-    parts.smoother->reset(smoothing_options);
-  } else {
-    parts.smoother.emplace(mesh, costs, smoothing_options);
-  }
+  if (!parts.smoother) parts.smoother.emplace(mesh, costs, smoothing_options);
+  // The last call's settled verdicts are of its stars: a new smoother has none.
+  parts.smoother->invalidate(parts.smoothed);
+  parts.smoother->reset(smoothing_options);
+  for (int32_t v : parts.smoothed) parts.smoothed_mark[v] = 0;
   parts.smoothed.clear();
   Smoother& smoother = *parts.smoother;
   topology.set_pool(smoother.pool());

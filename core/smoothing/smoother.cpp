@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/geometry.hpp"
+#include "common/reserve_headroom.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "quality/kernels.hpp"  // cost_inline: the trials' cost without a call
 #include "quality/quality.hpp"
@@ -74,6 +75,14 @@ void Smoother::reset(const SmoothingOptions& options) {
   // does not lend it meanwhile, and the runs use options_.threads threads at most).
   if (options_.threads > 1 && !options_.seed_mode && (!pool_ || pool_->size() != options_.threads))
     pool_ = std::make_unique<WorkerPool>(options_.threads);
+  // The arrays are kept: room for the mesh as it is, without resize()'s doubling.
+  const size_t nodes = static_cast<size_t>(mesh_.node_count());
+  const size_t slots = static_cast<size_t>(mesh_.tet_slot_count());
+  reserve_with_headroom(marked_, nodes);
+  reserve_with_headroom(settled_, nodes);
+  reserve_with_headroom(node_index_, nodes);
+  reserve_with_headroom(touched_mark_, slots);
+  reserve_with_headroom(visited_, slots);
 }
 
 bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touched_tets,

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/geometry.hpp"
+#include "common/reserve_headroom.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "smoothing/worker_pool.hpp"
 
@@ -66,6 +67,13 @@ void TopologyPass::reset(const TopologyOptions& options) {
   // no reset: a run compares them only with the heap entries it made itself.
   begin_change();
   cache_floor_ = change_clock_;
+  // The arrays are kept: room for the mesh as it is and the slots a few flips add.
+  const size_t slots = static_cast<size_t>(mesh_.tet_slot_count());
+  reserve_with_headroom(stamp_, slots);
+  reserve_with_headroom(checked_, slots);
+  reserve_with_headroom(failed_at_, slots);
+  reserve_with_headroom(failed_, slots);
+  reserve_with_headroom(node_changed_at_, static_cast<size_t>(mesh_.node_count()));
 }
 
 void TopologyPass::grow_slot_arrays() {
