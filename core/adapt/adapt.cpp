@@ -131,7 +131,6 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
   cycle_options.boundary_flatness = std::max(cycle_options.boundary_flatness, 1e-12);
   cycle_options.threads = pass_cycle_threads(options);
   std::vector<int32_t> bad, star, seeds;
-  LocalCycleWorkspace cycle_workspace;  // the rounds' cycles share their arrays
   for (int round = 0; round < options.quality_rounds; ++round) {
     bad_tets(mesh, options.collapse_max_wcn, bad);
     if (bad.empty()) break;
@@ -154,8 +153,7 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     }
     for (int32_t t : bad)
       if (mesh.tet_alive(t)) seeds.insert(seeds.end(), mesh.tet(t), mesh.tet(t) + 4);
-    const LocalCycleReport cycle =
-        local_cycle(mesh, costs, seeds, cycle_options, nullptr, &cycle_workspace);
+    const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, cycle_options);
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
     if (q.collapses == 0 && split.splits == 0 && cycle.flips == 0 && cycle.node_moves == 0) break;
@@ -203,7 +201,6 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   costs.cost_fn = quality::cost;
   if (options.local_pass_cycle) costs.refresh_all(mesh);
   std::vector<int32_t> seeds, star;
-  LocalCycleWorkspace cycle_workspace;  // the passes' cycles share their arrays
 
   report.stop = AdaptStop::kPassLimit;
   for (int pass = 0; pass < options.max_passes; ++pass) {
@@ -261,7 +258,7 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
         }
         LocalCycleOptions pass_cycle = options.pass_cycle;
         pass_cycle.threads = pass_cycle_threads(options);
-        pass_cycle_report = local_cycle(mesh, costs, seeds, pass_cycle, nullptr, &cycle_workspace);
+        pass_cycle_report = local_cycle(mesh, costs, seeds, pass_cycle);
         report.flips += pass_cycle_report.flips;
         report.node_moves += pass_cycle_report.node_moves;
       } else {

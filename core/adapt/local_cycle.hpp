@@ -61,6 +61,10 @@ struct LocalCycleReport {
 // (on a 2.3M-tet mesh, tens of MB a call for a region of a few hundred tets). The results are
 // the same with or without it, for any mesh changes between calls (a workspace used with
 // another mesh or costs object starts over). Not for two calls at once.
+// Worth it for many calls on small regions (apex insertion's tries). Refinement and adapt run
+// a few cycles over most of the mesh, where the fills are a small part of a call; keeping the
+// arrays there saved no measurable CPU and raised the peak memory (adapt's uniform 150k case:
+// 244 -> 294-340 MB), so they do not keep one.
 class LocalCycleWorkspace {
  public:
   LocalCycleWorkspace();

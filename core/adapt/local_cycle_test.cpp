@@ -201,7 +201,7 @@ TEST(LocalCycle, WholeMeshDistributionIsTheSameForAnyThreadCount) {
   }
 }
 
-// Refinement, apex insertion and adapt keep one workspace for all their cycles: it must give
+// Apex insertion keeps one workspace for all its tries' cycles: it must give
 // the mesh that new passes give, on calls over different regions, after the mesh grew (new
 // nodes and slots), after it was put back to an earlier copy (a rejected apex try), on a
 // region large enough for threads and then on small ones again, with and without the

@@ -199,7 +199,6 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   costs.cost_fn = quality::cost;
   if (options.lsoi_cycle && options.local_cycle) costs.refresh_all(mesh);
   std::vector<int32_t> new_nodes, star, touched;
-  LocalCycleWorkspace cycle_workspace;  // the passes' cycles share their arrays
   // The long edges, measured in full once, then again only at the nodes each pass touched.
   LongEdgeSet long_edges(options.max_ratio);
   report.max_ratio_before = long_edges.rebuild(mesh, sizing);
@@ -260,7 +259,7 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
         mesh.tets_around_node(v, star);
         for (int32_t t : star) costs.refresh(mesh, t);
       }
-      local_cycle(mesh, costs, new_nodes, options.cycle, &touched, &cycle_workspace);
+      local_cycle(mesh, costs, new_nodes, options.cycle, &touched);
     }
     long_edges.update(mesh, sizing, touched);
     if (give_up) {
