@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/geometry.hpp"
+#include "common/reserve_headroom.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "smoothing/worker_pool.hpp"
 
@@ -44,6 +45,36 @@ bool flat_convex_quad(const double* a, const double* b, const double* r0, const 
 
 TopologyPass::TopologyPass(TetMesh& mesh, TetCosts& costs, const TopologyOptions& options)
     : mesh_(mesh), costs_(costs), options_(options) {}
+
+void TopologyPass::reset(const TopologyOptions& options) {
+  // A new pass has no verdict set: the listed ones are cleared, kept ones (never listed) by
+  // a fill.
+  if (options_.keep_verdicts) std::fill(checked_.begin(), checked_.end(), 0);
+  for (int32_t t : checked_list_)
+    if (static_cast<size_t>(t) < checked_.size()) checked_[t] = 0;
+  checked_list_.clear();
+  options_ = options;
+  stats_ = {};
+  composite_failed_.clear();
+  pool_ = nullptr;
+  reexamined_ = 0;
+  touched_ = nullptr;
+  cache_paused_ = false;
+  // Only run_batched sizes it (apply writes it when it is not empty).
+  node_changed_in_.clear();
+  // Every cached failure is void once the floor passes its count, and every node's change
+  // count is then below any later failure's, as the zeros of a new pass are. The stamps need
+  // no reset: a run compares them only with the heap entries it made itself.
+  begin_change();
+  cache_floor_ = change_clock_;
+  // The arrays are kept: room for the mesh as it is and the slots a few flips add.
+  const size_t slots = static_cast<size_t>(mesh_.tet_slot_count());
+  reserve_with_headroom(stamp_, slots);
+  reserve_with_headroom(checked_, slots);
+  reserve_with_headroom(failed_at_, slots);
+  reserve_with_headroom(failed_, slots);
+  reserve_with_headroom(node_changed_at_, static_cast<size_t>(mesh_.node_count()));
+}
 
 void TopologyPass::grow_slot_arrays() {
   const size_t slots = mesh_.tet_slot_count();
