@@ -1,6 +1,7 @@
 // TetMesh::check: the full validity test of a mesh (after building, after every optimize,
 // and in the tests), counting every failing element.
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -82,18 +83,25 @@ MeshCheck TetMesh::check(bool require_positive, int base, int threads) const {
   // thread only where it pays for its start; it only tells whether its half holds a problem,
   // which the calling thread then lists itself, in slot order.
   constexpr int32_t kMinSlotsForTwoThreads = 20000;
+  const int32_t half = slots / 2;
+  bool second_ok = true, second_ids_ok = true;
+  std::thread helper;
   if (threads >= 2 && slots >= kMinSlotsForTwoThreads) {
-    const int32_t half = slots / 2;
-    bool second_ok = true, second_ids_ok = true;
-    std::thread helper([&] {
-      try {
-        FailureList second;
-        check_tets(half, slots, second, second_ids_ok);
-        second_ok = second.empty();
-      } catch (...) {
-        second_ok = false;  // listed again below, where an error can reach the caller
-      }
-    });
+    try {
+      helper = std::thread([&] {
+        try {
+          FailureList second;
+          check_tets(half, slots, second, second_ids_ok);
+          second_ok = second.empty();
+        } catch (...) {
+          second_ok = false;  // listed again below, where an error can reach the caller
+        }
+      });
+    } catch (const std::system_error&) {
+      // No thread to be had: the serial check below.
+    }
+  }
+  if (helper.joinable()) {
     try {
       check_tets(0, half, failing, ids_in_range);
     } catch (...) {
