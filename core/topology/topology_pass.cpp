@@ -16,6 +16,25 @@ namespace tetmesh {
 
 namespace {
 
+// The edge failure table: 2^16 slots of 16 bytes, 1 MiB for any mesh (the repeats come from
+// the tets around one bad spot, searched close together in the worst-first order).
+constexpr int kEdgeFailureBits = 16;
+constexpr size_t kEdgeFailureSlots = size_t{1} << kEdgeFailureBits;
+
+uint64_t edge_key(int32_t a, int32_t b) {
+  const uint32_t lo = static_cast<uint32_t>(std::min(a, b)),
+                 hi = static_cast<uint32_t>(std::max(a, b));
+  return static_cast<uint64_t>(lo) << 32 | hi;
+}
+
+size_t edge_slot(uint64_t edge) {
+  return static_cast<size_t>((edge * 0x9E3779B97F4A7C15ull) >> (64 - kEdgeFailureBits));
+}
+
+}  // namespace
+
+namespace {
+
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // The two boundary triangles (a, b, r0) and (a, b, rm) of a boundary edge flip must lie in
@@ -89,10 +108,33 @@ void TopologyPass::grow_slot_arrays() {
   if (node_changed_at_.size() < nodes) node_changed_at_.resize(nodes, 0);
 }
 
+bool TopologyPass::edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const {
+  if (scratch.edge_failures.empty()) return false;
+  const uint64_t edge = edge_key(a, b);
+  const EdgeFailure& e = scratch.edge_failures[edge_slot(edge)];
+  return e.edge == edge && e.at >= cache_floor_ &&
+         (node_changed_at_[a] <= e.at || node_changed_at_[b] <= e.at);
+}
+
+void TopologyPass::note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const {
+  if (scratch.edge_failures.empty()) scratch.edge_failures.resize(kEdgeFailureSlots);
+  const uint64_t edge = edge_key(a, b);
+  scratch.edge_failures[edge_slot(edge)] = {edge, change_clock_};
+}
+
+void TopologyPass::count_edge_failures_reused() {
+  for (FlipScratch& s : scratch_) {
+    stats_.edge_failures_reused += s.edge_failures_reused;
+    s.edge_failures_reused = 0;
+  }
+}
+
 void TopologyPass::begin_change() {
   if (change_clock_ == UINT32_MAX) {  // wrapped: forget every cached failure
     std::fill(failed_at_.begin(), failed_at_.end(), 0);
     std::fill(node_changed_at_.begin(), node_changed_at_.end(), 0);
+    for (FlipScratch& s : scratch_)
+      std::fill(s.edge_failures.begin(), s.edge_failures.end(), EdgeFailure{});
     change_clock_ = cache_floor_ = 1;
   }
   ++change_clock_;
@@ -158,6 +200,7 @@ bool TopologyPass::run(const std::vector<int32_t>& candidates, std::vector<int32
   std::make_heap(heap_.begin(), heap_.end());
   touched_ = &touched_nodes;
   const bool finished = options_.batch > 0 ? run_batched(cancel) : run_serial(cancel);
+  count_edge_failures_reused();
   // The heap's capacity (16 bytes a candidate, up to half the tets) is not kept while the
   // smoother runs.
   std::vector<HeapEntry>().swap(heap_);
@@ -367,6 +410,7 @@ int64_t TopologyPass::run_composite(const std::vector<int32_t>& stuck, int budge
     // works, but the max is decided there); the others only the nodes that reshape a flip.
     improve_with_node_move(t, tried == 1);
   }
+  count_edge_failures_reused();
   return stats_.node_move_flips - before;
 }
 
@@ -596,6 +640,16 @@ bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
 
 bool TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
                                     FlipScratch& scratch) const {
+  const bool caching = options_.cache_failed_searches && !cache_paused_;
+  if (caching && edge_known_to_fail(scratch, a, b)) {
+    ++scratch.edge_failures_reused;
+    return true;
+  }
+  // A failure that depends only on the ring (its shape, its bound, the options).
+  auto ring_fails = [&] {
+    if (caching) note_edge_failure(scratch, a, b);
+    return true;
+  };
   if (options_.skip_checked) {
     // The tets across t's two faces at the edge are in its ring when the walk crosses those
     // faces (untagged, not on the hull): one of them checked fails the removal below
@@ -613,22 +667,23 @@ bool TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
   int kind;
   if (ring.closed) {
     const int n = static_cast<int>(ring.ring.size());
-    if (n < 3 || n > options_.max_ring) return true;
+    if (n < 3 || n > options_.max_ring) return ring_fails();
     kind = n == 3 ? 1 : n == 4 ? 2 : 3;
   } else {
-    if (!options_.boundary_flips) return true;
+    if (!options_.boundary_flips) return ring_fails();
     const int m = static_cast<int>(ring.tets.size());
-    if (m < 2 || m + 1 > options_.max_ring) return true;
+    if (m < 2 || m + 1 > options_.max_ring) return ring_fails();
     const int32_t f0 = ring.first_face, f1 = ring.last_face;
-    if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0) return true;
-    if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return true;
+    if (mesh_.neighbor(f0 >> 2, f0 & 3) >= 0 || mesh_.neighbor(f1 >> 2, f1 & 3) >= 0)
+      return ring_fails();
+    if (mesh_.face_tag(f0 >> 2, f0 & 3) != mesh_.face_tag(f1 >> 2, f1 & 3)) return ring_fails();
     if (!flat_convex_quad(std::as_const(mesh_).node(a), std::as_const(mesh_).node(b),
                           std::as_const(mesh_).node(ring.ring.front()),
                           std::as_const(mesh_).node(ring.ring.back()), options_.boundary_flatness))
-      return true;
+      return ring_fails();
     // The ring walk sees one fan of tets around (a, b); where two fans meet along the edge,
     // removing it from one would leave it in the other.
-    if (mesh_.node_nonmanifold(a) || mesh_.node_nonmanifold(b)) return true;
+    if (mesh_.node_nonmanifold(a) || mesh_.node_nonmanifold(b)) return ring_fails();
     unmatched_tag = mesh_.face_tag(f0 >> 2, f0 & 3);
     kind = 4;
   }
@@ -647,9 +702,9 @@ bool TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& 
   RingTriangulation result;
   if (options_.seed_ring_triangulation && kind != 1) {
     if (!triangulator.ear_clip_then_swap(options_.tolerance, result) || !(result.max_cost < bound))
-      return settled;
+      return settled && ring_fails();
   } else if (!triangulator.optimal(bound, result)) {
-    return settled;
+    return settled && ring_fails();
   }
   best.max_cost = result.max_cost;
   best.old_tets = ring.tets;

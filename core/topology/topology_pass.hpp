@@ -60,6 +60,9 @@ struct TopologyStats {
   // moved so that a flip of the tet opens up.
   int64_t node_move_flips = 0;
   int64_t multi_face_removals = 0;  // of 3 and more triangles
+  // Edge removals not searched because another tet of the ring had just failed the same one
+  // (TopologyPass::edge_known_to_fail).
+  int64_t edge_failures_reused = 0;
   int64_t total() const {
     return flips_2_3 + flips_3_2 + flips_4_4 + edge_removals + boundary_flips + multi_face_removals;
   }
@@ -127,10 +130,20 @@ class TopologyPass {
   };
 
   // What one thread needs to look for a flip: find_flip only reads the pass and the mesh.
+  // An edge removal that failed against its ring's own bound, at change count `at`.
+  struct EdgeFailure {
+    uint64_t edge = 0;  // (min node) << 32 | (max node); 0 for an empty slot
+    uint32_t at = 0;
+  };
+  // What one thread needs to look for a flip: find_flip only reads the pass and the mesh.
   struct FlipScratch {
     EdgeRing ring;
     RingWorkspace ring_workspace;
     MultiFaceRemoval multi_face;
+    // This thread's table of failed edge removals (TopologyPass::edge_known_to_fail), and
+    // the removals it skipped as known to fail since the last count_edge_failures_reused.
+    std::vector<EdgeFailure> edge_failures;
+    int64_t edge_failures_reused = 0;
   };
 
   bool run_serial(const std::function<bool()>& cancel);  // batch 0: one tet at a time
@@ -157,6 +170,10 @@ class TopologyPass {
   // A change of the mesh: begin_change() counts it, mark_changed() then lists the nodes of
   // every tet it replaced, made or reshaped (a node of it moved).
   void begin_change();
+  // True when the removal of edge (a, b) is known to fail against its ring's own bound.
+  bool edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const;
+  void note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const;
+  void count_edge_failures_reused();
   void mark_changed(const int32_t* nodes, size_t count);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
   void push(int32_t t);
@@ -205,6 +222,14 @@ class TopologyPass {
   mutable std::vector<uint16_t> failed_;
   uint32_t change_clock_ = 1, cache_floor_ = 1;
   bool cache_paused_ = false;  // trial positions of a composite move: nothing is cached
+  // Failed edge removals by edge, a table per thread (FlipScratch::edge_failures). A removal
+  // reads only the ring around the edge, and the ring's bound (its old max cost less the
+  // tolerance) does not depend on which of its tets asks: so a failure found from one tet of
+  // the ring holds for the others, under the rule of known_failures for an edge (valid while
+  // one end is unchanged since). Without it the other tets of a bad region searched the same
+  // rings again (17-27% of the removals on the benchmark meshes). A hash table of fixed size:
+  // a newer failure overwrites an older one in its slot, and only an entry with the same edge
+  // counts.
 };
 
 }  // namespace tetmesh

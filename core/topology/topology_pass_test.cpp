@@ -269,6 +269,7 @@ TEST(TopologyPass, CachedFailuresGiveTheMeshACachelessPassGives) {
       }
       EXPECT_GT(pass.stats().total(), 0);
       EXPECT_EQ(cached > 0, cache) << "batch " << setup.batch;
+      EXPECT_EQ(pass.stats().edge_failures_reused > 0, cache) << "batch " << setup.batch;
       if (!setup.boundary_flips) {
         EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << "batch " << setup.batch;
       } else {
@@ -284,6 +285,42 @@ TEST(TopologyPass, CachedFailuresGiveTheMeshACachelessPassGives) {
     }
     EXPECT_EQ(results[0], results[1])
         << "batch " << setup.batch << " boundary flips " << setup.boundary_flips;
+  }
+}
+
+// A failed edge removal is remembered by edge: another tet of the ring does not search the
+// ring again while it is unchanged, and does once a node of the ring has moved.
+TEST(TopologyPass, AFailedEdgeRemovalIsNotSearchedAgainFromAnotherTetOfItsRing) {
+  // Six nearly regular tets around the edge (0, 1): no flip improves them. Tets 0, 2 and 4
+  // have only that edge in common.
+  TetMesh m = edge_with_ring(6, 0.5);
+  TetCosts costs;
+  costs.cost_fn = quality::cost;
+  costs.refresh_all(m);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  TopologyOptions options;
+  options.keep_verdicts = true;
+  TopologyPass pass(m, costs, options);
+  std::vector<int32_t> touched;
+  ASSERT_TRUE(pass.run({0}, touched));
+  EXPECT_EQ(pass.stats().edge_failures_reused, 0);
+  ASSERT_TRUE(pass.run({2}, touched));
+  EXPECT_EQ(pass.stats().edge_failures_reused, 1);
+  EXPECT_EQ(pass.stats().total(), 0);
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  // Ring node 2 moves off the plane, reported as the smoother reports its moves.
+  m.node(2)[2] += 0.05;
+  std::vector<int32_t> star;
+  m.tets_around_node(2, star);
+  for (int32_t t : star) costs.refresh(m, t);
+  pass.invalidate_moved(star);
+  ASSERT_TRUE(pass.run({4}, touched));
+  EXPECT_EQ(pass.stats().edge_failures_reused, 1);
+  EXPECT_EQ(pass.stats().total(), 0);
+  EXPECT_TRUE(m.check().ok) << m.check().message;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t) {
+    EXPECT_GT(m.tet_volume(t), 0);
+    EXPECT_EQ(costs.cost[t], costs.compute(m, t));
   }
 }
 
