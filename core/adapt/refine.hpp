@@ -32,11 +32,11 @@ struct RefineOptions {
   int no_progress_passes = 3;
   // Stop, before a pass, when the last pass made at least 1 / stall_fraction splits and the
   // unprotected long edges changed by less than this fraction of them (up or down) with no new
-  // low of their max L (refine.cpp, stalled()). 0 (the default): never. 0.1 takes S09's
-  // refinement from 75 to 23 s of CPU and S08's whole generation from 222 to 33 s at the same
-  // max WCN (their bounds), S06 to 4.2958 from 4.3058, but S07's poles then end at WCN 665
-  // where the full refinement lets the apex points reach its bound, 135.74.
-  double stall_fraction = 0;
+  // low of their max L (refine.cpp, stalled()). 0: never. 0.1 takes S09's refinement from 75
+  // to 23 s of CPU and S08's whole generation from 222 to 33 s at the same max WCN (their
+  // bounds); S07's poles then end at WCN 665 after the apex stage's first pass, and its second
+  // pass (apex_insertion.hpp, interior_points) brings them to the bound, 135.7418.
+  double stall_fraction = 0.1;
 };
 
 enum class RefineStop : int {

@@ -1,6 +1,7 @@
 #include "generation/apex_insertion.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "common/status.hpp"
+#include "generation/interior_apex_points.hpp"
 #include "insertion/insertion.hpp"
 #include "quality/quality.hpp"
 #include "quality/surface_bound.hpp"
@@ -216,6 +218,12 @@ bool best_boundary_apex(const TetMesh& mesh, int32_t t, double& bound, double ap
   return std::isfinite(bound);
 }
 
+bool has_boundary_face(const TetMesh& mesh, int32_t t) {
+  for (int f = 0; f < 4; ++f)
+    if (mesh.face_is_boundary(t, f)) return true;
+  return false;
+}
+
 // The live tet with these four nodes, or -1.
 int32_t tet_with_nodes(const TetMesh& mesh, const int32_t nodes[4], std::vector<int32_t>& star) {
   if (mesh.node_tet(nodes[0]) < 0) return -1;
@@ -230,10 +238,12 @@ int32_t tet_with_nodes(const TetMesh& mesh, const int32_t nodes[4], std::vector<
 ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOptions& options) {
   if (!(options.target_wcn >= 1.0) || !(options.bound_fraction > 0.0) || options.max_tries < 0 ||
       options.max_failures_in_a_row < 1 ||
-      !(options.count_rise_min_drop >= 0 && options.count_rise_min_drop < 1))
+      !(options.count_rise_min_drop >= 0 && options.count_rise_min_drop < 1) ||
+      options.max_points_per_tet < 1 || options.max_rounds < 1)
     fail(Status::kInvalidArgument,
          "apex insertion: target_wcn must be >= 1, bound_fraction > 0, max_tries >= 0, "
-         "max_failures_in_a_row >= 1 and count_rise_min_drop in [0, 1)");
+         "max_failures_in_a_row >= 1, count_rise_min_drop in [0, 1), max_points_per_tet >= 1 "
+         "and max_rounds >= 1");
   ApexInsertionReport report;
   const double target_cost = 1.0 - 1.0 / options.target_wcn;
   TetCosts costs;
@@ -242,26 +252,6 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
   report.max_wcn_before = quality::wcn_of_cost(costs.max_cost(mesh));
   std::vector<double> now = worst_costs(mesh, costs, target_cost);
   report.above_before = static_cast<int64_t>(now.size());
-
-  // The tets above the target with a boundary face, worst first, by their nodes: a kept
-  // try renumbers slots, so a candidate is found again by its nodes.
-  struct Candidate {
-    double cost;
-    int32_t nodes[4];
-  };
-  std::vector<Candidate> candidates;
-  for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
-    if (!mesh.tet_alive(t) || !(costs.cost[t] > target_cost)) continue;
-    bool boundary = false;
-    for (int f = 0; f < 4; ++f) boundary = boundary || mesh.face_is_boundary(t, f);
-    if (!boundary) continue;
-    Candidate c{costs.cost[t], {}};
-    std::copy(mesh.tet(t), mesh.tet(t) + 4, c.nodes);
-    candidates.push_back(c);
-  }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.cost > b.cost; });
-  report.candidates = static_cast<int64_t>(candidates.size());
 
   // Runs change() (false: it did nothing) and keeps its result if better, else puts the mesh
   // back: by the undo log, or (undo_by_copy) from copies of the mesh and the costs.
@@ -306,37 +296,111 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     return keep;
   };
 
+  // The tets above the target with a boundary face (or, with_boundary_face false, with none),
+  // worst first, by their nodes: a kept try renumbers slots, so a candidate is found again by
+  // its nodes.
+  struct Candidate {
+    double cost;
+    int32_t nodes[4];
+  };
+  std::vector<Candidate> candidates;
+  // The first pass's candidates have a boundary face; the second pass's are all the others
+  // and, for edge splits, the boundary tets too.
+  auto gather = [&](bool first_pass) {
+    candidates.clear();
+    for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
+      if (!mesh.tet_alive(t) || !(costs.cost[t] > target_cost)) continue;
+      if (first_pass && !has_boundary_face(mesh, t)) continue;
+      Candidate c{costs.cost[t], {}};
+      std::copy(mesh.tet(t), mesh.tet(t) + 4, c.nodes);
+      candidates.push_back(c);
+    }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.cost > b.cost; });
+  };
+
   std::vector<int32_t> star;
+  std::vector<std::array<double, 3>> points;
   // One workspace for every try's cycle: each would otherwise fill arrays of the whole mesh.
   adapt::LocalCycleWorkspace cycle_workspace;
-  int failures_in_a_row = 0;
-  for (const Candidate& c : candidates) {
-    if (report.tried >= options.max_tries || failures_in_a_row >= options.max_failures_in_a_row)
-      break;
-    // Still there, and still above the target?
-    const int32_t t = tet_with_nodes(mesh, c.nodes, star);
-    if (t < 0 || !(costs.cost[t] > target_cost)) continue;
-    double bound, apex[3];
-    if (!best_boundary_apex(mesh, t, bound, apex)) continue;
-    if (!(bound < options.bound_fraction * quality::wcn_of_cost(costs.cost[t]))) continue;
-
-    const bool keep = attempt([&] {
-      const int32_t node = mesh.add_nodes(apex, 1);
-      PointInserter inserter(mesh);
-      inserter.require_float_positive = true;
-      inserter.set_hint(t);
-      if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) {
-        ++report.not_inserted;
-        return false;
+  ConeScratch cone_scratch;
+  // The cycle at a new node, its star's costs refreshed first.
+  auto cycle_at = [&](int32_t node) {
+    mesh.tets_around_node(node, star);
+    for (int32_t s : star) costs.refresh(mesh, s);
+    adapt::local_cycle(mesh, costs, {node}, cycle, nullptr, &cycle_workspace);
+  };
+  // One pass over the candidates: each one's tries in turn until one is kept. The first pass
+  // tries each tet's best boundary apex by Bowyer-Watson; the second, at every tet, the
+  // points of interior_candidate_points, each inserted by a cone over a cavity around the
+  // tet (insert_by_cone: S07's worst tets at the poles are out of reach of Bowyer-Watson).
+  // Returns the tries kept.
+  auto pass = [&](bool first_pass) {
+    gather(first_pass);
+    (first_pass ? report.candidates : report.interior_candidates) +=
+        static_cast<int64_t>(candidates.size());
+    int64_t tried = 0, kept = 0;
+    int failures_in_a_row = 0;
+    auto out_of_budget = [&] {
+      return tried >= options.max_tries || failures_in_a_row >= options.max_failures_in_a_row;
+    };
+    for (const Candidate& c : candidates) {
+      if (out_of_budget()) break;
+      // Still there, and still above the target?
+      const int32_t t = tet_with_nodes(mesh, c.nodes, star);
+      if (t < 0 || !(costs.cost[t] > target_cost)) continue;
+      const double below = options.bound_fraction * quality::wcn_of_cost(costs.cost[t]);
+      points.clear();
+      const int64_t kept_before = kept;
+      if (first_pass) {
+        double bound, apex[3] = {0, 0, 0};
+        if (!best_boundary_apex(mesh, t, bound, apex) || !(bound < below)) continue;
+        points.push_back({apex[0], apex[1], apex[2]});
+      } else {
+        interior_candidate_points(mesh, t, below, options.max_points_per_tet, points);
       }
-      ++report.tried;
-      mesh.tets_around_node(node, star);
-      for (int32_t s : star) costs.refresh(mesh, s);
-      adapt::local_cycle(mesh, costs, {node}, cycle, nullptr, &cycle_workspace);
-      return true;
-    });
-    report.kept += keep;
-    failures_in_a_row = keep ? 0 : failures_in_a_row + 1;
+      for (const auto& point : points) {
+        if (out_of_budget()) break;
+        const bool keep = attempt([&] {
+          const int32_t node = mesh.add_nodes(point.data(), 1);
+          if (!first_pass) {
+            if (!insert_by_cone(mesh, t, node, options.max_cavity_tets, cone_scratch)) {
+              ++report.not_inserted;
+              return false;
+            }
+          } else {
+            PointInserter inserter(mesh);
+            inserter.require_float_positive = true;
+            inserter.set_hint(t);
+            if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) {
+              ++report.not_inserted;
+              return false;
+            }
+          }
+          ++tried;
+          cycle_at(node);
+          return true;
+        });
+        kept += keep;
+        if (first_pass) failures_in_a_row = keep ? 0 : failures_in_a_row + 1;
+        if (keep) break;  // t is gone
+      }
+      // In the second pass a tet fails once, when all its tries failed.
+      if (!first_pass && !points.empty())
+        failures_in_a_row = kept > kept_before ? 0 : failures_in_a_row + 1;
+    }
+    report.tried += tried;
+    report.kept += kept;
+    if (!first_pass) {
+      report.interior_tried += tried;
+      report.interior_kept += kept;
+    }
+    return kept;
+  };
+  for (int round = 0; round < options.max_rounds; ++round) {
+    ++report.rounds;
+    pass(true);
+    if (!options.interior_points || pass(false) == 0) break;
   }
   // Then, if points were kept, the local cycle at every tet still above the target, boundary
   // or not: the optimizer before this stopped when the plateau held its max, so tets below it

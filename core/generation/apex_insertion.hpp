@@ -13,6 +13,7 @@
 // max by 3e-4 and left 4,426 tets above WCN 2 where there were 4,061.) Last, when points were kept,
 // the local cycle runs at every tet still above the target, kept by the same rule. So the surface,
 // the fixed and boundary nodes are unchanged, the max cost does not rise, and no tet is inverted.
+// A second pass gives every bad tet other points, inserted by a cone (interior_points below).
 #pragma once
 
 #include <cstdint>
@@ -44,13 +45,31 @@ struct ApexInsertionOptions {
   // (The log: S09's 364 tries on 2.3M tets 16.6 -> 4.2 s CPU, S08's 400 on 0.7M 16.6 -> 12.8,
   // the same output meshes byte for byte.)
   bool undo_by_copy = false;
+  // Then a second pass over every tet above the target, boundary face or not, with the points
+  // of interior_candidate_points (its faces' best apexes on both sides, its circumcentre, its
+  // longest edge's midpoint), each inserted by a cone over a cavity around the tet
+  // (insert_by_cone), with the same keep-or-roll-back rule and budget; its stop counts tets,
+  // not points. While that pass keeps a point, both passes run again (a fixed worst tet lets the
+  // next worst, often a boundary one, be tried), up to max_rounds rounds. Why: with the
+  // refinement's stall stop (refine.hpp) S07's worst tet, WCN 665, has no boundary face, so
+  // the first pass has nothing for it and stops on its 12 failures; the next, 614, has two
+  // faces on the cavity sphere and all four nodes on it, so its circumsphere is about that
+  // sphere and no point of the domain takes it by Bowyer-Watson. With this pass S07 ends at
+  // its bound, 135.7418 (3 rounds, 22 of 246 second-pass points kept on the 500k tets).
+  bool interior_points = true;
+  int max_points_per_tet = 10;  // of a tet in the second pass, tried until one is kept
+  int max_rounds = 4;
+  int max_cavity_tets = 64;  // of a second-pass point's cone (insert_by_cone)
 };
 
 struct ApexInsertionReport {
-  int64_t candidates = 0;     // tets above the target with a face that can do better
-  int64_t not_inserted = 0;   // apexes Bowyer-Watson refused (outside, flat, duplicate)
-  int64_t tried = 0;          // points inserted and cycled
-  int64_t kept = 0;           // tries kept (a lexicographically better list of bad tets)
+  int64_t candidates = 0;  // first passes: tets above the target with a boundary face (all rounds)
+  int64_t not_inserted = 0;         // apexes Bowyer-Watson refused (outside, flat, duplicate)
+  int64_t tried = 0;                // points inserted and cycled
+  int64_t kept = 0;                 // tries kept (a lexicographically better list of bad tets)
+  int64_t interior_candidates = 0;  // the second passes' tets (all rounds)
+  int64_t interior_tried = 0, interior_kept = 0;  // their points (also in tried and kept)
+  int rounds = 0;
   bool cleanup_kept = false;  // the final local cycle at the tets left above the target, kept
   int64_t above_before = 0, above_after = 0;  // tets above target_wcn
   double max_wcn_before = 0, max_wcn_after = 0;

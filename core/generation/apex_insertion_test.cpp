@@ -126,7 +126,7 @@ TEST(ApexInsertion, TriesThatDoNotHelpAreUndoneExactly) {
   o.target_wcn = 1.2;
   const ApexInsertionReport r = insert_boundary_apexes(m, o);
   EXPECT_EQ(r.candidates, 6);
-  EXPECT_EQ(r.tried, 6);
+  EXPECT_EQ(r.tried - r.interior_tried, 6);  // the boundary apexes; then the second pass's
   EXPECT_EQ(r.kept, 0);
   EXPECT_EQ(r.above_after, r.above_before);
   EXPECT_EQ(m.coordinates(), xyz);

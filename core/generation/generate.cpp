@@ -457,8 +457,10 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
     if (log)
       log(LogLevel::kInfo,
           "apex points: " + std::to_string(apex.kept) + " kept of " + std::to_string(apex.tried) +
-              " tried (" + std::to_string(apex.candidates) +
-              " candidates), tets above WCN 2: " + std::to_string(apex.above_before) + " -> " +
+              " tried (" + std::to_string(apex.candidates) + " candidates; " +
+              std::to_string(apex.interior_kept) + " of " + std::to_string(apex.interior_tried) +
+              " in second passes, " + std::to_string(apex.rounds) +
+              " rounds), tets above WCN 2: " + std::to_string(apex.above_before) + " -> " +
               std::to_string(apex.above_after) + ", max WCN " +
               std::to_string(apex.max_wcn_before) + " -> " + std::to_string(apex.max_wcn_after));
   }
