@@ -159,7 +159,8 @@ bool stalled(const RefineOptions& options, int64_t last_splits, int64_t last_unp
              const RefinePass& counts, double lowest_max) {
   if (!(options.stall_fraction > 0) || last_unprotected < 0) return false;
   const double splits = static_cast<double>(last_splits);
-  if (splits * options.stall_fraction < 1) return false;  // too few splits to judge
+  if (splits * options.stall_fraction < 1) return false;     // too few splits to judge
+  if (last_splits < options.stall_min_splits) return false;  // a cheap pass: let it run
   const int64_t unprotected = counts.long_edges - counts.protected_edges;
   const double change = std::abs(static_cast<double>(unprotected - last_unprotected));
   return change < options.stall_fraction * splits &&

@@ -282,6 +282,7 @@ TEST(RefineToSize, StallStopEndsThePingPongBeforeTheNoProgressRule_S09Refinement
   const Snapshot before = snapshot(m, {});
   RefineOptions with_stall_stop;
   with_stall_stop.stall_fraction = 0.1;
+  with_stall_stop.stall_min_splits = 0;  // this box's passes are small
   const RefineReport r = refine_to_size(m, h, with_stall_stop);
   expect_invariants(m, before, {}, true);
   EXPECT_EQ(r.stop, RefineStop::kNoProgress) << refine_stop_name(r.stop);
@@ -290,6 +291,25 @@ TEST(RefineToSize, StallStopEndsThePingPongBeforeTheNoProgressRule_S09Refinement
   EXPECT_LT(r.splits, old_rule.splits);
   // The passes it leaves out gained no more than a tenth of their splits each.
   EXPECT_LE(r.long_left, old_rule.long_left + (old_rule.splits - r.splits) / 10 + 1);
+}
+
+// By default (stall_fraction 0.1, stall_min_splits 500) the stall stop leaves passes of fewer
+// splits alone: this box, as S01, refines exactly as with the no-progress rule only.
+TEST(RefineToSize, StallStopLeavesSmallPassesAlone_S01MedianWithTheFullRefinement) {
+  const LinearSizing h(0.4, 0.3, 0, 4);
+  RefineOptions no_progress_rule_only;
+  no_progress_rule_only.stall_fraction = 0;
+  TetMesh reference = tagged_box(4, 0.2, true);
+  const RefineReport old_rule = refine_to_size(reference, h, no_progress_rule_only);
+  TetMesh m = tagged_box(4, 0.2, true);
+  const Snapshot before = snapshot(m, {});
+  const RefineOptions defaults;
+  ASSERT_GT(defaults.stall_fraction, 0);
+  const RefineReport r = refine_to_size(m, h, defaults);
+  expect_invariants(m, before, {}, true);
+  EXPECT_EQ(r.passes, old_rule.passes);
+  EXPECT_EQ(r.splits, old_rule.splits);
+  EXPECT_EQ(m.live_tet_nodes(), reference.live_tet_nodes());
 }
 
 // ... and it must not end a large refinement whose long-edge count grows for a while as the
@@ -306,6 +326,7 @@ TEST(RefineToSize, GrowingLongEdgeCountIsNotMistakenForNoProgress) {
   RefineOptions options = never;
   options.no_progress_passes = RefineOptions{}.no_progress_passes;
   options.stall_fraction = 0.1;
+  options.stall_min_splits = 0;
   TetMesh m = tagged_box(2, 0.0);
   const Snapshot before = snapshot(m, {});
   const RefineReport r = refine_to_size(m, h, options);
