@@ -156,11 +156,12 @@ void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
 // (21,154 splits, 62 s). A count that grows fast is the halving of a coarse mesh's longest
 // edges, not a stall (RefineToSize.GrowingLongEdgeCountIsNotMistakenForNoProgress).
 bool stalled(const RefineOptions& options, int64_t last_splits, int64_t last_unprotected,
-             const RefinePass& counts, double lowest_max) {
+             const RefinePass& counts, double lowest_max, int64_t tets) {
   if (!(options.stall_fraction > 0) || last_unprotected < 0) return false;
   const double splits = static_cast<double>(last_splits);
-  if (splits * options.stall_fraction < 1) return false;     // too few splits to judge
-  if (last_splits < options.stall_min_splits) return false;  // a cheap pass: let it run
+  if (splits * options.stall_fraction < 1) return false;  // too few splits to judge
+  // A pass that big a share of the mesh is still reshaping it.
+  if (splits >= options.stall_max_split_share * static_cast<double>(tets)) return false;
   const int64_t unprotected = counts.long_edges - counts.protected_edges;
   const double change = std::abs(static_cast<double>(unprotected - last_unprotected));
   return change < options.stall_fraction * splits &&
@@ -214,7 +215,8 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
     plan.midpoints.clear();
     RefinePass counts = plan_pass(mesh, long_edges.edges(), options, plan, plan_scratch);
     if (counts.long_edges > counts.protected_edges && !plan.cavities.empty() &&
-        stalled(options, last_splits, last_unprotected, counts, lowest_max)) {
+        stalled(options, last_splits, last_unprotected, counts, lowest_max,
+                mesh.live_tet_count())) {
       report.stop = RefineStop::kNoProgress;  // before this pass's splits: it costs nothing
       break;
     }

@@ -37,11 +37,12 @@ struct RefineOptions {
   // bounds); S07's poles then end at WCN 665 after the apex stage's first pass, and its second
   // pass (apex_insertion.hpp, interior_points) brings them to the bound, 135.7418.
   double stall_fraction = 0.1;
-  // ... and only when that pass made at least this many splits: passes that small are cheap,
-  // and stopping them costs the bulk of the mesh (S01, ~270 splits a pass on 15k tets: the
-  // stall stop saved 1.5 s of CPU and left median WCN 2.28, p80 5.01 where the full
-  // refinement gives 2.12, 4.62). S07's, S08's and S09's passes make 1,200 and more.
-  int64_t stall_min_splits = 500;
+  // ... and only when that pass's splits were fewer than this fraction of the mesh's tets: a
+  // stall churns a thin layer (S06's last pass split 322 edges on ~550k tets, S09's ~1,250 on
+  // 2M, S07's ~1,300 on 450k), while a pass of a small mesh still reshapes its bulk (S01: 279
+  // on 10k tets; the stall stop there saved 1.5 s of CPU and left median WCN 2.28, p80 5.01
+  // where the full refinement gives 2.12, 4.62). Infinity: any pass; 0: none.
+  double stall_max_split_share = 0.01;
 };
 
 enum class RefineStop : int {

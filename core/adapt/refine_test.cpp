@@ -282,7 +282,7 @@ TEST(RefineToSize, StallStopEndsThePingPongBeforeTheNoProgressRule_S09Refinement
   const Snapshot before = snapshot(m, {});
   RefineOptions with_stall_stop;
   with_stall_stop.stall_fraction = 0.1;
-  with_stall_stop.stall_min_splits = 0;  // this box's passes are small
+  with_stall_stop.stall_max_split_share = HUGE_VAL;  // this box's passes are a big share
   const RefineReport r = refine_to_size(m, h, with_stall_stop);
   expect_invariants(m, before, {}, true);
   EXPECT_EQ(r.stop, RefineStop::kNoProgress) << refine_stop_name(r.stop);
@@ -293,8 +293,9 @@ TEST(RefineToSize, StallStopEndsThePingPongBeforeTheNoProgressRule_S09Refinement
   EXPECT_LE(r.long_left, old_rule.long_left + (old_rule.splits - r.splits) / 10 + 1);
 }
 
-// By default (stall_fraction 0.1, stall_min_splits 500) the stall stop leaves passes of fewer
-// splits alone: this box, as S01, refines exactly as with the no-progress rule only.
+// By default (stall_fraction 0.1, stall_max_split_share 0.01) the stall stop leaves passes that
+// split a large share of the mesh alone: this small box, as S01, refines exactly as with the
+// no-progress rule only.
 TEST(RefineToSize, StallStopLeavesSmallPassesAlone_S01MedianWithTheFullRefinement) {
   const LinearSizing h(0.4, 0.3, 0, 4);
   RefineOptions no_progress_rule_only;
@@ -326,7 +327,7 @@ TEST(RefineToSize, GrowingLongEdgeCountIsNotMistakenForNoProgress) {
   RefineOptions options = never;
   options.no_progress_passes = RefineOptions{}.no_progress_passes;
   options.stall_fraction = 0.1;
-  options.stall_min_splits = 0;
+  options.stall_max_split_share = HUGE_VAL;
   TetMesh m = tagged_box(2, 0.0);
   const Snapshot before = snapshot(m, {});
   const RefineReport r = refine_to_size(m, h, options);
