@@ -319,6 +319,19 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
                      [](const Candidate& a, const Candidate& b) { return a.cost > b.cost; });
   };
 
+  // The cost of the surface's bound on the max (quality::surface_wcn_bound): no tet can do
+  // better than its boundary face's best apex.
+  std::vector<int32_t> boundary_tris, boundary_tags;
+  mesh.boundary_faces(boundary_tris, boundary_tags);
+  const std::vector<double>& xyz = mesh.coordinates();
+  // Within 1e-6 of it is at it (S03's max 2.578498 is its bound).
+  const double bound_wcn =
+      quality::surface_wcn_bound(xyz.data(), boundary_tris.data(), boundary_tags.size()).bound;
+  // The worst cost above the target now (0: none).
+  auto worst_cost = [&] {
+    const std::vector<double>& list = ledger ? ledger->worst() : now;
+    return list.empty() ? 0.0 : list.front();
+  };
   std::vector<int32_t> star;
   std::vector<std::array<double, 3>> points;
   // One workspace for every try's cycle: each would otherwise fill arrays of the whole mesh.
@@ -349,6 +362,13 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
       // Still there, and still above the target?
       const int32_t t = tet_with_nodes(mesh, c.nodes, star);
       if (t < 0 || !(costs.cost[t] > target_cost)) continue;
+      // The second pass is for a max above the surface's bound only: its tries at tets below
+      // the worst, or at a max already at the bound, kept points that pushed the bulk up (S03,
+      // at its bound: 69 points, median 1.1468 -> 1.1506, p80 1.2851 -> 1.2959; 4 points at
+      // the max, 1.1486 and 1.2887).
+      if (!first_pass && (costs.cost[t] < worst_cost() ||
+                          !(quality::wcn_of_cost(costs.cost[t]) > bound_wcn * (1 + 1e-6))))
+        break;
       const double below = options.bound_fraction * quality::wcn_of_cost(costs.cost[t]);
       points.clear();
       const int64_t kept_before = kept;

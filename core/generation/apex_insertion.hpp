@@ -45,7 +45,8 @@ struct ApexInsertionOptions {
   // (The log: S09's 364 tries on 2.3M tets 16.6 -> 4.2 s CPU, S08's 400 on 0.7M 16.6 -> 12.8,
   // the same output meshes byte for byte.)
   bool undo_by_copy = false;
-  // Then a second pass over every tet above the target, boundary face or not, with the points
+  // Then, while the max is above the surface's bound (quality::surface_wcn_bound), a second
+  // pass over the worst tets of the mesh (ties of the max), boundary face or not, with the points
   // of interior_candidate_points (its faces' best apexes on both sides, its circumcentre, its
   // longest edge's midpoint), each inserted by a cone over a cavity around the tet
   // (insert_by_cone), with the same keep-or-roll-back rule and budget; its stop counts tets,
