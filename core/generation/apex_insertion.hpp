@@ -56,7 +56,8 @@ struct ApexInsertionOptions {
   // the first pass has nothing for it and stops on its 12 failures; the next, 614, has two
   // faces on the cavity sphere and all four nodes on it, so its circumsphere is about that
   // sphere and no point of the domain takes it by Bowyer-Watson. With this pass S07 ends at
-  // its bound, 135.7418 (3 rounds, 22 of 246 second-pass points kept on the 500k tets).
+  // its bound, 135.7418 (on the 500k tets the stage without it left at 665.1: 4 rounds, 16 of
+  // 20 second-pass points kept, 3.5 s of CPU).
   bool interior_points = true;
   int max_points_per_tet = 10;  // of a tet in the second pass, tried until one is kept
   int max_rounds = 4;
