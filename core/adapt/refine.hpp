@@ -32,11 +32,17 @@ struct RefineOptions {
   int no_progress_passes = 3;
   // Stop, before a pass, when the last pass made at least 1 / stall_fraction splits and the
   // unprotected long edges changed by less than this fraction of them (up or down) with no new
-  // low of their max L (refine.cpp, stalled()). 0 (the default): never. 0.1 takes S09's
-  // refinement from 75 to 23 s of CPU and S08's whole generation from 222 to 33 s at the same
-  // max WCN (their bounds), S06 to 4.2958 from 4.3058, but S07's poles then end at WCN 665
-  // where the full refinement lets the apex points reach its bound, 135.74.
-  double stall_fraction = 0;
+  // low of their max L (refine.cpp, stalled()). 0: never. 0.1 takes S09's refinement from 75
+  // to 23 s of CPU and S08's whole generation from 222 to 33 s at the same max WCN (their
+  // bounds); S07's poles then end at WCN 665 after the apex stage's first pass, and its second
+  // pass (apex_insertion.hpp, interior_points) brings them to the bound, 135.7418.
+  double stall_fraction = 0.1;
+  // ... and only when that pass's splits were fewer than this fraction of the mesh's tets: a
+  // stall churns a thin layer (S06's last pass split 322 edges on ~550k tets, S09's ~1,250 on
+  // 2M, S07's ~1,300 on 450k), while a pass of a small mesh still reshapes its bulk (S01: 279
+  // on 10k tets; the stall stop there saved 1.5 s of CPU and left median WCN 2.28, p80 5.01
+  // where the full refinement gives 2.12, 4.62). Infinity: any pass; 0: none.
+  double stall_max_split_share = 0.01;
 };
 
 enum class RefineStop : int {
