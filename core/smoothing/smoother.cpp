@@ -131,13 +131,20 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
     int64_t moved = 0;
     for (size_t c = 0; c + 1 < class_offsets_.size(); ++c) {
       work_.clear();
+      // Each item's room in new_touched_: its star's size (the tets it may report).
+      new_touched_offsets_.assign(1, 0);
       for (int32_t k = class_offsets_[c]; k < class_offsets_[c + 1]; ++k) {
         const int32_t i = class_items_[k];
         if (marked_[marked[i]] != 1) continue;
         marked_[marked[i]] = 2;
         work_.push_back(i);
+        new_touched_offsets_.push_back(new_touched_offsets_.back() + star_offsets_[i + 1] -
+                                       star_offsets_[i]);
       }
       accepted_.assign(work_.size(), 0);
+      new_touched_counts_.resize(work_.size());
+      if (new_touched_.size() < static_cast<size_t>(new_touched_offsets_.back()))
+        new_touched_.resize(static_cast<size_t>(new_touched_offsets_.back()));
       const double floor =
           options_.distribution ? options_.distribution_skip_below : options_.skip_below;
       const bool skip_good = floor >= 0;
@@ -163,7 +170,21 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           else
             accepted_[w] = inline_cost ? move_guarded<true>(v, star, count, worst, scratch)
                                        : move_guarded<false>(v, star, count, worst, scratch);
-          if (accepted_[w]) mark_star_changed(star, count, remember);
+          if (accepted_[w]) {
+            mark_star_changed(star, count, remember);
+            // The star's tets not yet reported this run, in star order. The stars of one
+            // colour are disjoint, so no other thread reads or writes these tets' marks, and
+            // which tets are new does not depend on the other items of the colour: the list
+            // appended below in item order is the one a serial loop would make.
+            int32_t* out = new_touched_.data() + new_touched_offsets_[w];
+            int32_t fresh = 0;
+            for (int j = 0; j < count; ++j)
+              if (!touched_mark_[star[j]]) {
+                touched_mark_[star[j]] = 1;
+                out[fresh++] = star[j];
+              }
+            new_touched_counts_[w] = fresh;
+          }
         }
       };
       // Below some tens of nodes a thread costs more than it saves.
@@ -181,14 +202,12 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
         }
         ++stats_.attempts;
         if (!accepted_[w]) continue;
-        const int32_t i = work_[w];
-        const int32_t* star = star_tets_.data() + star_offsets_[i];
-        const int count = star_offsets_[i + 1] - star_offsets_[i];
         ++moved;
         ++stats_.moves;
-        moved_.push_back(marked[i]);
+        moved_.push_back(marked[work_[w]]);
         if (options_.distribution) ++stats_.distribution_moves;
-        add_touched(star, count, touched_tets);
+        const int32_t* fresh = new_touched_.data() + new_touched_offsets_[w];
+        touched_tets.insert(touched_tets.end(), fresh, fresh + new_touched_counts_[w]);
       }
     }
     if (moved == 0) break;
@@ -203,6 +222,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
   // run between smoothing runs: they were part of the optimizer's memory peak.
   std::vector<int32_t>().swap(star_tets_);
   std::vector<int32_t>().swap(star_offsets_);
+  std::vector<int32_t>().swap(new_touched_);
   return completed;
 }
 

@@ -146,6 +146,9 @@ class Smoother {
   std::vector<int32_t> work_;                         // the items of one class to try
   std::vector<int32_t> node_index_;                   // colour_nodes' scratch, per node
   std::vector<uint8_t> accepted_;                     // per item of work_
+  // Per item of work_: the tets its accepted move reports as touched (written by the colour's
+  // parallel loop at the item's offset, appended after it in item order).
+  std::vector<int32_t> new_touched_, new_touched_offsets_, new_touched_counts_;
   std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
   std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
   std::vector<int32_t> moved_;        // the last run's accepted moves, by node

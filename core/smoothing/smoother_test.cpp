@@ -268,6 +268,8 @@ TEST(Smoother, NeighbourOfANodeMovedInAnotherRunIsTriedAgain) {
 TEST(Smoother, SameResultForAnyThreadCount) {
   std::vector<double> xyz[3];
   int64_t moves[3] = {0, 0, 0}, tries[3] = {0, 0, 0};
+  // The touched tets, in the order reported (written by the colours' parallel loops).
+  std::vector<int32_t> touched_lists[3];
   for (int threads = 1; threads <= 3; ++threads) {
     TetCosts costs;
     TetMesh m = box_mesh_with_costs(7, 31, costs);
@@ -288,6 +290,7 @@ TEST(Smoother, SameResultForAnyThreadCount) {
     xyz[i] = m.coordinates();
     moves[i] = s.stats().moves;
     tries[i] = s.stats().attempts;
+    touched_lists[i] = touched;
     for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
     EXPECT_TRUE(m.check().ok);
   }
@@ -296,7 +299,9 @@ TEST(Smoother, SameResultForAnyThreadCount) {
     EXPECT_EQ(moves[i], moves[0]);
     EXPECT_EQ(tries[i], tries[0]);
     EXPECT_EQ(xyz[i], xyz[0]);
+    EXPECT_EQ(touched_lists[i], touched_lists[0]);
   }
+  EXPECT_FALSE(touched_lists[0].empty());
 }
 
 // quality::cost itself, behind another address: the smoother then evaluates its trials through

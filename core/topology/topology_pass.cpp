@@ -257,12 +257,21 @@ void TopologyPass::invalidate_moved(const std::vector<int32_t>& moved_tets) {
   for (int32_t s : moved_tets)
     if (s >= 0 && s < mesh_.tet_slot_count() && mesh_.tet_alive(s))
       for (int k = 0; k < 4; ++k) near_[mesh_.tet(s)[k]] = 1;
-  // A tet sharing an edge with a moved tet has that edge's two nodes in it.
-  for (int32_t t = 0; t < mesh_.tet_slot_count(); ++t) {
-    if (!checked_[t] || !mesh_.tet_alive(t)) continue;
-    const int32_t* n = mesh_.tet(t);
-    if (near_[n[0]] + near_[n[1]] + near_[n[2]] + near_[n[3]] >= 2) checked_[t] = 0;
-  }
+  // A tet sharing an edge with a moved tet has that edge's two nodes in it. Each slot's
+  // verdict depends on that slot and near_ alone, so the scan splits into chunks of slots.
+  auto drop_range = [this](size_t begin, size_t end, int) {
+    for (size_t t = begin; t < end; ++t) {
+      if (!checked_[t] || !mesh_.tet_alive(static_cast<int32_t>(t))) continue;
+      const int32_t* n = mesh_.tet(static_cast<int32_t>(t));
+      if (near_[n[0]] + near_[n[1]] + near_[n[2]] + near_[n[3]] >= 2) checked_[t] = 0;
+    }
+  };
+  const size_t slots = static_cast<size_t>(mesh_.tet_slot_count());
+  constexpr size_t kSerialSlotsBelow = 1 << 15;  // a small mesh's scan is not worth the wake-up
+  if (pool_ && pool_->size() > 1 && slots >= kSerialSlotsBelow)
+    pool_->run(slots, pool_->size(), drop_range);
+  else
+    drop_range(0, slots, 0);
   begin_change();
   for (int32_t s : moved_tets)
     if (s >= 0 && s < mesh_.tet_slot_count() && mesh_.tet_alive(s)) mark_changed(mesh_.tet(s), 4);

@@ -225,6 +225,38 @@ TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
   EXPECT_EQ(results[0], results[1]);
 }
 
+// invalidate_moved drops the verdicts near moved tets in chunks of slots on the pool's threads
+// once the mesh has 2^15 slots: the verdicts it leaves, and so the mesh the next runs make,
+// must be those of one thread.
+TEST(TopologyPass, VerdictsDroppedOnTwoThreadsGiveTheMeshOneThreadGives) {
+  std::vector<std::vector<int32_t>> results;
+  for (int threads : {1, 2}) {
+    TetCosts costs;
+    TetMesh m =
+        box_mesh_with_costs(18, 9, costs, 0.2);  // 6 * 17^3 = 29478 tets, more slots after flips
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    TopologyOptions options;
+    options.keep_verdicts = true;
+    WorkerPool pool(threads);
+    TopologyPass pass(m, costs, options);
+    pass.set_pool(&pool);
+    std::vector<int32_t> all, touched;
+    for (int round = 0; round < 3; ++round) {
+      all.clear();
+      for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+        if (m.tet_alive(t)) all.push_back(t);
+      ASSERT_TRUE(pass.run(all, touched));
+      pass.invalidate_moved(nudge_nodes(m, costs, 100 + round, 29, round % 3));
+    }
+    EXPECT_GE(m.tet_slot_count(), 1 << 15);  // the last scan ran in chunks
+    ASSERT_TRUE(pass.run(all, touched));
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << threads;
+    EXPECT_GT(pass.stats().total(), 0);
+    results.push_back(m.live_tet_nodes());
+  }
+  EXPECT_EQ(results[0], results[1]);
+}
+
 // The cached failed searches are only a shortcut: with them the pass must make the very mesh
 // it makes searching everything again, through runs, reported node moves, composite moves and
 // parallel batches, with multi-face removal and with boundary flips.
