@@ -106,10 +106,11 @@ class Smoother {
   // Per-thread scratch of a move.
   struct Scratch {
     std::vector<double> trial_costs;
-    std::vector<Vec3> gradients;   // of the nearly-worst tets, or of the whole star
-    std::vector<int> order;        // star positions in the order a trial evaluates them
-    std::vector<int32_t> star;     // a star walk's output
-    std::vector<uint8_t> visited;  // a star walk's scratch (one byte a tet slot)
+    std::vector<Vec3> gradients;      // of the nearly-worst tets, or of the whole star
+    std::vector<int> order;           // star positions in the order a trial evaluates them
+    std::vector<int32_t> star;        // a star walk's output
+    std::vector<uint8_t> visited;     // a star walk's scratch (one byte a tet slot)
+    std::vector<int32_t> part_stars;  // walk_stars: the stars of this thread's part
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.

@@ -304,6 +304,42 @@ TEST(Smoother, SameResultForAnyThreadCount) {
   EXPECT_FALSE(touched_lists[0].empty());
 }
 
+// A run over a few nodes (at most an eighth of the mesh's, more than two threads' minimum)
+// walks its stars on the pool's threads, each into its own list: the moves, the positions
+// and the touched tets must be those of one thread.
+TEST(Smoother, FewNodesStarsWalkedOnThreadsGiveTheOneThreadResult) {
+  std::vector<double> xyz[3];
+  std::vector<int32_t> touched_lists[3];
+  int64_t moves[3] = {0, 0, 0};
+  for (int threads = 1; threads <= 3; ++threads) {
+    TetCosts costs;
+    TetMesh m = box_mesh_with_costs(13, 17, costs);
+    const MeshSnapshot before = snapshot(m, quality::cost);
+    SmoothingOptions options;
+    options.sweeps = 2;
+    options.threads = threads;
+    Smoother s(m, costs, options);
+    std::vector<int32_t> few, touched;
+    for (int32_t v = 0; v < m.node_count(); v += 9) few.push_back(v);
+    ASSERT_GE(few.size(), 192u);                        // over 3 * 64: three parts
+    ASSERT_LE(few.size() * 8, size_t(m.node_count()));  // not the whole-mesh path
+    ASSERT_TRUE(s.run(few, touched));
+    ASSERT_TRUE(s.run(few, touched));
+    const int i = threads - 1;
+    xyz[i] = m.coordinates();
+    touched_lists[i] = touched;
+    moves[i] = s.stats().moves;
+    for (int32_t t = 0; t < m.tet_slot_count(); ++t) ASSERT_EQ(costs.cost[t], costs.compute(m, t));
+    EXPECT_EQ(compare_invariants(before, m, quality::cost), "") << threads;
+  }
+  EXPECT_GT(moves[0], 0);
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_EQ(moves[i], moves[0]);
+    EXPECT_EQ(xyz[i], xyz[0]);
+    EXPECT_EQ(touched_lists[i], touched_lists[0]);
+  }
+}
+
 // quality::cost itself, behind another address: the smoother then evaluates its trials through
 // the pointer, not inline.
 double cost_behind_pointer(const double* p0, const double* p1, const double* p2, const double* p3) {
