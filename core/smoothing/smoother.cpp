@@ -354,18 +354,75 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
   if (index_of.size() < static_cast<size_t>(mesh_.node_count()))
     index_of.resize(static_cast<size_t>(mesh_.node_count()), -1);
   for (size_t i = 0; i < marked.size(); ++i) index_of[marked[i]] = static_cast<int32_t>(i);
+  const size_t count = marked.size();
+  const int threads =
+      static_cast<int>(std::min(scratch_.size(), std::max<size_t>(1, count / kNodesPerThread)));
   int32_t colours = 0;
-  for (size_t i = 0; i < marked.size(); ++i) {
+  // The colour of node i, from the marked nodes u < i (the only ones coloured yet) of its star.
+  auto colour_from = [&](size_t i, const int32_t* earlier, const int32_t* earlier_end) {
     used.assign(colours + 1, 0);
-    for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j)
-      for (int k = 0; k < 4; ++k) {
-        const int32_t u = index_of[mesh_.tet(star_tets_[j])[k]];
-        if (u >= 0 && colour[u] >= 0) used[colour[u]] = 1;
-      }
+    for (const int32_t* u = earlier; u != earlier_end; ++u) used[colour[*u]] = 1;
     int32_t c = 0;
     while (used[c]) ++c;
     colour[i] = c;
     colours = std::max(colours, c + 1);
+  };
+  if (threads > 1 && pool_) {
+    // The stars' reads (four node ids a tet, and their indices) were most of the colouring:
+    // each thread lists, for its contiguous part of the nodes, the earlier marked nodes of each
+    // star; the greedy pass then reads those short lists in order. The same colours: a node's
+    // colour depends on the set of its earlier neighbours' colours only.
+    std::vector<size_t> part_begin(scratch_.size(), count), part_end(scratch_.size(), count);
+    std::vector<int32_t> list_end(count);  // per node: the end of its list in its part's list
+    pool_->run(count, threads, [&](size_t begin, size_t end, int worker) {
+      std::vector<int32_t>& out = scratch_[static_cast<size_t>(worker)].earlier_neighbours;
+      part_begin[static_cast<size_t>(worker)] = begin;
+      part_end[static_cast<size_t>(worker)] = end;
+      out.clear();
+      for (size_t i = begin; i < end; ++i) {
+        const size_t first = out.size();
+        for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j) {
+          const int32_t* n = mesh_.tet(star_tets_[j]);
+          for (int k = 0; k < 4; ++k) {
+            const int32_t u = index_of[n[k]];
+            if (u >= 0 && static_cast<size_t>(u) < i) out.push_back(u);
+          }
+        }
+        // Once each: the lists are a few times shorter.
+        std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+        out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()),
+                  out.end());
+        list_end[i] = static_cast<int32_t>(out.size());
+      }
+    });
+    // The parts in the order of their nodes: the greedy pass needs every earlier node coloured.
+    std::vector<size_t> parts(scratch_.size());
+    for (size_t k = 0; k < parts.size(); ++k) parts[k] = k;
+    std::sort(parts.begin(), parts.end(),
+              [&](size_t a, size_t b) { return part_begin[a] < part_begin[b]; });
+    for (size_t k : parts) {
+      if (part_begin[k] >= count) continue;  // this thread had no part
+      const std::vector<int32_t>& lists = scratch_[k].earlier_neighbours;
+      int32_t first = 0;
+      for (size_t i = part_begin[k]; i < part_end[k]; ++i) {
+        colour_from(i, lists.data() + first, lists.data() + list_end[i]);
+        first = list_end[i];
+      }
+    }
+    for (Scratch& scratch : scratch_) std::vector<int32_t>().swap(scratch.earlier_neighbours);
+  } else {
+    for (size_t i = 0; i < count; ++i) {
+      used.assign(colours + 1, 0);
+      for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j)
+        for (int k = 0; k < 4; ++k) {
+          const int32_t u = index_of[mesh_.tet(star_tets_[j])[k]];
+          if (u >= 0 && colour[u] >= 0) used[colour[u]] = 1;
+        }
+      int32_t c = 0;
+      while (used[c]) ++c;
+      colour[i] = c;
+      colours = std::max(colours, c + 1);
+    }
   }
   class_offsets_.assign(colours + 1, 0);
   for (int32_t c : colour) ++class_offsets_[c + 1];

@@ -111,6 +111,8 @@ class Smoother {
     std::vector<int32_t> star;        // a star walk's output
     std::vector<uint8_t> visited;     // a star walk's scratch (one byte a tet slot)
     std::vector<int32_t> part_stars;  // walk_stars: the stars of this thread's part
+    // colour_nodes: per node of this thread's part, its earlier marked neighbours' indices
+    std::vector<int32_t> earlier_neighbours;
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.

@@ -305,8 +305,9 @@ TEST(Smoother, SameResultForAnyThreadCount) {
 }
 
 // A run over a few nodes (at most an eighth of the mesh's, more than two threads' minimum)
-// walks its stars on the pool's threads, each into its own list: the moves, the positions
-// and the touched tets must be those of one thread.
+// walks its stars, and lists each node's earlier neighbours for the colouring, on the pool's
+// threads, each part into its own list: the moves, the positions and the touched tets must be
+// those of one thread (which walks and colours serially).
 TEST(Smoother, FewNodesStarsWalkedOnThreadsGiveTheOneThreadResult) {
   std::vector<double> xyz[3];
   std::vector<int32_t> touched_lists[3];
