@@ -375,23 +375,25 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
     std::vector<size_t> part_begin(scratch_.size(), count), part_end(scratch_.size(), count);
     std::vector<int32_t> list_end(count);  // per node: the end of its list in its part's list
     pool_->run(count, threads, [&](size_t begin, size_t end, int worker) {
-      std::vector<int32_t>& out = scratch_[static_cast<size_t>(worker)].earlier_neighbours;
+      Scratch& scratch = scratch_[static_cast<size_t>(worker)];
+      std::vector<int32_t>& out = scratch.earlier_neighbours;
+      // Once each (the lists are a few times shorter): seen[u] is the last node listing u.
+      std::vector<int32_t>& seen = scratch.seen_by;
+      seen.assign(count, -1);
       part_begin[static_cast<size_t>(worker)] = begin;
       part_end[static_cast<size_t>(worker)] = end;
       out.clear();
       for (size_t i = begin; i < end; ++i) {
-        const size_t first = out.size();
+        const int32_t self = static_cast<int32_t>(i);
         for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j) {
           const int32_t* n = mesh_.tet(star_tets_[j]);
           for (int k = 0; k < 4; ++k) {
             const int32_t u = index_of[n[k]];
-            if (u >= 0 && static_cast<size_t>(u) < i) out.push_back(u);
+            if (u < 0 || u >= self || seen[u] == self) continue;
+            seen[u] = self;
+            out.push_back(u);
           }
         }
-        // Once each: the lists are a few times shorter.
-        std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
-        out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()),
-                  out.end());
         list_end[i] = static_cast<int32_t>(out.size());
       }
     });
@@ -409,7 +411,10 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
         first = list_end[i];
       }
     }
-    for (Scratch& scratch : scratch_) std::vector<int32_t>().swap(scratch.earlier_neighbours);
+    for (Scratch& scratch : scratch_) {
+      std::vector<int32_t>().swap(scratch.earlier_neighbours);
+      std::vector<int32_t>().swap(scratch.seen_by);
+    }
   } else {
     for (size_t i = 0; i < count; ++i) {
       used.assign(colours + 1, 0);

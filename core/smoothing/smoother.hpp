@@ -113,6 +113,7 @@ class Smoother {
     std::vector<int32_t> part_stars;  // walk_stars: the stars of this thread's part
     // colour_nodes: per node of this thread's part, its earlier marked neighbours' indices
     std::vector<int32_t> earlier_neighbours;
+    std::vector<int32_t> seen_by;  // colour_nodes: per marked node, the last node that listed it
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.
