@@ -280,33 +280,6 @@ void Smoother::walk_stars(const std::vector<int32_t>& marked) {
       star_tets_.reserve(total);  // one thread: the serial walk below, allocated once
     }
     star_offsets_.assign(1, 0);
-  } else if (threads > 1 && pool_) {
-    // Fewer nodes (a cycle's smoothing): the sizes are not known ahead, so each thread walks
-    // its contiguous part of the nodes into its own list, the sizes go to star_offsets_, and
-    // the lists are copied to their places: the arrays the serial walk below makes.
-    star_offsets_.assign(count + 1, 0);
-    std::vector<size_t> part_begin(scratch_.size(), count);
-    pool_->run(count, threads, [&](size_t begin, size_t end, int worker) {
-      Scratch& scratch = scratch_[static_cast<size_t>(worker)];
-      std::vector<uint8_t>& visited = worker == 0 ? visited_ : scratch.visited;
-      part_begin[static_cast<size_t>(worker)] = begin;
-      scratch.part_stars.clear();
-      for (size_t i = begin; i < end; ++i) {
-        mesh_.tets_around_node(marked[i], scratch.star, visited);
-        scratch.part_stars.insert(scratch.part_stars.end(), scratch.star.begin(),
-                                  scratch.star.end());
-        star_offsets_[i + 1] = static_cast<int32_t>(scratch.star.size());
-      }
-    });
-    for (size_t i = 0; i < count; ++i) star_offsets_[i + 1] += star_offsets_[i];
-    star_tets_.resize(static_cast<size_t>(star_offsets_[count]));
-    for (size_t k = 0; k < scratch_.size(); ++k) {
-      if (part_begin[k] >= count) continue;  // this thread had no part
-      std::copy(scratch_[k].part_stars.begin(), scratch_[k].part_stars.end(),
-                star_tets_.begin() + star_offsets_[part_begin[k]]);
-      std::vector<int32_t>().swap(scratch_[k].part_stars);
-    }
-    return;
   }
   for (int32_t v : marked) {
     mesh_.tets_around_node(v, star_, visited_);

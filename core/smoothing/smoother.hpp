@@ -106,11 +106,10 @@ class Smoother {
   // Per-thread scratch of a move.
   struct Scratch {
     std::vector<double> trial_costs;
-    std::vector<Vec3> gradients;      // of the nearly-worst tets, or of the whole star
-    std::vector<int> order;           // star positions in the order a trial evaluates them
-    std::vector<int32_t> star;        // a star walk's output
-    std::vector<uint8_t> visited;     // a star walk's scratch (one byte a tet slot)
-    std::vector<int32_t> part_stars;  // walk_stars: the stars of this thread's part
+    std::vector<Vec3> gradients;   // of the nearly-worst tets, or of the whole star
+    std::vector<int> order;        // star positions in the order a trial evaluates them
+    std::vector<int32_t> star;     // a star walk's output
+    std::vector<uint8_t> visited;  // a star walk's scratch (one byte a tet slot)
     // colour_nodes: per node of this thread's part, its earlier marked neighbours' indices
     std::vector<int32_t> earlier_neighbours;
     std::vector<int32_t> seen_by;  // colour_nodes: per marked node, the last node that listed it

@@ -304,11 +304,11 @@ TEST(Smoother, SameResultForAnyThreadCount) {
   EXPECT_FALSE(touched_lists[0].empty());
 }
 
-// A run over a few nodes (at most an eighth of the mesh's, more than two threads' minimum)
-// walks its stars, and lists each node's earlier neighbours for the colouring, on the pool's
-// threads, each part into its own list: the moves, the positions and the touched tets must be
-// those of one thread (which walks and colours serially).
-TEST(Smoother, FewNodesStarsWalkedOnThreadsGiveTheOneThreadResult) {
+// A run over a few nodes (at most an eighth of the mesh's, whose stars are walked serially)
+// lists each node's earlier neighbours for the colouring on the pool's threads, each part into
+// its own list: the moves, the positions and the touched tets must be those of one thread
+// (which colours from the stars directly).
+TEST(Smoother, FewNodesColouredOnThreadsGiveTheOneThreadResult) {
   std::vector<double> xyz[3];
   std::vector<int32_t> touched_lists[3];
   int64_t moves[3] = {0, 0, 0};
