@@ -1,9 +1,6 @@
 // TetMesh reordering: compaction of dead slots, Morton (Z-curve) orders of tets and nodes.
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <system_error>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -12,63 +9,12 @@
 
 namespace tetmesh {
 
-namespace {
-
-// Items below which the reorderings stay on one thread (a thread's start costs more).
-constexpr size_t kMinItemsForTwoThreads = 1 << 16;
-
-// Runs first() on the caller and second() on a helper thread when `parallel` (one after the
-// other on the caller when no thread can be started, or not `parallel`).
-template <typename First, typename Second>
-void run_pair(bool parallel, const First& first, const Second& second) {
-  std::thread helper;
-  std::exception_ptr helper_error;
-  if (parallel) {
-    try {
-      helper = std::thread([&] {
-        try {
-          second();
-        } catch (...) {
-          helper_error = std::current_exception();
-        }
-      });
-    } catch (const std::system_error&) {
-      // No thread to be had: both on the caller below.
-    }
-  }
-  try {
-    first();
-  } catch (...) {
-    if (helper.joinable()) helper.join();
-    throw;
-  }
-  if (!helper.joinable()) {
-    second();
-    return;
-  }
-  helper.join();
-  if (helper_error) std::rethrow_exception(helper_error);
-}
-
-// Runs body(begin, end) over [0, count), in two halves on two threads when threads >= 2 and
-// the range is large. The bodies below write disjoint elements with values that do not depend
-// on the split, so the result is the one-thread result.
-template <typename Body>
-void in_two_halves(size_t count, int threads, const Body& body) {
-  const size_t half = count / 2;
-  run_pair(
-      threads >= 2 && count >= kMinItemsForTwoThreads, [&] { body(size_t{0}, half); },
-      [&] { body(half, count); });
-}
-
-}  // namespace
-
 void TetMesh::reset_tet_origins() {
   require_no_undo_log("reset_tet_origins");
   for (int32_t t = 0; t < tet_slot_count(); ++t) tet_origin_[t] = t;
 }
 
-void TetMesh::compact_by_origin(int threads) {
+void TetMesh::compact_by_origin() {
   require_no_undo_log("compact_by_origin");
   // Origins are distinct slot numbers of the earlier mesh, so a table indexed by origin sorts
   // them in linear time and 4 bytes a tet (a sort of (origin, slot) pairs took 16). Should two
@@ -98,7 +44,7 @@ void TetMesh::compact_by_origin(int threads) {
   }
   for (int32_t t = 0; t < tet_slot_count(); ++t)
     if (tet_alive(t) && tet_origin_[t] < 0) order.push_back(t);
-  compact_in_order(order, threads);
+  compact_in_order(order);
 }
 
 std::vector<int32_t> TetMesh::drop_isolated_nodes() {
@@ -195,38 +141,25 @@ struct MortonKey {
 
 }  // namespace
 
-void TetMesh::compact_spatially(int threads) {
+void TetMesh::compact_spatially() {
   require_no_undo_log("compact_spatially");
   const MortonKey key(xyz_);
-  // The live slots in order, so that each half of the keys has its place.
-  std::vector<int32_t> order;
-  order.reserve(live_tet_count());
-  for (int32_t t = 0; t < tet_slot_count(); ++t)
-    if (tet_alive(t)) order.push_back(t);
-  std::vector<std::pair<uint64_t, int32_t>> keyed(order.size());
-  in_two_halves(order.size(), threads, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      const int32_t* n = tet(order[i]);
-      double c[3];
-      for (int k = 0; k < 3; ++k)
-        c[k] = (node(n[0])[k] + node(n[1])[k] + node(n[2])[k] + node(n[3])[k]) / 4;
-      keyed[i] = {key(c), order[i]};
-    }
-  });
-  // (code, slot) pairs are distinct, so every sort gives the one order: the halves are sorted
-  // apart and merged.
-  const size_t count = keyed.size();
-  const size_t mid = threads >= 2 && count >= kMinItemsForTwoThreads ? count / 2 : count;
-  run_pair(
-      mid < count, [&] { std::sort(keyed.begin(), keyed.begin() + mid); },
-      [&] { std::sort(keyed.begin() + mid, keyed.end()); });
-  size_t a = 0, b = mid, i = 0;
-  while (a < mid && b < count)
-    order[i++] = keyed[b] < keyed[a] ? keyed[b++].second : keyed[a++].second;
-  while (a < mid) order[i++] = keyed[a++].second;
-  while (b < count) order[i++] = keyed[b++].second;
-  std::vector<std::pair<uint64_t, int32_t>>().swap(keyed);
-  compact_in_order(order, threads);
+  std::vector<std::pair<uint64_t, int32_t>> keyed;
+  keyed.reserve(live_tet_count());
+  for (int32_t t = 0; t < tet_slot_count(); ++t) {
+    if (!tet_alive(t)) continue;
+    double c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] =
+          (node(tet(t)[0])[k] + node(tet(t)[1])[k] + node(tet(t)[2])[k] + node(tet(t)[3])[k]) / 4;
+    keyed.push_back({key(c), t});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> order(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  keyed.clear();
+  keyed.shrink_to_fit();
+  compact_in_order(order);
 }
 
 std::vector<int32_t> TetMesh::spatial_node_order() const {
@@ -263,41 +196,33 @@ void TetMesh::renumber_nodes(const std::vector<int32_t>& new_id) {
       for (int k = 0; k < 4; ++k) tet_nodes_[4 * t + k] = new_id[tet_nodes_[4 * t + k]];
 }
 
-void TetMesh::compact_in_order(const std::vector<int32_t>& order, int threads) {
-  const size_t live = order.size();
+void TetMesh::compact_in_order(const std::vector<int32_t>& order) {
+  const int32_t live = static_cast<int32_t>(order.size());
   std::vector<int32_t> new_index(tet_slot_count(), -1);
-  in_two_halves(live, threads, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) new_index[order[i]] = static_cast<int32_t>(i);
-  });
+  for (int32_t i = 0; i < live; ++i) new_index[order[i]] = i;
   // One array at a time, so the peak is one extra array, not a second mesh.
   auto permute4 = [&](std::vector<int32_t>& values, bool is_neighbor) {
-    std::vector<int32_t> out(4 * live);
-    in_two_halves(live, threads, [&](size_t begin, size_t end) {
-      for (size_t u = begin; u < end; ++u)
-        for (int k = 0; k < 4; ++k) {
-          const int32_t x = values[4 * static_cast<size_t>(order[u]) + k];
-          out[4 * u + k] = !is_neighbor || x < 0 ? x : 4 * new_index[x >> 2] + (x & 3);
-        }
-    });
+    std::vector<int32_t> out(4 * static_cast<size_t>(live));
+    for (int32_t u = 0; u < live; ++u)
+      for (int k = 0; k < 4; ++k) {
+        const int32_t x = values[4 * static_cast<size_t>(order[u]) + k];
+        out[4 * static_cast<size_t>(u) + k] =
+            !is_neighbor || x < 0 ? x : 4 * new_index[x >> 2] + (x & 3);
+      }
     values = std::move(out);
   };
   permute4(tet_nodes_, false);
   permute4(tet_neighbors_, true);
   permute4(face_tags_, false);
-  auto permute1 = [&](std::vector<int32_t>& values) {
-    std::vector<int32_t> out(live);
-    in_two_halves(live, threads, [&](size_t begin, size_t end) {
-      for (size_t u = begin; u < end; ++u) out[u] = values[order[u]];
-    });
-    values = std::move(out);
-  };
-  permute1(tet_region_);
-  permute1(tet_origin_);
+  std::vector<int32_t> regions(live);
+  for (int32_t u = 0; u < live; ++u) regions[u] = tet_region_[order[u]];
+  tet_region_ = std::move(regions);
+  std::vector<int32_t> origins(live);
+  for (int32_t u = 0; u < live; ++u) origins[u] = tet_origin_[order[u]];
+  tet_origin_ = std::move(origins);
   free_slots_.clear();
-  in_two_halves(node_tet_.size(), threads, [&](size_t begin, size_t end) {
-    for (size_t v = begin; v < end; ++v)
-      if (node_tet_[v] >= 0) node_tet_[v] = new_index[node_tet_[v]];
-  });
+  for (int32_t& t : node_tet_)
+    if (t >= 0) t = new_index[t];
 }
 
 }  // namespace tetmesh

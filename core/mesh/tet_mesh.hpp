@@ -222,9 +222,8 @@ class TetMesh {
   int32_t tet_origin(int32_t t) const { return tet_origin_[t]; }
   void reset_tet_origins();
   // Compacts with the tets that kept an origin first, in increasing origin (so untouched tets
-  // keep their relative order), then the new tets in slot order. `threads` >= 2: on two
-  // threads from 2^16 tets, the same result.
-  void compact_by_origin(int threads = 1);
+  // keep their relative order), then the new tets in slot order.
+  void compact_by_origin();
   // Removes the nodes that no live tet holds (an edge collapse leaves them) and renumbers the
   // others in order; returns the old id of each remaining node.
   std::vector<int32_t> drop_isolated_nodes();
@@ -232,9 +231,8 @@ class TetMesh {
   // Moves live tets to slots 0..n-1 (keeping their order) and drops the free list.
   void compact();
   // Same, ordering the tets along a Morton curve of their centroids, so that neighbors sit
-  // in nearby slots (cache locality for star walks and ring rotations). `threads` >= 2: on two
-  // threads from 2^16 tets, the same result.
-  void compact_spatially(int threads = 1);
+  // in nearby slots (cache locality for star walks and ring rotations).
+  void compact_spatially();
   // Renumbers the nodes: node v becomes new_id[v] (a permutation). Coordinates, flags and
   // tets follow; nothing else changes.
   void renumber_nodes(const std::vector<int32_t>& new_id);
@@ -288,7 +286,7 @@ class TetMesh {
  private:
   void rebuild_adjacency(int base);      // throws on faces in three tets (ids in base)
   void check_embedding(int base) const;  // throws on folded or identical tet pairs
-  void compact_in_order(const std::vector<int32_t>& order, int threads = 1);  // order: live slots
+  void compact_in_order(const std::vector<int32_t>& order);  // order: live slots
   void mark_default_boundary();
   void update_boundary_nodes();
   int32_t allocate_slot();

@@ -191,7 +191,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
       }
     }
   } caller_numbering{mesh, spatial_id};
-  mesh.compact_spatially(threads);
+  mesh.compact_spatially();
   TetCosts costs;
   costs.cost_fn = seed_mode ? quality::cost_seed : quality::cost;
   costs.refresh_all(mesh);
@@ -233,7 +233,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     }
     mesh.restore(input ? TetMeshSnapshot(*input) : std::move(own_input));
     mesh.renumber_nodes(spatial_id);
-    mesh.compact_spatially(threads);
+    mesh.compact_spatially();
   };
 
   TopologyOptions topology_options;
@@ -487,7 +487,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
   // Untouched tets back in the caller's relative order (their origins survived every
   // reordering), the tets made by flips after them; caller_numbering restores the node ids
   // (of the backup too) on return.
-  mesh.compact_by_origin(threads);
+  mesh.compact_by_origin();
   // Measured on the compacted mesh, in the tet order the caller gets.
   quality::MeshQuality final_quality = quality_of(mesh, threads);
   // With inverted input tets the WCN percentiles are over a different set of tets after
@@ -508,7 +508,7 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
           "the result's median/p80 WCN or min dihedral is worse than the input's and its max "
           "cost is not lower; the input is restored");
       restore_input();
-      mesh.compact_by_origin(threads);
+      mesh.compact_by_origin();
       costs.refresh_all(mesh);
       current_max = costs.max_cost(mesh);
       final_quality = quality_of(mesh, threads);
