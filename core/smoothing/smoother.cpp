@@ -131,13 +131,20 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
     int64_t moved = 0;
     for (size_t c = 0; c + 1 < class_offsets_.size(); ++c) {
       work_.clear();
+      // Each item's room in new_touched_: its star's size (the tets it may report).
+      new_touched_offsets_.assign(1, 0);
       for (int32_t k = class_offsets_[c]; k < class_offsets_[c + 1]; ++k) {
         const int32_t i = class_items_[k];
         if (marked_[marked[i]] != 1) continue;
         marked_[marked[i]] = 2;
         work_.push_back(i);
+        new_touched_offsets_.push_back(new_touched_offsets_.back() + star_offsets_[i + 1] -
+                                       star_offsets_[i]);
       }
       accepted_.assign(work_.size(), 0);
+      new_touched_counts_.resize(work_.size());
+      if (new_touched_.size() < static_cast<size_t>(new_touched_offsets_.back()))
+        new_touched_.resize(static_cast<size_t>(new_touched_offsets_.back()));
       const double floor =
           options_.distribution ? options_.distribution_skip_below : options_.skip_below;
       const bool skip_good = floor >= 0;
@@ -163,7 +170,21 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
           else
             accepted_[w] = inline_cost ? move_guarded<true>(v, star, count, worst, scratch)
                                        : move_guarded<false>(v, star, count, worst, scratch);
-          if (accepted_[w]) mark_star_changed(star, count, remember);
+          if (accepted_[w]) {
+            mark_star_changed(star, count, remember);
+            // The star's tets not yet reported this run, in star order. The stars of one
+            // colour are disjoint, so no other thread reads or writes these tets' marks, and
+            // which tets are new does not depend on the other items of the colour: the list
+            // appended below in item order is the one a serial loop would make.
+            int32_t* out = new_touched_.data() + new_touched_offsets_[w];
+            int32_t fresh = 0;
+            for (int j = 0; j < count; ++j)
+              if (!touched_mark_[star[j]]) {
+                touched_mark_[star[j]] = 1;
+                out[fresh++] = star[j];
+              }
+            new_touched_counts_[w] = fresh;
+          }
         }
       };
       // Below some tens of nodes a thread costs more than it saves.
@@ -181,14 +202,12 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
         }
         ++stats_.attempts;
         if (!accepted_[w]) continue;
-        const int32_t i = work_[w];
-        const int32_t* star = star_tets_.data() + star_offsets_[i];
-        const int count = star_offsets_[i + 1] - star_offsets_[i];
         ++moved;
         ++stats_.moves;
-        moved_.push_back(marked[i]);
+        moved_.push_back(marked[work_[w]]);
         if (options_.distribution) ++stats_.distribution_moves;
-        add_touched(star, count, touched_tets);
+        const int32_t* fresh = new_touched_.data() + new_touched_offsets_[w];
+        touched_tets.insert(touched_tets.end(), fresh, fresh + new_touched_counts_[w]);
       }
     }
     if (moved == 0) break;
@@ -203,6 +222,7 @@ bool Smoother::run(const std::vector<int32_t>& nodes, std::vector<int32_t>& touc
   // run between smoothing runs: they were part of the optimizer's memory peak.
   std::vector<int32_t>().swap(star_tets_);
   std::vector<int32_t>().swap(star_offsets_);
+  std::vector<int32_t>().swap(new_touched_);
   return completed;
 }
 
@@ -307,18 +327,80 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
   if (index_of.size() < static_cast<size_t>(mesh_.node_count()))
     index_of.resize(static_cast<size_t>(mesh_.node_count()), -1);
   for (size_t i = 0; i < marked.size(); ++i) index_of[marked[i]] = static_cast<int32_t>(i);
+  const size_t count = marked.size();
+  const int threads =
+      static_cast<int>(std::min(scratch_.size(), std::max<size_t>(1, count / kNodesPerThread)));
   int32_t colours = 0;
-  for (size_t i = 0; i < marked.size(); ++i) {
+  // The colour of node i, from the marked nodes u < i (the only ones coloured yet) of its star.
+  auto colour_from = [&](size_t i, const int32_t* earlier, const int32_t* earlier_end) {
     used.assign(colours + 1, 0);
-    for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j)
-      for (int k = 0; k < 4; ++k) {
-        const int32_t u = index_of[mesh_.tet(star_tets_[j])[k]];
-        if (u >= 0 && colour[u] >= 0) used[colour[u]] = 1;
-      }
+    for (const int32_t* u = earlier; u != earlier_end; ++u) used[colour[*u]] = 1;
     int32_t c = 0;
     while (used[c]) ++c;
     colour[i] = c;
     colours = std::max(colours, c + 1);
+  };
+  if (threads > 1 && pool_) {
+    // The stars' reads (four node ids a tet, and their indices) were most of the colouring:
+    // each thread lists, for its contiguous part of the nodes, the earlier marked nodes of each
+    // star; the greedy pass then reads those short lists in order. The same colours: a node's
+    // colour depends on the set of its earlier neighbours' colours only.
+    std::vector<size_t> part_begin(scratch_.size(), count), part_end(scratch_.size(), count);
+    std::vector<int32_t> list_end(count);  // per node: the end of its list in its part's list
+    pool_->run(count, threads, [&](size_t begin, size_t end, int worker) {
+      Scratch& scratch = scratch_[static_cast<size_t>(worker)];
+      std::vector<int32_t>& out = scratch.earlier_neighbours;
+      // Once each (the lists are a few times shorter): seen[u] is the last node listing u.
+      std::vector<int32_t>& seen = scratch.seen_by;
+      seen.assign(count, -1);
+      part_begin[static_cast<size_t>(worker)] = begin;
+      part_end[static_cast<size_t>(worker)] = end;
+      out.clear();
+      for (size_t i = begin; i < end; ++i) {
+        const int32_t self = static_cast<int32_t>(i);
+        for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j) {
+          const int32_t* n = mesh_.tet(star_tets_[j]);
+          for (int k = 0; k < 4; ++k) {
+            const int32_t u = index_of[n[k]];
+            if (u < 0 || u >= self || seen[u] == self) continue;
+            seen[u] = self;
+            out.push_back(u);
+          }
+        }
+        list_end[i] = static_cast<int32_t>(out.size());
+      }
+    });
+    // The parts in the order of their nodes: the greedy pass needs every earlier node coloured.
+    std::vector<size_t> parts(scratch_.size());
+    for (size_t k = 0; k < parts.size(); ++k) parts[k] = k;
+    std::sort(parts.begin(), parts.end(),
+              [&](size_t a, size_t b) { return part_begin[a] < part_begin[b]; });
+    for (size_t k : parts) {
+      if (part_begin[k] >= count) continue;  // this thread had no part
+      const std::vector<int32_t>& lists = scratch_[k].earlier_neighbours;
+      int32_t first = 0;
+      for (size_t i = part_begin[k]; i < part_end[k]; ++i) {
+        colour_from(i, lists.data() + first, lists.data() + list_end[i]);
+        first = list_end[i];
+      }
+    }
+    for (Scratch& scratch : scratch_) {
+      std::vector<int32_t>().swap(scratch.earlier_neighbours);
+      std::vector<int32_t>().swap(scratch.seen_by);
+    }
+  } else {
+    for (size_t i = 0; i < count; ++i) {
+      used.assign(colours + 1, 0);
+      for (int32_t j = star_offsets_[i]; j < star_offsets_[i + 1]; ++j)
+        for (int k = 0; k < 4; ++k) {
+          const int32_t u = index_of[mesh_.tet(star_tets_[j])[k]];
+          if (u >= 0 && colour[u] >= 0) used[colour[u]] = 1;
+        }
+      int32_t c = 0;
+      while (used[c]) ++c;
+      colour[i] = c;
+      colours = std::max(colours, c + 1);
+    }
   }
   class_offsets_.assign(colours + 1, 0);
   for (int32_t c : colour) ++class_offsets_[c + 1];

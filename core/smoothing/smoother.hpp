@@ -110,6 +110,9 @@ class Smoother {
     std::vector<int> order;        // star positions in the order a trial evaluates them
     std::vector<int32_t> star;     // a star walk's output
     std::vector<uint8_t> visited;  // a star walk's scratch (one byte a tet slot)
+    // colour_nodes: per node of this thread's part, its earlier marked neighbours' indices
+    std::vector<int32_t> earlier_neighbours;
+    std::vector<int32_t> seen_by;  // colour_nodes: per marked node, the last node that listed it
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.
@@ -146,6 +149,9 @@ class Smoother {
   std::vector<int32_t> work_;                         // the items of one class to try
   std::vector<int32_t> node_index_;                   // colour_nodes' scratch, per node
   std::vector<uint8_t> accepted_;                     // per item of work_
+  // Per item of work_: the tets its accepted move reports as touched (written by the colour's
+  // parallel loop at the item's offset, appended after it in item order).
+  std::vector<int32_t> new_touched_, new_touched_offsets_, new_touched_counts_;
   std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
   std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
   std::vector<int32_t> moved_;        // the last run's accepted moves, by node
