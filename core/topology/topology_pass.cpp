@@ -16,9 +16,11 @@ namespace tetmesh {
 
 namespace {
 
-// The edge failure table: 2^16 slots of 16 bytes, 1 MiB for any mesh (the repeats come from
-// the tets around one bad spot, searched close together in the worst-first order).
-constexpr int kEdgeFailureBits = 16;
+// The edge failure table: 2^14 slots of 12 bytes, 192 KiB a thread for any mesh (the repeats
+// come from the tets around one bad spot, searched close together in the worst-first order:
+// 2^16 slots saved 0.35% more instructions on a 10k-tet optimize, 2^12 0.4% fewer; a mesh
+// of 1M tets on 2 threads is at the 200 B/tet memory target).
+constexpr int kEdgeFailureBits = 14;
 constexpr size_t kEdgeFailureSlots = size_t{1} << kEdgeFailureBits;
 
 uint64_t edge_key(int32_t a, int32_t b) {
@@ -110,16 +112,15 @@ void TopologyPass::grow_slot_arrays() {
 
 bool TopologyPass::edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const {
   if (scratch.edge_failures.empty()) return false;
-  const uint64_t edge = edge_key(a, b);
-  const EdgeFailure& e = scratch.edge_failures[edge_slot(edge)];
-  return e.edge == edge && e.at >= cache_floor_ &&
+  const EdgeFailure& e = scratch.edge_failures[edge_slot(edge_key(a, b))];
+  return e.lo == std::min(a, b) && e.hi == std::max(a, b) && e.at >= cache_floor_ &&
          (node_changed_at_[a] <= e.at || node_changed_at_[b] <= e.at);
 }
 
 void TopologyPass::note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const {
   if (scratch.edge_failures.empty()) scratch.edge_failures.resize(kEdgeFailureSlots);
-  const uint64_t edge = edge_key(a, b);
-  scratch.edge_failures[edge_slot(edge)] = {edge, change_clock_};
+  scratch.edge_failures[edge_slot(edge_key(a, b))] = {std::min(a, b), std::max(a, b),
+                                                      change_clock_};
 }
 
 void TopologyPass::count_edge_failures_reused() {

@@ -129,10 +129,10 @@ class TopologyPass {
     bool operator<(const HeapEntry& o) const { return cost < o.cost; }
   };
 
-  // What one thread needs to look for a flip: find_flip only reads the pass and the mesh.
-  // An edge removal that failed against its ring's own bound, at change count `at`.
+  // An edge removal that failed against its ring's own bound, at change count `at`: the edge
+  // (lo, hi), lo < hi; lo = -1 in an empty slot. 12 bytes.
   struct EdgeFailure {
-    uint64_t edge = 0;  // (min node) << 32 | (max node); 0 for an empty slot
+    int32_t lo = -1, hi = -1;
     uint32_t at = 0;
   };
   // What one thread needs to look for a flip: find_flip only reads the pass and the mesh.
