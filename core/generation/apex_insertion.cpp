@@ -296,16 +296,14 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     return keep;
   };
 
-  // The tets above the target with a boundary face (or, with_boundary_face false, with none),
-  // worst first, by their nodes: a kept try renumbers slots, so a candidate is found again by
-  // its nodes.
+  // The tets above the target (in the first pass only those with a boundary face), worst
+  // first, by their nodes: a kept try renumbers slots, so a candidate is found again by its
+  // nodes.
   struct Candidate {
     double cost;
     int32_t nodes[4];
   };
   std::vector<Candidate> candidates;
-  // The first pass's candidates have a boundary face; the second pass's are all the others
-  // and, for edge splits, the boundary tets too.
   auto gather = [&](bool first_pass) {
     candidates.clear();
     for (int32_t t = 0; t < mesh.tet_slot_count(); ++t) {
@@ -344,10 +342,10 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
     adapt::local_cycle(mesh, costs, {node}, cycle, nullptr, &cycle_workspace);
   };
   // One pass over the candidates: each one's tries in turn until one is kept. The first pass
-  // tries each tet's best boundary apex by Bowyer-Watson; the second, at every tet, the
-  // points of interior_candidate_points, each inserted by a cone over a cavity around the
-  // tet (insert_by_cone: S07's worst tets at the poles are out of reach of Bowyer-Watson).
-  // Returns the tries kept.
+  // tries each tet's best boundary apex by Bowyer-Watson; the second, at the worst tets while
+  // the max is above the surface's bound, the points of interior_candidate_points, each inserted by
+  // a cone over a cavity around the tet (insert_by_cone: S07's worst tets at the poles are out of
+  // reach of Bowyer-Watson). Returns the tries kept.
   auto pass = [&](bool first_pass) {
     gather(first_pass);
     (first_pass ? report.candidates : report.interior_candidates) +=
@@ -383,19 +381,18 @@ ApexInsertionReport insert_boundary_apexes(TetMesh& mesh, const ApexInsertionOpt
         if (out_of_budget()) break;
         const bool keep = attempt([&] {
           const int32_t node = mesh.add_nodes(point.data(), 1);
-          if (!first_pass) {
-            if (!insert_by_cone(mesh, t, node, options.max_cavity_tets, cone_scratch)) {
-              ++report.not_inserted;
-              return false;
-            }
-          } else {
+          auto bowyer_watson = [&] {
             PointInserter inserter(mesh);
             inserter.require_float_positive = true;
             inserter.set_hint(t);
-            if (inserter.insert_bowyer_watson(node).status != InsertStatus::kInserted) {
-              ++report.not_inserted;
-              return false;
-            }
+            return inserter.insert_bowyer_watson(node).status == InsertStatus::kInserted;
+          };
+          const bool inserted =
+              first_pass ? bowyer_watson()
+                         : insert_by_cone(mesh, t, node, options.max_cavity_tets, cone_scratch);
+          if (!inserted) {
+            ++report.not_inserted;
+            return false;
           }
           ++tried;
           cycle_at(node);

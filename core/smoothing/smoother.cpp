@@ -331,14 +331,18 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
   const int threads =
       static_cast<int>(std::min(scratch_.size(), std::max<size_t>(1, count / kNodesPerThread)));
   int32_t colours = 0;
-  // The colour of node i, from the marked nodes u < i (the only ones coloured yet) of its star.
-  auto colour_from = [&](size_t i, const int32_t* earlier, const int32_t* earlier_end) {
-    used.assign(colours + 1, 0);
-    for (const int32_t* u = earlier; u != earlier_end; ++u) used[colour[*u]] = 1;
+  // Node i takes the smallest colour not set in `used` (its coloured neighbours' colours).
+  auto take_free_colour = [&](size_t i) {
     int32_t c = 0;
     while (used[c]) ++c;
     colour[i] = c;
     colours = std::max(colours, c + 1);
+  };
+  // The colour of node i, from the marked nodes u < i (the only ones coloured yet) of its star.
+  auto colour_from = [&](size_t i, const int32_t* earlier, const int32_t* earlier_end) {
+    used.assign(colours + 1, 0);
+    for (const int32_t* u = earlier; u != earlier_end; ++u) used[colour[*u]] = 1;
+    take_free_colour(i);
   };
   if (threads > 1 && pool_) {
     // The stars' reads (four node ids a tet, and their indices) were most of the colouring:
@@ -396,10 +400,7 @@ void Smoother::colour_nodes(const std::vector<int32_t>& marked) {
           const int32_t u = index_of[mesh_.tet(star_tets_[j])[k]];
           if (u >= 0 && colour[u] >= 0) used[colour[u]] = 1;
         }
-      int32_t c = 0;
-      while (used[c]) ++c;
-      colour[i] = c;
-      colours = std::max(colours, c + 1);
+      take_free_colour(i);
     }
   }
   class_offsets_.assign(colours + 1, 0);

@@ -23,19 +23,12 @@ namespace {
 constexpr int kEdgeFailureBits = 14;
 constexpr size_t kEdgeFailureSlots = size_t{1} << kEdgeFailureBits;
 
-uint64_t edge_key(int32_t a, int32_t b) {
-  const uint32_t lo = static_cast<uint32_t>(std::min(a, b)),
-                 hi = static_cast<uint32_t>(std::max(a, b));
-  return static_cast<uint64_t>(lo) << 32 | hi;
+// The slot of edge (lo, hi), lo < hi: a Fibonacci hash of the pair.
+size_t edge_slot(int32_t lo, int32_t hi) {
+  const uint64_t key =
+      static_cast<uint64_t>(static_cast<uint32_t>(lo)) << 32 | static_cast<uint32_t>(hi);
+  return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - kEdgeFailureBits));
 }
-
-size_t edge_slot(uint64_t edge) {
-  return static_cast<size_t>((edge * 0x9E3779B97F4A7C15ull) >> (64 - kEdgeFailureBits));
-}
-
-}  // namespace
-
-namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
@@ -112,15 +105,16 @@ void TopologyPass::grow_slot_arrays() {
 
 bool TopologyPass::edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const {
   if (scratch.edge_failures.empty()) return false;
-  const EdgeFailure& e = scratch.edge_failures[edge_slot(edge_key(a, b))];
-  return e.lo == std::min(a, b) && e.hi == std::max(a, b) && e.at >= cache_floor_ &&
+  const int32_t lo = std::min(a, b), hi = std::max(a, b);
+  const EdgeFailure& e = scratch.edge_failures[edge_slot(lo, hi)];
+  return e.lo == lo && e.hi == hi && e.at >= cache_floor_ &&
          (node_changed_at_[a] <= e.at || node_changed_at_[b] <= e.at);
 }
 
 void TopologyPass::note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const {
   if (scratch.edge_failures.empty()) scratch.edge_failures.resize(kEdgeFailureSlots);
-  scratch.edge_failures[edge_slot(edge_key(a, b))] = {std::min(a, b), std::max(a, b),
-                                                      change_clock_};
+  const int32_t lo = std::min(a, b), hi = std::max(a, b);
+  scratch.edge_failures[edge_slot(lo, hi)] = {lo, hi, change_clock_};
 }
 
 void TopologyPass::count_edge_failures_reused() {

@@ -129,8 +129,16 @@ class TopologyPass {
     bool operator<(const HeapEntry& o) const { return cost < o.cost; }
   };
 
-  // An edge removal that failed against its ring's own bound, at change count `at`: the edge
-  // (lo, hi), lo < hi; lo = -1 in an empty slot. 12 bytes.
+  // Failed edge removals by edge, a table per thread (FlipScratch::edge_failures). A removal
+  // reads only the ring around the edge, and the ring's bound (its old max cost less the
+  // tolerance) does not depend on which of its tets asks: so a failure found from one tet of
+  // the ring holds for the others, under the rule of known_failures for an edge (valid while
+  // one end is unchanged since). Without it the other tets of a bad region searched the same
+  // rings again (17-27% of the removals on the benchmark meshes). A hash table of fixed size:
+  // a newer failure overwrites an older one in its slot, and only an entry with the same edge
+  // counts.
+  // An entry: an edge removal that failed against its ring's own bound, at change count `at`:
+  // the edge (lo, hi), lo < hi; lo = -1 in an empty slot. 12 bytes.
   struct EdgeFailure {
     int32_t lo = -1, hi = -1;
     uint32_t at = 0;
@@ -222,14 +230,6 @@ class TopologyPass {
   mutable std::vector<uint16_t> failed_;
   uint32_t change_clock_ = 1, cache_floor_ = 1;
   bool cache_paused_ = false;  // trial positions of a composite move: nothing is cached
-  // Failed edge removals by edge, a table per thread (FlipScratch::edge_failures). A removal
-  // reads only the ring around the edge, and the ring's bound (its old max cost less the
-  // tolerance) does not depend on which of its tets asks: so a failure found from one tet of
-  // the ring holds for the others, under the rule of known_failures for an edge (valid while
-  // one end is unchanged since). Without it the other tets of a bad region searched the same
-  // rings again (17-27% of the removals on the benchmark meshes). A hash table of fixed size:
-  // a newer failure overwrites an older one in its slot, and only an entry with the same edge
-  // counts.
 };
 
 }  // namespace tetmesh
