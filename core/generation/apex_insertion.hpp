@@ -19,11 +19,11 @@
 // between two coplanar needle triangles needs more: its ring of tets holds both triangles'
 // tets and the tets between their apexes, all with that long edge. Minimizing the ring's max
 // over its apexes (Nelder-Mead, restarts) gives, with 0/1/2/3 tets between: S01's edge of
-// 31.9 under triangles of bounds 67.0038 and 67.0035: 68.057/67.00907/67.0447/67.0842, so no
-// mesh keeping S01 gets below 67.00907 (its max 67.00911; the needle tets' apexes exactly at
-// their best apexes would raise the tet between them to 96.68). S06's fin tip, a strip of
-// 0.16 x 0.0167 triangles of bound 4.0685: 4.1466/4.0749/4.1276 on its diagonals, 4.0746 on
-// the others (its max 4.2957; the best apexes are inside the domain, no surface between).
+// 31.9 under triangles of bounds 67.0038 and 67.0035: 68.057/67.00907/67.0447/67.0842 (numerical
+// minima, not certified), so S01's max of 67.00911 is 6.7e-7 above that ring's (the needle tets'
+// apexes exactly at their best apexes would raise the tet between them to 96.68). S06's fin tip, a
+// strip of 0.16 x 0.0167 triangles of bound 4.0685: 4.1466/4.0749/4.1276 on its diagonals, 4.0746
+// on the others (its max 4.2957; the best apexes are inside the domain, no surface between).
 #pragma once
 
 #include <cstdint>
