@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "common/geometry.hpp"
 #include "geometry/predicates.hpp"
 #include "quality/surface_bound.hpp"
 
@@ -12,22 +13,18 @@ namespace {
 
 using Point = std::array<double, 3>;
 
-Point minus(const double* a, const double* b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point cross(const Point& a, const Point& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
 // The circumcentre of tet (p0, p1, p2, p3): p0 + (|a|^2 (b x c) + |b|^2 (c x a) + |c|^2 (a x b))
 // / (2 a . (b x c)) with a, b, c the edges from p0. False for a flat tet.
 bool circumcentre(const double* p0, const double* p1, const double* p2, const double* p3,
                   Point& out) {
-  const Point a = minus(p1, p0), b = minus(p2, p0), c = minus(p3, p0);
-  const Point bc = cross(b, c), ca = cross(c, a), ab = cross(a, b);
+  const Vec3 o = load(p0), a = load(p1) - o, b = load(p2) - o, c = load(p3) - o;
+  const Vec3 bc = cross(b, c), ca = cross(c, a), ab = cross(a, b);
   const double det = 2 * dot(a, bc);
   if (!(std::abs(det) > 0)) return false;
   const double la = dot(a, a), lb = dot(b, b), lc = dot(c, c);
-  for (int k = 0; k < 3; ++k) out[k] = p0[k] + (la * bc[k] + lb * ca[k] + lc * ab[k]) / det;
+  out = {o.x + (la * bc.x + lb * ca.x + lc * ab.x) / det,
+         o.y + (la * bc.y + lb * ca.y + lc * ab.y) / det,
+         o.z + (la * bc.z + lb * ca.z + lc * ab.z) / det};
   return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
 }
 
@@ -66,7 +63,7 @@ void interior_candidate_points(const TetMesh& mesh, int32_t t, double below_wcn,
   int e0 = 0, e1 = 1;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
-      const Point d = minus(p[i], p[j]);
+      const Vec3 d = load(p[i]) - load(p[j]);
       if (dot(d, d) > longest) {
         longest = dot(d, d);
         e0 = i;
@@ -79,8 +76,7 @@ void interior_candidate_points(const TetMesh& mesh, int32_t t, double below_wcn,
       circumcentre(p[0], p[1], p[2], p[3], centre)) {
     Point centroid;
     for (int k = 0; k < 3; ++k) centroid[k] = (p[0][k] + p[1][k] + p[2][k] + p[3][k]) / 4;
-    const Point d = minus(centre.data(), centroid.data());
-    if (std::sqrt(dot(d, d)) <= 2 * longest) points.push_back(centre);
+    if (norm(load(centre.data()) - load(centroid.data())) <= 2 * longest) points.push_back(centre);
   }
   if (static_cast<int>(points.size()) < max_points)
     points.push_back(
