@@ -112,27 +112,30 @@ void apply_plan(TetMesh& mesh, const SplitPlan& plan, RefinePass& counts,
 
 // Max L over the unprotected edges, and the long edges left by kind. Only the edges down to
 // the longest unprotected one (and every long one) need their cavity, so they are visited
-// longest first.
+// longest first: the long ones sorted, then the others popped from a heap until an
+// unprotected one comes (usually the first: a full sort of S09's 2.6M edges was a third of
+// this).
 void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
                   const RefineOptions& options, RefineReport& report) {
   const std::vector<MeshEdge> edges = unique_edges(mesh);
   const std::vector<double> ratios = edge_ratios(mesh, edges, sizing);
-  std::vector<uint32_t> order(edges.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+  const auto longer = [&](uint32_t x, uint32_t y) {
     return ratios[x] != ratios[y] ? ratios[x] > ratios[y] : x < y;
-  });
+  };
+  std::vector<uint32_t> long_ones, others;
+  for (uint32_t i = 0; i < edges.size(); ++i)
+    (ratios[i] > options.max_ratio ? long_ones : others).push_back(i);
+  std::sort(long_ones.begin(), long_ones.end(), longer);
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
   std::vector<int32_t> marked;
   EdgeCavity cavity;
-  report.max_ratio_after = order.empty() ? 0 : ratios[order[0]];
+  report.max_ratio_after = 0;
+  for (double r : ratios) report.max_ratio_after = std::max(report.max_ratio_after, r);
   report.max_interior_ratio_after = 0;
   report.long_left = 0;
   report.protected_left = 0;
   bool interior_found = false;
-  for (uint32_t i : order) {
-    const bool is_long = ratios[i] > options.max_ratio;
-    if (!is_long && interior_found) break;
+  const auto visit = [&](uint32_t i) {
     gather_edge_cavity(mesh, edges[i].tet, edges[i].a, edges[i].b, cavity, mark, marked);
     for (int32_t t : marked) mark[t] = 0;
     marked.clear();
@@ -141,10 +144,18 @@ void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
       report.max_interior_ratio_after = ratios[i];
       interior_found = true;
     }
-    if (is_long) {
-      ++report.long_left;
-      report.protected_left += is_protected;
-    }
+    return is_protected;
+  };
+  for (uint32_t i : long_ones) {
+    ++report.long_left;
+    report.protected_left += visit(i);
+  }
+  // The heap's top is the longest (its order is `longer`, ties by index, as the sort's).
+  const auto after = [&](uint32_t x, uint32_t y) { return longer(y, x); };
+  std::make_heap(others.begin(), others.end(), after);
+  for (auto end = others.end(); !interior_found && end != others.begin(); --end) {
+    std::pop_heap(others.begin(), end, after);
+    visit(*(end - 1));
   }
 }
 

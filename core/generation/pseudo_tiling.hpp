@@ -59,7 +59,10 @@ PseudoTiling pseudo_tiling_points(const Octree& tree, const KeepFunction& keep,
 
 // A keep filter: inside(p) and distance_to_surface(p) >= fraction * h(p). Points closer to
 // the surface than a fraction of the local size would make slivers against the boundary
-// triangles once these are recovered.
+// triangles once these are recovered. `distance` must be the distance to a surface that
+// bounds `inside` (the filter reuses the last measured point: any point closer to it than
+// its distance is on its side, with its distance within that gap). Not thread-safe: one
+// filter per thread.
 KeepFunction keep_inside_away_from_surface(std::function<bool(const double p[3])> inside,
                                            std::function<double(const double p[3])> distance,
                                            SizingFunction h, double fraction);

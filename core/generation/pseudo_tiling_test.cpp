@@ -207,5 +207,39 @@ TEST(PseudoTiling, KeepFilterDropsPointsOutsideAndNearTheSurface) {
                Error);
 }
 
+TEST(PseudoTiling, KeepFilterReusingTheLastDistanceAnswersAsThePlainTest) {
+  // A ball of radius 1 and a graded size: the filter skips most queries along the Morton
+  // order, and its answers are those of inside(p) && distance(p) >= h(p) / 2 point by point.
+  const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+  const auto radius = [](const double* p) {
+    return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  };
+  const SizingFunction h = [&](const double* p) { return 0.03 + 0.3 * std::abs(1 - radius(p)); };
+  const auto inside = [&](const double* p) { return radius(p) < 1; };
+  const auto distance = [&](const double* p) { return std::abs(1 - radius(p)); };
+  int64_t queries = 0;
+  const KeepFunction keep = keep_inside_away_from_surface(
+      [&](const double* p) {
+        ++queries;
+        return inside(p);
+      },
+      distance, h, 0.5);
+  const PseudoTiling all = pseudo_tiling(lo, hi, h, KeepFunction{}, PseudoTilingOptions{});
+  ASSERT_GT(all.leaf_side.size(), 5000u);
+  int64_t kept = 0, in = 0;
+  for (size_t i = 0; i < all.leaf_side.size(); ++i) {
+    const double* p = &all.xyz[3 * i];
+    const bool plain = inside(p) && distance(p) >= 0.5 * h(p);
+    ASSERT_EQ(keep(p), plain) << "point " << i;
+    kept += plain;
+    in += inside(p);
+  }
+  EXPECT_GT(kept, 1000);
+  // Outside points are always queried (their distance is not measured); at most half of the
+  // inside ones are.
+  const int64_t out = int64_t(all.leaf_side.size()) - in;
+  EXPECT_LT(queries - out, in / 2);
+}
+
 }  // namespace
 }  // namespace tetmesh::generation
