@@ -43,6 +43,8 @@ void LongEdgeSet::update(const TetMesh& mesh, const sizing::SizingField& sizing,
                          const std::vector<int32_t>& touched) {
   const int32_t nodes = mesh.node_count();
   if (dirty_.size() < static_cast<size_t>(nodes)) dirty_.resize(static_cast<size_t>(nodes), 0);
+  if (smallest_tet_.size() < static_cast<size_t>(nodes))
+    smallest_tet_.resize(static_cast<size_t>(nodes), -1);
   dirty_nodes_.clear();
   for (int32_t v : touched) {
     if (v < 0 || v >= nodes || dirty_[v]) continue;
@@ -67,6 +69,8 @@ void LongEdgeSet::update(const TetMesh& mesh, const sizing::SizingField& sizing,
   for (int32_t v : dirty_nodes_) {
     if (mesh.node_tet(v) < 0) continue;
     mesh.tets_around_node(v, star_, visited_);
+    // The smallest tet per other node, as unique_edges keeps (a node-indexed slot, not a
+    // sort of the star's (node, tet) pairs).
     others_.clear();
     for (int32_t t : star_) {
       const int32_t* n = mesh.tet(t);
@@ -74,15 +78,17 @@ void LongEdgeSet::update(const TetMesh& mesh, const sizing::SizingField& sizing,
         const int32_t w = n[k];
         // An edge between two touched nodes is measured once, from its larger node.
         if (w == v || (dirty_[w] && w < v)) continue;
-        others_.push_back({w, t});
+        if (smallest_tet_[w] < 0) {
+          others_.push_back(w);
+          smallest_tet_[w] = t;
+        } else {
+          smallest_tet_[w] = std::min(smallest_tet_[w], t);
+        }
       }
     }
-    // The smallest tet per other node, as unique_edges keeps.
-    std::sort(others_.begin(), others_.end());
-    for (size_t i = 0; i < others_.size(); ++i) {
-      if (i > 0 && others_[i].first == others_[i - 1].first) continue;
-      const int32_t w = others_[i].first;
-      fresh_.push_back({std::min(v, w), std::max(v, w), others_[i].second, 0});
+    for (int32_t w : others_) {
+      fresh_.push_back({std::min(v, w), std::max(v, w), smallest_tet_[w], 0});
+      smallest_tet_[w] = -1;
     }
   }
   clear_marks();

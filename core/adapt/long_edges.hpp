@@ -48,7 +48,8 @@ class LongEdgeSet {
   std::vector<LongEdge> edges_, fresh_;
   std::vector<uint8_t> dirty_, visited_;
   std::vector<int32_t> dirty_nodes_, star_;
-  std::vector<std::pair<int32_t, int32_t>> others_;  // (other node, tet) around a node
+  std::vector<int32_t> others_;        // the other nodes of a node's edges
+  std::vector<int32_t> smallest_tet_;  // per node: -1, or the smallest tet seen with it
   std::vector<double> mid_, h_;
   int64_t rebuilds_ = 0;
 };

@@ -110,6 +110,33 @@ void apply_plan(TetMesh& mesh, const SplitPlan& plan, RefinePass& counts,
   counts.splits = count;
 }
 
+// final_counts from the current long edges alone, when one of them is unprotected: then the
+// longest edge and the longest unprotected one are both among them, and no edge of the mesh
+// needs measuring again. False (report untouched) otherwise.
+bool final_counts_from_long_edges(const TetMesh& mesh, const RefineOptions& options,
+                                  const LongEdgeSet& long_edges, RefineReport& report) {
+  const std::vector<LongEdge>& set = long_edges.edges();
+  std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
+  std::vector<int32_t> marked;
+  EdgeCavity cavity;
+  int64_t protected_left = 0;
+  double max_interior = -1;
+  for (const LongEdge& e : set) {
+    gather_edge_cavity(mesh, e.tet, e.a, e.b, cavity, mark, marked);
+    for (int32_t t : marked) mark[t] = 0;
+    marked.clear();
+    const bool is_protected = (cavity.tagged && !options.split_boundary) || cavity.pinched;
+    protected_left += is_protected;
+    if (!is_protected && max_interior < 0) max_interior = e.ratio;
+  }
+  if (max_interior < 0) return false;
+  report.max_ratio_after = set.front().ratio;
+  report.max_interior_ratio_after = max_interior;
+  report.long_left = static_cast<int64_t>(set.size());
+  report.protected_left = protected_left;
+  return true;
+}
+
 // Max L over the unprotected edges, and the long edges left by kind. Only the edges down to
 // the longest unprotected one (and every long one) need their cavity, so they are visited
 // longest first: the long ones sorted, then the others popped from a heap until an
@@ -281,7 +308,10 @@ RefineReport refine_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
       break;
     }
   }
-  final_counts(mesh, sizing, options, report);
+  // The long edges are current here: every exit above either measured them after the pass's
+  // changes or left the mesh as they measured it (no split, no cycle).
+  if (!final_counts_from_long_edges(mesh, options, long_edges, report))
+    final_counts(mesh, sizing, options, report);
   if (options.max_passes == 0) report.max_ratio_before = report.max_ratio_after;
   return report;
 }
