@@ -338,5 +338,52 @@ TEST(RefineToSize, GrowingLongEdgeCountIsNotMistakenForNoProgress) {
   EXPECT_EQ(r.long_left, 0);
 }
 
+// The final counts come from the long edges kept across passes when one of them is
+// unprotected (no second measuring of the whole mesh): they must be those of a full recount
+// of the refined mesh, for a run that stops with unprotected long edges left and for one
+// that leaves only protected ones.
+TEST(RefineToSize, FinalCountsFromTheKeptLongEdgesMatchAFullRecount) {
+  const auto expect_recount = [](const TetMesh& m, const sizing::SizingField& h,
+                                 const RefineOptions& options, const RefineReport& r) {
+    const std::vector<MeshEdge> edges = unique_edges(m);
+    const std::vector<double> ratios = edge_ratios(m, edges, h);
+    std::vector<uint8_t> mark(m.tet_slot_count(), 0);
+    std::vector<int32_t> marked;
+    EdgeCavity cavity;
+    int64_t long_left = 0, protected_left = 0;
+    double max_all = 0, max_interior = 0;
+    for (size_t i = 0; i < edges.size(); ++i) {
+      gather_edge_cavity(m, edges[i].tet, edges[i].a, edges[i].b, cavity, mark, marked);
+      for (int32_t t : marked) mark[t] = 0;
+      marked.clear();
+      const bool is_protected = (cavity.tagged && !options.split_boundary) || cavity.pinched;
+      max_all = std::max(max_all, ratios[i]);
+      if (!is_protected) max_interior = std::max(max_interior, ratios[i]);
+      if (ratios[i] > options.max_ratio) {
+        ++long_left;
+        protected_left += is_protected;
+      }
+    }
+    EXPECT_EQ(r.long_left, long_left);
+    EXPECT_EQ(r.protected_left, protected_left);
+    EXPECT_EQ(r.max_ratio_after, max_all);
+    EXPECT_EQ(r.max_interior_ratio_after, max_interior);
+  };
+  const LinearSizing h(0.4, 0.3, 0, 4);
+  RefineOptions two_passes;
+  two_passes.max_passes = 2;
+  TetMesh stopped = tagged_box(4, 0.2, true);
+  const RefineReport r_stopped = refine_to_size(stopped, h, two_passes);
+  ASSERT_GT(r_stopped.long_left, r_stopped.protected_left);  // unprotected long edges left
+  expect_recount(stopped, h, two_passes, r_stopped);
+  TetMesh full = tagged_box(4, 0.2, true);
+  const RefineReport r_full = refine_to_size(full, h, RefineOptions{});
+  expect_recount(full, h, RefineOptions{}, r_full);
+  TetMesh uniform = tagged_box(2, 0.0);
+  const sizing::UniformSizing fine(0.3);
+  const RefineReport r_uniform = refine_to_size(uniform, fine, RefineOptions{});
+  expect_recount(uniform, fine, RefineOptions{}, r_uniform);
+}
+
 }  // namespace
 }  // namespace tetmesh::adapt
