@@ -119,11 +119,13 @@ KeepFunction keep_inside_away_from_surface(std::function<bool(const double p[3])
   // around it holds no surface, so a point q at gap g from it is on its side when g < d, and
   // d - g <= distance(q) <= d + g. Along the Morton order the next point is usually a leaf
   // side away, so most points far from the surface need neither query (S09: two thirds of
-  // the filter's time were the closest-point queries). The bounds keep a relative margin of
-  // 1e-9 over the rounding of the distances, so the answers are the plain test's.
+  // the filter's time were the closest-point queries, the rest the inside tests). The bounds
+  // keep a relative margin of 1e-9 over the rounding of the distances, so the answers are
+  // the plain test's.
   struct Known {
     double p[3] = {0, 0, 0};
     double distance = -1;  // < 0: none yet
+    bool inside = false;
   };
   return [inside = std::move(inside), distance = std::move(distance), h = std::move(h), fraction,
           known = Known{}](const double p[3]) mutable {
@@ -131,19 +133,22 @@ KeepFunction keep_inside_away_from_surface(std::function<bool(const double p[3])
       const double dx = p[0] - known.p[0], dy = p[1] - known.p[1], dz = p[2] - known.p[2];
       const double gap = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double margin = 1e-9 * (known.distance + gap);
-      if (gap + margin < known.distance) {  // inside, as the known point
+      if (gap + margin < known.distance) {  // on the known point's side
+        if (!known.inside) return false;
         const double need = fraction * h(p);
         if (known.distance - gap - margin >= need) return true;
         if (known.distance + gap + margin < need) return false;
         const double d = distance(p);
-        known = Known{{p[0], p[1], p[2]}, d};
+        known = Known{{p[0], p[1], p[2]}, d, true};
         return d >= need;
       }
     }
-    if (!inside(p)) return false;
+    const bool in = inside(p);
+    // An outside point's distance is measured too, so that the outside points after it can
+    // skip both queries.
     const double d = distance(p);
-    known = Known{{p[0], p[1], p[2]}, d};
-    return d >= fraction * h(p);
+    known = Known{{p[0], p[1], p[2]}, d, in};
+    return in && d >= fraction * h(p);
   };
 }
 

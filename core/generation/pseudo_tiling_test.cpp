@@ -226,19 +226,16 @@ TEST(PseudoTiling, KeepFilterReusingTheLastDistanceAnswersAsThePlainTest) {
       distance, h, 0.5);
   const PseudoTiling all = pseudo_tiling(lo, hi, h, KeepFunction{}, PseudoTilingOptions{});
   ASSERT_GT(all.leaf_side.size(), 5000u);
-  int64_t kept = 0, in = 0;
+  int64_t kept = 0;
   for (size_t i = 0; i < all.leaf_side.size(); ++i) {
     const double* p = &all.xyz[3 * i];
     const bool plain = inside(p) && distance(p) >= 0.5 * h(p);
     ASSERT_EQ(keep(p), plain) << "point " << i;
     kept += plain;
-    in += inside(p);
   }
   EXPECT_GT(kept, 1000);
-  // Outside points are always queried (their distance is not measured); at most half of the
-  // inside ones are.
-  const int64_t out = int64_t(all.leaf_side.size()) - in;
-  EXPECT_LT(queries - out, in / 2);
+  // Inside and outside, under half of the points need the inside query.
+  EXPECT_LT(queries, int64_t(all.leaf_side.size()) / 2);
 }
 
 }  // namespace
