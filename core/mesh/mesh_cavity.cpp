@@ -107,17 +107,31 @@ void TetMesh::replace_cavity(const int32_t* old_tets, int old_count, const int32
     int32_t pending;        // a new face waiting for its twin, or -1
     uint32_t stamp;         // live in this call when equal to the call's stamp
   };
-  // Scratch reused across calls: flips and insertions call this millions of times.
-  thread_local std::vector<External> external;
-  thread_local std::vector<Slot> table;
-  thread_local uint32_t call_stamp = 0;
-  thread_local std::vector<int32_t> link, ext_used, ext_next;
-  thread_local std::vector<int32_t> old_nodes;
+  // Scratch reused across calls: flips and insertions call this millions of times. One
+  // thread_local object, since each thread_local of a shared library costs a TLS lookup a call.
+  struct Scratch {
+    std::vector<External> external;
+    std::vector<Slot> table;
+    uint32_t call_stamp = 0;
+    std::vector<int32_t> link, ext_used, ext_next, old_nodes, old_sorted;
+  };
+  thread_local Scratch scratch;
+  std::vector<External>& external = scratch.external;
+  std::vector<Slot>& table = scratch.table;
+  uint32_t& call_stamp = scratch.call_stamp;
+  std::vector<int32_t>&link = scratch.link, &ext_used = scratch.ext_used,
+  &ext_next = scratch.ext_next, &old_nodes = scratch.old_nodes, &old_sorted = scratch.old_sorted;
   external.clear();
-  thread_local std::vector<int32_t> old_sorted;
-  old_sorted.assign(old_tets, old_tets + old_count);
-  std::sort(old_sorted.begin(), old_sorted.end());
+  // Most cavities are a few tets (a flip's 2-7, an insertion's ~20): a scan of them beats
+  // sorting; only large ones are sorted for a binary search.
+  constexpr int kScanOldBelow = 24;
+  if (old_count >= kScanOldBelow) {
+    old_sorted.assign(old_tets, old_tets + old_count);
+    std::sort(old_sorted.begin(), old_sorted.end());
+  }
   auto in_old = [&](int32_t u) {
+    if (old_count < kScanOldBelow)
+      return std::find(old_tets, old_tets + old_count, u) != old_tets + old_count;
     return std::binary_search(old_sorted.begin(), old_sorted.end(), u);
   };
   for (int i = 0; i < old_count; ++i) {
