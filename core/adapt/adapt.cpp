@@ -7,6 +7,7 @@
 #include <string>
 
 #include "adapt/collapse.hpp"
+#include "adapt/quality_slide.hpp"
 #include "adapt/quality_split.hpp"
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
@@ -146,6 +147,12 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     report.boundary_splits += split.splits;
     report.quality_splits += split.splits;
     seeds.insert(seeds.end(), split.new_nodes.begin(), split.new_nodes.end());
+    // Then the bad tets' nodes moved, boundary nodes within their facet or along their ridge:
+    // the cut points too (a split at the foot of a near-ridge node keeps that node's tets bad).
+    if (split.splits > 0) bad_tets(mesh, options.collapse_max_wcn, bad);
+    const QualitySlideReport slide = slide_for_quality(mesh, bad, cycle_options.boundary_flatness);
+    report.node_moves += slide.moves;
+    seeds.insert(seeds.end(), slide.moved.begin(), slide.moved.end());
     for (int32_t v : seeds) {
       if (mesh.node_tet(v) < 0) continue;
       mesh.tets_around_node(v, star);
@@ -156,7 +163,9 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, cycle_options);
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
-    if (q.collapses == 0 && split.splits == 0 && cycle.flips == 0 && cycle.node_moves == 0) break;
+    if (q.collapses == 0 && split.splits == 0 && slide.moves == 0 && cycle.flips == 0 &&
+        cycle.node_moves == 0)
+      break;
   }
 }
 
