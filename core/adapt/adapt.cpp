@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
 
@@ -132,9 +133,21 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
   cycle_options.boundary_flatness = std::max(cycle_options.boundary_flatness, 1e-12);
   cycle_options.threads = pass_cycle_threads(options);
   std::vector<int32_t> bad, star, seeds;
-  for (int round = 0; round < options.quality_rounds; ++round) {
+  // After quality_rounds, more rounds (up to 3x as many) while the last one lowered the worst
+  // bad tet's WCN or the count of bad tets: a cut point or a moved node can make the next
+  // round's move possible.
+  double last_worst = INFINITY;
+  size_t last_count = SIZE_MAX;
+  for (int round = 0; round < 3 * options.quality_rounds; ++round) {
     bad_tets(mesh, options.collapse_max_wcn, bad);
     if (bad.empty()) break;
+    double worst = 0;
+    for (int32_t t : bad) worst = std::max(worst, quality::tet_wcn(mesh, t));
+    if (round >= options.quality_rounds && !(worst < last_worst - 1e-9) &&
+        !(bad.size() < last_count))
+      break;
+    last_worst = worst;
+    last_count = bad.size();
     const CollapseReport q = collapse_for_quality(mesh, sizing, collapse, bad);
     report.collapses += q.collapses;
     report.quality_collapses += q.collapses;

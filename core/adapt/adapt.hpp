@@ -48,7 +48,11 @@ struct AdaptOptions {
   // triangulation).
   // Then rounds of collapses for quality (collapse_for_quality) at the tets left above
   // collapse_max_wcn, each followed by the local cycle: the needle and cap surface triangles
-  // the boundary splits leave, which no flip that keeps the surface geometry removes.
+  // the boundary splits leave, which no flip that keeps the surface geometry removes. Each
+  // round also splits the long edges of obtuse boundary triangles under bad tets
+  // (quality_split.hpp) and moves the bad tets' nodes, boundary nodes within their flat facet
+  // or along their straight ridge (quality_slide.hpp). Up to 3x this many rounds while a
+  // round still lowers the worst bad tet or their count.
   int quality_rounds = 4;
   // The longest new edge (in units of the size) a quality collapse may make: at max_ratio,
   // V04's needles and caps (short edge L 0.3-0.7 next to edges near sqrt2) could not collapse.
