@@ -133,9 +133,14 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
   cycle_options.boundary_flatness = std::max(cycle_options.boundary_flatness, 1e-12);
   cycle_options.threads = pass_cycle_threads(options);
   std::vector<int32_t> bad, star, seeds;
-  // After quality_rounds, more rounds (up to 3x as many) while the last one lowered the worst
-  // bad tet's WCN or the count of bad tets: a cut point or a moved node can make the next
-  // round's move possible.
+  // The node moves (slide_for_quality) come last: once a round changed nothing, or after
+  // quality_rounds rounds. Earlier, they lowered tets just below the bound that a later
+  // collapse or the final optimizer would have taken further (the uniform 150k case at
+  // h = 0.03390001: max WCN 1.844 without them, 1.943 with them from the first round).
+  // Then more rounds, up to 3x quality_rounds in all, while a round lowers the worst bad
+  // tet's WCN or their count.
+  bool slides = false;
+  int slide_rounds = 0;
   double last_worst = INFINITY;
   size_t last_count = SIZE_MAX;
   for (int round = 0; round < 3 * options.quality_rounds; ++round) {
@@ -143,9 +148,8 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     if (bad.empty()) break;
     double worst = 0;
     for (int32_t t : bad) worst = std::max(worst, quality::tet_wcn(mesh, t));
-    if (round >= options.quality_rounds && !(worst < last_worst - 1e-9) &&
-        !(bad.size() < last_count))
-      break;
+    if (round >= options.quality_rounds) slides = true;
+    if (slide_rounds > 0 && !(worst < last_worst - 1e-9) && !(bad.size() < last_count)) break;
     last_worst = worst;
     last_count = bad.size();
     const CollapseReport q = collapse_for_quality(mesh, sizing, collapse, bad);
@@ -162,10 +166,14 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     seeds.insert(seeds.end(), split.new_nodes.begin(), split.new_nodes.end());
     // Then the bad tets' nodes moved, boundary nodes within their facet or along their ridge:
     // the cut points too (a split at the foot of a near-ridge node keeps that node's tets bad).
-    if (split.splits > 0) bad_tets(mesh, options.collapse_max_wcn, bad);
-    const QualitySlideReport slide = slide_for_quality(mesh, bad, cycle_options.boundary_flatness);
-    report.node_moves += slide.moves;
-    seeds.insert(seeds.end(), slide.moved.begin(), slide.moved.end());
+    QualitySlideReport slide;
+    if (slides) {
+      if (split.splits > 0) bad_tets(mesh, options.collapse_max_wcn, bad);
+      slide = slide_for_quality(mesh, bad, cycle_options.boundary_flatness);
+      report.node_moves += slide.moves;
+      seeds.insert(seeds.end(), slide.moved.begin(), slide.moved.end());
+      ++slide_rounds;
+    }
     for (int32_t v : seeds) {
       if (mesh.node_tet(v) < 0) continue;
       mesh.tets_around_node(v, star);
@@ -177,8 +185,10 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
     if (q.collapses == 0 && split.splits == 0 && slide.moves == 0 && cycle.flips == 0 &&
-        cycle.node_moves == 0)
-      break;
+        cycle.node_moves == 0) {
+      if (slides) break;
+      slides = true;
+    }
   }
 }
 
