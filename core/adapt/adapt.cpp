@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
 
 #include "adapt/collapse.hpp"
+#include "adapt/quality_slide.hpp"
 #include "adapt/quality_split.hpp"
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
@@ -131,9 +133,25 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
   cycle_options.boundary_flatness = std::max(cycle_options.boundary_flatness, 1e-12);
   cycle_options.threads = pass_cycle_threads(options);
   std::vector<int32_t> bad, star, seeds;
-  for (int round = 0; round < options.quality_rounds; ++round) {
+  // The node moves (slide_for_quality) come last: once a round changed nothing, or after
+  // quality_rounds rounds. Earlier, they lowered tets just below the bound that a later
+  // collapse or the final optimizer would have taken further (the uniform 150k case at
+  // h = 0.03390001: max WCN 1.844 without them, 1.943 with them from the first round).
+  // Then more rounds, up to 3x quality_rounds in all, while a round lowers the worst bad
+  // tet's WCN or their count.
+  bool slides = false;
+  int slide_rounds = 0;
+  double last_worst = INFINITY;
+  size_t last_count = SIZE_MAX;
+  for (int round = 0; round < 3 * options.quality_rounds; ++round) {
     bad_tets(mesh, options.collapse_max_wcn, bad);
     if (bad.empty()) break;
+    double worst = 0;
+    for (int32_t t : bad) worst = std::max(worst, quality::tet_wcn(mesh, t));
+    if (round >= options.quality_rounds) slides = true;
+    if (slide_rounds > 0 && !(worst < last_worst - 1e-9) && !(bad.size() < last_count)) break;
+    last_worst = worst;
+    last_count = bad.size();
     const CollapseReport q = collapse_for_quality(mesh, sizing, collapse, bad);
     report.collapses += q.collapses;
     report.quality_collapses += q.collapses;
@@ -146,6 +164,16 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     report.boundary_splits += split.splits;
     report.quality_splits += split.splits;
     seeds.insert(seeds.end(), split.new_nodes.begin(), split.new_nodes.end());
+    // Then the bad tets' nodes moved, boundary nodes within their facet or along their ridge:
+    // the cut points too (a split at the foot of a near-ridge node keeps that node's tets bad).
+    QualitySlideReport slide;
+    if (slides) {
+      if (split.splits > 0) bad_tets(mesh, options.collapse_max_wcn, bad);
+      slide = slide_for_quality(mesh, bad, cycle_options.boundary_flatness);
+      report.node_moves += slide.moves;
+      seeds.insert(seeds.end(), slide.moved.begin(), slide.moved.end());
+      ++slide_rounds;
+    }
     for (int32_t v : seeds) {
       if (mesh.node_tet(v) < 0) continue;
       mesh.tets_around_node(v, star);
@@ -156,7 +184,11 @@ void quality_rounds(TetMesh& mesh, const sizing::SizingField& sizing,
     const LocalCycleReport cycle = local_cycle(mesh, costs, seeds, cycle_options);
     report.flips += cycle.flips;
     report.node_moves += cycle.node_moves;
-    if (q.collapses == 0 && split.splits == 0 && cycle.flips == 0 && cycle.node_moves == 0) break;
+    if (q.collapses == 0 && split.splits == 0 && slide.moves == 0 && cycle.flips == 0 &&
+        cycle.node_moves == 0) {
+      if (slides) break;
+      slides = true;
+    }
   }
 }
 
