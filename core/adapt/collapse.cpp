@@ -413,11 +413,8 @@ CollapseReport collapse_for_quality(TetMesh& mesh, const sizing::SizingField& si
                                     const CollapseOptions& options,
                                     const std::vector<int32_t>& bad_tets, double margin) {
   CollapseReport report;
-  std::vector<std::pair<double, int32_t>> order;
-  for (int32_t t : bad_tets)
-    if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
-      order.push_back({quality::tet_wcn(mesh, t), t});
-  std::sort(order.begin(), order.end(), std::greater<>());
+  const std::vector<std::pair<double, int32_t>> order =
+      quality::live_tets_worst_first(mesh, bad_tets);
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
   Collapser collapser(mesh, sizing, options);
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};

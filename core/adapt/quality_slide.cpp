@@ -201,11 +201,8 @@ bool Slider::try_node(int32_t v, bool& on_boundary) {
 QualitySlideReport slide_for_quality(TetMesh& mesh, const std::vector<int32_t>& bad_tets,
                                      double flatness, double margin) {
   QualitySlideReport report;
-  std::vector<std::pair<double, int32_t>> order;
-  for (int32_t t : bad_tets)
-    if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
-      order.push_back({quality::tet_wcn(mesh, t), t});
-  std::sort(order.begin(), order.end(), std::greater<>());
+  const std::vector<std::pair<double, int32_t>> order =
+      quality::live_tets_worst_first(mesh, bad_tets);
   std::vector<uint8_t> tried(static_cast<size_t>(mesh.node_count()), 0);
   Slider slider(mesh, flatness, margin);
   for (const auto& entry : order) {

@@ -48,11 +48,8 @@ bool most_obtuse_face(const TetMesh& mesh, int32_t t, int32_t& p, int32_t& q, in
 QualitySplitReport split_for_quality(TetMesh& mesh, const std::vector<int32_t>& bad_tets,
                                      double min_angle_deg, double margin) {
   QualitySplitReport report;
-  std::vector<std::pair<double, int32_t>> order;
-  for (int32_t t : bad_tets)
-    if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
-      order.push_back({quality::tet_wcn(mesh, t), t});
-  std::sort(order.begin(), order.end(), std::greater<>());
+  const std::vector<std::pair<double, int32_t>> order =
+      quality::live_tets_worst_first(mesh, bad_tets);
   const double cos_min = std::cos(min_angle_deg * 3.14159265358979323846 / 180.0);
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
   std::vector<int32_t> marked;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "common/geometry.hpp"
@@ -55,6 +56,16 @@ double max_tet_wcn(const TetMesh& mesh) {
   for (int32_t t = 0; t < mesh.tet_slot_count(); ++t)
     if (mesh.tet_alive(t)) worst = std::max(worst, tet_wcn(mesh, t));
   return worst;
+}
+
+std::vector<std::pair<double, int32_t>> live_tets_worst_first(const TetMesh& mesh,
+                                                              const std::vector<int32_t>& tets) {
+  std::vector<std::pair<double, int32_t>> order;
+  for (int32_t t : tets)
+    if (t >= 0 && t < mesh.tet_slot_count() && mesh.tet_alive(t))
+      order.push_back({tet_wcn(mesh, t), t});
+  std::sort(order.begin(), order.end(), std::greater<>());
+  return order;
 }
 
 double cost(const double* p0, const double* p1, const double* p2, const double* p3) {

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace tetmesh {
 class TetMesh;
@@ -18,6 +20,10 @@ double wcn(const double* p0, const double* p1, const double* p2, const double* p
 double tet_wcn(const TetMesh& mesh, int32_t t);
 // The largest tet_wcn over the live tets (0 for none).
 double max_tet_wcn(const TetMesh& mesh);
+// (tet_wcn, tet) of the live tets among `tets` (dead or out-of-range slots skipped), worst
+// first, ties by the larger slot first.
+std::vector<std::pair<double, int32_t>> live_tets_worst_first(const TetMesh& mesh,
+                                                              const std::vector<int32_t>& tets);
 
 // c_W = 1 - 1/WCN for J > 0. For J <= 0 the seed uses 1 - J, which depends on the size of
 // the tet; we use the scale-free 1 - J / l_rms^3 (l_rms: root mean square edge length),

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "common/geometry.hpp"
+#include "mesh/tet_mesh.hpp"
 #include "quality/dual.hpp"
 #include "quality/kernels.hpp"
 
@@ -528,6 +529,20 @@ TEST(QualityTest, DihedralAngles) {
     EXPECT_GT(sum, 360.0);  // a tet's dihedral angles sum to between 2 pi and 3 pi
     EXPECT_LT(sum, 540.0);
   }
+}
+
+TEST(QualityTest, LiveTetsWorstFirstSortsByWcnAndSkipsSlotsOutsideTheMesh) {
+  // Two tets on the triangle (0, 1, 2): a regular-ish one above it, a flatter one below.
+  std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0.5, 0.9, 0, 0.5, 0.3, 0.8, 0.5, 0.3, -0.1};
+  TetMesh mesh = TetMesh::from_arrays(xyz, {0, 1, 2, 3, 0, 2, 1, 4}, {0, 0});
+  const double w0 = tet_wcn(mesh, 0), w1 = tet_wcn(mesh, 1);
+  ASSERT_LT(w0, w1);
+  const auto order = live_tets_worst_first(mesh, {0, -1, 1, 2, 7});
+  ASSERT_EQ(order.size(), 2u);
+  EXPECT_EQ(order[0].second, 1);
+  EXPECT_EQ(order[0].first, w1);
+  EXPECT_EQ(order[1].second, 0);
+  EXPECT_EQ(order[1].first, w0);
 }
 
 }  // namespace
