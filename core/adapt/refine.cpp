@@ -39,6 +39,12 @@ struct SplitPlan {
   std::vector<double> midpoints;
 };
 
+// An edge refinement leaves alone: on the surface when boundary splits are off, or pinched
+// (its cavity is not a simple ring). The planner and both end-of-run counts use this rule.
+bool edge_is_protected(const RefineOptions& options, const EdgeCavity& cavity) {
+  return (cavity.tagged && !options.split_boundary) || cavity.pinched;
+}
+
 // Reusable buffers of the passes: the planner's tet marks (all zero between passes).
 struct PlanScratch {
   std::vector<uint8_t> mark;
@@ -63,7 +69,7 @@ RefinePass plan_pass(const TetMesh& mesh, const std::vector<LongEdge>& long_edge
       for (size_t k = before; k < s.marked.size(); ++k) s.mark[s.marked[k]] = 0;
       s.marked.resize(before);
     };
-    if ((cavity.tagged && !options.split_boundary) || cavity.pinched) {
+    if (edge_is_protected(options, cavity)) {
       ++counts.protected_edges;
       reject();
       continue;
@@ -125,7 +131,7 @@ bool final_counts_from_long_edges(const TetMesh& mesh, const RefineOptions& opti
     gather_edge_cavity(mesh, e.tet, e.a, e.b, cavity, mark, marked);
     for (int32_t t : marked) mark[t] = 0;
     marked.clear();
-    const bool is_protected = (cavity.tagged && !options.split_boundary) || cavity.pinched;
+    const bool is_protected = edge_is_protected(options, cavity);
     protected_left += is_protected;
     if (!is_protected && max_interior < 0) max_interior = e.ratio;
   }
@@ -166,7 +172,7 @@ void final_counts(const TetMesh& mesh, const sizing::SizingField& sizing,
     gather_edge_cavity(mesh, edges[i].tet, edges[i].a, edges[i].b, cavity, mark, marked);
     for (int32_t t : marked) mark[t] = 0;
     marked.clear();
-    const bool is_protected = (cavity.tagged && !options.split_boundary) || cavity.pinched;
+    const bool is_protected = edge_is_protected(options, cavity);
     if (!is_protected && !interior_found) {
       report.max_interior_ratio_after = ratios[i];
       interior_found = true;

@@ -385,8 +385,9 @@ io::MeshData generate_seed(const io::SurfaceData& surface, const surface::Surfac
                        },
                        [&bvh](const double p[3]) { return bvh.closest(p).distance; }, h, 0.5)
                  : KeepFunction();
-    // The keep filter stays a pure predicate; the kept points are sorted into the domain's
-    // and the cavities' afterwards (the two sets are disjoint: a cavity's inside is outside
+    // The keep filter only answers inside-and-away (it caches its last distance, so it is
+    // called from one thread); the kept points are sorted into the domain's and the cavities'
+    // afterwards (the two sets are disjoint: a cavity's inside is outside
     // the whole surface).
     const KeepFunction keep = [&](const double p[3]) {
       return keep_domain(p) || (keep_hole && keep_hole(p));
