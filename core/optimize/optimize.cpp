@@ -128,6 +128,22 @@ bool distribution_no_worse(const quality::MeshQuality& input, const quality::Mes
          now.min_dihedral_deg >= input.min_dihedral_deg;
 }
 
+// Whether the rounds left can still bring every measure the input beats back to the input's,
+// going on at the last round's rate (a round's gain shrinks from round to round). A generated
+// mesh's median sits at the BCC tiling's 1.054 and no smoothing reaches it again: the S09 mesh
+// gained 0.0051, 0.0013, 0.0004 of a 0.02 gap in its second to fourth rounds, 7 s a round.
+bool distribution_within_reach(const quality::MeshQuality& input,
+                               const quality::MeshQuality& before,
+                               const quality::MeshQuality& now, int rounds_left) {
+  auto reachable = [rounds_left](double gap, double gain) {
+    return !(gap > 0) || (gain > 0 && gain * rounds_left >= gap);
+  };
+  return reachable(now.wcn.median - input.wcn.median, before.wcn.median - now.wcn.median) &&
+         reachable(now.wcn.p80 - input.wcn.p80, before.wcn.p80 - now.wcn.p80) &&
+         reachable(input.min_dihedral_deg - now.min_dihedral_deg,
+                   now.min_dihedral_deg - before.min_dihedral_deg);
+}
+
 // The cost at the given fraction of the sorted live costs (nearest rank). The copy is freed
 // on return, before the passes that follow allocate.
 double cost_quantile(const TetMesh& mesh, const TetCosts& costs, double fraction) {
@@ -427,15 +443,31 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
     std::vector<int32_t>().swap(nodes);  // the max stage's list; this stage smooths every node
     std::vector<int32_t> all_nodes(mesh.node_count());
     for (int32_t v = 0; v < mesh.node_count(); ++v) all_nodes[v] = v;
+    std::optional<quality::MeshQuality> previous_round;
     for (int round = 0; round < kMaxDistributionRounds && !cancelled; ++round) {
       const int64_t moves_before = smoother.stats().distribution_moves;
-      if (round >= kMinDistributionRounds &&
-          distribution_no_worse(input_quality, quality_of(mesh, threads)))
-        break;
+      if (round >= kMinDistributionRounds) {
+        const quality::MeshQuality now = quality_of(mesh, threads);
+        say(LogLevel::kDebug, "after distribution round " + std::to_string(round - 1) +
+                                  ": median " + std::to_string(now.wcn.median) + " p80 " +
+                                  std::to_string(now.wcn.p80) + " min dihedral " +
+                                  std::to_string(now.min_dihedral_deg));
+        if (distribution_no_worse(input_quality, now)) break;
+        if (previous_round &&
+            !distribution_within_reach(input_quality, *previous_round, now,
+                                       kMaxDistributionRounds - round)) {
+          say(LogLevel::kDebug, "distribution rounds stalled: the input's median, p80 and min "
+                                "dihedral are out of reach at the last round's rate");
+          report.distribution_out_of_reach = true;
+          break;
+        }
+        previous_round = now;
+      }
       const double floor = cost_quantile(mesh, costs, 0.5);
       candidates.clear();
       collect_bad(mesh, costs, floor, candidates, nullptr);
       touched_nodes.clear();
+      ++report.distribution_rounds;
       if (!topology.run(candidates, touched_nodes,
                         [&] { return report_progress("distribution", options.cycles); }))
         break;

@@ -54,6 +54,10 @@ struct OptimizeReport {
   // the max cost not lower, so the input was handed back. 2: one of them is worse, but the max
   // cost is lower, so the result was kept (the max comes first).
   int distribution_fallback = 0;
+  // Rounds of the lexicographic stage run, and whether they stopped because the input's
+  // median, p80 or min dihedral was out of reach at the last round's rate (not in the C report).
+  int distribution_rounds = 0;
+  bool distribution_out_of_reach = false;
   // Composite moves: a free node near a stuck worst tet moved so that a flip of the tet opens
   // up (their flips are in the counts above too).
   int64_t node_move_flips = 0;

@@ -94,6 +94,32 @@ TEST(Optimize, LexicographicStageHoldsTheMaxAndImprovesTheMiddle) {
   EXPECT_EQ(rm.distribution_moves, 0);
 }
 
+// A regular lattice (every tet the same shape, so the median is the lattice's own WCN) with a
+// few interior nodes pushed far off: the max stage repairs them, the smoothing that follows
+// moves lattice nodes too, and no round brings the median back to the lattice's. The rounds
+// must stop once the median is out of reach at their rate, well before the last of ten (a
+// generated S09 mesh ran all ten, 86 s, for a median gain of 0.0005).
+TEST(Optimize, DistributionRoundsStopWhenTheInputMedianIsOutOfReach) {
+  MeshArrays a = structured_box_mesh(8, 8, 8, 0.0);
+  for (int v : {3 * 81 + 3 * 9 + 3, 5 * 81 + 4 * 9 + 3, 4 * 81 + 5 * 9 + 5, 3 * 81 + 5 * 9 + 4}) {
+    a.xyz[3 * v + 0] += 0.35;
+    a.xyz[3 * v + 1] -= 0.3;
+    a.xyz[3 * v + 2] += 0.25;
+  }
+  TetMesh m = TetMesh::from_arrays(a.xyz, a.tets, a.tet_refs);
+  const MeshSnapshot before = snapshot(m, quality::cost);
+  const quality::MeshQuality in = quality_of(m);
+  const OptimizeReport r = optimize(m, OptimizeOptions{});
+  EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+  EXPECT_LT(r.final_max_cost, r.initial_max_cost);
+  const quality::MeshQuality out = quality_of(m);
+  EXPECT_GT(out.wcn.median, in.wcn.median);
+  EXPECT_EQ(r.distribution_fallback, 2);  // the max is lower: kept
+  EXPECT_TRUE(r.distribution_out_of_reach);
+  EXPECT_GE(r.distribution_rounds, 2);
+  EXPECT_LT(r.distribution_rounds, 10);
+}
+
 // Smoothing runs colour by colour on `threads` threads of a worker pool: the result must not
 // depend on the count nor on the run (2 threads twice), bit for bit.
 TEST(Optimize, ResultIsBitIdenticalForAnyThreadCount) {
