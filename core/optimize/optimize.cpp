@@ -133,8 +133,8 @@ bool distribution_no_worse(const quality::MeshQuality& input, const quality::Mes
 // mesh's median sits at the BCC tiling's 1.054 and no smoothing reaches it again: the S09 mesh
 // gained 0.0051, 0.0013, 0.0004 of a 0.02 gap in its second to fourth rounds, 7 s a round.
 bool distribution_within_reach(const quality::MeshQuality& input,
-                               const quality::MeshQuality& before,
-                               const quality::MeshQuality& now, int rounds_left) {
+                               const quality::MeshQuality& before, const quality::MeshQuality& now,
+                               int rounds_left) {
   auto reachable = [rounds_left](double gap, double gain) {
     return !(gap > 0) || (gain > 0 && gain * rounds_left >= gap);
   };
@@ -453,11 +453,11 @@ OptimizeReport optimize(TetMesh& mesh, const OptimizeOptions& options, const Pro
                                   std::to_string(now.wcn.p80) + " min dihedral " +
                                   std::to_string(now.min_dihedral_deg));
         if (distribution_no_worse(input_quality, now)) break;
-        if (previous_round &&
-            !distribution_within_reach(input_quality, *previous_round, now,
-                                       kMaxDistributionRounds - round)) {
-          say(LogLevel::kDebug, "distribution rounds stalled: the input's median, p80 and min "
-                                "dihedral are out of reach at the last round's rate");
+        if (previous_round && !distribution_within_reach(input_quality, *previous_round, now,
+                                                         kMaxDistributionRounds - round)) {
+          say(LogLevel::kDebug,
+              "distribution rounds stalled: the input's median, p80 and min "
+              "dihedral are out of reach at the last round's rate");
           report.distribution_out_of_reach = true;
           break;
         }

@@ -98,7 +98,7 @@ TEST(Optimize, LexicographicStageHoldsTheMaxAndImprovesTheMiddle) {
 // few interior nodes pushed far off: the max stage repairs them, the smoothing that follows
 // moves lattice nodes too, and no round brings the median back to the lattice's. The rounds
 // must stop once the median is out of reach at their rate, well before the last of ten (a
-// generated S09 mesh ran all ten, 86 s, for a median gain of 0.0005).
+// generated S09 mesh ran all ten: its fourth to tenth took 60 s for a median gain of 0.0008).
 TEST(Optimize, DistributionRoundsStopWhenTheInputMedianIsOutOfReach) {
   MeshArrays a = structured_box_mesh(8, 8, 8, 0.0);
   for (int v : {3 * 81 + 3 * 9 + 3, 5 * 81 + 4 * 9 + 3, 4 * 81 + 5 * 9 + 5, 3 * 81 + 5 * 9 + 4}) {
