@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/expansion.hpp"
+
 namespace tetmesh::geometry {
 namespace {
 
@@ -98,11 +100,18 @@ int compare_xyz(const double* a, const double* b) {
   return 0;
 }
 
+int orient3d_cgal(const double* a, const double* b, const double* c, const double* d) {
+  static const Kernel::Orientation_3 orientation = Kernel().orientation_3_object();
+  return static_cast<int>(orientation(point(a), point(b), point(c), point(d)));
+}
+
 int orient3d(const double* a, const double* b, const double* c, const double* d) {
   const int fast = orient3d_filtered(a, b, c, d);
   if (fast != 2) return fast;
-  static const Kernel::Orientation_3 orientation = Kernel().orientation_3_object();
-  return static_cast<int>(orientation(point(a), point(b), point(c), point(d)));
+  // Our own expansion arithmetic (expansion.cpp) where it is exact, CGAL beyond.
+  const int exact = orient3d_expansion(a, b, c, d);
+  if (exact != 2) return exact;
+  return orient3d_cgal(a, b, c, d);
 }
 
 int orient2d_projected(const double* a, const double* b, const double* c, int drop) {

@@ -37,6 +37,10 @@ int orient3d_filtered(const double* a, const double* b, const double* c, const d
 int insphere_filtered(const double* a, const double* b, const double* c, const double* d,
                       const double* e);
 
+// CGAL's exact orient3d alone (its own filters, then exact arithmetic): orient3d's fallback
+// outside orient3d_expansion's range, and the reference that tests check it against.
+int orient3d_cgal(const double* a, const double* b, const double* c, const double* d);
+
 // Lexicographic (x, then y, then z) comparison: -1, 0, +1.
 int compare_xyz(const double* a, const double* b);
 

@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include "geometry/expansion.hpp"
+
 namespace tetmesh::geometry {
 namespace {
 
@@ -303,6 +305,158 @@ TEST(PredicateFilters, ReferHugeAndTinyCoordinates) {
   const double bt[3] = {tiny, 0, 0}, ct[3] = {0, tiny, 0}, dt[3] = {0, 0, tiny};
   EXPECT_EQ(orient3d_filtered(a, bt, ct, dt), 2);
   EXPECT_EQ(orient3d(a, bt, ct, dt), 1);
+}
+
+// orient3d's own exact stage (expansion.cpp) against CGAL's exact sign. Each case counts the
+// quadruples it compared and how many were exactly coplanar; every sign must match.
+struct OrientComparison {
+  long compared = 0, zeros = 0, mismatches = 0;
+  void check(const P& a, const P& b, const P& c, const P& d) {
+    const int ours = orient3d_expansion(a.data(), b.data(), c.data(), d.data());
+    const int cgal = orient3d_cgal(a.data(), b.data(), c.data(), d.data());
+    ASSERT_NE(ours, 2);
+    ++compared;
+    zeros += cgal == 0;
+    if (ours != cgal) {
+      ++mismatches;
+      ADD_FAILURE() << "(" << a[0] << " " << a[1] << " " << a[2] << ") (" << b[0] << " " << b[1]
+                    << " " << b[2] << ") (" << c[0] << " " << c[1] << " " << c[2] << ") (" << d[0]
+                    << " " << d[1] << " " << d[2] << "): ours " << ours << " CGAL " << cgal;
+    }
+  }
+};
+
+// Quadruples of the lattice {lo..hi}^3 times unit (x shifted by offset): every one when
+// samples is 0, else that many drawn at random (repeated points included).
+void compare_on_lattice(OrientComparison& cmp, int lo, int hi, double unit, double offset,
+                        long samples) {
+  std::vector<P> pts;
+  for (int i = lo; i <= hi; ++i)
+    for (int j = lo; j <= hi; ++j)
+      for (int k = lo; k <= hi; ++k) pts.push_back({offset + unit * i, unit * j, unit * k});
+  const size_t n = pts.size();
+  if (samples == 0) {
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = 0; b < n; ++b)
+        for (size_t c = 0; c < n; ++c)
+          for (size_t d = 0; d < n; ++d) cmp.check(pts[a], pts[b], pts[c], pts[d]);
+    return;
+  }
+  std::mt19937_64 rng(static_cast<uint64_t>(samples) + n);
+  std::uniform_int_distribution<size_t> index(0, n - 1);
+  for (long s = 0; s < samples; ++s)
+    cmp.check(pts[index(rng)], pts[index(rng)], pts[index(rng)], pts[index(rng)]);
+}
+
+TEST(OrientExpansion, MatchesCgalOnDegenerateLatticesAtAnyScale) {
+  OrientComparison cmp;
+  // Integer lattices: exact coordinates, many exactly coplanar quadruples.
+  compare_on_lattice(cmp, 0, 2, 1.0, 0, 0);
+  compare_on_lattice(cmp, -2, 2, 1.0, 0, 200000);
+  // Scaled by non-representable factors: coplanar in the reals, mostly not in doubles.
+  for (const double unit : {0.1, 1.0 / 3, 0.7, 1.0 / 7})
+    compare_on_lattice(cmp, -2, 2, unit, 0, 200000);
+  // Offsets make the differences inexact (non-zero tails).
+  for (const double offset : {1000.1, -3.3, 1e8 / 3})
+    compare_on_lattice(cmp, -2, 2, 0.1, offset, 200000);
+  // Huge and tiny magnitudes inside the exact range, and mixed signs (lo < 0).
+  for (const double unit : {0x1p290, 0x1p-290, 1e90 / 3, 3e-88})
+    compare_on_lattice(cmp, -2, 2, unit, 0, 100000);
+  compare_on_lattice(cmp, -2, 2, 0x1p-290 / 3, 0x1p-280, 100000);
+  EXPECT_EQ(cmp.mismatches, 0);
+  EXPECT_EQ(cmp.compared, 27L * 27 * 27 * 27 + 8 * 200000 + 5 * 100000);
+  EXPECT_GT(cmp.zeros, 200000);
+}
+
+P random_point(std::mt19937_64& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  return {scale * u(rng), scale * u(rng), scale * u(rng)};
+}
+
+// d on the plane through a, b, c up to rounding, then moved by a few ulps in some of its
+// coordinates; the points live at a random magnitude within the exact range.
+TEST(OrientExpansion, MatchesCgalOnMillionsOfNearlyCoplanarQuadruples) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> exponent(-250, 250), ulps(-3, 3), pick(0, 7);
+  OrientComparison cmp;
+  for (int trial = 0; trial < 1000000; ++trial) {
+    const double scale = trial % 2 == 0 ? 1.0 : std::ldexp(1.0, exponent(rng));
+    const P a = random_point(rng, scale), b = random_point(rng, scale),
+            c = random_point(rng, scale);
+    const double s = u(rng), t = u(rng);
+    P d;
+    for (int k = 0; k < 3; ++k) d[k] = a[k] + s * (b[k] - a[k]) + t * (c[k] - a[k]);
+    const int moved = pick(rng);
+    for (int k = 0; k < 3; ++k) {
+      if ((moved >> k & 1) == 0) continue;
+      for (int steps = ulps(rng); steps != 0; steps += steps > 0 ? -1 : 1)
+        d[k] = std::nextafter(d[k], steps > 0 ? INFINITY : -INFINITY);
+    }
+    cmp.check(a, b, c, d);
+    if (cmp.mismatches > 0) break;
+  }
+  EXPECT_EQ(cmp.mismatches, 0);
+  EXPECT_EQ(cmp.compared, 1000000);
+}
+
+TEST(OrientExpansion, MatchesCgalOnPointsOneUlpApart) {
+  // Four points within a few ulps of one point: every difference is exact (Sterbenz) and
+  // tiny; the sign is decided by the last bits.
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<int> ulps(-2, 2);
+  OrientComparison cmp;
+  for (const double base : {1.0, 0.1, -123.456, 0x1p200, 0x1p-200, 1e-80 / 3}) {
+    for (int trial = 0; trial < 20000; ++trial) {
+      std::array<P, 4> q;
+      for (P& p : q) {
+        for (int k = 0; k < 3; ++k) {
+          p[k] = base * (k + 1);
+          for (int steps = ulps(rng); steps != 0; steps += steps > 0 ? -1 : 1)
+            p[k] = std::nextafter(p[k], steps > 0 ? INFINITY : -INFINITY);
+        }
+      }
+      cmp.check(q[0], q[1], q[2], q[3]);
+    }
+  }
+  EXPECT_EQ(cmp.mismatches, 0);
+  EXPECT_GT(cmp.zeros, 1000);
+}
+
+TEST(OrientExpansion, AllPermutationsFlipTheSignWithTheirParity) {
+  std::mt19937_64 rng(4);
+  const std::vector<std::array<P, 4>> cases = {
+      {P{0, 0, 0}, P{1, 0, 0}, P{0, 1, 0}, P{0, 0, 1}},
+      {P{0.1, 0.2, 0.3}, P{0.2, 0.4, 0.6}, P{0.3, 0.1, 0.7}, P{0.6, 0.7, 1.6}},  // near-coplanar
+      {P{1000.1, 0.1, 0.2}, P{-0.3, 1e-5, 7}, P{0.1, 0.1, 0.1}, P{0.5, 0.5, 0.5}},
+      {P{0x1p-290, 0, 0}, P{0, 0x1p-290, 0}, P{0, 0, 0x1p-290}, P{0x1p-290, 0x1p-290, 0x1p-290}},
+      {P{1, 1, 1}, P{2, 2, 2}, P{3, 3, 3.0000000000000004}, P{0, 1, 0}}};
+  for (const auto& q : cases) {
+    std::array<int, 4> perm{0, 1, 2, 3};
+    const int base = orient3d_expansion(q[0].data(), q[1].data(), q[2].data(), q[3].data());
+    ASSERT_EQ(base, orient3d_cgal(q[0].data(), q[1].data(), q[2].data(), q[3].data()));
+    int permutations = 0;
+    do {
+      int inversions = 0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) inversions += perm[i] > perm[j];
+      const int parity = inversions % 2 == 0 ? 1 : -1;
+      EXPECT_EQ(orient3d_expansion(q[perm[0]].data(), q[perm[1]].data(), q[perm[2]].data(),
+                                   q[perm[3]].data()),
+                parity * base);
+      ++permutations;
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    EXPECT_EQ(permutations, 24);
+  }
+}
+
+// Outside orient3d_expansion's range orient3d still answers, through CGAL.
+TEST(OrientExpansion, Orient3dFallsBackToCgalOutsideTheExactRange) {
+  const P o{0, 0, 0}, x{1e300, 0, 0}, y{0, 1e300, 0}, z{1e300, 1e300, 0};
+  EXPECT_EQ(orient3d_expansion(o.data(), x.data(), y.data(), z.data()), 2);
+  EXPECT_EQ(orient3d(o.data(), x.data(), y.data(), z.data()), 0);
+  const P t{1e-310, 1e-310, 1e-310};
+  EXPECT_EQ(orient3d(o.data(), t.data(), t.data(), z.data()), 0);
 }
 
 }  // namespace
