@@ -25,3 +25,6 @@ target_link_libraries(locate_bench PRIVATE tetmesh_core)
 # Issue 9's speed figures: the optimizer alone, one input a process (bench/optimize_speed.sh).
 add_executable(optimize_speed optimize_speed.cpp)
 target_link_libraries(optimize_speed PRIVATE tetmesh_core)
+# orient3d's exact stage alone: CGAL against expansion.cpp, on quadruples the filter refers.
+add_executable(bench_orient_exact bench_orient_exact.cpp)
+target_link_libraries(bench_orient_exact PRIVATE tetmesh_core)

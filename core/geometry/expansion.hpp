@@ -22,8 +22,11 @@ namespace tetmesh::geometry {
 constexpr double kExactMin = 0x1p-300;
 constexpr double kExactMax = 0x1p300;
 
-// Sign (-1, 0, +1) of det(b-a, c-a, d-a), computed exactly with expansions, or 2 when a
-// coordinate is outside the exact range (not finite, too large or too small and non-zero).
+// Sign (-1, 0, +1) of det(b-a, c-a, d-a), exact, or 2 when a coordinate is outside the
+// exact range (not finite, too large, or too small and non-zero). Stages, cheapest first:
+// four points sharing their x, y or z (0 for any finite input); differences and all
+// products exact in plain doubles; a 24-component expansion when the differences are
+// exact; expansions of the two-component differences otherwise.
 int orient3d_expansion(const double* a, const double* b, const double* c, const double* d);
 
 namespace expansion {
@@ -43,6 +46,9 @@ inline void two_diff(double a, double b, double& x, double& y) {
   const double a_virtual = x + b_virtual;
   y = (a - a_virtual) + (b_virtual - b);
 }
+
+// x + y == a * b exactly, x = fl(a * b), when the error is representable (no underflow).
+void two_product(double a, double b, double& x, double& y);
 
 // Sum of the expansions e (length ne) and f (length nf) into h (room for ne + nf);
 // returns the length of h. h may not alias e or f.

@@ -452,11 +452,42 @@ TEST(OrientExpansion, AllPermutationsFlipTheSignWithTheirParity) {
 
 // Outside orient3d_expansion's range orient3d still answers, through CGAL.
 TEST(OrientExpansion, Orient3dFallsBackToCgalOutsideTheExactRange) {
-  const P o{0, 0, 0}, x{1e300, 0, 0}, y{0, 1e300, 0}, z{1e300, 1e300, 0};
+  const P o{0, 0, 0}, x{1e300, 0, 0}, y{0, 1e300, 0}, z{1e300, 1e300, 1e300};
   EXPECT_EQ(orient3d_expansion(o.data(), x.data(), y.data(), z.data()), 2);
-  EXPECT_EQ(orient3d(o.data(), x.data(), y.data(), z.data()), 0);
+  EXPECT_EQ(orient3d(o.data(), x.data(), y.data(), z.data()), 1);
   const P t{1e-310, 1e-310, 1e-310};
   EXPECT_EQ(orient3d(o.data(), t.data(), t.data(), z.data()), 0);
+}
+
+// Integer points of up to 30 bits: the differences are exact, the products need up to 60
+// bits (more than a double holds), and d is on the plane of a, b, c or one unit off it, so a
+// single rounded product would show in the sign. The 128-bit integer sign is the truth.
+TEST(OrientExpansion, MatchesTheIntegerSignOnWideNearlyCoplanarIntegers) {
+  std::mt19937_64 rng(30);
+  std::uniform_int_distribution<int> bits(1, 30), step(-1, 1), small(-3, 3);
+  long compared = 0, zeros = 0;
+  for (int trial = 0; trial < 300000; ++trial) {
+    const int64_t span = int64_t{1} << bits(rng);
+    std::uniform_int_distribution<int64_t> coord(-span, span);
+    IP a, b, c, d;
+    for (int k = 0; k < 3; ++k) {
+      a[k] = coord(rng);
+      b[k] = coord(rng);
+      c[k] = a[k] + (b[k] - a[k]) / 2 + small(rng);
+    }
+    const int64_t s = small(rng), t = small(rng);
+    for (int k = 0; k < 3; ++k) d[k] = a[k] + s * (b[k] - a[k]) + t * (c[k] - a[k]);
+    d[trial % 3] += step(rng);
+    const P pa = to_double(a, 1), pb = to_double(b, 1), pc = to_double(c, 1), pd = to_double(d, 1);
+    const int want = orient_ref(a, b, c, d);
+    ASSERT_EQ(orient3d_expansion(pa.data(), pb.data(), pc.data(), pd.data()), want)
+        << "trial " << trial;
+    ASSERT_EQ(orient3d(pa.data(), pb.data(), pc.data(), pd.data()), want);
+    ++compared;
+    zeros += want == 0;
+  }
+  EXPECT_EQ(compared, 300000);
+  EXPECT_GT(zeros, 50000);
 }
 
 }  // namespace
