@@ -105,13 +105,23 @@ int orient3d_cgal(const double* a, const double* b, const double* c, const doubl
   return static_cast<int>(orientation(point(a), point(b), point(c), point(d)));
 }
 
-int orient3d(const double* a, const double* b, const double* c, const double* d) {
-  const int fast = orient3d_filtered(a, b, c, d);
-  if (fast != 2) return fast;
-  // Our own expansion arithmetic (expansion.cpp) where it is exact, CGAL beyond.
+namespace {
+
+// Our own expansion arithmetic (expansion.cpp) where it is exact, CGAL beyond. Out of line
+// so that the filter's path in orient3d stays as short as before (no extra register saves).
+__attribute__((noinline)) int orient3d_exact(const double* a, const double* b, const double* c,
+                                             const double* d) {
   const int exact = orient3d_expansion(a, b, c, d);
   if (exact != 2) return exact;
   return orient3d_cgal(a, b, c, d);
+}
+
+}  // namespace
+
+int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  const int fast = orient3d_filtered(a, b, c, d);
+  if (fast != 2) return fast;
+  return orient3d_exact(a, b, c, d);
 }
 
 int orient2d_projected(const double* a, const double* b, const double* c, int drop) {
