@@ -21,9 +21,9 @@ endif()
 
 # The seed's pipeline: boundary recovery, outside removal, simply partitioned tets, and
 # generate_mesh (both meshers behind one call).
-target_sources(tetmesh_core PRIVATE boundary_recovery.cpp recovery_flips.cpp cavity_retetrahedralization.cpp surface_splitting.cpp steiner_suppression.cpp domain_parts.cpp simply_partitioned.cpp
+target_sources(tetmesh_core PRIVATE boundary_recovery.cpp recovery_flips.cpp orientation_memo.cpp cavity_retetrahedralization.cpp surface_splitting.cpp steiner_suppression.cpp domain_parts.cpp simply_partitioned.cpp
                                     apex_insertion.cpp interior_apex_points.cpp apex_moves.cpp generate.cpp)
 if(TETMESH_BUILD_TESTS)
-  target_sources(tetmesh_unit_tests PRIVATE boundary_recovery_test.cpp recovery_flips_test.cpp steiner_suppression_test.cpp
+  target_sources(tetmesh_unit_tests PRIVATE boundary_recovery_test.cpp recovery_flips_test.cpp orientation_memo_test.cpp steiner_suppression_test.cpp
                                             apex_insertion_test.cpp interior_apex_points_test.cpp apex_moves_test.cpp generate_test.cpp)
 endif()

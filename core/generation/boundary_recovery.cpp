@@ -132,6 +132,7 @@ RecoveryStats recover_boundary(TetMesh& mesh, const std::vector<int32_t>& tris,
       if (mesh.node_tet(v) >= 0) steiner.push_back(v);
     rec.stats.steiner_moves = spread_steiner_points(mesh, steiner);
   }
+  rec.stats.memoized_orientations = rec.orientation_memo().hits;
   rec.stats.unrecovered_triangles = lost;
   rec.stats.unrecovered = static_cast<int64_t>(lost.size());
   return rec.stats;

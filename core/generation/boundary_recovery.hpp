@@ -34,6 +34,9 @@ struct RecoveryOptions {
   // Splits of surface edges (ON the surface, suppressed into the volume at the end);
   // -1: 4 per triangle left by the flips and interior points, plus 64; 0: none.
   int64_t max_surface_splits = -1;
+  // Exact orientations that the floating-point filter could not decide are memoized by
+  // node ids for the recoverer's lifetime (same results; off only to compare).
+  bool memoize_orientations = true;
 };
 
 struct RecoveryStats {
@@ -48,6 +51,7 @@ struct RecoveryStats {
   int64_t flips_2_3 = 0, edge_removals = 0;
   int64_t cavity_retetrahedralizations = 0;  // crossed tets re-coned from a target node
   int64_t steiner_moves = 0;  // moves that opened flat tets around Steiner points at the end
+  int64_t memoized_orientations = 0;           // exact orientations the memo answered
   std::vector<int32_t> unrecovered_triangles;  // indices into tris, ascending
 };
 

@@ -91,6 +91,7 @@ int32_t Recoverer::new_node(const double q[3]) {
   const int32_t node = unplaced.back();
   unplaced.pop_back();
   std::copy(q, q + 3, m_.node(node));
+  memo_.forget_all();  // the refused split's tests saw this node elsewhere
   return node;
 }
 
@@ -163,7 +164,8 @@ bool Recoverer::exists(const Target& t) {
 }
 
 int Recoverer::orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
-  return geometry::orient3d(p(a), p(b), p(c), p(d));
+  if (!options_.memoize_orientations) return geometry::orient3d(p(a), p(b), p(c), p(d));
+  return memo_.orient3d(a, b, c, d, p(a), p(b), p(c), p(d));
 }
 
 bool Recoverer::positive(int32_t a, int32_t b, int32_t c, int32_t d) const {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "generation/boundary_recovery.hpp"
+#include "generation/orientation_memo.hpp"
 #include "insertion/point_location.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "mesh/tet_mesh.hpp"
@@ -42,6 +43,9 @@ class Recoverer {
   bool ring_edge_moves = false;
   std::unordered_set<FaceKey, FaceKeyHash> recovered;
   RecoveryStats stats;
+  // Call after moving a node that the recoverer may have seen (its memo is by node ids).
+  void forget_orientations() { memo_.forget_all(); }
+  const OrientationMemo& orientation_memo() const { return memo_; }
   // A node at q for a split: one a refused split left isolated, else a new one. A node
   // whose split is refused goes back with `unplaced.push_back`.
   int32_t new_node(const double q[3]);
@@ -93,6 +97,7 @@ class Recoverer {
 
  private:
   const double* p(int32_t v) const { return m_.node(v); }
+  // geometry::orient3d on nodes, through the memo.
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
   // Replaces every old tet by copies with one of its `replaced` nodes set to `node`.
   bool split_at(const std::vector<int32_t>& old, const std::vector<int32_t>& replaced,
@@ -169,6 +174,10 @@ class Recoverer {
   std::vector<Crossing> crossings_;
   std::vector<int32_t> hit_, queue_, slots_, star_, old_, probe_;
   mutable std::vector<uint8_t> visited_;  // all zero between uses
+  // Node coordinates stay put while the recoverer works (Steiner points are new nodes),
+  // except a reused unplaced node (new_node() forgets the memo then) and the surface
+  // points suppression moves (recover_by_surface_splits forgets it after).
+  mutable OrientationMemo memo_;
   PointLocator locator_;
   std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
   int neutral_left_ = 0;

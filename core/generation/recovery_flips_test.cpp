@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "geometry/predicates.hpp"
 #include "insertion/bounding_box.hpp"
 #include "insertion/insertion.hpp"
+#include "io/mesh_io.hpp"
 #include "mesh/mesh_faces.hpp"
 
 namespace tetmesh::generation::recovery {
@@ -92,6 +94,51 @@ TEST(RecoverySplits, APointInsideOnlyInExactArithmeticIsRefused_S12NegativeVolum
   const MeshCheck inserted = mesh.check();
   EXPECT_TRUE(inserted.ok) << inserted.message;
   EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume);
+}
+
+// netgen's part1 (CAD: many exactly coplanar nodes, so many orientations the filter cannot
+// decide) in a Delaunay box: recovery with the orientation memo must give the very mesh it
+// gives without it, through flips, interior points, surface splits and their suppression
+// (which moves nodes, and the memo is by node ids).
+TEST(RecoveryOrientationMemo, CoplanarCadSurfaceGivesTheSameMeshWithAndWithoutTheMemo) {
+  const io::SurfaceData surface =
+      io::read_surface(TETMESH_TEST_DATA_DIR "/surfaces/S00_netgen_part1/netgen_part1.off");
+  TetMesh start = bounding_box_mesh(surface.xyz, 0.1);
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < start.node_count(); ++v) nodes.push_back(v);
+  PointInserter inserter(start);
+  for (int32_t v : brio_order(start, nodes, 1))
+    ASSERT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  std::vector<int32_t> tris = surface.tris;
+  for (int32_t& v : tris) v += kBoxCornerCount;
+  const double volume = start.total_volume();
+
+  RecoveryOptions plain;
+  plain.memoize_orientations = false;
+  TetMesh without = start, with = start;
+  const RecoveryStats a = recover_boundary(without, tris, plain);
+  const RecoveryStats b = recover_boundary(with, tris);
+  EXPECT_EQ(a.memoized_orientations, 0);
+  EXPECT_GT(b.memoized_orientations, 1000);
+  EXPECT_GT(b.surface_steiner_points, 0);  // the suppression path ran
+  EXPECT_EQ(b.unrecovered, 0);
+  EXPECT_EQ(a.unrecovered, b.unrecovered);
+  EXPECT_EQ(a.steiner_points, b.steiner_points);
+  EXPECT_EQ(a.flips_2_3, b.flips_2_3);
+  EXPECT_EQ(a.edge_removals, b.edge_removals);
+  EXPECT_EQ(a.steiner_moves, b.steiner_moves);
+  EXPECT_TRUE(without.coordinates() == with.coordinates());  // bit-identical nodes
+  ASSERT_EQ(without.tet_slot_count(), with.tet_slot_count());
+  for (int32_t t = 0; t < with.tet_slot_count(); ++t) {
+    ASSERT_EQ(without.tet_alive(t), with.tet_alive(t)) << "slot " << t;
+    if (!with.tet_alive(t)) continue;
+    EXPECT_TRUE(std::equal(with.tet(t), with.tet(t) + 4, without.tet(t))) << "slot " << t;
+    EXPECT_GT(with.tet_volume(t), 0) << "slot " << t;
+    for (int f = 0; f < 4; ++f) EXPECT_EQ(with.face_tag(t, f), without.face_tag(t, f));
+  }
+  const MeshCheck check = with.check();
+  EXPECT_TRUE(check.ok) << check.message;
+  EXPECT_NEAR(with.total_volume(), volume, 1e-12 * volume);
 }
 
 }  // namespace

@@ -236,6 +236,7 @@ void recover_by_surface_splits(Recoverer& rec, TetMesh& mesh, const std::vector<
     ++splits;
   }
   rec.stats.suppressed_steiner_points = splitter.suppress_all();
+  rec.forget_orientations();  // suppression moved nodes
   splitter.untag_all();
 }
 
