@@ -163,11 +163,6 @@ bool Recoverer::exists(const Target& t) {
   return t.face() ? has_face(t.a, t.b, t.c) : has_edge(t.a, t.b);
 }
 
-int Recoverer::orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
-  if (!options_.memoize_orientations) return geometry::orient3d(p(a), p(b), p(c), p(d));
-  return memo_.orient3d(a, b, c, d, p(a), p(b), p(c), p(d));
-}
-
 bool Recoverer::positive(int32_t a, int32_t b, int32_t c, int32_t d) const {
   return orient(a, b, c, d) > 0 && orientation(p(a), p(b), p(c), p(d)) > 0;
 }

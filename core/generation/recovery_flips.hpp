@@ -97,8 +97,12 @@ class Recoverer {
 
  private:
   const double* p(int32_t v) const { return m_.node(v); }
-  // geometry::orient3d on nodes, through the memo.
-  int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
+  // geometry::orient3d on nodes, through the memo. Inline: it is called 100 million times
+  // on S01, and as a call it cost 33 instructions besides the filter.
+  int orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
+    if (!options_.memoize_orientations) return geometry::orient3d(p(a), p(b), p(c), p(d));
+    return memo_.orient3d(a, b, c, d, p(a), p(b), p(c), p(d));
+  }
   // Replaces every old tet by copies with one of its `replaced` nodes set to `node`.
   bool split_at(const std::vector<int32_t>& old, const std::vector<int32_t>& replaced,
                 int32_t node);
