@@ -91,6 +91,7 @@ int32_t Recoverer::new_node(const double q[3]) {
   const int32_t node = unplaced.back();
   unplaced.pop_back();
   std::copy(q, q + 3, m_.node(node));
+  memo_.forget_all();  // the refused split's tests saw this node elsewhere
   return node;
 }
 
@@ -160,10 +161,6 @@ bool Recoverer::insert_checked(int32_t node, int32_t hint) {
 
 bool Recoverer::exists(const Target& t) {
   return t.face() ? has_face(t.a, t.b, t.c) : has_edge(t.a, t.b);
-}
-
-int Recoverer::orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
-  return geometry::orient3d(p(a), p(b), p(c), p(d));
 }
 
 bool Recoverer::positive(int32_t a, int32_t b, int32_t c, int32_t d) const {
