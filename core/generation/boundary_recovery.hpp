@@ -37,6 +37,9 @@ struct RecoveryOptions {
   // Exact orientations that the floating-point filter could not decide are memoized by
   // node ids for the recoverer's lifetime (same results; off only to compare).
   bool memoize_orientations = true;
+  // The crossing search tests each face once (not from both its tets) and caches the
+  // target's tests by edge and node within one search (same results; off only to compare).
+  bool cache_crossing_tests = true;
 };
 
 struct RecoveryStats {

@@ -178,6 +178,10 @@ bool Recoverer::segment_crosses_triangle(int32_t a, int32_t b, int32_t u, int32_
 bool Recoverer::segments_cross(int32_t a, int32_t b, int32_t u, int32_t v) const {
   if (a == u || a == v || b == u || b == v) return false;
   if (orient(a, b, u, v) != 0) return false;
+  return coplanar_segments_cross(a, b, u, v);
+}
+
+bool Recoverer::coplanar_segments_cross(int32_t a, int32_t b, int32_t u, int32_t v) const {
   const double *pa = p(a), *pb = p(b), *pu = p(u), *pv = p(v);
   const double d1[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
   double d2[3] = {pu[0] - pa[0], pu[1] - pa[1], pu[2] - pa[2]};
@@ -210,38 +214,134 @@ int Recoverer::edge_cost(const Target& t, int32_t x, int32_t y) const {
   return segments_cross(t.a, t.b, x, y) ? 1 : 0;
 }
 
+Recoverer::EdgeEntry& Recoverer::edge_entry(int32_t x, int32_t y) {
+  const uint64_t key = edge_key(x, y);
+  if (2 * (edge_table_used_ + 1) > edge_table_.size()) {
+    // Doubles the table, keeping this epoch's entries.
+    std::vector<EdgeEntry> old(std::max<size_t>(1024, 2 * edge_table_.size()),
+                               EdgeEntry{0, 0, kUnknownSign});
+    old.swap(edge_table_);
+    edge_table_used_ = 0;
+    for (const EdgeEntry& e : old)
+      if (e.epoch == cache_epoch_) {
+        const int32_t lo = static_cast<int32_t>(e.key >> 32);
+        const int32_t hi = static_cast<int32_t>(e.key & 0xffffffffu);
+        edge_entry(lo, hi) = e;
+      }
+  }
+  const size_t mask = edge_table_.size() - 1;
+  size_t h = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+  while (edge_table_[h].epoch == cache_epoch_ && edge_table_[h].key != key) h = (h + 1) & mask;
+  EdgeEntry& e = edge_table_[h];
+  if (e.epoch != cache_epoch_) {
+    e = EdgeEntry{key, cache_epoch_, kUnknownSign};
+    ++edge_table_used_;
+  }
+  return e;
+}
+
+int Recoverer::target_edge_orient(const Target& t, int32_t x, int32_t y) {
+  EdgeEntry& e = edge_entry(x, y);
+  if (e.orient == kUnknownSign) {
+    const int32_t lo = std::min(x, y), hi = std::max(x, y);
+    // A shared node makes the four points coplanar: exactly 0, no test needed.
+    e.orient = lo == t.a || lo == t.b || hi == t.a || hi == t.b
+                   ? 0
+                   : static_cast<int8_t>(orient(t.a, t.b, lo, hi));
+  }
+  return x < y ? e.orient : -e.orient;
+}
+
+int Recoverer::target_plane_side(const Target& t, int32_t x) {
+  if (side_epoch_[x] != cache_epoch_) {
+    side_epoch_[x] = cache_epoch_;
+    side_[x] = static_cast<int8_t>(orient(t.a, t.b, t.c, x));
+  }
+  return side_[x];
+}
+
+// segment_crosses_triangle(t.a, t.b, u, v, w), with the triangle edges' tests cached (and
+// every test after the first that decides the answer skipped).
+int Recoverer::cached_face_cost(const Target& t, int32_t u, int32_t v, int32_t w) {
+  if (t.face()) return 0;
+  const int o1 = orient(u, v, w, t.a);
+  if (o1 == 0) return 0;
+  const int o2 = orient(u, v, w, t.b);
+  if (o2 == 0 || o1 == o2) return 0;
+  const int s1 = target_edge_orient(t, u, v);
+  if (s1 == 0 || target_edge_orient(t, v, w) != s1) return 0;
+  return target_edge_orient(t, w, u) == s1 ? 1 : 0;
+}
+
+// edge_cost without a table: an edge is in several visited tets, but its test is about as
+// cheap as a probe (the sides are cached by node), and only crossed edges are remembered.
+int Recoverer::cached_edge_cost(const Target& t, int32_t x, int32_t y) {
+  if (t.face()) {
+    // segment_crosses_triangle(x, y, t.a, t.b, t.c) with the nodes' sides cached.
+    const int o1 = target_plane_side(t, x);
+    if (o1 == 0) return 0;
+    const int o2 = target_plane_side(t, y);
+    if (o2 == 0 || o1 == o2) return 0;
+    const int s1 = orient(x, y, t.a, t.b);
+    return s1 != 0 && orient(x, y, t.b, t.c) == s1 && orient(x, y, t.c, t.a) == s1;
+  }
+  return segments_cross(t.a, t.b, x, y) ? 1 : 0;
+}
+
 void Recoverer::collect(const Target& t) {
   crossings_.clear();
   hit_.clear();
-  if (visited_.size() < static_cast<size_t>(m_.tet_slot_count()))
-    visited_.resize(m_.tet_slot_count(), 0);
+  const size_t slots = static_cast<size_t>(m_.tet_slot_count());
+  if (visited_.size() < slots) visited_.resize(slots, 0);
+  if (face_cost_of_.size() < 4 * slots) face_cost_of_.resize(4 * slots, 0);
+  if (side_epoch_.size() < static_cast<size_t>(m_.node_count())) {
+    side_epoch_.resize(m_.node_count(), 0);
+    side_.resize(m_.node_count(), 0);
+  }
+  ++cache_epoch_;
+  edge_table_used_ = 0;
   star_of(t.a, queue_);
   for (int32_t s : queue_) visited_[s] = 1;
-  std::vector<uint64_t> seen_edges;
-  std::vector<FaceKey> seen_faces;
+  std::vector<uint64_t> seen_edges;  // crossed edges (few)
+  std::vector<FaceKey> seen_faces;   // crossed faces, without the cache
+  const bool cached = options_.cache_crossing_tests;
   for (size_t q = 0; q < queue_.size(); ++q) {
     const int32_t s = queue_[q];
     const int32_t* n = m_.tet(s);
     bool hit = false;
-    for (int f = 0; f < 4; ++f) {
-      const int32_t x = n[kLocalFaceNodes[f][0]], y = n[kLocalFaceNodes[f][1]],
-                    z = n[kLocalFaceNodes[f][2]];
-      if (face_cost(t, x, y, z) == 0) continue;
-      hit = true;
-      const FaceKey k = sorted_face(x, y, z);
-      if (std::find(seen_faces.begin(), seen_faces.end(), k) != seen_faces.end()) continue;
-      seen_faces.push_back(k);
-      crossings_.push_back({s, f, -1, -1});
+    for (int f = 0; f < 4 && !t.face(); ++f) {
+      // A face whose other tet was processed was evaluated (and, if crossed, listed) there.
+      const int32_t nb = m_.neighbor(s, f);
+      int cost;
+      if (!cached) {
+        const int32_t x = n[kLocalFaceNodes[f][0]], y = n[kLocalFaceNodes[f][1]],
+                      z = n[kLocalFaceNodes[f][2]];
+        cost = face_cost(t, x, y, z);
+        const FaceKey k = sorted_face(x, y, z);
+        if (cost != 0 && std::find(seen_faces.begin(), seen_faces.end(), k) == seen_faces.end()) {
+          seen_faces.push_back(k);
+          crossings_.push_back({s, f, -1, -1});
+        }
+      } else if (nb >= 0 && visited_[nb >> 2] == 2) {
+        cost = face_cost_of_[nb];
+      } else {
+        cost = cached_face_cost(t, n[kLocalFaceNodes[f][0]], n[kLocalFaceNodes[f][1]],
+                                n[kLocalFaceNodes[f][2]]);
+        if (cost != 0) crossings_.push_back({s, f, -1, -1});
+      }
+      face_cost_of_[4 * static_cast<size_t>(s) + f] = static_cast<int8_t>(cost);
+      hit = hit || cost != 0;
     }
     for (const auto& e : kLocalEdgeNodes) {
       const int32_t x = n[e[0]], y = n[e[1]];
-      if (edge_cost(t, x, y) == 0) continue;
+      if ((cached ? cached_edge_cost(t, x, y) : edge_cost(t, x, y)) == 0) continue;
       hit = true;
       const uint64_t k = edge_key(x, y);
       if (std::find(seen_edges.begin(), seen_edges.end(), k) != seen_edges.end()) continue;
       seen_edges.push_back(k);
       crossings_.push_back({s, -1, x, y});
     }
+    visited_[s] = 2;
     if (!hit) continue;
     hit_.push_back(s);
     for (int f = 0; f < 4; ++f) {

@@ -120,8 +120,37 @@ class Recoverer {
   int edge_cost(const Target& t, int32_t x, int32_t y) const;
 
   // Crossed faces and edges, by a search over tets from the star of t.a that expands only
-  // tets holding a crossed element (that set is connected through faces).
+  // tets holding a crossed element (that set is connected through faces). Each face and
+  // edge is evaluated once per collect (collect_cache_ below); the order of crossings_ and
+  // hit_ is that of evaluating every face and edge of every visited tet.
   void collect(const Target& t);
+
+  // face_cost / edge_cost through the per-collect caches (same results).
+  int cached_face_cost(const Target& t, int32_t u, int32_t v, int32_t w);
+  int cached_edge_cost(const Target& t, int32_t x, int32_t y);
+  // orient(t.a, t.b, x, y) for a segment target, cached by edge (sign by direction).
+  int target_edge_orient(const Target& t, int32_t x, int32_t y);
+  // orient(t.a, t.b, t.c, x) for a face target, cached by node.
+  int target_plane_side(const Target& t, int32_t x);
+  // The open segments (a, b) and (u, v), coplanar with no shared node, cross at one point.
+  bool coplanar_segments_cross(int32_t a, int32_t b, int32_t u, int32_t v) const;
+
+  // Per-collect memo of the target's tests by edge and by node: within one collect the
+  // triangles on an edge share its orient(a, b, x, y), an edge is in many visited tets and a
+  // node in many edges. Entries are valid in the current epoch only (a new one per collect).
+  struct EdgeEntry {
+    uint64_t key;
+    uint32_t epoch;
+    int8_t orient;  // orient(t.a, t.b, min, max), kUnknownSign if not yet computed
+  };
+  static constexpr int8_t kUnknownSign = 2;
+  EdgeEntry& edge_entry(int32_t x, int32_t y);
+  std::vector<EdgeEntry> edge_table_;
+  size_t edge_table_used_ = 0;
+  uint32_t cache_epoch_ = 0;
+  std::vector<uint32_t> side_epoch_;
+  std::vector<int8_t> side_;
+  std::vector<int8_t> face_cost_of_;  // by tet * 4 + face, for tets collect has processed
 
   // A flip described by nodes, so it stays meaningful after other flips renumber slots:
   // a 2-3 flip of face (x, y, z), or the removal of edge (x, y) by a ring triangulation.
