@@ -410,9 +410,15 @@ void Recoverer::edge_removal_move(const Target& t, int32_t tet, int32_t u, int32
   dp_split_.assign(static_cast<size_t>(n) * n, -1);
   auto cost = [&](int i, int k) -> int& { return dp_cost_[static_cast<size_t>(i) * n + k]; };
   auto split = [&](int i, int k) -> int& { return dp_split_[static_cast<size_t>(i) * n + k]; };
+  // A diagonal's cost is asked for by every split that uses it: memoized, computed on first
+  // use (so only the diagonals the DP reaches are tested, as before).
+  dp_diagonal_.assign(static_cast<size_t>(n) * n, -1);
   auto diagonal = [&](int i, int j) {
     if (j - i < 2 || (i == 0 && j == n - 1)) return 0;
-    return edge_cost(t, r[i], r[j]) + face_cost(t, A, r[i], r[j]) + face_cost(t, B, r[i], r[j]);
+    int& memo = dp_diagonal_[static_cast<size_t>(i) * n + j];
+    if (memo < 0)
+      memo = edge_cost(t, r[i], r[j]) + face_cost(t, A, r[i], r[j]) + face_cost(t, B, r[i], r[j]);
+    return memo;
   };
   for (int i = 0; i + 1 < n; ++i) cost(i, i + 1) = 0;
   for (int len = 2; len < n; ++len)

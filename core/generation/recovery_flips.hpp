@@ -215,7 +215,7 @@ class Recoverer {
   std::unordered_set<uint64_t> removed_;  // edges removed by neutral flips of this target
   int neutral_left_ = 0;
   EdgeRing ring_;
-  std::vector<int> dp_cost_, dp_split_;  // the ring triangulation's interval tables
+  std::vector<int> dp_cost_, dp_split_, dp_diagonal_;  // the ring triangulation's interval tables
 };
 
 }  // namespace tetmesh::generation::recovery
