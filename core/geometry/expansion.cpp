@@ -271,7 +271,8 @@ __attribute__((noinline)) int sign_of_inexact_differences(const double (&head)[3
 bool all_finite(const double* a, const double* b, const double* c, const double* d) {
   bool finite = true;
   for (int k = 0; k < 3; ++k) {
-    finite &= std::isfinite(a[k]) & std::isfinite(b[k]) & std::isfinite(c[k]) & std::isfinite(d[k]);
+    finite = finite && std::isfinite(a[k]) && std::isfinite(b[k]) && std::isfinite(c[k]) &&
+             std::isfinite(d[k]);
   }
   return finite;
 }
