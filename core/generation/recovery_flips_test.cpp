@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -96,75 +97,31 @@ TEST(RecoverySplits, APointInsideOnlyInExactArithmeticIsRefused_S12NegativeVolum
   EXPECT_NEAR(mesh.total_volume(), volume, 1e-12 * volume);
 }
 
-// netgen's part1 (CAD: many exactly coplanar nodes, so many orientations the filter cannot
-// decide) in a Delaunay box: recovery with the orientation memo must give the very mesh it
-// gives without it, through flips, interior points, surface splits and their suppression
-// (which moves nodes, and the memo is by node ids).
-TEST(RecoveryOrientationMemo, CoplanarCadSurfaceGivesTheSameMeshWithAndWithoutTheMemo) {
-  const io::SurfaceData surface =
-      io::read_surface(TETMESH_TEST_DATA_DIR "/surfaces/S00_netgen_part1/netgen_part1.off");
-  TetMesh start = bounding_box_mesh(surface.xyz, 0.1);
-  std::vector<int32_t> nodes;
-  for (int32_t v = kBoxCornerCount; v < start.node_count(); ++v) nodes.push_back(v);
-  PointInserter inserter(start);
-  for (int32_t v : brio_order(start, nodes, 1))
-    ASSERT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
-  std::vector<int32_t> tris = surface.tris;
-  for (int32_t& v : tris) v += kBoxCornerCount;
-  const double volume = start.total_volume();
+// A surface's nodes inserted by Bowyer-Watson into a box around it, and its triangles in the
+// mesh's node ids: the input of a recovery.
+struct RecoveryInput {
+  TetMesh mesh;
+  std::vector<int32_t> tris;
+  double volume = 0;
+};
 
-  RecoveryOptions plain;
-  plain.memoize_orientations = false;
-  TetMesh without = start, with = start;
-  const RecoveryStats a = recover_boundary(without, tris, plain);
-  const RecoveryStats b = recover_boundary(with, tris);
-  EXPECT_EQ(a.memoized_orientations, 0);
-  EXPECT_GT(b.memoized_orientations, 1000);
-  EXPECT_GT(b.surface_steiner_points, 0);  // the suppression path ran
-  EXPECT_EQ(b.unrecovered, 0);
-  EXPECT_EQ(a.unrecovered, b.unrecovered);
-  EXPECT_EQ(a.steiner_points, b.steiner_points);
-  EXPECT_EQ(a.flips_2_3, b.flips_2_3);
-  EXPECT_EQ(a.edge_removals, b.edge_removals);
-  EXPECT_EQ(a.steiner_moves, b.steiner_moves);
-  EXPECT_TRUE(without.coordinates() == with.coordinates());  // bit-identical nodes
-  ASSERT_EQ(without.tet_slot_count(), with.tet_slot_count());
-  for (int32_t t = 0; t < with.tet_slot_count(); ++t) {
-    ASSERT_EQ(without.tet_alive(t), with.tet_alive(t)) << "slot " << t;
-    if (!with.tet_alive(t)) continue;
-    EXPECT_TRUE(std::equal(with.tet(t), with.tet(t) + 4, without.tet(t))) << "slot " << t;
-    EXPECT_GT(with.tet_volume(t), 0) << "slot " << t;
-    for (int f = 0; f < 4; ++f) EXPECT_EQ(with.face_tag(t, f), without.face_tag(t, f));
-  }
-  const MeshCheck check = with.check();
-  EXPECT_TRUE(check.ok) << check.message;
-  EXPECT_NEAR(with.total_volume(), volume, 1e-12 * volume);
+RecoveryInput boxed_surface_nodes(const std::string& path) {
+  const io::SurfaceData surface = io::read_surface(path);
+  RecoveryInput in{bounding_box_mesh(surface.xyz, 0.1), surface.tris, 0};
+  std::vector<int32_t> nodes;
+  for (int32_t v = kBoxCornerCount; v < in.mesh.node_count(); ++v) nodes.push_back(v);
+  PointInserter inserter(in.mesh);
+  for (int32_t v : brio_order(in.mesh, nodes, 1))
+    EXPECT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
+  for (int32_t& v : in.tris) v += kBoxCornerCount;
+  in.volume = in.mesh.total_volume();
+  return in;
 }
 
-// The crossing search tests each face once and caches the target's tests by edge and node;
-// the search's choices follow the order of the crossings and hit tets it lists, so recovery
-// with the caches must give the very mesh of evaluating every face and edge of every tet
-// (netgen's hinge: coplanar nodes, so many zero orientations and coplanar edge crossings;
-// part1 was too small to tell a face test lost from one side, the hinge tells it).
-TEST(RecoveryCrossingCache, CoplanarCadSurfaceGivesTheSameMeshWithAndWithoutTheCache) {
-  const io::SurfaceData surface =
-      io::read_surface(TETMESH_TEST_DATA_DIR "/surfaces/S01_netgen_hinge/netgen_hinge.off");
-  TetMesh start = bounding_box_mesh(surface.xyz, 0.1);
-  std::vector<int32_t> nodes;
-  for (int32_t v = kBoxCornerCount; v < start.node_count(); ++v) nodes.push_back(v);
-  PointInserter inserter(start);
-  for (int32_t v : brio_order(start, nodes, 1))
-    ASSERT_EQ(inserter.insert_bowyer_watson(v).status, InsertStatus::kInserted);
-  std::vector<int32_t> tris = surface.tris;
-  for (int32_t& v : tris) v += kBoxCornerCount;
-  const double volume = start.total_volume();
-
-  RecoveryOptions plain;
-  plain.cache_crossing_tests = false;
-  TetMesh without = start, with = start;
-  const RecoveryStats a = recover_boundary(without, tris, plain);
-  const RecoveryStats b = recover_boundary(with, tris);
-  EXPECT_GT(b.flips_2_3 + b.edge_removals, 50);  // the flip search ran
+// Two recoveries of the same input that must agree bit for bit: the same statistics, nodes,
+// tets slot by slot and face tags; the second also valid, positive and volume-keeping.
+void expect_same_recovery(const RecoveryStats& a, const TetMesh& without, const RecoveryStats& b,
+                          const TetMesh& with, double volume) {
   EXPECT_EQ(b.unrecovered, 0);
   EXPECT_EQ(a.unrecovered, b.unrecovered);
   EXPECT_EQ(a.steiner_points, b.steiner_points);
@@ -184,6 +141,41 @@ TEST(RecoveryCrossingCache, CoplanarCadSurfaceGivesTheSameMeshWithAndWithoutTheC
   const MeshCheck check = with.check();
   EXPECT_TRUE(check.ok) << check.message;
   EXPECT_NEAR(with.total_volume(), volume, 1e-12 * volume);
+}
+
+// netgen's part1 (CAD: many exactly coplanar nodes, so many orientations the filter cannot
+// decide) in a Delaunay box: recovery with the orientation memo must give the very mesh it
+// gives without it, through flips, interior points, surface splits and their suppression
+// (which moves nodes, and the memo is by node ids).
+TEST(RecoveryOrientationMemo, CoplanarCadSurfaceGivesTheSameMeshWithAndWithoutTheMemo) {
+  const RecoveryInput in =
+      boxed_surface_nodes(TETMESH_TEST_DATA_DIR "/surfaces/S00_netgen_part1/netgen_part1.off");
+  RecoveryOptions plain;
+  plain.memoize_orientations = false;
+  TetMesh without = in.mesh, with = in.mesh;
+  const RecoveryStats a = recover_boundary(without, in.tris, plain);
+  const RecoveryStats b = recover_boundary(with, in.tris);
+  EXPECT_EQ(a.memoized_orientations, 0);
+  EXPECT_GT(b.memoized_orientations, 1000);
+  EXPECT_GT(b.surface_steiner_points, 0);  // the suppression path ran
+  expect_same_recovery(a, without, b, with, in.volume);
+}
+
+// The crossing search tests each face once and caches the target's tests by edge and node;
+// the search's choices follow the order of the crossings and hit tets it lists, so recovery
+// with the caches must give the very mesh of evaluating every face and edge of every tet
+// (netgen's hinge: coplanar nodes, so many zero orientations and coplanar edge crossings;
+// part1 was too small to tell a face test lost from one side, the hinge tells it).
+TEST(RecoveryCrossingCache, CoplanarCadSurfaceGivesTheSameMeshWithAndWithoutTheCache) {
+  const RecoveryInput in =
+      boxed_surface_nodes(TETMESH_TEST_DATA_DIR "/surfaces/S01_netgen_hinge/netgen_hinge.off");
+  RecoveryOptions plain;
+  plain.cache_crossing_tests = false;
+  TetMesh without = in.mesh, with = in.mesh;
+  const RecoveryStats a = recover_boundary(without, in.tris, plain);
+  const RecoveryStats b = recover_boundary(with, in.tris);
+  EXPECT_GT(b.flips_2_3 + b.edge_removals, 50);  // the flip search ran
+  expect_same_recovery(a, without, b, with, in.volume);
 }
 
 }  // namespace
