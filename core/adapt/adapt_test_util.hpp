@@ -12,6 +12,7 @@
 
 #include "mesh/mesh_builders.hpp"
 #include "mesh/tet_mesh.hpp"
+#include "quality/quality.hpp"
 #include "sizing/sizing_field.hpp"
 
 namespace tetmesh::adapt_test {
@@ -97,6 +98,25 @@ inline void expect_maps_near(const std::map<int32_t, double>& a, const std::map<
     ASSERT_TRUE(b.count(key)) << "key " << key;
     EXPECT_NEAR(b.at(key), value, rel * std::max(1.0, std::fabs(value))) << "key " << key;
   }
+}
+
+// The live tets whose WCN is above `bound`, in slot order.
+inline std::vector<int32_t> tets_above(const TetMesh& m, double bound) {
+  std::vector<int32_t> out;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t) && quality::tet_wcn(m, t) > bound) out.push_back(t);
+  return out;
+}
+
+// The mesh consistent, no tet inverted, every live tet of positive volume.
+inline void expect_valid(const TetMesh& m) {
+  const MeshCheck c = m.check();
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_EQ(m.inverted_count(), 0);
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t)) {
+      EXPECT_GT(m.tet_volume(t), 0);
+    }
 }
 
 }  // namespace tetmesh::adapt_test

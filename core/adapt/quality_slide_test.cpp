@@ -16,7 +16,9 @@ namespace {
 
 using adapt_test::area_by_tag;
 using adapt_test::expect_maps_near;
+using adapt_test::expect_valid;
 using adapt_test::tagged_box;
+using adapt_test::tets_above;
 using adapt_test::volume_by_region;
 
 int32_t node_at(const TetMesh& m, double x, double y, double z) {
@@ -25,24 +27,6 @@ int32_t node_at(const TetMesh& m, double x, double y, double z) {
     if (m.node_tet(v) >= 0 && p[0] == x && p[1] == y && p[2] == z) return v;
   }
   return -1;
-}
-
-std::vector<int32_t> tets_above(const TetMesh& m, double bound) {
-  std::vector<int32_t> out;
-  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-    if (m.tet_alive(t) && quality::tet_wcn(m, t) > bound) out.push_back(t);
-  return out;
-}
-
-// Every live tet positive, the mesh consistent.
-void expect_valid(const TetMesh& m) {
-  const MeshCheck c = m.check();
-  ASSERT_TRUE(c.ok) << c.message;
-  EXPECT_EQ(m.inverted_count(), 0);
-  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-    if (m.tet_alive(t)) {
-      EXPECT_GT(m.tet_volume(t), 0);
-    }
 }
 
 // The 3^3 grid of unit cubes (sides tagged 1..6) with the node (3, 1, 1) of the side x = 3 put

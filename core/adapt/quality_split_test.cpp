@@ -15,17 +15,14 @@ namespace {
 
 using adapt_test::area_by_tag;
 using adapt_test::expect_maps_near;
+using adapt_test::expect_valid;
+using adapt_test::tets_above;
 using adapt_test::volume_by_region;
-
-double wcn_of(const TetMesh& m, int32_t t) {
-  const int32_t* n = m.tet(t);
-  return quality::wcn(m.node(n[0]), m.node(n[1]), m.node(n[2]), m.node(n[3]));
-}
 
 double max_wcn_of(const TetMesh& m) {
   double worst = 0;
   for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-    if (m.tet_alive(t)) worst = std::max(worst, wcn_of(m, t));
+    if (m.tet_alive(t)) worst = std::max(worst, quality::tet_wcn(m, t));
   return worst;
 }
 
@@ -54,13 +51,6 @@ TetMesh ridge_cap_mesh() {
   return m;
 }
 
-std::vector<int32_t> tets_above(const TetMesh& m, double bound) {
-  std::vector<int32_t> out;
-  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-    if (m.tet_alive(t) && wcn_of(m, t) > bound) out.push_back(t);
-  return out;
-}
-
 TEST(QualitySplit, ObtuseRidgeTriangleIsCutOnItsLongEdgeKeepingTheSurface) {
   TetMesh m = ridge_cap_mesh();
   m.set_fixed_nodes({0, 1});  // the long edge's ends: a cut must not move them
@@ -74,13 +64,7 @@ TEST(QualitySplit, ObtuseRidgeTriangleIsCutOnItsLongEdgeKeepingTheSurface) {
   const QualitySplitReport r = split_for_quality(m, tets_above(m, 2.0));
   EXPECT_EQ(r.splits, 1);
   ASSERT_EQ(r.new_nodes.size(), 1u);
-  const MeshCheck c = m.check();
-  ASSERT_TRUE(c.ok) << c.message;
-  EXPECT_EQ(m.inverted_count(), 0);
-  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-    if (m.tet_alive(t)) {
-      EXPECT_GT(m.tet_volume(t), 0);
-    }
+  expect_valid(m);
   EXPECT_LT(max_wcn_of(m), before - 1e-3);
   // The cut point is on the ridge (p, q) itself (so within any hausd of the old surface), on
   // the surface, and the fixed nodes did not move by a bit.
