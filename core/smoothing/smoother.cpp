@@ -60,7 +60,7 @@ Vec3 min_norm_point(const std::vector<Vec3>& g) {
 }  // namespace
 
 Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options)
-    : mesh_(mesh), costs_(costs), options_(options) {
+    : mesh_(mesh), costs_(costs), options_(options), four_costs_(quality::four_costs_avx2()) {
   if (options_.threads > 1 && !options_.seed_mode)
     pool_ = std::make_unique<WorkerPool>(options_.threads);
 }
@@ -433,6 +433,19 @@ template <bool kInlineCost>
   }
 }
 
+void Smoother::fill_trial_points(const int32_t* star, const int* order, int count,
+                                 Scratch& scratch) const {
+  const TetMesh& mesh = mesh_;
+  const int padded = (count + 3) / 4 * 4;
+  scratch.trial_points.resize(static_cast<size_t>(4 * padded));
+  for (int j = 0; j < padded; ++j) {
+    const int position = std::min(j, count - 1);
+    const int32_t* n = mesh.tet(star[order ? order[position] : position]);
+    for (int i = 0; i < 4; ++i)
+      scratch.trial_points[static_cast<size_t>(4 * j + i)] = mesh.node(n[i]);
+  }
+}
+
 template <bool kInlineCost>
 bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, double local_max,
                             Scratch& scratch) {
@@ -485,15 +498,30 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, double lo
   scratch.trial_costs.resize(count);
   for (int k = 0; k < count; ++k)
     if (!(costs_.cost[star[k]] >= band)) order[ordered++] = k;
+  const bool wide = wide_trials(kInlineCost);
+  if (wide) fill_trial_points(star, order.data(), count, scratch);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
     x[2] = old[2] - step * g.z;
     bool better = true;
-    for (int i = 0; i < count && better; ++i) {
-      const int k = order[i];
-      scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
-      better = scratch.trial_costs[k] < local_max;
+    if (wide) {
+      // Four tets at a time in the same order: the verdict is whether every cost is below
+      // local_max, and an accepted trial has computed them all, as the loop below.
+      for (int i = 0; i < count && better; i += 4) {
+        double c[4];
+        four_costs_(scratch.trial_points.data() + 4 * i, c);
+        for (int l = 0; l < std::min(4, count - i); ++l) {
+          scratch.trial_costs[order[i + l]] = c[l];
+          better = better && c[l] < local_max;
+        }
+      }
+    } else {
+      for (int i = 0; i < count && better; ++i) {
+        const int k = order[i];
+        scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
+        better = scratch.trial_costs[k] < local_max;
+      }
     }
     if (!better) continue;
     for (int k = 0; k < count; ++k) costs_.cost[star[k]] = scratch.trial_costs[k];
@@ -546,6 +574,8 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
+  const bool wide = wide_trials(kInlineCost);
+  if (wide) fill_trial_points(star, nullptr, count, scratch);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
@@ -554,11 +584,21 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
     bool within = true;
     double sum = 0;
     // The terms are >= 0, so a partial sum at the target already decides: stop there.
-    for (int k = 0; k < count && within; ++k) {
-      scratch.trial_costs[k] = trial_cost<kInlineCost>(star[k]);
-      within = scratch.trial_costs[k] <= ceiling;
-      sum += power_of(std::max(scratch.trial_costs[k], 0.0));
+    // One body for both paths, so the sum is accumulated in the same order.
+    auto take = [&](int k, double c) {
+      scratch.trial_costs[k] = c;
+      within = c <= ceiling;
+      sum += power_of(std::max(c, 0.0));
       within = within && sum < target;
+    };
+    if (wide) {
+      for (int i = 0; i < count && within; i += 4) {
+        double c[4];
+        four_costs_(scratch.trial_points.data() + 4 * i, c);
+        for (int l = 0; l < std::min(4, count - i) && within; ++l) take(i + l, c[l]);
+      }
+    } else {
+      for (int k = 0; k < count && within; ++k) take(k, trial_cost<kInlineCost>(star[k]));
     }
     if (!within) continue;
     for (int k = 0; k < count; ++k) costs_.cost[star[k]] = scratch.trial_costs[k];

@@ -15,6 +15,7 @@
 #include "common/geometry.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "quality/tet_costs.hpp"
+#include "quality/wide_cost.hpp"
 #include "smoothing/worker_pool.hpp"
 
 namespace tetmesh {
@@ -50,6 +51,9 @@ struct SmoothingOptions {
   // tried (its move cannot lower the mesh's max; the work goes where the bad tets are). It
   // is tried again once a neighbour's move or a flip lifts its star above.
   double skip_below = -1;
+  // Trial costs (quality::cost only) four tets at a time in AVX2 lanes where the CPU has AVX2:
+  // the same values bit for bit, so the same moves. false: one tet at a time (for tests).
+  bool wide_costs = true;
 };
 
 struct SmoothingStats {
@@ -113,6 +117,9 @@ class Smoother {
     // colour_nodes: per node of this thread's part, its earlier marked neighbours' indices
     std::vector<int32_t> earlier_neighbours;
     std::vector<int32_t> seen_by;  // colour_nodes: per marked node, the last node that listed it
+    // The wide trials: the four points of each star tet in trial order, padded with copies of
+    // the last tet to whole groups of four tets.
+    std::vector<const double*> trial_points;
   };
   // A move writes only v's position and its star's cached costs, so moves of nodes that
   // share no tet can run at once.
@@ -125,6 +132,12 @@ class Smoother {
   bool move_distribution(int32_t v, const int32_t* star, int count, Scratch& scratch);
   template <bool kInlineCost>
   double trial_cost(int32_t t) const;
+  // Whether this move's trials take the four-lane kernel.
+  bool wide_trials(bool inline_cost) const {
+    return inline_cost && four_costs_ != nullptr && options_.wide_costs;
+  }
+  // scratch.trial_points of the star's tets star[order[0..count)] (order null: star order).
+  void fill_trial_points(const int32_t* star, const int* order, int count, Scratch& scratch) const;
   void colour_nodes(const std::vector<int32_t>& marked);
   // The stars of the marked nodes into star_offsets_ / star_tets_, in their order.
   void walk_stars(const std::vector<int32_t>& marked);
@@ -155,6 +168,8 @@ class Smoother {
   std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
   std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
   std::vector<int32_t> moved_;        // the last run's accepted moves, by node
+  // The AVX2 cost kernel, chosen once for the CPU (null without AVX2).
+  const quality::FourCostsFn four_costs_;
 };
 
 }  // namespace tetmesh

@@ -347,20 +347,23 @@ double cost_behind_pointer(const double* p0, const double* p1, const double* p2,
   return quality::cost(p0, p1, p2, p3);
 }
 
-// With quality::cost the trials' costs are computed inline: the same values, so the same
-// moves, positions and cached costs as through the pointer, for both objectives.
-TEST(Smoother, InlineTrialCostsGiveTheSameMeshAsTheCostPointer) {
-  std::vector<double> xyz[2];
-  std::vector<double> cached[2];
-  int64_t moves[2] = {0, 0};
-  for (int variant = 0; variant < 2; ++variant) {
+// With quality::cost the trials' costs are computed inline, one tet at a time or (where the
+// CPU has AVX2) four at a time in vector lanes: the same values, so the same moves, positions
+// and cached costs as through the pointer, for both objectives.
+TEST(Smoother, InlineAndWideTrialCostsGiveTheSameMeshAsTheCostPointer) {
+  constexpr int kVariants = 3;  // through the pointer, inline one at a time, inline wide
+  std::vector<double> xyz[kVariants];
+  std::vector<double> cached[kVariants];
+  int64_t moves[kVariants] = {0, 0, 0};
+  for (int variant = 0; variant < kVariants; ++variant) {
     TetCosts costs;
     TetMesh m =
-        box_mesh_with_costs(6, 41, costs, 0.3, variant == 0 ? quality::cost : cost_behind_pointer);
+        box_mesh_with_costs(6, 41, costs, 0.3, variant == 0 ? cost_behind_pointer : quality::cost);
     m.set_fixed_nodes({57, 58});
     const MeshSnapshot before = snapshot(m, quality::cost);
     SmoothingOptions options;
     options.sweeps = 4;
+    options.wide_costs = variant == 2;
     Smoother s(m, costs, options);
     std::vector<int32_t> nodes, touched;
     nodes = every_node(m);
@@ -376,10 +379,12 @@ TEST(Smoother, InlineTrialCostsGiveTheSameMeshAsTheCostPointer) {
     moves[variant] = s.stats().moves;
   }
   EXPECT_GT(moves[0], 0);
-  EXPECT_EQ(moves[1], moves[0]);
-  ASSERT_EQ(xyz[1].size(), xyz[0].size());
-  EXPECT_EQ(std::memcmp(xyz[1].data(), xyz[0].data(), xyz[0].size() * sizeof(double)), 0);
-  EXPECT_EQ(cached[1], cached[0]);
+  for (int variant = 1; variant < kVariants; ++variant) {
+    EXPECT_EQ(moves[variant], moves[0]);
+    ASSERT_EQ(xyz[variant].size(), xyz[0].size());
+    EXPECT_EQ(std::memcmp(xyz[variant].data(), xyz[0].data(), xyz[0].size() * sizeof(double)), 0);
+    EXPECT_EQ(cached[variant], cached[0]);
+  }
 }
 
 TEST(Smoother, SeedSweepMovesNodesAndKeepsBoundary) {
