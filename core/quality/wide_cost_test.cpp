@@ -1,4 +1,5 @@
-// The four-lane cost kernel against quality::cost(), bit for bit (memcmp of the doubles), on
+// The four-lane cost and gradient kernels against quality::cost() and cost_gradient_at(), bit
+// for bit (memcmp of the doubles), on
 // ordinary, nearly flat, inverted, degenerate, huge, tiny and NaN tets, alone and mixed in
 // one call; the AVX2 path is run where the CPU has it, the scalar one always.
 #include "quality/wide_cost.hpp"
@@ -56,6 +57,39 @@ void expect_same_costs(FourCostsFn kernel, const std::vector<Tet>& cases) {
   }
 }
 
+// The same for the gradient kernel, at every point of each tet in turn (lane k asks for point
+// (first / 4 + k + round) % 4, so the lanes of one call ask for different points).
+void expect_same_gradients(FourGradientsFn kernel, const std::vector<Tet>& cases) {
+  ASSERT_FALSE(cases.empty());
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (int round = 0; round < 4; ++round)
+    for (size_t first = 0; first < cases.size(); first += 4) {
+      const double* points[16];
+      const Tet* tets[4];
+      int nodes[4];
+      for (size_t k = 0; k < 4; ++k) {
+        tets[k] = &cases[(first + k) % cases.size()];
+        nodes[k] = static_cast<int>((first / 4 + k + static_cast<size_t>(round)) % 4);
+        for (size_t i = 0; i < 4; ++i) points[4 * k + i] = (*tets[k])[i].data();
+      }
+      double costs[4], gradients[12], inradii[4];
+      kernel(points, nodes, costs, gradients, inradii);
+      for (size_t k = 0; k < 4; ++k) {
+        const Tet& t = *tets[k];
+        double gradient[3], inradius;
+        const double c = cost_gradient_at(t[0].data(), t[1].data(), t[2].data(), t[3].data(),
+                                          nodes[k], gradient, inradius);
+        const size_t tet = (first + k) % cases.size();
+        EXPECT_TRUE(same(costs[k], c)) << "tet " << tet << ": " << costs[k] << " vs " << c;
+        EXPECT_TRUE(same(inradii[k], inradius)) << "tet " << tet;
+        for (int i = 0; i < 3; ++i)
+          EXPECT_TRUE(same(gradients[3 * k + i], gradient[i]))
+              << "tet " << tet << " point " << nodes[k] << ": " << gradients[3 * k + i] << " vs "
+              << gradient[i];
+      }
+    }
+}
+
 // Every kind of tet the smoother can meet, and groups mixing the rare ones with ordinary ones.
 std::vector<Tet> all_cases() {
   std::mt19937_64 rng(20261218);
@@ -101,6 +135,16 @@ TEST(WideCost, Avx2PathMatchesCostBitForBit) {
   const FourCostsFn wide = four_costs_avx2();
   if (!wide) GTEST_SKIP() << "no AVX2 on this CPU";
   expect_same_costs(wide, all_cases());
+}
+
+TEST(WideCost, ScalarGradientsMatchCostGradientAtBitForBit) {
+  expect_same_gradients(&four_gradients_scalar, all_cases());
+}
+
+TEST(WideCost, Avx2GradientsMatchCostGradientAtBitForBit) {
+  const FourGradientsFn wide = four_gradients_avx2();
+  if (!wide) GTEST_SKIP() << "no AVX2 on this CPU";
+  expect_same_gradients(wide, all_cases());
 }
 
 TEST(WideCost, KernelIsTheAvx2OneWhereAvailable) {

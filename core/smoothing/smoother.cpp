@@ -60,7 +60,11 @@ Vec3 min_norm_point(const std::vector<Vec3>& g) {
 }  // namespace
 
 Smoother::Smoother(TetMesh& mesh, TetCosts& costs, const SmoothingOptions& options)
-    : mesh_(mesh), costs_(costs), options_(options), four_costs_(quality::four_costs_avx2()) {
+    : mesh_(mesh),
+      costs_(costs),
+      options_(options),
+      four_costs_(quality::four_costs_avx2()),
+      four_gradients_(quality::four_gradients_avx2()) {
   if (options_.threads > 1 && !options_.seed_mode)
     pool_ = std::make_unique<WorkerPool>(options_.threads);
 }
@@ -461,23 +465,43 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, double lo
   double grad[12];
   // The nearly-worst tets first in the trials below: a rejected trial is usually rejected by
   // one of them, so it ends after a tet or two instead of half the star. The verdict is the
-  // same in any order. Their positions are written by the gradient loop, which visits them.
+  // same in any order.
   std::vector<int>& order = scratch.order;
   order.resize(static_cast<size_t>(count));
   int ordered = 0;
-  for (int j = 0; j < count; ++j) {
-    const int32_t t = star[j];
-    if (costs_.cost[t] >= band) order[ordered++] = j;
-    if (costs_.cost[t] < band) continue;
-    const int32_t* n = mesh_.tet(t);
-    // The step scale: the seed takes the smallest inradius of the whole star; the nearly
-    // worst tets are the ones being moved for, and this is a tenth of the run time cheaper.
-    double inradius;
-    quality::cost_gradient_at(std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
-                              std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3]),
-                              local_index(n, v), grad, inradius);
+  for (int j = 0; j < count; ++j)
+    if (costs_.cost[star[j]] >= band) order[ordered++] = j;
+  const int nearly_worst = ordered;
+  for (int k = 0; k < count; ++k)
+    if (!(costs_.cost[star[k]] >= band)) order[ordered++] = k;
+  const bool wide = wide_trials(kInlineCost);
+  if (wide) fill_trial_points(star, order.data(), count, scratch);
+  // The step scale: the seed takes the smallest inradius of the whole star; the nearly worst
+  // tets are the ones being moved for, and this is a tenth of the run time cheaper.
+  auto take_gradient = [&](double inradius, const double* gradient) {
     min_inradius = std::min(min_inradius, inradius);
-    gradients.push_back({grad[0], grad[1], grad[2]});
+    gradients.push_back({gradient[0], gradient[1], gradient[2]});
+  };
+  if (wide) {
+    // Four at a time in order (the lanes past the nearly-worst tets are wasted).
+    for (int i = 0; i < nearly_worst; i += 4) {
+      int nodes[4];
+      for (int l = 0; l < 4; ++l)
+        nodes[l] = local_index(mesh_.tet(star[order[std::min(i + l, count - 1)]]), v);
+      double costs[4], inradii[4];
+      four_gradients_(scratch.trial_points.data() + 4 * i, nodes, costs, grad, inradii);
+      for (int l = 0; l < std::min(4, nearly_worst - i); ++l)
+        take_gradient(inradii[l], grad + 3 * l);
+    }
+  } else {
+    for (int i = 0; i < nearly_worst; ++i) {
+      const int32_t* n = mesh_.tet(star[order[i]]);
+      double inradius;
+      quality::cost_gradient_at(std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
+                                std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3]),
+                                local_index(n, v), grad, inradius);
+      take_gradient(inradius, grad);
+    }
   }
   // Gradients scale as 1 / length: far from unit size (coordinates near 1e150 or 1e-120) their
   // squares would underflow or overflow, so bring them back by a power of two (exact).
@@ -496,10 +520,6 @@ bool Smoother::move_guarded(int32_t v, const int32_t* star, int count, double lo
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
-  for (int k = 0; k < count; ++k)
-    if (!(costs_.cost[star[k]] >= band)) order[ordered++] = k;
-  const bool wide = wide_trials(kInlineCost);
-  if (wide) fill_trial_points(star, order.data(), count, scratch);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;
@@ -553,17 +573,35 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   gradients.clear();
   double min_inradius = INFINITY;
   double grad[12];
-  for (int j = 0; j < count; ++j) {
-    const int32_t* n = mesh_.tet(star[j]);
-    double inradius;
-    const double c =
-        quality::cost_gradient_at(std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
-                                  std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3]),
-                                  local_index(n, v), grad, inradius);
+  auto take_gradient = [&](double c, double inradius, const double* gradient) {
     min_inradius = std::min(min_inradius, inradius);
     const double w = square ? 2 * std::max(c, 0.0)
                             : options_.power * std::pow(std::max(c, 0.0), options_.power - 1);
-    gradients.push_back({w * grad[0], w * grad[1], w * grad[2]});
+    gradients.push_back({w * gradient[0], w * gradient[1], w * gradient[2]});
+  };
+  const bool wide = wide_trials(kInlineCost);
+  if (wide) {
+    // The trials' points serve the gradients too: four tets at a time, in star order.
+    fill_trial_points(star, nullptr, count, scratch);
+    for (int i = 0; i < count; i += 4) {
+      int nodes[4];
+      for (int l = 0; l < 4; ++l)
+        nodes[l] = local_index(mesh_.tet(star[std::min(i + l, count - 1)]), v);
+      double costs[4], inradii[4];
+      four_gradients_(scratch.trial_points.data() + 4 * i, nodes, costs, grad, inradii);
+      for (int l = 0; l < std::min(4, count - i); ++l)
+        take_gradient(costs[l], inradii[l], grad + 3 * l);
+    }
+  } else {
+    for (int j = 0; j < count; ++j) {
+      const int32_t* n = mesh_.tet(star[j]);
+      double inradius;
+      const double c = quality::cost_gradient_at(
+          std::as_const(mesh_).node(n[0]), std::as_const(mesh_).node(n[1]),
+          std::as_const(mesh_).node(n[2]), std::as_const(mesh_).node(n[3]), local_index(n, v), grad,
+          inradius);
+      take_gradient(c, inradius, grad);
+    }
   }
   scale_to_safe(gradients.data(), static_cast<int>(gradients.size()));
   Vec3 g{0, 0, 0};
@@ -574,8 +612,6 @@ bool Smoother::move_distribution(int32_t v, const int32_t* star, int count, Scra
   double* x = mesh_.node(v);
   const double old[3] = {x[0], x[1], x[2]};
   scratch.trial_costs.resize(count);
-  const bool wide = wide_trials(kInlineCost);
-  if (wide) fill_trial_points(star, nullptr, count, scratch);
   for (int attempt = 0; attempt <= options_.halvings; ++attempt, step *= 0.5) {
     x[0] = old[0] - step * g.x;
     x[1] = old[1] - step * g.y;

@@ -51,8 +51,8 @@ struct SmoothingOptions {
   // tried (its move cannot lower the mesh's max; the work goes where the bad tets are). It
   // is tried again once a neighbour's move or a flip lifts its star above.
   double skip_below = -1;
-  // Trial costs (quality::cost only) four tets at a time in AVX2 lanes where the CPU has AVX2:
-  // the same values bit for bit, so the same moves. false: one tet at a time (for tests).
+  // Trial costs and gradients (quality::cost only) four tets at a time in AVX2 lanes where the
+  // CPU has AVX2: the same values bit for bit, so the same moves. false: one tet at a time.
   bool wide_costs = true;
 };
 
@@ -134,7 +134,8 @@ class Smoother {
   double trial_cost(int32_t t) const;
   // Whether this move's trials take the four-lane kernel.
   bool wide_trials(bool inline_cost) const {
-    return inline_cost && four_costs_ != nullptr && options_.wide_costs;
+    return inline_cost && four_costs_ != nullptr && four_gradients_ != nullptr &&
+           options_.wide_costs;
   }
   // scratch.trial_points of the star's tets star[order[0..count)] (order null: star order).
   void fill_trial_points(const int32_t* star, const int* order, int count, Scratch& scratch) const;
@@ -168,8 +169,9 @@ class Smoother {
   std::unique_ptr<WorkerPool> pool_;  // threads > 1: started once, used by every sweep
   std::vector<uint8_t> settled_;      // per node: rejected at its present star (remember_settled)
   std::vector<int32_t> moved_;        // the last run's accepted moves, by node
-  // The AVX2 cost kernel, chosen once for the CPU (null without AVX2).
+  // The AVX2 cost and gradient kernels, chosen once for the CPU (null without AVX2).
   const quality::FourCostsFn four_costs_;
+  const quality::FourGradientsFn four_gradients_;
 };
 
 }  // namespace tetmesh
