@@ -45,6 +45,8 @@ struct WcnTerms {
 // x86-64, so no build flag): every lane does the scalar formula's operations in its order
 // (a.x b.x + a.y b.y, then + a.z b.z; no fused multiply-add), so the values are the scalar
 // formula's bit for bit, at about half the instructions of the run's most called function.
+// wide_cost.cpp repeats these operations (and cost_from_terms') four tets at a time: a change
+// here must be made there too (wide_cost_test compares the two bit for bit).
 [[gnu::always_inline]] inline void fill_wcn_terms(const Vec3 a[3], WcnTerms& t) {
   typedef double Pair __attribute__((vector_size(16)));
   t.a1 = a[0];

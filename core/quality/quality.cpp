@@ -94,7 +94,8 @@ double inscribed_radius_of(const detail::WcnTerms& t) {
 // df_k = 4 a_k - (a1 + a2 + a3) and no dg term for an inverted tet; at p0 it is minus their
 // sum (translation invariance). The one home of these expressions, for the whole gradient
 // and for one point's, so the two agree bit for bit. All with respect to the scaled
-// coordinates (d/dp = 2^-length_exponent d/dq).
+// coordinates (d/dp = 2^-length_exponent d/dq). wide_cost.cpp repeats these operations (and
+// inscribed_radius_of's) four tets at a time: change both (wide_cost_test compares them).
 struct GradientParts {
   const detail::WcnTerms& t;
   Vec3 sum;
