@@ -442,12 +442,15 @@ void Smoother::fill_trial_points(const int32_t* star, const int* order, int coun
   const TetMesh& mesh = mesh_;
   const int padded = (count + 3) / 4 * 4;
   scratch.trial_points.resize(static_cast<size_t>(4 * padded));
-  for (int j = 0; j < padded; ++j) {
-    const int position = std::min(j, count - 1);
-    const int32_t* n = mesh.tet(star[order ? order[position] : position]);
-    for (int i = 0; i < 4; ++i)
-      scratch.trial_points[static_cast<size_t>(4 * j + i)] = mesh.node(n[i]);
+  const double** out = scratch.trial_points.data();
+  for (int j = 0; j < count; ++j, out += 4) {
+    const int32_t* n = mesh.tet(star[order ? order[j] : j]);
+    out[0] = mesh.node(n[0]);
+    out[1] = mesh.node(n[1]);
+    out[2] = mesh.node(n[2]);
+    out[3] = mesh.node(n[3]);
   }
+  for (int j = count; j < padded; ++j, out += 4) std::copy(out - 4, out, out);  // the last tet
 }
 
 template <bool kInlineCost>
