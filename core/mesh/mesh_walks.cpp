@@ -85,7 +85,8 @@ void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool clo
       if (closed_only) return;
       break;
     }
-    const int32_t next = tet_neighbors_[code] >> 2;
+    const int32_t across = tet_neighbors_[code];
+    const int32_t next = across >> 2;
     if (closed_only && static_cast<int>(out.tets.size()) >= max_tets && next != t) return;
     if (next == t) {
       out.closed = true;
@@ -94,9 +95,8 @@ void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool clo
     }
     const int32_t* nn = tet(next);
     const int32_t shared = out.ring.back();
-    int32_t fresh = -1;
-    for (int i = 0; i < 4; ++i)
-      if (nn[i] != a && nn[i] != b && nn[i] != shared) fresh = nn[i];
+    // The crossed face is (a, b, shared): next's node opposite it is the one not in it.
+    const int32_t fresh = nn[across & 3];
     out.tets.push_back(next);
     out.ring.push_back(fresh);
     cur = next;
@@ -113,11 +113,10 @@ void TetMesh::edge_ring(int32_t t, int32_t a, int32_t b, EdgeRing& out, bool clo
       out.first_face = code;
       break;
     }
-    const int32_t next = tet_neighbors_[code] >> 2;
+    const int32_t across = tet_neighbors_[code];
+    const int32_t next = across >> 2;
     const int32_t* nn = tet(next);
-    int32_t fresh = -1;
-    for (int i = 0; i < 4; ++i)
-      if (nn[i] != a && nn[i] != b && nn[i] != shared) fresh = nn[i];
+    const int32_t fresh = nn[across & 3];
     back_tets.push_back(next);
     back_ring.push_back(fresh);
     far_local = local_index(nn, shared);

@@ -92,6 +92,40 @@ TEST(TetMesh, EdgeRingOfBoundaryEdgeIsOpenAndEndsOnBoundaryFaces) {
   EXPECT_GT(open, 0);
 }
 
+// edge_ring takes each next ring node as the node of the next tet opposite the crossed face
+// (from the neighbour code) instead of searching the tet for it: the k-th tet of every ring
+// must hold a, b and the ring nodes k and k + 1, closed or open, from any start tet.
+TEST(TetMesh, EdgeRingTetsHoldTheEdgeAndTheirTwoRingNodes) {
+  TetMesh m = box(3, 0.2);
+  auto holds = [&m](int32_t t, int32_t v) {
+    const int32_t* n = m.tet(t);
+    return std::find(n, n + 4, v) != n + 4;
+  };
+  int closed = 0, open = 0;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const int32_t a = m.tet(t)[i], b = m.tet(t)[j];
+        EdgeRing r;
+        m.edge_ring(t, a, b, r);
+        const size_t count = r.tets.size();
+        ASSERT_EQ(r.ring.size(), r.closed ? count : count + 1);
+        (r.closed ? closed : open) += 1;
+        EXPECT_NE(std::find(r.tets.begin(), r.tets.end(), t), r.tets.end());
+        for (size_t k = 0; k < count; ++k) {
+          const int32_t u = r.tets[k];
+          EXPECT_TRUE(holds(u, a) && holds(u, b));
+          EXPECT_TRUE(holds(u, r.ring[k]));
+          EXPECT_TRUE(holds(u, r.ring[(k + 1) % r.ring.size()]));
+        }
+        std::vector<int32_t> nodes = r.ring;
+        std::sort(nodes.begin(), nodes.end());
+        EXPECT_EQ(std::adjacent_find(nodes.begin(), nodes.end()), nodes.end());
+      }
+  EXPECT_GT(closed, 0);
+  EXPECT_GT(open, 0);
+}
+
 TEST(TetMesh, ReplaceTetsDoesTwoThreeFlipAndReusesSlots) {
   // Two tets sharing face (0,1,2), apexes 3 (below) and 4 (above).
   std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, -1, 0.3, 0.3, 1};

@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "common/geometry.hpp"
+#include "quality/kernels.hpp"  // cost_inline
+#include "quality/quality.hpp"
 
 namespace tetmesh {
 
@@ -35,6 +37,7 @@ class Search {
         q_(q),
         max_depth_(max_depth),
         bound_(bound),
+        inline_cost_(costs.cost_fn == &quality::cost),
         path_(path) {}
 
   // The best cost of what lies across edge (u, v) of the triangle (u, v, w) held by tp, tq:
@@ -43,7 +46,11 @@ class Search {
   // above it, only some value at or above it: such a branch is in no removal below the
   // bound, and neither the result nor the replay's choices along the taken branches change.
   double best_across(int32_t u, int32_t v, int32_t w, int32_t tp, int32_t tq, int depth) {
-    const double close = closing_cost(u, v);
+    return best_across_closing(u, v, w, tp, tq, depth, closing_cost(u, v));
+  }
+  // best_across() with the closing tet's cost already known (closing_cost(u, v)).
+  double best_across_closing(int32_t u, int32_t v, int32_t w, int32_t tp, int32_t tq, int depth,
+                             double close) {
     int32_t next_p, next_q, x;
     if (depth >= max_depth_ || !grow(w, tp, tq, next_p, next_q, x)) return close;
     if (seen(next_p)) return close;  // the sandwiched triangles close a cycle: stop here
@@ -84,11 +91,19 @@ class Search {
 
   void start(int32_t tp) { path_.assign(1, tp); }
 
+  // The closing tet's cost as best_across() uses it: its cost, infinite if not valid.
+  static double closing_value(double c) { return c < 1 ? c : kInfinity; }
+
  private:
   double closing_cost(int32_t u, int32_t v) const {
-    const double c = costs_.cost_fn(std::as_const(mesh_).node(u), std::as_const(mesh_).node(v),
-                                    std::as_const(mesh_).node(p_), std::as_const(mesh_).node(q_));
-    return c < 1 ? c : kInfinity;
+    const double* pu = std::as_const(mesh_).node(u);
+    const double* pv = std::as_const(mesh_).node(v);
+    const double* pp = std::as_const(mesh_).node(p_);
+    const double* pq = std::as_const(mesh_).node(q_);
+    // quality::cost inline (the same bits): a call per closing tet was most of this search.
+    const double c = inline_cost_ ? quality::detail::cost_inline(pu, pv, pp, pq)
+                                  : costs_.cost_fn(pu, pv, pp, pq);
+    return closing_value(c);
   }
 
   // The triangle across the edge opposite w: tp's neighbour {p, u, v, x} across face
@@ -118,13 +133,15 @@ class Search {
   int32_t p_, q_;
   int max_depth_;
   double bound_;
+  bool inline_cost_;
   std::vector<int32_t>& path_;  // G's p-side tets on the way from the start: a cycle guard
 };
 
 }  // namespace
 
 bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t t, int f,
-                             double bound, int max_depth, MultiFaceRemoval& out) {
+                             double bound, int max_depth, MultiFaceRemoval& out,
+                             const double* face_flip_costs) {
   if (max_depth < 1 || mesh.face_is_boundary(t, f)) return false;
   const int32_t code = mesh.neighbor(t, f);
   if (code < 0) return false;
@@ -139,8 +156,16 @@ bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t
   search.start(t);
   double worst = 0;
   const std::array<std::array<int32_t, 3>, 3> edges = {{{a, b, c}, {b, c, a}, {c, a, b}}};
-  for (const auto& e : edges) {
-    worst = std::max(worst, search.best_across(e[0], e[1], e[2], t, tq, 1));
+  for (int i = 0; i < 3; ++i) {
+    const auto& e = edges[i];
+    // Edge i's closing tet is face_flip_tets' tet i: (e0, e1, p, q), the same cost bits.
+    const double known =
+        face_flip_costs ? face_flip_costs[i] : std::numeric_limits<double>::quiet_NaN();
+    const double across =
+        std::isnan(known)
+            ? search.best_across(e[0], e[1], e[2], t, tq, 1)
+            : search.best_across_closing(e[0], e[1], e[2], t, tq, 1, Search::closing_value(known));
+    worst = std::max(worst, across);
     if (!(worst < bound)) return false;
   }
   MultiFaceRemoval found;

@@ -34,7 +34,11 @@ struct MultiFaceRemoval {
 // max_depth steps across edges from the starting one. Returns true and fills `out` only if every
 // new tet is valid (cost < 1), the largest new cost is below `bound`, the cavity is one region with
 // no boundary face inside it, and pq is not an edge yet. Faces on the boundary are never removed.
+// `face_flip_costs`, when given: the costs of the tets {u, v, p, q} over face f's edges (u, v)
+// in face_flip_tets' order (its tets, nodes in the same order), NaN where not computed, so
+// that a search after the 2-3 flip of the same face does not compute them again.
 bool find_multi_face_removal(const TetMesh& mesh, const TetCosts& costs, int32_t t, int f,
-                             double bound, int max_depth, MultiFaceRemoval& out);
+                             double bound, int max_depth, MultiFaceRemoval& out,
+                             const double* face_flip_costs = nullptr);
 
 }  // namespace tetmesh

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
+#include "mesh/mesh_builders.hpp"
 #include "mesh/mesh_invariants.hpp"
 #include "quality/quality.hpp"
 #include "topology/topology_pass.hpp"
@@ -151,6 +154,38 @@ TEST(MultiFaceRemoval, RefusesWhatDoesNotBeatTheBound) {
   MultiFaceRemoval r;
   ASSERT_TRUE(find_multi_face_removal(m, costs, 1, face_opposite(m, 1, 0), 1.0, 8, r));
   EXPECT_FALSE(find_multi_face_removal(m, costs, 1, face_opposite(m, 1, 0), r.max_cost, 8, r));
+}
+
+// The search reuses the 2-3 flip's tet costs of the same face for its first closing tets:
+// with them (all three, or only those face_flip_tets computed before stopping) it must find
+// what it finds without them, bit for bit, from every face of a jittered box.
+TEST(MultiFaceRemoval, ReusedFaceFlipCostsGiveTheSameRemoval) {
+  MeshArrays arrays = structured_box_mesh(3, 3, 3, 0.35, 11);
+  TetMesh m = TetMesh::from_arrays(arrays.xyz, arrays.tets, arrays.tet_refs);
+  const TetCosts costs = costs_of(m);
+  int found = 0;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    for (int f = 0; f < 4; ++f) {
+      const int32_t nb = m.neighbor(t, f);
+      if (nb < 0 || m.face_is_boundary(t, f)) continue;
+      const double old_max = std::max(costs.cost[t], costs.cost[nb >> 2]);
+      for (double flip_bound : {std::numeric_limits<double>::infinity(), 0.5 * old_max})
+        for (double bound : {1.0, old_max}) {
+          double flip_costs[3] = {NAN, NAN, NAN};
+          int32_t nodes[12];
+          double worst = 0;
+          face_flip_tets(m, costs.cost_fn, t, f, nb, flip_bound, nodes, worst, flip_costs);
+          MultiFaceRemoval plain, reused;
+          const bool ok = find_multi_face_removal(m, costs, t, f, bound, 3, plain);
+          ASSERT_EQ(find_multi_face_removal(m, costs, t, f, bound, 3, reused, flip_costs), ok);
+          if (!ok) continue;
+          ++found;
+          EXPECT_EQ(std::memcmp(&plain.max_cost, &reused.max_cost, sizeof(double)), 0);
+          EXPECT_EQ(plain.old_tets, reused.old_tets);
+          EXPECT_EQ(plain.new_nodes, reused.new_nodes);
+        }
+    }
+  EXPECT_GT(found, 0);
 }
 
 }  // namespace

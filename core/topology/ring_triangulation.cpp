@@ -5,10 +5,26 @@
 #include <limits>
 #include <utility>
 
+#include "quality/kernels.hpp"  // cost_inline: quality::cost without a call
+#include "quality/quality.hpp"
+
 namespace tetmesh {
 
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// A cost function's value, quality::cost's inline (the same bits, as in the smoother's trials):
+// the flip search's calls to it were a tenth of an optimize run.
+[[gnu::always_inline]] inline double cost_of(TetCostFn cost, bool inline_cost, const double* p0,
+                                             const double* p1, const double* p2, const double* p3) {
+  return inline_cost ? quality::detail::cost_inline(p0, p1, p2, p3) : cost(p0, p1, p2, p3);
+}
+}  // namespace
+
+[[gnu::always_inline]] inline double RingTriangulator::tet_cost(const double* p0, const double* p1,
+                                                                const double* p2,
+                                                                const double* p3) const {
+  return cost_of(cost_, inline_cost_, p0, p1, p2, p3);
 }
 
 RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
@@ -20,8 +36,14 @@ RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
       b_(b),
       ring_(ring),
       cost_(cost),
+      inline_cost_(cost == &quality::cost),
       ws_(workspace ? *workspace : own_),
-      tri_cache_(ws_.tri_cache) {
+      tri_cache_(ws_.tri_cache) {}
+
+void RingTriangulator::start_cache() {
+  // Only triangle_cost() reads the cache: optimal() evaluates each triangle once per call and
+  // keeps nothing, so most triangulators (one per tried edge removal) never pay for this.
+  cache_started_ = true;
   const size_t entries = static_cast<size_t>(n_) * n_ * n_;
   if (tri_cache_.size() < entries) tri_cache_.resize(entries);
   if (ws_.tri_stamp.size() < entries) ws_.tri_stamp.resize(entries, 0);
@@ -32,6 +54,7 @@ RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
 }
 
 double& RingTriangulator::cache_entry(int i, int j, int k) {
+  if (!cache_started_) start_cache();
   const size_t index = (static_cast<size_t>(i) * n_ + j) * n_ + k;
   double& cached = tri_cache_[index];
   if (ws_.tri_stamp[index] != ws_.generation) {
@@ -41,36 +64,14 @@ double& RingTriangulator::cache_entry(int i, int j, int k) {
   return cached;
 }
 
-// A cache entry below -1 marks a triangle whose first tet alone reached some bound: it holds
-// -2 - that tet's cost (costs are > -1), a lower bound of the triangle's cost.
 double RingTriangulator::triangle_cost(int i, int j, int k) {
   double& cached = cache_entry(i, j, k);
-  if (!std::isnan(cached) && cached >= -1) return cached;
+  if (!std::isnan(cached)) return cached;
   const double* pi = point(ring_[i]);
   const double* pj = point(ring_[j]);
   const double* pk = point(ring_[k]);
-  const double below = cost_(pi, pj, pk, point(b_));
-  const double above = below >= 1 ? below : cost_(pi, pk, pj, point(a_));
-  cached = std::max(below, above);
-  return cached;
-}
-
-double RingTriangulator::bounded_triangle_cost(int i, int j, int k, double bound) {
-  double& cached = cache_entry(i, j, k);
-  if (!std::isnan(cached)) {
-    if (cached >= -1) return cached;
-    if (-2 - cached >= bound) return -2 - cached;
-  }
-  const double* pi = point(ring_[i]);
-  const double* pj = point(ring_[j]);
-  const double* pk = point(ring_[k]);
-  const double below = cost_(pi, pj, pk, point(b_));
-  if (below >= bound && below < 1) {
-    // Out whatever the other tet costs: most triangles a failing search tries end here.
-    cached = -2 - below;
-    return below;
-  }
-  const double above = below >= 1 ? below : cost_(pi, pk, pj, point(a_));
+  const double below = tet_cost(pi, pj, pk, point(b_));
+  const double above = below >= 1 ? below : tet_cost(pi, pk, pj, point(a_));
   cached = std::max(below, above);
   return cached;
 }
@@ -89,15 +90,32 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
   if (split.size() < entries) split.resize(entries);
   for (int i = 0; i + 1 < n; ++i) best[i * n + i + 1] = 0.0;
   if (n == 1) best[0] = 0.0;
+  std::vector<const double*>& points = ws_.points;
+  points.resize(n);
+  for (int i = 0; i < n; ++i) points[i] = point(ring_[i]);
+  const double* pa = point(a_);
+  const double* pb = point(b_);
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
       double value = kInfinity;
       int arg = -1;
+      const double* pi = points[i];
+      const double* pj = points[j];
       for (int k = i + 1; k < j; ++k) {
         const double sub = std::max(best[i * n + k], best[k * n + j]);
         if (sub >= value || sub >= bound) continue;
-        const double c = std::max(sub, bounded_triangle_cost(i, k, j, bound));
+        // Triangle (i, k, j) is taken only if its cost is below both value and bound. Its
+        // first tet alone at or above the lower of the two puts it out, whatever the other
+        // tet costs (most triangles of a failing search end here), so that one is not
+        // computed. Otherwise the same expressions as triangle_cost(): the same values and
+        // the same choices (a NaN cost passes the test as before).
+        const double limit = std::min(value, bound);
+        const double* pk = points[k];
+        const double below = tet_cost(pi, pk, pj, pb);
+        if (below >= limit) continue;
+        const double above = below >= 1 ? below : tet_cost(pi, pj, pk, pa);
+        const double c = std::max(sub, std::max(below, above));
         if (c < value && c < bound && c < 1) {
           value = c;
           arg = k;
@@ -195,20 +213,23 @@ void RingTriangulator::tets_of(const RingTriangulation& t, std::vector<int32_t>&
 }
 
 bool face_flip_tets(const TetMesh& mesh, TetCostFn cost, int32_t t, int f, int32_t nb, double bound,
-                    int32_t nodes[12], double& worst) {
+                    int32_t nodes[12], double& worst, double* costs) {
   const int32_t* tn = mesh.tet(t);
   const int32_t p = tn[f], q = mesh.tet(nb >> 2)[nb & 3];
   const int32_t face[3] = {tn[kLocalFaceNodes[f][0]], tn[kLocalFaceNodes[f][1]],
                            tn[kLocalFaceNodes[f][2]]};
   worst = 0;
+  const bool inline_cost = cost == &quality::cost;
   for (int i = 0; i < 3; ++i) {
     int32_t* n = nodes + 4 * i;
     n[0] = face[i];
     n[1] = face[(i + 1) % 3];
     n[2] = p;
     n[3] = q;
-    const double c = cost(std::as_const(mesh).node(n[0]), std::as_const(mesh).node(n[1]),
-                          std::as_const(mesh).node(n[2]), std::as_const(mesh).node(n[3]));
+    const double c =
+        cost_of(cost, inline_cost, std::as_const(mesh).node(n[0]), std::as_const(mesh).node(n[1]),
+                std::as_const(mesh).node(n[2]), std::as_const(mesh).node(n[3]));
+    if (costs) costs[i] = c;
     worst = std::max(worst, c);
     if (!(worst < bound) || !(c < 1)) return false;
   }

@@ -29,6 +29,7 @@ struct RingWorkspace {
   // new ring starts empty without refilling n^3 entries (that fill was 4% of an optimize run).
   std::vector<uint32_t> tri_stamp;
   uint32_t generation = 0;
+  std::vector<const double*> points;  // optimal(): the ring nodes' coordinates
 };
 
 class RingTriangulator {
@@ -55,16 +56,18 @@ class RingTriangulator {
 
  private:
   const double* point(int32_t v) const { return xyz_ + 3 * v; }
-  // triangle_cost(), or only a lower bound of it, >= bound, when the first tet already
-  // reaches the bound: optimal() needs no more of those triangles.
-  double bounded_triangle_cost(int i, int j, int k, double bound);
+  // The cost function's value; quality::cost inline (the same bits), as the smoother does.
+  double tet_cost(const double* p0, const double* p1, const double* p2, const double* p3) const;
   // The cache entry of triangle (i, j, k), NaN when not computed for this ring.
   double& cache_entry(int i, int j, int k);
+  void start_cache();  // sizes the cache and starts a generation, at its first use
   int n_;
   const double* xyz_;
   int32_t a_, b_;
   const std::vector<int32_t>& ring_;
   TetCostFn cost_;
+  bool inline_cost_;  // cost_ is quality::cost
+  bool cache_started_ = false;
   RingWorkspace own_;
   RingWorkspace& ws_;
   std::vector<double>& tri_cache_;  // n^3 entries, see cache_entry()
@@ -73,7 +76,8 @@ class RingTriangulator {
 // The 2-3 flip of interior face f of tet t, whose neighbour across f is tet `nb`: the three
 // new tets' nodes (4 a tet) into `nodes` and their worst cost into `worst`. False as soon as
 // one reaches `bound` or is not valid (cost >= 1).
+// `costs`, when given, receives each computed tet's cost (the others left as they are).
 bool face_flip_tets(const TetMesh& mesh, TetCostFn cost, int32_t t, int f, int32_t nb, double bound,
-                    int32_t nodes[12], double& worst);
+                    int32_t nodes[12], double& worst, double* costs = nullptr);
 
 }  // namespace tetmesh

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "quality/quality.hpp"
 
@@ -67,6 +71,81 @@ TEST(RingTriangulation, OptimalMatchesBruteForceOnRandomRings) {
         EXPECT_GE(seed_result.max_cost, result.max_cost);
       }
     }
+}
+
+// The dynamic program without any pruning, on triangle_cost() (both tets of every triangle):
+// what optimal() must give bit for bit, whatever it skips.
+bool unpruned_optimal(RingTriangulator& t, int n, double bound, RingTriangulation& out) {
+  std::vector<double> best(n * n, 0.0);
+  std::vector<int> split(n * n, -1);
+  for (int len = 2; len < n; ++len)
+    for (int i = 0; i + len < n; ++i) {
+      const int j = i + len;
+      double value = std::numeric_limits<double>::infinity();
+      for (int k = i + 1; k < j; ++k) {
+        const double c = std::max({best[i * n + k], best[k * n + j], t.triangle_cost(i, k, j)});
+        if (c < value && c < bound && c < 1) {
+          value = c;
+          split[i * n + j] = k;
+        }
+      }
+      best[i * n + j] = value;
+    }
+  if (!(best[n - 1] < bound)) return false;
+  out.max_cost = best[n - 1];
+  out.triangles.clear();
+  std::vector<std::pair<int, int>> stack = {{0, n - 1}};
+  while (!stack.empty()) {
+    auto [i, j] = stack.back();
+    stack.pop_back();
+    if (j - i < 2) continue;
+    const int k = split[i * n + j];
+    out.triangles.push_back({i, k, j});
+    stack.push_back({i, k});
+    stack.push_back({k, j});
+  }
+  return true;
+}
+
+// quality::cost through a pointer that is not &quality::cost: the triangulator calls it.
+double called_cost(const double* p0, const double* p1, const double* p2, const double* p3) {
+  return quality::cost(p0, p1, p2, p3);
+}
+
+// optimal() skips a triangle's second tet when the first alone reaches the best so far or
+// the bound, and evaluates quality::cost inline: neither may change the triangulation, its
+// cost's bits or the tie-breaks, at any bound.
+TEST(RingTriangulation, PrunedInlineSearchMatchesTheUnprunedOneBitForBit) {
+  RingWorkspace workspace;
+  int found = 0, refused = 0;
+  for (int n = 3; n <= 10; ++n)
+    for (uint32_t seed = 1; seed <= 25; ++seed) {
+      const std::vector<double> xyz = ring_points(n, 0.5 + 0.05 * (seed % 7), seed * 13 + n);
+      std::vector<int32_t> ring(n);
+      for (int i = 0; i < n; ++i) ring[i] = 2 + i;
+      RingTriangulator reference(xyz.data(), 0, 1, ring, called_cost);
+      RingTriangulation optimum;
+      const bool any =
+          unpruned_optimal(reference, n, std::numeric_limits<double>::infinity(), optimum);
+      const double top = any ? optimum.max_cost : 0.9;
+      for (double bound : {std::numeric_limits<double>::infinity(), 1.0, top + 1e-12, top,
+                           0.5 * top, top + 0.5 * (1 - top)}) {
+        RingTriangulation expected, inlined, called;
+        const bool ok = unpruned_optimal(reference, n, bound, expected);
+        RingTriangulator fast(xyz.data(), 0, 1, ring, quality::cost, &workspace);
+        RingTriangulator slow(xyz.data(), 0, 1, ring, called_cost);
+        ASSERT_EQ(fast.optimal(bound, inlined), ok) << "n=" << n << " seed=" << seed;
+        ASSERT_EQ(slow.optimal(bound, called), ok) << "n=" << n << " seed=" << seed;
+        (ok ? found : refused) += 1;
+        if (!ok) continue;
+        EXPECT_EQ(std::memcmp(&inlined.max_cost, &expected.max_cost, sizeof(double)), 0);
+        EXPECT_EQ(std::memcmp(&called.max_cost, &expected.max_cost, sizeof(double)), 0);
+        EXPECT_EQ(inlined.triangles, expected.triangles);
+        EXPECT_EQ(called.triangles, expected.triangles);
+      }
+    }
+  EXPECT_GT(found, 0);
+  EXPECT_GT(refused, 0);
 }
 
 TEST(RingTriangulation, BoundPrunesTriangulations) {

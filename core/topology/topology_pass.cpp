@@ -10,6 +10,8 @@
 #include "common/geometry.hpp"
 #include "common/reserve_headroom.hpp"
 #include "mesh/mesh_faces.hpp"
+#include "quality/kernels.hpp"  // cost_inline: the trials' costs without a call
+#include "quality/quality.hpp"
 #include "smoothing/worker_pool.hpp"
 
 namespace tetmesh {
@@ -366,8 +368,10 @@ bool TopologyPass::search_flips(int32_t t, Candidate& best, FlipScratch& scratch
   best.kind = -1;
   // A search known to fail finds nothing and leaves `best` as it is: skipping it changes
   // nothing else.
+  double flip_costs[4][3];
+  std::fill(&flip_costs[0][0], &flip_costs[0][0] + 12, std::numeric_limits<double>::quiet_NaN());
   for (int f = 0; f < 4; ++f)
-    if (!(known >> f & 1) && try_face_flip(t, f, best)) failed |= 1u << f;
+    if (!(known >> f & 1) && try_face_flip(t, f, best, flip_costs[f])) failed |= 1u << f;
   const int32_t nodes[4] = {mesh_.tet(t)[0], mesh_.tet(t)[1], mesh_.tet(t)[2], mesh_.tet(t)[3]};
   for (int e = 0; e < 6; ++e)
     if (!(known >> (4 + e) & 1) && try_edge_removal(t, nodes[kLocalEdgeNodes[e][0]],
@@ -377,7 +381,7 @@ bool TopologyPass::search_flips(int32_t t, Candidate& best, FlipScratch& scratch
   // first choice it steers the greedy pass elsewhere (rocker arm: max WCN 10.24 -> 10.41).
   if (best.kind < 0 && options_.multi_face_depth >= 2)
     for (int f = 0; f < 4; ++f)
-      if (!(known >> (10 + f) & 1) && try_multi_face_removal(t, f, best, scratch))
+      if (!(known >> (10 + f) & 1) && try_multi_face_removal(t, f, best, scratch, flip_costs[f]))
         failed |= 1u << (10 + f);
   return best.kind >= 0;
 }
@@ -523,6 +527,13 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
       {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
   std::vector<int32_t> node_star;
   std::vector<double> saved_costs, trial_costs;
+  const bool inline_cost = costs_.cost_fn == &quality::cost;
+  auto trial_cost_inline = [this](int32_t u) {
+    const int32_t* n = mesh_.tet(u);
+    const TetMesh& mesh = mesh_;
+    return quality::detail::cost_inline(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]),
+                                        mesh.node(n[3]));
+  };
   Candidate flip;
   bool done = false;
   for (int32_t q : free_nodes) {
@@ -544,15 +555,26 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
     bool found = false;
     const uint32_t unchanged_failures = unread_by_trials_of(q);
     uint32_t ignored = 0;
+    // Per direction, the star tet that put its last trial out (at a larger step).
+    size_t first_out[14] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (double scale : {0.3, 0.15, 0.07, 0.03}) {
-      for (const auto& d : kDirections) {
+      for (int direction = 0; direction < 14; ++direction) {
+        const double* d = kDirections[direction];
         const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         const double h = scale * mean_edge / length;
         for (int k = 0; k < 3; ++k) x[k] = old[k] + h * d[k];
+        // The trial goes on only if every tet of the star stays below the target; most
+        // trials do not (those were a tenth of an optimize run), mostly by the same tet as
+        // the larger step in the same direction: that one is looked at first. The same
+        // test, in another order.
         bool within = true;
-        for (size_t i = 0; i < node_star.size() && within; ++i) {
-          trial_costs[i] = costs_.compute(mesh_, node_star[i]);
+        size_t& out = first_out[direction];
+        for (size_t c = 0; c < node_star.size() && within; ++c) {
+          const size_t i = c == 0 ? out : c - 1 < out ? c - 1 : c;
+          trial_costs[i] =
+              inline_cost ? trial_cost_inline(node_star[i]) : costs_.compute(mesh_, node_star[i]);
           within = trial_costs[i] < target;
+          if (!within) out = i;
         }
         if (!within) continue;
         for (size_t i = 0; i < node_star.size(); ++i) costs_.cost[node_star[i]] = trial_costs[i];
@@ -591,7 +613,7 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   return done;
 }
 
-bool TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) const {
+bool TopologyPass::try_face_flip(int32_t t, int f, Candidate& best, double flip_costs[3]) const {
   if (mesh_.face_is_boundary(t, f)) return true;
   const int32_t nb = mesh_.neighbor(t, f);
   if (nb < 0) return true;
@@ -606,7 +628,8 @@ bool TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) const {
   if (!(bound > 0)) return settled;
   int32_t nodes[12];
   double worst = 0;
-  if (!face_flip_tets(mesh_, costs_.cost_fn, t, f, nb, bound, nodes, worst)) return settled;
+  if (!face_flip_tets(mesh_, costs_.cost_fn, t, f, nb, bound, nodes, worst, flip_costs))
+    return settled;
   best.max_cost = worst;
   best.old_tets.assign({t, u});
   best.new_nodes.assign(nodes, nodes + 12);
@@ -615,8 +638,8 @@ bool TopologyPass::try_face_flip(int32_t t, int f, Candidate& best) const {
   return false;
 }
 
-bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
-                                          FlipScratch& scratch) const {
+bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best, FlipScratch& scratch,
+                                          const double flip_costs[3]) const {
   const int32_t nb = mesh_.neighbor(t, f);
   if (nb < 0 || mesh_.face_is_boundary(t, f)) return true;
   const double old_max = std::max(costs_.cost[t], costs_.cost[nb >> 2]);
@@ -627,7 +650,7 @@ bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best,
   const double bound = std::min(own_bound, best.max_cost);
   if (!(bound > 0)) return settled;
   if (!find_multi_face_removal(mesh_, costs_, t, f, bound, options_.multi_face_depth,
-                               scratch.multi_face))
+                               scratch.multi_face, flip_costs))
     return settled;
   // The 2-3 and 4-4 flips already cover these.
   if (scratch.multi_face.old_tets.size() < 6) return settled;

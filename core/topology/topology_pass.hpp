@@ -167,8 +167,11 @@ class TopologyPass {
   bool improve_with_node_move(int32_t t, bool far_nodes);
   // Each returns true when it failed for a reason a repeat on the same tets would repeat
   // (not a skipped checked neighbour, not a bound lowered by an earlier candidate of t).
-  bool try_face_flip(int32_t t, int f, Candidate& best) const;
-  bool try_multi_face_removal(int32_t t, int f, Candidate& best, FlipScratch& scratch) const;
+  // try_face_flip writes the costs of the 2-3 flip's tets it computes into flip_costs (NaN
+  // where not), try_multi_face_removal reads them: its first closing tets are those tets.
+  bool try_face_flip(int32_t t, int f, Candidate& best, double flip_costs[3]) const;
+  bool try_multi_face_removal(int32_t t, int f, Candidate& best, FlipScratch& scratch,
+                              const double flip_costs[3]) const;
   bool try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
                         FlipScratch& scratch) const;
   // The searches of t (bits: 1 << f face flip f, 1 << (4 + e) removal of local edge e,
