@@ -95,6 +95,23 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
   for (int i = 0; i < n; ++i) points[i] = point(ring_[i]);
   const double* pa = point(a_);
   const double* pb = point(b_);
+  // The chords (i, j) with best[i][j] < bound, as bits: bit j of reach_from[i] and bit i of
+  // reach_to[j]. A split k is tried only if both (i, k) and (k, j) are below the bound, so
+  // the candidates of chord (i, j) are the bits of reach_from[i] & reach_to[j], visited in
+  // increasing k as the plain loop over k visits them: the same tries in the same order,
+  // without the O(n^3) loop over the splits that fail at once (most, in a failing search).
+  // Rings of more than 64 nodes take that plain loop.
+  const bool masks = n <= 64;
+  uint64_t* reach_from = ws_.reach_from;
+  uint64_t* reach_to = ws_.reach_to;
+  if (masks) {
+    for (int i = 0; i < n; ++i) reach_from[i] = reach_to[i] = 0;
+    if (0.0 < bound)
+      for (int i = 0; i + 1 < n; ++i) {
+        reach_from[i] |= uint64_t{1} << (i + 1);
+        reach_to[i + 1] |= uint64_t{1} << i;
+      }
+  }
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
@@ -102,9 +119,9 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
       int arg = -1;
       const double* pi = points[i];
       const double* pj = points[j];
-      for (int k = i + 1; k < j; ++k) {
+      auto try_split = [&](int k) {
         const double sub = std::max(best[i * n + k], best[k * n + j]);
-        if (sub >= value || sub >= bound) continue;
+        if (sub >= value || sub >= bound) return;
         // Triangle (i, k, j) is taken only if its cost is below both value and bound. Its
         // first tet alone at or above the lower of the two puts it out, whatever the other
         // tet costs (most triangles of a failing search end here), so that one is not
@@ -113,13 +130,23 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
         const double limit = std::min(value, bound);
         const double* pk = points[k];
         const double below = tet_cost(pi, pk, pj, pb);
-        if (below >= limit) continue;
+        if (below >= limit) return;
         const double above = below >= 1 ? below : tet_cost(pi, pj, pk, pa);
         const double c = std::max(sub, std::max(below, above));
         if (c < value && c < bound && c < 1) {
           value = c;
           arg = k;
         }
+      };
+      if (masks) {
+        for (uint64_t splits = reach_from[i] & reach_to[j]; splits != 0; splits &= splits - 1)
+          try_split(__builtin_ctzll(splits));
+        if (arg >= 0) {  // value < bound
+          reach_from[i] |= uint64_t{1} << j;
+          reach_to[j] |= uint64_t{1} << i;
+        }
+      } else {
+        for (int k = i + 1; k < j; ++k) try_split(k);
       }
       best[i * n + j] = value;
       split[i * n + j] = arg;

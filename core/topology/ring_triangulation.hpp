@@ -29,7 +29,8 @@ struct RingWorkspace {
   // new ring starts empty without refilling n^3 entries (that fill was 4% of an optimize run).
   std::vector<uint32_t> tri_stamp;
   uint32_t generation = 0;
-  std::vector<const double*> points;  // optimal(): the ring nodes' coordinates
+  std::vector<const double*> points;      // optimal(): the ring nodes' coordinates
+  uint64_t reach_from[64], reach_to[64];  // optimal(): its chords below the bound, as bits
 };
 
 class RingTriangulator {

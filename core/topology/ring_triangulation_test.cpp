@@ -113,13 +113,15 @@ double called_cost(const double* p0, const double* p1, const double* p2, const d
 }
 
 // optimal() skips a triangle's second tet when the first alone reaches the best so far or
-// the bound, and evaluates quality::cost inline: neither may change the triangulation, its
-// cost's bits or the tie-breaks, at any bound.
+// the bound, tries only the splits whose two sub-polygons are below the bound (bit masks)
+// and evaluates quality::cost inline: none may change the triangulation, its cost's bits or
+// the tie-breaks, at any bound.
 TEST(RingTriangulation, PrunedInlineSearchMatchesTheUnprunedOneBitForBit) {
   RingWorkspace workspace;
   int found = 0, refused = 0;
-  for (int n = 3; n <= 10; ++n)
-    for (uint32_t seed = 1; seed <= 25; ++seed) {
+  // Up to 12 nodes (the default max_ring), and rings of more than 64 (no split masks).
+  for (int n : {3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 65, 70})
+    for (uint32_t seed = 1; seed <= (n > 12 ? 3u : 25u); ++seed) {
       const std::vector<double> xyz = ring_points(n, 0.5 + 0.05 * (seed % 7), seed * 13 + n);
       std::vector<int32_t> ring(n);
       for (int i = 0; i < n; ++i) ring[i] = 2 + i;
