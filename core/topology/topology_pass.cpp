@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -527,6 +528,7 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
       {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
   std::vector<int32_t> node_star;
   std::vector<double> saved_costs, trial_costs;
+  std::vector<size_t> check_order;
   const bool inline_cost = costs_.cost_fn == &quality::cost;
   auto trial_cost_inline = [this](int32_t u) {
     const int32_t* n = mesh_.tet(u);
@@ -549,14 +551,23 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
     saved_costs.resize(node_star.size());
     trial_costs.resize(node_star.size());
     for (size_t i = 0; i < node_star.size(); ++i) saved_costs[i] = costs_.cost[node_star[i]];
+    // The order in which a trial checks the star, costliest first: those are the tets a
+    // move puts above the target most often.
+    check_order.resize(node_star.size());
+    for (size_t i = 0; i < node_star.size(); ++i) check_order[i] = i;
+    std::stable_sort(check_order.begin(), check_order.end(),
+                     [&](size_t l, size_t r) { return saved_costs[l] > saved_costs[r]; });
     double* x = mesh_.node(q);
     const double old[3] = {x[0], x[1], x[2]};
     double best_cost = target - options_.tolerance, best_x[3] = {0, 0, 0};
     bool found = false;
     const uint32_t unchanged_failures = unread_by_trials_of(q);
     uint32_t ignored = 0;
-    // Per direction, the star tet that put its last trial out (at a larger step).
-    size_t first_out[14] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    // Per direction, the star tet that put its last trial out (at a larger step); before
+    // the first, the one that put out the last trial in any direction.
+    constexpr size_t kNone = SIZE_MAX;
+    size_t first_out[14], last_out = 0;
+    std::fill(first_out, first_out + 14, kNone);
     for (double scale : {0.3, 0.15, 0.07, 0.03}) {
       for (int direction = 0; direction < 14; ++direction) {
         const double* d = kDirections[direction];
@@ -564,18 +575,21 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
         const double h = scale * mean_edge / length;
         for (int k = 0; k < 3; ++k) x[k] = old[k] + h * d[k];
         // The trial goes on only if every tet of the star stays below the target; most
-        // trials do not (those were a tenth of an optimize run), mostly by the same tet as
-        // the larger step in the same direction: that one is looked at first. The same
-        // test, in another order.
+        // trials do not (those were a tenth of an optimize run). The tet that put out the
+        // larger step in the same direction (before any, the last trial's) is checked first,
+        // then the rest costliest first: the same test in another order, with 0.69M star
+        // costs instead of 1.07M on a 10k-tet optimize (148k trials, 127k of them out).
         bool within = true;
-        size_t& out = first_out[direction];
-        for (size_t c = 0; c < node_star.size() && within; ++c) {
-          const size_t i = c == 0 ? out : c - 1 < out ? c - 1 : c;
+        auto check = [&](size_t i) {
           trial_costs[i] =
               inline_cost ? trial_cost_inline(node_star[i]) : costs_.compute(mesh_, node_star[i]);
           within = trial_costs[i] < target;
-          if (!within) out = i;
-        }
+          if (!within) first_out[direction] = last_out = i;
+        };
+        const size_t out = first_out[direction] != kNone ? first_out[direction] : last_out;
+        check(out);
+        for (size_t c = 0; c < check_order.size() && within; ++c)
+          if (check_order[c] != out) check(check_order[c]);
         if (!within) continue;
         for (size_t i = 0; i < node_star.size(); ++i) costs_.cost[node_star[i]] = trial_costs[i];
         if (search_flips(t, flip, scratch_[0], unchanged_failures, ignored) &&
