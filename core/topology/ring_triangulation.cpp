@@ -105,14 +105,19 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
   uint64_t* reach_from = ws_.reach_from;
   uint64_t* reach_to = ws_.reach_to;
   if (masks) {
-    for (int i = 0; i < n; ++i) reach_from[i] = reach_to[i] = 0;
-    if (0.0 < bound)
-      for (int i = 0; i + 1 < n; ++i) {
-        reach_from[i] |= uint64_t{1} << (i + 1);
-        reach_to[i + 1] |= uint64_t{1} << i;
-      }
+    // The sides (best 0) are below a positive bound.
+    const bool sides = 0.0 < bound;
+    for (int i = 0; i < n; ++i) {
+      reach_from[i] = sides && i + 1 < n ? uint64_t{1} << (i + 1) : 0;
+      reach_to[i] = sides && i > 0 ? uint64_t{1} << (i - 1) : 0;
+    }
   }
-  for (int len = 2; len < n; ++len)
+  bool any_short = false;  // some chord (i, i + 2) below the bound
+  for (int len = 2; len < n; ++len) {
+    // Every chord longer than 2 splits into two parts of which one is a chord longer than 1,
+    // so none is below the bound unless some chord (i, i + 2) is: the rest would only fill
+    // in infinities.
+    if (len == 3 && !any_short) return false;
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
       double value = kInfinity;
@@ -150,7 +155,9 @@ bool RingTriangulator::optimal(double bound, RingTriangulation& out) {
       }
       best[i * n + j] = value;
       split[i * n + j] = arg;
+      any_short |= arg >= 0;
     }
+  }
   if (!(best[n - 1] < bound)) return false;
   out.max_cost = best[n - 1];
   out.triangles.clear();
