@@ -134,6 +134,15 @@ inline double cost_from_terms(const WcnTerms& t) {
   return cost_from_terms(wcn_terms(p0, p1, p2, p3));
 }
 
+// A cost function's value, with quality::cost (inline_cost: fn is &quality::cost) evaluated
+// inline, the same bits: for the loops that take any cost function but mostly get that one
+// (the flip search's calls through the pointer were a tenth of an optimize run).
+[[gnu::always_inline]] inline double cost_through(
+    double (*fn)(const double*, const double*, const double*, const double*), bool inline_cost,
+    const double* p0, const double* p1, const double* p2, const double* p3) {
+  return inline_cost ? cost_inline(p0, p1, p2, p3) : fn(p0, p1, p2, p3);
+}
+
 // The lengths of the face normals n1..n4 of WcnTerms.
 struct FaceLengths {
   double l1, l2, l3, l4;

@@ -149,11 +149,11 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
   std::vector<double> saved_costs, trial_costs;
   std::vector<size_t> check_order;
   const bool inline_cost = costs_.cost_fn == &quality::cost;
-  auto trial_cost_inline = [this](int32_t u) {
+  auto trial_cost = [this, inline_cost](int32_t u) {
     const int32_t* n = mesh_.tet(u);
     const TetMesh& mesh = mesh_;
-    return quality::detail::cost_inline(mesh.node(n[0]), mesh.node(n[1]), mesh.node(n[2]),
-                                        mesh.node(n[3]));
+    return quality::detail::cost_through(costs_.cost_fn, inline_cost, mesh.node(n[0]),
+                                         mesh.node(n[1]), mesh.node(n[2]), mesh.node(n[3]));
   };
   Candidate flip;
   bool done = false;
@@ -200,8 +200,7 @@ bool TopologyPass::improve_with_node_move(int32_t t, bool far_nodes) {
         // costs instead of 1.07M on a 10k-tet optimize (148k trials, 127k of them out).
         bool within = true;
         auto check = [&](size_t i) {
-          trial_costs[i] =
-              inline_cost ? trial_cost_inline(node_star[i]) : costs_.compute(mesh_, node_star[i]);
+          trial_costs[i] = trial_cost(node_star[i]);
           within = trial_costs[i] < target;
           if (!within) first_out[direction] = last_out = i;
         };

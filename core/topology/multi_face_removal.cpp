@@ -101,8 +101,7 @@ class Search {
     const double* pp = std::as_const(mesh_).node(p_);
     const double* pq = std::as_const(mesh_).node(q_);
     // quality::cost inline (the same bits): a call per closing tet was most of this search.
-    const double c = inline_cost_ ? quality::detail::cost_inline(pu, pv, pp, pq)
-                                  : costs_.cost_fn(pu, pv, pp, pq);
+    const double c = quality::detail::cost_through(costs_.cost_fn, inline_cost_, pu, pv, pp, pq);
     return closing_value(c);
   }
 

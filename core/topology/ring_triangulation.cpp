@@ -12,19 +12,12 @@ namespace tetmesh {
 
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-// A cost function's value, quality::cost's inline (the same bits, as in the smoother's trials):
-// the flip search's calls to it were a tenth of an optimize run.
-[[gnu::always_inline]] inline double cost_of(TetCostFn cost, bool inline_cost, const double* p0,
-                                             const double* p1, const double* p2, const double* p3) {
-  return inline_cost ? quality::detail::cost_inline(p0, p1, p2, p3) : cost(p0, p1, p2, p3);
-}
 }  // namespace
 
 [[gnu::always_inline]] inline double RingTriangulator::tet_cost(const double* p0, const double* p1,
                                                                 const double* p2,
                                                                 const double* p3) const {
-  return cost_of(cost_, inline_cost_, p0, p1, p2, p3);
+  return quality::detail::cost_through(cost_, inline_cost_, p0, p1, p2, p3);
 }
 
 RingTriangulator::RingTriangulator(const double* xyz, int32_t a, int32_t b,
@@ -260,9 +253,9 @@ bool face_flip_tets(const TetMesh& mesh, TetCostFn cost, int32_t t, int f, int32
     n[1] = face[(i + 1) % 3];
     n[2] = p;
     n[3] = q;
-    const double c =
-        cost_of(cost, inline_cost, std::as_const(mesh).node(n[0]), std::as_const(mesh).node(n[1]),
-                std::as_const(mesh).node(n[2]), std::as_const(mesh).node(n[3]));
+    const double c = quality::detail::cost_through(
+        cost, inline_cost, std::as_const(mesh).node(n[0]), std::as_const(mesh).node(n[1]),
+        std::as_const(mesh).node(n[2]), std::as_const(mesh).node(n[3]));
     if (costs) costs[i] = c;
     worst = std::max(worst, c);
     if (!(worst < bound) || !(c < 1)) return false;
