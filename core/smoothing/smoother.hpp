@@ -107,8 +107,9 @@ class Smoother {
   void invalidate(const std::vector<int32_t>& nodes);
 
  private:
-  // Per-thread scratch of a move.
-  struct Scratch {
+  // Per-thread scratch of a move, on cache lines of its own (no line shared by two threads'
+  // vector headers, written on every trial).
+  struct alignas(64) Scratch {
     std::vector<double> trial_costs;
     std::vector<Vec3> gradients;   // of the nearly-worst tets, or of the whole star
     std::vector<int> order;        // star positions in the order a trial evaluates them

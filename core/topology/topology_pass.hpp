@@ -144,7 +144,10 @@ class TopologyPass {
     uint32_t at = 0;
   };
   // What one thread needs to look for a flip: find_flip only reads the pass and the mesh.
-  struct FlipScratch {
+  // On cache lines of its own: side by side in scratch_, one thread's ring vectors and the
+  // next one's counters shared a line written on every ring tet (2-thread searches took 46%
+  // more CPU than 1-thread ones on the 150k sphere, 25% with the alignment).
+  struct alignas(64) FlipScratch {
     EdgeRing ring;
     RingWorkspace ring_workspace;
     MultiFaceRemoval multi_face;
