@@ -9,7 +9,9 @@
 //     std::threads (each with its own handle and its own options): bit-identical results
 //     (coordinates, tets, refs, max cost, report counters), compared with memcmp;
 //  3. errors are per thread: a failure on one thread sets its tetmesh_last_error() and leaves
-//     another thread's message untouched (both empty-before and different-message cases).
+//     another thread's message untouched (both empty-before and different-message cases);
+//  4. the engine's own threads: tetmesh_optimize gives the same result on 1, 2 and 4;
+//  5. the same for tetmesh_adapt on 1 and 2 (a coarsening and a refinement).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -123,6 +125,43 @@ Result optimize_threads(const Mesh& m, int threads) {
         r.error = tetmesh_last_error();
     }
   }
+  tetmesh_options_destroy(o);
+  tetmesh_destroy(h);
+  return r;
+}
+
+// A copy of m adapted to the uniform size h, the engine on `threads` threads (the passes'
+// collapse checks and local cycles, the final optimizer). Only the mesh and its max cost are
+// kept: the report fields of Result stay zero.
+Result adapt_threads(const Mesh& m, double size, int threads) {
+  Result r;
+  tetmesh_t *h = nullptr, *out = nullptr;
+  tetmesh_options_t* o = nullptr;
+  tetmesh_sizing_t* sizing = nullptr;
+  if (tetmesh_create(&h, 0, m.nnodes, m.xyz.data(), m.ntets, m.tets.data(), nullptr) !=
+          TETMESH_OK ||
+      tetmesh_options_create(&o) != TETMESH_OK ||
+      tetmesh_options_set_int(o, "threads", threads) != TETMESH_OK ||
+      tetmesh_sizing_create_uniform(size, nullptr, &sizing) != TETMESH_OK) {
+    r.error = tetmesh_last_error();
+  } else {
+    tetmesh_adapt_report report{};
+    report.struct_size = sizeof report;
+    r.status = tetmesh_adapt(h, sizing, o, &report, nullptr, nullptr, &out);
+    if (r.status < 0 || tetmesh_get_sizes(out, &r.nnodes, &r.ntets) != TETMESH_OK) {
+      r.error = tetmesh_last_error();
+    } else {
+      r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
+      r.tets.resize(4 * static_cast<size_t>(r.ntets));
+      r.refs.resize(static_cast<size_t>(r.ntets));
+      if (tetmesh_get_nodes(out, r.nnodes, r.xyz.data()) != TETMESH_OK ||
+          tetmesh_get_tets(out, r.ntets, r.tets.data(), r.refs.data()) != TETMESH_OK ||
+          tetmesh_cost(out, 0, nullptr, &r.max_cost) != TETMESH_OK)
+        r.error = tetmesh_last_error();
+    }
+  }
+  tetmesh_destroy(out);
+  tetmesh_sizing_destroy(sizing);
   tetmesh_options_destroy(o);
   tetmesh_destroy(h);
   return r;
@@ -302,6 +341,22 @@ int main() {
                 same(by_threads[0], by_threads[1]) && same(by_threads[0], by_threads[2])
                     ? "identical"
                     : "DIFFERS");
+  }
+
+  // 5. adaptation on the engine's threads: a coarsening (thousands of short edges, whose
+  // collapse checks run in parallel) and a refinement give the same mesh on 1 and 2 threads.
+  for (double size : {2.2, 0.7}) {
+    const Mesh grid = make_grid(10, 0.3, 777u);
+    CHECK(grid.nnodes > 0);
+    const Result one = adapt_threads(grid, size, 1), two = adapt_threads(grid, size, 2);
+    CHECK(one.error.empty() && two.error.empty());
+    if (!one.error.empty()) std::fprintf(stderr, "%s\n", one.error.c_str());
+    if (!two.error.empty()) std::fprintf(stderr, "%s\n", two.error.c_str());
+    CHECK(one.ntets > 0 && one.ntets != grid.ntets);
+    CHECK(same(one, two));
+    std::printf("adapt grid 10 to h = %.1f: %lld -> %lld tets, %s on 1 and 2 engine threads\n",
+                size, static_cast<long long>(grid.ntets), static_cast<long long>(one.ntets),
+                same(one, two) ? "identical" : "DIFFERS");
   }
 
   // 3. errors per thread.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
+#include "smoothing/worker_pool.hpp"
 
 namespace tetmesh::adapt {
 
@@ -395,6 +397,57 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
                        s_.tags[k]);
 }
 
+// Both directions' verdicts of a short edge.
+struct EdgeVerdicts {
+  Verdict backward = Verdict::kRejected, forward = Verdict::kRejected;
+  double backward_wcn = 0, forward_wcn = 0;
+  int8_t backward_why = 0, forward_why = 0;
+  bool checked = false;
+};
+
+// Edges per grain of the parallel checks: most are rejected in a few hundred instructions,
+// a collapse that passes checks two stars' worth of tets.
+constexpr size_t kEdgesPerGrain = 32;
+// A round this small is checked serially: starting the workers costs more.
+constexpr size_t kParallelEdgesBelow = 512;
+
+// The verdicts of the round's short edges (in `order`, but the settled ones) against the mesh
+// as it is, on options.threads threads; empty when the round runs on one. `mark` is all clear
+// and only read. Each verdict depends on its edge alone, so the result is the same for any
+// count.
+std::vector<EdgeVerdicts> verdicts_in_parallel(TetMesh& mesh, const sizing::SizingField& sizing,
+                                               const CollapseOptions& options,
+                                               const std::vector<MeshEdge>& edges,
+                                               const std::vector<size_t>& order,
+                                               const std::vector<int8_t>& settled_why,
+                                               const std::vector<uint8_t>& mark) {
+  std::vector<EdgeVerdicts> early;
+  const int threads = sizing.concurrent() ? options.threads : 1;
+  if (threads <= 1 || order.size() < kParallelEdgesBelow) return early;
+  early.resize(order.size());
+  WorkerPool pool(threads);
+  std::vector<std::unique_ptr<Collapser>> collapsers;
+  for (int w = 0; w < pool.size(); ++w)
+    collapsers.push_back(std::make_unique<Collapser>(mesh, sizing, options));
+  pool.run_shared(order.size(), pool.size(), kEdgesPerGrain,
+                  [&](size_t begin, size_t end, int worker) {
+                    Collapser& c = *collapsers[static_cast<size_t>(worker)];
+                    for (size_t k = begin; k < end; ++k) {
+                      const size_t i = order[k];
+                      if (settled_why[i] >= 0) continue;  // checked again only if touched
+                      EdgeVerdicts& v = early[k];
+                      v.backward = c.evaluate(edges[i].b, edges[i].a, mark);
+                      v.backward_wcn = c.new_max_wcn();
+                      v.backward_why = static_cast<int8_t>(c.why());
+                      v.forward = c.evaluate(edges[i].a, edges[i].b, mark);
+                      v.forward_wcn = c.new_max_wcn();
+                      v.forward_why = static_cast<int8_t>(c.why());
+                      v.checked = true;
+                    }
+                  });
+  return early;
+}
+
 // Applies the collapse of a into b that the last evaluate() planned, and counts it.
 void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
                      std::vector<uint8_t>& mark, CollapseReport& report,
@@ -480,10 +533,15 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     return ratios[x] != ratios[y] ? ratios[x] < ratios[y] : x < y;
   });
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
-  // Nodes whose stars this round's collapses changed (collapses only remove nodes).
+  // Nodes whose stars this round's collapses changed (collapses only remove nodes). A tet of
+  // a node's star is marked exactly when the node is touched: apply() marks both stars and
+  // flags every node of them.
   std::vector<uint8_t> touched(static_cast<size_t>(mesh.node_count()), 0);
   Collapser collapser(mesh, sizing, options);
-  for (size_t i : order) {
+  const std::vector<EdgeVerdicts> early =
+      verdicts_in_parallel(mesh, sizing, options, edges, order, settled_why, mark);
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = order[k];
     const int32_t a = edges[i].a, b = edges[i].b;
     if (mesh.node_tet(a) < 0 || mesh.node_tet(b) < 0) {
       ++report.conflicts;
@@ -499,28 +557,38 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
       continue;
     }
     // The better of the two directions that pass. The forward one, which ties go to, is
-    // evaluated last, so that its plan is the one held when it is chosen.
-    const Verdict backward = collapser.evaluate(b, a, mark);
-    const double backward_wcn = collapser.new_max_wcn();
-    const int backward_why = collapser.why();
-    const Verdict forward = collapser.evaluate(a, b, mark);
-    if (forward == Verdict::kConflict || backward == Verdict::kConflict) {
+    // evaluated last, so that its plan is the one held when it is chosen. Stars untouched
+    // since the parallel checks give their verdicts again (and hold no mark: no conflict).
+    EdgeVerdicts v;
+    const bool from_early = !early.empty() && early[k].checked && !touched[a] && !touched[b];
+    if (from_early) {
+      v = early[k];
+    } else {
+      v.backward = collapser.evaluate(b, a, mark);
+      v.backward_wcn = collapser.new_max_wcn();
+      v.backward_why = static_cast<int8_t>(collapser.why());
+      v.forward = collapser.evaluate(a, b, mark);
+      v.forward_wcn = collapser.new_max_wcn();
+      v.forward_why = static_cast<int8_t>(collapser.why());
+    }
+    if (v.forward == Verdict::kConflict || v.backward == Verdict::kConflict) {
       ++report.conflicts;
       report.left_settled.push_back(-1);
       continue;
     }
-    if (forward != Verdict::kOk && backward != Verdict::kOk) {
+    if (v.forward != Verdict::kOk && v.backward != Verdict::kOk) {
       ++report.rejected;
       // The reason of the direction that got further.
-      const int why = std::max(collapser.why(), backward_why);
+      const int why = std::max(v.forward_why, v.backward_why);
       ++report.rejected_by[why];
       report.left_settled.push_back(static_cast<int8_t>(why));
       continue;
     }
-    const bool use_backward = backward == Verdict::kOk &&
-                              (forward != Verdict::kOk || backward_wcn < collapser.new_max_wcn());
+    const bool use_backward =
+        v.backward == Verdict::kOk && (v.forward != Verdict::kOk || v.backward_wcn < v.forward_wcn);
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
-    if (use_backward) collapser.evaluate(b, a, mark);  // the plan of the chosen direction
+    // The plan of the chosen direction.
+    if (use_backward || from_early) collapser.evaluate(removed, target, mark);
     report.left.pop_back();
     apply_and_count(collapser, mesh, removed, target, mark, report, &touched);
   }
