@@ -17,8 +17,10 @@ namespace tetmesh {
 
 namespace {
 
-// Nodes of one colour per thread below which a colour runs on fewer threads.
-constexpr size_t kNodesPerThread = 64;
+// Nodes of one colour per thread below which a colour runs on fewer threads. The last
+// colours of a sweep are small; at 64 the ones of 64-127 nodes ran serially (150k sphere, 2
+// threads: smoothing 0.362 s against 0.367 s, 6 alternating pairs; 24 and 64 only tried).
+constexpr size_t kNodesPerThread = 24;
 // Nodes handed to a thread at a time: most nodes of a colour are skipped at once, the rest
 // take a long search, and in fixed halves one thread often waited for the other.
 constexpr size_t kNodesPerGrain = 8;
