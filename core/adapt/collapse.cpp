@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -95,9 +96,10 @@ class Collapser {
 
   // Checks the collapse of a into b; on kOk, s_ holds the plan and new_max_wcn_ its quality.
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
-  // With touched_nodes (one flag a node): flags the nodes whose stars the collapse changes.
+  // With touched_nodes (one entry a node): sets the entries of the nodes whose stars the
+  // collapse changes to stamp (> 0).
   void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
-             std::vector<uint8_t>* touched_nodes = nullptr);
+             std::vector<uint32_t>* touched_nodes = nullptr, uint32_t stamp = 1);
   // > 0: every new tet must have a WCN at most this (instead of max(max_wcn, old stars)).
   void set_bound(double bound) { bound_override_ = bound; }
   double new_max_wcn() const { return new_max_wcn_; }
@@ -356,13 +358,13 @@ bool Collapser::surface_allows(int32_t a, int32_t b) {
 }
 
 void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
-                      std::vector<uint8_t>* touched_nodes) {
+                      std::vector<uint32_t>* touched_nodes, uint32_t stamp) {
   // A tet of a node's star is marked (now or as a new slot) exactly when the node is in one
   // of the marked stars: the nodes of those stars are the ones whose checks may change.
   if (touched_nodes)
     for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b})
       for (int32_t t : *star)
-        for (int i = 0; i < 4; ++i) (*touched_nodes)[mesh_.tet(t)[i]] = 1;
+        for (int i = 0; i < 4; ++i) (*touched_nodes)[mesh_.tet(t)[i]] = stamp;
   s_.new_nodes.clear();
   s_.regions.clear();
   s_.tagged_faces.clear();
@@ -407,54 +409,62 @@ struct EdgeVerdicts {
 
 // Edges per grain of the parallel checks: most are rejected in a few hundred instructions,
 // a collapse that passes checks two stars' worth of tets.
-constexpr size_t kEdgesPerGrain = 32;
+constexpr size_t kEdgesPerGrain = 16;
+// Short edges checked in parallel at a time, against the mesh as it is then: a later one of
+// the same chunk whose stars an earlier collapse of the chunk touched is checked again. One
+// check of the whole round ahead lost more to those (a dense round collapses next to most of
+// its edges) than the threads gained.
+constexpr size_t kEdgesPerChunk = 512;
 // A round this small is checked serially: starting the workers costs more.
-constexpr size_t kParallelEdgesBelow = 512;
+constexpr size_t kParallelEdgesBelow = 1024;
 
-// The verdicts of the round's short edges (in `order`, but the settled ones) against the mesh
-// as it is, on options.threads threads; empty when the round runs on one. `mark` is all clear
-// and only read. Each verdict depends on its edge alone, so the result is the same for any
-// count.
-std::vector<EdgeVerdicts> verdicts_in_parallel(TetMesh& mesh, const sizing::SizingField& sizing,
-                                               const CollapseOptions& options,
-                                               const std::vector<MeshEdge>& edges,
-                                               const std::vector<size_t>& order,
-                                               const std::vector<int8_t>& settled_why,
-                                               const std::vector<uint8_t>& mark) {
-  std::vector<EdgeVerdicts> early;
-  const int threads = sizing.concurrent() ? options.threads : 1;
-  if (threads <= 1 || order.size() < kParallelEdgesBelow) return early;
-  early.resize(order.size());
-  WorkerPool pool(threads);
-  std::vector<std::unique_ptr<Collapser>> collapsers;
-  for (int w = 0; w < pool.size(); ++w)
-    collapsers.push_back(std::make_unique<Collapser>(mesh, sizing, options));
-  pool.run_shared(order.size(), pool.size(), kEdgesPerGrain,
-                  [&](size_t begin, size_t end, int worker) {
-                    Collapser& c = *collapsers[static_cast<size_t>(worker)];
-                    for (size_t k = begin; k < end; ++k) {
-                      const size_t i = order[k];
-                      if (settled_why[i] >= 0) continue;  // checked again only if touched
-                      EdgeVerdicts& v = early[k];
-                      v.backward = c.evaluate(edges[i].b, edges[i].a, mark);
-                      v.backward_wcn = c.new_max_wcn();
-                      v.backward_why = static_cast<int8_t>(c.why());
-                      v.forward = c.evaluate(edges[i].a, edges[i].b, mark);
-                      v.forward_wcn = c.new_max_wcn();
-                      v.forward_why = static_cast<int8_t>(c.why());
-                      v.checked = true;
-                    }
-                  });
-  return early;
-}
+// The parallel checks of a round (collapse_candidates): a pool and a Collapser per thread.
+class ParallelChecks {
+ public:
+  ParallelChecks(TetMesh& mesh, const sizing::SizingField& sizing, const CollapseOptions& options)
+      : pool_(options.threads) {
+    for (int w = 0; w < pool_.size(); ++w)
+      collapsers_.push_back(std::make_unique<Collapser>(mesh, sizing, options));
+  }
+  // verdicts[k - begin] for the edges order[begin, end) that need a check: both nodes alive,
+  // not settled since the round began (touched: any entry > 0). `mark` is only read.
+  void run(const TetMesh& mesh, const std::vector<MeshEdge>& edges,
+           const std::vector<size_t>& order, size_t begin, size_t end,
+           const std::vector<int8_t>& settled_why, const std::vector<uint32_t>& touched,
+           const std::vector<uint8_t>& mark, std::vector<EdgeVerdicts>& verdicts) {
+    verdicts.assign(end - begin, EdgeVerdicts{});
+    pool_.run_shared(end - begin, pool_.size(), kEdgesPerGrain,
+                     [&](size_t from, size_t to, int worker) {
+                       Collapser& c = *collapsers_[static_cast<size_t>(worker)];
+                       for (size_t k = from; k < to; ++k) {
+                         const size_t i = order[begin + k];
+                         const int32_t a = edges[i].a, b = edges[i].b;
+                         if (mesh.node_tet(a) < 0 || mesh.node_tet(b) < 0) continue;
+                         if (settled_why[i] >= 0 && !touched[a] && !touched[b]) continue;
+                         EdgeVerdicts& v = verdicts[k];
+                         v.backward = c.evaluate(b, a, mark);
+                         v.backward_wcn = c.new_max_wcn();
+                         v.backward_why = static_cast<int8_t>(c.why());
+                         v.forward = c.evaluate(a, b, mark);
+                         v.forward_wcn = c.new_max_wcn();
+                         v.forward_why = static_cast<int8_t>(c.why());
+                         v.checked = true;
+                       }
+                     });
+  }
+
+ private:
+  WorkerPool pool_;
+  std::vector<std::unique_ptr<Collapser>> collapsers_;
+};
 
 // Applies the collapse of a into b that the last evaluate() planned, and counts it.
 void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
                      std::vector<uint8_t>& mark, CollapseReport& report,
-                     std::vector<uint8_t>* touched_nodes = nullptr) {
+                     std::vector<uint32_t>* touched_nodes = nullptr, uint32_t stamp = 1) {
   const bool on_boundary = mesh.node_on_boundary(a);
   report.relocated += collapser.relocates();
-  collapser.apply(a, b, mark, touched_nodes);
+  collapser.apply(a, b, mark, touched_nodes, stamp);
   report.survivors.push_back(b);
   ++report.collapses;
   report.boundary_collapses += on_boundary;
@@ -536,11 +546,21 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
   // Nodes whose stars this round's collapses changed (collapses only remove nodes). A tet of
   // a node's star is marked exactly when the node is touched: apply() marks both stars and
   // flags every node of them.
-  std::vector<uint8_t> touched(static_cast<size_t>(mesh.node_count()), 0);
+  // The entry is the number (from 1) of the chunk of parallel checks whose collapses touched
+  // the node last (1 for all without them).
+  std::vector<uint32_t> touched(static_cast<size_t>(mesh.node_count()), 0);
   Collapser collapser(mesh, sizing, options);
-  const std::vector<EdgeVerdicts> early =
-      verdicts_in_parallel(mesh, sizing, options, edges, order, settled_why, mark);
+  const int threads = sizing.concurrent() ? options.threads : 1;
+  std::optional<ParallelChecks> parallel;
+  if (threads > 1 && order.size() >= kParallelEdgesBelow) parallel.emplace(mesh, sizing, options);
+  std::vector<EdgeVerdicts> early;
+  uint32_t chunk = 1;
   for (size_t k = 0; k < order.size(); ++k) {
+    if (parallel && k % kEdgesPerChunk == 0) {
+      chunk = static_cast<uint32_t>(k / kEdgesPerChunk) + 1;
+      parallel->run(mesh, edges, order, k, std::min(order.size(), k + kEdgesPerChunk), settled_why,
+                    touched, mark, early);
+    }
     const size_t i = order[k];
     const int32_t a = edges[i].a, b = edges[i].b;
     if (mesh.node_tet(a) < 0 || mesh.node_tet(b) < 0) {
@@ -557,12 +577,14 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
       continue;
     }
     // The better of the two directions that pass. The forward one, which ties go to, is
-    // evaluated last, so that its plan is the one held when it is chosen. Stars untouched
-    // since the parallel checks give their verdicts again (and hold no mark: no conflict).
+    // evaluated last, so that its plan is the one held when it is chosen. Stars no collapse
+    // touched since the chunk's parallel checks give the same verdicts (their tets, nodes and
+    // marks are the same).
     EdgeVerdicts v;
-    const bool from_early = !early.empty() && early[k].checked && !touched[a] && !touched[b];
+    const bool from_early =
+        parallel && early[k % kEdgesPerChunk].checked && touched[a] != chunk && touched[b] != chunk;
     if (from_early) {
-      v = early[k];
+      v = early[k % kEdgesPerChunk];
     } else {
       v.backward = collapser.evaluate(b, a, mark);
       v.backward_wcn = collapser.new_max_wcn();
@@ -590,7 +612,7 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     // The plan of the chosen direction.
     if (use_backward || from_early) collapser.evaluate(removed, target, mark);
     report.left.pop_back();
-    apply_and_count(collapser, mesh, removed, target, mark, report, &touched);
+    apply_and_count(collapser, mesh, removed, target, mark, report, &touched, chunk);
   }
   // A rejection stands only if no later collapse of the round touched the edge's stars.
   for (size_t k = 0; k < report.left.size(); ++k)

@@ -301,7 +301,7 @@ TEST(CollapseCandidates, ParallelChecksGiveTheSameRoundsAsSerialOnes) {
   parallel.threads = 2;
   TetMesh one = fine_box(3, true), two = fine_box(3, true);
   CollapseReport a = collapse_pass(one, h, serial), b = collapse_pass(two, h, parallel);
-  ASSERT_GE(a.short_edges, 512);  // enough edges for the parallel checks
+  ASSERT_GE(a.short_edges, 1024);  // enough edges for the parallel checks (kParallelEdgesBelow)
   EXPECT_GT(a.collapses, 0);
   EXPECT_GT(a.relocated, 0);
   EXPECT_GT(a.boundary_collapses, 0);
@@ -343,7 +343,7 @@ TEST(CollapseCandidates, ANonConcurrentFieldIsSampledOnTheCallingThreadOnly) {
   options.threads = 2;
   TetMesh m = fine_box(3);
   const CollapseReport r = collapse_pass(m, h, options);
-  ASSERT_GE(r.short_edges, 512);
+  ASSERT_GE(r.short_edges, 1024);
   EXPECT_GT(r.collapses, 0);
   EXPECT_EQ(h.other_thread_calls(), 0);
 }
