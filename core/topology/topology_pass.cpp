@@ -15,7 +15,7 @@ namespace tetmesh {
 
 namespace {
 
-// The edge failure table: 2^14 slots of 12 bytes, 192 KiB a thread for any mesh (the repeats
+// The edge failure table: 2^14 slots of 12 bytes, 192 KiB for any mesh (the repeats
 // come from the tets around one bad spot, searched close together in the worst-first order:
 // 2^16 slots saved 0.35% more instructions on a 10k-tet optimize, 2^12 0.4% fewer; a mesh
 // of 1M tets on 2 threads is at the 200 B/tet memory target).
@@ -102,18 +102,39 @@ void TopologyPass::grow_slot_arrays() {
   if (node_changed_at_.size() < nodes) node_changed_at_.resize(nodes, 0);
 }
 
-bool TopologyPass::edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const {
-  if (scratch.edge_failures.empty()) return false;
+bool TopologyPass::edge_known_to_fail(const FlipScratch&, int32_t a, int32_t b) const {
+  if (edge_failures_.empty()) return false;
   const int32_t lo = std::min(a, b), hi = std::max(a, b);
-  const EdgeFailure& e = scratch.edge_failures[edge_slot(lo, hi)];
+  const EdgeFailure& e = edge_failures_[edge_slot(lo, hi)];
   return e.lo == lo && e.hi == hi && e.at >= cache_floor_ &&
          (node_changed_at_[a] <= e.at || node_changed_at_[b] <= e.at);
 }
 
 void TopologyPass::note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const {
-  if (scratch.edge_failures.empty()) scratch.edge_failures.resize(kEdgeFailureSlots);
   const int32_t lo = std::min(a, b), hi = std::max(a, b);
-  scratch.edge_failures[edge_slot(lo, hi)] = {lo, hi, change_clock_};
+  const EdgeFailure entry{lo, hi, change_clock_};
+  if (scratch.defer_edge_failures) {
+    scratch.pending.push_back({scratch.item, entry});
+    return;
+  }
+  if (edge_failures_.empty()) edge_failures_.resize(kEdgeFailureSlots);
+  edge_failures_[edge_slot(lo, hi)] = entry;
+}
+
+void TopologyPass::merge_edge_failures() {
+  merged_.clear();
+  for (FlipScratch& s : scratch_) {
+    s.defer_edge_failures = false;
+    merged_.insert(merged_.end(), s.pending.begin(), s.pending.end());
+    s.pending.clear();
+  }
+  if (merged_.empty()) return;
+  // One tet's search runs on one thread, in its order: a stable sort by position restores the
+  // order of a search of the batch on one thread.
+  std::stable_sort(merged_.begin(), merged_.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  if (edge_failures_.empty()) edge_failures_.resize(kEdgeFailureSlots);
+  for (const auto& [item, e] : merged_) edge_failures_[edge_slot(e.lo, e.hi)] = e;
 }
 
 void TopologyPass::count_edge_failures_reused() {
@@ -127,8 +148,7 @@ void TopologyPass::begin_change() {
   if (change_clock_ == UINT32_MAX) {  // wrapped: forget every cached failure
     std::fill(failed_at_.begin(), failed_at_.end(), 0);
     std::fill(node_changed_at_.begin(), node_changed_at_.end(), 0);
-    for (FlipScratch& s : scratch_)
-      std::fill(s.edge_failures.begin(), s.edge_failures.end(), EdgeFailure{});
+    std::fill(edge_failures_.begin(), edge_failures_.end(), EdgeFailure{});
     change_clock_ = cache_floor_ = 1;
   }
   ++change_clock_;
@@ -260,15 +280,20 @@ bool TopologyPass::run_batched(const std::function<bool()>& cancel) {
     batch_has_flip_.assign(count, 0);
     // Read-only: the mesh, the costs and the verdicts do not change until every search ends.
     auto search = [this](size_t begin, size_t end, int worker) {
-      for (size_t i = begin; i < end; ++i)
-        batch_has_flip_[i] = find_flip(batch_tets_[i], batch_found_[i], scratch_[worker]);
+      FlipScratch& scratch = scratch_[worker];
+      for (size_t i = begin; i < end; ++i) {
+        scratch.item = i;
+        batch_has_flip_[i] = find_flip(batch_tets_[i], batch_found_[i], scratch);
+      }
     };
     constexpr size_t kSerialBelow = 16;  // a batch this small is not worth waking the pool
     constexpr size_t kTetsPerGrain = 8;  // 96% find nothing quickly, a few search long
+    for (FlipScratch& s : scratch_) s.defer_edge_failures = true;
     if (threads > 1 && count >= kSerialBelow)
       pool_->run_shared(count, threads, kTetsPerGrain, search);
     else
       search(0, count, 0);
+    merge_edge_failures();
     for (size_t i = 0; i < count; ++i) {
       const int32_t t = batch_tets_[i];
       if (!mesh_.tet_alive(t) || stamp_[t] != batch_stamps_[i] || checked_[t]) continue;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mesh/tet_mesh.hpp"
@@ -129,14 +130,18 @@ class TopologyPass {
     bool operator<(const HeapEntry& o) const { return cost < o.cost; }
   };
 
-  // Failed edge removals by edge, a table per thread (FlipScratch::edge_failures). A removal
+  // Failed edge removals by edge, one table for the pass (edge_failures_). A removal
   // reads only the ring around the edge, and the ring's bound (its old max cost less the
   // tolerance) does not depend on which of its tets asks: so a failure found from one tet of
   // the ring holds for the others, under the rule of known_failures for an edge (valid while
   // one end is unchanged since). Without it the other tets of a bad region searched the same
   // rings again (17-27% of the removals on the benchmark meshes). A hash table of fixed size:
   // a newer failure overwrites an older one in its slot, and only an entry with the same edge
-  // counts.
+  // counts. Its content must not depend on timing: a ring's costs are computed from the tet
+  // that asks, in an order of that tet's, so from another tet a result within rounding of the
+  // bound may differ. With a table per thread, which thread had searched an edge first decided
+  // whether another tet's removal was searched or skipped. So a batch's search only reads the
+  // table; the failures it finds are added after it, in batch order, for any thread count.
   // An entry: an edge removal that failed against its ring's own bound, at change count `at`:
   // the edge (lo, hi), lo < hi; lo = -1 in an empty slot. 12 bytes.
   struct EdgeFailure {
@@ -151,9 +156,13 @@ class TopologyPass {
     EdgeRing ring;
     RingWorkspace ring_workspace;
     MultiFaceRemoval multi_face;
-    // This thread's table of failed edge removals (TopologyPass::edge_known_to_fail), and
-    // the removals it skipped as known to fail since the last count_edge_failures_reused.
-    std::vector<EdgeFailure> edge_failures;
+    // During a batch's search (defer_edge_failures): the failures this thread found, with the
+    // batch position of the tet whose search found them (item), added to the pass's table
+    // after the search (merge_edge_failures). Otherwise they go to the table at once.
+    bool defer_edge_failures = false;
+    size_t item = 0;
+    std::vector<std::pair<size_t, EdgeFailure>> pending;
+    // The removals skipped as known to fail since the last count_edge_failures_reused.
     int64_t edge_failures_reused = 0;
   };
 
@@ -187,6 +196,8 @@ class TopologyPass {
   // True when the removal of edge (a, b) is known to fail against its ring's own bound.
   bool edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const;
   void note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const;
+  // After a batch's search: the failures it found into edge_failures_, in batch order.
+  void merge_edge_failures();
   void count_edge_failures_reused();
   void mark_changed(const int32_t* nodes, size_t count);
   void apply(const Candidate& c, std::vector<int32_t>& touched_nodes);
@@ -234,6 +245,9 @@ class TopologyPass {
   std::vector<uint32_t> node_changed_at_;
   mutable std::vector<uint32_t> failed_at_;
   mutable std::vector<uint16_t> failed_;
+  // The failed edge removals (edge_known_to_fail); only read while a batch's search runs.
+  mutable std::vector<EdgeFailure> edge_failures_;
+  std::vector<std::pair<size_t, EdgeFailure>> merged_;  // merge_edge_failures' scratch
   uint32_t change_clock_ = 1, cache_floor_ = 1;
   bool cache_paused_ = false;  // trial positions of a composite move: nothing is cached
 };

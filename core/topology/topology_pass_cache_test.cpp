@@ -1,6 +1,9 @@
 // The failed-search cache of the batched topology pass on several threads
-// (TopologyPass::run_batched): each thread's edge-failure table learns what its own searches
-// find, which depends on timing, so the mesh must not.
+// (TopologyPass::run_batched): which thread searches which tet depends on timing, so neither
+// the mesh nor the cache's decisions may. A batch's search only reads the edge-failure table
+// and its failures are added after it in batch order: the same searches are skipped on any
+// thread count (with a table per thread, 1 thread skipped 599k removals on the 150k sphere
+// and 2 threads 439k, and a skip could decide a removal within rounding of its bound).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,7 +21,8 @@ namespace {
 // same mesh through runs separated by reported node moves.
 TEST(TopologyPassCache, OnAndOffAndAnyThreadCountGiveTheSameMesh) {
   std::vector<int32_t> reference;
-  for (int threads : {1, 2}) {
+  int64_t reused_on_one_thread = -1;
+  for (int threads : {1, 2, 3}) {
     for (bool cache : {true, false}) {
       TetCosts costs;
       TetMesh m = box_mesh_with_costs(8, 5, costs);
@@ -48,6 +52,11 @@ TEST(TopologyPassCache, OnAndOffAndAnyThreadCountGiveTheSameMesh) {
       }
       EXPECT_GT(pass.stats().total(), 0);
       EXPECT_EQ(pass.stats().edge_failures_reused > 0, cache);
+      if (cache && threads == 1) reused_on_one_thread = pass.stats().edge_failures_reused;
+      if (cache && threads > 1) {
+        EXPECT_EQ(pass.stats().edge_failures_reused, reused_on_one_thread)
+            << threads << " threads skip other searches than 1";
+      }
       EXPECT_TRUE(m.check().ok) << m.check().message;
       if (reference.empty())
         reference = m.live_tet_nodes();
