@@ -130,9 +130,8 @@ Result optimize_threads(const Mesh& m, int threads) {
   return r;
 }
 
-// A copy of m adapted to the uniform size h, the engine on `threads` threads (the passes'
-// collapse checks and local cycles, the final optimizer). Only the mesh and its max cost are
-// kept: the report fields of Result stay zero.
+// A copy of m adapted to the uniform size h, the engine on `threads` threads. Only the mesh
+// and its max cost are kept: the report fields of Result stay zero.
 Result adapt_threads(const Mesh& m, double size, int threads) {
   Result r;
   tetmesh_t *h = nullptr, *out = nullptr;
@@ -343,8 +342,8 @@ int main() {
                     : "DIFFERS");
   }
 
-  // 5. adaptation on the engine's threads: a coarsening (thousands of short edges, whose
-  // collapse checks run in parallel) and a refinement give the same mesh on 1 and 2 threads.
+  // 5. adaptation on the engine's threads (the passes' local cycles, the final optimizer): a
+  // coarsening and a refinement give the same mesh on 1 and 2 threads.
   for (double size : {2.2, 0.7}) {
     const Mesh grid = make_grid(10, 0.3, 777u);
     CHECK(grid.nnodes > 0);

@@ -12,7 +12,6 @@
 #include "adapt/quality_split.hpp"
 #include "adapt/refine.hpp"
 #include "common/status.hpp"
-#include "common/thread_count.hpp"
 #include "insertion/insertion.hpp"
 #include "quality/quality.hpp"
 
@@ -223,7 +222,6 @@ AdaptReport adapt_to_size(TetMesh& mesh, const sizing::SizingField& sizing,
   collapse.min_ratio = options.min_ratio;
   collapse.max_ratio = options.max_ratio;
   collapse.max_wcn = options.collapse_max_wcn;
-  collapse.threads = resolve_thread_count(pass_cycle_threads(options));
   collapse.relocate = options.collapse_relocate;
   collapse.collapse_boundary = options.collapse_boundary;
   collapse.hausd = report.hausd;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <memory>
-#include <optional>
 #include <utility>
 #include <vector>
 
@@ -14,7 +12,6 @@
 #include "geometry/predicates.hpp"
 #include "mesh/mesh_faces.hpp"
 #include "quality/quality.hpp"
-#include "smoothing/worker_pool.hpp"
 
 namespace tetmesh::adapt {
 
@@ -96,10 +93,9 @@ class Collapser {
 
   // Checks the collapse of a into b; on kOk, s_ holds the plan and new_max_wcn_ its quality.
   Verdict evaluate(int32_t a, int32_t b, const std::vector<uint8_t>& mark);
-  // With touched_nodes (one entry a node): sets the entries of the nodes whose stars the
-  // collapse changes to stamp (> 0).
+  // With touched_nodes (one flag a node): flags the nodes whose stars the collapse changes.
   void apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
-             std::vector<uint32_t>* touched_nodes = nullptr, uint32_t stamp = 1);
+             std::vector<uint8_t>* touched_nodes = nullptr);
   // > 0: every new tet must have a WCN at most this (instead of max(max_wcn, old stars)).
   void set_bound(double bound) { bound_override_ = bound; }
   double new_max_wcn() const { return new_max_wcn_; }
@@ -358,13 +354,13 @@ bool Collapser::surface_allows(int32_t a, int32_t b) {
 }
 
 void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
-                      std::vector<uint32_t>* touched_nodes, uint32_t stamp) {
+                      std::vector<uint8_t>* touched_nodes) {
   // A tet of a node's star is marked (now or as a new slot) exactly when the node is in one
   // of the marked stars: the nodes of those stars are the ones whose checks may change.
   if (touched_nodes)
     for (const std::vector<int32_t>* star : {&s_.star_a, &s_.star_b})
       for (int32_t t : *star)
-        for (int i = 0; i < 4; ++i) (*touched_nodes)[mesh_.tet(t)[i]] = stamp;
+        for (int i = 0; i < 4; ++i) (*touched_nodes)[mesh_.tet(t)[i]] = 1;
   s_.new_nodes.clear();
   s_.regions.clear();
   s_.tagged_faces.clear();
@@ -399,72 +395,13 @@ void Collapser::apply(int32_t a, int32_t b, std::vector<uint8_t>& mark,
                        s_.tags[k]);
 }
 
-// Both directions' verdicts of a short edge.
-struct EdgeVerdicts {
-  Verdict backward = Verdict::kRejected, forward = Verdict::kRejected;
-  double backward_wcn = 0, forward_wcn = 0;
-  int8_t backward_why = 0, forward_why = 0;
-  bool checked = false;
-};
-
-// Edges per grain of the parallel checks: most are rejected in a few hundred instructions,
-// a collapse that passes checks two stars' worth of tets.
-constexpr size_t kEdgesPerGrain = 16;
-// Short edges checked in parallel at a time, against the mesh as it is then: a later one of
-// the same chunk whose stars an earlier collapse of the chunk touched is checked again. One
-// check of the whole round ahead lost more to those (a dense round collapses next to most of
-// its edges) than the threads gained.
-constexpr size_t kEdgesPerChunk = 512;
-// A round this small is checked serially: starting the workers costs more.
-constexpr size_t kParallelEdgesBelow = 1024;
-
-// The parallel checks of a round (collapse_candidates): a pool and a Collapser per thread.
-class ParallelChecks {
- public:
-  ParallelChecks(TetMesh& mesh, const sizing::SizingField& sizing, const CollapseOptions& options)
-      : pool_(options.threads) {
-    for (int w = 0; w < pool_.size(); ++w)
-      collapsers_.push_back(std::make_unique<Collapser>(mesh, sizing, options));
-  }
-  // verdicts[k - begin] for the edges order[begin, end) that need a check: both nodes alive,
-  // not settled since the round began (touched: any entry > 0). `mark` is only read.
-  void run(const TetMesh& mesh, const std::vector<MeshEdge>& edges,
-           const std::vector<size_t>& order, size_t begin, size_t end,
-           const std::vector<int8_t>& settled_why, const std::vector<uint32_t>& touched,
-           const std::vector<uint8_t>& mark, std::vector<EdgeVerdicts>& verdicts) {
-    verdicts.assign(end - begin, EdgeVerdicts{});
-    pool_.run_shared(end - begin, pool_.size(), kEdgesPerGrain,
-                     [&](size_t from, size_t to, int worker) {
-                       Collapser& c = *collapsers_[static_cast<size_t>(worker)];
-                       for (size_t k = from; k < to; ++k) {
-                         const size_t i = order[begin + k];
-                         const int32_t a = edges[i].a, b = edges[i].b;
-                         if (mesh.node_tet(a) < 0 || mesh.node_tet(b) < 0) continue;
-                         if (settled_why[i] >= 0 && !touched[a] && !touched[b]) continue;
-                         EdgeVerdicts& v = verdicts[k];
-                         v.backward = c.evaluate(b, a, mark);
-                         v.backward_wcn = c.new_max_wcn();
-                         v.backward_why = static_cast<int8_t>(c.why());
-                         v.forward = c.evaluate(a, b, mark);
-                         v.forward_wcn = c.new_max_wcn();
-                         v.forward_why = static_cast<int8_t>(c.why());
-                         v.checked = true;
-                       }
-                     });
-  }
-
- private:
-  WorkerPool pool_;
-  std::vector<std::unique_ptr<Collapser>> collapsers_;
-};
-
 // Applies the collapse of a into b that the last evaluate() planned, and counts it.
 void apply_and_count(Collapser& collapser, const TetMesh& mesh, int32_t a, int32_t b,
                      std::vector<uint8_t>& mark, CollapseReport& report,
-                     std::vector<uint32_t>* touched_nodes = nullptr, uint32_t stamp = 1) {
+                     std::vector<uint8_t>* touched_nodes = nullptr) {
   const bool on_boundary = mesh.node_on_boundary(a);
   report.relocated += collapser.relocates();
-  collapser.apply(a, b, mark, touched_nodes, stamp);
+  collapser.apply(a, b, mark, touched_nodes);
   report.survivors.push_back(b);
   ++report.collapses;
   report.boundary_collapses += on_boundary;
@@ -543,25 +480,10 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
     return ratios[x] != ratios[y] ? ratios[x] < ratios[y] : x < y;
   });
   std::vector<uint8_t> mark(static_cast<size_t>(mesh.tet_slot_count()), 0);
-  // Nodes whose stars this round's collapses changed (collapses only remove nodes). A tet of
-  // a node's star is marked exactly when the node is touched: apply() marks both stars and
-  // flags every node of them.
-  // The entry is the number (from 1) of the chunk of parallel checks whose collapses touched
-  // the node last (1 for all without them).
-  std::vector<uint32_t> touched(static_cast<size_t>(mesh.node_count()), 0);
+  // Nodes whose stars this round's collapses changed (collapses only remove nodes).
+  std::vector<uint8_t> touched(static_cast<size_t>(mesh.node_count()), 0);
   Collapser collapser(mesh, sizing, options);
-  const int threads = sizing.concurrent() ? options.threads : 1;
-  std::optional<ParallelChecks> parallel;
-  if (threads > 1 && order.size() >= kParallelEdgesBelow) parallel.emplace(mesh, sizing, options);
-  std::vector<EdgeVerdicts> early;
-  uint32_t chunk = 1;
-  for (size_t k = 0; k < order.size(); ++k) {
-    if (parallel && k % kEdgesPerChunk == 0) {
-      chunk = static_cast<uint32_t>(k / kEdgesPerChunk) + 1;
-      parallel->run(mesh, edges, order, k, std::min(order.size(), k + kEdgesPerChunk), settled_why,
-                    touched, mark, early);
-    }
-    const size_t i = order[k];
+  for (size_t i : order) {
     const int32_t a = edges[i].a, b = edges[i].b;
     if (mesh.node_tet(a) < 0 || mesh.node_tet(b) < 0) {
       ++report.conflicts;
@@ -577,42 +499,30 @@ CollapseReport collapse_candidates(TetMesh& mesh, const sizing::SizingField& siz
       continue;
     }
     // The better of the two directions that pass. The forward one, which ties go to, is
-    // evaluated last, so that its plan is the one held when it is chosen. Stars no collapse
-    // touched since the chunk's parallel checks give the same verdicts (their tets, nodes and
-    // marks are the same).
-    EdgeVerdicts v;
-    const bool from_early =
-        parallel && early[k % kEdgesPerChunk].checked && touched[a] != chunk && touched[b] != chunk;
-    if (from_early) {
-      v = early[k % kEdgesPerChunk];
-    } else {
-      v.backward = collapser.evaluate(b, a, mark);
-      v.backward_wcn = collapser.new_max_wcn();
-      v.backward_why = static_cast<int8_t>(collapser.why());
-      v.forward = collapser.evaluate(a, b, mark);
-      v.forward_wcn = collapser.new_max_wcn();
-      v.forward_why = static_cast<int8_t>(collapser.why());
-    }
-    if (v.forward == Verdict::kConflict || v.backward == Verdict::kConflict) {
+    // evaluated last, so that its plan is the one held when it is chosen.
+    const Verdict backward = collapser.evaluate(b, a, mark);
+    const double backward_wcn = collapser.new_max_wcn();
+    const int backward_why = collapser.why();
+    const Verdict forward = collapser.evaluate(a, b, mark);
+    if (forward == Verdict::kConflict || backward == Verdict::kConflict) {
       ++report.conflicts;
       report.left_settled.push_back(-1);
       continue;
     }
-    if (v.forward != Verdict::kOk && v.backward != Verdict::kOk) {
+    if (forward != Verdict::kOk && backward != Verdict::kOk) {
       ++report.rejected;
       // The reason of the direction that got further.
-      const int why = std::max(v.forward_why, v.backward_why);
+      const int why = std::max(collapser.why(), backward_why);
       ++report.rejected_by[why];
       report.left_settled.push_back(static_cast<int8_t>(why));
       continue;
     }
-    const bool use_backward =
-        v.backward == Verdict::kOk && (v.forward != Verdict::kOk || v.backward_wcn < v.forward_wcn);
+    const bool use_backward = backward == Verdict::kOk &&
+                              (forward != Verdict::kOk || backward_wcn < collapser.new_max_wcn());
     const int32_t removed = use_backward ? b : a, target = use_backward ? a : b;
-    // The plan of the chosen direction.
-    if (use_backward || from_early) collapser.evaluate(removed, target, mark);
+    if (use_backward) collapser.evaluate(b, a, mark);  // the plan of the chosen direction
     report.left.pop_back();
-    apply_and_count(collapser, mesh, removed, target, mark, report, &touched, chunk);
+    apply_and_count(collapser, mesh, removed, target, mark, report, &touched);
   }
   // A rejection stands only if no later collapse of the round touched the edge's stars.
   for (size_t k = 0; k < report.left.size(); ++k)

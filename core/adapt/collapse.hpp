@@ -34,12 +34,6 @@ struct CollapseOptions {
   // Interior collapses may also put the surviving node at the edge's midpoint (when it is
   // free): taken when that makes the new star better than keeping it where it is.
   bool relocate = true;
-  // Threads of a round's checks (collapse_candidates): the verdicts of the short edges are
-  // found in parallel against the mesh as the round finds it, and a collapse's verdict is
-  // taken from there while no earlier collapse of the round touched its stars (the checks
-  // read nothing else). The result is the same for any count. Fields that are not safe to
-  // call from several threads (SizingField::concurrent) keep the round on one.
-  int threads = 1;
 };
 
 struct CollapseReport {

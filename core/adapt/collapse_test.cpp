@@ -2,9 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "adapt/adapt_test_util.hpp"
 #include "adapt/conformity.hpp"
@@ -261,91 +259,6 @@ TEST(CollapseCandidates, SettledRejectionsGiveTheSameRoundsAsFullChecks) {
   // One entry per candidate, or the call refuses.
   const std::vector<int8_t> wrong(b.left.size() + 1, -1);
   EXPECT_THROW(collapse_candidates(carried, h, options, b.left, &wrong), Error);
-}
-
-void expect_same_mesh(const TetMesh& x, const TetMesh& y) {
-  ASSERT_EQ(x.tet_slot_count(), y.tet_slot_count());
-  for (int32_t t = 0; t < x.tet_slot_count(); ++t) {
-    ASSERT_EQ(x.tet_alive(t), y.tet_alive(t));
-    if (!x.tet_alive(t)) continue;
-    for (int k = 0; k < 4; ++k) ASSERT_EQ(x.tet(t)[k], y.tet(t)[k]);
-  }
-  ASSERT_EQ(x.node_count(), y.node_count());
-  for (int32_t v = 0; v < x.node_count(); ++v)
-    for (int k = 0; k < 3; ++k) ASSERT_EQ(x.node(v)[k], y.node(v)[k]);
-}
-
-void expect_same_report(const CollapseReport& x, const CollapseReport& y) {
-  EXPECT_EQ(x.short_edges, y.short_edges);
-  EXPECT_EQ(x.collapses, y.collapses);
-  EXPECT_EQ(x.boundary_collapses, y.boundary_collapses);
-  EXPECT_EQ(x.relocated, y.relocated);
-  EXPECT_EQ(x.conflicts, y.conflicts);
-  EXPECT_EQ(x.rejected, y.rejected);
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(x.rejected_by[k], y.rejected_by[k]);
-  EXPECT_EQ(x.left_settled, y.left_settled);
-  EXPECT_EQ(x.survivors, y.survivors);
-  ASSERT_EQ(x.left.size(), y.left.size());
-  for (size_t k = 0; k < x.left.size(); ++k) {
-    EXPECT_EQ(x.left[k].a, y.left[k].a);
-    EXPECT_EQ(x.left[k].b, y.left[k].b);
-  }
-}
-
-// The rounds' verdicts found on two threads before the collapses (collapse_candidates'
-// parallel checks) must be the ones the serial checks find after the earlier collapses.
-TEST(CollapseCandidates, ParallelChecksGiveTheSameRoundsAsSerialOnes) {
-  const sizing::UniformSizing h(1.2);
-  CollapseOptions serial, parallel;
-  serial.hausd = parallel.hausd = 1e-9;
-  parallel.threads = 2;
-  TetMesh one = fine_box(3, true), two = fine_box(3, true);
-  CollapseReport a = collapse_pass(one, h, serial), b = collapse_pass(two, h, parallel);
-  ASSERT_GE(a.short_edges, 1024);  // enough edges for the parallel checks (kParallelEdgesBelow)
-  EXPECT_GT(a.collapses, 0);
-  EXPECT_GT(a.relocated, 0);
-  EXPECT_GT(a.boundary_collapses, 0);
-  expect_same_report(a, b);
-  expect_same_mesh(one, two);
-  for (int round = 0; round < 5 && !a.left.empty(); ++round) {
-    a = collapse_candidates(one, h, serial, a.left, &a.left_settled);
-    b = collapse_candidates(two, h, parallel, b.left, &b.left_settled);
-    expect_same_report(a, b);
-    expect_same_mesh(one, two);
-  }
-  const MeshCheck c = two.check();
-  EXPECT_TRUE(c.ok) << c.message;
-}
-
-// A field that calls user code (SizingField::concurrent false) is sampled on the calling
-// thread only, whatever the thread count.
-class CallerThreadOnlySizing final : public sizing::SizingField {
- public:
-  double size_at(const double*) const override {
-    if (std::this_thread::get_id() != caller_) other_thread_calls_.fetch_add(1);
-    return 1.2;
-  }
-  double hmin() const override { return 1.2; }
-  double hmax() const override { return 1.2; }
-  double hgrad() const override { return 1.0; }
-  bool concurrent() const override { return false; }
-  int other_thread_calls() const { return other_thread_calls_.load(); }
-
- private:
-  std::thread::id caller_ = std::this_thread::get_id();
-  mutable std::atomic<int> other_thread_calls_{0};
-};
-
-TEST(CollapseCandidates, ANonConcurrentFieldIsSampledOnTheCallingThreadOnly) {
-  const CallerThreadOnlySizing h;
-  CollapseOptions options;
-  options.hausd = 1e-9;
-  options.threads = 2;
-  TetMesh m = fine_box(3);
-  const CollapseReport r = collapse_pass(m, h, options);
-  ASSERT_GE(r.short_edges, 1024);
-  EXPECT_GT(r.collapses, 0);
-  EXPECT_EQ(h.other_thread_calls(), 0);
 }
 
 TEST(CollapseCandidates, RetryingTheLeftEdgesCollapsesMoreAndStaysValid) {

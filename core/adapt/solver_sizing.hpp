@@ -34,8 +34,6 @@ class CallbackSizing final : public sizing::SizingField {
   double hmin() const override;
   double hmax() const override;
   double hgrad() const override { return params_.hgrad; }
-  // The C API promises callers no calls from other threads than their own.
-  bool concurrent() const override { return false; }
 
  private:
   SizeCallback fn_;

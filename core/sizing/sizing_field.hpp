@@ -23,9 +23,6 @@ class SizingField {
   virtual double hmin() const = 0;   // no value returned is smaller
   virtual double hmax() const = 0;   // no value returned is larger
   virtual double hgrad() const = 0;  // gradation factor g >= 1 the field satisfies
-  // False for a field that calls user code which need not be thread-safe (a C callback):
-  // the library then samples it from the calling thread only.
-  virtual bool concurrent() const { return true; }
 };
 
 // h(x) = h everywhere (hmin = hmax = h, hgrad = 1).
