@@ -165,6 +165,59 @@ std::vector<int32_t> nudge_nodes(TetMesh& m, TetCosts& costs, int32_t first, int
   return moved_tets;
 }
 
+std::vector<int32_t> live_tets(const TetMesh& m) {
+  std::vector<int32_t> tets;
+  for (int32_t t = 0; t < m.tet_slot_count(); ++t)
+    if (m.tet_alive(t)) tets.push_back(t);
+  return tets;
+}
+
+// The failed-search cache of the batched search on several threads
+// (TopologyPass::run_batched): which thread searches which tet depends on timing, so neither
+// the mesh nor the cache's decisions may. A batch's search only reads the edge-failure table
+// and its failures are added after it in batch order: the same searches are skipped on any
+// thread count (with a table per thread, 1 thread skipped 599k removals on the 150k sphere
+// and 2 threads 439k, and a skip could decide a removal within rounding of its bound).
+// The cache is a shortcut only: with it on and off, batched passes on 1, 2 and 3 threads make the
+// same mesh through runs separated by reported node moves.
+TEST(TopologyPassCache, OnAndOffAndAnyThreadCountGiveTheSameMesh) {
+  std::vector<int32_t> reference;
+  int64_t reused_on_one_thread = -1;
+  for (int threads : {1, 2, 3}) {
+    for (bool cache : {true, false}) {
+      TetCosts costs;
+      TetMesh m = box_mesh_with_costs(8, 5, costs);
+      const MeshSnapshot before = snapshot(m, quality::cost);
+      TopologyOptions options;
+      options.batch = 64;
+      options.keep_verdicts = true;
+      options.cache_failed_searches = cache;
+      WorkerPool pool(threads);
+      TopologyPass pass(m, costs, options);
+      pass.set_pool(&pool);
+      std::vector<int32_t> all, touched;
+      for (int round = 0; round < 3; ++round) {
+        all = live_tets(m);
+        ASSERT_TRUE(pass.run(all, touched));
+        // Every third movable node nudged, the moves reported as the smoother reports them.
+        pass.invalidate_moved(nudge_nodes(m, costs, round, 3, round % 3));
+      }
+      EXPECT_GT(pass.stats().total(), 0);
+      EXPECT_EQ(pass.stats().edge_failures_reused > 0, cache);
+      if (cache && threads == 1) reused_on_one_thread = pass.stats().edge_failures_reused;
+      if (cache && threads > 1) {
+        EXPECT_EQ(pass.stats().edge_failures_reused, reused_on_one_thread)
+            << threads << " threads skip other searches than 1";
+      }
+      EXPECT_EQ(compare_invariants(before, m, quality::cost), "");
+      if (reference.empty())
+        reference = m.live_tet_nodes();
+      else
+        EXPECT_EQ(m.live_tet_nodes(), reference) << threads << " threads, cache " << cache;
+    }
+  }
+}
+
 // The optimizer's parallel batches: flips searched against the mesh as it was at the start of
 // the batch, applied in pop order, so the mesh must not depend on how many threads searched.
 TEST(TopologyPass, BatchedSearchGivesTheSameMeshForAnyThreadCount) {
@@ -211,9 +264,7 @@ TEST(TopologyPass, KeptVerdictsGiveTheMeshFreshVerdictsGive) {
     TopologyPass pass(m, costs, options);
     std::vector<int32_t> all, touched;
     for (int round = 0; round < 3; ++round) {
-      all.clear();
-      for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-        if (m.tet_alive(t)) all.push_back(t);
+      all = live_tets(m);
       pass.run(all, touched);
       // Move a few interior nodes a little and report it.
       pass.invalidate_moved(nudge_nodes(m, costs, 60 + round, 37, 0));
@@ -242,9 +293,7 @@ TEST(TopologyPass, VerdictsDroppedOnTwoThreadsGiveTheMeshOneThreadGives) {
     pass.set_pool(&pool);
     std::vector<int32_t> all, touched;
     for (int round = 0; round < 3; ++round) {
-      all.clear();
-      for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-        if (m.tet_alive(t)) all.push_back(t);
+      all = live_tets(m);
       ASSERT_TRUE(pass.run(all, touched));
       pass.invalidate_moved(nudge_nodes(m, costs, 100 + round, 29, round % 3));
     }
@@ -283,9 +332,7 @@ TEST(TopologyPass, CachedFailuresGiveTheMeshACachelessPassGives) {
       std::vector<int32_t> all, touched, stuck;
       int64_t cached = 0;
       for (int round = 0; round < 3; ++round) {
-        all.clear();
-        for (int32_t t = 0; t < m.tet_slot_count(); ++t)
-          if (m.tet_alive(t)) all.push_back(t);
+        all = live_tets(m);
         ASSERT_TRUE(pass.run(all, touched));
         for (int32_t t : all)
           if (m.tet_alive(t)) cached += pass.cached_failures(t) != 0;
