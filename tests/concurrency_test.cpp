@@ -59,6 +59,17 @@ struct Result {
   tetmesh_report report{};
 };
 
+// The mesh of h and its max cost into r; false (tetmesh_last_error() says why) on a failure.
+bool read_back(const tetmesh_t* h, Result& r) {
+  if (tetmesh_get_sizes(h, &r.nnodes, &r.ntets) != TETMESH_OK) return false;
+  r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
+  r.tets.resize(4 * static_cast<size_t>(r.ntets));
+  r.refs.resize(static_cast<size_t>(r.ntets));
+  return tetmesh_get_nodes(h, r.nnodes, r.xyz.data()) == TETMESH_OK &&
+         tetmesh_get_tets(h, r.ntets, r.tets.data(), r.refs.data()) == TETMESH_OK &&
+         tetmesh_cost(h, 0, nullptr, &r.max_cost) == TETMESH_OK;
+}
+
 // Options differ per job (so each thread really uses its own option set); the same job
 // always gets the same options.
 Result optimize(const Mesh& m, int job) {
@@ -83,14 +94,7 @@ Result optimize(const Mesh& m, int job) {
   r.status = tetmesh_optimize(h, o, &r.report, nullptr, nullptr);
   r.report.seconds = 0;  // wall time: the only field allowed to differ
   if (r.status < 0) return fail("optimize");
-  if (tetmesh_get_sizes(h, &r.nnodes, &r.ntets) != TETMESH_OK) return fail("get_sizes");
-  r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
-  r.tets.resize(4 * static_cast<size_t>(r.ntets));
-  r.refs.resize(static_cast<size_t>(r.ntets));
-  if (tetmesh_get_nodes(h, r.nnodes, r.xyz.data()) != TETMESH_OK) return fail("get_nodes");
-  if (tetmesh_get_tets(h, r.ntets, r.tets.data(), r.refs.data()) != TETMESH_OK)
-    return fail("get_tets");
-  if (tetmesh_cost(h, 0, nullptr, &r.max_cost) != TETMESH_OK) return fail("cost");
+  if (!read_back(h, r)) return fail("read back");
   tetmesh_options_destroy(o);
   tetmesh_destroy(h);
   return r;
@@ -111,19 +115,7 @@ Result optimize_threads(const Mesh& m, int threads) {
     r.report.struct_size = sizeof r.report;
     r.status = tetmesh_optimize(h, o, &r.report, nullptr, nullptr);
     r.report.seconds = 0;
-    r.nnodes = m.nnodes;
-    r.ntets = 0;
-    if (r.status < 0 || tetmesh_get_sizes(h, &r.nnodes, &r.ntets) != TETMESH_OK) {
-      r.error = tetmesh_last_error();
-    } else {
-      r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
-      r.tets.resize(4 * static_cast<size_t>(r.ntets));
-      r.refs.resize(static_cast<size_t>(r.ntets));
-      if (tetmesh_get_nodes(h, r.nnodes, r.xyz.data()) != TETMESH_OK ||
-          tetmesh_get_tets(h, r.ntets, r.tets.data(), r.refs.data()) != TETMESH_OK ||
-          tetmesh_cost(h, 0, nullptr, &r.max_cost) != TETMESH_OK)
-        r.error = tetmesh_last_error();
-    }
+    if (r.status < 0 || !read_back(h, r)) r.error = tetmesh_last_error();
   }
   tetmesh_options_destroy(o);
   tetmesh_destroy(h);
@@ -147,17 +139,7 @@ Result adapt_threads(const Mesh& m, double size, int threads) {
     tetmesh_adapt_report report{};
     report.struct_size = sizeof report;
     r.status = tetmesh_adapt(h, sizing, o, &report, nullptr, nullptr, &out);
-    if (r.status < 0 || tetmesh_get_sizes(out, &r.nnodes, &r.ntets) != TETMESH_OK) {
-      r.error = tetmesh_last_error();
-    } else {
-      r.xyz.resize(3 * static_cast<size_t>(r.nnodes));
-      r.tets.resize(4 * static_cast<size_t>(r.ntets));
-      r.refs.resize(static_cast<size_t>(r.ntets));
-      if (tetmesh_get_nodes(out, r.nnodes, r.xyz.data()) != TETMESH_OK ||
-          tetmesh_get_tets(out, r.ntets, r.tets.data(), r.refs.data()) != TETMESH_OK ||
-          tetmesh_cost(out, 0, nullptr, &r.max_cost) != TETMESH_OK)
-        r.error = tetmesh_last_error();
-    }
+    if (r.status < 0 || !read_back(out, r)) r.error = tetmesh_last_error();
   }
   tetmesh_destroy(out);
   tetmesh_sizing_destroy(sizing);

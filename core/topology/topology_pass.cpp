@@ -102,7 +102,7 @@ void TopologyPass::grow_slot_arrays() {
   if (node_changed_at_.size() < nodes) node_changed_at_.resize(nodes, 0);
 }
 
-bool TopologyPass::edge_known_to_fail(const FlipScratch&, int32_t a, int32_t b) const {
+bool TopologyPass::edge_known_to_fail(int32_t a, int32_t b) const {
   if (edge_failures_.empty()) return false;
   const int32_t lo = std::min(a, b), hi = std::max(a, b);
   const EdgeFailure& e = edge_failures_[edge_slot(lo, hi)];
@@ -473,7 +473,7 @@ bool TopologyPass::try_multi_face_removal(int32_t t, int f, Candidate& best, Fli
 bool TopologyPass::try_edge_removal(int32_t t, int32_t a, int32_t b, Candidate& best,
                                     FlipScratch& scratch) const {
   const bool caching = options_.cache_failed_searches && !cache_paused_;
-  if (caching && edge_known_to_fail(scratch, a, b)) {
+  if (caching && edge_known_to_fail(a, b)) {
     ++scratch.edge_failures_reused;
     return true;
   }

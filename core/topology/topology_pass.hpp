@@ -194,7 +194,7 @@ class TopologyPass {
   // every tet it replaced, made or reshaped (a node of it moved).
   void begin_change();
   // True when the removal of edge (a, b) is known to fail against its ring's own bound.
-  bool edge_known_to_fail(const FlipScratch& scratch, int32_t a, int32_t b) const;
+  bool edge_known_to_fail(int32_t a, int32_t b) const;
   void note_edge_failure(FlipScratch& scratch, int32_t a, int32_t b) const;
   // After a batch's search: the failures it found into edge_failures_, in batch order.
   void merge_edge_failures();
